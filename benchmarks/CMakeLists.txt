@@ -1,0 +1,17 @@
+# multiarm_add_benchmark(NAME SOURCES ... DEPENDS ...): one Google Benchmark binary.
+function(multiarm_add_benchmark name)
+  cmake_parse_arguments(B "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  target_compile_options(${name} PRIVATE ${MULTIARM_WARNINGS})
+  target_compile_definitions(${name} PRIVATE MULTIARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE benchmark::benchmark ${B_DEPENDS})
+endfunction()
+
+foreach(bench kinematics trajectory collision time_adjustment path_modification)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${bench}_benchmark.cpp)
+    include(${CMAKE_CURRENT_SOURCE_DIR}/${bench}_benchmark.cmake OPTIONAL RESULT_VARIABLE _has_cmake)
+    if(NOT _has_cmake)
+      message(FATAL_ERROR "benchmarks/${bench}_benchmark.cmake is missing")
+    endif()
+  endif()
+endforeach()

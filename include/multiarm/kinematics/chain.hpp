@@ -1,0 +1,74 @@
+#pragma once
+/// @file
+/// The immutable kinematic model of one serial arm, in the spatial-operator-algebra
+/// form of thesis ch. 2: bodies k = 1..n with axis h_k, origin O_k and link vector
+/// l_{k,k+1}; the three revolute joints of a wrist with coincident origins are one
+/// spherical body with H_k = [I; 0] (eq. 2.13).
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+namespace multiarm::kinematics {
+
+enum class JointType { Prismatic, Revolute, Spherical };
+
+/// One SOA body k (a joint plus the link it moves). Vectors are in the chain's root
+/// frame at the home configuration q = 0, as the thesis writes them (eqs. 2.14-2.17).
+struct Joint {
+  std::string name;             ///< URDF joint name (spherical: the first of its three revolutes)
+  JointType type = JointType::Prismatic;
+  int first_dof = 0;            ///< index of this body's first coordinate in q
+  int dof_count = 1;            ///< 1, or 3 for a spherical body
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< h_k (unit); spherical: unused
+  Eigen::Matrix3d spherical_axes = Eigen::Matrix3d::Identity();  ///< spherical: the three revolute axes as columns, in order
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();        ///< O_k [m]
+  Eigen::Vector3d link_to_next = Eigen::Vector3d::Zero();  ///< l_{k,k+1}, or l_{n,t} for the last body [m]
+};
+
+/// A URDF link on the chain, posed rigidly by the nearest body at or above it.
+struct ChainLink {
+  std::string name;
+  int body = -1;                    ///< index into joints() of the body that moves it; -1: fixed to the root
+  Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();  ///< link frame in that body's frame at q = 0
+};
+
+/// Immutable serial chain from a root link to a tip link of a URDF.
+/// Build once; all per-query results live in the result structs of the free functions.
+class Chain {
+ public:
+  /// Parses a URDF file (urdfdom). Empty root/tip: the URDF root and its single leaf.
+  /// @throws multiarm::Error naming the file and the link on any problem.
+  static Chain fromUrdfFile(const std::string& path, const std::string& root_link = "",
+                            const std::string& tip_link = "");
+  /// Same, from URDF text; source_name is used in error messages.
+  static Chain fromUrdfString(const std::string& xml, const std::string& source_name,
+                              const std::string& root_link = "", const std::string& tip_link = "");
+
+  int dof() const { return static_cast<int>(joint_names_.size()); }
+  int bodyCount() const { return static_cast<int>(joints_.size()); }
+  const std::vector<Joint>& joints() const { return joints_; }
+  const std::vector<ChainLink>& links() const { return links_; }
+  /// URDF names of the dof() actuated joints, in q order.
+  const std::vector<std::string>& jointNames() const { return joint_names_; }
+  const Eigen::VectorXd& lowerLimits() const { return lower_; }        ///< [m or rad]
+  const Eigen::VectorXd& upperLimits() const { return upper_; }        ///< [m or rad]
+  const Eigen::VectorXd& velocityLimits() const { return velocity_; }  ///< [m/s or rad/s]
+  const std::string& rootLink() const { return root_link_; }
+  const std::string& tipLink() const { return tip_link_; }
+  /// Tip frame in the last body's frame at q = 0 (its translation is l_{n,t}).
+  const Eigen::Isometry3d& tipOffset() const { return tip_offset_; }
+  const std::string& source() const { return source_; }
+
+ private:
+  Chain() = default;
+  std::vector<Joint> joints_;
+  std::vector<ChainLink> links_;
+  std::vector<std::string> joint_names_;
+  Eigen::VectorXd lower_, upper_, velocity_;
+  std::string root_link_, tip_link_, source_;
+  Eigen::Isometry3d tip_offset_ = Eigen::Isometry3d::Identity();
+  friend class ChainBuilder;
+};
+
+}  // namespace multiarm::kinematics

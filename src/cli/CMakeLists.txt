@@ -1,0 +1,10 @@
+# The `multiarm` command. One source file per sub-command (see commands.hpp).
+add_executable(multiarm_cli
+  main.cpp
+  cli_args.cpp
+  kinematics_command.cpp
+)
+set_target_properties(multiarm_cli PROPERTIES OUTPUT_NAME multiarm RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_include_directories(multiarm_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(multiarm_cli PRIVATE ${MULTIARM_WARNINGS})
+target_link_libraries(multiarm_cli PRIVATE multiarm nlohmann_json::nlohmann_json)

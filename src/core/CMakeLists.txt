@@ -1,0 +1,3 @@
+multiarm_add_module(core
+  SOURCES error.cpp
+  DEPENDS Eigen3::Eigen)

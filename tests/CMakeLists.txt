@@ -1,0 +1,22 @@
+# Shared test helpers (matrix comparison, paths to shipped files).
+add_library(multiarm_test_support INTERFACE)
+target_include_directories(multiarm_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(multiarm_test_support INTERFACE
+  MULTIARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MULTIARM_CLI_PATH="$<TARGET_FILE:multiarm_cli>")
+target_link_libraries(multiarm_test_support INTERFACE GTest::gtest_main)
+
+# multiarm_add_test(NAME SOURCES ... DEPENDS ...): one GoogleTest binary, tests discovered by ctest.
+function(multiarm_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_compile_options(${name} PRIVATE ${MULTIARM_WARNINGS})
+  target_link_libraries(${name} PRIVATE multiarm_test_support ${T_DEPENDS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+foreach(module core kinematics trajectory scene collision planning io cli cmake_consumer)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

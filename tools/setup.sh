@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs exactly the Debian 12 packages multiarm needs. Safe to run twice:
+# `apt-get update` runs only when something is missing.
+set -euo pipefail
+
+packages=(
+  build-essential cmake git
+  libompl-dev ompl-demos
+  libfcl-dev libccd-dev
+  libeigen3-dev
+  libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-program-options-dev
+  liburdfdom-dev
+  libyaml-cpp-dev
+  nlohmann-json3-dev
+  googletest libgtest-dev libgmock-dev
+  libbenchmark-dev
+  python3 python3-matplotlib python3-numpy
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}" >&2
+  sudo_cmd=()
+  if [[ $(id -u) -ne 0 ]]; then sudo_cmd=(sudo); fi
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -q
+  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+else
+  echo "setup: all packages present" >&2
+fi
