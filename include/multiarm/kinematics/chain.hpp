@@ -26,11 +26,28 @@ struct Joint {
   Eigen::Vector3d link_to_next = Eigen::Vector3d::Zero();  ///< l_{k,k+1}, or l_{n,t} for the last body [m]
 };
 
+/// One actuated URDF joint (one coordinate of q), in kinematic order. This is what the
+/// fast path walks: frame_i(q) = frame_{i-1}(q) * parent_offset * motion(local_axis, q_i),
+/// where frame_{-1} is the root and motion is a translation (prismatic) or Rodrigues'
+/// rotation (revolute, eq. 2.24). Fixed joints in between are folded into parent_offset.
+struct DofJoint {
+  std::string name;  ///< URDF joint name
+  bool prismatic = false;
+  int body = 0;      ///< index into Chain::joints() of the SOA body it belongs to
+  Eigen::Isometry3d parent_offset = Eigen::Isometry3d::Identity();  ///< joint frame in the previous joint's child frame
+  Eigen::Vector3d local_axis = Eigen::Vector3d::UnitZ();            ///< unit axis in the joint frame
+};
+
 /// A URDF link on the chain, posed rigidly by the nearest body at or above it.
 struct ChainLink {
   std::string name;
   int body = -1;                    ///< index into joints() of the body that moves it; -1: fixed to the root
   Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();  ///< link frame in that body's frame at q = 0
+  /// Exact attachment: index (into q / Chain::dofJoints()) of the actuated joint whose child
+  /// frame carries the link rigidly, -1: the root. Differs from the body's last coordinate only
+  /// for the links between the three revolutes of a spherical wrist.
+  int dof = -1;
+  Eigen::Isometry3d dof_offset = Eigen::Isometry3d::Identity();  ///< link frame in that joint's child frame
 };
 
 /// Immutable serial chain from a root link to a tip link of a URDF.
@@ -38,6 +55,9 @@ struct ChainLink {
 class Chain {
  public:
   /// Parses a URDF file (urdfdom). Empty root/tip: the URDF root and its single leaf.
+  /// Fixed joints are folded into offsets; three consecutive revolute joints with coincident
+  /// origins and independent axes become one spherical body (eq. 2.13). Position limits of
+  /// continuous joints are ±inf; a missing or zero velocity limit is +inf.
   /// @throws multiarm::Error naming the file and the link on any problem.
   static Chain fromUrdfFile(const std::string& path, const std::string& root_link = "",
                             const std::string& tip_link = "");
@@ -49,6 +69,10 @@ class Chain {
   int bodyCount() const { return static_cast<int>(joints_.size()); }
   const std::vector<Joint>& joints() const { return joints_; }
   const std::vector<ChainLink>& links() const { return links_; }
+  /// The dof() actuated joints in q order (the fast-path model).
+  const std::vector<DofJoint>& dofJoints() const { return dof_joints_; }
+  /// Index into links() of a link name, -1 if the link is not on the chain.
+  int linkIndex(const std::string& link_name) const;
   /// URDF names of the dof() actuated joints, in q order.
   const std::vector<std::string>& jointNames() const { return joint_names_; }
   const Eigen::VectorXd& lowerLimits() const { return lower_; }        ///< [m or rad]
@@ -64,6 +88,7 @@ class Chain {
   Chain() = default;
   std::vector<Joint> joints_;
   std::vector<ChainLink> links_;
+  std::vector<DofJoint> dof_joints_;
   std::vector<std::string> joint_names_;
   Eigen::VectorXd lower_, upper_, velocity_;
   std::string root_link_, tip_link_, source_;

@@ -13,6 +13,9 @@ namespace multiarm::kinematics {
 struct ForwardKinematicsResult {
   std::vector<Eigen::Isometry3d> body_frames;  ///< frame of each body k (origin O_k), bodyCount() entries
   std::vector<Eigen::Isometry3d> link_poses;   ///< pose of each Chain::links() entry
+  /// Child frame of each actuated joint (dof() entries, q order); its rotation times the
+  /// joint's local axis is the current world axis h_i, its translation a point on the axis.
+  std::vector<Eigen::Isometry3d> dof_frames;
   Eigen::Isometry3d tip_pose = Eigen::Isometry3d::Identity();
 };
 
@@ -23,6 +26,10 @@ ForwardKinematicsResult forwardKinematics(const Chain& chain, const Eigen::Ref<c
 /// does not allocate. q.size() must equal chain.dof() (checked only in debug builds).
 void forwardKinematics(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q,
                        ForwardKinematicsResult& result) noexcept;
+
+/// Rodrigues' formula (eq. 2.24): rotation by angle about the unit axis k,
+/// R = I + sin(angle) k̂ + (1 - cos(angle)) k̂².
+Eigen::Matrix3d rodrigues(const Eigen::Vector3d& unit_axis, double angle) noexcept;
 
 /// A result sized for chain, for the hot path.
 ForwardKinematicsResult makeForwardKinematicsResult(const Chain& chain);

@@ -1,0 +1,84 @@
+#include "multiarm/kinematics/forward_kinematics.hpp"
+
+#include <cassert>
+#include <cmath>
+#include <string>
+
+#include "multiarm/core/error.hpp"
+#include "multiarm/kinematics/spatial.hpp"
+
+namespace multiarm::kinematics {
+
+Eigen::Matrix3d rodrigues(const Eigen::Vector3d& k, double angle) noexcept {
+  const double s = std::sin(angle);
+  const double c1 = 1.0 - std::cos(angle);
+  // k̂² = k kᵀ - I for a unit k.
+  Eigen::Matrix3d r = c1 * (k * k.transpose());
+  r.diagonal().array() += 1.0 - c1;
+  r(0, 1) -= s * k.z();
+  r(1, 0) += s * k.z();
+  r(0, 2) += s * k.y();
+  r(2, 0) -= s * k.y();
+  r(1, 2) -= s * k.x();
+  r(2, 1) += s * k.x();
+  return r;
+}
+
+ForwardKinematicsResult makeForwardKinematicsResult(const Chain& chain) {
+  ForwardKinematicsResult r;
+  r.body_frames.assign(chain.bodyCount(), Eigen::Isometry3d::Identity());
+  r.link_poses.assign(chain.links().size(), Eigen::Isometry3d::Identity());
+  r.dof_frames.assign(chain.dof(), Eigen::Isometry3d::Identity());
+  return r;
+}
+
+void forwardKinematics(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q,
+                       ForwardKinematicsResult& result) noexcept {
+  assert(q.size() == chain.dof());
+  assert(static_cast<int>(result.dof_frames.size()) == chain.dof());
+  const auto& dofs = chain.dofJoints();
+  const int n = chain.dof();
+  Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d pos = Eigen::Vector3d::Zero();
+  for (int i = 0; i < n; ++i) {
+    const DofJoint& d = dofs[i];
+    // frame_i = frame_{i-1} * parent_offset * motion(q_i)
+    pos.noalias() += rot * d.parent_offset.translation();
+    const Eigen::Matrix3d joint_rot = rot * d.parent_offset.linear();
+    if (d.prismatic) {
+      rot = joint_rot;
+      pos.noalias() += rot * (d.local_axis * q[i]);
+    } else {
+      rot.noalias() = joint_rot * rodrigues(d.local_axis, q[i]);
+    }
+    Eigen::Isometry3d& f = result.dof_frames[i];
+    f.linear() = rot;
+    f.translation() = pos;
+  }
+  const auto& bodies = chain.joints();
+  for (size_t k = 0; k < bodies.size(); ++k) {
+    result.body_frames[k] = result.dof_frames[bodies[k].first_dof + bodies[k].dof_count - 1];
+  }
+  const auto& links = chain.links();
+  for (size_t l = 0; l < links.size(); ++l) {
+    const ChainLink& link = links[l];
+    if (link.dof < 0) {
+      result.link_poses[l] = link.dof_offset;
+    } else {
+      result.link_poses[l] = result.dof_frames[link.dof] * link.dof_offset;
+    }
+  }
+  result.tip_pose = result.dof_frames[n - 1] * chain.tipOffset();
+}
+
+ForwardKinematicsResult forwardKinematics(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  if (q.size() != chain.dof()) {
+    throw Error(chain.source() + ": forward kinematics needs " + std::to_string(chain.dof()) +
+                " joint values, got " + std::to_string(q.size()));
+  }
+  ForwardKinematicsResult r = makeForwardKinematicsResult(chain);
+  forwardKinematics(chain, q, r);
+  return r;
+}
+
+}  // namespace multiarm::kinematics

@@ -1,0 +1,5 @@
+multiarm_add_test(kinematics_tests
+  SOURCES
+    chain_test.cpp
+    jacobian_test.cpp
+  DEPENDS multiarm_kinematics)
