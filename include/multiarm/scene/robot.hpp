@@ -1,0 +1,56 @@
+#pragma once
+/// @file
+/// One arm of a scene: its URDF chain, base placement, limits and link collision geometry.
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "multiarm/kinematics/chain.hpp"
+#include "multiarm/scene/shape.hpp"
+
+namespace multiarm::scene {
+
+/// One `<collision>` element of a URDF link.
+struct CollisionShape {
+  Shape shape;
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< shape frame in the link frame (URDF `<origin>`)
+};
+
+/// A chain link that carries collision geometry.
+struct RobotLink {
+  std::string name;                   ///< URDF link name
+  int chain_link = -1;                ///< index into Chain::links() (and ForwardKinematicsResult::link_poses)
+  std::vector<CollisionShape> shapes; ///< one per URDF `<collision>` element, at least one
+};
+
+/// An arm placed in the world. Immutable once the scene is loaded.
+///
+/// Joint vectors of this robot are in Chain::jointNames() order (dof() entries) and in SI
+/// units: metres for prismatic joints, radians for revolute ones.
+struct Robot {
+  explicit Robot(kinematics::Chain chain_in) : chain(std::move(chain_in)) {}
+
+  std::string name;       ///< unique within the scene
+  std::string urdf_path;  ///< absolute or as resolved against the scene file's folder
+  kinematics::Chain chain;
+  /// Pose of the chain's root frame in the world frame (scene `base: {xyz, rpy}`).
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  /// Position limits [m or rad]: the URDF's, or narrower ones from the scene's `position_limits`.
+  Eigen::VectorXd lower, upper;
+  /// Velocity limits [m/s or rad/s]: the URDF's `<limit velocity>` unless the scene overrides them.
+  Eigen::VectorXd velocity;
+  /// Acceleration limits [m/s² or rad/s²]: URDF has none, so the scene must give them.
+  Eigen::VectorXd acceleration;
+  /// Links that carry collision geometry, in chain order (root to tip).
+  std::vector<RobotLink> links;
+  /// Index of this robot's first coordinate in the scene's composite joint vector.
+  int offset = 0;
+
+  int dof() const { return chain.dof(); }
+  const std::vector<std::string>& jointNames() const { return chain.jointNames(); }
+  /// Index into `links` of a link name, -1 when that link has no collision geometry.
+  int linkIndex(const std::string& link_name) const;
+};
+
+}  // namespace multiarm::scene
