@@ -1,0 +1,63 @@
+#pragma once
+/// @file
+/// Continuous-time certification of a set of time-parameterized robot trajectories: the
+/// check every strategy runs before it calls a plan solved.
+///
+/// Collision: at time t the world is posed at q(t) and the clearance c(t) is measured (the
+/// robot–robot distance minus Scene::safetyDistance(), and the robot–obstacle and self
+/// distances). No point of robot r moves faster than V_r = Σ_j w_rj · max_t |q̇_rj(t)|, where
+/// w_rj is the lever arm bound of joint j (1 for a prismatic joint, the largest distance of a
+/// link shape of the subtree from the joint axis for a revolute one), so two bodies close by at
+/// most V_a + V_b per second and c stays positive on [t, t + c(t)/(V_a + V_b)]. The certifier
+/// steps by that amount (clamped to [min_time_step_s, max_time_step_s]; a step clamped up from a
+/// smaller value is a violation), which proves the motion free in continuous time, not only at
+/// samples.
+///
+/// Limits: per joint, the exact peaks of |q̇| and |q̈| (polynomial roots) against the robot's
+/// velocity and acceleration limits, the position range against the joint limits (extrema of
+/// each segment), and C2 continuity at every knot.
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "multiarm/planning/plan_options.hpp"
+#include "multiarm/trajectory/joint_trajectory.hpp"
+
+namespace multiarm::collision {
+class CollisionWorld;
+}
+
+namespace multiarm::planning {
+
+/// What the certifier found.
+struct CertificationResult {
+  bool certified = false;       ///< collision_free && within_limits && continuous
+  bool collision_free = false;  ///< c(t) > 0 on the whole motion (proved, see above)
+  bool within_limits = false;   ///< positions, velocities, accelerations within the robots' limits
+  bool continuous = false;      ///< positions, velocities, accelerations continuous at every knot
+  /// Minimum of c(t) over the evaluated times [m]. Between evaluations c cannot drop below the
+  /// value at the last evaluation minus what the step allowed, so this is the motion's minimum
+  /// clearance to within that step's margin (exact at the violation when not collision_free).
+  double min_clearance_m = std::numeric_limits<double>::infinity();
+  double min_clearance_time_s = 0.0;  ///< where it was found [s]
+  /// First time a check failed [s]; NaN when certified.
+  double first_violation_time_s = std::numeric_limits<double>::quiet_NaN();
+  std::string violation;  ///< human-readable first failure, empty when certified
+  long distance_queries = 0;  ///< CollisionWorld::distance calls made
+  int time_steps = 0;         ///< evaluations of c(t)
+};
+
+/// Speed bound of robot r's points per unit joint speed, per joint (the w_rj above) [m per m
+/// or m per rad], from the robot's link shapes (CollisionWorld::linkOriginRadius) and the
+/// chain's geometry at the joint limits.
+std::vector<double> pointSpeedWeights(const collision::CollisionWorld& world, int robot);
+
+/// Certifies @p trajectories (one per robot of world.scene(), scene order, all on [0, T]) on
+/// [0, max end time]. Only the world's internal workspace is modified.
+/// @throws multiarm::Error when the count or a trajectory's dof does not match the scene.
+CertificationResult certifyTrajectories(collision::CollisionWorld& world,
+                                        const std::vector<trajectory::JointTrajectory>& trajectories,
+                                        const CertificationSettings& settings = {});
+
+}  // namespace multiarm::planning

@@ -1,0 +1,86 @@
+#pragma once
+/// @file
+/// The result of one planning call, shared by every strategy: a status with its reason, the
+/// sec. 4.1 collision type that was found, one time-parameterized joint trajectory per robot
+/// (evaluable at any t, sampled on demand) and a report of figures that every strategy fills
+/// the same way (fillTrajectoryMetrics) so strategies can be compared.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "multiarm/collision/collision_type.hpp"
+#include "multiarm/trajectory/joint_trajectory.hpp"
+
+namespace multiarm::scene {
+class Scene;
+}
+
+namespace multiarm::planning {
+
+/// Outcome of a planning call.
+enum class PlanStatus {
+  Solved,      ///< trajectories found and certified in continuous time
+  NoSolution,  ///< the strategy proved (or concluded) there is none; the reason says why
+  Failed,      ///< the strategy gave up (time limit, planner failure, certification failed)
+};
+
+/// "solved", "no_solution", "failed" (the JSON spellings).
+const char* toString(PlanStatus status);
+
+/// Wall-clock time of one phase of a planning call.
+struct PhaseTime {
+  std::string phase;    ///< e.g. "paths", "collision_map", "schedule", "smoothing", "certification"
+  double seconds = 0.0; ///< [s]
+};
+
+/// Figures of a plan. Per-robot vectors have one entry per robot, in scene order.
+struct PlanReport {
+  std::string strategy;               ///< strategyName() of the strategy that produced the plan
+  std::string method;                 ///< strategy detail, e.g. "delay" or "space-time", planner name
+  double planning_time_s = 0.0;       ///< total wall-clock time of the call [s]
+  std::vector<PhaseTime> phases;      ///< time split by phase [s]
+  long collision_checks = 0;          ///< collision and distance queries made (planning + certification)
+  double makespan_s = 0.0;            ///< time until the last robot stops [s]
+  /// Minimum over the whole motion of the robot–robot distance minus the safety distance and
+  /// of the robot–obstacle / self distances (certification.hpp) [m]; +inf if nothing to measure.
+  double min_clearance_m = 0.0;
+  bool certified = false;             ///< the continuous-time certification passed
+  std::vector<double> start_delays_s;         ///< per robot: time it waits before moving [s]
+  std::vector<double> joint_path_length;      ///< per robot: ∫ ||q̇|| dt (mixed m and rad)
+  std::vector<double> tip_path_length_m;      ///< per robot: length of the tip's path in the world [m]
+  std::vector<double> peak_velocity_fraction;      ///< per robot: max_j max_t |q̇_j| / vmax_j
+  std::vector<double> peak_acceleration_fraction;  ///< per robot: max_j max_t |q̈_j| / amax_j
+  std::vector<double> integrated_squared_jerk;     ///< per robot: Σ_j ∫ (d³q_j/dt³)² dt
+};
+
+/// The result of plan() and of every strategy.
+struct PlanResult {
+  PlanStatus status = PlanStatus::Failed;
+  std::string reason;  ///< why not solved (empty when solved)
+  /// Sec. 4.1 type of the robot–robot collision of the unadjusted (synchronous) motion;
+  /// None when the robots do not meet.
+  collision::CollisionType collision_type = collision::CollisionType::None;
+  std::string scene;    ///< scene name
+  std::string problem;  ///< problem name
+  std::string profile;  ///< trajectory::profileTypeName() of the profile used
+  std::vector<std::string> robot_names;                 ///< scene order
+  /// One trajectory per robot (scene order), all starting at t = 0 and at rest after their end
+  /// (PiecewisePolynomial clamps); empty unless status == Solved.
+  std::vector<trajectory::JointTrajectory> trajectories;
+  PlanReport report;
+
+  bool solved() const { return status == PlanStatus::Solved; }
+  /// Composite joint vector (all robots, scene order) at time t [m or rad].
+  /// @throws multiarm::Error when there are no trajectories.
+  Eigen::VectorXd positionsAt(double t) const;
+};
+
+/// Fills makespan, joint/tip path lengths, peak velocity/acceleration fractions and integrated
+/// squared jerk of @p report from @p trajectories (one per robot of @p scene, scene order).
+/// Peaks and jerk are exact (polynomial roots); path lengths are sampled every @p dt seconds.
+/// @throws multiarm::Error when the count or a dof does not match the scene.
+void fillTrajectoryMetrics(const scene::Scene& scene, const std::vector<trajectory::JointTrajectory>& trajectories,
+                           PlanReport& report, double dt = 1e-3);
+
+}  // namespace multiarm::planning
