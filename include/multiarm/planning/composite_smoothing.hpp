@@ -1,0 +1,98 @@
+#pragma once
+/// @file
+/// Smoothing of composite paths: the waypoints of a plan in the composite space become one
+/// time-parameterized trajectory per robot, all robots sharing the waypoint times so that
+/// the coordination the planner found survives smoothing (thesis ch. 3 profiles: a cubic
+/// spline through the waypoints by default; 4-3-4, 3-5-3 or five cubics where the path has
+/// the four-knot shape start, lift-off, set-down, goal), time-scaled to every joint's
+/// velocity and acceleration limits (section 1.3 check turned into a guarantee).
+///
+/// Smoothing can cut corners into obstacles. smoothAndCertify() certifies the result and,
+/// where it fails, inserts the failing segment's midpoint as a waypoint (the straight
+/// composite segment between two waypoints is what the planner's certified motion
+/// validator proved free, so the midpoint pulls the curve back towards proven ground) and
+/// repeats, a bounded number of times, before reporting failure.
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "multiarm/trajectory/joint_trajectory.hpp"
+#include "multiarm/trajectory/profiles.hpp"
+
+namespace multiarm::scene {
+class Scene;
+}
+
+namespace multiarm::planning {
+
+/// What to smooth.
+struct CompositeSmoothingRequest {
+  /// Composite joint vectors (Scene::totalDof() entries each), K ≥ 2, consecutive ones distinct
+  /// (exact repeats are dropped).
+  std::vector<Eigen::VectorXd> waypoints;
+  /// Requested profile. 434 / 353 / five-cubic are used only when there are exactly four
+  /// waypoints; otherwise (and for CubicSpline) a clamped cubic spline through all of them.
+  trajectory::ProfileType profile = trajectory::ProfileType::CubicSpline;
+  /// Composite velocity at the first / last waypoint [m/s or rad/s]; empty means zero. Non-zero
+  /// end velocities are kept exactly (per-segment time scaling), which is what splicing a
+  /// smoothed detour into a moving trajectory needs.
+  Eigen::VectorXd start_velocity;
+  Eigen::VectorXd end_velocity;
+  double start_time = 0.0;  ///< time of the first waypoint [s]
+  /// Scale each segment on its own (shorter, slower to compute) instead of one uniform factor.
+  /// Forced on when an end velocity is non-zero.
+  bool per_segment_scaling = false;
+};
+
+/// Outcome of smoothing (no collision check yet).
+struct CompositeSmoothingResult {
+  bool ok = false;        ///< false: the limits cannot be met (e.g. an end velocity above a limit)
+  std::string reason;     ///< why not, when !ok
+  trajectory::ProfileType profile = trajectory::ProfileType::CubicSpline;  ///< the profile used
+  /// One trajectory per robot (scene order), all with the same knot times.
+  std::vector<trajectory::JointTrajectory> robots;
+  /// Time of each waypoint [s] (K entries; for five-cubic the two free interior knots are not
+  /// waypoints and are not listed).
+  std::vector<double> waypoint_times;
+  std::vector<Eigen::VectorXd> waypoints;  ///< the waypoints actually used (repeats dropped)
+};
+
+/// Smooths and time-scales a composite path (no certification).
+/// Initial segment durations are the time the slowest joint needs at its velocity limit
+/// (times 1.5, at least 1 ms), then the whole set is scaled to the limits (uniformly, or per
+/// segment) with the trajectory module's exact peak computation.
+/// @throws multiarm::Error on fewer than two distinct waypoints or a waypoint of the wrong size.
+CompositeSmoothingResult smoothCompositePath(const scene::Scene& scene, const CompositeSmoothingRequest& request);
+
+/// What a certifier says about a smoothed trajectory.
+struct SmoothingVerdict {
+  bool ok = false;
+  /// Time of the first violation [s] (collision, safety distance or limit), when !ok.
+  double first_violation_time = 0.0;
+  /// True when the violation is not geometric (a velocity/acceleration/position limit or a
+  /// discontinuity): inserting waypoints cannot fix that, so refinement stops.
+  bool limit_violation = false;
+  std::string reason;
+};
+
+/// Certifies one set of per-robot trajectories (the planning module's certification path).
+using TrajectoryCertifier = std::function<SmoothingVerdict(const std::vector<trajectory::JointTrajectory>&)>;
+
+/// Result of smoothAndCertify().
+struct CertifiedSmoothingResult {
+  bool ok = false;                    ///< the last smoothing was accepted by the certifier
+  std::string reason;                 ///< why not
+  CompositeSmoothingResult smoothing; ///< the last smoothing tried
+  SmoothingVerdict verdict;           ///< the certifier's verdict on it
+  int refinements = 0;                ///< waypoints inserted before the end
+};
+
+/// Smooths, certifies, and on a collision or safety-distance failure inserts the midpoint of
+/// the waypoint segment that contains the first violation time and repeats, at most
+/// @p max_refinements times. Stops at once on a limit violation (see SmoothingVerdict).
+CertifiedSmoothingResult smoothAndCertify(const scene::Scene& scene, CompositeSmoothingRequest request,
+                                          const TrajectoryCertifier& certify, int max_refinements = 16);
+
+}  // namespace multiarm::planning

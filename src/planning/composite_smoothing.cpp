@@ -1,0 +1,164 @@
+#include "multiarm/planning/composite_smoothing.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "multiarm/core/error.hpp"
+#include "multiarm/scene/scene.hpp"
+#include "multiarm/trajectory/time_scaling.hpp"
+
+namespace multiarm::planning {
+namespace {
+
+namespace tr = multiarm::trajectory;
+
+/// Smallest segment duration of the initial guess [s].
+constexpr double kMinSegmentDuration = 1e-3;
+/// Initial durations are this much longer than the slowest joint's bang-bang time, so that the
+/// spline has room before scaling (the scaling then fits them to the limits exactly).
+constexpr double kInitialDurationMargin = 1.5;
+/// Two waypoints closer than this in every coordinate are one [m or rad].
+constexpr double kRepeatTolerance = 1e-12;
+
+std::vector<tr::JointTrajectory> splitByRobot(const scene::Scene& scene, const tr::JointTrajectory& all) {
+  std::vector<tr::JointTrajectory> out;
+  out.reserve(static_cast<size_t>(scene.robotCount()));
+  for (const auto& robot : scene.robots()) {
+    std::vector<tr::PiecewisePolynomial> joints(all.joints().begin() + robot.offset,
+                                                all.joints().begin() + robot.offset + robot.dof());
+    out.emplace_back(std::move(joints));
+  }
+  return out;
+}
+
+bool isZero(const Eigen::VectorXd& v) { return v.size() == 0 || v.cwiseAbs().maxCoeff() == 0.0; }
+
+}  // namespace
+
+CompositeSmoothingResult smoothCompositePath(const scene::Scene& scene, const CompositeSmoothingRequest& request) {
+  const int n = scene.totalDof();
+  std::vector<Eigen::VectorXd> pts;
+  pts.reserve(request.waypoints.size());
+  for (size_t k = 0; k < request.waypoints.size(); ++k) {
+    const Eigen::VectorXd& w = request.waypoints[k];
+    if (w.size() != n) {
+      throw Error("composite smoothing: waypoint " + std::to_string(k) + " has " + std::to_string(w.size()) +
+                  " entries, the scene '" + scene.source() + "' has " + std::to_string(n) + " joints");
+    }
+    if (!w.allFinite()) throw Error("composite smoothing: waypoint " + std::to_string(k) + " is not finite");
+    if (!pts.empty() && (w - pts.back()).cwiseAbs().maxCoeff() <= kRepeatTolerance) continue;
+    pts.push_back(w);
+  }
+  if (pts.size() < 2) throw Error("composite smoothing: fewer than two distinct waypoints");
+  for (const Eigen::VectorXd* v : {&request.start_velocity, &request.end_velocity}) {
+    if (v->size() != 0 && v->size() != n) {
+      throw Error("composite smoothing: end velocity has " + std::to_string(v->size()) + " entries, expected " +
+                  std::to_string(n));
+    }
+  }
+
+  const Eigen::VectorXd vmax = scene.compositeVelocity();
+  const Eigen::VectorXd amax = scene.compositeAcceleration();
+  const int K = static_cast<int>(pts.size());
+
+  // Initial durations: the slowest joint's time at its limits, with a margin.
+  std::vector<double> chord(static_cast<size_t>(K - 1));
+  for (int k = 0; k + 1 < K; ++k) {
+    double d = kMinSegmentDuration;
+    for (int j = 0; j < n; ++j) {
+      const double dq = std::abs(pts[k + 1][j] - pts[k][j]);
+      d = std::max({d, dq / vmax[j], 2.0 * std::sqrt(dq / amax[j])});
+    }
+    chord[static_cast<size_t>(k)] = kInitialDurationMargin * d;
+  }
+
+  CompositeSmoothingResult result;
+  result.waypoints = pts;
+  tr::ProfileRequest profile;
+  profile.type = tr::ProfileType::CubicSpline;
+  if (K == 4 && request.profile != tr::ProfileType::CubicSpline) profile.type = request.profile;
+  result.profile = profile.type;
+  profile.knots.resize(n, K);
+  for (int k = 0; k < K; ++k) profile.knots.col(k) = pts[static_cast<size_t>(k)];
+  if (profile.type == tr::ProfileType::FiveCubic) {
+    // Five cubics: the middle segment (lift-off → set-down) is shared by three cubics.
+    profile.durations.resize(5);
+    profile.durations << chord[0], chord[1] / 3.0, chord[1] / 3.0, chord[1] / 3.0, chord[2];
+  } else {
+    profile.durations = Eigen::Map<const Eigen::VectorXd>(chord.data(), K - 1);
+  }
+  profile.start_time = request.start_time;
+  const bool moving_ends = !isZero(request.start_velocity) || !isZero(request.end_velocity);
+  if (moving_ends) {
+    profile.boundary.resize(static_cast<size_t>(n));
+    for (int j = 0; j < n; ++j) {
+      profile.boundary[static_cast<size_t>(j)].v0 = request.start_velocity.size() ? request.start_velocity[j] : 0.0;
+      profile.boundary[static_cast<size_t>(j)].vf = request.end_velocity.size() ? request.end_velocity[j] : 0.0;
+    }
+  }
+
+  tr::TimeScalingRequest limits;
+  limits.max_velocity = vmax;
+  limits.max_acceleration = amax;
+  limits.allow_speed_up = true;
+  const tr::TimeScalingResult scaled = (moving_ends || request.per_segment_scaling)
+                                           ? tr::scalePerSegment(profile, limits)
+                                           : tr::scaleUniformly(tr::solveProfile(profile), limits);
+  if (scaled.status != tr::TimeScalingStatus::Ok) {
+    result.ok = false;
+    result.reason = "time scaling: " + scaled.reason;
+    return result;
+  }
+  result.robots = splitByRobot(scene, scaled.trajectory);
+  const std::vector<double>& knots = scaled.trajectory.knots();
+  if (profile.type == tr::ProfileType::FiveCubic) {
+    result.waypoint_times = {knots[0], knots[1], knots[4], knots[5]};
+  } else {
+    result.waypoint_times = knots;
+  }
+  result.ok = true;
+  return result;
+}
+
+CertifiedSmoothingResult smoothAndCertify(const scene::Scene& scene, CompositeSmoothingRequest request,
+                                          const TrajectoryCertifier& certify, int max_refinements) {
+  CertifiedSmoothingResult out;
+  for (int round = 0;; ++round) {
+    out.smoothing = smoothCompositePath(scene, request);
+    if (!out.smoothing.ok) {
+      out.ok = false;
+      out.reason = out.smoothing.reason;
+      return out;
+    }
+    out.verdict = certify(out.smoothing.robots);
+    if (out.verdict.ok) {
+      out.ok = true;
+      out.reason.clear();
+      return out;
+    }
+    if (out.verdict.limit_violation) {
+      out.ok = false;
+      out.reason = "certification: " + out.verdict.reason;
+      return out;
+    }
+    if (round >= max_refinements) {
+      out.ok = false;
+      out.reason = "certification still fails after " + std::to_string(max_refinements) +
+                   " refinements: " + out.verdict.reason;
+      return out;
+    }
+    // Insert the midpoint of the waypoint segment holding the first violation.
+    const std::vector<double>& times = out.smoothing.waypoint_times;
+    const double t = out.verdict.first_violation_time;
+    auto it = std::upper_bound(times.begin(), times.end(), t);
+    size_t seg = it == times.begin() ? 0 : static_cast<size_t>(it - times.begin()) - 1;
+    seg = std::min(seg, times.size() - 2);
+    std::vector<Eigen::VectorXd> pts = out.smoothing.waypoints;
+    const Eigen::VectorXd mid = 0.5 * (pts[seg] + pts[seg + 1]);
+    pts.insert(pts.begin() + static_cast<std::ptrdiff_t>(seg) + 1, mid);
+    request.waypoints = std::move(pts);
+    ++out.refinements;
+  }
+}
+
+}  // namespace multiarm::planning
