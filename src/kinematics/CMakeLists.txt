@@ -4,4 +4,5 @@ multiarm_add_module(kinematics
     forward_kinematics.cpp
     jacobian.cpp
     soa_operators.cpp
+    inverse_kinematics.cpp
   DEPENDS multiarm_core Eigen3::Eigen urdfdom::urdfdom_model)

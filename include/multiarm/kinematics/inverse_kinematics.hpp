@@ -50,9 +50,20 @@ struct TipPathResult {
   bool within_acceleration_limits = true;
   int first_acceleration_violation = -1;  ///< sample index, -1 if none
   bool damped = false;                    ///< some step was damped
+  int first_unreachable_step = -1;        ///< first k whose twist was unreachable, -1 if none
+  double max_residual = 0.0;              ///< largest ResolvedRateResult::residual over the steps
+  /// Every θ(k) is inside the URDF position limits and every θ̇(k) inside its velocity limits.
+  bool within_joint_limits = true;
+  bool within_velocity_limits = true;
+  int first_joint_limit_violation = -1;   ///< position sample index, -1 if none
+  int first_velocity_violation = -1;      ///< velocity sample index, -1 if none
 };
 
-/// Follows a tip twist sequence from q0 (eqs. 5.3-5.5). @throws multiarm::Error on bad sizes/dt.
+/// Follows a tip twist sequence from q0 (eqs. 5.3-5.5): θ̇(k) = J⁻¹(θ(k)) V_tip(k),
+/// θ(k+1) = θ(k) + dt θ̇(k), θ̈(k) = (θ̇(k+1) - θ̇(k)) / dt (the forward difference; the thesis's
+/// eq. 5.5 prints the opposite sign). Limits are checked, never enforced: the result says where
+/// they are first exceeded. @throws multiarm::Error on bad sizes, dt <= 0, non-finite input or
+/// non-positive acceleration limits.
 TipPathResult followTipPath(const Chain& chain, const TipPathRequest& request);
 
 }  // namespace multiarm::kinematics
