@@ -1,0 +1,232 @@
+#include "multiarm/trajectory/piecewise_polynomial.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <unsupported/Eigen/Polynomials>
+
+#include "multiarm/core/error.hpp"
+
+namespace multiarm::trajectory {
+
+namespace poly {
+
+double evaluate(const Eigen::Ref<const Eigen::VectorXd>& c, double x) {
+  double v = 0.0;
+  for (Eigen::Index k = c.size() - 1; k >= 0; --k) v = v * x + c[k];
+  return v;
+}
+
+Eigen::VectorXd derivative(const Eigen::Ref<const Eigen::VectorXd>& c, int order) {
+  Eigen::VectorXd d = c;
+  for (int o = 0; o < order; ++o) {
+    if (d.size() <= 1) return Eigen::VectorXd();
+    Eigen::VectorXd next(d.size() - 1);
+    for (Eigen::Index k = 1; k < d.size(); ++k) next[k - 1] = static_cast<double>(k) * d[k];
+    d = next;
+  }
+  return d;
+}
+
+std::vector<double> realRootsIn(const Eigen::Ref<const Eigen::VectorXd>& c, double lo, double hi) {
+  std::vector<double> roots;
+  const double scale = c.size() ? c.cwiseAbs().maxCoeff() : 0.0;
+  if (scale == 0.0) return roots;
+  // Drop leading coefficients that are negligible on [lo, hi]: their term never exceeds
+  // round-off of the others, and a tiny leading coefficient makes the companion matrix blow up.
+  const double span = std::max({std::abs(lo), std::abs(hi), 1.0});
+  Eigen::Index n = c.size() - 1;
+  while (n > 0 && std::abs(c[n]) * std::pow(span, static_cast<double>(n)) <= 1e-14 * scale) --n;
+  if (n == 0) return roots;
+  const auto in_range = [&](double x) {
+    const double eps = 1e-12 * std::max(1.0, hi - lo);
+    return x >= lo - eps && x <= hi + eps;
+  };
+  if (n == 1) {
+    const double x = -c[0] / c[1];
+    if (in_range(x)) roots.push_back(std::clamp(x, lo, hi));
+    return roots;
+  }
+  if (n == 2) {
+    const double a = c[2], b = c[1], cc = c[0];
+    const double disc = b * b - 4.0 * a * cc;
+    if (disc < 0.0) {
+      // A (near-)double root: the vertex. Harmless to include: it is inside the segment.
+      const double x = -b / (2.0 * a);
+      if (disc > -1e-12 * b * b && in_range(x)) roots.push_back(std::clamp(x, lo, hi));
+      return roots;
+    }
+    // Numerically stable quadratic formula.
+    const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+    const double x1 = q / a;
+    if (in_range(x1)) roots.push_back(std::clamp(x1, lo, hi));
+    if (q != 0.0) {
+      const double x2 = cc / q;
+      if (in_range(x2)) roots.push_back(std::clamp(x2, lo, hi));
+    }
+    return roots;
+  }
+  Eigen::PolynomialSolver<double, Eigen::Dynamic> solver;
+  solver.compute(c.head(n + 1));
+  for (Eigen::Index i = 0; i < solver.roots().size(); ++i) {
+    const std::complex<double> r = solver.roots()[i];
+    // Nearly real roots are kept: evaluating at a point inside the segment can only
+    // under-, never over-estimate a maximum, and a missed double root of h' is an
+    // inflection of h, not an extremum.
+    if (std::abs(r.imag()) <= 1e-7 * std::max(1.0, std::abs(r.real())) && in_range(r.real())) {
+      roots.push_back(std::clamp(r.real(), lo, hi));
+    }
+  }
+  return roots;
+}
+
+}  // namespace poly
+
+PiecewisePolynomial::PiecewisePolynomial(std::vector<double> knots, std::vector<Eigen::VectorXd> coefficients)
+    : knots_(std::move(knots)), coefficients_(std::move(coefficients)) {
+  if (coefficients_.empty()) throw Error("piecewise polynomial: at least one segment is needed");
+  if (knots_.size() != coefficients_.size() + 1) {
+    throw Error("piecewise polynomial: " + std::to_string(knots_.size()) + " knots for " +
+                std::to_string(coefficients_.size()) + " segments (need segments + 1)");
+  }
+  for (size_t i = 0; i < knots_.size(); ++i) {
+    if (!std::isfinite(knots_[i])) {
+      throw Error("piecewise polynomial: knots[" + std::to_string(i) + "] = " + formatValue(knots_[i]) +
+                  " is not finite");
+    }
+    if (i > 0 && !(knots_[i] > knots_[i - 1])) {
+      throw Error("piecewise polynomial: knots[" + std::to_string(i) + "] = " + formatValue(knots_[i]) +
+                  " is not after knots[" + std::to_string(i - 1) + "] = " + formatValue(knots_[i - 1]));
+    }
+  }
+  for (size_t s = 0; s < coefficients_.size(); ++s) {
+    if (coefficients_[s].size() == 0) {
+      throw Error("piecewise polynomial: segment " + std::to_string(s) + " has no coefficients");
+    }
+    if (!coefficients_[s].allFinite()) {
+      throw Error("piecewise polynomial: segment " + std::to_string(s) + " has a non-finite coefficient");
+    }
+  }
+}
+
+PiecewisePolynomial PiecewisePolynomial::constant(double value, double t0, double duration) {
+  return PiecewisePolynomial({t0, t0 + duration}, {Eigen::VectorXd::Constant(1, value)});
+}
+
+double PiecewisePolynomial::segmentStart(int s) const {
+  if (s < 0 || s >= segmentCount()) throw Error("piecewise polynomial: segment index " + std::to_string(s) + " out of range");
+  return knots_[static_cast<size_t>(s)];
+}
+
+double PiecewisePolynomial::segmentDuration(int s) const {
+  return knots_[static_cast<size_t>(s) + 1] - segmentStart(s);
+}
+
+const Eigen::VectorXd& PiecewisePolynomial::coefficients(int s) const {
+  if (s < 0 || s >= segmentCount()) throw Error("piecewise polynomial: segment index " + std::to_string(s) + " out of range");
+  return coefficients_[static_cast<size_t>(s)];
+}
+
+int PiecewisePolynomial::segmentIndex(double t) const {
+  // The segment whose start is the last knot <= t; the end knot belongs to the last segment.
+  const auto it = std::upper_bound(knots_.begin() + 1, knots_.end() - 1, t);
+  return static_cast<int>(it - (knots_.begin() + 1));
+}
+
+double PiecewisePolynomial::derivative(double t, int order) const {
+  if (order < 0) throw Error("piecewise polynomial: negative derivative order " + std::to_string(order));
+  double x = 0.0;
+  int s = 0;
+  if (t <= knots_.front()) {
+    if (order > 0) return 0.0;
+  } else if (t >= knots_.back()) {
+    if (order > 0) return 0.0;
+    s = segmentCount() - 1;
+    x = segmentDuration(s);
+  } else {
+    s = segmentIndex(t);
+    x = t - knots_[static_cast<size_t>(s)];
+  }
+  const Eigen::VectorXd& c = coefficients_[static_cast<size_t>(s)];
+  // Horner on the derivative without building it: Σ_k c_k k!/(k-order)! x^(k-order).
+  double v = 0.0;
+  for (Eigen::Index k = c.size() - 1; k >= order; --k) {
+    double f = 1.0;
+    for (int j = 0; j < order; ++j) f *= static_cast<double>(k - j);
+    v = v * x + f * c[k];
+  }
+  return v;
+}
+
+double PiecewisePolynomial::maxAbsDerivative(int order, int segment) const {
+  const Eigen::VectorXd d = poly::derivative(coefficients(segment), order);
+  if (d.size() == 0) return 0.0;
+  const double T = segmentDuration(segment);
+  double peak = std::max(std::abs(d[0]), std::abs(poly::evaluate(d, T)));
+  for (double x : poly::realRootsIn(poly::derivative(d, 1), 0.0, T)) peak = std::max(peak, std::abs(poly::evaluate(d, x)));
+  return peak;
+}
+
+double PiecewisePolynomial::maxAbsDerivative(int order) const {
+  double peak = 0.0;
+  for (int s = 0; s < segmentCount(); ++s) peak = std::max(peak, maxAbsDerivative(order, s));
+  return peak;
+}
+
+double PiecewisePolynomial::integratedSquaredJerk() const {
+  double total = 0.0;
+  for (int s = 0; s < segmentCount(); ++s) {
+    const Eigen::VectorXd j = poly::derivative(coefficients_[static_cast<size_t>(s)], 3);
+    if (j.size() == 0) continue;
+    // ∫_0^T (Σ j_a x^a)(Σ j_b x^b) dx = Σ_ab j_a j_b T^(a+b+1) / (a+b+1).
+    const double T = segmentDuration(s);
+    for (Eigen::Index a = 0; a < j.size(); ++a) {
+      for (Eigen::Index b = 0; b < j.size(); ++b) {
+        const double p = static_cast<double>(a + b + 1);
+        total += j[a] * j[b] * std::pow(T, p) / p;
+      }
+    }
+  }
+  return total;
+}
+
+PiecewisePolynomial PiecewisePolynomial::timeScaled(double factor) const {
+  if (!(factor > 0.0) || !std::isfinite(factor)) {
+    throw Error("piecewise polynomial: time-scaling factor must be positive and finite, got " + formatValue(factor));
+  }
+  std::vector<double> knots(knots_.size());
+  for (size_t i = 0; i < knots_.size(); ++i) knots[i] = knots_[0] + (knots_[i] - knots_[0]) * factor;
+  std::vector<Eigen::VectorXd> coefficients = coefficients_;
+  for (auto& c : coefficients) {
+    double f = 1.0;
+    for (Eigen::Index k = 0; k < c.size(); ++k, f /= factor) c[k] *= f;
+  }
+  return PiecewisePolynomial(std::move(knots), std::move(coefficients));
+}
+
+std::vector<double> sampleTimes(const std::vector<double>& knots, double dt) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw Error("sample times: dt must be positive and finite, got " + formatValue(dt));
+  if (knots.empty()) return {};
+  const double t0 = knots.front(), t1 = knots.back();
+  std::vector<double> times;
+  const double n = std::floor((t1 - t0) / dt);
+  times.reserve(static_cast<size_t>(n) + knots.size() + 1);
+  for (long k = 0; k <= static_cast<long>(n); ++k) times.push_back(t0 + static_cast<double>(k) * dt);
+  times.insert(times.end(), knots.begin(), knots.end());
+  std::sort(times.begin(), times.end());
+  std::vector<double> merged;
+  merged.reserve(times.size());
+  const double tol = 1e-9 * dt;
+  for (double t : times) {
+    if (t > t1) continue;
+    if (!merged.empty() && t - merged.back() <= tol) {
+      // Prefer the exact knot value over a k·dt value that is a rounding away from it.
+      if (std::binary_search(knots.begin(), knots.end(), t)) merged.back() = t;
+      continue;
+    }
+    merged.push_back(t);
+  }
+  return merged;
+}
+
+}  // namespace multiarm::trajectory

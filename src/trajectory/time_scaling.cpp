@@ -1,0 +1,150 @@
+#include "multiarm/trajectory/time_scaling.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include "multiarm/core/error.hpp"
+
+namespace multiarm::trajectory {
+
+namespace {
+
+// Scaled peaks equal the limit up to round-off; this relative margin keeps them at or below it.
+constexpr double kSafetyMargin = 1e-12;
+// A per-segment iteration changes one duration by at most this factor either way (damping).
+constexpr double kMaxStepRatio = 2.0;
+// Uniform corrections tried to make one per-segment candidate feasible.
+constexpr int kMaxCorrections = 8;
+
+/// Per-joint limits expanded to dof entries, validated.
+void expandLimits(const TimeScalingRequest& limits, int dof, Eigen::VectorXd& vmax, Eigen::VectorXd& amax) {
+  const auto expand = [&](const Eigen::VectorXd& v, const char* name, Eigen::VectorXd& out) {
+    if (v.size() != 1 && v.size() != dof) {
+      throw Error(std::string("time scaling: ") + name + ": expected 1 or " + std::to_string(dof) + " entries, got " +
+                  std::to_string(v.size()));
+    }
+    out = v.size() == 1 ? Eigen::VectorXd::Constant(dof, v[0]) : v;
+    for (int j = 0; j < dof; ++j) {
+      if (!std::isfinite(out[j]) || !(out[j] > 0.0)) {
+        throw Error(std::string("time scaling: ") + name + "[" + std::to_string(v.size() == 1 ? 0 : j) +
+                    "] must be positive and finite, got " + formatValue(out[j]));
+      }
+    }
+  };
+  expand(limits.max_velocity, "max_velocity", vmax);
+  expand(limits.max_acceleration, "max_acceleration", amax);
+}
+
+/// max over joints of max(v̂/vmax, sqrt(â/amax)) on one segment (or all when segment < 0).
+double ratio(const JointTrajectory& traj, const Eigen::VectorXd& vmax, const Eigen::VectorXd& amax, int segment) {
+  double r = 0.0;
+  for (int j = 0; j < traj.dof(); ++j) {
+    const PiecewisePolynomial& p = traj.joint(j);
+    const double v = segment < 0 ? p.maxAbsDerivative(1) : p.maxAbsDerivative(1, segment);
+    const double a = segment < 0 ? p.maxAbsDerivative(2) : p.maxAbsDerivative(2, segment);
+    r = std::max({r, v / vmax[j], std::sqrt(a / amax[j])});
+  }
+  return r;
+}
+
+TimeScalingResult finish(TimeScalingStatus status, std::string reason, JointTrajectory traj, double factor,
+                         const Eigen::VectorXd& original_durations) {
+  const Eigen::VectorXd durations = traj.segmentDurations();
+  Eigen::VectorXd peak_v = traj.peakVelocities();
+  Eigen::VectorXd peak_a = traj.peakAccelerations();
+  return TimeScalingResult{status,   std::move(reason), std::move(traj),   factor,
+                           durations.cwiseQuotient(original_durations), durations, std::move(peak_v),
+                           std::move(peak_a)};
+}
+
+}  // namespace
+
+double requiredUniformFactor(const JointTrajectory& trajectory, const TimeScalingRequest& limits) {
+  Eigen::VectorXd vmax, amax;
+  expandLimits(limits, trajectory.dof(), vmax, amax);
+  return ratio(trajectory, vmax, amax, -1);
+}
+
+TimeScalingResult scaleUniformly(const JointTrajectory& trajectory, const TimeScalingRequest& limits) {
+  double k = requiredUniformFactor(trajectory, limits);
+  if (k > 0.0) k *= 1.0 + kSafetyMargin;
+  if (!limits.allow_speed_up || k == 0.0) k = std::max(k, 1.0);
+  JointTrajectory scaled = k == 1.0 ? trajectory : trajectory.timeScaled(k);
+  return finish(TimeScalingStatus::Ok, "", std::move(scaled), k, trajectory.segmentDurations());
+}
+
+TimeScalingResult scalePerSegment(const ProfileRequest& request, const TimeScalingRequest& limits) {
+  JointTrajectory base = solveProfile(request);  // validates the request
+  const int dof = base.dof();
+  const int S = base.segmentCount();
+  Eigen::VectorXd vmax, amax;
+  expandLimits(limits, dof, vmax, amax);
+
+  // Boundary velocities/accelerations are kept as given, so they alone may break a limit.
+  for (int j = 0; j < dof; ++j) {
+    const BoundaryConditions& bc =
+        request.boundary.empty() ? BoundaryConditions{} : request.boundary[request.boundary.size() == 1 ? 0 : j];
+    const double v = std::max(std::abs(bc.v0), std::abs(bc.vf));
+    const double a = std::max(std::abs(bc.a0), std::abs(bc.af));
+    if (v > vmax[j] || a > amax[j]) {
+      return finish(TimeScalingStatus::Infeasible,
+                    "joint " + std::to_string(j) + ": boundary velocity " + formatValue(v) + " / acceleration " +
+                        formatValue(a) + " exceeds the limit " + formatValue(vmax[j]) + " / " + formatValue(amax[j]),
+                    std::move(base), 1.0, request.durations);
+    }
+  }
+
+  ProfileRequest work = request;
+  const auto solveWith = [&](const Eigen::VectorXd& d) {
+    work.durations = d;
+    return solveProfile(work);
+  };
+  const Eigen::VectorXd& floor_d = request.durations;
+  // Makes durations feasible by uniform stretches (exact in one step when the boundary
+  // conditions are zero; a few steps otherwise). Returns false when it does not converge.
+  const auto makeFeasible = [&](Eigen::VectorXd& d, std::optional<JointTrajectory>& traj) {
+    for (int i = 0; i < kMaxCorrections; ++i) {
+      traj.emplace(solveWith(d));
+      const double r = ratio(*traj, vmax, amax, -1);
+      if (r <= 1.0) return true;
+      d *= r * (1.0 + kSafetyMargin);
+    }
+    traj.emplace(solveWith(d));
+    return ratio(*traj, vmax, amax, -1) <= 1.0;
+  };
+
+  // Start from the uniform stretch (k ≥ 1 unless speeding up is allowed).
+  double k = ratio(base, vmax, amax, -1);
+  if (k > 0.0) k *= 1.0 + kSafetyMargin;
+  if (!limits.allow_speed_up || k == 0.0) k = std::max(k, 1.0);
+  Eigen::VectorXd d = request.durations * k;
+  std::optional<JointTrajectory> traj;
+  if (!makeFeasible(d, traj)) {
+    return finish(TimeScalingStatus::Infeasible, "uniform stretching does not reach the limits", std::move(base), 1.0,
+                  request.durations);
+  }
+  Eigen::VectorXd best_d = d;
+  JointTrajectory best = *traj;
+
+  for (int it = 0; it < limits.max_iterations; ++it) {
+    Eigen::VectorXd next = d;
+    for (int s = 0; s < S; ++s) {
+      const double r = std::clamp(ratio(*traj, vmax, amax, s), 1.0 / kMaxStepRatio, kMaxStepRatio);
+      next[s] = d[s] * r;
+      if (!limits.allow_speed_up) next[s] = std::max(next[s], floor_d[s]);
+    }
+    if ((next - d).cwiseAbs().maxCoeff() <= 1e-12 * d.sum()) break;
+    d = next;
+    if (!makeFeasible(d, traj)) break;
+    if (d.sum() < best_d.sum()) {
+      best_d = d;
+      best = *traj;
+    }
+  }
+  const double factor = best_d.sum() / request.durations.sum();
+  return finish(TimeScalingStatus::Ok, "", std::move(best), factor, request.durations);
+}
+
+}  // namespace multiarm::trajectory
