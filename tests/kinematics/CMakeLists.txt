@@ -3,4 +3,6 @@ multiarm_add_test(kinematics_tests
     chain_test.cpp
     jacobian_test.cpp
     inverse_kinematics_test.cpp
-  DEPENDS multiarm_kinematics)
+    soa_operators_test.cpp
+    kinematics_command_test.cpp
+  DEPENDS multiarm_kinematics nlohmann_json::nlohmann_json)

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "multiarm/core/error.hpp"
 #include "multiarm/kinematics/chain.hpp"
 #include "multiarm/kinematics/forward_kinematics.hpp"
@@ -55,6 +57,70 @@ TEST(ForwardKinematics, GantryTipAndLinks) {
 TEST(ForwardKinematics, WrongSizeThrows) {
   const Chain chain = Chain::fromUrdfFile(sourcePath("environments/robots/gantry.urdf"));
   EXPECT_THROW(forwardKinematics(chain, Eigen::VectorXd::Zero(5)), Error);
+}
+
+// Three revolutes whose origins do not coincide stay three revolute bodies; a fixed joint in
+// the middle of the chain is folded into the next joint's offset; joints come in kinematic
+// order even when their names sort differently.
+TEST(Chain, RevolutesWithDistinctOriginsAreNotSpherical) {
+  const std::string xml = R"(<robot name="arm">
+    <link name="base"/><link name="a"/><link name="b"/><link name="bb"/><link name="c"/><link name="tip"/>
+    <joint name="z_first" type="revolute"><parent link="base"/><child link="a"/>
+      <origin xyz="0 0 1"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+    <joint name="m_second" type="revolute"><parent link="a"/><child link="b"/>
+      <origin xyz="0 0 0.5"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+    <joint name="fixed_mid" type="fixed"><parent link="b"/><child link="bb"/><origin xyz="0.25 0 0"/></joint>
+    <joint name="a_third" type="continuous"><parent link="bb"/><child link="c"/>
+      <origin xyz="0.25 0 0"/><axis xyz="1 0 0"/></joint>
+    <joint name="tool" type="fixed"><parent link="c"/><child link="tip"/><origin xyz="0.1 0 0"/></joint>
+  </robot>)";
+  const Chain chain = Chain::fromUrdfString(xml, "arm.urdf");
+  ASSERT_EQ(chain.dof(), 3);
+  ASSERT_EQ(chain.bodyCount(), 3);
+  EXPECT_EQ(chain.jointNames(), (std::vector<std::string>{"z_first", "m_second", "a_third"}));
+  for (const auto& b : chain.joints()) EXPECT_EQ(b.type, JointType::Revolute);
+  EXPECT_TRUE(matrixNear(chain.joints()[1].link_to_next, Eigen::Vector3d(0.5, 0, 0), 1e-15));
+  EXPECT_TRUE(matrixNear(chain.joints()[2].link_to_next, Eigen::Vector3d(0.1, 0, 0), 1e-15));
+  EXPECT_TRUE(std::isinf(chain.upperLimits()[2]));  // continuous
+  EXPECT_EQ(chain.links().size(), 6u);
+  EXPECT_EQ(chain.links()[chain.linkIndex("bb")].body, 1);
+}
+
+TEST(Chain, RootAndTipCanBeChosen) {
+  const Chain chain =
+      Chain::fromUrdfFile(sourcePath("environments/robots/gantry.urdf"), "carriage", "wrist");
+  EXPECT_EQ(chain.dof(), 4);
+  EXPECT_EQ(chain.bodyCount(), 2);
+  EXPECT_TRUE(matrixNear(chain.tipOffset().matrix(), Eigen::Matrix4d::Identity(), 0.0));
+}
+
+TEST(Chain, BadInputThrowsNamingTheProblem) {
+  const std::string gantry = sourcePath("environments/robots/gantry.urdf");
+  auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message([&] { Chain::fromUrdfFile(gantry, "", "nope"); }).find("tip link 'nope'"), std::string::npos);
+  EXPECT_NE(message([&] { Chain::fromUrdfFile(gantry, "nope", ""); }).find("root link 'nope'"), std::string::npos);
+  EXPECT_NE(message([&] { Chain::fromUrdfFile(gantry, "mast", "carriage"); }).find("not below"), std::string::npos);
+  EXPECT_NE(message([&] { Chain::fromUrdfFile("/nonexistent/robot.urdf"); }).find("/nonexistent/robot.urdf"),
+            std::string::npos);
+  EXPECT_NE(message([&] { Chain::fromUrdfString("<robot name='x'><link name='a'/>", "bad.urdf"); })
+                .find("bad.urdf: malformed URDF"),
+            std::string::npos);
+  EXPECT_NE(message([&] { Chain::fromUrdfString("<robot name='x'><link name='a'/></robot>", "one.urdf"); })
+                .find("no movable joint"),
+            std::string::npos);
+  const std::string forked = R"(<robot name="fork"><link name="r"/><link name="a"/><link name="b"/>
+    <joint name="ja" type="prismatic"><parent link="r"/><child link="a"/><axis xyz="1 0 0"/>
+      <limit lower="0" upper="1" velocity="1" effort="1"/></joint>
+    <joint name="jb" type="fixed"><parent link="r"/><child link="b"/></joint></robot>)";
+  EXPECT_NE(message([&] { Chain::fromUrdfString(forked, "fork.urdf"); }).find("several leaves"), std::string::npos);
+  EXPECT_EQ(Chain::fromUrdfString(forked, "fork.urdf", "", "a").dof(), 1);
 }
 
 }  // namespace
