@@ -1,0 +1,14 @@
+multiarm_add_module(planning
+  SOURCES
+    composite_space.cpp
+    motion_bound.cpp
+    certified_segment.cpp
+    state_validity.cpp
+    certified_motion_validator.cpp
+    space_information.cpp
+    planner_factory.cpp
+    composite_smoothing.cpp
+    conflict_window.cpp
+    path_modification.cpp
+    path_modification_planner.cpp
+  DEPENDS multiarm_collision multiarm_scene multiarm_trajectory multiarm_kinematics ompl::ompl)
