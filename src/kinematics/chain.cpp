@@ -231,7 +231,18 @@ class ChainBuilder {
       const Eigen::Isometry3d& body_frame = frame0[b.first_dof + b.dof_count - 1];
       link.offset = body_frame.inverse() * frame0[link.dof] * link.dof_offset;
     }
-    for (const auto& d : chain.dof_joints_) chain.joint_names_.push_back(d.name);
+    for (auto& d : chain.dof_joints_) {
+      chain.joint_names_.push_back(d.name);
+      d.offset_rotates = !d.parent_offset.linear().isIdentity(0.0);
+      for (int a = 0; a < 3; ++a) {
+        if (std::abs(std::abs(d.local_axis[a]) - 1.0) < 1e-15) {
+          d.axis_index = a;
+          d.axis_sign = d.local_axis[a] > 0 ? 1.0 : -1.0;
+          d.local_axis = Eigen::Vector3d::Unit(a) * d.axis_sign;  // exact, so both paths agree bitwise
+        }
+      }
+    }
+    for (auto& link : chain.links_) link.dof_offset_rotates = !link.dof_offset.linear().isIdentity(0.0);
     chain.lower_ = Eigen::Map<Eigen::VectorXd>(lower.data(), n);
     chain.upper_ = Eigen::Map<Eigen::VectorXd>(upper.data(), n);
     chain.velocity_ = Eigen::Map<Eigen::VectorXd>(velocity.data(), n);

@@ -44,12 +44,19 @@ void forwardKinematics(const Chain& chain, const Eigen::Ref<const Eigen::VectorX
     const DofJoint& d = dofs[i];
     // frame_i = frame_{i-1} * parent_offset * motion(q_i)
     pos.noalias() += rot * d.parent_offset.translation();
-    const Eigen::Matrix3d joint_rot = rot * d.parent_offset.linear();
+    if (d.offset_rotates) rot = (rot * d.parent_offset.linear()).eval();
     if (d.prismatic) {
-      rot = joint_rot;
       pos.noalias() += rot * (d.local_axis * q[i]);
+    } else if (d.axis_index >= 0) {
+      // Rodrigues about a coordinate axis: only the other two columns mix.
+      const double angle = d.axis_sign * q[i];
+      const double s = std::sin(angle), c = std::cos(angle);
+      const int a = (d.axis_index + 1) % 3, b = (d.axis_index + 2) % 3;
+      const Eigen::Vector3d ca = rot.col(a), cb = rot.col(b);
+      rot.col(a) = c * ca + s * cb;
+      rot.col(b) = c * cb - s * ca;
     } else {
-      rot.noalias() = joint_rot * rodrigues(d.local_axis, q[i]);
+      rot = (rot * rodrigues(d.local_axis, q[i])).eval();
     }
     Eigen::Isometry3d& f = result.dof_frames[i];
     f.linear() = rot;
@@ -62,13 +69,20 @@ void forwardKinematics(const Chain& chain, const Eigen::Ref<const Eigen::VectorX
   const auto& links = chain.links();
   for (size_t l = 0; l < links.size(); ++l) {
     const ChainLink& link = links[l];
+    Eigen::Isometry3d& pose = result.link_poses[l];
     if (link.dof < 0) {
-      result.link_poses[l] = link.dof_offset;
+      pose = link.dof_offset;
+    } else if (link.dof_offset_rotates) {
+      pose = result.dof_frames[link.dof] * link.dof_offset;
     } else {
-      result.link_poses[l] = result.dof_frames[link.dof] * link.dof_offset;
+      const Eigen::Isometry3d& f = result.dof_frames[link.dof];
+      pose.linear() = f.linear();
+      pose.translation() = f.translation() + f.linear() * link.dof_offset.translation();
     }
   }
-  result.tip_pose = result.dof_frames[n - 1] * chain.tipOffset();
+  const Eigen::Isometry3d& last = result.dof_frames[n - 1];
+  result.tip_pose.linear().noalias() = last.linear() * chain.tipOffset().linear();
+  result.tip_pose.translation() = last.translation() + last.linear() * chain.tipOffset().translation();
 }
 
 ForwardKinematicsResult forwardKinematics(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q) {

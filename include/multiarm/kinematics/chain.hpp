@@ -36,6 +36,11 @@ struct DofJoint {
   int body = 0;      ///< index into Chain::joints() of the SOA body it belongs to
   Eigen::Isometry3d parent_offset = Eigen::Isometry3d::Identity();  ///< joint frame in the previous joint's child frame
   Eigen::Vector3d local_axis = Eigen::Vector3d::UnitZ();            ///< unit axis in the joint frame
+  /// Precomputed for the hot path: 0/1/2 when local_axis is ±x/±y/±z (then axis_sign is ±1),
+  /// -1 for a general axis; whether parent_offset rotates at all.
+  int axis_index = -1;
+  double axis_sign = 1.0;
+  bool offset_rotates = true;
 };
 
 /// A URDF link on the chain, posed rigidly by the nearest body at or above it.
@@ -48,6 +53,7 @@ struct ChainLink {
   /// for the links between the three revolutes of a spherical wrist.
   int dof = -1;
   Eigen::Isometry3d dof_offset = Eigen::Isometry3d::Identity();  ///< link frame in that joint's child frame
+  bool dof_offset_rotates = true;  ///< dof_offset has a non-identity rotation (hot-path shortcut)
 };
 
 /// Immutable serial chain from a root link to a tip link of a URDF.
