@@ -15,6 +15,7 @@ packages=(
   googletest libgtest-dev libgmock-dev
   libbenchmark-dev
   python3 python3-matplotlib python3-numpy
+  zlib1g-dev
 )
 
 missing=()

@@ -1,3 +1,4 @@
+find_package(ZLIB REQUIRED)  # PNG export of collision maps
 multiarm_add_module(planning
   SOURCES
     composite_space.cpp
@@ -11,4 +12,10 @@ multiarm_add_module(planning
     conflict_window.cpp
     path_modification.cpp
     path_modification_planner.cpp
-  DEPENDS multiarm_collision multiarm_scene multiarm_trajectory multiarm_kinematics ompl::ompl)
+    # time adjustment and the shared plan types
+    plan_options.cpp
+    plan_result.cpp
+    certification.cpp
+    collision_map.cpp
+    schedule.cpp
+  DEPENDS multiarm_collision multiarm_scene multiarm_trajectory multiarm_kinematics ompl::ompl ZLIB::ZLIB)

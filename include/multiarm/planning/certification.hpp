@@ -5,9 +5,9 @@
 ///
 /// Collision: at time t the world is posed at q(t) and the clearance c(t) is measured (the
 /// robot–robot distance minus Scene::safetyDistance(), and the robot–obstacle and self
-/// distances). No point of robot r moves faster than V_r = Σ_j w_rj · max_t |q̇_rj(t)|, where
-/// w_rj is the lever arm bound of joint j (1 for a prismatic joint, the largest distance of a
-/// link shape of the subtree from the joint axis for a revolute one), so two bodies close by at
+/// distances). No point of robot r moves faster than V_r, the motion bound (motion_bound.hpp,
+/// robotMotionBoundForDelta) of the joint step given by its exact peak joint speeds
+/// max_t |q̇_rj(t)| over one second, so two bodies of different robots close by at
 /// most V_a + V_b per second and c stays positive on [t, t + c(t)/(V_a + V_b)]. The certifier
 /// steps by that amount (clamped to [min_time_step_s, max_time_step_s]; a step clamped up from a
 /// smaller value is a violation), which proves the motion free in continuous time, not only at
@@ -47,11 +47,6 @@ struct CertificationResult {
   long distance_queries = 0;  ///< CollisionWorld::distance calls made
   int time_steps = 0;         ///< evaluations of c(t)
 };
-
-/// Speed bound of robot r's points per unit joint speed, per joint (the w_rj above) [m per m
-/// or m per rad], from the robot's link shapes (CollisionWorld::linkOriginRadius) and the
-/// chain's geometry at the joint limits.
-std::vector<double> pointSpeedWeights(const collision::CollisionWorld& world, int robot);
 
 /// Certifies @p trajectories (one per robot of world.scene(), scene order, all on [0, T]) on
 /// [0, max end time]. Only the world's internal workspace is modified.
