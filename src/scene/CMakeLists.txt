@@ -1,0 +1,6 @@
+multiarm_add_module(scene
+  SOURCES
+    shape.cpp
+    robot.cpp
+    scene.cpp
+  DEPENDS multiarm_core multiarm_kinematics Eigen3::Eigen yaml-cpp urdfdom::urdfdom_model)

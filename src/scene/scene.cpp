@@ -1,0 +1,613 @@
+#include "multiarm/scene/scene.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <urdf_parser/urdf_parser.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <set>
+#include <sstream>
+
+#include "multiarm/core/error.hpp"
+
+namespace multiarm::scene {
+
+namespace {
+
+constexpr double kLimitTolerance = 1e-9;  // joint values this far outside a limit still count as inside
+
+std::string quote(const std::string& s) { return "'" + s + "'"; }
+
+}  // namespace
+
+/// Strict YAML → Scene conversion. Every message is "<file>: <key path>: <what> (line N)".
+class SceneLoader {
+ public:
+  SceneLoader(std::string source, std::string base_dir) : source_(std::move(source)), base_dir_(std::move(base_dir)) {}
+
+  Scene load(const std::string& text) {
+    YAML::Node root;
+    try {
+      root = YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+      throw Error(source_ + ": malformed YAML: " + e.what());
+    }
+    if (!root.IsMap()) throw Error(source_ + ": the scene must be a YAML map at the top level");
+    checkKeys(root, "", {"name", "description", "units", "safety_distance", "robots", "obstacles",
+                         "allowed_collisions", "problems"});
+    Scene scene;
+    scene.source_ = source_;
+    scene.name_ = root["name"] ? str(root["name"], "name") : std::filesystem::path(source_).stem().string();
+    if (root["description"]) str(root["description"], "description");
+    const std::string units = str(require(root, "", "units"), "units");
+    if (units != "SI") fail("units", "must be SI (metres, radians, seconds)", quote(units), root["units"]);
+    scene.safety_distance_ = root["safety_distance"] ? nonNegative(root["safety_distance"], "safety_distance") : 0.0;
+
+    const YAML::Node robots = require(root, "", "robots");
+    if (!robots.IsSequence() || robots.size() == 0) fail("robots", "must be a non-empty list of robots", "", robots);
+    for (size_t i = 0; i < robots.size(); ++i) {
+      scene.robots_.push_back(loadRobot(robots[i], "robots[" + std::to_string(i) + "]"));
+      Robot& r = scene.robots_.back();
+      for (size_t j = 0; j + 1 < scene.robots_.size(); ++j) {
+        if (scene.robots_[j].name == r.name) fail("robots[" + std::to_string(i) + "].name", "duplicate robot name", quote(r.name), robots[i]["name"]);
+      }
+      r.offset = scene.total_dof_;
+      scene.total_dof_ += r.dof();
+    }
+    if (const YAML::Node obstacles = root["obstacles"]) {
+      if (!obstacles.IsSequence()) fail("obstacles", "must be a list", "", obstacles);
+      for (size_t i = 0; i < obstacles.size(); ++i) {
+        const std::string path = "obstacles[" + std::to_string(i) + "]";
+        scene.obstacles_.push_back(loadObstacle(obstacles[i], path));
+        const std::string& n = scene.obstacles_.back().name;
+        if (scene.robotIndex(n) >= 0 || std::count_if(scene.obstacles_.begin(), scene.obstacles_.end(),
+                                                      [&](const Obstacle& o) { return o.name == n; }) > 1) {
+          fail(path + ".name", "duplicate name (obstacle and robot names must all differ)", quote(n), obstacles[i]["name"]);
+        }
+      }
+    }
+    // Default allowed pairs: consecutive collision links of each robot (see Scene docs).
+    for (int r = 0; r < scene.robotCount(); ++r) {
+      if (!allow_adjacent_[r]) continue;
+      for (int l = 0; l + 1 < static_cast<int>(scene.robots_[r].links.size()); ++l) {
+        scene.allowed_.push_back(AllowedPair{BodyRef{r, l, -1}, BodyRef{r, l + 1, -1}, "adjacent"});
+      }
+    }
+    if (const YAML::Node allowed = root["allowed_collisions"]) {
+      if (!allowed.IsSequence()) fail("allowed_collisions", "must be a list of [body, body] pairs", "", allowed);
+      for (size_t i = 0; i < allowed.size(); ++i) {
+        const std::string path = "allowed_collisions[" + std::to_string(i) + "]";
+        const YAML::Node pair = allowed[i];
+        if (!pair.IsSequence() || pair.size() != 2) fail(path, "must be a pair [body, body] of \"robot/link\" or obstacle names", "", pair);
+        const BodyRef a = body(scene, pair[0], path + "[0]");
+        const BodyRef b = body(scene, pair[1], path + "[1]");
+        if (!a.isRobot() && !b.isRobot()) fail(path, "two obstacles are never checked against each other", "", pair);
+        if (a == b) fail(path, "a body paired with itself", "", pair);
+        scene.allowed_.push_back(AllowedPair{a, b, "scene"});
+      }
+    }
+    if (const YAML::Node problems = root["problems"]) {
+      if (!problems.IsSequence()) fail("problems", "must be a list", "", problems);
+      for (size_t i = 0; i < problems.size(); ++i) {
+        const std::string path = "problems[" + std::to_string(i) + "]";
+        scene.problems_.push_back(loadProblem(scene, problems[i], path));
+        if (scene.problemIndex(scene.problems_.back().name) != static_cast<int>(i)) {
+          fail(path + ".name", "duplicate problem name", quote(scene.problems_.back().name), problems[i]["name"]);
+        }
+      }
+    }
+    return scene;
+  }
+
+ private:
+  std::string source_, base_dir_;
+  std::vector<bool> allow_adjacent_;
+
+  [[noreturn]] void fail(const std::string& path, const std::string& what, const std::string& value,
+                         const YAML::Node& node = YAML::Node()) const {
+    std::string msg = source_ + ": " + (path.empty() ? std::string("(top level)") : path) + ": " + what;
+    if (!value.empty()) msg += " (value: " + value + ")";
+    if (node.IsDefined() && node.Mark().line >= 0) msg += " [line " + std::to_string(node.Mark().line + 1) + "]";
+    throw Error(msg);
+  }
+
+  static std::string join(const std::string& parent, const std::string& key) {
+    return parent.empty() ? key : parent + "." + key;
+  }
+
+  void checkKeys(const YAML::Node& map, const std::string& path, std::initializer_list<const char*> allowed) const {
+    if (!map.IsMap()) fail(path, "must be a map", "", map);
+    for (const auto& kv : map) {
+      const std::string key = kv.first.as<std::string>();
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || key == a;
+      if (!ok) {
+        std::string list;
+        for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        fail(join(path, key), "unknown key (allowed here: " + list + ")", quote(key), kv.first);
+      }
+    }
+  }
+
+  YAML::Node require(const YAML::Node& map, const std::string& path, const std::string& key) const {
+    const YAML::Node n = map[key];
+    if (!n) fail(join(path, key), "missing required key", "", map);
+    return n;
+  }
+
+  std::string str(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar()) fail(path, "must be a string", "", n);
+    return n.Scalar();
+  }
+
+  bool boolean(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar()) fail(path, "must be true or false", "", n);
+    try {
+      return n.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(path, "must be true or false", quote(n.Scalar()), n);
+    }
+  }
+
+  double number(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar()) fail(path, "must be a number", "", n);
+    double v = 0.0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(path, "must be a number", quote(n.Scalar()), n);
+    }
+    if (!std::isfinite(v)) fail(path, "must be a finite number", formatValue(v), n);
+    return v;
+  }
+
+  double positive(const YAML::Node& n, const std::string& path) const {
+    const double v = number(n, path);
+    if (!(v > 0.0)) fail(path, "must be positive", formatValue(v), n);
+    return v;
+  }
+
+  double nonNegative(const YAML::Node& n, const std::string& path) const {
+    const double v = number(n, path);
+    if (v < 0.0) fail(path, "must not be negative", formatValue(v), n);
+    return v;
+  }
+
+  Eigen::VectorXd vector(const YAML::Node& n, const std::string& path, int size) const {
+    if (!n.IsSequence()) fail(path, "must be a list of " + std::to_string(size) + " numbers", "", n);
+    if (static_cast<int>(n.size()) != size) {
+      fail(path, "must have " + std::to_string(size) + " entries, has " + std::to_string(n.size()), "", n);
+    }
+    Eigen::VectorXd v(size);
+    for (int i = 0; i < size; ++i) v[i] = number(n[i], path + "[" + std::to_string(i) + "]");
+    return v;
+  }
+
+  /// A scalar applying to every joint, or one value per joint; all > 0.
+  Eigen::VectorXd perJoint(const YAML::Node& n, const std::string& path, int size) const {
+    Eigen::VectorXd v;
+    if (n.IsScalar()) {
+      v = Eigen::VectorXd::Constant(size, number(n, path));
+      if (!(v[0] > 0.0)) fail(path, "must be positive", formatValue(v[0]), n);
+      return v;
+    }
+    v = vector(n, path, size);
+    for (int i = 0; i < size; ++i) {
+      if (!(v[i] > 0.0)) fail(path + "[" + std::to_string(i) + "]", "must be positive", formatValue(v[i]), n[i]);
+    }
+    return v;
+  }
+
+  Eigen::Isometry3d pose(const YAML::Node& n, const std::string& path) const {
+    checkKeys(n, path, {"xyz", "rpy"});
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    if (n["xyz"]) t.translation() = vector(n["xyz"], path + ".xyz", 3);
+    if (n["rpy"]) {
+      // URDF convention: fixed-axis roll about x, then pitch about y, then yaw about z.
+      const Eigen::Vector3d rpy = vector(n["rpy"], path + ".rpy", 3);
+      t.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                    Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                    Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                       .toRotationMatrix();
+    }
+    return t;
+  }
+
+  std::string resolve(const std::string& relative) const {
+    const std::filesystem::path p(relative);
+    if (p.is_absolute() || base_dir_.empty()) return p.lexically_normal().string();
+    return (std::filesystem::path(base_dir_) / p).lexically_normal().string();
+  }
+
+  Shape urdfShape(const urdf::Geometry& g, const std::string& where) const {
+    Shape s;
+    switch (g.type) {
+      case urdf::Geometry::BOX: {
+        const auto& b = static_cast<const urdf::Box&>(g);
+        s.kind = ShapeKind::Box;
+        s.size = Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z);
+        if (!(s.size.minCoeff() > 0.0) || !s.size.allFinite()) {
+          throw Error(where + ": box size must be positive (value: " + formatValue(s.size.minCoeff()) + ")");
+        }
+        break;
+      }
+      case urdf::Geometry::CYLINDER: {
+        const auto& c = static_cast<const urdf::Cylinder&>(g);
+        s.kind = ShapeKind::Cylinder;
+        s.radius = c.radius;
+        s.length = c.length;
+        if (!(s.radius > 0.0) || !(s.length > 0.0) || !std::isfinite(s.radius) || !std::isfinite(s.length)) {
+          throw Error(where + ": cylinder radius and length must be positive (value: " + formatValue(s.radius) +
+                      ", " + formatValue(s.length) + ")");
+        }
+        break;
+      }
+      case urdf::Geometry::SPHERE: {
+        s.kind = ShapeKind::Sphere;
+        s.radius = static_cast<const urdf::Sphere&>(g).radius;
+        if (!(s.radius > 0.0) || !std::isfinite(s.radius)) {
+          throw Error(where + ": sphere radius must be positive (value: " + formatValue(s.radius) + ")");
+        }
+        break;
+      }
+      default:
+        throw Error(where + ": only box, cylinder and sphere collision geometry is supported (not meshes)");
+    }
+    return s;
+  }
+
+  static Eigen::Isometry3d toIsometry(const urdf::Pose& p) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    double x = 0, y = 0, z = 0, w = 1;
+    p.rotation.getQuaternion(x, y, z, w);
+    t.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
+    t.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+    return t;
+  }
+
+  Robot loadRobot(const YAML::Node& n, const std::string& path) {
+    checkKeys(n, path, {"name", "urdf", "root_link", "tip_link", "base", "position_limits", "velocity_limits",
+                        "acceleration_limits", "allow_adjacent_links"});
+    const std::string name = str(require(n, path, "name"), path + ".name");
+    if (name.empty() || name.find('/') != std::string::npos) {
+      fail(path + ".name", "must be non-empty and contain no '/'", quote(name), n["name"]);
+    }
+    const std::string urdf_rel = str(require(n, path, "urdf"), path + ".urdf");
+    const std::string urdf_path = resolve(urdf_rel);
+    std::ifstream in(urdf_path);
+    if (!in) fail(path + ".urdf", "cannot read URDF file " + quote(urdf_path), quote(urdf_rel), n["urdf"]);
+    std::ostringstream text;
+    text << in.rdbuf();
+    const std::string root_link = n["root_link"] ? str(n["root_link"], path + ".root_link") : "";
+    const std::string tip_link = n["tip_link"] ? str(n["tip_link"], path + ".tip_link") : "";
+    kinematics::Chain chain = [&] {
+      try {
+        return kinematics::Chain::fromUrdfString(text.str(), urdf_path, root_link, tip_link);
+      } catch (const Error& e) {
+        fail(path + ".urdf", e.what(), "");
+      }
+    }();
+    Robot robot(std::move(chain));
+    robot.name = name;
+    robot.urdf_path = urdf_path;
+    const int dof = robot.dof();
+    if (n["base"]) robot.base = pose(n["base"], path + ".base");
+
+    robot.lower = robot.chain.lowerLimits();
+    robot.upper = robot.chain.upperLimits();
+    if (const YAML::Node lim = n["position_limits"]) {
+      const std::string lp = path + ".position_limits";
+      checkKeys(lim, lp, {"lower", "upper"});
+      if (lim["lower"]) robot.lower = vector(lim["lower"], lp + ".lower", dof);
+      if (lim["upper"]) robot.upper = vector(lim["upper"], lp + ".upper", dof);
+      for (int j = 0; j < dof; ++j) {
+        const std::string jn = robot.jointNames()[j];
+        if (robot.lower[j] < robot.chain.lowerLimits()[j] - kLimitTolerance) {
+          fail(lp + ".lower[" + std::to_string(j) + "]", "may only narrow the URDF limit " +
+               formatValue(robot.chain.lowerLimits()[j]) + " of joint " + quote(jn), formatValue(robot.lower[j]), lim["lower"]);
+        }
+        if (robot.upper[j] > robot.chain.upperLimits()[j] + kLimitTolerance) {
+          fail(lp + ".upper[" + std::to_string(j) + "]", "may only narrow the URDF limit " +
+               formatValue(robot.chain.upperLimits()[j]) + " of joint " + quote(jn), formatValue(robot.upper[j]), lim["upper"]);
+        }
+        if (!(robot.lower[j] <= robot.upper[j])) {
+          fail(lp, "lower limit above upper limit for joint " + quote(jn),
+               formatValue(robot.lower[j]) + " > " + formatValue(robot.upper[j]), lim);
+        }
+      }
+    }
+    for (int j = 0; j < dof; ++j) {
+      if (!std::isfinite(robot.lower[j]) || !std::isfinite(robot.upper[j])) {
+        fail(path + ".position_limits", "joint " + quote(robot.jointNames()[j]) +
+             " has no finite URDF position limits; give them here", "", n);
+      }
+    }
+    robot.velocity = robot.chain.velocityLimits();
+    if (n["velocity_limits"]) robot.velocity = perJoint(n["velocity_limits"], path + ".velocity_limits", dof);
+    for (int j = 0; j < dof; ++j) {
+      if (!std::isfinite(robot.velocity[j])) {
+        fail(path + ".velocity_limits", "joint " + quote(robot.jointNames()[j]) +
+             " has no URDF velocity limit; give one here", "", n);
+      }
+    }
+    // URDF has no acceleration limits, so the scene must give them (like MoveIt's joint_limits.yaml).
+    robot.acceleration = perJoint(require(n, path, "acceleration_limits"), path + ".acceleration_limits", dof);
+    allow_adjacent_.push_back(n["allow_adjacent_links"] ? boolean(n["allow_adjacent_links"], path + ".allow_adjacent_links")
+                                                        : true);
+
+    // Collision geometry of the chain's links, from the URDF's <collision> elements.
+    const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
+    if (!model) fail(path + ".urdf", "malformed URDF", quote(urdf_path));
+    std::set<std::string> on_chain;
+    for (size_t l = 0; l < robot.chain.links().size(); ++l) {
+      const kinematics::ChainLink& cl = robot.chain.links()[l];
+      on_chain.insert(cl.name);
+      const urdf::LinkConstSharedPtr link = model->getLink(cl.name);
+      if (!link) continue;
+      std::vector<urdf::CollisionSharedPtr> collisions = link->collision_array;
+      if (collisions.empty() && link->collision) collisions.push_back(link->collision);
+      if (collisions.empty()) continue;
+      RobotLink rl;
+      rl.name = cl.name;
+      rl.chain_link = static_cast<int>(l);
+      for (const auto& c : collisions) {
+        if (!c || !c->geometry) continue;
+        CollisionShape cs;
+        cs.shape = urdfShape(*c->geometry, urdf_path + ": link " + quote(cl.name) + " <collision>");
+        cs.origin = toIsometry(c->origin);
+        rl.shapes.push_back(cs);
+      }
+      if (!rl.shapes.empty()) robot.links.push_back(std::move(rl));
+    }
+    std::vector<urdf::LinkSharedPtr> all_links;
+    model->getLinks(all_links);
+    for (const auto& link : all_links) {
+      if ((link->collision || !link->collision_array.empty()) && !on_chain.count(link->name)) {
+        fail(path + ".urdf", "link " + quote(link->name) + " of " + quote(urdf_path) +
+             " has collision geometry but is not on the chain " + quote(robot.chain.rootLink()) + " -> " +
+             quote(robot.chain.tipLink()), "");
+      }
+    }
+    if (robot.links.empty()) fail(path + ".urdf", "the chain has no link with <collision> geometry", quote(urdf_path));
+    return robot;
+  }
+
+  Obstacle loadObstacle(const YAML::Node& n, const std::string& path) const {
+    checkKeys(n, path, {"name", "type", "size", "radius", "length", "pose"});
+    Obstacle o;
+    o.name = str(require(n, path, "name"), path + ".name");
+    if (o.name.empty() || o.name.find('/') != std::string::npos) {
+      fail(path + ".name", "must be non-empty and contain no '/'", quote(o.name), n["name"]);
+    }
+    const std::string type = str(require(n, path, "type"), path + ".type");
+    auto forbid = [&](const char* key) {
+      if (n[key]) fail(join(path, key), "does not apply to a " + type, "", n[key]);
+    };
+    if (type == "box") {
+      o.shape.kind = ShapeKind::Box;
+      o.shape.size = vector(require(n, path, "size"), path + ".size", 3);
+      for (int i = 0; i < 3; ++i) {
+        if (!(o.shape.size[i] > 0.0)) {
+          fail(path + ".size[" + std::to_string(i) + "]", "must be positive", formatValue(o.shape.size[i]), n["size"][i]);
+        }
+      }
+      forbid("radius");
+      forbid("length");
+    } else if (type == "cylinder") {
+      o.shape.kind = ShapeKind::Cylinder;
+      o.shape.radius = positive(require(n, path, "radius"), path + ".radius");
+      o.shape.length = positive(require(n, path, "length"), path + ".length");
+      forbid("size");
+    } else if (type == "sphere") {
+      o.shape.kind = ShapeKind::Sphere;
+      o.shape.radius = positive(require(n, path, "radius"), path + ".radius");
+      forbid("size");
+      forbid("length");
+    } else {
+      fail(path + ".type", "must be box, cylinder or sphere", quote(type), n["type"]);
+    }
+    if (n["pose"]) o.pose = pose(n["pose"], path + ".pose");
+    return o;
+  }
+
+  BodyRef body(const Scene& scene, const YAML::Node& n, const std::string& path) const {
+    const std::string s = str(n, path);
+    const auto slash = s.find('/');
+    if (slash == std::string::npos) {
+      const int o = scene.obstacleIndex(s);
+      if (o < 0) fail(path, "not an obstacle name (write robot/link for a robot link)", quote(s), n);
+      return BodyRef{-1, -1, o};
+    }
+    const int r = scene.robotIndex(s.substr(0, slash));
+    if (r < 0) fail(path, "unknown robot", quote(s), n);
+    const int l = scene.robots_[r].linkIndex(s.substr(slash + 1));
+    if (l < 0) fail(path, "not a link with collision geometry of robot " + quote(scene.robots_[r].name), quote(s), n);
+    return BodyRef{r, l, -1};
+  }
+
+  /// A map robot name -> joint vector; every robot present unless `partial`.
+  std::vector<std::optional<Eigen::VectorXd>> perRobot(const Scene& scene, const YAML::Node& n, const std::string& path,
+                                                       bool partial, bool check_limits) const {
+    if (!n.IsMap()) fail(path, "must be a map from robot name to joint vector", "", n);
+    std::vector<std::optional<Eigen::VectorXd>> out(scene.robots_.size());
+    for (const auto& kv : n) {
+      const std::string rn = kv.first.as<std::string>();
+      const int r = scene.robotIndex(rn);
+      if (r < 0) fail(join(path, rn), "unknown key: not a robot of this scene", quote(rn), kv.first);
+      const Robot& robot = scene.robots_[r];
+      const std::string rp = join(path, rn);
+      Eigen::VectorXd v = vector(kv.second, rp, robot.dof());
+      if (check_limits) {
+        for (int j = 0; j < robot.dof(); ++j) {
+          if (v[j] < robot.lower[j] - kLimitTolerance || v[j] > robot.upper[j] + kLimitTolerance) {
+            fail(rp + "[" + std::to_string(j) + "]", "outside the limits [" + formatValue(robot.lower[j]) + ", " +
+                 formatValue(robot.upper[j]) + "] of joint " + quote(robot.name + "/" + robot.jointNames()[j]),
+                 formatValue(v[j]), kv.second[j]);
+          }
+        }
+      }
+      out[r] = std::move(v);
+    }
+    if (!partial) {
+      for (size_t r = 0; r < out.size(); ++r) {
+        if (!out[r]) fail(join(path, scene.robots_[r].name), "missing: every robot needs one", "", n);
+      }
+    }
+    return out;
+  }
+
+  Problem loadProblem(const Scene& scene, const YAML::Node& n, const std::string& path) const {
+    checkKeys(n, path, {"name", "description", "start", "goal", "lift_off", "set_down", "durations"});
+    Problem p;
+    p.name = str(require(n, path, "name"), path + ".name");
+    if (n["description"]) p.description = str(n["description"], path + ".description");
+    const auto start = perRobot(scene, require(n, path, "start"), path + ".start", false, true);
+    const auto goal = perRobot(scene, require(n, path, "goal"), path + ".goal", false, true);
+    const size_t count = scene.robots_.size();
+    std::vector<std::optional<Eigen::VectorXd>> lift(count), set(count);
+    if (n["lift_off"]) lift = perRobot(scene, n["lift_off"], path + ".lift_off", true, true);
+    if (n["set_down"]) set = perRobot(scene, n["set_down"], path + ".set_down", true, true);
+    std::vector<std::optional<std::array<double, 3>>> durations(count);
+    if (const YAML::Node d = n["durations"]) {
+      const std::string dp = path + ".durations";
+      if (!d.IsMap()) fail(dp, "must be a map from robot name to three segment durations [s]", "", d);
+      for (const auto& kv : d) {
+        const std::string rn = kv.first.as<std::string>();
+        const int r = scene.robotIndex(rn);
+        if (r < 0) fail(join(dp, rn), "unknown key: not a robot of this scene", quote(rn), kv.first);
+        const Eigen::VectorXd v = vector(kv.second, join(dp, rn), 3);
+        for (int i = 0; i < 3; ++i) {
+          if (!(v[i] > 0.0)) fail(join(dp, rn) + "[" + std::to_string(i) + "]", "must be positive", formatValue(v[i]), kv.second[i]);
+        }
+        durations[r] = std::array<double, 3>{v[0], v[1], v[2]};
+      }
+    }
+    for (size_t r = 0; r < count; ++r) {
+      const std::string& rn = scene.robots_[r].name;
+      if (lift[r].has_value() != set[r].has_value()) {
+        fail(path + (lift[r] ? ".set_down." : ".lift_off.") + rn,
+             "missing: lift_off and set_down are given together (the four knots of sec. 3.2)", "", n);
+      }
+      if (durations[r] && !lift[r]) {
+        fail(path + ".durations." + rn, "three segment durations need both lift_off and set_down", "", n["durations"]);
+      }
+      ArmTask task;
+      task.start = *start[r];
+      task.goal = *goal[r];
+      task.lift_off = lift[r];
+      task.set_down = set[r];
+      task.durations = durations[r];
+      p.arms.push_back(std::move(task));
+    }
+    std::vector<Eigen::VectorXd> s, g;
+    for (const auto& a : p.arms) {
+      s.push_back(a.start);
+      g.push_back(a.goal);
+    }
+    p.start = scene.compose(s);
+    p.goal = scene.compose(g);
+    return p;
+  }
+};
+
+Scene Scene::fromFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(path + ": cannot read scene file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string base = std::filesystem::path(path).parent_path().string();
+  return fromString(text.str(), path, base.empty() ? "." : base);
+}
+
+Scene Scene::fromString(const std::string& yaml, const std::string& source_name, const std::string& base_dir) {
+  return SceneLoader(source_name, base_dir).load(yaml);
+}
+
+int Scene::robotIndex(const std::string& robot_name) const {
+  for (size_t i = 0; i < robots_.size(); ++i) {
+    if (robots_[i].name == robot_name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int Scene::problemIndex(const std::string& problem_name) const {
+  for (size_t i = 0; i < problems_.size(); ++i) {
+    if (problems_[i].name == problem_name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int Scene::obstacleIndex(const std::string& obstacle_name) const {
+  for (size_t i = 0; i < obstacles_.size(); ++i) {
+    if (obstacles_[i].name == obstacle_name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+const Problem& Scene::problem(const std::string& problem_name) const {
+  const int i = problemIndex(problem_name);
+  if (i < 0) {
+    std::string list;
+    for (const auto& p : problems_) list += (list.empty() ? "" : ", ") + p.name;
+    throw Error(source_ + ": no problem named '" + problem_name + "' (problems: " + (list.empty() ? "none" : list) + ")");
+  }
+  return problems_[i];
+}
+
+Eigen::VectorXd Scene::compose(const std::vector<Eigen::VectorXd>& per_robot) const {
+  if (per_robot.size() != robots_.size()) {
+    throw Error(source_ + ": compose needs " + std::to_string(robots_.size()) + " per-robot vectors, got " +
+                std::to_string(per_robot.size()));
+  }
+  Eigen::VectorXd q(total_dof_);
+  for (size_t r = 0; r < robots_.size(); ++r) {
+    if (per_robot[r].size() != robots_[r].dof()) {
+      throw Error(source_ + ": robot '" + robots_[r].name + "' needs " + std::to_string(robots_[r].dof()) +
+                  " joint values, got " + std::to_string(per_robot[r].size()));
+    }
+    q.segment(robots_[r].offset, robots_[r].dof()) = per_robot[r];
+  }
+  return q;
+}
+
+namespace {
+template <typename Get>
+Eigen::VectorXd gather(const std::vector<Robot>& robots, int total, Get get) {
+  Eigen::VectorXd q(total);
+  for (const auto& r : robots) q.segment(r.offset, r.dof()) = get(r);
+  return q;
+}
+}  // namespace
+
+Eigen::VectorXd Scene::compositeLower() const { return gather(robots_, total_dof_, [](const Robot& r) { return r.lower; }); }
+Eigen::VectorXd Scene::compositeUpper() const { return gather(robots_, total_dof_, [](const Robot& r) { return r.upper; }); }
+Eigen::VectorXd Scene::compositeVelocity() const {
+  return gather(robots_, total_dof_, [](const Robot& r) { return r.velocity; });
+}
+Eigen::VectorXd Scene::compositeAcceleration() const {
+  return gather(robots_, total_dof_, [](const Robot& r) { return r.acceleration; });
+}
+
+bool Scene::isAllowed(const BodyRef& a, const BodyRef& b) const {
+  for (const auto& p : allowed_) {
+    if ((p.a == a && p.b == b) || (p.a == b && p.b == a)) return true;
+  }
+  return false;
+}
+
+std::string Scene::bodyName(const BodyRef& body) const {
+  if (body.robot >= 0 && body.robot < robotCount() && body.link >= 0 &&
+      body.link < static_cast<int>(robots_[body.robot].links.size())) {
+    return robots_[body.robot].name + "/" + robots_[body.robot].links[body.link].name;
+  }
+  if (body.robot < 0 && body.obstacle >= 0 && body.obstacle < static_cast<int>(obstacles_.size())) {
+    return obstacles_[body.obstacle].name;
+  }
+  return "";
+}
+
+}  // namespace multiarm::scene
