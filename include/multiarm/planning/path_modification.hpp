@@ -1,0 +1,86 @@
+#pragma once
+/// @file
+/// Strategy B — path modification (thesis ch. 4, "trajectory modification methods which
+/// modify the given geometric path"; needed for the San-Diego and head-on types of sec. 4.1,
+/// which no timing can avoid). Starting from the synchronous execution of the same fixed
+/// per-robot paths as time adjustment, only the conflict windows (conflict_window.hpp) are
+/// replanned: for each, an OMPL geometric planner in the composite space (RRTConnect by
+/// default, any planner_factory.hpp name) connects the last free composite state before the
+/// window to the first free one after it under the space information's motion validator (the
+/// certified one), and the detour, shortened by OMPL's PathSimplifier under the same
+/// validator, is spliced in. A failed local repair widens its window; when every widening
+/// fails, the whole motion is planned start to goal in the composite space. The composite
+/// waypoints are then smoothed with shared waypoint times and certified
+/// (composite_smoothing.hpp, certification.hpp).
+
+#include <Eigen/Core>
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <string>
+#include <vector>
+
+#include "multiarm/planning/conflict_window.hpp"
+#include "multiarm/planning/plan_options.hpp"
+#include "multiarm/planning/plan_result.hpp"
+
+namespace multiarm::scene {
+class Scene;
+struct Problem;
+}  // namespace multiarm::scene
+
+namespace multiarm::planning {
+
+/// Settings of path modification (defaults used by plan()).
+struct PathModificationOptions {
+  int path_samples = 33;      ///< samples of the synchronous execution (conflict windows are unions of their segments)
+  int max_widenings = 3;      ///< widenings of a window before the start-to-goal fallback
+  int widen_step = 2;         ///< samples added on each side of a window per widening
+  /// Wall-clock budget of one local attempt [s] (the caller's termination condition still
+  /// ends it earlier); what a failed attempt leaves is kept for widenings and the fallback.
+  double attempt_time_s = 0.5;
+  bool simplify = true;       ///< shorten each detour with OMPL's PathSimplifier (certified validator)
+  int max_smoothing_refinements = 16;  ///< midpoint insertions of smoothAndCertify()
+  /// Sample count of the fallback's fixed path when the planner is given a start and goal
+  /// only (PathModificationPlanner with other states than the problem's): a straight line.
+  int straight_line_samples = 9;
+};
+
+/// One replanned piece of the path.
+struct PathRepair {
+  int entry = 0;            ///< index of its first original sample (kept)
+  int exit = 0;             ///< index of its last original sample (kept)
+  int widenings = 0;        ///< how often the window was widened before this succeeded
+  int first_waypoint = 0;   ///< index of the entry sample in PathModificationResult::waypoints
+  int last_waypoint = 0;    ///< index of the exit sample there
+};
+
+/// The geometric outcome of path modification.
+struct PathModificationResult {
+  bool solved = false;
+  std::string reason;                       ///< why not, when !solved
+  std::vector<Eigen::VectorXd> waypoints;   ///< the composite path (start ... goal)
+  std::vector<ConflictWindow> windows;      ///< conflict windows of the original path
+  std::vector<PathRepair> repairs;          ///< the local repairs spliced in (empty after a fallback)
+  bool fallback = false;                    ///< the whole path was planned start to goal
+  int planner_calls = 0;                    ///< OMPL planner runs made
+};
+
+/// Repairs @p original (sampled synchronous execution) in @p si, which must be set up with
+/// the validity checker and motion validator to plan under. Planner names: plannerNames().
+/// Random choices come from OMPL's RNGs: wrap the call in an OmplSeedScope for reproducibility.
+/// @throws multiarm::Error on an unknown planner name or a path with fewer than two samples.
+PathModificationResult modifyPath(const ompl::base::SpaceInformationPtr& si, const SynchronousPath& original,
+                                  const std::string& planner, const ompl::base::PlannerTerminationCondition& ptc,
+                                  const PathModificationOptions& options = {});
+
+/// The whole strategy for plan(): fixed paths (profiledTrajectories with options.profile),
+/// conflict windows, local repairs / fallback with options.planner under the certified
+/// validator, smoothing with options.profile (four-knot shape) or a cubic spline, time scaling,
+/// certification (certifyTrajectories with options.certification). Seeded by options.seed
+/// (same seed, same trajectories, when the planner succeeds within the time limit).
+/// When the fixed paths already certify, they are returned unchanged.
+/// @throws multiarm::Error on bad input (problem not of this scene, unknown planner name).
+PlanResult planPathModification(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options,
+                                const PathModificationOptions& pm = {});
+
+}  // namespace multiarm::planning

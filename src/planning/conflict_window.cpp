@@ -1,0 +1,156 @@
+#include "multiarm/planning/conflict_window.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "multiarm/core/error.hpp"
+#include "multiarm/scene/scene.hpp"
+#include "multiarm/trajectory/time_scaling.hpp"
+
+namespace multiarm::planning {
+namespace {
+
+namespace tr = multiarm::trajectory;
+
+/// Initial durations before scaling: the slowest joint's bang-bang time times this margin.
+constexpr double kDurationMargin = 1.5;
+constexpr double kMinDuration = 1e-3;  ///< [s]
+
+/// A segment's initial duration: max over joints of the time at the velocity limit and the
+/// bang-bang time at the acceleration limit.
+double limitDuration(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& vmax,
+                     const Eigen::VectorXd& amax) {
+  double d = kMinDuration;
+  for (Eigen::Index j = 0; j < a.size(); ++j) {
+    const double dq = std::abs(b[j] - a[j]);
+    d = std::max({d, dq / vmax[j], 2.0 * std::sqrt(dq / amax[j])});
+  }
+  return kDurationMargin * d;
+}
+
+struct StateHolder {
+  const ompl::base::SpaceInformation& si;
+  ompl::base::State* state;
+  explicit StateHolder(const ompl::base::SpaceInformation& s) : si(s), state(s.allocState()) {}
+  ~StateHolder() { si.freeState(state); }
+  StateHolder(const StateHolder&) = delete;
+  StateHolder& operator=(const StateHolder&) = delete;
+};
+
+}  // namespace
+
+std::vector<tr::JointTrajectory> profiledTrajectories(const scene::Scene& scene, const scene::Problem& problem,
+                                                      tr::ProfileType profile) {
+  if (static_cast<int>(problem.arms.size()) != scene.robotCount()) {
+    throw Error("problem '" + problem.name + "' has " + std::to_string(problem.arms.size()) +
+                " arms, the scene '" + scene.source() + "' has " + std::to_string(scene.robotCount()) + " robots");
+  }
+  std::vector<tr::JointTrajectory> out;
+  for (int r = 0; r < scene.robotCount(); ++r) {
+    const scene::Robot& robot = scene.robots()[static_cast<size_t>(r)];
+    const scene::ArmTask& task = problem.arms[static_cast<size_t>(r)];
+    const std::vector<Eigen::VectorXd> knots = task.knots();
+    const int K = static_cast<int>(knots.size());
+    for (const auto& k : knots) {
+      if (k.size() != robot.dof()) {
+        throw Error("problem '" + problem.name + "': robot '" + robot.name + "' knot has " +
+                    std::to_string(k.size()) + " entries, expected " + std::to_string(robot.dof()));
+      }
+    }
+    tr::ProfileRequest req;
+    req.type = (K == 4) ? profile : tr::ProfileType::CubicSpline;
+    req.knots.resize(robot.dof(), K);
+    for (int k = 0; k < K; ++k) req.knots.col(k) = knots[static_cast<size_t>(k)];
+    std::vector<double> d;
+    if (task.durations && K == 4) {
+      d.assign(task.durations->begin(), task.durations->end());
+    } else {
+      for (int k = 0; k + 1 < K; ++k) {
+        d.push_back(limitDuration(knots[static_cast<size_t>(k)], knots[static_cast<size_t>(k) + 1], robot.velocity,
+                                  robot.acceleration));
+      }
+    }
+    if (req.type == tr::ProfileType::FiveCubic) {
+      req.durations.resize(5);
+      req.durations << d[0], d[1] / 3.0, d[1] / 3.0, d[1] / 3.0, d[2];
+    } else {
+      req.durations = Eigen::Map<const Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size()));
+    }
+    tr::TimeScalingRequest limits;
+    limits.max_velocity = robot.velocity;
+    limits.max_acceleration = robot.acceleration;
+    limits.allow_speed_up = !task.durations.has_value();
+    out.push_back(tr::scaleUniformly(tr::solveProfile(req), limits).trajectory);
+  }
+  return out;
+}
+
+SynchronousPath sampleSynchronous(const scene::Scene& scene, const std::vector<tr::JointTrajectory>& trajectories,
+                                  int samples) {
+  if (samples < 2) throw Error("synchronous sampling: samples = " + std::to_string(samples) + ", need >= 2");
+  if (static_cast<int>(trajectories.size()) != scene.robotCount()) {
+    throw Error("synchronous sampling: " + std::to_string(trajectories.size()) + " trajectories for " +
+                std::to_string(scene.robotCount()) + " robots");
+  }
+  double end = 0.0;
+  for (const auto& t : trajectories) end = std::max(end, t.endTime());
+  SynchronousPath path;
+  path.times.resize(static_cast<size_t>(samples));
+  path.states.assign(static_cast<size_t>(samples), Eigen::VectorXd(scene.totalDof()));
+  tr::JointState js;
+  for (int k = 0; k < samples; ++k) {
+    const double t = (k + 1 == samples) ? end : end * k / (samples - 1);
+    path.times[static_cast<size_t>(k)] = t;
+    for (int r = 0; r < scene.robotCount(); ++r) {
+      const scene::Robot& robot = scene.robots()[static_cast<size_t>(r)];
+      if (trajectories[static_cast<size_t>(r)].dof() != robot.dof()) {
+        throw Error("synchronous sampling: trajectory " + std::to_string(r) + " has " +
+                    std::to_string(trajectories[static_cast<size_t>(r)].dof()) + " joints, robot '" + robot.name +
+                    "' has " + std::to_string(robot.dof()));
+      }
+      trajectories[static_cast<size_t>(r)].evaluate(t, js);
+      path.states[static_cast<size_t>(k)].segment(robot.offset, robot.dof()) = js.positions;
+    }
+  }
+  return path;
+}
+
+ConflictWindowResult findConflictWindows(const ompl::base::SpaceInformation& si, const SynchronousPath& path) {
+  ConflictWindowResult result;
+  const int M = static_cast<int>(path.states.size());
+  if (M < 2) throw Error("conflict windows: the path has fewer than two samples");
+  const ompl::base::StateSpacePtr& space = si.getStateSpace();
+  StateHolder a(si), b(si);
+  std::vector<double> reals;
+  auto load = [&](ompl::base::State* s, const Eigen::VectorXd& q) {
+    reals.assign(q.data(), q.data() + q.size());
+    space->copyFromReals(s, reals);
+  };
+  std::vector<char> valid(static_cast<size_t>(M));
+  for (int k = 0; k < M; ++k) {
+    load(a.state, path.states[static_cast<size_t>(k)]);
+    valid[static_cast<size_t>(k)] = si.isValid(a.state) ? 1 : 0;
+  }
+  result.start_valid = valid.front() != 0;
+  result.goal_valid = valid.back() != 0;
+  result.segment_free.assign(static_cast<size_t>(M - 1), 0);
+  for (int k = 0; k + 1 < M; ++k) {
+    if (!valid[static_cast<size_t>(k)] || !valid[static_cast<size_t>(k) + 1]) continue;
+    load(a.state, path.states[static_cast<size_t>(k)]);
+    load(b.state, path.states[static_cast<size_t>(k) + 1]);
+    result.segment_free[static_cast<size_t>(k)] = si.checkMotion(a.state, b.state) ? 1 : 0;
+  }
+  for (int k = 0; k + 1 < M;) {
+    if (result.segment_free[static_cast<size_t>(k)]) {
+      ++k;
+      continue;
+    }
+    int m = k;
+    while (m + 1 < M - 1 && !result.segment_free[static_cast<size_t>(m) + 1]) ++m;
+    result.windows.push_back({k, m + 1});
+    k = m + 1;
+  }
+  return result;
+}
+
+}  // namespace multiarm::planning

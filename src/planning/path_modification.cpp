@@ -1,0 +1,295 @@
+#include "multiarm/planning/path_modification.hpp"
+
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "multiarm/collision/collision_world.hpp"
+#include "multiarm/collision/synchronous_motion.hpp"
+#include "multiarm/core/error.hpp"
+#include "multiarm/planning/certification.hpp"
+#include "multiarm/planning/certified_motion_validator.hpp"
+#include "multiarm/planning/composite_smoothing.hpp"
+#include "multiarm/planning/planner_factory.hpp"
+#include "multiarm/planning/space_information.hpp"
+#include "multiarm/planning/state_validity.hpp"
+#include "multiarm/scene/scene.hpp"
+
+namespace multiarm::planning {
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+/// The goal region of a local connection: the exit state itself (planners that end near the
+/// goal get the exact exit appended when the last step to it is valid).
+constexpr double kGoalThreshold = 1e-9;
+
+Eigen::VectorXd toVector(const ob::SpaceInformation& si, const ob::State* s) {
+  std::vector<double> reals;
+  si.getStateSpace()->copyToReals(reals, s);
+  return Eigen::Map<const Eigen::VectorXd>(reals.data(), static_cast<Eigen::Index>(reals.size()));
+}
+
+ob::ScopedState<> toState(const ob::SpaceInformationPtr& si, const Eigen::VectorXd& q) {
+  ob::ScopedState<> s(si);
+  std::vector<double> reals(q.data(), q.data() + q.size());
+  si->getStateSpace()->copyFromReals(s.get(), reals);
+  return s;
+}
+
+/// Plans a certified composite connection from @p a to @p b; the interior waypoints (without a
+/// and b) on success.
+bool connect(const ob::SpaceInformationPtr& si, const std::string& planner_name, const Eigen::VectorXd& a,
+             const Eigen::VectorXd& b, const ob::PlannerTerminationCondition& ptc, bool simplify,
+             std::vector<Eigen::VectorXd>& interior) {
+  ob::ScopedState<> start = toState(si, a);
+  ob::ScopedState<> goal = toState(si, b);
+  // The direct segment first: no planner needed when it is free.
+  if (si->checkMotion(start.get(), goal.get())) {
+    interior.clear();
+    return true;
+  }
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  pdef->setStartAndGoalStates(start, goal, kGoalThreshold);
+  ob::PlannerPtr planner = makePlanner(si, planner_name);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  const ob::PlannerStatus status = planner->solve(ptc);
+  if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) return false;
+  auto path = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
+  if (!path || path->getStateCount() < 2) return false;
+  // Make both ends exact (planners may stop within the goal threshold).
+  if (si->distance(path->getState(path->getStateCount() - 1), goal.get()) > 0.0) {
+    if (!si->checkMotion(path->getState(path->getStateCount() - 1), goal.get())) return false;
+    path->append(goal.get());
+  }
+  if (si->distance(path->getState(0), start.get()) > 0.0) return false;
+  if (simplify && path->getStateCount() > 2) {
+    og::PathSimplifier simplifier(si);
+    // Bounded, deterministic passes (no wall-clock loop): vertex reduction, shortcuts, reduction.
+    simplifier.reduceVertices(*path);
+    simplifier.shortcutPath(*path);
+    simplifier.reduceVertices(*path);
+  }
+  interior.clear();
+  for (std::size_t i = 1; i + 1 < path->getStateCount(); ++i) interior.push_back(toVector(*si, path->getState(i)));
+  return true;
+}
+
+
+}  // namespace
+
+PathModificationResult modifyPath(const ob::SpaceInformationPtr& si, const SynchronousPath& original,
+                                  const std::string& planner, const ob::PlannerTerminationCondition& ptc,
+                                  const PathModificationOptions& options) {
+  if (!si) throw Error("path modification: the space information is null");
+  const int M = static_cast<int>(original.states.size());
+  if (M < 2) throw Error("path modification: the original path has " + std::to_string(M) + " samples, need >= 2");
+  (void)makePlanner(si, planner);  // validates the name before any work (throws multiarm::Error)
+  if (options.widen_step < 1 || options.max_widenings < 0) {
+    throw Error("path modification: widen_step = " + std::to_string(options.widen_step) +
+                ", max_widenings = " + std::to_string(options.max_widenings) + " (need >= 1 and >= 0)");
+  }
+
+  PathModificationResult result;
+  const ConflictWindowResult found = findConflictWindows(*si, original);
+  result.windows = found.windows;
+  if (!found.start_valid || !found.goal_valid) {
+    result.reason = std::string("the ") + (!found.start_valid ? "start" : "goal") +
+                    " state is in collision or closer than the safety distance";
+    return result;
+  }
+
+  std::vector<Eigen::VectorXd>& out = result.waypoints;
+  out.push_back(original.states.front());
+  int last = 0;  // last original sample appended
+  const auto& W = found.windows;
+  bool local_ok = true;
+  for (std::size_t i = 0; i < W.size() && local_ok;) {
+    std::size_t j = i;
+    bool repaired = false;
+    for (int widen = 0; widen <= options.max_widenings && !repaired && !ptc(); ++widen) {
+      const int a = std::max(last, W[i].entry - widen * options.widen_step);
+      int b = std::min(M - 1, W[j].exit + widen * options.widen_step);
+      while (j + 1 < W.size() && W[j + 1].entry < b) {
+        ++j;
+        b = std::max(b, W[j].exit);
+      }
+      std::vector<Eigen::VectorXd> interior;
+      ++result.planner_calls;
+      // One attempt may use attempt_time_s; the rest is kept for widenings and the fallback.
+      const ob::PlannerTerminationCondition attempt =
+          ob::plannerOrTerminationCondition(ptc, ob::timedPlannerTerminationCondition(options.attempt_time_s));
+      if (connect(si, planner, original.states[static_cast<std::size_t>(a)], original.states[static_cast<std::size_t>(b)],
+                  attempt, options.simplify, interior)) {
+        for (int k = last + 1; k <= a; ++k) out.push_back(original.states[static_cast<std::size_t>(k)]);
+        PathRepair repair;
+        repair.entry = a;
+        repair.exit = b;
+        repair.widenings = widen;
+        repair.first_waypoint = static_cast<int>(out.size()) - 1;
+        for (auto& q : interior) out.push_back(std::move(q));
+        out.push_back(original.states[static_cast<std::size_t>(b)]);
+        repair.last_waypoint = static_cast<int>(out.size()) - 1;
+        result.repairs.push_back(repair);
+        last = b;
+        repaired = true;
+      }
+    }
+    if (!repaired) local_ok = false;
+    i = j + 1;
+  }
+  if (local_ok) {
+    for (int k = last + 1; k < M; ++k) out.push_back(original.states[static_cast<std::size_t>(k)]);
+    result.solved = true;
+    return result;
+  }
+
+  // Fallback: the whole motion, start to goal, in the composite space.
+  result.fallback = true;
+  result.repairs.clear();
+  out.clear();
+  std::vector<Eigen::VectorXd> interior;
+  ++result.planner_calls;
+  if (!ptc() && connect(si, planner, original.states.front(), original.states.back(), ptc, options.simplify, interior)) {
+    out.push_back(original.states.front());
+    for (auto& q : interior) out.push_back(std::move(q));
+    out.push_back(original.states.back());
+    result.solved = true;
+    return result;
+  }
+  result.reason = "planner " + planner + " found no certified composite path (local repairs and start-to-goal) within the time limit";
+  return result;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// The certification path every strategy uses, as a smoothing verdict.
+SmoothingVerdict verdictOf(const CertificationResult& c) {
+  SmoothingVerdict v;
+  v.ok = c.certified;
+  v.first_violation_time = std::isnan(c.first_violation_time_s) ? 0.0 : c.first_violation_time_s;
+  v.limit_violation = c.collision_free && !c.certified;
+  v.reason = c.violation;
+  return v;
+}
+
+}  // namespace
+
+PlanResult planPathModification(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options,
+                                const PathModificationOptions& pm) {
+  const Clock::time_point t0 = Clock::now();
+  if (scene.problemIndex(problem.name) < 0) {
+    throw Error("path modification: problem '" + problem.name + "' is not a problem of scene '" + scene.source() + "'");
+  }
+  if (!(options.time_limit_s > 0.0) || !std::isfinite(options.time_limit_s)) {
+    throw Error("option time_limit: " + formatValue(options.time_limit_s) + " (must be a positive number of seconds)");
+  }
+  PlanResult result;
+  result.scene = scene.name();
+  result.problem = problem.name;
+  for (const auto& r : scene.robots()) result.robot_names.push_back(r.name);
+  result.report.strategy = strategyName(Strategy::PathModification);
+  result.report.method = options.planner;
+
+  collision::CollisionWorld world(scene);
+  const ob::SpaceInformationPtr si = makeSpaceInformation(world);
+  auto phase = [&](const char* name, Clock::time_point since) { result.report.phases.push_back({name, secondsSince(since)}); };
+  long certification_queries = 0;
+  auto certify = [&](const std::vector<trajectory::JointTrajectory>& trajectories) {
+    const CertificationResult c = certifyTrajectories(world, trajectories, options.certification);
+    certification_queries += c.distance_queries;
+    result.report.min_clearance_m = c.min_clearance_m;
+    return c;
+  };
+  auto finish = [&]() {
+    long checks = certification_queries;
+    if (auto vc = std::dynamic_pointer_cast<CompositeValidityChecker>(si->getStateValidityChecker())) {
+      checks += static_cast<long>(vc->checkCount());
+    }
+    if (auto mv = std::dynamic_pointer_cast<CertifiedMotionValidator>(si->getMotionValidator())) {
+      checks += static_cast<long>(mv->distanceQueries());
+    }
+    result.report.collision_checks = checks;
+    if (result.solved()) fillTrajectoryMetrics(scene, result.trajectories, result.report);
+    result.report.planning_time_s = secondsSince(t0);
+    return result;
+  };
+
+  // Fixed paths (the same profiled paths as time adjustment) and their synchronous execution.
+  Clock::time_point tp = Clock::now();
+  const std::vector<trajectory::JointTrajectory> fixed = profiledTrajectories(scene, problem, options.profile);
+  const SynchronousPath original = sampleSynchronous(scene, fixed, pm.path_samples);
+  result.profile = trajectory::profileTypeName(options.profile);
+  {
+    const collision::MotionCheckResult motion = collision::checkMotion(world, original.states);
+    result.collision_type = motion.type.type;
+  }
+  phase("paths", tp);
+
+  // Conflict windows, local repairs, fallback.
+  tp = Clock::now();
+  const OmplSeedScope seed(options.seed);
+  const ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(options.time_limit_s);
+  const PathModificationResult modified = modifyPath(si, original, options.planner, ptc, pm);
+  phase("path_modification", tp);
+  if (!modified.solved) {
+    result.status = PlanStatus::Failed;
+    result.reason = modified.reason;
+    return finish();
+  }
+
+  // Nothing to change: the fixed trajectories themselves, when they certify.
+  if (modified.windows.empty()) {
+    tp = Clock::now();
+    const CertificationResult c = certify(fixed);
+    phase("certification", tp);
+    if (c.certified || !options.certification.enabled) {
+      result.status = PlanStatus::Solved;
+      result.trajectories = fixed;
+      result.report.certified = c.certified;
+      result.report.makespan_s = 0.0;
+      return finish();
+    }
+  }
+
+  // Smoothing with shared waypoint times, certification, midpoint refinement.
+  tp = Clock::now();
+  CompositeSmoothingRequest request;
+  request.waypoints = modified.waypoints;
+  request.profile = options.profile;
+  const TrajectoryCertifier certifier = [&](const std::vector<trajectory::JointTrajectory>& trajectories) {
+    if (!options.certification.enabled) {
+      SmoothingVerdict v;
+      v.ok = true;
+      return v;
+    }
+    return verdictOf(certify(trajectories));
+  };
+  const CertifiedSmoothingResult smooth =
+      smoothAndCertify(scene, request, certifier, pm.max_smoothing_refinements);
+  phase("smoothing_and_certification", tp);
+  result.profile = trajectory::profileTypeName(smooth.smoothing.profile);
+  if (!smooth.ok) {
+    result.status = PlanStatus::Failed;
+    result.reason = "smoothing: " + smooth.reason;
+    return finish();
+  }
+  result.status = PlanStatus::Solved;
+  result.trajectories = smooth.smoothing.robots;
+  result.report.certified = options.certification.enabled;
+  result.report.method = options.planner + (modified.fallback ? " (start-to-goal fallback)" : " (local repair)");
+  return finish();
+}
+
+}  // namespace multiarm::planning
