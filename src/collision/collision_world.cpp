@@ -28,11 +28,35 @@ struct Body {
   std::shared_ptr<fcl::CollisionGeometryd> geometry;
   double radius = 0.0;                  // bounding sphere about the shape centre [m]
   Eigen::Vector3d half = Eigen::Vector3d::Zero();  // half extents in the shape frame [m]
+  // A box whose world orientation never changes and is axis-aligned (a gantry's carriage and
+  // mast, the pool's walls): its world AABB is the box itself, so AABB tests are exact for a
+  // pair of such boxes and FCL is not needed.
+  bool aligned_box = false;
 };
 
 struct Pair {
   int i, j;  // indices into Geometry::bodies
 };
+
+/// The pairs between one robot and another robot (or one obstacle), tested as a group
+/// against the robot's AABB first.
+struct Group {
+  int robot = -1;
+  int other_robot = -1;     // robot-robot groups
+  int other_body = -1;      // robot-obstacle groups: the obstacle's body index
+  std::vector<Pair> pairs;
+};
+
+bool isAxisAligned(const Eigen::Matrix3d& r) {
+  constexpr double kTol = 1e-12;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const double a = std::abs(r(i, j));
+      if (a > kTol && std::abs(a - 1.0) > kTol) return false;
+    }
+  }
+  return true;
+}
 
 std::shared_ptr<fcl::CollisionGeometryd> makeGeometry(const scene::Shape& s) {
   std::shared_ptr<fcl::CollisionGeometryd> g;
@@ -69,7 +93,8 @@ double originRadius(const scene::CollisionShape& cs) {
 
 struct CollisionWorld::Geometry {
   std::vector<Body> bodies;
-  std::vector<Pair> robot_pairs, self_pairs, obstacle_pairs;
+  std::vector<Pair> robot_pairs, self_pairs, obstacle_pairs;  // flat lists (distance queries)
+  std::vector<Group> robot_groups, obstacle_groups;           // the same pairs grouped (collision queries)
   std::vector<std::vector<double>> link_origin_radius;  // [robot][link]
   std::vector<int> first_body;                          // per robot: first index into bodies
   std::vector<int> body_count;                          // per robot
@@ -82,6 +107,7 @@ struct CollisionWorld::Workspace {
   std::vector<Eigen::Isometry3d> tip_world;                // per robot
   std::vector<Eigen::Isometry3d> pose;                     // per body, world
   std::vector<Eigen::Vector3d> aabb_half;                  // per body, world-axis half extents
+  std::vector<Eigen::Vector3d> robot_min, robot_max;       // per robot, AABB of all its bodies
   std::vector<std::pair<double, int>> order;               // distance branch and bound buffer
   fcl::CollisionRequestd collision_request;
   fcl::CollisionResultd collision_result;
@@ -142,8 +168,29 @@ CollisionWorld::CollisionWorld(const scene::Scene& scene) : scene_(&scene) {
       }
     }
   }
+  for (int ra = 0; ra < static_cast<int>(robots.size()); ++ra) {
+    for (int rb = ra + 1; rb < static_cast<int>(robots.size()); ++rb) {
+      Group gr;
+      gr.robot = ra;
+      gr.other_robot = rb;
+      for (const Pair& p : g->robot_pairs) {
+        if (g->bodies[p.i].ref.robot == ra && g->bodies[p.j].ref.robot == rb) gr.pairs.push_back(p);
+      }
+      if (!gr.pairs.empty()) g->robot_groups.push_back(std::move(gr));
+    }
+  }
+  for (int j = robot_bodies; j < n; ++j) {
+    for (int r = 0; r < static_cast<int>(robots.size()); ++r) {
+      Group gr;
+      gr.robot = r;
+      gr.other_body = j;
+      for (const Pair& p : g->obstacle_pairs) {
+        if (p.j == j && g->bodies[p.i].ref.robot == r) gr.pairs.push_back(p);
+      }
+      if (!gr.pairs.empty()) g->obstacle_groups.push_back(std::move(gr));
+    }
+  }
   g->max_pairs = std::max({g->robot_pairs.size(), g->self_pairs.size(), g->obstacle_pairs.size()});
-  geometry_ = std::move(g);
 
   work_ = std::make_unique<Workspace>();
   Workspace& w = *work_;
@@ -155,18 +202,34 @@ CollisionWorld::CollisionWorld(const scene::Scene& scene) : scene_(&scene) {
   w.pose.assign(n, Eigen::Isometry3d::Identity());
   w.aabb_half.assign(n, Eigen::Vector3d::Zero());
   for (int i = robot_bodies; i < n; ++i) {
-    const Body& b = geometry_->bodies[i];
+    const Body& b = g->bodies[i];
     w.pose[i] = b.origin;
     w.aabb_half[i] = b.origin.linear().cwiseAbs() * b.half;
   }
-  w.order.reserve(geometry_->max_pairs);
+  w.robot_min.assign(robots.size(), Eigen::Vector3d::Zero());
+  w.robot_max.assign(robots.size(), Eigen::Vector3d::Zero());
+  w.order.reserve(g->max_pairs);
   w.collision_request.num_max_contacts = 1;
   w.collision_request.enable_contact = false;
   w.distance_request.enable_nearest_points = true;
   w.distance_request.enable_signed_distance = false;
-  w.distance_request.gjk_solver_type = fcl::GST_LIBCCD;
+  w.distance_request.gjk_solver_type = fcl::GST_INDEP;
+  geometry_ = g;
   // Pose at the middle of the limits so linkPose/tipPose are defined before any query.
   pose((scene.compositeLower() + scene.compositeUpper()) * 0.5);
+  // Boxes whose orientation cannot change (only prismatic joints above them) and is
+  // axis-aligned in the world.
+  for (int i = 0; i < n; ++i) {
+    Body& b = g->bodies[i];
+    if (b.geometry->getNodeType() != fcl::GEOM_BOX) continue;
+    bool fixed_rotation = true;
+    if (b.ref.isRobot()) {
+      const scene::Robot& robot = robots[b.ref.robot];
+      const int dof = robot.chain.links()[b.chain_link].dof;
+      for (int k = 0; k <= dof; ++k) fixed_rotation = fixed_rotation && robot.chain.dofJoints()[k].prismatic;
+    }
+    b.aligned_box = fixed_rotation && isAxisAligned(w.pose[i].linear());
+  }
 }
 
 CollisionWorld::CollisionWorld(const CollisionWorld& other)
@@ -221,6 +284,15 @@ void CollisionWorld::pose(const Eigen::Ref<const Eigen::VectorXd>& q) {
         w.pose[k] = link * b.origin;
       }
       w.aabb_half[k].noalias() = w.pose[k].linear().cwiseAbs() * b.half;
+      const Eigen::Vector3d lo = w.pose[k].translation() - w.aabb_half[k];
+      const Eigen::Vector3d hi = w.pose[k].translation() + w.aabb_half[k];
+      if (k == first) {
+        w.robot_min[r] = lo;
+        w.robot_max[r] = hi;
+      } else {
+        w.robot_min[r] = w.robot_min[r].cwiseMin(lo);
+        w.robot_max[r] = w.robot_max[r].cwiseMax(hi);
+      }
     }
   }
 }
@@ -245,6 +317,31 @@ inline bool separated(const Eigen::Vector3d& ci, const Eigen::Vector3d& cj, doub
   return ((d.cwiseAbs() - hi - hj).array() > margin).any();
 }
 
+/// True when the robot's AABB is farther than margin from the box [lo, hi] along some axis.
+inline bool separatedAabb(const Eigen::Vector3d& lo_a, const Eigen::Vector3d& hi_a, const Eigen::Vector3d& lo_b,
+                          const Eigen::Vector3d& hi_b, double margin) {
+  return ((lo_a.array() - hi_b.array()) > margin).any() || ((lo_b.array() - hi_a.array()) > margin).any();
+}
+
+/// Exact distance and nearest points of two axis-aligned boxes (centre, half extents).
+inline double alignedBoxDistance(const Eigen::Vector3d& ci, const Eigen::Vector3d& hi, const Eigen::Vector3d& cj,
+                                 const Eigen::Vector3d& hj, Eigen::Vector3d& pi, Eigen::Vector3d& pj) {
+  for (int k = 0; k < 3; ++k) {
+    const double lo_i = ci[k] - hi[k], hi_i = ci[k] + hi[k];
+    const double lo_j = cj[k] - hj[k], hi_j = cj[k] + hj[k];
+    if (hi_i < lo_j) {
+      pi[k] = hi_i;
+      pj[k] = lo_j;
+    } else if (hi_j < lo_i) {
+      pi[k] = lo_i;
+      pj[k] = hi_j;
+    } else {  // the intervals overlap: any common coordinate, take the overlap's middle
+      pi[k] = pj[k] = 0.5 * (std::max(lo_i, lo_j) + std::min(hi_i, hi_j));
+    }
+  }
+  return (pi - pj).norm();
+}
+
 }  // namespace
 
 CollisionResult CollisionWorld::collide(const Eigen::Ref<const Eigen::VectorXd>& q, const CollisionRequest& request) {
@@ -260,6 +357,7 @@ CollisionResult CollisionWorld::collide(const Eigen::Ref<const Eigen::VectorXd>&
                   w.aabb_half[p.j], 0.0)) {
       return false;
     }
+    if (a.aligned_box && b.aligned_box) return true;  // overlapping AABBs of aligned boxes: exact contact
     ++result.narrow_phase_checks;
     w.collision_result.clear();
     fcl::collide(a.geometry.get(), w.pose[p.i], b.geometry.get(), w.pose[p.j], w.collision_request, w.collision_result);
@@ -276,7 +374,26 @@ CollisionResult CollisionWorld::collide(const Eigen::Ref<const Eigen::VectorXd>&
     }
     return false;
   };
-  if ((request.robot_robot && scan(g.robot_pairs)) || (request.obstacles && scan(g.obstacle_pairs)) ||
+  auto scanRobots = [&]() {
+    for (const Group& gr : g.robot_groups) {
+      if (separatedAabb(w.robot_min[gr.robot], w.robot_max[gr.robot], w.robot_min[gr.other_robot],
+                        w.robot_max[gr.other_robot], 0.0)) {
+        continue;
+      }
+      if (scan(gr.pairs)) return true;
+    }
+    return false;
+  };
+  auto scanObstacles = [&]() {
+    for (const Group& gr : g.obstacle_groups) {
+      const Eigen::Vector3d& c = w.pose[gr.other_body].translation();
+      const Eigen::Vector3d& h = w.aabb_half[gr.other_body];
+      if (separatedAabb(w.robot_min[gr.robot], w.robot_max[gr.robot], c - h, c + h, 0.0)) continue;
+      if (scan(gr.pairs)) return true;
+    }
+    return false;
+  };
+  if ((request.robot_robot && scanRobots()) || (request.obstacles && scanObstacles()) ||
       (request.self_collision && scan(g.self_pairs))) {
     if (request.enforce_safety_distance && result.first_a.isRobot() && result.first_b.isRobot() &&
         result.first_a.robot != result.first_b.robot) {
@@ -286,22 +403,35 @@ CollisionResult CollisionWorld::collide(const Eigen::Ref<const Eigen::VectorXd>&
   }
   const double margin = scene_->safetyDistance();
   if (request.enforce_safety_distance && request.robot_robot && margin > 0.0) {
-    for (const Pair& p : g.robot_pairs) {
-      const Body& a = g.bodies[p.i];
-      const Body& b = g.bodies[p.j];
-      if (separated(w.pose[p.i].translation(), w.pose[p.j].translation(), a.radius, b.radius, w.aabb_half[p.i],
-                    w.aabb_half[p.j], margin)) {
+    for (const Group& gr : g.robot_groups) {
+      if (separatedAabb(w.robot_min[gr.robot], w.robot_max[gr.robot], w.robot_min[gr.other_robot],
+                        w.robot_max[gr.other_robot], margin)) {
         continue;
       }
-      ++result.narrow_phase_checks;
-      w.distance_result.clear();
-      const double d = fcl::distance(a.geometry.get(), w.pose[p.i], b.geometry.get(), w.pose[p.j],
-                                     w.distance_request, w.distance_result);
-      if (d < margin) {
-        result.safety_violation = true;
-        result.first_a = a.ref;
-        result.first_b = b.ref;
-        return result;
+      for (const Pair& p : gr.pairs) {
+        const Body& a = g.bodies[p.i];
+        const Body& b = g.bodies[p.j];
+        if (separated(w.pose[p.i].translation(), w.pose[p.j].translation(), a.radius, b.radius, w.aabb_half[p.i],
+                      w.aabb_half[p.j], margin)) {
+          continue;
+        }
+        double d = 0.0;
+        if (a.aligned_box && b.aligned_box) {
+          d = ((w.pose[p.i].translation() - w.pose[p.j].translation()).cwiseAbs() - w.aabb_half[p.i] - w.aabb_half[p.j])
+                  .cwiseMax(0.0)
+                  .norm();
+        } else {
+          ++result.narrow_phase_checks;
+          w.distance_result.clear();
+          d = fcl::distance(a.geometry.get(), w.pose[p.i], b.geometry.get(), w.pose[p.j], w.distance_request,
+                            w.distance_result);
+        }
+        if (d < margin) {
+          result.safety_violation = true;
+          result.first_a = a.ref;
+          result.first_b = b.ref;
+          return result;
+        }
       }
     }
   }
@@ -327,45 +457,54 @@ DistanceResult CollisionWorld::distance(const Eigen::Ref<const Eigen::VectorXd>&
     double best = kInf;
     for (const auto& [bound, k] : w.order) {
       if (bound >= best) break;
+      const Pair& p = pairs[k];
       if (bound >= request.cap) {
         if (best == kInf) {  // nothing below the cap: report the smallest lower bound
           out.distance = std::max(bound, 0.0);
           out.exact = false;
-          out.a = g.bodies[pairs[k].i].ref;
-          out.b = g.bodies[pairs[k].j].ref;
-          out.point_a = w.pose[pairs[k].i].translation();
-          out.point_b = w.pose[pairs[k].j].translation();
+          out.a = g.bodies[p.i].ref;
+          out.b = g.bodies[p.j].ref;
+          out.point_a = w.pose[p.i].translation();
+          out.point_b = w.pose[p.j].translation();
         }
         break;
       }
-      const Pair& p = pairs[k];
-      ++result.narrow_phase_checks;
-      w.distance_result.clear();
-      double d = fcl::distance(g.bodies[p.i].geometry.get(), w.pose[p.i], g.bodies[p.j].geometry.get(), w.pose[p.j],
-                               w.distance_request, w.distance_result);
-      Eigen::Vector3d pa = w.distance_result.nearest_points[0];
-      Eigen::Vector3d pb = w.distance_result.nearest_points[1];
-      if (d <= 0.0) {
-        // FCL reports -1 for intersecting shapes (unsigned query): contact, distance 0; take a
-        // contact point as both nearest points.
-        d = 0.0;
-        w.collision_result.clear();
-        fcl::CollisionRequestd creq(1, true);
-        fcl::collide(g.bodies[p.i].geometry.get(), w.pose[p.i], g.bodies[p.j].geometry.get(), w.pose[p.j], creq,
-                     w.collision_result);
-        if (w.collision_result.numContacts() > 0) {
-          pa = pb = w.collision_result.getContact(0).pos;
-        } else {
-          pa = w.pose[p.i].translation();
-          pb = w.pose[p.j].translation();
+      const Body& a = g.bodies[p.i];
+      const Body& b = g.bodies[p.j];
+      double d = 0.0;
+      Eigen::Vector3d pa, pb;
+      if (a.aligned_box && b.aligned_box) {
+        d = alignedBoxDistance(w.pose[p.i].translation(), w.aabb_half[p.i], w.pose[p.j].translation(),
+                               w.aabb_half[p.j], pa, pb);
+      } else {
+        ++result.narrow_phase_checks;
+        w.distance_result.clear();
+        d = fcl::distance(a.geometry.get(), w.pose[p.i], b.geometry.get(), w.pose[p.j], w.distance_request,
+                          w.distance_result);
+        pa = w.distance_result.nearest_points[0];
+        pb = w.distance_result.nearest_points[1];
+        if (d <= 0.0) {
+          // FCL reports -1 for intersecting shapes (unsigned query): contact, distance 0, and a
+          // contact point as both nearest points.
+          d = 0.0;
+          w.collision_result.clear();
+          const fcl::CollisionRequestd contact_request(1, true);
+          fcl::collide(a.geometry.get(), w.pose[p.i], b.geometry.get(), w.pose[p.j], contact_request,
+                       w.collision_result);
+          if (w.collision_result.numContacts() > 0) {
+            pa = pb = w.collision_result.getContact(0).pos;
+          } else {
+            pa = w.pose[p.i].translation();
+            pb = w.pose[p.j].translation();
+          }
         }
       }
       if (d < best) {
         best = d;
         out.distance = d;
         out.exact = true;
-        out.a = g.bodies[p.i].ref;
-        out.b = g.bodies[p.j].ref;
+        out.a = a.ref;
+        out.b = b.ref;
         out.point_a = pa;
         out.point_b = pb;
       }
