@@ -6,5 +6,6 @@
 namespace multiarm::cli {
 
 int runKinematicsCommand(int argc, char** argv);  // multiarm kinematics ...
+int runCheckCommand(int argc, char** argv);       // multiarm check ...
 
 }  // namespace multiarm::cli

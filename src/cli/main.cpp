@@ -18,6 +18,8 @@ struct Command {
 const Command kCommands[] = {
     {"kinematics", "forward kinematics, SOA operators and Jacobian of a URDF chain",
      multiarm::cli::runKinematicsCommand},
+    {"check", "validity of a scene's problems, or re-check of a trajectory file (limits, continuity, certified collisions)",
+     multiarm::cli::runCheckCommand},
 };
 
 void printUsage(std::ostream& out) {
