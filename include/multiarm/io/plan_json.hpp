@@ -1,0 +1,33 @@
+#pragma once
+/// @file
+/// A PlanResult as the trajectory JSON of DESIGN.md (MoveIt's JointTrajectory shape, `t` in
+/// seconds from the start) and as CSV (one row per sample: `t`, then `robot/joint` columns).
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "multiarm/planning/plan_result.hpp"
+
+namespace multiarm::io {
+
+/// Sample times shared by every robot: 0, dt, 2dt, ... and the makespan (the longest
+/// trajectory's end), so all robots' points line up. Empty when there are no trajectories.
+/// @throws multiarm::Error when dt is not positive and finite.
+std::vector<double> planSampleTimes(const planning::PlanResult& result, double dt);
+
+/// `{"scene","problem","strategy","profile","status","reason","collision_type",
+///   "robots":[{"name","joint_names","points":[{"t","positions","velocities","accelerations"}]}],
+///   "report":{...}}`; robots' points are sampled every @p dt seconds [s].
+/// @param joint_names per robot (scene order), the names written in "joint_names".
+nlohmann::json planToJson(const planning::PlanResult& result, const std::vector<std::vector<std::string>>& joint_names,
+                          double dt);
+
+/// The report part alone (planning_time_s, makespan_s, min_clearance_m, collision_checks, ...).
+nlohmann::json reportToJson(const planning::PlanReport& report);
+
+/// CSV text: header `t,<robot>/<joint>,...` then one row per sample time.
+std::string planToCsv(const planning::PlanResult& result, const std::vector<std::vector<std::string>>& joint_names,
+                      double dt);
+
+}  // namespace multiarm::io

@@ -1,0 +1,5 @@
+multiarm_add_module(io
+  SOURCES
+    atomic_file.cpp
+    plan_json.cpp
+  DEPENDS multiarm_planning nlohmann_json::nlohmann_json)

@@ -1,0 +1,120 @@
+#include "multiarm/io/plan_json.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "multiarm/core/error.hpp"
+
+namespace multiarm::io {
+namespace {
+
+std::vector<double> toStd(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+// JSON has no infinity: a clearance with nothing to measure is written as null.
+nlohmann::json finiteOrNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+
+void checkNames(const planning::PlanResult& result, const std::vector<std::vector<std::string>>& joint_names) {
+  if (joint_names.size() != result.trajectories.size()) {
+    throw Error("plan output: " + std::to_string(joint_names.size()) + " joint-name lists for " +
+                std::to_string(result.trajectories.size()) + " trajectories");
+  }
+  for (size_t r = 0; r < joint_names.size(); ++r) {
+    if (static_cast<int>(joint_names[r].size()) != result.trajectories[r].dof()) {
+      throw Error("plan output: robot " + std::to_string(r) + " has " + std::to_string(joint_names[r].size()) +
+                  " joint names for " + std::to_string(result.trajectories[r].dof()) + " joints");
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<double> planSampleTimes(const planning::PlanResult& result, double dt) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw Error("dt: must be positive and finite, got " + formatValue(dt));
+  std::vector<double> times;
+  if (result.trajectories.empty()) return times;
+  double end = 0.0;
+  for (const auto& traj : result.trajectories) end = std::max(end, traj.endTime());
+  const long steps = static_cast<long>(std::floor(end / dt + 1e-9));
+  times.reserve(static_cast<size_t>(steps) + 2);
+  for (long k = 0; k <= steps; ++k) times.push_back(static_cast<double>(k) * dt);
+  // The final rest state is always a sample, even when the makespan is not a multiple of dt.
+  if (end - times.back() > 1e-9) times.push_back(end);
+  return times;
+}
+
+nlohmann::json reportToJson(const planning::PlanReport& report) {
+  nlohmann::json phases = nlohmann::json::object();
+  for (const auto& p : report.phases) phases[p.phase] = p.seconds;
+  return {
+      {"strategy", report.strategy},
+      {"method", report.method},
+      {"planning_time_s", report.planning_time_s},
+      {"phases_s", phases},
+      {"collision_checks", report.collision_checks},
+      {"makespan_s", report.makespan_s},
+      {"min_clearance_m", finiteOrNull(report.min_clearance_m)},
+      {"certified", report.certified},
+      {"start_delays_s", report.start_delays_s},
+      {"joint_path_length", report.joint_path_length},
+      {"tip_path_length_m", report.tip_path_length_m},
+      {"peak_velocity_fraction", report.peak_velocity_fraction},
+      {"peak_acceleration_fraction", report.peak_acceleration_fraction},
+      {"integrated_squared_jerk", report.integrated_squared_jerk},
+  };
+}
+
+nlohmann::json planToJson(const planning::PlanResult& result, const std::vector<std::vector<std::string>>& joint_names,
+                          double dt) {
+  checkNames(result, joint_names);
+  const std::vector<double> times = planSampleTimes(result, dt);
+  nlohmann::json robots = nlohmann::json::array();
+  for (size_t r = 0; r < result.trajectories.size(); ++r) {
+    nlohmann::json points = nlohmann::json::array();
+    trajectory::JointState state;
+    for (double t : times) {
+      result.trajectories[r].evaluate(t, state);
+      points.push_back({{"t", t},
+                        {"positions", toStd(state.positions)},
+                        {"velocities", toStd(state.velocities)},
+                        {"accelerations", toStd(state.accelerations)}});
+    }
+    const std::string name = r < result.robot_names.size() ? result.robot_names[r] : "robot" + std::to_string(r);
+    robots.push_back({{"name", name}, {"joint_names", joint_names[r]}, {"points", std::move(points)}});
+  }
+  return {{"scene", result.scene},
+          {"problem", result.problem},
+          {"strategy", result.report.strategy},
+          {"profile", result.profile},
+          {"status", planning::toString(result.status)},
+          {"reason", result.reason},
+          {"collision_type", collision::toString(result.collision_type)},
+          {"robots", std::move(robots)},
+          {"report", reportToJson(result.report)}};
+}
+
+std::string planToCsv(const planning::PlanResult& result, const std::vector<std::vector<std::string>>& joint_names,
+                      double dt) {
+  checkNames(result, joint_names);
+  std::ostringstream out;
+  out.precision(12);
+  out << "t";
+  for (size_t r = 0; r < joint_names.size(); ++r) {
+    const std::string name = r < result.robot_names.size() ? result.robot_names[r] : "robot" + std::to_string(r);
+    for (const auto& j : joint_names[r]) out << "," << name << "/" << j;
+  }
+  out << "\n";
+  trajectory::JointState state;
+  for (double t : planSampleTimes(result, dt)) {
+    out << t;
+    for (const auto& traj : result.trajectories) {
+      traj.evaluate(t, state);
+      for (Eigen::Index j = 0; j < state.positions.size(); ++j) out << "," << state.positions[j];
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace multiarm::io

@@ -1,0 +1,112 @@
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "multiarm/core/error.hpp"
+#include "multiarm/io/atomic_file.hpp"
+#include "multiarm/io/plan_json.hpp"
+#include "support/test_support.hpp"
+
+namespace {
+
+using multiarm::planning::PlanResult;
+using multiarm::trajectory::JointTrajectory;
+using multiarm::trajectory::PiecewisePolynomial;
+
+// q(t) = a + b t on [0, T]: two joints per robot, easy to evaluate by hand.
+JointTrajectory linear(double a, double b, double T) {
+  std::vector<PiecewisePolynomial> joints;
+  for (int j = 0; j < 2; ++j) {
+    Eigen::VectorXd c(2);
+    c << a + j, b;
+    joints.emplace_back(std::vector<double>{0.0, T}, std::vector<Eigen::VectorXd>{c});
+  }
+  return JointTrajectory(std::move(joints));
+}
+
+PlanResult twoRobotPlan() {
+  PlanResult r;
+  r.status = multiarm::planning::PlanStatus::Solved;
+  r.scene = "unit";
+  r.problem = "p";
+  r.profile = "spline";
+  r.robot_names = {"left", "right"};
+  r.trajectories = {linear(0.0, 1.0, 1.0), linear(5.0, -1.0, 0.25)};
+  r.report.strategy = "time-adjust";
+  r.report.makespan_s = 1.0;
+  r.report.min_clearance_m = std::numeric_limits<double>::infinity();
+  return r;
+}
+
+const std::vector<std::vector<std::string>> kNames = {{"a", "b"}, {"c", "d"}};
+
+TEST(PlanJson, SampleTimesCoverTheMakespanIncludingAnOffGridEnd) {
+  PlanResult r = twoRobotPlan();
+  const auto t = multiarm::io::planSampleTimes(r, 0.3);
+  ASSERT_EQ(t.size(), 5u);  // 0, 0.3, 0.6, 0.9, 1.0
+  EXPECT_DOUBLE_EQ(t.front(), 0.0);
+  EXPECT_DOUBLE_EQ(t.back(), 1.0);
+  EXPECT_THROW(multiarm::io::planSampleTimes(r, 0.0), multiarm::Error);
+  EXPECT_THROW(multiarm::io::planSampleTimes(r, std::nan("")), multiarm::Error);
+}
+
+TEST(PlanJson, FollowsTheDesignFormatAndHoldsRobotsAtRestAfterTheirEnd) {
+  const auto j = multiarm::io::planToJson(twoRobotPlan(), kNames, 0.5);
+  for (const char* key : {"scene", "problem", "strategy", "profile", "status", "robots", "report"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["status"], "solved");
+  ASSERT_EQ(j["robots"].size(), 2u);
+  EXPECT_EQ(j["robots"][1]["name"], "right");
+  EXPECT_EQ(j["robots"][1]["joint_names"][0], "c");
+  const auto& pts = j["robots"][0]["points"];
+  ASSERT_EQ(pts.size(), 3u);
+  EXPECT_DOUBLE_EQ(pts[1]["t"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(pts[1]["positions"][0].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(pts[1]["positions"][1].get<double>(), 1.5);
+  EXPECT_DOUBLE_EQ(pts[1]["velocities"][0].get<double>(), 1.0);
+  // The second robot ended at 0.25 s: clamped at its end position (5 - 0.25) afterwards.
+  EXPECT_DOUBLE_EQ(j["robots"][1]["points"][2]["positions"][0].get<double>(), 4.75);
+  EXPECT_TRUE(j["report"]["min_clearance_m"].is_null());  // +inf has no JSON spelling
+  EXPECT_DOUBLE_EQ(j["report"]["makespan_s"].get<double>(), 1.0);
+}
+
+TEST(PlanJson, CsvHasRobotSlashJointColumnsAndOneRowPerSample) {
+  const std::string csv = multiarm::io::planToCsv(twoRobotPlan(), kNames, 0.5);
+  std::istringstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "t,left/a,left/b,right/c,right/d");
+  EXPECT_EQ(multiarm::test::lineCount(csv), 4);
+}
+
+TEST(PlanJson, WrongJointNameCountsAreRejected) {
+  EXPECT_THROW(multiarm::io::planToJson(twoRobotPlan(), {{"a", "b"}}, 0.1), multiarm::Error);
+  EXPECT_THROW(multiarm::io::planToCsv(twoRobotPlan(), {{"a"}, {"c", "d"}}, 0.1), multiarm::Error);
+}
+
+TEST(AtomicFile, WritesWholeFileAndLeavesNoTemporary) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "multiarm_atomic";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "out.json").string();
+  multiarm::io::writeFileAtomically(path, "first");
+  multiarm::io::writeFileAtomically(path, "second");
+  EXPECT_EQ(multiarm::io::readFile(path), "second");
+  int entries = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) entries += e.is_regular_file();
+  EXPECT_EQ(entries, 1);
+}
+
+TEST(AtomicFile, UnwritablePathIsAnErrorNamingIt) {
+  try {
+    multiarm::io::writeFileAtomically("/nonexistent-dir/plan.json", "x");
+    FAIL() << "no throw";
+  } catch (const multiarm::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent-dir/plan.json"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(multiarm::io::readFile("/nonexistent-dir/plan.json"), multiarm::Error);
+}
+
+}  // namespace
