@@ -61,7 +61,8 @@ obstacles:
     pose: {xyz: [5.0, 6.1, 0.6]}
 
 # Adjacent links of each gantry (carriage-mast, mast-wrist, wrist-antenna) are allowed by
-# default; mast-antenna is checked (the antenna hits the mast at large wrist pitch).
+# default; mast-antenna is checked (with roll near +-90 deg the laid-down antenna can reach
+# the mast's corner).
 allowed_collisions: []
 
 # Lift-off/set-down problems: the antennas start and end 0.15 m above the sand, rise

@@ -8,7 +8,9 @@
   is the tip point t. Units: SI (m, rad, m/s, rad/s). Strokes are symmetric about the
   thesis's initial configuration; roll and pitch stop short of the wrist singularity
   at pitch = ±π/2. Acceleration limits are not URDF: a scene file gives them.
-  Kinematics only: no geometry.
+  Collision geometry (thesis sec. 4.3.2: only the third links and the tool are measured):
+  a 0.1 m square bar along link 3 from O3 to the wrist centre, and a 0.08 m square bar
+  along the tool from the wrist centre to the tip point.
 -->
 <robot name="thesis_robot1">
   <link name="base_link"/>
@@ -35,7 +37,12 @@
     <axis xyz="1 0 0"/>
     <limit lower="-2.0" upper="2.0" velocity="0.5" effort="1000"/>
   </joint>
-  <link name="link3"/>
+  <link name="link3">
+    <collision>
+      <origin xyz="0 0 -0.25" rpy="0 0 0"/>
+      <geometry><box size="0.1 0.1 0.5"/></geometry>
+    </collision>
+  </link>
   <joint name="wrist_roll" type="revolute">
     <parent link="link3"/>
     <child link="wrist_roll_link"/>
@@ -59,7 +66,12 @@
     <axis xyz="0 0 1"/>
     <limit lower="-3.1416" upper="3.1416" velocity="1.0" effort="50"/>
   </joint>
-  <link name="wrist"/>
+  <link name="wrist">
+    <collision>
+      <origin xyz="0 0 0.25" rpy="0 0 0"/>
+      <geometry><box size="0.08 0.08 0.5"/></geometry>
+    </collision>
+  </link>
   <joint name="tool_mount" type="fixed">
     <parent link="wrist"/>
     <child link="tool"/>

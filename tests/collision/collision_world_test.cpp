@@ -1,0 +1,255 @@
+// CollisionWorld against distances computed by hand and obvious configurations.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "multiarm/collision/collision_world.hpp"
+#include "multiarm/core/error.hpp"
+#include "support/test_support.hpp"
+
+namespace multiarm::collision {
+namespace {
+
+using scene::Scene;
+using test::matrixNear;
+using test::sourcePath;
+
+/// One gantry at the origin and a 0.2 m cube; gantry tool = (x, y, 1.65 - z) at wrist zero,
+/// antenna box centre (x, y, 1.825 - z), half extents (0.15, 0.15, 0.175).
+Scene oneGantryAndCube(const Eigen::Vector3d& cube_centre) {
+  const std::string yaml = "units: SI\nrobots:\n  - name: g\n    urdf: robots/gantry.urdf\n"
+                           "    acceleration_limits: 1\nobstacles:\n  - name: cube\n    type: box\n"
+                           "    size: [0.2, 0.2, 0.2]\n    pose: {xyz: [" +
+                           std::to_string(cube_centre.x()) + ", " + std::to_string(cube_centre.y()) + ", " +
+                           std::to_string(cube_centre.z()) + "]}\n";
+  return Scene::fromString(yaml, "cube.yaml", sourcePath("environments"));
+}
+
+Eigen::VectorXd gantryQ(double x, double y, double z, double roll = 0, double pitch = 0, double yaw = 0) {
+  Eigen::VectorXd q(6);
+  q << x, y, z, roll, pitch, yaw;
+  return q;
+}
+
+TEST(CollisionWorld, BoxDistanceByHandAxisAligned) {
+  // Cube 1 m beside the antenna centre along x: distance 1 - 0.15 - 0.1 = 0.75 (the wrist is
+  // farther: sqrt(0.8^2 + 0.075^2)).
+  const double x = 2.0, y = 1.0, z = 0.4;
+  const Scene s = oneGantryAndCube(Eigen::Vector3d(x + 1.0, y, 1.825 - z));
+  CollisionWorld w(s);
+  const DistanceResult d = w.distance(gantryQ(x, y, z));
+  EXPECT_NEAR(d.obstacle.distance, 0.75, 1e-6);
+  EXPECT_TRUE(d.obstacle.exact);
+  EXPECT_EQ(w.bodyName(d.obstacle.a), "g/antenna");
+  EXPECT_EQ(w.bodyName(d.obstacle.b), "cube");
+  EXPECT_NEAR(d.obstacle.point_a.x(), x + 0.15, 1e-6);
+  EXPECT_NEAR(d.obstacle.point_b.x(), x + 0.9, 1e-6);
+  EXPECT_NEAR((d.obstacle.point_a - d.obstacle.point_b).norm(), 0.75, 1e-6);
+  EXPECT_TRUE(std::isinf(d.robot_robot.distance));  // one robot
+  // Self: mast bottom (wrist centre + 0.1) over antenna top (wrist centre - 0.1).
+  EXPECT_NEAR(d.self.distance, 0.2, 1e-6);
+  EXPECT_EQ(w.bodyName(d.self.a), "g/mast");
+  EXPECT_EQ(w.bodyName(d.self.b), "g/antenna");
+  EXPECT_TRUE(w.collide(gantryQ(x, y, z)).valid());
+}
+
+TEST(CollisionWorld, BoxDistanceByHandRotatedAntenna) {
+  // Yaw 45°: the antenna's corner points at the cube: distance 1 - 0.15 sqrt(2) - 0.1.
+  const double x = 2.0, y = 1.0, z = 0.4;
+  const Scene s = oneGantryAndCube(Eigen::Vector3d(x + 1.0, y, 1.825 - z));
+  CollisionWorld w(s);
+  const DistanceResult d = w.distance(gantryQ(x, y, z, 0, 0, M_PI / 4));
+  EXPECT_NEAR(d.obstacle.distance, 1.0 - 0.15 * std::sqrt(2.0) - 0.1, 1e-5);
+  EXPECT_EQ(w.bodyName(d.obstacle.a), "g/antenna");
+  EXPECT_NEAR(d.obstacle.point_a.x(), x + 0.15 * std::sqrt(2.0), 1e-5);
+  EXPECT_NEAR(d.obstacle.point_a.y(), y, 1e-5);
+}
+
+TEST(CollisionWorld, CubeTouchingAntennaCollides) {
+  const double x = 2.0, y = 1.0, z = 0.4;
+  const Scene s = oneGantryAndCube(Eigen::Vector3d(x + 0.2, y, 1.825 - z));  // overlaps by 0.05
+  CollisionWorld w(s);
+  const CollisionResult c = w.collide(gantryQ(x, y, z));
+  EXPECT_TRUE(c.in_collision);
+  EXPECT_FALSE(c.safety_violation);  // obstacles are not subject to the robot safety distance
+  EXPECT_EQ(w.bodyName(c.first_a), "g/antenna");
+  EXPECT_EQ(w.bodyName(c.first_b), "cube");
+  EXPECT_DOUBLE_EQ(w.distance(gantryQ(x, y, z)).obstacle.distance, 0.0);
+  // Moving the gantry 1 m away frees it.
+  EXPECT_TRUE(w.collide(gantryQ(x - 1.0, y, z)).valid());
+  // Asking without obstacles ignores it.
+  CollisionRequest no_obstacles;
+  no_obstacles.obstacles = false;
+  EXPECT_TRUE(w.collide(gantryQ(x, y, z), no_obstacles).valid());
+}
+
+TEST(CollisionWorld, SelfCollisionMastAntenna) {
+  // Roll 90° lays the antenna horizontal, its near face 0.1 m from the wrist axis and spanning
+  // heights -0.15..0.15 about the wrist centre; pitch -45° then turns it towards the mast's
+  // corner, which lies 0.075 sqrt(2) = 0.106 m out at heights from 0.1 up: a 6 mm overlap.
+  const Scene s = oneGantryAndCube(Eigen::Vector3d(8, 4, 0.2));
+  CollisionWorld w(s);
+  const Eigen::VectorXd bent = gantryQ(2, 1, 0.4, M_PI / 2, -M_PI / 4, 0);
+  const CollisionResult c = w.collide(bent);
+  EXPECT_TRUE(c.in_collision);
+  EXPECT_EQ(w.bodyName(c.first_a), "g/mast");
+  EXPECT_EQ(w.bodyName(c.first_b), "g/antenna");
+  EXPECT_DOUBLE_EQ(w.distance(bent).self.distance, 0.0);
+  // With pitch 0 the near face is square to the mast's side: 0.1 - 0.075 = 0.025 m clearance.
+  const Eigen::VectorXd square = gantryQ(2, 1, 0.4, M_PI / 2, 0, 0);
+  EXPECT_TRUE(w.collide(square).valid());
+  EXPECT_NEAR(w.distance(square).self.distance, 0.025, 1e-6);
+  CollisionRequest no_self;
+  no_self.self_collision = false;
+  EXPECT_TRUE(w.collide(bent, no_self).valid());
+}
+
+TEST(CollisionWorld, AdjacentLinksCheckedWhenAsked) {
+  // With allow_adjacent_links: false the mast, which slides through its carriage, always collides.
+  const std::string yaml = "units: SI\nrobots:\n  - name: g\n    urdf: robots/gantry.urdf\n"
+                           "    acceleration_limits: 1\n    allow_adjacent_links: false\n";
+  const Scene s = Scene::fromString(yaml, "adjacent.yaml", sourcePath("environments"));
+  EXPECT_TRUE(s.allowedPairs().empty());
+  CollisionWorld w(s);
+  const CollisionResult c = w.collide(gantryQ(2, 1, 0.4));
+  EXPECT_TRUE(c.in_collision);
+  EXPECT_EQ(w.bodyName(c.first_a), "g/carriage");
+  EXPECT_EQ(w.bodyName(c.first_b), "g/mast");
+}
+
+class SandPoolWorld : public ::testing::Test {
+ protected:
+  SandPoolWorld() : scene_(Scene::fromFile(sourcePath("environments/sand_pool.yaml"))), world_(scene_) {}
+  /// Composite vector from transmitter tool (X, Y) and receiver tool (X, Y), world metres,
+  /// with masts at the given strokes and wrists at zero.
+  Eigen::VectorXd q(double tx, double ty, double tz, double rx, double ry, double rz) const {
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(12);
+    v.head(3) << tx - 0.5, ty - 0.5, tz;
+    v.segment(6, 3) << ry - 0.5, 9.5 - rx, rz;
+    return v;
+  }
+  Scene scene_;
+  CollisionWorld world_;
+};
+
+TEST_F(SandPoolWorld, TipsWhereTheSceneSaysTheyAre) {
+  world_.setConfiguration(q(5, 3, 1.0, 7, 1, 0.5));
+  EXPECT_TRUE(matrixNear(world_.tipPose(0).translation(), Eigen::Vector3d(5, 3, 0.65), 1e-12));
+  EXPECT_TRUE(matrixNear(world_.tipPose(1).translation(), Eigen::Vector3d(7, 1, 0.65), 1e-12));
+  EXPECT_TRUE(matrixNear(world_.linkPose(1, 0).translation(), Eigen::Vector3d(7, 1, 2.5), 1e-12));  // carriage
+}
+
+TEST_F(SandPoolWorld, RobotDistanceByHand) {
+  // Tools 2 m apart along x at cruise height: the carriages are the nearest pair:
+  // 1.5 m horizontally (2 - 0.25 - 0.25), 0.2 m vertically (2.85 - 2.65).
+  const DistanceResult d = world_.distance(q(5, 3, 0.5, 7, 3, 0.0));
+  EXPECT_NEAR(d.robot_robot.distance, std::sqrt(1.5 * 1.5 + 0.2 * 0.2), 1e-9);
+  EXPECT_EQ(world_.bodyName(d.robot_robot.a), "transmitter/carriage");
+  EXPECT_EQ(world_.bodyName(d.robot_robot.b), "receiver/carriage");
+  EXPECT_NEAR(d.robot_robot.point_a.z(), 2.85, 1e-9);
+  EXPECT_NEAR(d.robot_robot.point_b.z(), 2.65, 1e-9);
+  // Antennas 0.5 m above the sand surface (tool at 1.15 - 0.0 and 1.65 - 0.5).
+  EXPECT_NEAR(d.obstacle.distance, 0.65, 1e-9);
+  EXPECT_NEAR(d.minimum(), std::min({d.robot_robot.distance, d.self.distance, d.obstacle.distance}), 0.0);
+}
+
+TEST_F(SandPoolWorld, ObviousCollisions) {
+  // Both tools at the same spot: the robots collide.
+  CollisionResult c = world_.collide(q(7, 3, 0.5, 7, 3, 0.0));
+  EXPECT_TRUE(c.in_collision);
+  EXPECT_TRUE(c.safety_violation);
+  EXPECT_NE(c.first_a.robot, c.first_b.robot);
+  // Receiver's mast fully down: its antenna (bottom at 0.15) is in the sand.
+  c = world_.collide(q(2, 2, 0.0, 7, 3, 1.0));
+  EXPECT_TRUE(c.in_collision);
+  EXPECT_EQ(world_.bodyName(c.first_a), "receiver/antenna");
+  EXPECT_EQ(world_.bodyName(c.first_b), "sand");
+  // Far apart, above the sand: free, with clearance.
+  c = world_.collide(q(2, 2, 1.0, 8, 5, 0.5));
+  EXPECT_TRUE(c.valid());
+  EXPECT_FALSE(c.in_collision);
+  const DistanceResult d = world_.distance(q(2, 2, 1.0, 8, 5, 0.5));
+  EXPECT_NEAR(d.obstacle.distance, 0.15, 1e-9);
+  EXPECT_GT(d.robot_robot.distance, 5.0);
+}
+
+TEST_F(SandPoolWorld, SafetyDistanceViolation) {
+  // Antennas side by side along x with a 0.05 m gap (centres 0.35 apart), different heights
+  // so that nothing else is closer: gap < safety distance 0.1 but no contact.
+  // Transmitter tool at z = 1.65 - 0.5 = 1.15, receiver tool at 1.15 - 0.0 = 1.15.
+  const Eigen::VectorXd v = q(5.0, 3.0, 0.5, 5.35, 3.0, 0.0);
+  const DistanceResult d = world_.distance(v);
+  EXPECT_GT(d.robot_robot.distance, 0.0);
+  EXPECT_LT(d.robot_robot.distance, scene_.safetyDistance());
+  const CollisionResult strict = world_.collide(v);
+  EXPECT_FALSE(strict.in_collision);
+  EXPECT_TRUE(strict.safety_violation);
+  EXPECT_FALSE(strict.valid());
+  CollisionRequest contact_only;
+  contact_only.enforce_safety_distance = false;
+  EXPECT_TRUE(world_.collide(v, contact_only).valid());
+}
+
+TEST_F(SandPoolWorld, DistanceAgreesWithCollideOnRandomStates) {
+  std::mt19937 rng(7);
+  const Eigen::VectorXd lo = scene_.compositeLower(), hi = scene_.compositeUpper();
+  CollisionRequest contact_only;
+  contact_only.enforce_safety_distance = false;
+  int colliding = 0;
+  for (int k = 0; k < 400; ++k) {
+    Eigen::VectorXd v(12);
+    for (int i = 0; i < 12; ++i) v[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+    const CollisionResult c = world_.collide(v, contact_only);
+    const DistanceResult d = world_.distance(v);
+    colliding += c.in_collision;
+    EXPECT_EQ(c.in_collision, d.minimum() <= 1e-9) << "state " << k << " min distance " << d.minimum();
+    // Nearest points lie the reported distance apart.
+    if (d.robot_robot.distance > 0 && std::isfinite(d.robot_robot.distance)) {
+      EXPECT_NEAR((d.robot_robot.point_a - d.robot_robot.point_b).norm(), d.robot_robot.distance, 1e-6);
+    }
+    // A capped query never reports less than the truth.
+    DistanceRequest capped;
+    capped.cap = 0.3;
+    const DistanceResult dc = world_.distance(v, capped);
+    if (dc.obstacle.exact) {
+      EXPECT_NEAR(dc.obstacle.distance, d.obstacle.distance, 1e-9);
+    } else {
+      EXPECT_GE(dc.obstacle.distance, 0.3);
+      EXPECT_LE(dc.obstacle.distance, d.obstacle.distance + 1e-9);
+    }
+  }
+  EXPECT_GT(colliding, 20);   // the sample covers both outcomes
+  EXPECT_LT(colliding, 380);
+}
+
+TEST_F(SandPoolWorld, CopiesAreIndependent) {
+  CollisionWorld copy = world_;
+  copy.setConfiguration(q(2, 2, 1.0, 8, 5, 0.5));
+  world_.setConfiguration(q(7, 3, 0.5, 7, 3, 0.0));
+  EXPECT_NEAR(copy.tipPose(0).translation().x(), 2.0, 1e-12);
+  EXPECT_NEAR(world_.tipPose(0).translation().x(), 7.0, 1e-12);
+  EXPECT_TRUE(copy.collide(q(2, 2, 1.0, 8, 5, 0.5)).valid());
+}
+
+TEST_F(SandPoolWorld, LinkOriginRadius) {
+  // Mast box 0.15 x 0.15 x 1.6 centred 0.9 above its frame: farthest corner at
+  // sqrt(1.7^2 + 2 * 0.075^2); antenna 0.3 x 0.3 x 0.35 centred on its frame.
+  EXPECT_NEAR(world_.linkOriginRadius(0, 1), std::sqrt(1.7 * 1.7 + 2 * 0.075 * 0.075), 1e-12);
+  EXPECT_NEAR(world_.linkOriginRadius(1, 3), 0.5 * std::sqrt(0.09 + 0.09 + 0.35 * 0.35), 1e-12);
+  EXPECT_THROW(world_.linkOriginRadius(2, 0), Error);
+}
+
+TEST_F(SandPoolWorld, PairCounts) {
+  EXPECT_EQ(world_.robotRobotPairCount(), 16);  // 4 x 4 links
+  EXPECT_EQ(world_.selfPairCount(), 6);         // per arm: carriage-wrist, carriage-antenna, mast-antenna
+  EXPECT_EQ(world_.obstaclePairCount(), 40);    // 8 links x 5 obstacles
+}
+
+TEST_F(SandPoolWorld, WrongSizeThrows) {
+  EXPECT_THROW(world_.collide(Eigen::VectorXd::Zero(6)), Error);
+  EXPECT_THROW(world_.distance(Eigen::VectorXd::Zero(13)), Error);
+}
+
+}  // namespace
+}  // namespace multiarm::collision

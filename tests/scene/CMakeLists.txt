@@ -1,0 +1,5 @@
+multiarm_add_test(scene_tests
+  SOURCES
+    scene_test.cpp
+    bad_scene_test.cpp
+  DEPENDS multiarm_scene)
