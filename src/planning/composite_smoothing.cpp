@@ -33,6 +33,75 @@ std::vector<tr::JointTrajectory> splitByRobot(const scene::Scene& scene, const t
 
 bool isZero(const Eigen::VectorXd& v) { return v.size() == 0 || v.cwiseAbs().maxCoeff() == 0.0; }
 
+/// Largest ratio of a Fritsch–Butland waypoint velocity to either neighbouring slope, below the
+/// bound (about 2) at which a quintic Hermite segment with zero end accelerations stops being monotone.
+constexpr double kMaxSlopeRatio = 1.5;
+/// Position-limit tolerance of the spline check (the certifier's default) [m or rad].
+constexpr double kLimitTolerance = 1e-9;
+
+/// True when some joint of @p all leaves [lower, upper] (exact: segment ends and interior extrema).
+bool leavesLimits(const tr::JointTrajectory& all, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  for (int j = 0; j < all.dof(); ++j) {
+    const tr::PiecewisePolynomial& p = all.joint(j);
+    for (int s = 0; s < p.segmentCount(); ++s) {
+      const Eigen::VectorXd& c = p.coefficients(s);
+      const double T = p.segmentDuration(s);
+      std::vector<double> at = tr::poly::realRootsIn(tr::poly::derivative(c, 1), 0.0, T);
+      at.push_back(0.0);
+      at.push_back(T);
+      for (double x : at) {
+        const double v = tr::poly::evaluate(c, x);
+        if (v < lower[j] - kLimitTolerance || v > upper[j] + kLimitTolerance) return true;
+      }
+    }
+  }
+  return false;
+}
+
+/// Monotone quintic Hermite through pts at the given durations (see the header), one
+/// PiecewisePolynomial per coordinate, starting at t0.
+tr::JointTrajectory monotoneQuintic(const std::vector<Eigen::VectorXd>& pts, const std::vector<double>& durations,
+                                    double t0) {
+  const int K = static_cast<int>(pts.size());
+  const int n = static_cast<int>(pts.front().size());
+  std::vector<double> knots(static_cast<size_t>(K));
+  knots[0] = t0;
+  for (int k = 1; k < K; ++k) knots[static_cast<size_t>(k)] = knots[static_cast<size_t>(k) - 1] + durations[static_cast<size_t>(k) - 1];
+  std::vector<tr::PiecewisePolynomial> joints;
+  joints.reserve(static_cast<size_t>(n));
+  std::vector<double> v(static_cast<size_t>(K));
+  for (int j = 0; j < n; ++j) {
+    v.front() = 0.0;
+    v.back() = 0.0;
+    for (int k = 1; k + 1 < K; ++k) {
+      const double a = (pts[k][j] - pts[k - 1][j]) / durations[static_cast<size_t>(k) - 1];
+      const double b = (pts[k + 1][j] - pts[k][j]) / durations[static_cast<size_t>(k)];
+      double vk = 0.0;
+      if (a * b > 0.0) {
+        vk = 2.0 * a * b / (a + b);
+        const double cap = kMaxSlopeRatio * std::min(std::abs(a), std::abs(b));
+        vk = std::copysign(std::min(std::abs(vk), cap), a);
+      }
+      v[static_cast<size_t>(k)] = vk;
+    }
+    std::vector<Eigen::VectorXd> coefficients;
+    coefficients.reserve(static_cast<size_t>(K - 1));
+    for (int k = 0; k + 1 < K; ++k) {
+      const double T = durations[static_cast<size_t>(k)];
+      const double d = pts[k + 1][j] - pts[k][j];
+      const double v0 = v[static_cast<size_t>(k)] * T;
+      const double v1 = v[static_cast<size_t>(k) + 1] * T;
+      Eigen::VectorXd c(6);
+      // q(u) = p0 + d h_p(u) + v0 T h_v0(u) + v1 T h_v1(u), u = τ/T, zero end accelerations.
+      c << pts[k][j], v0 / T, 0.0, (10.0 * d - 6.0 * v0 - 4.0 * v1) / (T * T * T),
+          (-15.0 * d + 8.0 * v0 + 7.0 * v1) / (T * T * T * T), (6.0 * d - 3.0 * v0 - 3.0 * v1) / (T * T * T * T * T);
+      coefficients.push_back(std::move(c));
+    }
+    joints.emplace_back(knots, std::move(coefficients));
+  }
+  return tr::JointTrajectory(std::move(joints));
+}
+
 }  // namespace
 
 CompositeSmoothingResult smoothCompositePath(const scene::Scene& scene, const CompositeSmoothingRequest& request) {
@@ -74,6 +143,26 @@ CompositeSmoothingResult smoothCompositePath(const scene::Scene& scene, const Co
 
   CompositeSmoothingResult result;
   result.waypoints = pts;
+  const bool moving_ends = !isZero(request.start_velocity) || !isZero(request.end_velocity);
+  tr::TimeScalingRequest limits;
+  limits.max_velocity = vmax;
+  limits.max_acceleration = amax;
+  limits.allow_speed_up = true;
+  auto useMonotone = [&]() {
+    const tr::JointTrajectory raw = monotoneQuintic(pts, chord, request.start_time);
+    const double k = tr::requiredUniformFactor(raw, limits);
+    const tr::JointTrajectory scaled = k > 0.0 ? raw.timeScaled(k) : raw;
+    result.robots = splitByRobot(scene, scaled);
+    result.waypoint_times = scaled.knots();
+    result.profile = request.profile;
+    result.monotone = true;
+    result.ok = true;
+    return result;
+  };
+  if (request.monotone) {
+    if (moving_ends) throw Error("composite smoothing: the monotone quintic needs zero end velocities");
+    return useMonotone();
+  }
   tr::ProfileRequest profile;
   profile.type = tr::ProfileType::CubicSpline;
   if (K == 4 && request.profile != tr::ProfileType::CubicSpline) profile.type = request.profile;
@@ -88,7 +177,6 @@ CompositeSmoothingResult smoothCompositePath(const scene::Scene& scene, const Co
     profile.durations = Eigen::Map<const Eigen::VectorXd>(chord.data(), K - 1);
   }
   profile.start_time = request.start_time;
-  const bool moving_ends = !isZero(request.start_velocity) || !isZero(request.end_velocity);
   if (moving_ends) {
     profile.boundary.resize(static_cast<size_t>(n));
     for (int j = 0; j < n; ++j) {
@@ -97,10 +185,6 @@ CompositeSmoothingResult smoothCompositePath(const scene::Scene& scene, const Co
     }
   }
 
-  tr::TimeScalingRequest limits;
-  limits.max_velocity = vmax;
-  limits.max_acceleration = amax;
-  limits.allow_speed_up = true;
   const tr::TimeScalingResult scaled = (moving_ends || request.per_segment_scaling)
                                            ? tr::scalePerSegment(profile, limits)
                                            : tr::scaleUniformly(tr::solveProfile(profile), limits);
@@ -108,6 +192,9 @@ CompositeSmoothingResult smoothCompositePath(const scene::Scene& scene, const Co
     result.ok = false;
     result.reason = "time scaling: " + scaled.reason;
     return result;
+  }
+  if (!moving_ends && leavesLimits(scaled.trajectory, scene.compositeLower(), scene.compositeUpper())) {
+    return useMonotone();  // the C2 profile rings past a joint limit (see the header)
   }
   result.robots = splitByRobot(scene, scaled.trajectory);
   const std::vector<double>& knots = scaled.trajectory.knots();
@@ -118,6 +205,10 @@ CompositeSmoothingResult smoothCompositePath(const scene::Scene& scene, const Co
   }
   result.ok = true;
   return result;
+}
+
+std::string smoothingProfileName(const CompositeSmoothingResult& result) {
+  return result.monotone ? "monotone-quintic" : tr::profileTypeName(result.profile);
 }
 
 CertifiedSmoothingResult smoothAndCertify(const scene::Scene& scene, CompositeSmoothingRequest request,
@@ -157,6 +248,7 @@ CertifiedSmoothingResult smoothAndCertify(const scene::Scene& scene, CompositeSm
     const Eigen::VectorXd mid = 0.5 * (pts[seg] + pts[seg + 1]);
     pts.insert(pts.begin() + static_cast<std::ptrdiff_t>(seg) + 1, mid);
     request.waypoints = std::move(pts);
+    request.monotone = out.smoothing.monotone;  // once the spline rang past a limit, stay monotone
     ++out.refinements;
   }
 }

@@ -258,7 +258,6 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
       result.status = PlanStatus::Solved;
       result.trajectories = fixed;
       result.report.certified = c.certified;
-      result.report.makespan_s = 0.0;
       return finish();
     }
   }
@@ -279,7 +278,7 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
   const CertifiedSmoothingResult smooth =
       smoothAndCertify(scene, request, certifier, pm.max_smoothing_refinements);
   phase("smoothing_and_certification", tp);
-  result.profile = trajectory::profileTypeName(smooth.smoothing.profile);
+  result.profile = smoothingProfileName(smooth.smoothing);
   if (!smooth.ok) {
     result.status = PlanStatus::Failed;
     result.reason = "smoothing: " + smooth.reason;

@@ -66,6 +66,7 @@ void PathModificationPlanner::setup() { ob::Planner::setup(); }
 void PathModificationPlanner::clear() {
   ob::Planner::clear();
   last_ = PathModificationResult();
+  solution_.reset();
 }
 
 ob::PlannerStatus PathModificationPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
@@ -111,28 +112,28 @@ ob::PlannerStatus PathModificationPlanner::solve(const ob::PlannerTerminationCon
     solution->append(s);
   }
   si_->freeState(s);
+  solution_ = solution;
   pdef_->addSolutionPath(solution, false, 0.0, getName());
   return ob::PlannerStatus::EXACT_SOLUTION;
 }
 
 void PathModificationPlanner::getPlannerData(ob::PlannerData& data) const {
   ob::Planner::getPlannerData(data);
-  if (last_.waypoints.empty()) return;
-  ob::State* s = si_->allocState();
-  std::vector<double> reals;
-  unsigned int previous = 0;
-  for (std::size_t i = 0; i < last_.waypoints.size(); ++i) {
-    const Eigen::VectorXd& q = last_.waypoints[i];
-    reals.assign(q.data(), q.data() + q.size());
-    si_->getStateSpace()->copyFromReals(s, reals);
-    // PlannerData copies the state.
-    const unsigned int index = data.addVertex(ob::PlannerDataVertex(s));
-    if (i == 0) data.markStartState(s);
-    if (i + 1 == last_.waypoints.size()) data.markGoalState(s);
-    if (i > 0) data.addEdge(previous, index);
-    previous = index;
+  if (!solution_) return;
+  // PlannerData keeps the state pointers: they are the solution's, owned by this planner.
+  const std::size_t n = solution_->getStateCount();
+  for (std::size_t i = 0; i < n; ++i) {
+    const ob::State* s = solution_->getState(i);
+    unsigned int index = 0;
+    if (i == 0) {
+      index = data.addStartVertex(ob::PlannerDataVertex(s));
+    } else if (i + 1 == n) {
+      index = data.addGoalVertex(ob::PlannerDataVertex(s));
+    } else {
+      index = data.addVertex(ob::PlannerDataVertex(s));
+    }
+    if (i > 0) data.addEdge(index - 1, index);
   }
-  si_->freeState(s);
 }
 
 }  // namespace multiarm::planning

@@ -7,6 +7,16 @@
 /// the four-knot shape start, lift-off, set-down, goal), time-scaled to every joint's
 /// velocity and acceleration limits (section 1.3 check turned into a guarantee).
 ///
+/// A cubic spline through a path that runs along a joint limit and then leaves it (a gantry
+/// axis resting at its end stop while the planner's detour moves it) rings past the limit; no
+/// refinement cures that, since C2 interpolation cannot turn a corner. Where the requested
+/// profile leaves a joint's position range, smoothing therefore switches to a monotone quintic
+/// Hermite interpolation of the same waypoints at the same shared times: per joint, waypoint
+/// velocities by the Fritsch–Butland rule (zero where the path turns, the harmonic mean of the
+/// neighbouring slopes otherwise, never more than 1.5 times either slope), zero waypoint
+/// accelerations. Each joint is then monotone between consecutive waypoints, so it stays
+/// within their range and thus within its limits; the result is C2.
+///
 /// Smoothing can cut corners into obstacles. smoothAndCertify() certifies the result and,
 /// where it fails, inserts the failing segment's midpoint as a waypoint (the straight
 /// composite segment between two waypoints is what the planner's certified motion
@@ -44,6 +54,9 @@ struct CompositeSmoothingRequest {
   /// Scale each segment on its own (shorter, slower to compute) instead of one uniform factor.
   /// Forced on when an end velocity is non-zero.
   bool per_segment_scaling = false;
+  /// Use the monotone quintic Hermite interpolation directly (see above); end velocities must
+  /// then be zero.
+  bool monotone = false;
 };
 
 /// Outcome of smoothing (no collision check yet).
@@ -51,6 +64,7 @@ struct CompositeSmoothingResult {
   bool ok = false;        ///< false: the limits cannot be met (e.g. an end velocity above a limit)
   std::string reason;     ///< why not, when !ok
   trajectory::ProfileType profile = trajectory::ProfileType::CubicSpline;  ///< the profile used
+  bool monotone = false;  ///< the monotone quintic Hermite was used instead of `profile`
   /// One trajectory per robot (scene order), all with the same knot times.
   std::vector<trajectory::JointTrajectory> robots;
   /// Time of each waypoint [s] (K entries; for five-cubic the two free interior knots are not
@@ -62,7 +76,9 @@ struct CompositeSmoothingResult {
 /// Smooths and time-scales a composite path (no certification).
 /// Initial segment durations are the time the slowest joint needs at its velocity limit
 /// (times 1.5, at least 1 ms), then the whole set is scaled to the limits (uniformly, or per
-/// segment) with the trajectory module's exact peak computation.
+/// segment) with the trajectory module's exact peak computation. When the requested profile
+/// leaves a joint's position limits (and the end velocities are zero), the monotone quintic
+/// Hermite is used instead (`monotone` in the result).
 /// @throws multiarm::Error on fewer than two distinct waypoints or a waypoint of the wrong size.
 CompositeSmoothingResult smoothCompositePath(const scene::Scene& scene, const CompositeSmoothingRequest& request);
 
@@ -88,6 +104,9 @@ struct CertifiedSmoothingResult {
   SmoothingVerdict verdict;           ///< the certifier's verdict on it
   int refinements = 0;                ///< waypoints inserted before the end
 };
+
+/// Name of the profile a smoothing used: profileTypeName(), or "monotone-quintic".
+std::string smoothingProfileName(const CompositeSmoothingResult& result);
 
 /// Smooths, certifies, and on a collision or safety-distance failure inserts the midpoint of
 /// the waypoint segment that contains the first violation time and repeats, at most

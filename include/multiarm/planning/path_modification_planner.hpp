@@ -11,6 +11,7 @@
 /// in, or the start-to-goal fallback); time parameterization is plan()'s business.
 
 #include <ompl/base/Planner.h>
+#include <ompl/geometric/PathGeometric.h>
 
 #include <cstdint>
 #include <optional>
@@ -57,6 +58,8 @@ class PathModificationPlanner : public ompl::base::Planner {
   std::string inner_planner_;
   std::uint32_t seed_ = 0;
   PathModificationResult last_;
+  /// The last solution; getPlannerData() points its vertices at these states.
+  std::shared_ptr<ompl::geometric::PathGeometric> solution_;
 };
 
 }  // namespace multiarm::planning

@@ -1,0 +1,299 @@
+// Path modification (strategy B): solved problems re-checked independently at 1 ms with the
+// collision world, locality of the repair, determinism, the OMPL planner wrapper, the factory.
+#include <gtest/gtest.h>
+
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/util/Console.h>
+
+#include <cmath>
+
+#include "multiarm/collision/collision_world.hpp"
+#include "multiarm/core/error.hpp"
+#include "multiarm/planning/composite_smoothing.hpp"
+#include "multiarm/planning/conflict_window.hpp"
+#include "multiarm/planning/path_modification.hpp"
+#include "multiarm/planning/path_modification_planner.hpp"
+#include "multiarm/planning/planner_factory.hpp"
+#include "multiarm/planning/space_information.hpp"
+#include "multiarm/scene/scene.hpp"
+#include "support/test_support.hpp"
+
+namespace mp = multiarm::planning;
+namespace ms = multiarm::scene;
+namespace mc = multiarm::collision;
+namespace mt = multiarm::trajectory;
+
+namespace {
+
+/// OMPL's informational messages would drown the test output.
+const bool kQuietOmpl = [] {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  return true;
+}();
+
+const ms::Scene& sandPool() {
+  static const ms::Scene scene = ms::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
+  return scene;
+}
+
+/// What an independent dense check at 1 ms finds.
+struct DenseCheck {
+  bool collision = false;
+  bool safety = false;
+  bool limits = false;
+  bool continuity = false;
+  double first_violation = -1.0;  ///< [s], -1 when none
+  std::string what;
+};
+
+/// Independent of the certifier: poses the world every dt and asks collide() with the scene's
+/// safety distance; checks positions / velocities / accelerations against the robots' limits and
+/// that positions and velocities change no faster than the velocity / acceleration limits allow
+/// from one step to the next (continuity).
+DenseCheck denseCheck(const ms::Scene& scene, const std::vector<mt::JointTrajectory>& trajectories, double dt = 1e-3) {
+  DenseCheck out;
+  mc::CollisionWorld world(scene);
+  double end = 0.0;
+  for (const auto& t : trajectories) end = std::max(end, t.endTime());
+  const int steps = static_cast<int>(std::ceil(end / dt));
+  const double tol = 1e-6;
+  std::vector<mt::JointState> previous(trajectories.size());
+  auto flag = [&](bool& which, double t, const std::string& what) {
+    if (!which) which = true;
+    if (out.first_violation < 0.0) {
+      out.first_violation = t;
+      out.what = what;
+    }
+  };
+  for (int k = 0; k <= steps; ++k) {
+    const double t = std::min(end, k * dt);
+    Eigen::VectorXd q(scene.totalDof());
+    for (size_t r = 0; r < trajectories.size(); ++r) {
+      const ms::Robot& robot = scene.robots()[r];
+      const mt::JointState s = trajectories[r].evaluate(t);
+      q.segment(robot.offset, robot.dof()) = s.positions;
+      for (int j = 0; j < robot.dof(); ++j) {
+        if (s.positions[j] < robot.lower[j] - 1e-9 || s.positions[j] > robot.upper[j] + 1e-9) {
+          flag(out.limits, t, "position limit " + robot.name);
+        }
+        if (std::abs(s.velocities[j]) > robot.velocity[j] * (1 + tol)) flag(out.limits, t, "velocity limit " + robot.name);
+        if (std::abs(s.accelerations[j]) > robot.acceleration[j] * (1 + tol)) {
+          flag(out.limits, t, "acceleration limit " + robot.name);
+        }
+        if (k > 0) {
+          const double h = t - previous[r].t;
+          if (std::abs(s.positions[j] - previous[r].positions[j]) > robot.velocity[j] * h * (1 + tol) + 1e-12) {
+            flag(out.continuity, t, "position jump " + robot.name);
+          }
+          if (std::abs(s.velocities[j] - previous[r].velocities[j]) > robot.acceleration[j] * h * (1 + tol) + 1e-12) {
+            flag(out.continuity, t, "velocity jump " + robot.name);
+          }
+        }
+      }
+      previous[r] = s;
+    }
+    const mc::CollisionResult c = world.collide(q);
+    if (c.in_collision) flag(out.collision, t, "collision " + world.bodyName(c.first_a) + " / " + world.bodyName(c.first_b));
+    if (c.safety_violation) flag(out.safety, t, "safety distance " + world.bodyName(c.first_a) + " / " + world.bodyName(c.first_b));
+  }
+  return out;
+}
+
+mp::PlanOptions pathModifyOptions(std::uint32_t seed = 7) {
+  mp::PlanOptions o;
+  o.strategy = mp::Strategy::PathModification;
+  o.seed = seed;
+  o.time_limit_s = 10.0;
+  return o;
+}
+
+void expectSolvedAndClean(const std::string& problem) {
+  const ms::Scene& scene = sandPool();
+  const mp::PlanResult result = mp::planPathModification(scene, scene.problem(problem), pathModifyOptions());
+  ASSERT_TRUE(result.solved()) << problem << ": " << result.reason;
+  EXPECT_TRUE(result.report.certified);
+  ASSERT_EQ(result.trajectories.size(), 2u);
+  const DenseCheck check = denseCheck(scene, result.trajectories);
+  EXPECT_FALSE(check.collision) << check.what << " at " << check.first_violation;
+  EXPECT_FALSE(check.safety) << check.what << " at " << check.first_violation;
+  EXPECT_FALSE(check.limits) << check.what << " at " << check.first_violation;
+  EXPECT_FALSE(check.continuity) << check.what << " at " << check.first_violation;
+  // The motion goes from the problem's start to its goal.
+  const ms::Problem& p = scene.problem(problem);
+  EXPECT_TRUE(multiarm::test::matrixNear(result.positionsAt(0.0), p.start, 1e-9));
+  EXPECT_TRUE(multiarm::test::matrixNear(result.positionsAt(1e9), p.goal, 1e-9));
+}
+
+}  // namespace
+
+TEST(PathModification, SolvesHeadOn) { expectSolvedAndClean("head_on"); }
+TEST(PathModification, SolvesSanDiego) { expectSolvedAndClean("san_diego"); }
+TEST(PathModification, SolvesCrossing) { expectSolvedAndClean("crossing"); }
+
+TEST(PathModification, FixedPathsOfHeadOnConflict) {
+  // The unmodified synchronous execution really breaks the safety distance (else the test
+  // above proves nothing about modification).
+  const ms::Scene& scene = sandPool();
+  const auto fixed = mp::profiledTrajectories(scene, scene.problem("head_on"), mt::ProfileType::FourThreeFour);
+  const DenseCheck check = denseCheck(scene, fixed, 5e-3);
+  EXPECT_TRUE(check.collision || check.safety);
+}
+
+TEST(PathModification, LocalRepairTouchesOnlyTheConflictWindow) {
+  const ms::Scene& scene = sandPool();
+  for (const std::string name : {"head_on", "crossing", "san_diego"}) {
+    const auto fixed = mp::profiledTrajectories(scene, scene.problem(name), mt::ProfileType::FourThreeFour);
+    const mp::SynchronousPath original = mp::sampleSynchronous(scene, fixed, 33);
+    const auto si = mp::makeSpaceInformation(scene);
+    const mp::OmplSeedScope seed(3);
+    const mp::PathModificationResult r =
+        mp::modifyPath(si, original, "RRTConnect", ompl::base::timedPlannerTerminationCondition(10.0));
+    ASSERT_TRUE(r.solved) << name << ": " << r.reason;
+    ASSERT_FALSE(r.windows.empty()) << name;
+    ASSERT_FALSE(r.fallback) << name;
+    ASSERT_FALSE(r.repairs.empty()) << name;
+    // Walk the result: outside the repairs it is the original sample sequence, exactly.
+    int w = 0;  // waypoint index
+    int k = 0;  // original sample index
+    for (const mp::PathRepair& repair : r.repairs) {
+      for (; k <= repair.entry; ++k, ++w) {
+        ASSERT_LT(w, static_cast<int>(r.waypoints.size()));
+        EXPECT_EQ(r.waypoints[static_cast<size_t>(w)], original.states[static_cast<size_t>(k)]) << name << " sample " << k;
+      }
+      EXPECT_EQ(w - 1, repair.first_waypoint);
+      w = repair.last_waypoint;
+      k = repair.exit;
+      // Each repair covers at least one conflict window.
+      bool covers = false;
+      for (const auto& win : r.windows) covers |= (repair.entry <= win.entry && win.exit <= repair.exit);
+      EXPECT_TRUE(covers) << name;
+    }
+    for (; k < static_cast<int>(original.states.size()); ++k, ++w) {
+      ASSERT_LT(w, static_cast<int>(r.waypoints.size()));
+      EXPECT_EQ(r.waypoints[static_cast<size_t>(w)], original.states[static_cast<size_t>(k)]) << name << " sample " << k;
+    }
+    EXPECT_EQ(w, static_cast<int>(r.waypoints.size())) << name;
+    // Every segment of the result is accepted by the certified validator.
+    ompl::base::ScopedState<> a(si), b(si);
+    for (size_t i = 0; i + 1 < r.waypoints.size(); ++i) {
+      const Eigen::VectorXd& qa = r.waypoints[i];
+      const Eigen::VectorXd& qb = r.waypoints[i + 1];
+      for (int j = 0; j < qa.size(); ++j) {
+        a[static_cast<unsigned>(j)] = qa[j];
+        b[static_cast<unsigned>(j)] = qb[j];
+      }
+      EXPECT_TRUE(si->checkMotion(a.get(), b.get())) << name << " segment " << i;
+    }
+  }
+}
+
+TEST(PathModification, SameSeedSameTrajectory) {
+  const ms::Scene& scene = sandPool();
+  const mp::PlanResult a = mp::planPathModification(scene, scene.problem("head_on"), pathModifyOptions(11));
+  // Something else consuming OMPL random numbers in between must not matter.
+  {
+    const mp::OmplSeedScope other(99);
+    ompl::RNG rng;
+    (void)rng.uniform01();
+  }
+  const mp::PlanResult b = mp::planPathModification(scene, scene.problem("head_on"), pathModifyOptions(11));
+  ASSERT_TRUE(a.solved() && b.solved());
+  ASSERT_EQ(a.trajectories.size(), b.trajectories.size());
+  for (size_t r = 0; r < a.trajectories.size(); ++r) {
+    ASSERT_EQ(a.trajectories[r].knots(), b.trajectories[r].knots());
+    for (int j = 0; j < a.trajectories[r].dof(); ++j) {
+      for (int s = 0; s < a.trajectories[r].segmentCount(); ++s) {
+        EXPECT_EQ(a.trajectories[r].joint(j).coefficients(s), b.trajectories[r].joint(j).coefficients(s));
+      }
+    }
+  }
+}
+
+TEST(PathModification, OmplPlannerWrapper) {
+  const ms::Scene& scene = sandPool();
+  const ms::Problem& problem = scene.problem("head_on");
+  const auto si = mp::makeSpaceInformation(scene);
+  const auto fixed = mp::profiledTrajectories(scene, problem, mt::ProfileType::FourThreeFour);
+  auto planner = std::make_shared<mp::PathModificationPlanner>(si, mp::sampleSynchronous(scene, fixed, 33));
+  EXPECT_EQ(planner->getName(), "PathModification");
+  planner->setSeed(5);
+  EXPECT_TRUE(planner->params().setParam("planner", "RRTConnect"));
+  auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
+  ompl::base::ScopedState<> start(si), goal(si);
+  for (int j = 0; j < scene.totalDof(); ++j) {
+    start[static_cast<unsigned>(j)] = problem.start[j];
+    goal[static_cast<unsigned>(j)] = problem.goal[j];
+  }
+  pdef->setStartAndGoalStates(start, goal);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  ASSERT_EQ(planner->solve(ompl::base::timedPlannerTerminationCondition(10.0)),
+            ompl::base::PlannerStatus::EXACT_SOLUTION);
+  auto path = std::dynamic_pointer_cast<ompl::geometric::PathGeometric>(pdef->getSolutionPath());
+  ASSERT_TRUE(path);
+  EXPECT_TRUE(path->check());  // every state valid and every segment certified
+  EXPECT_FALSE(planner->lastResult().windows.empty());
+  ompl::base::PlannerData data(si);
+  planner->getPlannerData(data);
+  EXPECT_EQ(data.numVertices(), path->getStateCount());
+}
+
+TEST(PlannerFactory, EveryNameAndAClearErrorOtherwise) {
+  const ms::Scene& scene = sandPool();
+  const auto si = mp::makeSpaceInformation(scene);
+  const ms::Problem& problem = scene.problem("head_on");
+  ompl::base::ScopedState<> start(si), goal(si);
+  for (int j = 0; j < scene.totalDof(); ++j) {
+    start[static_cast<unsigned>(j)] = problem.start[j];
+    goal[static_cast<unsigned>(j)] = problem.goal[j];
+  }
+  for (const std::string& name : mp::plannerNames()) {
+    const auto planner = mp::makePlanner(si, name);
+    ASSERT_TRUE(planner) << name;
+    EXPECT_EQ(planner->getName().empty(), false);
+    auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
+    pdef->setStartAndGoalStates(start, goal);
+    planner->setProblemDefinition(pdef);
+    EXPECT_NO_THROW(planner->setup()) << name;
+  }
+  try {
+    (void)mp::makePlanner(si, "RRTConect");
+    FAIL() << "no error";
+  } catch (const multiarm::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("RRTConect"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("planner"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CompositeSmoothing, SharedTimesThroughTheWaypointsWithinLimits) {
+  const ms::Scene& scene = sandPool();
+  const ms::Problem& p = scene.problem("head_on");
+  mp::CompositeSmoothingRequest request;
+  Eigen::VectorXd mid = 0.5 * (p.start + p.goal);
+  mid[2] = 0.1;  // lift the transmitter's mast on the way
+  request.waypoints = {p.start, mid, p.goal};
+  const mp::CompositeSmoothingResult r = mp::smoothCompositePath(scene, request);
+  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_EQ(r.waypoint_times.size(), 3u);
+  for (size_t k = 0; k < 3; ++k) {
+    Eigen::VectorXd q(scene.totalDof());
+    for (int rb = 0; rb < scene.robotCount(); ++rb) {
+      const auto& robot = scene.robots()[static_cast<size_t>(rb)];
+      EXPECT_EQ(r.robots[static_cast<size_t>(rb)].knots(), r.robots[0].knots());  // shared times
+      q.segment(robot.offset, robot.dof()) = r.robots[static_cast<size_t>(rb)].evaluate(r.waypoint_times[k]).positions;
+    }
+    EXPECT_TRUE(multiarm::test::matrixNear(q, request.waypoints[k], 1e-9));
+  }
+  for (int rb = 0; rb < scene.robotCount(); ++rb) {
+    const auto& robot = scene.robots()[static_cast<size_t>(rb)];
+    const auto& t = r.robots[static_cast<size_t>(rb)];
+    EXPECT_TRUE(((t.peakVelocities().array() <= robot.velocity.array() * (1 + 1e-6))).all());
+    EXPECT_TRUE(((t.peakAccelerations().array() <= robot.acceleration.array() * (1 + 1e-6))).all());
+  }
+  // Four waypoints take the requested four-knot profile.
+  request.waypoints = {p.start, 0.75 * p.start + 0.25 * p.goal, 0.25 * p.start + 0.75 * p.goal, p.goal};
+  request.profile = mt::ProfileType::ThreeFiveThree;
+  EXPECT_EQ(mp::smoothCompositePath(scene, request).profile, mt::ProfileType::ThreeFiveThree);
+}
