@@ -18,4 +18,6 @@ multiarm_add_module(planning
     certification.cpp
     collision_map.cpp
     schedule.cpp
+    time_adjustment.cpp
+    plan.cpp
   DEPENDS multiarm_collision multiarm_scene multiarm_trajectory multiarm_kinematics ompl::ompl ZLIB::ZLIB)

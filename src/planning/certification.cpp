@@ -18,27 +18,6 @@ namespace {
 
 std::string fmt(double v) { return formatValue(v); }
 
-// Min and max of a piecewise polynomial over its whole domain (segment ends and the real
-// roots of the velocity inside each segment).
-std::pair<double, double> positionRange(const tr::PiecewisePolynomial& p) {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (int s = 0; s < p.segmentCount(); ++s) {
-    const Eigen::VectorXd& c = p.coefficients(s);
-    const double d = p.segmentDuration(s);
-    auto consider = [&](double x) {
-      const double v = tr::poly::evaluate(c, x);
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-    };
-    consider(0.0);
-    consider(d);
-    const Eigen::VectorXd dc = tr::poly::derivative(c, 1);
-    if (dc.size() > 0)
-      for (double x : tr::poly::realRootsIn(dc, 0.0, d)) consider(x);
-  }
-  return {lo, hi};
-}
-
 // First discontinuity (value, velocity or acceleration) at an interior knot, or "".
 std::string continuityViolation(const tr::PiecewisePolynomial& p, double pos_tol, double rel_tol, double& at) {
   for (int s = 1; s < p.segmentCount(); ++s) {
@@ -63,6 +42,27 @@ std::string continuityViolation(const tr::PiecewisePolynomial& p, double pos_tol
 }
 
 }  // namespace
+
+// Min and max of a piecewise polynomial over its whole domain (segment ends and the real
+// roots of the velocity inside each segment).
+std::pair<double, double> positionRange(const tr::PiecewisePolynomial& p) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (int s = 0; s < p.segmentCount(); ++s) {
+    const Eigen::VectorXd& c = p.coefficients(s);
+    const double d = p.segmentDuration(s);
+    auto consider = [&](double x) {
+      const double v = tr::poly::evaluate(c, x);
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    };
+    consider(0.0);
+    consider(d);
+    const Eigen::VectorXd dc = tr::poly::derivative(c, 1);
+    if (dc.size() > 0)
+      for (double x : tr::poly::realRootsIn(dc, 0.0, d)) consider(x);
+  }
+  return {lo, hi};
+}
 
 CertificationResult certifyTrajectories(collision::CollisionWorld& world,
                                         const std::vector<tr::JointTrajectory>& trajectories,
@@ -92,7 +92,6 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
 
   // ---- limits and continuity (exact, per segment)
   const double tol = settings.limit_tolerance;
-  std::vector<double> speed_bound(sc.robotCount(), 0.0);
   double t_end = 0.0;
   for (int r = 0; r < sc.robotCount(); ++r) {
     const scene::Robot& robot = sc.robots()[r];
@@ -123,20 +122,22 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
         violate(at, joint + " " + jump);
       }
     }
-    speed_bound[r] = robotMotionBoundForDelta(robot, pv);
   }
 
-  // ---- collision: distance stepping (see header)
-  double rate_rr = 0.0, rate_obstacle = 0.0, rate_self = 0.0;
-  for (int a = 0; a < sc.robotCount(); ++a) {
-    rate_obstacle = std::max(rate_obstacle, speed_bound[a]);
-    rate_self = std::max(rate_self, 2.0 * speed_bound[a]);
-    for (int b = a + 1; b < sc.robotCount(); ++b) rate_rr = std::max(rate_rr, speed_bound[a] + speed_bound[b]);
-  }
+  // ---- collision: distance stepping (see header). Rates [m/s] from the motion bound of the
+  // joint step "peak speed × 1 s", per kind of distance.
+  Eigen::VectorXd peak(sc.totalDof());
+  for (int r = 0; r < sc.robotCount(); ++r)
+    peak.segment(sc.robots()[r].offset, sc.robots()[r].dof()) = trajectories[r].peakVelocities();
+  const MotionBoundResult rates = motionBoundForDelta(sc, peak);
+  const double rate_rr = rates.robot_robot, rate_obstacle = rates.obstacle, rate_self = rates.self_max;
   const double safety = sc.safetyDistance();
   Eigen::VectorXd q(sc.totalDof());
   tr::JointState state;
   collision::DistanceRequest request;
+  // Distances that allow the largest step anyway need not be exact.
+  request.cap = std::max({safety + rate_rr * settings.max_time_step_s, rate_obstacle * settings.max_time_step_s,
+                          rate_self * settings.max_time_step_s}) + 1e-9;
   out.collision_free = true;
   double t = 0.0;
   while (true) {

@@ -19,6 +19,7 @@
 
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "multiarm/planning/plan_options.hpp"
@@ -39,6 +40,8 @@ struct CertificationResult {
   /// Minimum of c(t) over the evaluated times [m]. Between evaluations c cannot drop below the
   /// value at the last evaluation minus what the step allowed, so this is the motion's minimum
   /// clearance to within that step's margin (exact at the violation when not collision_free).
+  /// Distances so large that they allow the largest step are only measured as lower bounds
+  /// (DistanceRequest::cap), so a motion that stays far from everything reports such a bound.
   double min_clearance_m = std::numeric_limits<double>::infinity();
   double min_clearance_time_s = 0.0;  ///< where it was found [s]
   /// First time a check failed [s]; NaN when certified.
@@ -47,6 +50,10 @@ struct CertificationResult {
   long distance_queries = 0;  ///< CollisionWorld::distance calls made
   int time_steps = 0;         ///< evaluations of c(t)
 };
+
+/// Exact minimum and maximum of a piecewise polynomial over its domain (segment ends and the
+/// real roots of its derivative) [its unit].
+std::pair<double, double> positionRange(const trajectory::PiecewisePolynomial& p);
 
 /// Certifies @p trajectories (one per robot of world.scene(), scene order, all on [0, T]) on
 /// [0, max end time]. Only the world's internal workspace is modified.

@@ -41,7 +41,7 @@ ScheduleMethod parseScheduleMethod(const std::string& text, const std::string& w
 struct CertificationSettings {
   bool enabled = true;            ///< false only for experiments; an uncertified plan is never "solved" otherwise
   double min_time_step_s = 1e-5;  ///< smallest step; a clearance needing less is a violation [s]
-  double max_time_step_s = 0.05;  ///< largest step even far from everything [s]
+  double max_time_step_s = 0.25;  ///< largest step even far from everything [s]
   /// Relative tolerance on velocity/acceleration limits (peak ≤ limit·(1 + tol)).
   double limit_tolerance = 1e-6;
   /// Tolerance on position limits and continuity [m or rad].
@@ -53,9 +53,11 @@ struct TimeAdjustmentOptions {
   ScheduleMethod schedule = ScheduleMethod::Best;
   /// Depth of the collision map's quadtree: finest cells are 2^-depth of each axis (7 → 128×128).
   int map_depth = 7;
-  /// Cells of clearance kept around the space-time path so that its C2 smoothing stays in
-  /// certified free cells (the smoothing window spans this many finest cells in time).
-  int smoothing_cells = 2;
+  /// Finest cells of clearance kept around the space-time path so that its C2 smoothing (a
+  /// window spanning this many cells in time) stays in certified free cells. 0: automatic, a
+  /// window long enough to stop from the nominal speed at the acceleration limit
+  /// (2 max_j v̂_j / a_max_j), so the smoothed timing rarely needs a slow-down.
+  int smoothing_cells = 0;
 };
 
 /// Everything a planning call needs besides the scene and the problem.

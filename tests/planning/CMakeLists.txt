@@ -1,0 +1,7 @@
+# Planning tests, one binary per concept (explicit source lists).
+multiarm_add_test(collision_map_test SOURCES collision_map_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(path_modification_test SOURCES path_modification_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(composite_space_test SOURCES composite_space_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(motion_bound_test SOURCES motion_bound_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(certified_validator_test SOURCES certified_validator_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(check_command_test SOURCES check_command_test.cpp DEPENDS multiarm_scene nlohmann_json::nlohmann_json)
