@@ -3,8 +3,7 @@
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
-#include <fcl/narrowphase/collision.h>
-#include <fcl/narrowphase/distance.h>
+#include <fcl/narrowphase/detail/gjk_solver_indep.h>
 
 #include <algorithm>
 #include <cmath>
@@ -26,6 +25,7 @@ struct Body {
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // shape in link frame (robot) / in world (obstacle)
   bool origin_identity = true;
   std::shared_ptr<fcl::CollisionGeometryd> geometry;
+  scene::ShapeKind kind = scene::ShapeKind::Box;
   double radius = 0.0;                  // bounding sphere about the shape centre [m]
   Eigen::Vector3d half = Eigen::Vector3d::Zero();  // half extents in the shape frame [m]
   // A box whose world orientation never changes and is axis-aligned (a gantry's carriage and
@@ -94,11 +94,12 @@ double originRadius(const scene::CollisionShape& cs) {
 struct CollisionWorld::Geometry {
   std::vector<Body> bodies;
   std::vector<Pair> robot_pairs, self_pairs, obstacle_pairs;  // flat lists (distance queries)
-  std::vector<Group> robot_groups, obstacle_groups;           // the same pairs grouped (collision queries)
+  std::vector<Group> robot_groups, obstacle_groups, self_groups;  // the same pairs grouped by robot (and other)
   std::vector<std::vector<double>> link_origin_radius;  // [robot][link]
   std::vector<int> first_body;                          // per robot: first index into bodies
   std::vector<int> body_count;                          // per robot
   size_t max_pairs = 0;
+  size_t max_groups = 0;
 };
 
 struct CollisionWorld::Workspace {
@@ -108,11 +109,11 @@ struct CollisionWorld::Workspace {
   std::vector<Eigen::Isometry3d> pose;                     // per body, world
   std::vector<Eigen::Vector3d> aabb_half;                  // per body, world-axis half extents
   std::vector<Eigen::Vector3d> robot_min, robot_max;       // per robot, AABB of all its bodies
-  std::vector<std::pair<double, int>> order;               // distance branch and bound buffer
-  fcl::CollisionRequestd collision_request;
-  fcl::CollisionResultd collision_result;
-  fcl::DistanceRequestd distance_request;
-  fcl::DistanceResultd distance_result;
+  std::vector<double> bound;                               // distance branch and bound: pair lower bounds
+  std::vector<char> refined;                               // pair bound already tightened by separating axes
+  std::vector<std::pair<double, int>> group_order;         // groups by lower bound
+  std::vector<fcl::ContactPointd> contacts;                // contact buffer (capacity kept)
+  fcl::detail::GJKSolver_indep<double> solver;
 };
 
 CollisionWorld::CollisionWorld(const scene::Scene& scene) : scene_(&scene) {
@@ -132,6 +133,7 @@ CollisionWorld::CollisionWorld(const scene::Scene& scene) : scene_(&scene) {
         b.origin = cs.origin;
         b.origin_identity = cs.origin.isApprox(Eigen::Isometry3d::Identity(), 0.0);
         b.geometry = makeGeometry(cs.shape);
+        b.kind = cs.shape.kind;
         b.radius = cs.shape.boundingRadius();
         b.half = cs.shape.halfExtents();
         g->bodies.push_back(b);
@@ -148,6 +150,7 @@ CollisionWorld::CollisionWorld(const scene::Scene& scene) : scene_(&scene) {
     b.ref = BodyRef{-1, -1, o};
     b.origin = obs.pose;
     b.geometry = makeGeometry(obs.shape);
+    b.kind = obs.shape.kind;
     b.radius = obs.shape.boundingRadius();
     b.half = obs.shape.halfExtents();
     g->bodies.push_back(b);
@@ -190,7 +193,16 @@ CollisionWorld::CollisionWorld(const scene::Scene& scene) : scene_(&scene) {
       if (!gr.pairs.empty()) g->obstacle_groups.push_back(std::move(gr));
     }
   }
+  for (int r = 0; r < static_cast<int>(robots.size()); ++r) {
+    Group gr;
+    gr.robot = r;
+    for (const Pair& p : g->self_pairs) {
+      if (g->bodies[p.i].ref.robot == r) gr.pairs.push_back(p);
+    }
+    if (!gr.pairs.empty()) g->self_groups.push_back(std::move(gr));
+  }
   g->max_pairs = std::max({g->robot_pairs.size(), g->self_pairs.size(), g->obstacle_pairs.size()});
+  g->max_groups = std::max({g->robot_groups.size(), g->self_groups.size(), g->obstacle_groups.size()});
 
   work_ = std::make_unique<Workspace>();
   Workspace& w = *work_;
@@ -208,12 +220,10 @@ CollisionWorld::CollisionWorld(const scene::Scene& scene) : scene_(&scene) {
   }
   w.robot_min.assign(robots.size(), Eigen::Vector3d::Zero());
   w.robot_max.assign(robots.size(), Eigen::Vector3d::Zero());
-  w.order.reserve(g->max_pairs);
-  w.collision_request.num_max_contacts = 1;
-  w.collision_request.enable_contact = false;
-  w.distance_request.enable_nearest_points = true;
-  w.distance_request.enable_signed_distance = false;
-  w.distance_request.gjk_solver_type = fcl::GST_INDEP;
+  w.bound.reserve(g->max_pairs);
+  w.refined.reserve(g->max_pairs);
+  w.group_order.reserve(g->max_groups);
+  w.contacts.reserve(8);
   geometry_ = g;
   // Pose at the middle of the limits so linkPose/tipPose are defined before any query.
   pose((scene.compositeLower() + scene.compositeUpper()) * 0.5);
@@ -234,7 +244,7 @@ CollisionWorld::CollisionWorld(const scene::Scene& scene) : scene_(&scene) {
 
 CollisionWorld::CollisionWorld(const CollisionWorld& other)
     : scene_(other.scene_), geometry_(other.geometry_), work_(std::make_unique<Workspace>(*other.work_)) {
-  work_->order.reserve(geometry_->max_pairs);
+  reserve();
 }
 
 CollisionWorld& CollisionWorld::operator=(const CollisionWorld& other) {
@@ -242,9 +252,16 @@ CollisionWorld& CollisionWorld::operator=(const CollisionWorld& other) {
     scene_ = other.scene_;
     geometry_ = other.geometry_;
     work_ = std::make_unique<Workspace>(*other.work_);
-    work_->order.reserve(geometry_->max_pairs);
+    reserve();
   }
   return *this;
+}
+
+void CollisionWorld::reserve() {
+  work_->bound.reserve(geometry_->max_pairs);
+  work_->refined.reserve(geometry_->max_pairs);
+  work_->group_order.reserve(geometry_->max_groups);
+  work_->contacts.reserve(8);
 }
 
 CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
@@ -344,6 +361,90 @@ inline double alignedBoxDistance(const Eigen::Vector3d& ci, const Eigen::Vector3
 
 }  // namespace
 
+namespace {
+
+/// Calls f with the body's FCL shape as its concrete type.
+template <typename F>
+bool visitShape(const Body& body, F&& f) {
+  switch (body.kind) {
+    case scene::ShapeKind::Box:
+      return f(static_cast<const fcl::Boxd&>(*body.geometry));
+    case scene::ShapeKind::Cylinder:
+      return f(static_cast<const fcl::Cylinderd&>(*body.geometry));
+    case scene::ShapeKind::Sphere:
+      return f(static_cast<const fcl::Sphered&>(*body.geometry));
+  }
+  return false;
+}
+
+/// FCL's narrow-phase intersection test of two shapes (box-box: FCL's exact boxBoxIntersect).
+bool narrowIntersect(const fcl::detail::GJKSolver_indep<double>& solver, const Body& a, const Eigen::Isometry3d& ta,
+                     const Body& b, const Eigen::Isometry3d& tb, std::vector<fcl::ContactPointd>* contacts) {
+  return visitShape(a, [&](const auto& sa) {
+    return visitShape(b, [&](const auto& sb) { return solver.shapeIntersect(sa, ta, sb, tb, contacts); });
+  });
+}
+
+/// FCL's narrow-phase distance (GJK); false when the shapes intersect. Points in the world frame.
+bool narrowDistance(const fcl::detail::GJKSolver_indep<double>& solver, const Body& a, const Eigen::Isometry3d& ta,
+                    const Body& b, const Eigen::Isometry3d& tb, double& d, Eigen::Vector3d& pa, Eigen::Vector3d& pb) {
+  return visitShape(a, [&](const auto& sa) {
+    return visitShape(b, [&](const auto& sb) { return solver.shapeDistance(sa, ta, sb, tb, &d, &pa, &pb); });
+  });
+}
+
+/// Exact distance of a box `a` (any orientation: centre c, rotation r, half extents h, world
+/// AABB half extents ah) to an axis-aligned box `b` (centre cb, half extents hb) when a's AABB
+/// lies within b's extent on two axes and is separated from b on the third: the slab between
+/// them then is as wide as the AABB gap, and a's extreme vertex projects into b's face.
+/// Returns false when that does not hold (the caller falls back to FCL).
+inline bool faceDistance(const Eigen::Vector3d& c, const Eigen::Matrix3d& r, const Eigen::Vector3d& h,
+                         const Eigen::Vector3d& ah, const Eigen::Vector3d& cb, const Eigen::Vector3d& hb, double& d,
+                         Eigen::Vector3d& pa, Eigen::Vector3d& pb) {
+  int axis = -1;
+  for (int k = 0; k < 3; ++k) {
+    const double lo = c[k] - ah[k], hi = c[k] + ah[k];
+    const double blo = cb[k] - hb[k], bhi = cb[k] + hb[k];
+    if (lo >= blo && hi <= bhi) continue;                   // inside b's extent on this axis
+    if (axis >= 0 || (hi > blo && lo < bhi)) return false;  // a second such axis, or a partial overlap
+    axis = k;
+  }
+  if (axis < 0) return false;  // a's AABB inside b: let FCL decide
+  const double dir = cb[axis] > c[axis] ? 1.0 : -1.0;  // from a towards b
+  // a's extreme vertex in direction dir * e_axis: the signs of that direction in a's frame.
+  Eigen::Vector3d s;
+  for (int i = 0; i < 3; ++i) s[i] = r(axis, i) * dir >= 0.0 ? 1.0 : -1.0;
+  pa = c + r * h.cwiseProduct(s);
+  pb = pa;
+  pb[axis] = dir > 0 ? cb[axis] - hb[axis] : cb[axis] + hb[axis];
+  d = std::abs(pb[axis] - pa[axis]);
+  return true;
+}
+
+/// Separating-axis lower bound on the distance of two boxes (centre, rotation, half extents):
+/// the largest gap between their projections on the six face normals. A projection onto a unit
+/// axis never increases distances, so this is a lower bound; it is exact when the boxes are
+/// separated along a face normal with the nearer face spanning the other box. Used to prune
+/// pairs before calling GJK (the nine edge-edge axes rarely help and cost more).
+inline double separatingAxisBound(const Eigen::Vector3d& ca, const Eigen::Matrix3d& ra, const Eigen::Vector3d& ha,
+                                  const Eigen::Vector3d& cb, const Eigen::Matrix3d& rb, const Eigen::Vector3d& hb) {
+  const Eigen::Vector3d t = cb - ca;
+  const Eigen::Matrix3d c = (ra.transpose() * rb).cwiseAbs();  // |a_i . b_j|
+  const Eigen::Vector3d ta = ra.transpose() * t;                // t in a's frame
+  const Eigen::Vector3d tb = rb.transpose() * t;                // t in b's frame
+  const Eigen::Vector3d gap_a = ta.cwiseAbs() - ha - c * hb;              // along a's axes
+  const Eigen::Vector3d gap_b = tb.cwiseAbs() - hb - c.transpose() * ha;  // along b's axes
+  return std::max({0.0, gap_a.maxCoeff(), gap_b.maxCoeff()});
+}
+
+/// Distance between two AABBs [lo, hi] (0 when they overlap).
+inline double aabbGap(const Eigen::Vector3d& lo_a, const Eigen::Vector3d& hi_a, const Eigen::Vector3d& lo_b,
+                      const Eigen::Vector3d& hi_b) {
+  return (lo_a - hi_b).cwiseMax(lo_b - hi_a).cwiseMax(0.0).norm();
+}
+
+}  // namespace
+
 CollisionResult CollisionWorld::collide(const Eigen::Ref<const Eigen::VectorXd>& q, const CollisionRequest& request) {
   checkSize(q);
   pose(q);
@@ -359,9 +460,7 @@ CollisionResult CollisionWorld::collide(const Eigen::Ref<const Eigen::VectorXd>&
     }
     if (a.aligned_box && b.aligned_box) return true;  // overlapping AABBs of aligned boxes: exact contact
     ++result.narrow_phase_checks;
-    w.collision_result.clear();
-    fcl::collide(a.geometry.get(), w.pose[p.i], b.geometry.get(), w.pose[p.j], w.collision_request, w.collision_result);
-    return w.collision_result.isCollision();
+    return narrowIntersect(w.solver, a, w.pose[p.i], b, w.pose[p.j], nullptr);
   };
   auto scan = [&](const std::vector<Pair>& pairs) {
     for (const Pair& p : pairs) {
@@ -422,9 +521,8 @@ CollisionResult CollisionWorld::collide(const Eigen::Ref<const Eigen::VectorXd>&
                   .norm();
         } else {
           ++result.narrow_phase_checks;
-          w.distance_result.clear();
-          d = fcl::distance(a.geometry.get(), w.pose[p.i], b.geometry.get(), w.pose[p.j], w.distance_request,
-                            w.distance_result);
+          Eigen::Vector3d pa, pb;
+          if (!narrowDistance(w.solver, a, w.pose[p.i], b, w.pose[p.j], d, pa, pb)) d = 0.0;
         }
         if (d < margin) {
           result.safety_violation = true;
@@ -444,76 +542,125 @@ DistanceResult CollisionWorld::distance(const Eigen::Ref<const Eigen::VectorXd>&
   Workspace& w = *work_;
   const Geometry& g = *geometry_;
   DistanceResult result;
-  auto minimum = [&](const std::vector<Pair>& pairs, PairDistance& out) {
-    if (pairs.empty()) return;
-    w.order.clear();
-    for (int k = 0; k < static_cast<int>(pairs.size()); ++k) {
-      const Pair& p = pairs[k];
-      w.order.emplace_back(lowerBound(w.pose[p.i].translation(), w.pose[p.j].translation(), g.bodies[p.i].radius,
-                                      g.bodies[p.j].radius, w.aabb_half[p.i], w.aabb_half[p.j]),
-                           k);
-    }
-    std::sort(w.order.begin(), w.order.end());
-    double best = kInf;
-    for (const auto& [bound, k] : w.order) {
-      if (bound >= best) break;
-      const Pair& p = pairs[k];
-      if (bound >= request.cap) {
-        if (best == kInf) {  // nothing below the cap: report the smallest lower bound
-          out.distance = std::max(bound, 0.0);
-          out.exact = false;
-          out.a = g.bodies[p.i].ref;
-          out.b = g.bodies[p.j].ref;
-          out.point_a = w.pose[p.i].translation();
-          out.point_b = w.pose[p.j].translation();
-        }
-        break;
+  // Branch and bound: groups in increasing lower bound (robot-level AABB gap), inside a group
+  // pairs in increasing lower bound (spheres, AABBs); a pair is measured only while its bound
+  // is below both the best distance so far and the cap.
+  auto minimum = [&](const std::vector<Group>& groups, PairDistance& out) {
+    if (groups.empty()) return;
+    w.group_order.clear();
+    for (int k = 0; k < static_cast<int>(groups.size()); ++k) {
+      const Group& gr = groups[k];
+      double bound = 0.0;
+      if (gr.other_robot >= 0) {
+        bound = aabbGap(w.robot_min[gr.robot], w.robot_max[gr.robot], w.robot_min[gr.other_robot],
+                        w.robot_max[gr.other_robot]);
+      } else if (gr.other_body >= 0) {
+        const Eigen::Vector3d& c = w.pose[gr.other_body].translation();
+        const Eigen::Vector3d& h = w.aabb_half[gr.other_body];
+        bound = aabbGap(w.robot_min[gr.robot], w.robot_max[gr.robot], c - h, c + h);
       }
-      const Body& a = g.bodies[p.i];
-      const Body& b = g.bodies[p.j];
-      double d = 0.0;
-      Eigen::Vector3d pa, pb;
-      if (a.aligned_box && b.aligned_box) {
-        d = alignedBoxDistance(w.pose[p.i].translation(), w.aabb_half[p.i], w.pose[p.j].translation(),
-                               w.aabb_half[p.j], pa, pb);
-      } else {
-        ++result.narrow_phase_checks;
-        w.distance_result.clear();
-        d = fcl::distance(a.geometry.get(), w.pose[p.i], b.geometry.get(), w.pose[p.j], w.distance_request,
-                          w.distance_result);
-        pa = w.distance_result.nearest_points[0];
-        pb = w.distance_result.nearest_points[1];
-        if (d <= 0.0) {
-          // FCL reports -1 for intersecting shapes (unsigned query): contact, distance 0, and a
-          // contact point as both nearest points.
-          d = 0.0;
-          w.collision_result.clear();
-          const fcl::CollisionRequestd contact_request(1, true);
-          fcl::collide(a.geometry.get(), w.pose[p.i], b.geometry.get(), w.pose[p.j], contact_request,
-                       w.collision_result);
-          if (w.collision_result.numContacts() > 0) {
-            pa = pb = w.collision_result.getContact(0).pos;
-          } else {
-            pa = w.pose[p.i].translation();
-            pb = w.pose[p.j].translation();
+      w.group_order.emplace_back(bound, k);
+    }
+    std::sort(w.group_order.begin(), w.group_order.end());
+    double best = kInf;
+    double smallest_unmeasured = kInf;  // least lower bound left unmeasured because of the cap
+    const Pair* unmeasured = nullptr;
+    for (const auto& [group_bound, gk] : w.group_order) {
+      if (group_bound >= best) break;
+      const std::vector<Pair>& pairs = groups[gk].pairs;
+      w.bound.clear();
+      w.refined.assign(pairs.size(), 0);
+      for (const Pair& p : pairs) {
+        w.bound.push_back(std::max(group_bound, lowerBound(w.pose[p.i].translation(), w.pose[p.j].translation(),
+                                                           g.bodies[p.i].radius, g.bodies[p.j].radius,
+                                                           w.aabb_half[p.i], w.aabb_half[p.j])));
+      }
+      while (true) {
+        int k = -1;
+        double bound = kInf;
+        for (int i = 0; i < static_cast<int>(w.bound.size()); ++i) {
+          if (w.bound[i] < bound) {
+            bound = w.bound[i];
+            k = i;
           }
         }
+        if (k < 0 || bound >= best) break;
+        const Pair& p = pairs[k];
+        if (!w.refined[k] && bound < request.cap && g.bodies[p.i].kind == scene::ShapeKind::Box &&
+            g.bodies[p.j].kind == scene::ShapeKind::Box && !(g.bodies[p.i].aligned_box && g.bodies[p.j].aligned_box)) {
+          // Tighten the bound before paying for GJK; re-select if another pair is now lower.
+          w.refined[k] = 1;
+          const double sat = separatingAxisBound(w.pose[p.i].translation(), w.pose[p.i].linear(), g.bodies[p.i].half,
+                                                 w.pose[p.j].translation(), w.pose[p.j].linear(), g.bodies[p.j].half);
+          if (sat > bound) {
+            w.bound[k] = sat;
+            continue;
+          }
+        }
+        w.bound[k] = kInf;
+        if (bound >= request.cap) {
+          if (bound < smallest_unmeasured) {
+            smallest_unmeasured = bound;
+            unmeasured = &p;
+          }
+          break;  // every other pair of this group has a larger bound
+        }
+        const Body& a = g.bodies[p.i];
+        const Body& b = g.bodies[p.j];
+        double d = 0.0;
+        Eigen::Vector3d pa, pb;
+        bool done = false;
+        if (a.aligned_box && b.aligned_box) {
+          d = alignedBoxDistance(w.pose[p.i].translation(), w.aabb_half[p.i], w.pose[p.j].translation(),
+                                 w.aabb_half[p.j], pa, pb);
+          done = true;
+        } else if (b.aligned_box && a.kind == scene::ShapeKind::Box) {
+          done = faceDistance(w.pose[p.i].translation(), w.pose[p.i].linear(), a.half, w.aabb_half[p.i],
+                              w.pose[p.j].translation(), w.aabb_half[p.j], d, pa, pb);
+        } else if (a.aligned_box && b.kind == scene::ShapeKind::Box) {
+          done = faceDistance(w.pose[p.j].translation(), w.pose[p.j].linear(), b.half, w.aabb_half[p.j],
+                              w.pose[p.i].translation(), w.aabb_half[p.i], d, pb, pa);
+        }
+        if (!done) {
+          ++result.narrow_phase_checks;
+          if (!narrowDistance(w.solver, a, w.pose[p.i], b, w.pose[p.j], d, pa, pb)) {
+            // Intersecting: distance 0, a contact point as both nearest points.
+            d = 0.0;
+            w.contacts.clear();
+            narrowIntersect(w.solver, a, w.pose[p.i], b, w.pose[p.j], &w.contacts);
+            if (!w.contacts.empty()) {
+              pa = pb = w.contacts.front().pos;
+            } else {
+              pa = w.pose[p.i].translation();
+              pb = w.pose[p.j].translation();
+            }
+          }
+        }
+        if (d < best) {
+          best = d;
+          out.distance = d;
+          out.exact = true;
+          out.a = a.ref;
+          out.b = b.ref;
+          out.point_a = pa;
+          out.point_b = pb;
+        }
+        if (best <= 0.0) return;
       }
-      if (d < best) {
-        best = d;
-        out.distance = d;
-        out.exact = true;
-        out.a = a.ref;
-        out.b = b.ref;
-        out.point_a = pa;
-        out.point_b = pb;
-      }
-      if (best <= 0.0) break;
+    }
+    if (unmeasured && smallest_unmeasured < best) {
+      // Nothing measured below the cap beats this bound: report it as a lower bound >= cap.
+      out.distance = smallest_unmeasured;
+      out.exact = false;
+      out.a = g.bodies[unmeasured->i].ref;
+      out.b = g.bodies[unmeasured->j].ref;
+      out.point_a = w.pose[unmeasured->i].translation();
+      out.point_b = w.pose[unmeasured->j].translation();
     }
   };
-  if (request.robot_robot) minimum(g.robot_pairs, result.robot_robot);
-  if (request.self) minimum(g.self_pairs, result.self);
-  if (request.obstacles) minimum(g.obstacle_pairs, result.obstacle);
+  if (request.robot_robot) minimum(g.robot_groups, result.robot_robot);
+  if (request.self) minimum(g.self_groups, result.self);
+  if (request.obstacles) minimum(g.obstacle_groups, result.obstacle);
   return result;
 }
 

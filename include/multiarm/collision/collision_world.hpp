@@ -132,6 +132,7 @@ class CollisionWorld {
   struct Workspace;  // mutable: FK results, poses, bounds, FCL result buffers
   void pose(const Eigen::Ref<const Eigen::VectorXd>& q);
   void checkSize(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+  void reserve();
   const scene::Scene* scene_ = nullptr;
   std::shared_ptr<const Geometry> geometry_;
   std::unique_ptr<Workspace> work_;
