@@ -623,17 +623,19 @@ DistanceResult CollisionWorld::distance(const Eigen::Ref<const Eigen::VectorXd>&
         }
         if (!done) {
           ++result.narrow_phase_checks;
-          if (!narrowDistance(w.solver, a, w.pose[p.i], b, w.pose[p.j], d, pa, pb)) {
-            // Intersecting: distance 0, a contact point as both nearest points.
-            d = 0.0;
-            w.contacts.clear();
-            narrowIntersect(w.solver, a, w.pose[p.i], b, w.pose[p.j], &w.contacts);
-            if (!w.contacts.empty()) {
-              pa = pb = w.contacts.front().pos;
-            } else {
-              pa = w.pose[p.i].translation();
-              pb = w.pose[p.j].translation();
-            }
+          // The exact intersection test first: GJK's distance is unreliable for shapes in
+          // shallow contact (it may report a small positive distance).
+          w.contacts.clear();
+          if (narrowIntersect(w.solver, a, w.pose[p.i], b, w.pose[p.j], &w.contacts)) {
+            d = 0.0;  // in contact: a contact point as both nearest points
+            pa = pb = w.contacts.empty() ? Eigen::Vector3d(0.5 * (w.pose[p.i].translation() + w.pose[p.j].translation()))
+                                         : w.contacts.front().pos;
+          } else if (!narrowDistance(w.solver, a, w.pose[p.i], b, w.pose[p.j], d, pa, pb)) {
+            // GJK claims contact where the exact test found none: the shapes are barely apart;
+            // report the (conservative) lower bound.
+            d = std::max(bound, 0.0);
+            pa = w.pose[p.i].translation();
+            pb = w.pose[p.j].translation();
           }
         }
         if (d < best) {

@@ -2,7 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <random>
+
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
 
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
@@ -249,6 +256,104 @@ TEST_F(SandPoolWorld, PairCounts) {
 TEST_F(SandPoolWorld, WrongSizeThrows) {
   EXPECT_THROW(world_.collide(Eigen::VectorXd::Zero(6)), Error);
   EXPECT_THROW(world_.distance(Eigen::VectorXd::Zero(13)), Error);
+}
+
+}  // namespace
+}  // namespace multiarm::collision
+
+namespace multiarm::collision {
+namespace {
+
+/// Brute force: FCL's own distance over every non-allowed pair, no broad phase, no shortcuts.
+struct BruteForce {
+  double robot_robot = std::numeric_limits<double>::infinity();
+  double self = std::numeric_limits<double>::infinity();
+  double obstacle = std::numeric_limits<double>::infinity();
+  bool contact = false;
+};
+
+std::shared_ptr<fcl::CollisionGeometryd> fclShape(const scene::Shape& s) {
+  switch (s.kind) {
+    case scene::ShapeKind::Box:
+      return std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z());
+    case scene::ShapeKind::Cylinder:
+      return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+    case scene::ShapeKind::Sphere:
+      return std::make_shared<fcl::Sphered>(s.radius);
+  }
+  return nullptr;
+}
+
+BruteForce bruteForce(const Scene& s, CollisionWorld& w, const Eigen::VectorXd& q) {
+  w.setConfiguration(q);
+  struct Item {
+    BodyRef ref;
+    std::shared_ptr<fcl::CollisionGeometryd> g;
+    Eigen::Isometry3d pose;
+  };
+  std::vector<Item> items;
+  for (int r = 0; r < s.robotCount(); ++r) {
+    for (int l = 0; l < static_cast<int>(s.robots()[r].links.size()); ++l) {
+      for (const auto& cs : s.robots()[r].links[l].shapes) {
+        items.push_back({BodyRef{r, l, -1}, fclShape(cs.shape), w.linkPose(r, l) * cs.origin});
+      }
+    }
+  }
+  for (int o = 0; o < static_cast<int>(s.obstacles().size()); ++o) {
+    items.push_back({BodyRef{-1, -1, o}, fclShape(s.obstacles()[o].shape), s.obstacles()[o].pose});
+  }
+  BruteForce out;
+  fcl::DistanceRequestd req(true);
+  req.gjk_solver_type = fcl::GST_INDEP;
+  for (size_t i = 0; i < items.size(); ++i) {
+    for (size_t j = i + 1; j < items.size(); ++j) {
+      const BodyRef& a = items[i].ref;
+      const BodyRef& b = items[j].ref;
+      if (!a.isRobot() && !b.isRobot()) continue;
+      if (a.robot == b.robot && a.link == b.link) continue;
+      if (s.isAllowed(a, b)) continue;
+      fcl::DistanceResultd res;
+      double d = fcl::distance(items[i].g.get(), items[i].pose, items[j].g.get(), items[j].pose, req, res);
+      fcl::CollisionRequestd creq;
+      fcl::CollisionResultd cres;
+      if (fcl::collide(items[i].g.get(), items[i].pose, items[j].g.get(), items[j].pose, creq, cres) > 0) {
+        d = 0.0;
+        out.contact = true;
+      }
+      d = std::max(d, 0.0);
+      double& slot = !b.isRobot() ? out.obstacle : (a.robot == b.robot ? out.self : out.robot_robot);
+      slot = std::min(slot, d);
+    }
+  }
+  return out;
+}
+
+TEST(CollisionWorldBruteForce, SandPoolAndThreeGantriesMatchPlainFcl) {
+  for (const char* file : {"environments/sand_pool.yaml", "environments/three_gantries.yaml"}) {
+    SCOPED_TRACE(file);
+    const Scene s = Scene::fromFile(sourcePath(file));
+    CollisionWorld w(s);
+    std::mt19937 rng(11);
+    const Eigen::VectorXd lo = s.compositeLower(), hi = s.compositeUpper();
+    CollisionRequest contact_only;
+    contact_only.enforce_safety_distance = false;
+    for (int k = 0; k < 300; ++k) {
+      Eigen::VectorXd q(s.totalDof());
+      for (int i = 0; i < q.size(); ++i) q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+      const DistanceResult d = w.distance(q);
+      const BruteForce b = bruteForce(s, w, q);
+      EXPECT_NEAR(d.robot_robot.distance, b.robot_robot, 1e-6) << "state " << k;
+      EXPECT_NEAR(d.self.distance, b.self, 1e-6) << "state " << k;
+      EXPECT_NEAR(d.obstacle.distance, b.obstacle, 1e-6) << "state " << k;
+      EXPECT_EQ(w.collide(q, contact_only).in_collision, b.contact) << "state " << k;
+      // The reported nearest points realise the reported distance.
+      for (const PairDistance* p : {&d.robot_robot, &d.self, &d.obstacle}) {
+        if (p->distance > 0 && std::isfinite(p->distance)) {
+          EXPECT_NEAR((p->point_a - p->point_b).norm(), p->distance, 1e-6) << "state " << k;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace
