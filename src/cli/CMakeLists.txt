@@ -3,6 +3,7 @@ add_executable(multiarm_cli
   main.cpp
   cli_args.cpp
   kinematics_command.cpp
+  profile_command.cpp
   check_command.cpp
 )
 set_target_properties(multiarm_cli PROPERTIES OUTPUT_NAME multiarm RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

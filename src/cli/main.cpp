@@ -18,6 +18,8 @@ struct Command {
 const Command kCommands[] = {
     {"kinematics", "forward kinematics, SOA operators and Jacobian of a URDF chain",
      multiarm::cli::runKinematicsCommand},
+    {"profile", "a 434/353/five-cubic/spline joint profile (optionally time-scaled) as JSON",
+     multiarm::cli::runProfileCommand},
     {"check", "validity of a scene's problems, or re-check of a trajectory file (limits, continuity, certified collisions)",
      multiarm::cli::runCheckCommand},
 };

@@ -5,4 +5,5 @@ multiarm_add_module(trajectory
     profiles.cpp
     time_scaling.cpp
     cartesian_path.cpp
-  DEPENDS multiarm_core Eigen3::Eigen)
+    cartesian_to_joint.cpp
+  DEPENDS multiarm_core multiarm_kinematics Eigen3::Eigen)

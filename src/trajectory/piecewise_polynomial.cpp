@@ -137,10 +137,10 @@ double PiecewisePolynomial::derivative(double t, int order) const {
   if (order < 0) throw Error("piecewise polynomial: negative derivative order " + std::to_string(order));
   double x = 0.0;
   int s = 0;
-  if (t <= knots_.front()) {
-    if (order > 0) return 0.0;
+  if (t < knots_.front()) {
+    if (order > 0) return 0.0;  // clamped: at rest before the start
   } else if (t >= knots_.back()) {
-    if (order > 0) return 0.0;
+    if (order > 0 && t > knots_.back()) return 0.0;  // clamped: at rest after the end
     s = segmentCount() - 1;
     x = segmentDuration(s);
   } else {

@@ -128,19 +128,35 @@ TimeScalingResult scalePerSegment(const ProfileRequest& request, const TimeScali
   Eigen::VectorXd best_d = d;
   JointTrajectory best = *traj;
 
+  // Fixed-point iteration on the raw durations: each segment is stretched or shrunk by the
+  // square root of its own ratio (damped, since re-solving moves the neighbours' peaks), so
+  // that at the fixed point every segment touches a limit. Each iterate is made feasible on
+  // a copy by a uniform correction and kept when it is the shortest so far.
+  Eigen::VectorXd raw = d;
   for (int it = 0; it < limits.max_iterations; ++it) {
-    Eigen::VectorXd next = d;
-    for (int s = 0; s < S; ++s) {
-      const double r = std::clamp(ratio(*traj, vmax, amax, s), 1.0 / kMaxStepRatio, kMaxStepRatio);
-      next[s] = d[s] * r;
-      if (!limits.allow_speed_up) next[s] = std::max(next[s], floor_d[s]);
+    Eigen::VectorXd next = raw;
+    try {
+      const JointTrajectory current = solveWith(raw);
+      for (int s = 0; s < S; ++s) {
+        const double r = std::clamp(ratio(current, vmax, amax, s), 1.0 / kMaxStepRatio, kMaxStepRatio);
+        next[s] = raw[s] * std::sqrt(r);
+        if (!limits.allow_speed_up) next[s] = std::max(next[s], floor_d[s]);
+      }
+    } catch (const Error&) {
+      break;  // a degenerate iterate (singular system): keep the best so far
     }
-    if ((next - d).cwiseAbs().maxCoeff() <= 1e-12 * d.sum()) break;
-    d = next;
-    if (!makeFeasible(d, traj)) break;
-    if (d.sum() < best_d.sum()) {
-      best_d = d;
-      best = *traj;
+    if ((next - raw).cwiseAbs().maxCoeff() <= 1e-12 * raw.sum()) break;
+    raw = next;
+    Eigen::VectorXd candidate = raw;
+    std::optional<JointTrajectory> candidate_traj;
+    try {
+      if (!makeFeasible(candidate, candidate_traj)) continue;
+    } catch (const Error&) {
+      break;
+    }
+    if (candidate.sum() < best_d.sum()) {
+      best_d = candidate;
+      best = *candidate_traj;
     }
   }
   const double factor = best_d.sum() / request.durations.sum();

@@ -1,0 +1,10 @@
+multiarm_add_test(trajectory_tests
+  SOURCES
+    piecewise_polynomial_test.cpp
+    profiles_test.cpp
+    time_scaling_test.cpp
+    cartesian_path_test.cpp
+    profile_command_test.cpp
+  DEPENDS multiarm_trajectory nlohmann_json::nlohmann_json)
+# The command tests run the built `multiarm` binary.
+add_dependencies(trajectory_tests multiarm_cli)

@@ -1,0 +1,189 @@
+#include "multiarm/trajectory/piecewise_polynomial.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "multiarm/core/error.hpp"
+#include "multiarm/trajectory/joint_trajectory.hpp"
+
+namespace tr = multiarm::trajectory;
+
+namespace {
+
+tr::PiecewisePolynomial randomPolynomial(std::mt19937& rng, int segments, int degree) {
+  std::uniform_real_distribution<double> c(-2.0, 2.0), d(0.3, 2.0);
+  std::vector<double> knots{c(rng)};
+  std::vector<Eigen::VectorXd> coeffs;
+  for (int s = 0; s < segments; ++s) {
+    knots.push_back(knots.back() + d(rng));
+    Eigen::VectorXd v(degree + 1);
+    for (int k = 0; k <= degree; ++k) v[k] = c(rng);
+    coeffs.push_back(v);
+  }
+  return tr::PiecewisePolynomial(knots, coeffs);
+}
+
+}  // namespace
+
+TEST(PiecewisePolynomial, EvaluatesAscendingPowersOfLocalTime) {
+  // Segment 0 on [1, 3]: 1 + 2x + 3x²; segment 1 on [3, 4]: 5 − x³, x = τ − τ_s.
+  tr::PiecewisePolynomial p({1.0, 3.0, 4.0}, {Eigen::Vector3d(1, 2, 3), Eigen::Vector4d(5, 0, 0, -1)});
+  EXPECT_EQ(p.segmentCount(), 2);
+  EXPECT_DOUBLE_EQ(p.duration(), 3.0);
+  EXPECT_DOUBLE_EQ(p.position(2.0), 1 + 2 + 3);
+  EXPECT_DOUBLE_EQ(p.velocity(2.0), 2 + 6);
+  EXPECT_DOUBLE_EQ(p.acceleration(2.0), 6);
+  EXPECT_DOUBLE_EQ(p.jerk(2.0), 0);
+  EXPECT_DOUBLE_EQ(p.position(3.0), 5.0);  // the knot belongs to the segment starting there
+  EXPECT_DOUBLE_EQ(p.position(3.5), 5.0 - 0.125);
+  EXPECT_DOUBLE_EQ(p.velocity(3.5), -3 * 0.25);
+  EXPECT_DOUBLE_EQ(p.acceleration(3.5), -6 * 0.5);
+  EXPECT_DOUBLE_EQ(p.jerk(3.5), -6);
+  EXPECT_DOUBLE_EQ(p.position(4.0), 4.0);  // end value of the last segment
+  // Clamped outside: held position, zero derivatives.
+  EXPECT_DOUBLE_EQ(p.position(0.0), 1.0);
+  EXPECT_DOUBLE_EQ(p.velocity(0.0), 0.0);
+  EXPECT_DOUBLE_EQ(p.position(9.0), 4.0);
+  EXPECT_DOUBLE_EQ(p.acceleration(9.0), 0.0);
+  EXPECT_EQ(p.segmentIndex(-5.0), 0);
+  EXPECT_EQ(p.segmentIndex(2.999), 0);
+  EXPECT_EQ(p.segmentIndex(3.0), 1);
+  EXPECT_EQ(p.segmentIndex(99.0), 1);
+  EXPECT_EQ(p.coefficients(1)[3], -1.0);
+}
+
+TEST(PiecewisePolynomial, RejectsBadConstruction) {
+  EXPECT_THROW(tr::PiecewisePolynomial({0.0}, {}), multiarm::Error);
+  EXPECT_THROW(tr::PiecewisePolynomial({0.0, 1.0, 2.0}, {Eigen::Vector2d(1, 1)}), multiarm::Error);
+  EXPECT_THROW(tr::PiecewisePolynomial({0.0, 0.0}, {Eigen::Vector2d(1, 1)}), multiarm::Error);
+  EXPECT_THROW(tr::PiecewisePolynomial({0.0, NAN}, {Eigen::Vector2d(1, 1)}), multiarm::Error);
+  EXPECT_THROW(tr::PiecewisePolynomial({0.0, 1.0}, {Eigen::VectorXd()}), multiarm::Error);
+  EXPECT_THROW(tr::PiecewisePolynomial({0.0, 1.0}, {Eigen::Vector2d(1, INFINITY)}), multiarm::Error);
+}
+
+TEST(PiecewisePolynomial, DerivativesMatchFiniteDifferences) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    const auto p = randomPolynomial(rng, 3, 5);
+    const double h = 1e-5;
+    for (double t = p.startTime() + 0.01; t < p.endTime() - 0.01; t += 0.037) {
+      if (p.segmentIndex(t - h) != p.segmentIndex(t + h)) continue;
+      for (int o = 0; o < 3; ++o) {
+        const double fd = (p.derivative(t + h, o) - p.derivative(t - h, o)) / (2 * h);
+        EXPECT_NEAR(fd, p.derivative(t, o + 1), 1e-5 * (1 + std::abs(fd)));
+      }
+    }
+  }
+}
+
+TEST(PiecewisePolynomial, ExactPeaksBoundDenseSamplingAndAreAttained) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 50; ++trial) {
+    const auto p = randomPolynomial(rng, 3, 2 + trial % 4);
+    for (int order = 0; order <= 2; ++order) {
+      double sampled = 0.0;
+      for (int s = 0; s < p.segmentCount(); ++s) {
+        const int n = 4000;
+        for (int i = 0; i <= n; ++i) {
+          const double x = p.segmentDuration(s) * i / n;
+          sampled = std::max(sampled, std::abs(tr::poly::evaluate(tr::poly::derivative(p.coefficients(s), order), x)));
+        }
+      }
+      const double exact = p.maxAbsDerivative(order);
+      EXPECT_GE(exact, sampled * (1 - 1e-12));
+      EXPECT_LE(exact, sampled * (1 + 1e-5) + 1e-12) << "order " << order;
+    }
+  }
+}
+
+TEST(PiecewisePolynomial, RealRootsOfKnownPolynomials) {
+  // (x − 0.5)(x − 1.5)(x − 2.5)(x + 3) = expand via convolution.
+  Eigen::VectorXd c = Eigen::VectorXd::Constant(1, 1.0);
+  for (double r : {0.5, 1.5, 2.5, -3.0}) {
+    Eigen::VectorXd next = Eigen::VectorXd::Zero(c.size() + 1);
+    next.head(c.size()) -= r * c;
+    next.tail(c.size()) += c;
+    c = next;
+  }
+  auto roots = tr::poly::realRootsIn(c, 0.0, 2.0);
+  std::sort(roots.begin(), roots.end());
+  ASSERT_EQ(roots.size(), 2u);
+  EXPECT_NEAR(roots[0], 0.5, 1e-10);
+  EXPECT_NEAR(roots[1], 1.5, 1e-10);
+  EXPECT_TRUE(tr::poly::realRootsIn(Eigen::Vector3d(1, 0, 1), -5, 5).empty());  // 1 + x²
+}
+
+TEST(PiecewisePolynomial, IntegratedSquaredJerkMatchesQuadrature) {
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 10; ++trial) {
+    const auto p = randomPolynomial(rng, 2, 5);
+    double sum = 0.0;
+    for (int s = 0; s < p.segmentCount(); ++s) {
+      const int n = 20000;
+      const double T = p.segmentDuration(s), h = T / n;
+      for (int i = 0; i < n; ++i) {
+        const double j = p.jerk(p.segmentStart(s) + (i + 0.5) * h);
+        sum += j * j * h;  // midpoint rule
+      }
+    }
+    EXPECT_NEAR(p.integratedSquaredJerk(), sum, 1e-6 * sum);
+  }
+}
+
+TEST(PiecewisePolynomial, TimeScalingSlowsDownTheSameMotion) {
+  std::mt19937 rng(5);
+  const auto p = randomPolynomial(rng, 3, 4);
+  const double k = 1.7;
+  const auto q = p.timeScaled(k);
+  EXPECT_NEAR(q.duration(), k * p.duration(), 1e-12);
+  for (double u = 0.0; u <= 1.0; u += 0.05) {
+    const double t = p.startTime() + u * p.duration();
+    const double tq = q.startTime() + u * q.duration();
+    EXPECT_NEAR(q.position(tq), p.position(t), 1e-9);
+    EXPECT_NEAR(q.velocity(tq), p.velocity(t) / k, 1e-9);
+    EXPECT_NEAR(q.acceleration(tq), p.acceleration(t) / (k * k), 1e-9);
+  }
+  EXPECT_THROW(p.timeScaled(0.0), multiarm::Error);
+  EXPECT_THROW(p.timeScaled(NAN), multiarm::Error);
+}
+
+TEST(SampleTimes, EveryDtPlusEveryKnot) {
+  const std::vector<double> knots{0.0, 0.25, 1.0, 1.33};
+  const auto t = tr::sampleTimes(knots, 0.1);
+  EXPECT_DOUBLE_EQ(t.front(), 0.0);
+  EXPECT_DOUBLE_EQ(t.back(), 1.33);
+  for (size_t i = 1; i < t.size(); ++i) EXPECT_GT(t[i], t[i - 1]);
+  for (double k : knots) EXPECT_NE(std::find(t.begin(), t.end(), k), t.end()) << k;
+  for (int i = 0; i <= 13; ++i) {
+    const double g = 0.1 * i;
+    EXPECT_TRUE(std::any_of(t.begin(), t.end(), [&](double x) { return std::abs(x - g) < 1e-12; })) << g;
+  }
+  EXPECT_EQ(t.size(), 14u + 2u);  // 0, 0.1..1.3 and the knots 0.25, 1.33 (0 and 1.0 coincide)
+  EXPECT_THROW(tr::sampleTimes(knots, 0.0), multiarm::Error);
+  EXPECT_THROW(tr::sampleTimes(knots, -1.0), multiarm::Error);
+}
+
+TEST(JointTrajectory, SharedKnotsAndVectorEvaluation) {
+  std::mt19937 rng(9);
+  const auto a = randomPolynomial(rng, 2, 3);
+  const auto b = tr::PiecewisePolynomial(a.knots(), {Eigen::Vector2d(1, 2), Eigen::Vector3d(3, -1, 0.5)});
+  const tr::JointTrajectory traj({a, b});
+  EXPECT_EQ(traj.dof(), 2);
+  const double t = a.startTime() + 0.6 * a.duration();
+  const auto s = traj.evaluate(t);
+  EXPECT_DOUBLE_EQ(s.positions[0], a.position(t));
+  EXPECT_DOUBLE_EQ(s.velocities[1], b.velocity(t));
+  EXPECT_DOUBLE_EQ(s.accelerations[1], b.acceleration(t));
+  EXPECT_DOUBLE_EQ(traj.peakVelocities()[0], a.maxAbsDerivative(1));
+  EXPECT_DOUBLE_EQ(traj.peakAccelerations()[1], b.maxAbsDerivative(2));
+  EXPECT_DOUBLE_EQ(traj.integratedSquaredJerk()[0], a.integratedSquaredJerk());
+  const auto samples = traj.sample(0.05);
+  EXPECT_DOUBLE_EQ(samples.back().t, traj.endTime());
+  auto shifted = a.knots();
+  shifted[1] += 0.01;
+  EXPECT_THROW(tr::JointTrajectory({a, tr::PiecewisePolynomial(shifted, {Eigen::Vector2d(1, 2), Eigen::Vector2d(1, 2)})}),
+               multiarm::Error);
+  EXPECT_THROW(tr::JointTrajectory(std::vector<tr::PiecewisePolynomial>{}), multiarm::Error);
+}
