@@ -91,41 +91,42 @@ def urdf_limits(urdf_path):
 
 
 def apply_override(limits, joints, override, key):
-    """A scene override: a list in joint order or a {joint: value} map."""
+    """A scene override (scene.yaml `velocity_limits` / `acceleration_limits`): one number for every
+    joint, or a list in joint order."""
+    if isinstance(override, (int, float)):
+        override = [override] * len(joints)
     if isinstance(override, list):
         for name, value in zip(joints, override):
-            limits.setdefault(name, {})[key] = float(value)
-    elif isinstance(override, dict):
-        for name, value in override.items():
             limits.setdefault(name, {})[key] = float(value)
 
 
 def scene_limits(scene_path):
-    """{robot: {joint: {lower, upper, velocity, acceleration}}} from a scene YAML and its URDFs."""
+    """{robot: {joint: {lower, upper, velocity, acceleration, type}}} from a scene YAML (the format of
+    README "Scenes") and its URDFs: URDF <limit> tags, narrowed by `position_limits: {lower, upper}` and
+    replaced by `velocity_limits` / `acceleration_limits`. Joints in URDF order (a chain's order for
+    URDFs written root to tip, like gantry.urdf)."""
     import yaml  # Debian's python3-yaml; only needed when limits come from the scene
 
     try:
         with open(scene_path) as f:
-            scene = yaml.safe_load(f)
+            scene = yaml.safe_load(f) or {}
     except (OSError, yaml.YAMLError) as e:
         raise InputError(f"{scene_path}: cannot read scene: {e}")
     out = {}
-    for r in scene.get("robots", []) or []:
-        urdf = pathlib.Path(scene_path).parent / r["urdf"]
-        limits = urdf_limits(urdf)
+    for i, r in enumerate(scene.get("robots", []) or []):
+        if not isinstance(r, dict) or "name" not in r or "urdf" not in r:
+            raise InputError(f"{scene_path}: robots[{i}] needs 'name' and 'urdf'")
+        limits = urdf_limits(pathlib.Path(scene_path).parent / r["urdf"])
         joints = list(limits.keys())
         for key, field in (("velocity", "velocity_limits"), ("acceleration", "acceleration_limits")):
             if field in r:
                 apply_override(limits, joints, r[field], key)
         pos = r.get("position_limits")
         if isinstance(pos, dict):
-            for name, pair in pos.items():
-                if isinstance(pair, dict):
-                    for k in ("lower", "upper"):
-                        if k in pair:
-                            limits.setdefault(name, {})[k] = float(pair[k])
-                elif isinstance(pair, list) and len(pair) == 2:
-                    limits.setdefault(name, {}).update(lower=float(pair[0]), upper=float(pair[1]))
+            for key in ("lower", "upper"):
+                if isinstance(pos.get(key), list):
+                    for name, value in zip(joints, pos[key]):
+                        limits[name][key] = float(value)
         out[r["name"]] = limits
     return out
 

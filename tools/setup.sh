@@ -14,9 +14,13 @@ packages=(
   nlohmann-json3-dev
   googletest libgtest-dev libgmock-dev
   libbenchmark-dev
-  python3 python3-matplotlib python3-numpy
+  python3 python3-matplotlib python3-numpy python3-yaml
+  chromium
   zlib1g-dev
 )
+
+# Node.js and npm build and test the browser viewer; install Debian's only when there is no `node`.
+if ! command -v node >/dev/null 2>&1; then packages+=(nodejs npm); fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -35,3 +39,14 @@ if ((${#missing[@]})); then
 else
   echo "setup: all packages present" >&2
 fi
+
+# The viewer's npm packages (three, urdf-loader, esbuild, playwright-core), pinned by
+# tools/viewer/package-lock.json, into tools/viewer/node_modules; only when one is missing.
+viewer_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/viewer"
+for m in three urdf-loader esbuild playwright-core; do
+  if [[ ! -f "$viewer_dir/node_modules/$m/package.json" ]]; then
+    echo "setup: npm ci in tools/viewer" >&2
+    (cd "$viewer_dir" && npm ci --no-audit --no-fund)
+    break
+  fi
+done

@@ -3,6 +3,7 @@ add_executable(multiarm_cli
   main.cpp
   cli_args.cpp
   kinematics_command.cpp
+  view_command.cpp
   profile_command.cpp
   check_command.cpp
 )
@@ -10,3 +11,5 @@ set_target_properties(multiarm_cli PROPERTIES OUTPUT_NAME multiarm RUNTIME_OUTPU
 target_include_directories(multiarm_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(multiarm_cli PRIVATE ${MULTIARM_WARNINGS})
 target_link_libraries(multiarm_cli PRIVATE multiarm nlohmann_json::nlohmann_json)
+# The viewer page that `multiarm view` serves (bundled from tools/viewer).
+include(${PROJECT_SOURCE_DIR}/tools/viewer/viewer.cmake)

@@ -1,7 +1,8 @@
 // The multiarm plan viewer: draws a scene (robots from their URDFs through urdf-loader, obstacles as
 // three.js primitives) and animates a plan in the DESIGN.md trajectory format. Its data comes from
 // `window.MULTIARM_DATA` (data.js, written by `multiarm view` both when serving and when exporting):
-//   { scene: {name, file, safety_distance_m, robots: [{name, urdf, xyz, rpy}], obstacles: [...]},
+//   { scene: {name, file, safety_distance_m, robots: [{name, urdf, xyz, quaternion}],
+//             obstacles: [{name, shape: box|cylinder|sphere, size | radius, length, xyz, quaternion}]},
 //     plan: {... DESIGN.md trajectory JSON ...} | null, error: "message" | null }
 // Tests drive it through `window.multiarmViewer` (see the end of this file).
 import * as THREE from 'three';
@@ -16,7 +17,7 @@ const TRAIL_SAMPLES = 240;
 
 const $ = (id) => document.getElementById(id);
 
-const api = { ready: false, errors: [], robots: [], makespan: 0, time: 0 };
+const api = { ready: false, errors: [], robots: [], makespan: 0, time: 0, distance: null, highlighted: [] };
 window.multiarmViewer = api;
 
 function showError(message) {
@@ -28,10 +29,12 @@ function showError(message) {
   box.appendChild(line);
 }
 
-// URDF rpy is R = Rz(yaw) Ry(pitch) Rx(roll): three.js Euler order 'ZYX' gives exactly that matrix.
-function applyPose(object, xyz = [0, 0, 0], rpy = [0, 0, 0]) {
+// A pose is `xyz` plus either `quaternion` [x, y, z, w] (what multiarm view writes) or URDF `rpy`:
+// R = Rz(yaw) Ry(pitch) Rx(roll), which is three.js's Euler order 'ZYX'.
+function applyPose(object, { xyz = [0, 0, 0], quaternion = null, rpy = [0, 0, 0] } = {}) {
   object.position.set(xyz[0], xyz[1], xyz[2]);
-  object.rotation.set(rpy[0], rpy[1], rpy[2], 'ZYX');
+  if (quaternion) object.quaternion.set(quaternion[0], quaternion[1], quaternion[2], quaternion[3]);
+  else object.rotation.set(rpy[0], rpy[1], rpy[2], 'ZYX');
 }
 
 function obstacleMesh(o) {
@@ -43,11 +46,12 @@ function obstacleMesh(o) {
     geometry = new THREE.CylinderGeometry(o.radius, o.radius, o.length, 32);
     geometry.rotateX(Math.PI / 2);
   } else throw new Error(`obstacle '${o.name}': unknown shape '${o.shape}'`);
-  const color = o.color !== undefined ? new THREE.Color(...o.color) : new THREE.Color(0xb8a27a);
+  // Sand in sand colour, everything else (walls, fixtures) in concrete grey.
+  const color = new THREE.Color(/sand/i.test(o.name) ? 0xd2bb8a : 0x9aa0a6);
   const material = new THREE.MeshPhongMaterial({ color, transparent: true, opacity: o.opacity ?? 0.55, depthWrite: false });
   const mesh = new THREE.Mesh(geometry, material);
   mesh.name = o.name;
-  applyPose(mesh, o.xyz, o.rpy);
+  applyPose(mesh, o);
   return mesh;
 }
 
@@ -140,7 +144,7 @@ function main() {
     }
     const base = new THREE.Group();
     base.name = r.name;
-    applyPose(base, r.xyz, r.rpy);
+    applyPose(base, r);
     base.add(model);
     scene.add(base);
     const color = new THREE.Color(ROBOT_COLORS[index % ROBOT_COLORS.length]);
@@ -165,6 +169,14 @@ function main() {
     robots.push({ name: r.name, model, base, color, visualsByLink, colliders, trajectory: null, trail: null });
   });
   api.robots = robots.map((r) => r.name);
+  for (const robot of robots) {
+    const item = document.createElement('span');
+    item.className = 'legend-item';
+    item.innerHTML = '<span class="swatch"></span>';
+    item.firstChild.style.background = `#${robot.color.getHexString()}`;
+    item.appendChild(document.createTextNode(robot.name));
+    $('legend').appendChild(item);
+  }
 
   // ---- the plan: match its robots and joints to the scene's
   let makespan = 0;
@@ -241,6 +253,7 @@ function main() {
     if (!d) {
       $('distance').textContent = 'min distance: – (fewer than two robots)';
       api.distance = null;
+      api.highlighted = [];
       return;
     }
     const within = d.distance < safety;
@@ -263,6 +276,11 @@ function main() {
       }
     }
     api.distance = { distance_m: d.distance, pair: d.pair, within_safety: within, source: series ? 'plan' : 'viewer' };
+    api.highlighted = within && d.pair ? d.pair.filter((name) => {
+      const [robotName, linkName] = name.split('/');
+      const robot = robots.find((r) => r.name === robotName);
+      return robot && (robot.visualsByLink[linkName] || []).length > 0;
+    }) : [];
   }
 
   // ---- controls
