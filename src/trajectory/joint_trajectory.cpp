@@ -48,10 +48,7 @@ void JointTrajectory::evaluate(double t, JointState& state) const {
   state.velocities.resize(n);
   state.accelerations.resize(n);
   for (Eigen::Index j = 0; j < n; ++j) {
-    const auto& p = joints_[static_cast<size_t>(j)];
-    state.positions[j] = p.position(t);
-    state.velocities[j] = p.velocity(t);
-    state.accelerations[j] = p.acceleration(t);
+    joints_[static_cast<size_t>(j)].evaluate(t, state.positions[j], state.velocities[j], state.accelerations[j]);
   }
 }
 

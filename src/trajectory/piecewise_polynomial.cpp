@@ -158,6 +158,34 @@ double PiecewisePolynomial::derivative(double t, int order) const {
   return v;
 }
 
+void PiecewisePolynomial::evaluate(double t, double& position, double& velocity, double& acceleration) const noexcept {
+  int s = 0;
+  double x = 0.0;
+  if (t < knots_.front() || t > knots_.back()) {
+    const bool before = t < knots_.front();
+    s = before ? 0 : segmentCount() - 1;
+    x = before ? 0.0 : knots_.back() - knots_[static_cast<size_t>(s)];
+    position = poly::evaluate(coefficients_[static_cast<size_t>(s)], x);
+    velocity = 0.0;
+    acceleration = 0.0;
+    return;
+  }
+  s = segmentIndex(t);
+  x = t - knots_[static_cast<size_t>(s)];
+  // Simultaneous Horner for h, h', h''/2.
+  const Eigen::VectorXd& c = coefficients_[static_cast<size_t>(s)];
+  const Eigen::Index d = c.size() - 1;
+  double p = c[d], v = 0.0, a = 0.0;
+  for (Eigen::Index k = d - 1; k >= 0; --k) {
+    a = a * x + v;
+    v = v * x + p;
+    p = p * x + c[k];
+  }
+  position = p;
+  velocity = v;
+  acceleration = 2.0 * a;
+}
+
 double PiecewisePolynomial::maxAbsDerivative(int order, int segment) const {
   const Eigen::VectorXd d = poly::derivative(coefficients(segment), order);
   if (d.size() == 0) return 0.0;

@@ -4,6 +4,7 @@ multiarm_add_test(trajectory_tests
     profiles_test.cpp
     time_scaling_test.cpp
     cartesian_path_test.cpp
+    cartesian_to_joint_test.cpp
     profile_command_test.cpp
   DEPENDS multiarm_trajectory nlohmann_json::nlohmann_json)
 # The command tests run the built `multiarm` binary.

@@ -187,3 +187,18 @@ TEST(JointTrajectory, SharedKnotsAndVectorEvaluation) {
                multiarm::Error);
   EXPECT_THROW(tr::JointTrajectory(std::vector<tr::PiecewisePolynomial>{}), multiarm::Error);
 }
+
+TEST(PiecewisePolynomial, FusedEvaluationEqualsSeparateDerivatives) {
+  std::mt19937 rng(13);
+  const auto p = randomPolynomial(rng, 4, 5);
+  for (double t = p.startTime() - 0.5; t <= p.endTime() + 0.5; t += 0.0173) {
+    double x, v, a;
+    p.evaluate(t, x, v, a);
+    EXPECT_NEAR(x, p.position(t), 1e-12 * (1 + std::abs(x)));
+    EXPECT_NEAR(v, p.velocity(t), 1e-12 * (1 + std::abs(v)));
+    EXPECT_NEAR(a, p.acceleration(t), 1e-12 * (1 + std::abs(a)));
+  }
+  double x, v, a;
+  p.evaluate(p.endTime(), x, v, a);
+  EXPECT_DOUBLE_EQ(v, p.velocity(p.endTime()));
+}

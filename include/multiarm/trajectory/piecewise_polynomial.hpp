@@ -46,6 +46,8 @@ class PiecewisePolynomial {
   double velocity(double t) const { return derivative(t, 1); }      ///< dh/dτ
   double acceleration(double t) const { return derivative(t, 2); }  ///< d²h/dτ²
   double jerk(double t) const { return derivative(t, 3); }          ///< d³h/dτ³
+  /// Position, velocity and acceleration at t in one pass (same clamping as derivative()).
+  void evaluate(double t, double& position, double& velocity, double& acceleration) const noexcept;
 
   /// Exact max over [τ_s, τ_{s+1}] of |d^order h/dτ^order|, from the end points and the
   /// real roots of the next derivative (companion-matrix eigenvalues), not sampling.
