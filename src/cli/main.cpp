@@ -16,14 +16,16 @@ struct Command {
 };
 
 const Command kCommands[] = {
+    {"plan", "plan collision-free trajectories for a scene's problem (JSON/CSV out)",
+     multiarm::cli::runPlanCommand},
     {"kinematics", "forward kinematics, SOA operators and Jacobian of a URDF chain",
      multiarm::cli::runKinematicsCommand},
+    {"check", "validity of a scene's problems, or re-check of a trajectory file (limits, continuity, certified collisions)",
+     multiarm::cli::runCheckCommand},
     {"view", "the 3D browser viewer of a scene and a plan (serves on 127.0.0.1, or --export DIR)",
      multiarm::cli::runViewCommand},
     {"profile", "a 434/353/five-cubic/spline joint profile (optionally time-scaled) as JSON",
      multiarm::cli::runProfileCommand},
-    {"check", "validity of a scene's problems, or re-check of a trajectory file (limits, continuity, certified collisions)",
-     multiarm::cli::runCheckCommand},
 };
 
 void printUsage(std::ostream& out) {

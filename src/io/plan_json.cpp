@@ -15,7 +15,9 @@ std::vector<double> toStd(const Eigen::VectorXd& v) { return {v.data(), v.data()
 // JSON has no infinity: a clearance with nothing to measure is written as null.
 nlohmann::json finiteOrNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
 
+// An unsolved plan has no trajectories: its robots are written with names and no points.
 void checkNames(const planning::PlanResult& result, const std::vector<std::vector<std::string>>& joint_names) {
+  if (result.trajectories.empty()) return;
   if (joint_names.size() != result.trajectories.size()) {
     throw Error("plan output: " + std::to_string(joint_names.size()) + " joint-name lists for " +
                 std::to_string(result.trajectories.size()) + " trajectories");
@@ -70,10 +72,10 @@ nlohmann::json planToJson(const planning::PlanResult& result, const std::vector<
   checkNames(result, joint_names);
   const std::vector<double> times = planSampleTimes(result, dt);
   nlohmann::json robots = nlohmann::json::array();
-  for (size_t r = 0; r < result.trajectories.size(); ++r) {
+  for (size_t r = 0; r < joint_names.size(); ++r) {
     nlohmann::json points = nlohmann::json::array();
     trajectory::JointState state;
-    for (double t : times) {
+    for (double t : r < result.trajectories.size() ? times : std::vector<double>{}) {
       result.trajectories[r].evaluate(t, state);
       points.push_back({{"t", t},
                         {"positions", toStd(state.positions)},

@@ -87,6 +87,19 @@ TEST(PlanJson, WrongJointNameCountsAreRejected) {
   EXPECT_THROW(multiarm::io::planToCsv(twoRobotPlan(), {{"a"}, {"c", "d"}}, 0.1), multiarm::Error);
 }
 
+TEST(PlanJson, UnsolvedPlanKeepsRobotNamesWithNoPoints) {
+  PlanResult r = twoRobotPlan();
+  r.status = multiarm::planning::PlanStatus::NoSolution;
+  r.reason = "head-on";
+  r.trajectories.clear();
+  const auto j = multiarm::io::planToJson(r, kNames, 0.1);
+  EXPECT_EQ(j["status"], "no_solution");
+  EXPECT_EQ(j["reason"], "head-on");
+  ASSERT_EQ(j["robots"].size(), 2u);
+  EXPECT_TRUE(j["robots"][0]["points"].empty());
+  EXPECT_EQ(multiarm::test::lineCount(multiarm::io::planToCsv(r, kNames, 0.1)), 1);
+}
+
 TEST(AtomicFile, WritesWholeFileAndLeavesNoTemporary) {
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "multiarm_atomic";
   std::filesystem::create_directories(dir);
