@@ -1,0 +1,17 @@
+# The standard multiarm benchmark suite:  multiarm bench --suite benchmarks/suites/standard.yaml --out DIR
+# Scenes are relative to this file. Units: SI (time_limit in seconds).
+runs: 5
+time_limit: 5.0
+strategies: [time-adjust, path-modify, reactive]
+planners: [RRTConnect, PRM, BITstar, KPIECE1]
+entries:
+  # The five collision types of thesis sec. 4.1 in the sand pool.
+  - scene: ../../environments/sand_pool.yaml
+    problems: [crossing, acute, obtuse, head_on, san_diego]
+  # The thesis's robots 1 and 2 (appendix A/B frames).
+  - scene: ../../environments/thesis_robots.yaml
+  # Three gantries in one pool (N > 2).
+  - scene: ../../environments/three_gantries.yaml
+  # Seeded random start/goal pairs in the sand pool (both states valid).
+  - scene: ../../environments/sand_pool.yaml
+    random_problems: {count: 20, seed: 7}
