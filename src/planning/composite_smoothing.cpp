@@ -36,6 +36,13 @@ bool isZero(const Eigen::VectorXd& v) { return v.size() == 0 || v.cwiseAbs().max
 /// Largest ratio of a Fritsch–Butland waypoint velocity to either neighbouring slope, below the
 /// bound (about 2) at which a quintic Hermite segment with zero end accelerations stops being monotone.
 constexpr double kMaxSlopeRatio = 1.5;
+/// Passes of the monotone quintic's per-segment time scaling.
+constexpr int kMonotoneScalingPasses = 4;
+/// Further stretch-only passes, ended once no segment exceeds its limits by more than kMonotoneSettled.
+constexpr int kMonotoneStretchPasses = 12;
+constexpr double kMonotoneSettled = 1.01;
+/// Samples per segment of the scaling passes' peak estimate.
+constexpr int kPeakSamples = 16;
 /// Position-limit tolerance of the spline check (the certifier's default) [m or rad].
 constexpr double kLimitTolerance = 1e-9;
 
@@ -58,10 +65,24 @@ bool leavesLimits(const tr::JointTrajectory& all, const Eigen::VectorXd& lower, 
   return false;
 }
 
+/// Peak |velocity| and |acceleration| of one polynomial segment of duration T, sampled (an
+/// estimate for the per-segment scaling passes; the final uniform factor uses exact peaks).
+std::pair<double, double> sampledPeaks(const Eigen::VectorXd& c, double T) {
+  const Eigen::VectorXd dc = tr::poly::derivative(c, 1);
+  const Eigen::VectorXd ddc = tr::poly::derivative(c, 2);
+  double v = 0.0, a = 0.0;
+  for (int i = 0; i <= kPeakSamples; ++i) {
+    const double x = T * i / kPeakSamples;
+    v = std::max(v, std::abs(tr::poly::evaluate(dc, x)));
+    a = std::max(a, std::abs(tr::poly::evaluate(ddc, x)));
+  }
+  return {v, a};
+}
+
 /// Monotone quintic Hermite through pts at the given durations (see the header), one
 /// PiecewisePolynomial per coordinate, starting at t0.
 tr::JointTrajectory monotoneQuintic(const std::vector<Eigen::VectorXd>& pts, const std::vector<double>& durations,
-                                    double t0) {
+                                    const std::vector<char>& stops, double t0) {
   const int K = static_cast<int>(pts.size());
   const int n = static_cast<int>(pts.front().size());
   std::vector<double> knots(static_cast<size_t>(K));
@@ -82,6 +103,7 @@ tr::JointTrajectory monotoneQuintic(const std::vector<Eigen::VectorXd>& pts, con
         const double cap = kMaxSlopeRatio * std::min(std::abs(a), std::abs(b));
         vk = std::copysign(std::min(std::abs(vk), cap), a);
       }
+      if (!stops.empty() && stops[static_cast<size_t>(k)]) vk = 0.0;
       v[static_cast<size_t>(k)] = vk;
     }
     std::vector<Eigen::VectorXd> coefficients;
@@ -106,7 +128,12 @@ tr::JointTrajectory monotoneQuintic(const std::vector<Eigen::VectorXd>& pts, con
 
 CompositeSmoothingResult smoothCompositePath(const scene::Scene& scene, const CompositeSmoothingRequest& request) {
   const int n = scene.totalDof();
+  if (!request.stops.empty() && request.stops.size() != request.waypoints.size()) {
+    throw Error("composite smoothing: " + std::to_string(request.stops.size()) + " stop flags for " +
+                std::to_string(request.waypoints.size()) + " waypoints");
+  }
   std::vector<Eigen::VectorXd> pts;
+  std::vector<char> stops;
   pts.reserve(request.waypoints.size());
   for (size_t k = 0; k < request.waypoints.size(); ++k) {
     const Eigen::VectorXd& w = request.waypoints[k];
@@ -115,8 +142,13 @@ CompositeSmoothingResult smoothCompositePath(const scene::Scene& scene, const Co
                   " entries, the scene '" + scene.source() + "' has " + std::to_string(n) + " joints");
     }
     if (!w.allFinite()) throw Error("composite smoothing: waypoint " + std::to_string(k) + " is not finite");
-    if (!pts.empty() && (w - pts.back()).cwiseAbs().maxCoeff() <= kRepeatTolerance) continue;
+    const bool stop = !request.stops.empty() && request.stops[k];
+    if (!pts.empty() && (w - pts.back()).cwiseAbs().maxCoeff() <= kRepeatTolerance) {
+      if (stop) stops.back() = 1;
+      continue;
+    }
     pts.push_back(w);
+    stops.push_back(stop ? 1 : 0);
   }
   if (pts.size() < 2) throw Error("composite smoothing: fewer than two distinct waypoints");
   for (const Eigen::VectorXd* v : {&request.start_velocity, &request.end_velocity}) {
@@ -143,13 +175,36 @@ CompositeSmoothingResult smoothCompositePath(const scene::Scene& scene, const Co
 
   CompositeSmoothingResult result;
   result.waypoints = pts;
+  result.stops = stops;
   const bool moving_ends = !isZero(request.start_velocity) || !isZero(request.end_velocity);
   tr::TimeScalingRequest limits;
   limits.max_velocity = vmax;
   limits.max_acceleration = amax;
   limits.allow_speed_up = true;
   auto useMonotone = [&]() {
-    const tr::JointTrajectory raw = monotoneQuintic(pts, chord, request.start_time);
+    // Per-segment scaling: stretch or shrink each segment by its own limit ratio (the waypoint
+    // velocities depend on the neighbouring durations, so a few passes), then one uniform
+    // factor that puts the whole trajectory exactly on its tightest limit.
+    std::vector<double> durations = chord;
+    for (int pass = 0; pass < kMonotoneScalingPasses + kMonotoneStretchPasses; ++pass) {
+      // First passes fit each segment to its limits both ways; the later ones only stretch,
+      // so the coupling through the waypoint velocities settles instead of oscillating.
+      const bool stretch_only = pass >= kMonotoneScalingPasses;
+      const tr::JointTrajectory trial = monotoneQuintic(pts, durations, stops, request.start_time);
+      double worst = 0.0;
+      for (int k = 0; k + 1 < K; ++k) {
+        double f = 0.0;
+        for (int j = 0; j < n; ++j) {
+          const auto [v, a] = sampledPeaks(trial.joint(j).coefficients(k), durations[static_cast<size_t>(k)]);
+          f = std::max({f, v / vmax[j], std::sqrt(a / amax[j])});
+        }
+        worst = std::max(worst, f);
+        if (stretch_only) f = std::max(f, 1.0);
+        if (f > 0.0) durations[static_cast<size_t>(k)] = std::max(kMinSegmentDuration, durations[static_cast<size_t>(k)] * f);
+      }
+      if (stretch_only && worst <= kMonotoneSettled) break;
+    }
+    const tr::JointTrajectory raw = monotoneQuintic(pts, durations, stops, request.start_time);
     const double k = tr::requiredUniformFactor(raw, limits);
     const tr::JointTrajectory scaled = k > 0.0 ? raw.timeScaled(k) : raw;
     result.robots = splitByRobot(scene, scaled);
@@ -245,9 +300,12 @@ CertifiedSmoothingResult smoothAndCertify(const scene::Scene& scene, CompositeSm
     size_t seg = it == times.begin() ? 0 : static_cast<size_t>(it - times.begin()) - 1;
     seg = std::min(seg, times.size() - 2);
     std::vector<Eigen::VectorXd> pts = out.smoothing.waypoints;
+    std::vector<char> stops = out.smoothing.stops;
     const Eigen::VectorXd mid = 0.5 * (pts[seg] + pts[seg + 1]);
     pts.insert(pts.begin() + static_cast<std::ptrdiff_t>(seg) + 1, mid);
+    stops.insert(stops.begin() + static_cast<std::ptrdiff_t>(seg) + 1, 0);
     request.waypoints = std::move(pts);
+    request.stops = std::move(stops);
     request.monotone = out.smoothing.monotone;  // once the spline rang past a limit, stay monotone
     ++out.refinements;
   }

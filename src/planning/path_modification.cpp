@@ -29,6 +29,11 @@ namespace og = ompl::geometric;
 /// The goal region of a local connection: the exit state itself (planners that end near the
 /// goal get the exact exit appended when the last step to it is valid).
 constexpr double kGoalThreshold = 1e-9;
+/// Simplification budget: passes of shortcut + vertex reduction, shortcut attempts per pass,
+/// and consecutive failed attempts that end a pass.
+constexpr int kSimplifyPasses = 6;
+constexpr unsigned int kShortcutSteps = 40;
+constexpr unsigned int kShortcutEmptySteps = 10;
 
 Eigen::VectorXd toVector(const ob::SpaceInformation& si, const ob::State* s) {
   std::vector<double> reals;
@@ -72,10 +77,15 @@ bool connect(const ob::SpaceInformationPtr& si, const std::string& planner_name,
   if (si->distance(path->getState(0), start.get()) > 0.0) return false;
   if (simplify && path->getStateCount() > 2) {
     og::PathSimplifier simplifier(si);
-    // Bounded, deterministic passes (no wall-clock loop): vertex reduction, shortcuts, reduction.
+    // Bounded, deterministic passes (no wall-clock loop, so the result does not depend on the
+    // machine's speed): vertex reduction, then shortcuts between points inside segments, which
+    // pull a planner's random vertex towards the straight connection, until nothing changes.
     simplifier.reduceVertices(*path);
-    simplifier.shortcutPath(*path);
-    simplifier.reduceVertices(*path);
+    for (int pass = 0; pass < kSimplifyPasses; ++pass) {
+      const bool shortened = simplifier.shortcutPath(*path, kShortcutSteps, kShortcutEmptySteps, 1.0);
+      const bool reduced = simplifier.reduceVertices(*path, 0, 0, 1.0);
+      if (!shortened && !reduced) break;
+    }
   }
   interior.clear();
   for (std::size_t i = 1; i + 1 < path->getStateCount(); ++i) interior.push_back(toVector(*si, path->getState(i)));
@@ -172,6 +182,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+/// Sampling step of the report's path lengths [s]: the motions last tens of seconds, and the
+/// lengths are figures for comparison, not part of any guarantee.
+constexpr double kMetricsStep = 0.02;
+
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 /// The certification path every strategy uses, as a smoothing verdict.
@@ -202,9 +216,15 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
   result.report.strategy = strategyName(Strategy::PathModification);
   result.report.method = options.planner;
 
-  collision::CollisionWorld world(scene);
-  const ob::SpaceInformationPtr si = makeSpaceInformation(world);
   auto phase = [&](const char* name, Clock::time_point since) { result.report.phases.push_back({name, secondsSince(since)}); };
+  collision::CollisionWorld world(scene);
+  if (!(pm.planning_margin_m >= 0.0) || !std::isfinite(pm.planning_margin_m)) {
+    throw Error("path modification option planning_margin_m: " + formatValue(pm.planning_margin_m) + " (must be >= 0)");
+  }
+  SpaceInformationOptions padded;
+  padded.safety_distance = scene.safetyDistance() + pm.planning_margin_m;
+  ob::SpaceInformationPtr si = makeSpaceInformation(world, padded);
+  phase("setup", t0);
   long certification_queries = 0;
   auto certify = [&](const std::vector<trajectory::JointTrajectory>& trajectories) {
     const CertificationResult c = certifyTrajectories(world, trajectories, options.certification);
@@ -221,7 +241,11 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
       checks += static_cast<long>(mv->distanceQueries());
     }
     result.report.collision_checks = checks;
-    if (result.solved()) fillTrajectoryMetrics(scene, result.trajectories, result.report);
+    if (result.solved()) {
+      const Clock::time_point tm = Clock::now();
+      fillTrajectoryMetrics(scene, result.trajectories, result.report, kMetricsStep);
+      phase("metrics", tm);
+    }
     result.report.planning_time_s = secondsSince(t0);
     return result;
   };
@@ -241,7 +265,12 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
   tp = Clock::now();
   const OmplSeedScope seed(options.seed);
   const ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(options.time_limit_s);
-  const PathModificationResult modified = modifyPath(si, original, options.planner, ptc, pm);
+  PathModificationResult modified = modifyPath(si, original, options.planner, ptc, pm);
+  if (!modified.solved && pm.planning_margin_m > 0.0 && !ptc()) {
+    // Without the margin (e.g. a start closer than safety distance + margin).
+    si = makeSpaceInformation(world);
+    modified = modifyPath(si, original, options.planner, ptc, pm);
+  }
   phase("path_modification", tp);
   if (!modified.solved) {
     result.status = PlanStatus::Failed;
@@ -267,6 +296,12 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
   CompositeSmoothingRequest request;
   request.waypoints = modified.waypoints;
   request.profile = options.profile;
+  // Rest at the planner's corners (repair entry, detour vertices, exit; or every vertex of a
+  // fallback path), so that the smoothed motion is the certified polyline there.
+  request.stops.assign(modified.waypoints.size(), modified.fallback ? 1 : 0);
+  for (const PathRepair& repair : modified.repairs) {
+    for (int w = repair.first_waypoint; w <= repair.last_waypoint; ++w) request.stops[static_cast<size_t>(w)] = 1;
+  }
   const TrajectoryCertifier certifier = [&](const std::vector<trajectory::JointTrajectory>& trajectories) {
     if (!options.certification.enabled) {
       SmoothingVerdict v;
@@ -287,7 +322,8 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
   result.status = PlanStatus::Solved;
   result.trajectories = smooth.smoothing.robots;
   result.report.certified = options.certification.enabled;
-  result.report.method = options.planner + (modified.fallback ? " (start-to-goal fallback)" : " (local repair)");
+  result.report.method = options.planner + (modified.fallback ? " start-to-goal fallback" : " local repair") + ", " +
+                         std::to_string(smooth.refinements) + " smoothing refinements";
   return finish();
 }
 

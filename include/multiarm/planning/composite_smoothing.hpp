@@ -57,6 +57,11 @@ struct CompositeSmoothingRequest {
   /// Use the monotone quintic Hermite interpolation directly (see above); end velocities must
   /// then be zero.
   bool monotone = false;
+  /// Empty, or one flag per waypoint: 1 = the monotone quintic comes to rest there. Between two
+  /// consecutive rest waypoints every joint follows the same quintic time law, so the robots
+  /// move exactly along the straight composite segment a certified motion validator accepted
+  /// (no corner cutting at a planner's corners). The spline profiles ignore the flags.
+  std::vector<char> stops;
 };
 
 /// Outcome of smoothing (no collision check yet).
@@ -71,6 +76,7 @@ struct CompositeSmoothingResult {
   /// waypoints and are not listed).
   std::vector<double> waypoint_times;
   std::vector<Eigen::VectorXd> waypoints;  ///< the waypoints actually used (repeats dropped)
+  std::vector<char> stops;                 ///< their rest flags (all 0 when none were given)
 };
 
 /// Smooths and time-scales a composite path (no certification).

@@ -40,6 +40,11 @@ struct PathModificationOptions {
   double attempt_time_s = 0.5;
   bool simplify = true;       ///< shorten each detour with OMPL's PathSimplifier (certified validator)
   int max_smoothing_refinements = 16;  ///< midpoint insertions of smoothAndCertify()
+  /// planPathModification: conflict windows and detours are planned keeping the robots this much
+  /// further apart than the safety distance [m] (not for obstacles), so that the result has
+  /// clearance to spare for smoothing and certification steps longer than a hair's breadth.
+  /// Falls back to the bare safety distance when the start or goal does not have the margin.
+  double planning_margin_m = 0.02;
   /// Sample count of the fallback's fixed path when the planner is given a start and goal
   /// only (PathModificationPlanner with other states than the problem's): a straight line.
   int straight_line_samples = 9;

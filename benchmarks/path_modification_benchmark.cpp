@@ -1,0 +1,84 @@
+// Path modification (strategy B), whole strategy: fixed paths, conflict windows, certified
+// RRTConnect repairs + PathSimplifier, smoothing with shared waypoint times, time scaling,
+// continuous-time certification. Counters: solved fraction, certified fraction, fraction of
+// results that collide on an independent 1 ms re-check (must be 0), phase times.
+#include <benchmark/benchmark.h>
+
+#include <ompl/util/Console.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "multiarm/collision/collision_world.hpp"
+#include "multiarm/planning/path_modification.hpp"
+#include "multiarm/scene/scene.hpp"
+
+namespace mp = multiarm::planning;
+namespace ms = multiarm::scene;
+
+namespace {
+
+const ms::Scene& sandPool() {
+  static const ms::Scene scene = [] {
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    return ms::Scene::fromFile(std::string(MULTIARM_SOURCE_DIR) + "/environments/sand_pool.yaml");
+  }();
+  return scene;
+}
+
+/// Independent re-check at 1 ms: any collision or safety violation.
+bool collidesDense(const ms::Scene& scene, const mp::PlanResult& r) {
+  multiarm::collision::CollisionWorld world(scene);
+  double end = 0.0;
+  for (const auto& t : r.trajectories) end = std::max(end, t.endTime());
+  for (double t = 0.0; t <= end + 1e-12; t += 1e-3) {
+    if (!world.collide(r.positionsAt(t)).valid()) return true;
+  }
+  return false;
+}
+
+void BM_PathModification(benchmark::State& state, const std::string& problem_name) {
+  const ms::Scene& scene = sandPool();
+  const ms::Problem& problem = scene.problem(problem_name);
+  mp::PlanOptions options;
+  options.strategy = mp::Strategy::PathModification;
+  options.time_limit_s = 5.0;
+  std::uint32_t seed = 1;
+  int runs = 0, solved = 0, certified = 0, colliding = 0;
+  std::map<std::string, double> phases;
+  std::vector<mp::PlanResult> results;
+  for (auto _ : state) {
+    options.seed = seed++;
+    mp::PlanResult r = mp::planPathModification(scene, problem, options);
+    ++runs;
+    solved += r.solved() ? 1 : 0;
+    certified += r.report.certified ? 1 : 0;
+    for (const auto& p : r.report.phases) phases[p.phase] += p.seconds;
+    results.push_back(std::move(r));
+  }
+  // The dense re-check is outside the timed loop.
+  for (const auto& r : results) colliding += (r.solved() && collidesDense(scene, r)) ? 1 : 0;
+  state.counters["solved"] = static_cast<double>(solved) / runs;
+  state.counters["certified"] = static_cast<double>(certified) / runs;
+  state.counters["colliding"] = static_cast<double>(colliding) / runs;
+  for (const auto& [name, seconds] : phases) state.counters[name + "_ms"] = 1e3 * seconds / runs;
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_PathModification, crossing, std::string("crossing"))
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK_CAPTURE(BM_PathModification, head_on, std::string("head_on"))
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK_CAPTURE(BM_PathModification, san_diego, std::string("san_diego"))
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+BENCHMARK_MAIN();
