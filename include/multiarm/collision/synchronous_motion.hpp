@@ -18,10 +18,11 @@ struct SynchronousSamplingRequest {
 };
 
 /// Composite joint vectors at equal time steps of the synchronous straight-line execution.
-/// Each robot goes linearly between consecutive knots; with `durations` a segment takes its
-/// duration [s], without them each segment takes an equal share of one unit of time. All robots
-/// start at t = 0; one that finishes earlier waits at its goal until the last one finishes.
-/// Sample k is at t = k T / (samples - 1), T the longest robot's total time.
+/// Each robot goes linearly (in joint space) between consecutive knots; with `durations` a
+/// segment takes its duration [s]. A robot without durations spreads its segments evenly over
+/// the longest total duration given in the problem (over one unit of time when none is given).
+/// All robots start at t = 0; one that finishes earlier waits at its goal.
+/// Sample k is at t = k T / (samples - 1), T that longest total.
 /// @throws multiarm::Error when samples < 2 or the problem does not belong to the scene.
 std::vector<Eigen::VectorXd> synchronousSamples(const scene::Scene& scene, const scene::Problem& problem,
                                                 const SynchronousSamplingRequest& request = {});
