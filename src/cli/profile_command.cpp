@@ -9,6 +9,7 @@
 // adds "tip" and "joints" (θ̇ = J⁻¹ V_tip, eqs. 5.3-5.5) to the output.
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -29,6 +30,8 @@ namespace {
 
 using nlohmann::ordered_json;
 namespace tr = multiarm::trajectory;
+
+constexpr double kMaxSamples = 1e7;  // a guard against a --dt that would print gigabytes
 
 ordered_json vectorJson(const Eigen::Ref<const Eigen::VectorXd>& v) {
   ordered_json out = ordered_json::array();
@@ -97,13 +100,9 @@ int runProfileCommand(int argc, char** argv) {
   const double dt = args.getDouble("dt", 0.01);
   if (!(dt > 0.0)) throw Error("--dt: must be positive, got " + formatValue(dt));
 
-  // Bad counts and durations are reported by the solver with the option's name.
-  std::optional<tr::JointTrajectory> traj;
-  try {
-    traj.emplace(tr::solveProfile(request));
-  } catch (const Error& e) {
-    throw Error(std::string("--knots/--durations: ") + e.what());
-  }
+  // Bad counts, durations and boundary values are reported by the solver, naming the field
+  // (knots, durations[i], boundary[0].a0) and the value.
+  std::optional<tr::JointTrajectory> traj(tr::solveProfile(request));
 
   ordered_json out;
   out["type"] = tr::profileTypeName(request.type);
@@ -137,6 +136,10 @@ int runProfileCommand(int argc, char** argv) {
                       {"peak_acceleration", vectorJson(scaled.peak_acceleration)}};
   }
   out["durations"] = vectorJson(traj->segmentDurations());
+  if (traj->duration() / dt > kMaxSamples) {
+    throw Error("--dt: " + formatValue(dt) + " s gives more than " + formatValue(kMaxSamples) + " samples over " +
+                formatValue(traj->duration()) + " s");
+  }
 
   if (!tip_mode) {
     const tr::PiecewisePolynomial& p = traj->joint(0);

@@ -103,6 +103,8 @@ TEST(ProfileCommand, BadInputIsOneLineAndExitCode2) {
       "profile --type 7 --knots 0,1,2,3 --durations 1,1,1",
       "profile --knots 0,1,2,3 --durations 1,1,1",
       "profile --type spline --knots 0,1,2 --durations 1,1 --boundary 0,1,0,0",
+      "profile --type 434 --knots 0,1,2,3 --durations 1,1,1 --dt 1e-9",       // too many samples
+      "profile --type 434 --knots 0,1,2,3 --durations 1,1,1 --tip-knots 0,1,2,3",  // needs --urdf, excludes --knots
   };
   for (const auto& c : cases) {
     const auto r = runCli(c);
