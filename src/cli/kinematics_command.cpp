@@ -24,7 +24,7 @@ ordered_json matrixJson(const Eigen::Ref<const Eigen::MatrixXd>& m) {
   ordered_json rows = ordered_json::array();
   for (Eigen::Index r = 0; r < m.rows(); ++r) {
     ordered_json row = ordered_json::array();
-    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c) + 0.0);  // + 0.0: no "-0.0"
     rows.push_back(row);
   }
   return rows;
@@ -32,7 +32,7 @@ ordered_json matrixJson(const Eigen::Ref<const Eigen::MatrixXd>& m) {
 
 ordered_json vectorJson(const Eigen::Ref<const Eigen::VectorXd>& v) {
   ordered_json out = ordered_json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v[i]);
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v[i] + 0.0);
   return out;
 }
 
