@@ -51,8 +51,11 @@ def load_plan(path):
         raise InputError(f"{path}: no such file")
     except json.JSONDecodeError as e:
         raise InputError(f"{path}: not JSON: {e}")
-    if not isinstance(plan, dict) or not isinstance(plan.get("robots"), list) or not plan["robots"]:
-        raise InputError(f"{path}: 'robots' must be a non-empty list (DESIGN.md trajectory format)")
+    if not isinstance(plan, dict) or not isinstance(plan.get("robots"), list):
+        raise InputError(f"{path}: 'robots' must be a list (DESIGN.md trajectory format)")
+    if not plan["robots"]:
+        reason = f" ({plan['reason']})" if plan.get("reason") else ""
+        raise InputError(f"{path}: status '{plan.get('status', '?')}'{reason}: the plan has no trajectories to plot")
     for i, r in enumerate(plan["robots"]):
         for key in ("name", "joint_names", "points"):
             if key not in r:

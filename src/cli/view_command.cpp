@@ -166,8 +166,13 @@ void checkPlan(const ordered_json& plan, const std::string& file, const scene::S
                   sc.source() + ")");
     }
   }
-  if (!plan.contains("robots") || !plan["robots"].is_array() || plan["robots"].empty()) {
-    throw Error(file + ": 'robots' must be a non-empty array");
+  if (!plan.contains("robots") || !plan["robots"].is_array()) throw Error(file + ": 'robots' must be an array");
+  if (plan["robots"].empty()) {
+    // A plan that was not found (DESIGN.md: status "no_solution" with a reason) has nothing to animate.
+    const std::string status = plan.value("status", std::string("?"));
+    const std::string reason = plan.contains("reason") && plan["reason"].is_string() ? plan["reason"].get<std::string>() : "";
+    throw Error(file + ": status '" + status + "'" + (reason.empty() ? "" : " (" + reason + ")") +
+                ": the plan has no trajectories to show");
   }
   const auto& robots = plan["robots"];
   for (std::size_t i = 0; i < robots.size(); ++i) {

@@ -11,6 +11,12 @@ add_test(NAME viz_plots
           --fixtures ${_viz_fixtures} --out ${_viz_artifacts}/plots)
 set_tests_properties(viz_plots PROPERTIES TIMEOUT 120)
 
+# The same plots of a real plan: `multiarm plan` on the sand pool's default problem.
+add_test(NAME viz_plots_planned
+  COMMAND /usr/bin/python3 ${_viz_dir}/plots_test.py --tools ${PROJECT_SOURCE_DIR}/tools
+          --out ${_viz_artifacts}/planned --cli $<TARGET_FILE:multiarm_cli> --scene ${_viz_scene})
+set_tests_properties(viz_plots_planned PROPERTIES TIMEOUT 300)
+
 add_test(NAME viz_view_cli
   COMMAND /usr/bin/python3 ${_viz_dir}/view_cli_test.py --cli $<TARGET_FILE:multiarm_cli>
           --scene ${_viz_scene} --fixtures ${_viz_fixtures} --out ${_viz_artifacts}/cli)

@@ -4,6 +4,8 @@ expected sizes, degrade gracefully without the optional report fields, and rejec
 line on stderr and exit code 2.
 
     plots_test.py --tools TOOLS_DIR --fixtures FIXTURES_DIR --out OUT_DIR
+    plots_test.py --tools TOOLS_DIR --out OUT_DIR --cli MULTIARM --scene SCENE.yaml
+        plans the scene's default problem with `multiarm plan` and plots that real plan instead
 """
 import argparse
 import json
@@ -50,14 +52,40 @@ def run(*args):
     return subprocess.run([PY, *map(str, args)], capture_output=True, text=True, timeout=120)
 
 
+def planned(tools, out, cli, scene):
+    """A plan from the planner itself, in the DESIGN.md format, plotted with the scene's limits."""
+    out.mkdir(parents=True)
+    plan = out / "plan.json"
+    r = subprocess.run([cli, "plan", scene, "--out", str(plan)], capture_output=True, text=True, timeout=300)
+    check(r.returncode == 0 and plan.is_file(), f"multiarm plan {scene} writes a plan ({r.stderr.strip()})")
+    if not plan.is_file():
+        return 1
+    data = json.loads(plan.read_text())
+    if data.get("status") != "solved":
+        check(False, f"the default problem is solved (status {data.get('status')}: {data.get('reason')})")
+        return 1
+    r = run(tools / "plot_plan.py", plan, "--out", out / "plots", "--scene", scene)
+    check(r.returncode == 0, f"plot_plan on the planned trajectory exits 0 ({r.stderr.strip()})")
+    for robot in data["robots"]:
+        check_png(out / "plots" / f"{robot['name']}_joints.png", (1600, 900))
+    check_png(out / "plots" / "distance.png", (1000, 500))
+    print("plots_test (planned): " + ("all checks passed" if failures == 0 else f"{failures} check(s) failed"))
+    return 1 if failures else 0
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--tools", required=True)
-    ap.add_argument("--fixtures", required=True)
+    ap.add_argument("--fixtures")
     ap.add_argument("--out", required=True)
+    ap.add_argument("--cli")
+    ap.add_argument("--scene")
     a = ap.parse_args()
-    tools, fixtures, out = pathlib.Path(a.tools), pathlib.Path(a.fixtures), pathlib.Path(a.out)
+    tools, out = pathlib.Path(a.tools), pathlib.Path(a.out)
     shutil.rmtree(out, ignore_errors=True)
+    if a.cli:
+        return planned(tools, out, a.cli, a.scene)
+    fixtures = pathlib.Path(a.fixtures)
 
     # A plan with every optional report field: all four figures.
     r = run(tools / "plot_plan.py", fixtures / "full_plan.json", "--out", out / "full")

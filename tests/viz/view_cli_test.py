@@ -51,6 +51,15 @@ def main():
               f"view {' '.join(map(str, args))}: exit 2, one line naming '{expect}' (got {r.returncode}: {r.stderr.strip()})")
     check(not (out / "x").exists(), "nothing exported on bad input")
 
+    # A plan that was not found has nothing to show: its status and reason are the message.
+    unsolved = out / "no_solution.json"
+    unsolved.write_text(json.dumps({"scene": "sand_pool", "problem": "head_on", "strategy": "time-adjust",
+                                    "profile": "spline", "status": "no_solution", "reason": "head-on collision",
+                                    "robots": [], "report": {}}))
+    r = view(a.scene, unsolved, "--export", out / "x")
+    check(r.returncode == 2 and "no_solution" in r.stderr and "head-on collision" in r.stderr,
+          f"no_solution plan: status and reason on stderr ({r.stderr.strip()})")
+
     # A plan whose robots or joints are not the scene's.
     plan = json.loads((fixtures / "minimal_plan.json").read_text())
     plan["robots"][1]["joint_names"][2] = "z_axle"
