@@ -16,25 +16,26 @@ using multiarm::test::sourcePath;
 
 Chain gantry() { return Chain::fromUrdfFile(sourcePath("environments/robots/gantry.urdf")); }
 
-// θ̇ = J⁻¹ (J θ̇) at random configurations away from the wrist singularity (pitch = ±π/2).
+// θ̇ = J⁻¹ (J θ̇) at random configurations of the three robots, away from the wrist
+// singularity (pitch = ±π/2; the margin keeps pitch inside about ±1.3 rad).
 TEST(ResolvedRate, RoundTripAtRandomRegularConfigurations) {
-  const Chain chain = gantry();
-  std::mt19937 rng(7);
-  std::normal_distribution<double> normal;
-  int checked = 0;
-  for (int trial = 0; trial < 100; ++trial) {
-    const Eigen::VectorXd q = test::randomConfiguration(chain, rng, 0.1);
-    Eigen::VectorXd qd(6);
-    for (int i = 0; i < 6; ++i) qd[i] = normal(rng);
-    const SpatialVector twist = jacobian(chain, q) * qd;
-    const ResolvedRateResult r = resolvedRate(chain, q, twist);
-    ASSERT_FALSE(r.damped) << "trial " << trial << " sigma_min " << r.min_singular_value;
-    EXPECT_TRUE(r.reachable);
-    EXPECT_LT(r.residual, 1e-9);
-    ASSERT_TRUE(matrixNear(r.joint_velocity, qd, 1e-8)) << "trial " << trial;
-    ++checked;
+  for (const char* file : {"environments/robots/gantry.urdf", "environments/robots/thesis_robot1.urdf",
+                           "environments/robots/thesis_robot2.urdf"}) {
+    const Chain chain = Chain::fromUrdfFile(sourcePath(file));
+    std::mt19937 rng(7);
+    std::normal_distribution<double> normal;
+    for (int trial = 0; trial < 100; ++trial) {
+      const Eigen::VectorXd q = test::randomConfiguration(chain, rng, 0.1);
+      Eigen::VectorXd qd(6);
+      for (int i = 0; i < 6; ++i) qd[i] = normal(rng);
+      const SpatialVector twist = jacobian(chain, q) * qd;
+      const ResolvedRateResult r = resolvedRate(chain, q, twist);
+      ASSERT_FALSE(r.damped) << file << " trial " << trial << " sigma_min " << r.min_singular_value;
+      EXPECT_TRUE(r.reachable);
+      EXPECT_LT(r.residual, 1e-9);
+      ASSERT_TRUE(matrixNear(r.joint_velocity, qd, 1e-8)) << file << " trial " << trial;
+    }
   }
-  EXPECT_EQ(checked, 100);
 }
 
 // At wrist pitch π/2 the roll and yaw axes are parallel: J is singular. The damped solver
