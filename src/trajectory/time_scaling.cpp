@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -15,8 +16,11 @@ namespace {
 constexpr double kSafetyMargin = 1e-12;
 // A per-segment iteration changes one duration by at most this factor either way (damping).
 constexpr double kMaxStepRatio = 2.0;
-// Uniform corrections tried to make one per-segment candidate feasible.
-constexpr int kMaxCorrections = 8;
+// Feasibility search for non-zero boundary conditions: geometric scan up to kMaxStretch,
+// then bisection on the stretch factor.
+constexpr double kScanStep = 1.25;
+constexpr double kMaxStretch = 1e4;
+constexpr int kBisections = 40;
 
 /// Per-joint limits expanded to dof entries, validated.
 void expandLimits(const TimeScalingRequest& limits, int dof, Eigen::VectorXd& vmax, Eigen::VectorXd& amax) {
@@ -102,17 +106,46 @@ TimeScalingResult scalePerSegment(const ProfileRequest& request, const TimeScali
     return solveProfile(work);
   };
   const Eigen::VectorXd& floor_d = request.durations;
-  // Makes durations feasible by uniform stretches (exact in one step when the boundary
-  // conditions are zero; a few steps otherwise). Returns false when it does not converge.
-  const auto makeFeasible = [&](Eigen::VectorXd& d, std::optional<JointTrajectory>& traj) {
-    for (int i = 0; i < kMaxCorrections; ++i) {
-      traj.emplace(solveWith(d));
-      const double r = ratio(*traj, vmax, amax, -1);
-      if (r <= 1.0) return true;
-      d *= r * (1.0 + kSafetyMargin);
+  // Makes durations feasible by the smallest uniform stretch f ≥ 1 found: first the exact
+  // step f = ratio (exact when the boundary conditions are zero, since then re-solving is a
+  // reparametrization), then, when non-zero boundary velocities/accelerations make the peaks
+  // non-monotone in f, a geometric scan and a bisection. Returns false when no stretch works.
+  const auto ratioFor = [&](const Eigen::VectorXd& durations, std::optional<JointTrajectory>& traj) {
+    if (!durations.allFinite()) return std::numeric_limits<double>::infinity();
+    try {
+      traj.emplace(solveWith(durations));
+    } catch (const Error&) {
+      return std::numeric_limits<double>::infinity();  // overflowing or degenerate durations
     }
-    traj.emplace(solveWith(d));
-    return ratio(*traj, vmax, amax, -1) <= 1.0;
+    return ratio(*traj, vmax, amax, -1);
+  };
+  const auto makeFeasible = [&](Eigen::VectorXd& d, std::optional<JointTrajectory>& traj) {
+    const Eigen::VectorXd base_d = d;
+    const double r0 = ratioFor(base_d, traj);
+    if (r0 <= 1.0) return true;
+    if (std::isfinite(r0)) {
+      d = base_d * (r0 * (1.0 + kSafetyMargin));
+      if (ratioFor(d, traj) <= 1.0) return true;
+    }
+    double lo = 1.0, hi = 0.0;
+    for (double f = kScanStep; f <= kMaxStretch; f *= kScanStep) {
+      if (ratioFor(base_d * f, traj) <= 1.0) {
+        hi = f;
+        break;
+      }
+      lo = f;
+    }
+    if (hi == 0.0) return false;
+    for (int i = 0; i < kBisections; ++i) {
+      const double mid = std::sqrt(lo * hi);
+      if (ratioFor(base_d * mid, traj) <= 1.0) {
+        hi = mid;
+      } else {
+        lo = mid;
+      }
+    }
+    d = base_d * hi;
+    return ratioFor(d, traj) <= 1.0;
   };
 
   // Start from the uniform stretch (k ≥ 1 unless speeding up is allowed).
@@ -122,7 +155,8 @@ TimeScalingResult scalePerSegment(const ProfileRequest& request, const TimeScali
   Eigen::VectorXd d = request.durations * k;
   std::optional<JointTrajectory> traj;
   if (!makeFeasible(d, traj)) {
-    return finish(TimeScalingStatus::Infeasible, "uniform stretching does not reach the limits", std::move(base), 1.0,
+    return finish(TimeScalingStatus::Infeasible, "no uniform stretch up to " + formatValue(kMaxStretch) +
+                      " makes the profile respect the limits (the boundary velocities/accelerations dominate)", std::move(base), 1.0,
                   request.durations);
   }
   Eigen::VectorXd best_d = d;
