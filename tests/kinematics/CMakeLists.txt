@@ -6,3 +6,8 @@ multiarm_add_test(kinematics_tests
     soa_operators_test.cpp
     kinematics_command_test.cpp
   DEPENDS multiarm_kinematics nlohmann_json::nlohmann_json)
+
+# Separate binary: it interposes malloc to count allocations on the hot path.
+multiarm_add_test(kinematics_allocation_tests
+  SOURCES hot_path_allocation_test.cpp
+  DEPENDS multiarm_kinematics)
