@@ -156,3 +156,28 @@ TEST(TimeScaling, RejectsBadLimits) {
   limits.max_velocity = Eigen::VectorXd::Constant(1, NAN);
   EXPECT_THROW(tr::scaleUniformly(traj, limits), multiarm::Error);
 }
+
+TEST(TimeScaling, PerSegmentWithNonZeroBoundaryIsFeasibleOrSaysInfeasible) {
+  // With v0, a0 fixed, long durations make the peaks grow again (a0·T): stretching must not run away.
+  std::mt19937 rng(555);
+  std::uniform_real_distribution<double> b(-0.3, 0.3);
+  int ok = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    auto req = randomRequest(rng, kTypes[trial % 4], 2);
+    const bool spline = req.type == tr::ProfileType::CubicSpline;
+    req.boundary = {{b(rng), spline ? 0.0 : b(rng), b(rng), spline ? 0.0 : b(rng)}};
+    tr::TimeScalingRequest limits;
+    limits.max_velocity = Eigen::Vector2d(0.5, 1.0);
+    limits.max_acceleration = Eigen::Vector2d(0.4, 2.0);
+    const auto res = tr::scalePerSegment(req, limits);
+    if (res.status != tr::TimeScalingStatus::Ok) {
+      EXPECT_FALSE(res.reason.empty());
+      continue;
+    }
+    ++ok;
+    const auto [rv, ra] = sampledRatios(res.trajectory, limits.max_velocity, limits.max_acceleration);
+    EXPECT_LE(std::max(rv, ra), 1.0 + 1e-9) << "trial " << trial;
+    EXPECT_NEAR(res.trajectory.joint(0).velocity(res.trajectory.startTime()), req.boundary[0].v0, 1e-9);
+  }
+  EXPECT_GT(ok, 10);
+}

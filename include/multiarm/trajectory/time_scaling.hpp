@@ -54,8 +54,11 @@ TimeScalingResult scaleUniformly(const JointTrajectory& trajectory, const TimeSc
 /// Per-segment time scaling: re-solves the profile with each segment stretched by its own
 /// factor (iterating, since re-solving changes the neighbours), keeping the shortest
 /// feasible candidate. Starts from the uniformly scaled durations, so the result is never
-/// longer than the uniform one. Boundary conditions of the request are kept as given;
-/// Infeasible when they alone break a limit.
+/// longer than the uniform one. Boundary conditions of the request are kept as given, so
+/// re-solving is not a reparametrization and peaks need not fall with the stretch: each
+/// candidate is made feasible by the exact uniform step, else by a geometric scan and a
+/// bisection of the stretch factor. Infeasible when the boundary values alone break a limit
+/// or no uniform stretch (up to 10⁴) satisfies the limits.
 TimeScalingResult scalePerSegment(const ProfileRequest& request, const TimeScalingRequest& limits);
 
 }  // namespace multiarm::trajectory
