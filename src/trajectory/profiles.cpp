@@ -25,7 +25,7 @@ namespace {
 // ---------------------------------------------------------------------------------
 
 constexpr int kMaxDenseUnknowns = 20;  // five cubics; every fixed profile fits on the stack
-constexpr double kSingularRcond = 1e-13;
+constexpr double kSingularPivot = 1e-13;
 
 struct Layout {
   int segments = 0;
@@ -317,7 +317,10 @@ JointTrajectory solveProfile(const ProfileRequest& request) {
     RowSource sources[kMaxDenseUnknowns];
     assemble(L, request.durations, [&](int r, int c, double v) { A(r, c) += v; }, sources);
     Eigen::PartialPivLU<Mat> lu(A);
-    if (!(lu.rcond() > kSingularRcond)) throw Error(singularMessage(request));
+    // Singular (or numerically so) when a pivot of U vanishes relative to the largest one:
+    // cheaper than rcond() and enough here, since the rows are scaled to O(1).
+    const auto pivots = lu.matrixLU().diagonal().cwiseAbs();
+    if (!(pivots.minCoeff() > kSingularPivot * pivots.maxCoeff())) throw Error(singularMessage(request));
     Eigen::MatrixXd B(unknowns, dof);
     fillRhs(request, sources, unknowns, B);
     const Eigen::MatrixXd X = lu.solve(B);
