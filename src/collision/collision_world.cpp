@@ -287,18 +287,16 @@ void CollisionWorld::pose(const Eigen::Ref<const Eigen::VectorXd>& q) {
   for (size_t r = 0; r < robots.size(); ++r) {
     const scene::Robot& robot = robots[r];
     kinematics::forwardKinematics(robot.chain, q.segment(robot.offset, robot.dof()), w.fk[r]);
-    for (size_t l = 0; l < robot.links.size(); ++l) {
-      w.link_world[r][l] = robot.base * w.fk[r].link_poses[robot.links[l].chain_link];
-    }
-    w.tip_world[r] = robot.base * w.fk[r].tip_pose;
+    // Link and tip world poses are composed on demand (linkPose, tipPose); the hot path
+    // only needs the shapes' poses.
     const int first = g.first_body[r];
     for (int k = first; k < first + g.body_count[r]; ++k) {
       const Body& b = g.bodies[k];
-      const Eigen::Isometry3d& link = w.link_world[r][b.ref.link];
+      const Eigen::Isometry3d& link = w.fk[r].link_poses[b.chain_link];
       if (b.origin_identity) {
-        w.pose[k] = link;
+        w.pose[k] = robot.base * link;
       } else {
-        w.pose[k] = link * b.origin;
+        w.pose[k] = robot.base * (link * b.origin);
       }
       w.aabb_half[k].noalias() = w.pose[k].linear().cwiseAbs() * b.half;
       const Eigen::Vector3d lo = w.pose[k].translation() - w.aabb_half[k];
@@ -676,6 +674,8 @@ const Eigen::Isometry3d& CollisionWorld::linkPose(int robot, int link) const {
     throw Error(scene_->source() + ": no collision link " + std::to_string(link) + " of robot " +
                 std::to_string(robot));
   }
+  const scene::Robot& r = scene_->robots()[robot];
+  work_->link_world[robot][link] = r.base * work_->fk[robot].link_poses[r.links[link].chain_link];
   return work_->link_world[robot][link];
 }
 
@@ -683,6 +683,7 @@ const Eigen::Isometry3d& CollisionWorld::tipPose(int robot) const {
   if (robot < 0 || robot >= scene_->robotCount()) {
     throw Error(scene_->source() + ": no robot " + std::to_string(robot));
   }
+  work_->tip_world[robot] = scene_->robots()[robot].base * work_->fk[robot].tip_pose;
   return work_->tip_world[robot];
 }
 

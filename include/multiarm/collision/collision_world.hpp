@@ -107,9 +107,10 @@ class CollisionWorld {
   /// Poses the world at q and measures the minimum distances. @throws multiarm::Error on a wrong size.
   DistanceResult distance(const Eigen::Ref<const Eigen::VectorXd>& q, const DistanceRequest& request = {});
 
-  /// World pose of a robot link frame at the last posed q (after collide/distance/setConfiguration).
+  /// World pose of a robot link frame (Robot::links()[link]) at the last posed q (after
+  /// collide/distance/setConfiguration). The reference stays valid until the next query.
   const Eigen::Isometry3d& linkPose(int robot, int link) const;
-  /// World pose of each robot's tip at the last posed q.
+  /// World pose of a robot's tip at the last posed q; valid until the next query.
   const Eigen::Isometry3d& tipPose(int robot) const;
   /// Poses the world at q without querying (for linkPose/tipPose). @throws multiarm::Error on a wrong size.
   void setConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q);
