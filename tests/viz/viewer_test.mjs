@@ -134,11 +134,18 @@ async function animatedChecks(page, console_errors, label) {
   // Play advances time; pause stops it.
   await slider.fill('0');
   await page.locator('#speed').selectOption('4');
+  const clickedAt = Date.now();
   await page.locator('#play').click();
-  await page.waitForTimeout(700);
+  // Time advances with the wall clock times the speed, however few frames a loaded machine renders.
+  const advanced = await page.waitForFunction(() => window.multiarmViewer.time > 1.0, null, { timeout: 15000 })
+    .then(() => true, () => false);
+  const wall = (Date.now() - clickedAt) / 1000;
   const playing = await page.evaluate(() => ({ t: window.multiarmViewer.time, p: window.multiarmViewer.isPlaying() }));
   await page.locator('#play').click();
-  check(playing.p && playing.t > 0.5, `${label}: play at 4x advances time (t = ${playing.t.toFixed(2)} s after 0.7 s)`);
+  const paused = await page.evaluate(() => !window.multiarmViewer.isPlaying());
+  check(advanced && playing.p && playing.t <= 4 * wall + 0.5,
+    `${label}: play at 4x advances time (t = ${playing.t.toFixed(2)} s after ${wall.toFixed(2)} s of wall clock)`);
+  check(paused, `${label}: pause stops playing`);
 
   // The readout agrees with the safety distance at every sampled time.
   const sweep = await page.evaluate(() => {
@@ -177,6 +184,10 @@ try {
   check(source === 'viewer', `served: without a series the distance is computed in the page (${source})`);
   const scene = await (await fetch(s1.url + 'scene.json')).json();
   check(Array.isArray(scene.robots) && scene.robots.length >= 2, 'served: /scene.json lists the robots');
+  const missing = await fetch(s1.url + 'no/such/file.js');
+  check(missing.status === 404, `served: an unknown path is 404 (${missing.status})`);
+  const plan = await (await fetch(s1.url + 'plan.json')).json();
+  check(plan.problem === 'crossing' && plan.robots.length === 2, 'served: /plan.json is the plan');
   check(s1.stderr().trim() === '', `served: nothing on stderr for a good plan ('${s1.stderr().trim()}')`);
 
   // 2. a plan whose series touches 0 at t = 15 s: the pair is highlighted there
