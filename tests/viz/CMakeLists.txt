@@ -22,6 +22,10 @@ add_test(NAME viz_view_cli
           --scene ${_viz_scene} --fixtures ${_viz_fixtures} --out ${_viz_artifacts}/cli)
 set_tests_properties(viz_view_cli PROPERTIES TIMEOUT 60)
 
+# The viewer's box-box distance against hand-computed cases (node, no browser).
+add_test(NAME viz_viewer_distance COMMAND node ${_viz_dir}/distance_test.mjs)
+set_tests_properties(viz_viewer_distance PROPERTIES TIMEOUT 60)
+
 # Debian's Chromium, headless, driven by playwright-core from tools/viewer/node_modules. Never skipped:
 # a missing browser or npm package is a failure that names tools/setup.sh.
 add_test(NAME viz_viewer_browser

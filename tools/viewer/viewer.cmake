@@ -6,7 +6,7 @@ set(MULTIARM_VIEWER_DIR ${PROJECT_BINARY_DIR}/viewer)
 set(_viewer_esbuild ${MULTIARM_VIEWER_SOURCE_DIR}/node_modules/.bin/esbuild)
 set(_viewer_sources
   ${MULTIARM_VIEWER_SOURCE_DIR}/src/viewer.js
-  ${MULTIARM_VIEWER_SOURCE_DIR}/src/distance.js)
+  ${MULTIARM_VIEWER_SOURCE_DIR}/src/distance.mjs)
 set(_viewer_copied
   ${MULTIARM_VIEWER_SOURCE_DIR}/src/index.html
   ${MULTIARM_VIEWER_SOURCE_DIR}/src/viewer.css

@@ -8,7 +8,7 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import URDFLoader from 'urdf-loader';
-import { obbFromMatrix, obbDistance } from './distance.js';
+import { obbFromMatrix, obbDistance } from './distance.mjs';
 
 const ROBOT_COLORS = [0xe07b39, 0x3d7ecb, 0x4caf50, 0xa05fc0, 0xc9b037, 0x3cb7b0];
 const HIGHLIGHT = new THREE.Color(0xff1f1f);
