@@ -293,11 +293,18 @@ void CollisionWorld::pose(const Eigen::Ref<const Eigen::VectorXd>& q) {
     for (int k = first; k < first + g.body_count[r]; ++k) {
       const Body& b = g.bodies[k];
       const Eigen::Isometry3d& link = w.fk[r].link_poses[b.chain_link];
+      Eigen::Isometry3d& out = w.pose[k];
+      // out = base * link * origin, written out so that it inlines (Eigen's Isometry product does not).
       if (b.origin_identity) {
-        w.pose[k] = robot.base * link;
+        out.linear().noalias() = robot.base.linear() * link.linear();
+        out.translation().noalias() = robot.base.linear() * link.translation();
       } else {
-        w.pose[k] = robot.base * (link * b.origin);
+        const Eigen::Matrix3d lr = link.linear() * b.origin.linear();
+        const Eigen::Vector3d lt = link.linear() * b.origin.translation() + link.translation();
+        out.linear().noalias() = robot.base.linear() * lr;
+        out.translation().noalias() = robot.base.linear() * lt;
       }
+      out.translation() += robot.base.translation();
       w.aabb_half[k].noalias() = w.pose[k].linear().cwiseAbs() * b.half;
       const Eigen::Vector3d lo = w.pose[k].translation() - w.aabb_half[k];
       const Eigen::Vector3d hi = w.pose[k].translation() + w.aabb_half[k];
