@@ -12,6 +12,7 @@ multiarm_add_module(planning
     conflict_window.cpp
     path_modification.cpp
     path_modification_planner.cpp
+    reactive.cpp
     # time adjustment and the shared plan types
     plan_options.cpp
     plan_result.cpp
@@ -19,5 +20,6 @@ multiarm_add_module(planning
     collision_map.cpp
     schedule.cpp
     time_adjustment.cpp
+    time_adjust_planner.cpp
     plan.cpp
   DEPENDS multiarm_collision multiarm_scene multiarm_trajectory multiarm_kinematics ompl::ompl ZLIB::ZLIB)

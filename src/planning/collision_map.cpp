@@ -44,6 +44,13 @@ double DisplacementBound::operator()(double s) const {
   return samples_[k] + f * (samples_[k + 1] - samples_[k]);
 }
 
+double DisplacementBound::maxRate() const {
+  const double n = static_cast<double>(samples_.size() - 1);
+  double m = 0.0;
+  for (std::size_t k = 0; k + 1 < samples_.size(); ++k) m = std::max(m, (samples_[k + 1] - samples_[k]) * n);
+  return m;
+}
+
 double DisplacementBound::radius(double a, double c, double b) const {
   const double ac = (*this)(c);
   return std::max(ac - (*this)(a), (*this)(b) - ac);

@@ -14,6 +14,9 @@ namespace tr = multiarm::trajectory;
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kMinStep = 1e-5;  // [s] smallest step of scheduleFree()
+// [m] clearance a refined delay keeps, so that the final certification's steps stay reasonable.
+constexpr double kRefineMargin = 1e-3;
 
 void checkAxes(const AxisTiming& a1, const AxisTiming& a2, const char* who) {
   for (const AxisTiming* a : {&a1, &a2})
@@ -130,6 +133,65 @@ Schedule minimumDelaySchedule(const CollisionMap& map, const AxisTiming& axis1, 
   return delayPolyline(T2, T1, d1, false);
 }
 
+Schedule delaySchedule(const AxisTiming& axis1, const AxisTiming& axis2, int delayed_axis, double delay_s) {
+  checkAxes(axis1, axis2, "delaySchedule");
+  if (delayed_axis != 0 && delayed_axis != 1)
+    throw Error("delaySchedule: delayed_axis must be 0 or 1, got " + std::to_string(delayed_axis));
+  if (!(delay_s >= 0.0) || !std::isfinite(delay_s))
+    throw Error("delaySchedule: delay must be finite and >= 0, got " + formatValue(delay_s));
+  return delayed_axis == 1 ? delayPolyline(axis1.duration_s, axis2.duration_s, delay_s, true)
+                           : delayPolyline(axis2.duration_s, axis1.duration_s, delay_s, false);
+}
+
+bool scheduleFree(const Schedule& schedule, const AxisTiming& axis1, const AxisTiming& axis2,
+                  const ClearanceFunction& clearance, const DisplacementBound& bound1, const DisplacementBound& bound2,
+                  double min_clearance, double max_step_s) {
+  if (!schedule.found || schedule.t.size() < 2) return false;
+  const double T1 = axis1.duration_s, T2 = axis2.duration_s;
+  // Fastest change of the clearance per second: both bounds' largest slopes per second of
+  // nominal time (rates dτ/dt <= 1).
+  const double rate = bound1.maxRate() / T1 + bound2.maxRate() / T2;
+  const std::vector<double>& ts = schedule.t;
+  std::size_t seg = 0;
+  auto at = [&](double t, double& u1, double& u2) {
+    while (seg + 2 < ts.size() && t > ts[seg + 1]) ++seg;
+    const double dt = ts[seg + 1] - ts[seg];
+    const double f = dt > 0 ? std::clamp((t - ts[seg]) / dt, 0.0, 1.0) : 1.0;
+    u1 = (schedule.tau1[seg] + f * (schedule.tau1[seg + 1] - schedule.tau1[seg])) / T1;
+    u2 = (schedule.tau2[seg] + f * (schedule.tau2[seg + 1] - schedule.tau2[seg])) / T2;
+  };
+  const double t_end = ts.back();
+  for (double t = ts.front();;) {
+    double u1, u2;
+    at(t, u1, u2);
+    const double c = clearance(u1, u2, rate * max_step_s + min_clearance);
+    if (c <= min_clearance) return false;
+    if (t >= t_end) return true;
+    const double step = rate > 0 ? std::min(max_step_s, (c - min_clearance) / rate) : max_step_s;
+    if (step < kMinStep) return false;  // too close to certify in reasonable steps: treat as blocked
+    t = std::min(t_end, t + step);
+  }
+}
+
+Schedule refineDelay(const Schedule& delay, const AxisTiming& axis1, const AxisTiming& axis2, int map_resolution,
+                     const ClearanceFunction& clearance, const DisplacementBound& bound1,
+                     const DisplacementBound& bound2, int iterations, int lower_cells) {
+  if (!delay.found || delay.delayed_axis < 0 || delay.delay_s <= 0.0) return delay;
+  const double cell = std::max(axis1.duration_s, axis2.duration_s) / std::max(1, map_resolution);
+  double hi = delay.delay_s, lo = std::max(0.0, hi - lower_cells * cell);
+  auto ok = [&](double d) {
+    return scheduleFree(delaySchedule(axis1, axis2, delay.delayed_axis, d), axis1, axis2, clearance, bound1, bound2,
+                        kRefineMargin);
+  };
+  if (ok(lo)) return delaySchedule(axis1, axis2, delay.delayed_axis, lo);
+  if (!ok(hi)) return delay;  // the map's (cell-certified) delay stands
+  for (int k = 0; k < iterations; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (ok(mid) ? hi : lo) = mid;
+  }
+  return delaySchedule(axis1, axis2, delay.delayed_axis, hi);
+}
+
 Schedule spaceTimeSchedule(const CollisionMap& map, const AxisTiming& axis1, const AxisTiming& axis2,
                            const SpaceTimeRequest& request) {
   checkAxes(axis1, axis2, "spaceTimeSchedule");
@@ -157,18 +219,20 @@ Schedule spaceTimeSchedule(const CollisionMap& map, const AxisTiming& axis1, con
         blocked[idx(i, j)] = map.rectangleFree(tau1(i) / T1, tau1(i + 1) / T1, tau2(j) / T2, tau2(j + 1) / T2) ? 0 : 1;
   const int m = request.margin_cells;
   if (m > 0 && !map.empty()) {
+    // Dilation by a (2m+1)² window: a cell is blocked when the window holds a blocked cell,
+    // counted with a 2-D prefix sum (O(cells), independent of m).
+    const std::size_t PW = static_cast<std::size_t>(N1) + 1;
+    std::vector<int> sum(PW * (N2 + 1), 0);
+    for (int j = 0; j < N2; ++j)
+      for (int i = 0; i < N1; ++i)
+        sum[(j + 1) * PW + i + 1] = blocked[idx(i, j)] + sum[j * PW + i + 1] + sum[(j + 1) * PW + i] - sum[j * PW + i];
     for (int j = 0; j < N2; ++j)
       for (int i = 0; i < N1; ++i) {
-        std::uint8_t v = 0;
-        for (int di = std::max(0, i - m); di <= std::min(N1 - 1, i + m) && !v; ++di) v = blocked[idx(di, j)];
-        tmp[idx(i, j)] = v;
+        const int i0 = std::max(0, i - m), i1 = std::min(N1, i + m + 1), j0 = std::max(0, j - m),
+                  j1 = std::min(N2, j + m + 1);
+        tmp[idx(i, j)] = (sum[j1 * PW + i1] - sum[j0 * PW + i1] - sum[j1 * PW + i0] + sum[j0 * PW + i0]) > 0;
       }
-    for (int j = 0; j < N2; ++j)
-      for (int i = 0; i < N1; ++i) {
-        std::uint8_t v = 0;
-        for (int dj = std::max(0, j - m); dj <= std::min(N2 - 1, j + m) && !v; ++dj) v = tmp[idx(i, dj)];
-        blocked[idx(i, j)] = v;
-      }
+    blocked.swap(tmp);
   }
   auto cellFree = [&](int i, int j) { return i >= 0 && j >= 0 && i < N1 && j < N2 && !blocked[idx(i, j)]; };
 

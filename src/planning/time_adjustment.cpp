@@ -43,6 +43,7 @@ class PhaseClock {
 };
 
 constexpr int kBoundSamples = 256;  // samples of a displacement bound along a path
+constexpr int kRefineCells = 8;     // delay refinement searches this many map cells below the map's delay
 
 // A(s), s = t / T: displacement bound of the robots in @p group following @p trajs over [0, T].
 // Between samples δ apart a joint moves at most |Δq| + â δ² (â its peak acceleration).
@@ -242,12 +243,20 @@ Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const
     mreq.max_depth = ta.map_depth;
     step.map.emplace(CollisionMap::compute(clearance, b1, b2, mreq));
     pass.queries += queries;
+    queries = 0;
     clock.lap("collision_map");
 
     // ---- schedules
     const bool want_delay = ta.schedule != ScheduleMethod::SpaceTime;
     const bool want_st = ta.schedule != ScheduleMethod::MinimumDelay;
-    if (want_delay) step.delay = minimumDelaySchedule(*step.map, step.axis1, step.axis2);
+    if (want_delay) {
+      step.delay = minimumDelaySchedule(*step.map, step.axis1, step.axis2);
+      if (ta.delay_refinement_steps > 0)
+        step.delay = refineDelay(step.delay, step.axis1, step.axis2, step.map->resolution(), clearance, b1, b2,
+                                 ta.delay_refinement_steps, kRefineCells);
+      pass.queries += queries;
+      queries = 0;
+    }
     // Smoothing window: long enough to stop from the nominal speed at the acceleration limit.
     SpaceTimeRequest sreq;
     double window = 0.0;
@@ -276,6 +285,8 @@ Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const
     std::vector<Candidate> cands;
     for (const Schedule* s : {&step.delay, &step.space_time}) {
       if (!s->found) continue;
+      // Smoothing and scaling only lengthen a schedule: skip one that cannot beat a candidate.
+      if (!cands.empty() && s->makespan_s >= cands.front().makespan) continue;
       Candidate c;
       c.schedule = *s;
       c.trajs = current;
@@ -378,7 +389,7 @@ TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem&
   // ---- sec. 4.1 type of the unadjusted (synchronous) motion
   {
     const double T = endTime(all, out.nominal);
-    const int samples = 201;
+    const int samples = 101;
     std::vector<Eigen::VectorXd> qs;
     qs.reserve(samples);
     for (int k = 0; k < samples; ++k) {
@@ -441,7 +452,7 @@ TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem&
     std::string method;
     for (const CoordinationStep& s : out.steps) method += (method.empty() ? "" : "+") + s.chosen.method;
     plan.report.method = (method.empty() ? "nominal" : method) + path_note;
-    fillTrajectoryMetrics(scene, plan.trajectories, plan.report);
+    fillTrajectoryMetrics(scene, plan.trajectories, plan.report, std::max(1e-3, best.makespan / 1000.0));
     for (const tr::JointTrajectory& t : plan.trajectories) plan.report.start_delays_s.push_back(firstMotionTime(t));
   } else {
     const bool proved = reason.rfind("certification failed", 0) != 0;

@@ -39,6 +39,8 @@ class DisplacementBound {
   double radius(double a, double c, double b) const;
   /// A(1): the bound over the whole path [m].
   double total() const { return samples_.back(); }
+  /// Largest slope dA/ds of the piecewise-linear bound [m per unit s].
+  double maxRate() const;
 
  private:
   explicit DisplacementBound(std::vector<double> samples) : samples_(std::move(samples)) {}

@@ -58,6 +58,9 @@ struct TimeAdjustmentOptions {
   /// window long enough to stop from the nominal speed at the acceleration limit
   /// (2 max_j v̂_j / a_max_j), so the smoothed timing rarely needs a slow-down.
   int smoothing_cells = 0;
+  /// Bisection steps that shrink the minimum delay below the map's cell size, each checked in
+  /// continuous time against the clearance itself (refineDelay); 0 keeps the map's delay.
+  int delay_refinement_steps = 6;
 };
 
 /// Everything a planning call needs besides the scene and the problem.

@@ -60,6 +60,27 @@ struct Schedule {
 /// @throws multiarm::Error on a non-positive duration.
 Schedule minimumDelaySchedule(const CollisionMap& map, const AxisTiming& axis1, const AxisTiming& axis2);
 
+/// The delay schedule with a given delay: axis @p delayed_axis (0 or 1) starts @p delay_s later,
+/// both keep their nominal timing. @throws multiarm::Error on a bad axis, delay or duration.
+Schedule delaySchedule(const AxisTiming& axis1, const AxisTiming& axis2, int delayed_axis, double delay_s);
+
+/// Continuous-time check of a schedule's polyline against the clearance function itself, not
+/// the map's cells: distance stepping along t, each step no longer than the clearance divided by
+/// the fastest rate at which the displacement bounds let it change (so nothing between the
+/// evaluations is missed). False at the first evaluation with clearance <= min_clearance [m],
+/// or when a step would have to be shorter than 10 µs.
+bool scheduleFree(const Schedule& schedule, const AxisTiming& axis1, const AxisTiming& axis2,
+                  const ClearanceFunction& clearance, const DisplacementBound& bound1, const DisplacementBound& bound2,
+                  double min_clearance = 1e-6, double max_step_s = 0.25);
+
+/// Shrinks a minimum-delay schedule's delay below the map's cell resolution: bisection on Δ in
+/// [Δ_map − lower_cells cells, Δ_map] with scheduleFree() as the oracle (sound: every accepted Δ
+/// is checked in continuous time, keeping 1 mm of clearance). Returns the schedule with the least accepted Δ (the input when
+/// nothing smaller passes). @p iterations bisection steps.
+Schedule refineDelay(const Schedule& delay, const AxisTiming& axis1, const AxisTiming& axis2, int map_resolution,
+                     const ClearanceFunction& clearance, const DisplacementBound& bound1,
+                     const DisplacementBound& bound2, int iterations = 5, int lower_cells = 4);
+
 /// Settings of spaceTimeSchedule().
 struct SpaceTimeRequest {
   /// Grid step in nominal time = min(T1, T2) / cells_per_short_axis (default: the map's resolution).
