@@ -15,6 +15,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -158,12 +159,14 @@ TrajectoryInput readTrajectory(const std::string& file, const scene::Scene& scen
   TrajectoryInput out;
   if (auto it = root.find("problem"); it != root.end() && !it->is_null()) {
     if (!it->is_string()) r.fail("problem", "expected a string, got " + JsonReader::shown(*it));
-    out.problem = it->get<std::string>();
-    if (scene.problemIndex(*out.problem) < 0) {
+    if (!it->get<std::string>().empty()) out.problem = it->get<std::string>();
+    if (out.problem && scene.problemIndex(*out.problem) < 0) {
       r.fail("problem", "'" + *out.problem + "' is not a problem of scene '" + scene.name() + "' (" + scene.source() +
                             ")");
     }
   }
+  std::string status;
+  if (auto it = root.find("status"); it != root.end() && it->is_string()) status = it->get<std::string>();
   const json& robots = r.member(root, "robots", "");
   if (!robots.is_array()) r.fail("robots", "expected an array, got " + JsonReader::shown(robots));
   out.robots.resize(static_cast<std::size_t>(scene.robotCount()));
@@ -201,6 +204,9 @@ TrajectoryInput readTrajectory(const std::string& file, const scene::Scene& scen
     }
 
     const json& points = r.member(robots[i], "points", rp);
+    if (points.is_array() && points.empty() && !status.empty() && status != "solved") {
+      r.fail(rp + ".points", "empty: the plan's status is '" + status + "', there is no trajectory to check");
+    }
     if (!points.is_array() || points.empty()) {
       r.fail(rp + ".points", "expected a non-empty array, got " + JsonReader::shown(points));
     }
