@@ -4,6 +4,7 @@
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/detail/gjk_solver_indep.h>
+#include <fcl/narrowphase/detail/primitive_shape_algorithm/box_box.h>
 
 #include <algorithm>
 #include <cmath>
@@ -382,11 +383,22 @@ bool visitShape(const Body& body, F&& f) {
   return false;
 }
 
-/// FCL's narrow-phase intersection test of two shapes (box-box: FCL's exact boxBoxIntersect).
+/// FCL's narrow-phase intersection test of two shapes; box-box goes to FCL's exact boxBox2
+/// directly with our contact buffer (FCL's boxBoxIntersect wrapper allocates a vector per call).
+/// `contacts` is cleared and receives up to 4 contact points (world frame).
 bool narrowIntersect(const fcl::detail::GJKSolver_indep<double>& solver, const Body& a, const Eigen::Isometry3d& ta,
-                     const Body& b, const Eigen::Isometry3d& tb, std::vector<fcl::ContactPointd>* contacts) {
+                     const Body& b, const Eigen::Isometry3d& tb, std::vector<fcl::ContactPointd>& contacts) {
+  contacts.clear();
+  if (a.kind == scene::ShapeKind::Box && b.kind == scene::ShapeKind::Box) {
+    Eigen::Vector3d normal;
+    double depth = 0.0;
+    int code = 0;
+    fcl::detail::boxBox2(static_cast<const fcl::Boxd&>(*a.geometry).side, ta,
+                         static_cast<const fcl::Boxd&>(*b.geometry).side, tb, normal, &depth, &code, 4, contacts);
+    return code != 0;
+  }
   return visitShape(a, [&](const auto& sa) {
-    return visitShape(b, [&](const auto& sb) { return solver.shapeIntersect(sa, ta, sb, tb, contacts); });
+    return visitShape(b, [&](const auto& sb) { return solver.shapeIntersect(sa, ta, sb, tb, &contacts); });
   });
 }
 
@@ -465,7 +477,7 @@ CollisionResult CollisionWorld::collide(const Eigen::Ref<const Eigen::VectorXd>&
     }
     if (a.aligned_box && b.aligned_box) return true;  // overlapping AABBs of aligned boxes: exact contact
     ++result.narrow_phase_checks;
-    return narrowIntersect(w.solver, a, w.pose[p.i], b, w.pose[p.j], nullptr);
+    return narrowIntersect(w.solver, a, w.pose[p.i], b, w.pose[p.j], w.contacts);
   };
   auto scan = [&](const std::vector<Pair>& pairs) {
     for (const Pair& p : pairs) {
@@ -630,8 +642,7 @@ DistanceResult CollisionWorld::distance(const Eigen::Ref<const Eigen::VectorXd>&
           ++result.narrow_phase_checks;
           // The exact intersection test first: GJK's distance is unreliable for shapes in
           // shallow contact (it may report a small positive distance).
-          w.contacts.clear();
-          if (narrowIntersect(w.solver, a, w.pose[p.i], b, w.pose[p.j], &w.contacts)) {
+          if (narrowIntersect(w.solver, a, w.pose[p.i], b, w.pose[p.j], w.contacts)) {
             d = 0.0;  // in contact: a contact point as both nearest points
             pa = pb = w.contacts.empty() ? Eigen::Vector3d(0.5 * (w.pose[p.i].translation() + w.pose[p.j].translation()))
                                          : w.contacts.front().pos;
