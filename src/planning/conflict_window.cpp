@@ -28,6 +28,62 @@ double limitDuration(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const E
   return kDurationMargin * d;
 }
 
+/// Peak velocity and acceleration of the quintic smoothstep 10u³ − 15u⁴ + 6u⁵ per unit
+/// displacement and duration: v̂ = 15/8 Δ/T, â = 10/√3 Δ/T².
+constexpr double kSmoothstepPeakVelocity = 15.0 / 8.0;
+constexpr double kSmoothstepPeakAcceleration = 5.773502691896258;
+
+/// True when some joint of @p t leaves the robot's position limits (exact extrema).
+bool leavesPositionLimits(const tr::JointTrajectory& t, const scene::Robot& robot) {
+  for (int j = 0; j < t.dof(); ++j) {
+    const tr::PiecewisePolynomial& p = t.joint(j);
+    for (int s = 0; s < p.segmentCount(); ++s) {
+      const Eigen::VectorXd& c = p.coefficients(s);
+      std::vector<double> at = tr::poly::realRootsIn(tr::poly::derivative(c, 1), 0.0, p.segmentDuration(s));
+      at.push_back(0.0);
+      at.push_back(p.segmentDuration(s));
+      for (double x : at) {
+        const double v = tr::poly::evaluate(c, x);
+        if (v < robot.lower[j] - 1e-9 || v > robot.upper[j] + 1e-9) return true;
+      }
+    }
+  }
+  return false;
+}
+
+/// Rest at every knot: each knot-to-knot segment a quintic smoothstep, straight in joint space
+/// (so within the limits, as the knots are), at least @p given long and as short as the
+/// robot's velocity and acceleration limits allow.
+tr::JointTrajectory restAtKnots(const std::vector<Eigen::VectorXd>& knots, const std::vector<double>& given,
+                                const scene::Robot& robot) {
+  const int K = static_cast<int>(knots.size());
+  std::vector<double> times{0.0};
+  for (int k = 0; k + 1 < K; ++k) {
+    double T = kMinDuration;
+    if (static_cast<size_t>(k) < given.size()) T = std::max(T, given[static_cast<size_t>(k)]);
+    for (int j = 0; j < robot.dof(); ++j) {
+      const double dq = std::abs(knots[static_cast<size_t>(k) + 1][j] - knots[static_cast<size_t>(k)][j]);
+      T = std::max({T, kSmoothstepPeakVelocity * dq / robot.velocity[j],
+                    std::sqrt(kSmoothstepPeakAcceleration * dq / robot.acceleration[j])});
+    }
+    times.push_back(times.back() + T);
+  }
+  std::vector<tr::PiecewisePolynomial> joints;
+  for (int j = 0; j < robot.dof(); ++j) {
+    std::vector<Eigen::VectorXd> coefficients;
+    for (int k = 0; k + 1 < K; ++k) {
+      const double T = times[static_cast<size_t>(k) + 1] - times[static_cast<size_t>(k)];
+      const double a = knots[static_cast<size_t>(k)][j];
+      const double d = knots[static_cast<size_t>(k) + 1][j] - a;
+      Eigen::VectorXd c(6);
+      c << a, 0.0, 0.0, 10.0 * d / (T * T * T), -15.0 * d / (T * T * T * T), 6.0 * d / (T * T * T * T * T);
+      coefficients.push_back(std::move(c));
+    }
+    joints.emplace_back(times, std::move(coefficients));
+  }
+  return tr::JointTrajectory(std::move(joints));
+}
+
 struct StateHolder {
   const ompl::base::SpaceInformation& si;
   ompl::base::State* state;
@@ -80,7 +136,9 @@ std::vector<tr::JointTrajectory> profiledTrajectories(const scene::Scene& scene,
     limits.max_velocity = robot.velocity;
     limits.max_acceleration = robot.acceleration;
     limits.allow_speed_up = !task.durations.has_value();
-    out.push_back(tr::scaleUniformly(tr::solveProfile(req), limits).trajectory);
+    tr::JointTrajectory profiled = tr::scaleUniformly(tr::solveProfile(req), limits).trajectory;
+    if (leavesPositionLimits(profiled, robot)) profiled = restAtKnots(knots, d, robot);
+    out.push_back(std::move(profiled));
   }
   return out;
 }

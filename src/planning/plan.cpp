@@ -1,6 +1,8 @@
 #include "multiarm/planning/plan.hpp"
 
 #include "multiarm/core/error.hpp"
+#include "multiarm/planning/path_modification.hpp"
+#include "multiarm/planning/reactive.hpp"
 #include "multiarm/planning/time_adjustment.hpp"
 
 namespace multiarm::planning {
@@ -30,9 +32,9 @@ PlanResult plan(const scene::Scene& scene, const scene::Problem& problem, const 
     case Strategy::TimeAdjustment:
       return planTimeAdjustment(scene, problem, options);
     case Strategy::PathModification:
-      return unavailable(scene, problem, options, "Strategy::PathModification not available");
+      return planPathModification(scene, problem, options);
     case Strategy::Reactive:
-      return unavailable(scene, problem, options, "Strategy::Reactive not available");
+      return planReactive(scene, problem, options);
     case Strategy::Auto: {
       PlanResult r = planTimeAdjustment(scene, problem, options);
       if (r.status != PlanStatus::NoSolution) return r;

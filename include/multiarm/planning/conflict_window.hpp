@@ -31,7 +31,11 @@ namespace multiarm::planning {
 /// the spline, a clamped cubic spline through the knots), with the problem's segment durations
 /// when it gives them, then uniformly time-scaled to the robot's velocity and acceleration
 /// limits (stretched only: given durations that respect the limits are kept; without given
-/// durations, sped up to the limits). All start at t = 0.
+/// durations, sped up to the limits). A profile through knots with θ1 = θ2 (a level transfer)
+/// can swing far past them (the sand pool's crossing: a 4-3-4 with 4/16/4 s segments takes the
+/// mast 0.7 m past its end stop); when the profiled trajectory leaves the robot's position
+/// limits, the robot rests at every knot instead (a quintic smoothstep per knot segment,
+/// straight in joint space, no shorter than the given durations). All start at t = 0.
 /// @throws multiarm::Error when the problem does not match the scene.
 std::vector<trajectory::JointTrajectory> profiledTrajectories(const scene::Scene& scene, const scene::Problem& problem,
                                                               trajectory::ProfileType profile);
