@@ -4,7 +4,7 @@ target_include_directories(multiarm_test_support INTERFACE ${CMAKE_CURRENT_SOURC
 target_compile_definitions(multiarm_test_support INTERFACE
   MULTIARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MULTIARM_CLI_PATH="$<TARGET_FILE:multiarm_cli>")
-target_link_libraries(multiarm_test_support INTERFACE GTest::gtest_main)
+target_link_libraries(multiarm_test_support INTERFACE GTest::gtest_main Eigen3::Eigen)
 
 # multiarm_add_test(NAME SOURCES ... DEPENDS ...): one GoogleTest binary, tests discovered by ctest.
 function(multiarm_add_test name)

@@ -7,6 +7,7 @@ add_executable(multiarm_cli
   view_command.cpp
   profile_command.cpp
   plan_command.cpp
+  bench_command.cpp
 )
 set_target_properties(multiarm_cli PROPERTIES OUTPUT_NAME multiarm RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(multiarm_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -18,6 +18,8 @@ struct Command {
 const Command kCommands[] = {
     {"plan", "plan collision-free trajectories for a scene's problem (JSON/CSV out)",
      multiarm::cli::runPlanCommand},
+    {"bench", "benchmark suites: OMPL logs (Planner Arena) and the strategy comparison table",
+     multiarm::cli::runBenchCommand},
     {"kinematics", "forward kinematics, SOA operators and Jacobian of a URDF chain",
      multiarm::cli::runKinematicsCommand},
     {"check", "validity of a scene's problems, or re-check of a trajectory file (limits, continuity, certified collisions)",

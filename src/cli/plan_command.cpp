@@ -9,6 +9,8 @@
 #include <iostream>
 #include <string>
 
+#include <ompl/util/Console.h>
+
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "multiarm/core/error.hpp"
@@ -60,6 +62,8 @@ void writeCollisionMap(const scene::Scene& scene, const scene::Problem& problem,
 }  // namespace
 
 int runPlanCommand(int argc, char** argv) {
+  // OMPL's informational messages would drown the summary; warnings and errors still show.
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const Args args(argc, argv, 2,
                   {"problem", "strategy", "profile", "planner", "time-limit", "seed", "dt", "out", "csv",
                    "collision-map"},

@@ -8,7 +8,7 @@ int main(int argc, char** argv) {
   const auto scene = multiarm::scene::Scene::fromFile(argc > 1 ? argv[1] : "environments/sand_pool.yaml");
   mp::PlanOptions options;
   options.strategy = mp::Strategy::Auto;  // time adjustment first, path modification if needed
-  options.profile = multiarm::trajectory::ProfileType::Spline;
+  options.profile = multiarm::trajectory::ProfileType::CubicSpline;
   options.seed = 42;
   const mp::PlanResult result = mp::plan(scene, "crossing", options);
   std::cout << mp::toString(result.status) << ", makespan " << result.report.makespan_s << " s, clearance "

@@ -1,0 +1,481 @@
+// multiarm bench SCENE... [--suite FILE.yaml] [--problems a,b] [--strategies s1,s2]
+//   [--planners p1,p2] [--runs N] [--time-limit S] [--random-problems N] [--seed N] --out DIR
+// Runs a benchmark suite and writes into DIR:
+//   <scene>_<problem>.log  one OMPL benchmark log per scene/problem (ompl::tools::Benchmark) with
+//                          the strategies as OMPL planners (TimeAdjustment, PathModification)
+//                          and the stock planners side by side, on the composite space with the
+//                          certified motion validator; `ompl_benchmark_statistics DIR/*.log -d
+//                          DIR/results.db` turns them into a Planner Arena database;
+//   comparison.csv / comparison.md  per problem and strategy (plan() runs with seeds 1..N):
+//                          success rate, certified rate, median / 90th-percentile planning time,
+//                          median makespan, tip path length, minimum clearance, peak acceleration
+//                          over the limit, integrated squared jerk;
+//   runs.csv               one row per plan() run.
+// Progress goes to stderr. Exit 0 when the suite ran (whatever the plans' outcomes), 2 on bad input.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/tools/benchmark/Benchmark.h>
+#include <yaml-cpp/yaml.h>
+
+#include <ompl/util/Console.h>
+
+#include "cli_args.hpp"
+#include "commands.hpp"
+#include "multiarm/collision/collision_world.hpp"
+#include "multiarm/core/error.hpp"
+#include "multiarm/io/atomic_file.hpp"
+#include "multiarm/planning/composite_space.hpp"
+#include "multiarm/planning/conflict_window.hpp"
+#include "multiarm/planning/path_modification_planner.hpp"
+#include "multiarm/planning/plan.hpp"
+#include "multiarm/planning/planner_factory.hpp"
+#include "multiarm/planning/space_information.hpp"
+#include "multiarm/planning/time_adjust_planner.hpp"
+#include "multiarm/scene/scene.hpp"
+
+namespace multiarm::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kUsage =
+    "multiarm bench SCENE... [--suite FILE.yaml] [--problems a,b] [--strategies time-adjust,path-modify,reactive] "
+    "[--planners RRTConnect,PRM,...] [--runs N] [--time-limit S] [--random-problems N] [--seed N] --out DIR";
+
+/// What to run on one scene.
+struct SuiteEntry {
+  std::string scene_path;
+  std::vector<std::string> problems;  ///< empty: all problems of the scene
+  int random_problems = 0;            ///< extra seeded random start/goal pairs
+  std::uint32_t random_seed = 1;
+};
+
+struct Suite {
+  std::vector<SuiteEntry> entries;
+  std::vector<planning::Strategy> strategies{planning::Strategy::TimeAdjustment, planning::Strategy::PathModification,
+                                             planning::Strategy::Reactive};
+  std::vector<std::string> planners{"RRTConnect", "PRM", "BITstar", "KPIECE1"};
+  int runs = 5;
+  double time_limit_s = 5.0;
+};
+
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+void checkPlanners(const std::vector<std::string>& names, const std::string& what) {
+  const auto& known = planning::plannerNames();
+  for (const auto& n : names) {
+    if (std::find(known.begin(), known.end(), n) == known.end()) {
+      throw Error(what + ": unknown planner '" + n + "'");
+    }
+  }
+}
+
+void checkRuns(long runs, const std::string& what) {
+  if (runs < 1 || runs > 100000) throw Error(what + ": must be a positive count, got " + std::to_string(runs));
+}
+
+void checkTimeLimit(double t, const std::string& what) {
+  if (!(t > 0.0) || !std::isfinite(t)) throw Error(what + ": must be positive, got " + formatValue(t));
+}
+
+// The suite file: `runs`, `time_limit`, `strategies`, `planners`, and `entries`, each with a
+// `scene` (relative to the suite file) and optional `problems` and `random_problems:
+// {count, seed}`. Unknown keys are errors, as in scene files.
+Suite loadSuite(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw Error(path + ": cannot open suite file");
+  } catch (const YAML::Exception& e) {
+    throw Error(path + ": malformed YAML: " + e.what());
+  }
+  if (!root.IsMap()) throw Error(path + ": a suite is a mapping");
+  Suite suite;
+  const fs::path base = fs::path(path).parent_path();
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    const YAML::Node& v = kv.second;
+    try {
+      if (key == "runs") {
+        checkRuns(v.as<long>(), path + ": runs");
+        suite.runs = v.as<int>();
+      } else if (key == "time_limit") {
+        checkTimeLimit(v.as<double>(), path + ": time_limit");
+        suite.time_limit_s = v.as<double>();
+      } else if (key == "strategies") {
+        suite.strategies.clear();
+        for (const auto& s : v) suite.strategies.push_back(planning::parseStrategy(s.as<std::string>(), path + ": strategies"));
+      } else if (key == "planners") {
+        suite.planners = v.as<std::vector<std::string>>();
+        checkPlanners(suite.planners, path + ": planners");
+      } else if (key == "entries") {
+        int index = 0;
+        for (const auto& e : v) {
+          const std::string where = path + ": entries[" + std::to_string(index++) + "]";
+          SuiteEntry entry;
+          for (const auto& ekv : e) {
+            const std::string ekey = ekv.first.as<std::string>();
+            if (ekey == "scene") {
+              entry.scene_path = (base / ekv.second.as<std::string>()).lexically_normal().string();
+            } else if (ekey == "problems") {
+              entry.problems = ekv.second.as<std::vector<std::string>>();
+            } else if (ekey == "random_problems") {
+              for (const auto& rkv : ekv.second) {
+                const std::string rkey = rkv.first.as<std::string>();
+                if (rkey == "count") {
+                  entry.random_problems = rkv.second.as<int>();
+                  if (entry.random_problems < 0) throw Error(where + ".random_problems.count: must be >= 0");
+                } else if (rkey == "seed") {
+                  entry.random_seed = rkv.second.as<std::uint32_t>();
+                } else {
+                  throw Error(where + ".random_problems: unknown key '" + rkey + "'");
+                }
+              }
+            } else {
+              throw Error(where + ": unknown key '" + ekey + "'");
+            }
+          }
+          if (entry.scene_path.empty()) throw Error(where + ": missing key 'scene'");
+          suite.entries.push_back(std::move(entry));
+        }
+      } else {
+        throw Error(path + ": unknown key '" + key + "'");
+      }
+    } catch (const YAML::Exception& e) {
+      throw Error(path + ": " + key + ": wrong type (" + e.what() + ")");
+    }
+  }
+  if (suite.entries.empty()) throw Error(path + ": entries: the suite names no scene");
+  return suite;
+}
+
+// Seeded random problems: uniformly random prismatic positions, wrists within ±0.3 rad of
+// their home (antennas roughly pointing down, as in scanning), both start and goal valid.
+std::vector<scene::Problem> randomProblems(const scene::Scene& scene, int count, std::uint32_t seed) {
+  std::vector<scene::Problem> problems;
+  if (count == 0) return problems;
+  collision::CollisionWorld world(scene);
+  std::mt19937 rng(seed);
+  auto sample = [&]() {
+    Eigen::VectorXd q(scene.totalDof());
+    int offset = 0;
+    for (const auto& robot : scene.robots()) {
+      const auto& chain = robot.chain;
+      for (int j = 0; j < chain.dof(); ++j) {
+        double lo = chain.lowerLimits()[j], hi = chain.upperLimits()[j];
+        const bool prismatic = chain.joints()[0].type == kinematics::JointType::Prismatic && j < 3;
+        if (!prismatic) {
+          lo = std::max(lo, -0.3);
+          hi = std::min(hi, 0.3);
+        }
+        q[offset + j] = std::uniform_real_distribution<double>(lo, hi)(rng);
+      }
+      offset += chain.dof();
+    }
+    return q;
+  };
+  // The default request enforces the safety distance between robots too.
+  auto valid = [&](const Eigen::VectorXd& q) { return world.collide(q).valid(); };
+  for (int i = 0; i < count; ++i) {
+    scene::Problem p;
+    char name[32];
+    std::snprintf(name, sizeof name, "random_%02d", i);
+    p.name = name;
+    p.description = "seeded random start/goal pair";
+    for (int attempt = 0;; ++attempt) {
+      if (attempt > 10000) throw Error(scene.source() + ": could not sample a valid random start/goal pair");
+      p.start = sample();
+      if (valid(p.start)) break;
+    }
+    for (int attempt = 0;; ++attempt) {
+      if (attempt > 10000) throw Error(scene.source() + ": could not sample a valid random start/goal pair");
+      p.goal = sample();
+      if (valid(p.goal)) break;
+    }
+    int offset = 0;
+    for (const auto& robot : scene.robots()) {
+      scene::ArmTask task;
+      task.start = p.start.segment(offset, robot.dof());
+      task.goal = p.goal.segment(offset, robot.dof());
+      p.arms.push_back(task);
+      offset += robot.dof();
+    }
+    problems.push_back(std::move(p));
+  }
+  return problems;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(pos));
+  const size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+double maxOf(const std::vector<double>& v) {
+  double m = 0.0;
+  for (double x : v) m = std::max(m, x);
+  return m;
+}
+
+double sumOf(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return s;
+}
+
+// Empty cell for a figure that could not be measured (e.g. no successful run).
+std::string cell(double x, int digits = 6) {
+  if (!std::isfinite(x)) return "";
+  std::ostringstream s;
+  s << std::setprecision(digits) << x;
+  return s.str();
+}
+
+struct ComparisonRow {
+  std::string problem, strategy;
+  double success_rate = 0, certified_rate = 0, median_time_s = 0, p90_time_s = 0;
+  double median_makespan_s = NAN, tip_path_length_m = NAN, min_clearance_m = NAN, peak_acc_ratio = NAN,
+         squared_jerk = NAN;
+};
+
+struct RunRow {
+  std::string problem, strategy, status;
+  int seed = 0;
+  double planning_time_s = 0, makespan_s = NAN;
+};
+
+// One OMPL benchmark log for a problem: the strategies as OMPL planners beside the stock ones.
+void runOmplBenchmark(const scene::Scene& scene, const scene::Problem& problem, const Suite& suite,
+                      const std::string& experiment, const std::string& log_path) {
+  auto si = planning::makeSpaceInformation(scene);
+  const auto& space = planning::compositeSpace(*si);
+  ompl::geometric::SimpleSetup ss(si);
+  ompl::base::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
+  space.fromVector(problem.start, start.get());
+  space.fromVector(problem.goal, goal.get());
+  ss.setStartAndGoalStates(start, goal);
+
+  ompl::tools::Benchmark bench(ss, experiment);
+  for (auto strategy : suite.strategies) {
+    if (strategy == planning::Strategy::TimeAdjustment) {
+      planning::PlanOptions options;
+      options.profile = trajectory::ProfileType::CubicSpline;
+      bench.addPlanner(std::make_shared<planning::TimeAdjustPlanner>(si, scene, options));
+    } else if (strategy == planning::Strategy::PathModification) {
+      const auto paths = planning::profiledTrajectories(scene, problem, trajectory::ProfileType::CubicSpline);
+      bench.addPlanner(std::make_shared<planning::PathModificationPlanner>(
+          si, planning::sampleSynchronous(scene, paths, planning::PathModificationOptions{}.path_samples)));
+    }
+  }
+  for (const auto& name : suite.planners) bench.addPlanner(planning::makePlanner(si, name));
+
+  int run_index = 0;
+  // Each run gets its own seed (1, 2, ...), so the logs are reproducible.
+  bench.setPreRunEvent([&run_index](const ompl::base::PlannerPtr&) { ompl::RNG::setSeed(static_cast<std::uint32_t>(++run_index)); });
+  ompl::tools::Benchmark::Request request;
+  request.maxTime = suite.time_limit_s;
+  request.maxMem = 4096.0;
+  request.runCount = static_cast<unsigned>(suite.runs);
+  request.displayProgress = false;
+  request.saveConsoleOutput = false;  // OMPL's console capture garbles the log (TOOLCHAIN.md)
+  request.simplify = true;
+  bench.benchmark(request);
+  if (!bench.saveResultsToFile(log_path.c_str())) throw Error(log_path + ": cannot write the OMPL benchmark log");
+}
+
+ComparisonRow compare(const scene::Scene& scene, const scene::Problem& problem, planning::Strategy strategy,
+                      const Suite& suite, const std::string& label, std::vector<RunRow>& runs) {
+  ComparisonRow row;
+  row.problem = label;
+  row.strategy = planning::strategyName(strategy);
+  std::vector<double> times, makespans, tips, clearances, accs, jerks;
+  int solved = 0, certified = 0;
+  for (int run = 1; run <= suite.runs; ++run) {
+    planning::PlanOptions options;
+    options.strategy = strategy;
+    options.profile = trajectory::ProfileType::CubicSpline;
+    options.time_limit_s = suite.time_limit_s;
+    options.seed = static_cast<std::uint32_t>(run);
+    const planning::PlanResult r = planning::plan(scene, problem, options);
+    times.push_back(r.report.planning_time_s);
+    RunRow rr{label, row.strategy, planning::toString(r.status), run, r.report.planning_time_s, NAN};
+    if (r.solved()) {
+      ++solved;
+      certified += r.report.certified ? 1 : 0;
+      makespans.push_back(r.report.makespan_s);
+      tips.push_back(sumOf(r.report.tip_path_length_m));
+      clearances.push_back(r.report.min_clearance_m);
+      accs.push_back(maxOf(r.report.peak_acceleration_fraction));
+      jerks.push_back(sumOf(r.report.integrated_squared_jerk));
+      rr.makespan_s = r.report.makespan_s;
+    }
+    runs.push_back(rr);
+  }
+  row.success_rate = static_cast<double>(solved) / suite.runs;
+  row.certified_rate = static_cast<double>(certified) / suite.runs;
+  row.median_time_s = quantile(times, 0.5);
+  row.p90_time_s = quantile(times, 0.9);
+  row.median_makespan_s = quantile(makespans, 0.5);
+  row.tip_path_length_m = quantile(tips, 0.5);
+  row.min_clearance_m = clearances.empty() ? NAN : *std::min_element(clearances.begin(), clearances.end());
+  row.peak_acc_ratio = quantile(accs, 0.5);
+  row.squared_jerk = quantile(jerks, 0.5);
+  return row;
+}
+
+std::string comparisonCsv(const std::vector<ComparisonRow>& rows) {
+  std::ostringstream out;
+  out << "problem,strategy,success_rate,certified_rate,median_time_s,p90_time_s,median_makespan_s,"
+         "tip_path_length_m,min_clearance_m,peak_acc_ratio,squared_jerk\n";
+  for (const auto& r : rows) {
+    out << r.problem << "," << r.strategy << "," << cell(r.success_rate) << "," << cell(r.certified_rate) << ","
+        << cell(r.median_time_s) << "," << cell(r.p90_time_s) << "," << cell(r.median_makespan_s) << ","
+        << cell(r.tip_path_length_m) << "," << cell(r.min_clearance_m) << "," << cell(r.peak_acc_ratio) << ","
+        << cell(r.squared_jerk) << "\n";
+  }
+  return out.str();
+}
+
+std::string fmt(double x, int digits) {
+  if (!std::isfinite(x)) return "–";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << x;
+  return s.str();
+}
+
+std::string comparisonMarkdown(const std::vector<ComparisonRow>& rows, const Suite& suite) {
+  std::ostringstream out;
+  out << "# multiarm strategy comparison\n\n"
+      << suite.runs << " run(s) per problem and strategy (seeds 1.." << suite.runs << "), time limit "
+      << suite.time_limit_s << " s, spline smoothing. Success = solved and certified collision-free in "
+      << "continuous time; times are wall-clock planning times including smoothing and certification.\n\n"
+      << "| problem | strategy | success | certified | median time [ms] | p90 time [ms] | median makespan [s] | "
+         "tip path [m] | min clearance [m] | peak acc / limit | squared jerk |\n"
+      << "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+  for (const auto& r : rows) {
+    out << "| " << r.problem << " | " << r.strategy << " | " << fmt(100 * r.success_rate, 0) << "% | "
+        << fmt(100 * r.certified_rate, 0) << "% | " << fmt(1e3 * r.median_time_s, 2) << " | "
+        << fmt(1e3 * r.p90_time_s, 2) << " | " << fmt(r.median_makespan_s, 2) << " | " << fmt(r.tip_path_length_m, 2)
+        << " | " << fmt(r.min_clearance_m, 3) << " | " << fmt(r.peak_acc_ratio, 2) << " | " << fmt(r.squared_jerk, 3)
+        << " |\n";
+  }
+  return out.str();
+}
+
+std::string runsCsv(const std::vector<RunRow>& runs) {
+  std::ostringstream out;
+  out << "problem,strategy,seed,status,planning_time_s,makespan_s\n";
+  for (const auto& r : runs) {
+    out << r.problem << "," << r.strategy << "," << r.seed << "," << r.status << "," << cell(r.planning_time_s) << ","
+        << cell(r.makespan_s) << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace
+
+int runBenchCommand(int argc, char** argv) {
+  // OMPL's informational messages would drown the summary; warnings and errors still show.
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const Args args(argc, argv, 2,
+                  {"suite", "problems", "strategies", "planners", "runs", "time-limit", "random-problems", "seed", "out"},
+                  {"help"});
+  if (args.has("help")) {
+    std::cout << kUsage << "\n";
+    return 0;
+  }
+  Suite suite;
+  if (auto file = args.get("suite")) suite = loadSuite(*file);
+  const std::vector<std::string> problems = splitList(args.getOr("problems", ""));
+  const long random_count = args.getInt("random-problems", 0);
+  if (random_count < 0) throw Error("--random-problems: must be >= 0, got " + std::to_string(random_count));
+  const long seed = args.getInt("seed", 1);
+  for (const auto& path : args.positional()) {
+    suite.entries.push_back({path, problems, static_cast<int>(random_count), static_cast<std::uint32_t>(seed)});
+  }
+  if (suite.entries.empty()) throw Error("expected at least one SCENE or --suite FILE; usage: " + std::string(kUsage));
+  if (auto s = args.get("strategies")) {
+    suite.strategies.clear();
+    for (const auto& name : splitList(*s)) suite.strategies.push_back(planning::parseStrategy(name, "--strategies"));
+  }
+  if (auto p = args.get("planners")) {
+    suite.planners = splitList(*p);
+    checkPlanners(suite.planners, "--planners");
+  }
+  if (args.has("runs")) {
+    checkRuns(args.getInt("runs", 1), "--runs");
+    suite.runs = static_cast<int>(args.getInt("runs", 1));
+  }
+  if (args.has("time-limit")) {
+    checkTimeLimit(args.getDouble("time-limit", 1.0), "--time-limit");
+    suite.time_limit_s = args.getDouble("time-limit", 1.0);
+  }
+  const std::string out_dir = args.require("out");
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw Error("--out: cannot create directory '" + out_dir + "': " + ec.message());
+
+  // Load every scene first, so that bad input fails before hours of benchmarking.
+  struct Job {
+    std::shared_ptr<scene::Scene> scene;
+    scene::Problem problem;
+  };
+  std::vector<Job> jobs;
+  for (const auto& entry : suite.entries) {
+    auto scene = std::make_shared<scene::Scene>(scene::Scene::fromFile(entry.scene_path));
+    if (entry.problems.empty()) {
+      for (const auto& p : scene->problems()) jobs.push_back({scene, p});
+    } else {
+      for (const auto& name : entry.problems) {
+        const int index = scene->problemIndex(name);
+        if (index < 0) throw Error(entry.scene_path + ": problems: no problem named '" + name + "'");
+        jobs.push_back({scene, scene->problems()[static_cast<size_t>(index)]});
+      }
+    }
+    for (auto& p : randomProblems(*scene, entry.random_problems, entry.random_seed)) jobs.push_back({scene, std::move(p)});
+  }
+
+  std::vector<ComparisonRow> rows;
+  std::vector<RunRow> runs;
+  int done = 0;
+  for (const auto& job : jobs) {
+    const std::string label = job.scene->name() + "/" + job.problem.name;
+    const std::string experiment = job.scene->name() + "_" + job.problem.name;
+    std::cerr << "bench: [" << ++done << "/" << jobs.size() << "] " << label << ": OMPL benchmark\n";
+    runOmplBenchmark(*job.scene, job.problem, suite, experiment, (fs::path(out_dir) / (experiment + ".log")).string());
+    for (auto strategy : suite.strategies) {
+      std::cerr << "bench: [" << done << "/" << jobs.size() << "] " << label << ": " << planning::strategyName(strategy)
+                << " x" << suite.runs << "\n";
+      rows.push_back(compare(*job.scene, job.problem, strategy, suite, label, runs));
+    }
+  }
+  io::writeFileAtomically((fs::path(out_dir) / "comparison.csv").string(), comparisonCsv(rows));
+  io::writeFileAtomically((fs::path(out_dir) / "comparison.md").string(), comparisonMarkdown(rows, suite));
+  io::writeFileAtomically((fs::path(out_dir) / "runs.csv").string(), runsCsv(runs));
+  std::cout << comparisonMarkdown(rows, suite);
+  return 0;
+}
+
+}  // namespace multiarm::cli

@@ -1,0 +1,13 @@
+multiarm_add_test(plan_command_test
+  SOURCES plan_command_test.cpp
+  DEPENDS nlohmann_json::nlohmann_json)
+
+# `multiarm bench` on the one-run suite; Debian's ompl_benchmark_statistics (ompl-demos) must
+# turn its logs into a Planner Arena database.
+add_test(NAME cli.bench_logs_load_into_planner_arena
+  COMMAND ${CMAKE_COMMAND}
+    -DMULTIARM=$<TARGET_FILE:multiarm_cli>
+    -DSUITE=${PROJECT_SOURCE_DIR}/benchmarks/suites/tiny.yaml
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_tiny
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_bench.cmake)
+set_tests_properties(cli.bench_logs_load_into_planner_arena PROPERTIES TIMEOUT 300)

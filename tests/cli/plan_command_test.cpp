@@ -1,0 +1,116 @@
+// `multiarm plan` and `multiarm bench`: defaults, options, output files, bad input (one line, exit 2).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "support/test_support.hpp"
+
+namespace {
+
+using multiarm::test::lineCount;
+using multiarm::test::runCli;
+using multiarm::test::sourcePath;
+
+const std::string kScene = sourcePath("environments/sand_pool.yaml");
+
+std::string tempPath(const std::string& name) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "multiarm_plan_cli";
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+TEST(PlanCommand, DefaultsPlanTheFirstProblemWithAutoAndSpline) {
+  const std::string out = tempPath("default.json");
+  const auto r = runCli("plan " + kScene + " --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("solved"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("makespan"), std::string::npos) << r.out;
+  const auto j = readJson(out);
+  EXPECT_EQ(j["problem"], "crossing");  // the scene's first problem
+  EXPECT_EQ(j["profile"], "spline");
+  EXPECT_EQ(j["status"], "solved");
+  ASSERT_EQ(j["robots"].size(), 2u);
+  // dt = 0.01 s by default: consecutive sample times 10 ms apart.
+  const auto& pts = j["robots"][0]["points"];
+  ASSERT_GT(pts.size(), 2u);
+  EXPECT_NEAR(pts[1]["t"].get<double>() - pts[0]["t"].get<double>(), 0.01, 1e-12);
+  // The file is whole: no temporary left beside it.
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(out).parent_path())) {
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+  }
+}
+
+TEST(PlanCommand, EveryOptionIsAcceptedAndShapesTheOutput) {
+  const std::string out = tempPath("all.json"), csv = tempPath("all.csv"), map = tempPath("all.png");
+  const auto r = runCli("plan " + kScene +
+                        " --problem acute --strategy time-adjust --profile 434 --planner PRM --time-limit 3 --seed 7"
+                        " --dt 0.05 --out " + out + " --csv " + csv + " --collision-map " + map);
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const auto j = readJson(out);
+  EXPECT_EQ(j["problem"], "acute");
+  EXPECT_EQ(j["strategy"], "time-adjust");
+  EXPECT_EQ(j["profile"], "434");
+  const auto& pts = j["robots"][0]["points"];
+  EXPECT_NEAR(pts[1]["t"].get<double>(), 0.05, 1e-12);
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("t,transmitter/x_axis,", 0), 0u) << header;
+  std::ifstream png(map, std::ios::binary);
+  char magic[8] = {};
+  png.read(magic, 8);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+}
+
+TEST(PlanCommand, HeadOnWithTimeAdjustmentAloneIsNoSolutionExitOne) {
+  const std::string out = tempPath("head_on.json");
+  const auto r = runCli("plan " + kScene + " --problem head_on --strategy time-adjust --out " + out);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.out.find("no_solution"), std::string::npos) << r.out;
+  const auto j = readJson(out);
+  EXPECT_EQ(j["status"], "no_solution");
+  EXPECT_EQ(j["collision_type"], "head-on");
+  EXPECT_FALSE(j["reason"].get<std::string>().empty());
+}
+
+struct BadInput {
+  std::string args;
+  std::string mentions;
+};
+
+class PlanCommandBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(PlanCommandBadInput, OneLineExitTwo) {
+  const auto r = runCli(GetParam().args);
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_EQ(lineCount(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(GetParam().mentions), std::string::npos) << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, PlanCommandBadInput,
+    ::testing::Values(BadInput{"plan " + kScene + " --problem nope", "nope"},
+                      BadInput{"plan " + kScene + " --strategy sideways", "sideways"},
+                      BadInput{"plan " + kScene + " --planner NoSuchPlanner", "NoSuchPlanner"},
+                      BadInput{"plan " + kScene + " --profile 747", "747"},
+                      BadInput{"plan " + kScene + " --time-limit -1", "--time-limit"},
+                      BadInput{"plan " + kScene + " --dt 0", "--dt"},
+                      BadInput{"plan " + kScene + " --seed x", "--seed"},
+                      BadInput{"plan " + kScene + " --bogus 1", "--bogus"},
+                      BadInput{"plan /nonexistent/scene.yaml", "/nonexistent/scene.yaml"},
+                      BadInput{"plan", "SCENE"},
+                      BadInput{"bench --out /tmp/x", "SCENE"},
+                      BadInput{"bench " + kScene + " --runs 0 --out /tmp/x", "--runs"},
+                      BadInput{"bench " + kScene + " --planners Nope --out /tmp/x", "Nope"},
+                      BadInput{"bench " + kScene + " --problems nope --out /tmp/x", "nope"},
+                      BadInput{"bench " + kScene, "--out"}));
+
+}  // namespace

@@ -1,0 +1,111 @@
+// The front door: plan() with Strategy::Auto on every shipped problem. Solved plans are
+// re-checked independently at 1 ms (dense_check.hpp); unsolved ones carry a reason.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "dense_check.hpp"
+#include "multiarm/core/error.hpp"
+#include "multiarm/planning/plan.hpp"
+#include "support/test_support.hpp"
+
+namespace {
+
+namespace mp = multiarm::planning;
+
+struct ShippedProblem {
+  std::string scene;
+  std::string problem;
+};
+
+std::vector<ShippedProblem> shippedProblems() {
+  std::vector<ShippedProblem> all;
+  for (const char* file : {"environments/sand_pool.yaml", "environments/thesis_robots.yaml",
+                           "environments/three_gantries.yaml"}) {
+    const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath(file));
+    for (const auto& p : scene.problems()) all.push_back({file, p.name});
+  }
+  return all;
+}
+
+class EveryShippedProblem : public ::testing::TestWithParam<ShippedProblem> {};
+
+TEST_P(EveryShippedProblem, AutoSolvesAndCertifiesOrExplains) {
+  const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath(GetParam().scene));
+  mp::PlanOptions options;
+  options.strategy = mp::Strategy::Auto;
+  options.profile = multiarm::trajectory::ProfileType::CubicSpline;
+  options.seed = 3;
+  const mp::PlanResult r = mp::plan(scene, GetParam().problem, options);
+  if (!r.solved()) {
+    EXPECT_FALSE(r.reason.empty()) << "an unsolved plan must say why";
+    EXPECT_TRUE(r.trajectories.empty());
+    return;
+  }
+  EXPECT_TRUE(r.report.certified);
+  ASSERT_EQ(r.trajectories.size(), scene.robots().size());
+  const auto check = multiarm::test::denseCheck(scene, r.trajectories, 1e-3);
+  EXPECT_FALSE(check.collision || check.safety || check.limits || check.continuity)
+      << check.what << " at t = " << check.first_violation;
+  // The report is filled: a makespan, a path for every robot, peaks within the limits.
+  EXPECT_GT(r.report.makespan_s, 0.0);
+  ASSERT_EQ(r.report.peak_acceleration_fraction.size(), scene.robots().size());
+  for (double f : r.report.peak_acceleration_fraction) EXPECT_LE(f, 1.0 + 1e-6);
+  for (double f : r.report.peak_velocity_fraction) EXPECT_LE(f, 1.0 + 1e-6);
+  EXPECT_GE(r.report.min_clearance_m, 0.0);
+  // Each robot starts at the problem's start and ends at its goal.
+  const auto& problem = scene.problems()[static_cast<size_t>(scene.problemIndex(GetParam().problem))];
+  EXPECT_TRUE(multiarm::test::matrixNear(r.positionsAt(0.0), problem.start, 1e-6));
+  EXPECT_TRUE(multiarm::test::matrixNear(r.positionsAt(r.report.makespan_s), problem.goal, 1e-6));
+}
+
+std::string problemName(const ::testing::TestParamInfo<ShippedProblem>& info) {
+  std::string name = std::filesystem::path(info.param.scene).stem().string() + "_" + info.param.problem;
+  for (char& c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, EveryShippedProblem, ::testing::ValuesIn(shippedProblems()), problemName);
+
+TEST(PlanFacade, HeadOnNeedsPathModificationAndAutoSaysWhichStrategyItUsed) {
+  const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
+  mp::PlanOptions options;
+  options.strategy = mp::Strategy::TimeAdjustment;
+  const mp::PlanResult ta = mp::plan(scene, "head_on", options);
+  EXPECT_EQ(ta.status, mp::PlanStatus::NoSolution);
+  EXPECT_EQ(ta.collision_type, multiarm::collision::CollisionType::HeadOn);
+  options.strategy = mp::Strategy::Auto;
+  const mp::PlanResult autoplan = mp::plan(scene, "head_on", options);
+  ASSERT_TRUE(autoplan.solved()) << autoplan.reason;
+  EXPECT_EQ(autoplan.report.strategy, mp::strategyName(mp::Strategy::PathModification));
+}
+
+TEST(PlanFacade, UnknownProblemIsAnErrorNamingSceneAndProblem) {
+  const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
+  try {
+    mp::plan(scene, "no_such_problem");
+    FAIL() << "no throw";
+  } catch (const multiarm::Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("sand_pool.yaml"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("no_such_problem"), std::string::npos) << msg;
+  }
+}
+
+TEST(PlanFacade, SameSeedSamePlan) {
+  const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
+  mp::PlanOptions options;
+  options.strategy = mp::Strategy::Auto;
+  options.seed = 11;
+  const mp::PlanResult a = mp::plan(scene, "head_on", options);
+  const mp::PlanResult b = mp::plan(scene, "head_on", options);
+  ASSERT_EQ(a.status, b.status);
+  ASSERT_TRUE(a.solved());
+  for (double t = 0.0; t <= a.report.makespan_s; t += 0.25) {
+    EXPECT_TRUE(multiarm::test::matrixNear(a.positionsAt(t), b.positionsAt(t), 0.0)) << "t = " << t;
+  }
+}
+
+}  // namespace
