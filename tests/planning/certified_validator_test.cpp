@@ -89,17 +89,17 @@ double bruteForce(collision::CollisionWorld& world, const Eigen::VectorXd& qa, c
   return -1.0;
 }
 
-TEST(CertifiedSegment, NeverCallsACollidingSegmentFree) {
-  collision::CollisionWorld world(sandPool());
+/// Runs `count` seeded random short segments of a scene against the brute force; returns the
+/// number of segments the brute force found colliding.
+int neverCallsACollidingSegmentFree(const scene::Scene& scene, int count, unsigned seed) {
+  collision::CollisionWorld world(scene);
   const SegmentSource source(world);
-  ASSERT_GT(source.nearCount(), 100u);
-  std::mt19937 rng(2024);
+  EXPECT_GE(source.nearCount(), 40u);  // states around at least one robot–robot collision
+  std::mt19937 rng(seed);
   int colliding = 0, free_by_brute_force = 0, certified_free = 0, misses = 0;
-  long queries = 0;
-  for (int k = 0; k < 1000; ++k) {
+  for (int k = 0; k < count; ++k) {
     const auto [qa, qb] = source.segment(rng, uniform(rng, 0.005, 0.04));
     const SegmentCertificationResult c = certifySegment(world, qa, qb);
-    queries += c.distance_queries;
     const double hit = bruteForce(world, qa, qb);
     if (hit >= 0.0) {
       ++colliding;
@@ -113,11 +113,19 @@ TEST(CertifiedSegment, NeverCallsACollidingSegmentFree) {
     }
   }
   EXPECT_EQ(misses, 0);
-  // Not vacuous: many segments collide, and most free ones are certified (the rest graze
-  // within a fraction of a millimetre, where the certificate rightly cannot be given).
-  EXPECT_GT(colliding, 150) << "free " << free_by_brute_force;
+  // Not vacuous: most free segments are certified (the rest graze within a fraction of a
+  // millimetre, where the certificate rightly cannot be given).
   EXPECT_GT(certified_free, free_by_brute_force * 8 / 10) << "of " << free_by_brute_force;
-  RecordProperty("distance_queries", static_cast<int>(queries));
+  return colliding;
+}
+
+TEST(CertifiedSegment, NeverCallsACollidingSegmentFree) {
+  EXPECT_GT(neverCallsACollidingSegmentFree(sandPool(), 1000, 2024), 150);
+}
+
+TEST(CertifiedSegment, NeverCallsACollidingSegmentFreeWithThreeArms) {
+  const scene::Scene scene = scene::Scene::fromFile(test::sourcePath("environments/three_gantries.yaml"));
+  EXPECT_GT(neverCallsACollidingSegmentFree(scene, 300, 77), 30);
 }
 
 TEST(CertifiedSegment, AcceptsClearlyFreeSegmentsWithFewQueries) {

@@ -37,6 +37,24 @@ TEST(CompositeSpace, OmplSanityChecks) {
   EXPECT_EQ(si->getStateDimension(), 12u);
 }
 
+TEST(CompositeSpace, ThreeArms) {
+  const scene::Scene scene = scene::Scene::fromFile(test::sourcePath("environments/three_gantries.yaml"));
+  ASSERT_EQ(scene.robotCount(), 3);
+  auto si = makeSpaceInformation(scene);
+  EXPECT_NO_THROW(si->getStateSpace()->sanityChecks());
+  const auto& space = compositeSpace(*si);
+  ASSERT_EQ(space.armCount(), 3);
+  EXPECT_EQ(space.dof(), scene.totalDof());
+  for (int r = 0; r < 3; ++r) EXPECT_EQ(space.arm(r).offset, scene.robots()[r].offset);
+  // Every problem's start is a valid state of the composite space.
+  ompl::base::ScopedState<> state(si);
+  for (const scene::Problem& p : scene.problems()) {
+    space.fromVector(p.start, state.get());
+    EXPECT_TRUE(si->isValid(state.get())) << p.name;
+    EXPECT_TRUE(test::matrixNear(space.armView(state.get(), 2), p.arms[2].start, 0.0));
+  }
+}
+
 TEST(CompositeSpace, BlocksAndBoundsFollowTheScene) {
   const scene::Scene& scene = sandPool();
   const auto space = CompositeSpace::fromScene(scene);

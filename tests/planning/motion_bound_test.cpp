@@ -2,6 +2,7 @@
 // minimum distance changes faster, than it says, on seeded random segments of the shipped scenes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "multiarm/collision/collision_world.hpp"
@@ -81,6 +82,20 @@ TEST(MotionBound, BoundsCornerDisplacementAndDistanceChange) {
     EXPECT_DOUBLE_EQ(bound.obstacle, std::max(bound.robot[0], bound.robot[1]));
   }
   EXPECT_EQ(distance_checks, 800);
+}
+
+TEST(MotionBound, RobotPairsOfThreeArms) {
+  const scene::Scene scene = scene::Scene::fromFile(test::sourcePath("environments/three_gantries.yaml"));
+  ASSERT_EQ(scene.robotCount(), 3);
+  std::mt19937 rng(5);
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::VectorXd qa = randomWithin(scene, rng), qb = randomWithin(scene, rng);
+    const MotionBoundResult b = motionBound(scene, qa, qb);
+    std::vector<double> m = b.robot;
+    std::sort(m.begin(), m.end());
+    EXPECT_DOUBLE_EQ(b.robot_robot, m[1] + m[2]);  // the two fastest robots bound every pair
+    EXPECT_DOUBLE_EQ(b.obstacle, m[2]);
+  }
 }
 
 TEST(MotionBound, PrismaticStepMovesPointsOneToOne) {
