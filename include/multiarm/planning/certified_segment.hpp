@@ -10,7 +10,8 @@
 /// not sampled. Intervals are covered until the whole segment is, so no collision between
 /// samples can be missed, whatever its size. A sample whose margin d_c - m_c falls below
 /// `min_margin` stops the check (the segment is reported blocked), which also bounds the
-/// number of queries near grazing contacts.
+/// number of queries near grazing contacts. The proof is as exact as the distances the
+/// collision world reports (FCL's GJK tolerance is ~1e-6 m, well below the default min_margin).
 
 #include <Eigen/Core>
 #include <limits>
