@@ -184,7 +184,7 @@ using Clock = std::chrono::steady_clock;
 
 /// Sampling step of the report's path lengths [s]: the motions last tens of seconds, and the
 /// lengths are figures for comparison, not part of any guarantee.
-constexpr double kMetricsStep = 0.02;
+constexpr double kMetricsStep = 0.05;
 
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 

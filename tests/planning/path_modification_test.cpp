@@ -85,7 +85,7 @@ TEST(PathModification, LocalRepairTouchesOnlyTheConflictWindow) {
   const ms::Scene& scene = sandPool();
   for (const std::string name : {"head_on", "crossing", "san_diego"}) {
     const auto fixed = mp::profiledTrajectories(scene, scene.problem(name), mt::ProfileType::FourThreeFour);
-    const mp::SynchronousPath original = mp::sampleSynchronous(scene, fixed, 33);
+    const mp::SynchronousPath original = mp::sampleSynchronous(scene, fixed, 17);
     const auto si = mp::makeSpaceInformation(scene);
     const mp::OmplSeedScope seed(3);
     const mp::PathModificationResult r =
@@ -156,7 +156,7 @@ TEST(PathModification, OmplPlannerWrapper) {
   const ms::Problem& problem = scene.problem("head_on");
   const auto si = mp::makeSpaceInformation(scene);
   const auto fixed = mp::profiledTrajectories(scene, problem, mt::ProfileType::FourThreeFour);
-  auto planner = std::make_shared<mp::PathModificationPlanner>(si, mp::sampleSynchronous(scene, fixed, 33));
+  auto planner = std::make_shared<mp::PathModificationPlanner>(si, mp::sampleSynchronous(scene, fixed, 17));
   EXPECT_EQ(planner->getName(), "PathModification");
   planner->setSeed(5);
   EXPECT_TRUE(planner->params().setParam("planner", "RRTConnect"));

@@ -32,7 +32,7 @@ namespace multiarm::planning {
 
 /// Settings of path modification (defaults used by plan()).
 struct PathModificationOptions {
-  int path_samples = 33;      ///< samples of the synchronous execution (conflict windows are unions of their segments)
+  int path_samples = 17;      ///< samples of the synchronous execution (conflict windows are unions of their segments)
   int max_widenings = 3;      ///< widenings of a window before the start-to-goal fallback
   int widen_step = 2;         ///< samples added on each side of a window per widening
   /// Wall-clock budget of one local attempt [s] (the caller's termination condition still
