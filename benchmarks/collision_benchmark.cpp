@@ -8,11 +8,13 @@
 
 #include <ompl/base/ScopedState.h>
 
+#include <algorithm>
 #include <random>
 #include <vector>
 
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/planning/certified_motion_validator.hpp"
+#include "multiarm/planning/certified_segment.hpp"
 #include "multiarm/planning/space_information.hpp"
 #include "multiarm/planning/state_validity.hpp"
 #include "multiarm/scene/scene.hpp"
@@ -137,6 +139,27 @@ void BM_CertifiedSegment(benchmark::State& state) {
       static_cast<double>(mv->distanceQueries()) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_CertifiedSegment)->Unit(benchmark::kMicrosecond);
+
+/// The same segments through certifySegment(), split by outcome: queries per accepted and per
+/// rejected segment (where the certified validator's time goes).
+void BM_CertifiedSegmentByOutcome(benchmark::State& state) {
+  collision::CollisionWorld world(sandPool());
+  auto si = planning::makeSpaceInformation(world);
+  const auto& space = planning::compositeSpace(*si);
+  const Segments s = makeSegments(si);
+  std::size_t k = 0;
+  double free_queries = 0, blocked_queries = 0, free_count = 0, blocked_count = 0;
+  for (auto _ : state) {
+    const auto r = planning::certifySegment(world, space.view(s.from[k].get()), space.view(s.to[k].get()));
+    (r.free() ? free_queries : blocked_queries) += r.distance_queries;
+    (r.free() ? free_count : blocked_count) += 1;
+    k = (k + 1) % s.from.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["queries_per_accepted"] = free_queries / std::max(1.0, free_count);
+  state.counters["queries_per_rejected"] = blocked_queries / std::max(1.0, blocked_count);
+}
+BENCHMARK(BM_CertifiedSegmentByOutcome)->Unit(benchmark::kMicrosecond);
 
 void BM_DiscreteSegment1Percent(benchmark::State& state) {
   planning::SpaceInformationOptions o;
