@@ -452,7 +452,7 @@ TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem&
     std::string method;
     for (const CoordinationStep& s : out.steps) method += (method.empty() ? "" : "+") + s.chosen.method;
     plan.report.method = (method.empty() ? "nominal" : method) + path_note;
-    fillTrajectoryMetrics(scene, plan.trajectories, plan.report, std::max(1e-3, best.makespan / 1000.0));
+    fillTrajectoryMetrics(scene, plan.trajectories, plan.report, std::max(1e-3, best.makespan / 400.0));
     for (const tr::JointTrajectory& t : plan.trajectories) plan.report.start_delays_s.push_back(firstMotionTime(t));
   } else {
     const bool proved = reason.rfind("certification failed", 0) != 0;

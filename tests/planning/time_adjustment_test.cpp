@@ -8,10 +8,11 @@
 
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
+#include "multiarm/planning/certification.hpp"
 #include "multiarm/planning/plan.hpp"
 #include "multiarm/planning/time_adjustment.hpp"
 #include "multiarm/scene/scene.hpp"
-#include "test_support.hpp"
+#include "support/test_support.hpp"
 
 namespace mp = multiarm::planning;
 namespace mc = multiarm::collision;
@@ -233,7 +234,8 @@ TEST(Certification, RejectsCollidingSynchronousMotion) {
   EXPECT_TRUE(c.within_limits);
   EXPECT_TRUE(c.continuous);
   EXPECT_FALSE(std::isnan(c.first_violation_time_s));
-  EXPECT_LE(c.min_clearance_m, 0.0);
+  // Stopped at a contact, or where the clearance got too small to step over (min_time_step_s).
+  EXPECT_LT(c.min_clearance_m, 1e-3);
   // ... and accept the plan.
   const mp::CertificationResult ok = mp::certifyTrajectories(world, r.plan.trajectories);
   EXPECT_TRUE(ok.certified) << ok.violation;

@@ -1,0 +1,2 @@
+multiarm_add_benchmark(time_adjustment_benchmark SOURCES ${CMAKE_CURRENT_LIST_DIR}/time_adjustment_benchmark.cpp
+  DEPENDS multiarm_planning)

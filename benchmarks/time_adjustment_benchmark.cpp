@@ -1,0 +1,98 @@
+// Time adjustment on the sand pool's `crossing`: the whole strategy end to end (paths, map,
+// schedule, smoothing, certification), its collision map alone, and the baseline it replaces:
+// a brute-force 100 × 100 grid of FCL distance queries over the same (s1, s2) square.
+//
+//   ./build/time_adjustment_benchmark --benchmark_min_time=2
+#include <benchmark/benchmark.h>
+
+#include "multiarm/collision/collision_world.hpp"
+#include "multiarm/planning/conflict_window.hpp"
+#include "multiarm/planning/time_adjustment.hpp"
+#include "multiarm/scene/scene.hpp"
+
+namespace mp = multiarm::planning;
+namespace ms = multiarm::scene;
+
+namespace {
+
+const ms::Scene& sandPool() {
+  static const ms::Scene scene = ms::Scene::fromFile(std::string(MULTIARM_SOURCE_DIR) + "/environments/sand_pool.yaml");
+  return scene;
+}
+
+void runStrategy(benchmark::State& state, mp::ScheduleMethod method, int refinement) {
+  const ms::Scene& scene = sandPool();
+  const ms::Problem& problem = scene.problem("crossing");
+  mp::PlanOptions options;
+  options.strategy = mp::Strategy::TimeAdjustment;
+  options.time_adjustment.schedule = method;
+  options.time_adjustment.delay_refinement_steps = refinement;
+  mp::TimeAdjustmentResult r;
+  for (auto _ : state) {
+    r = mp::timeAdjust(scene, problem, options);
+    benchmark::DoNotOptimize(r.plan.trajectories.data());
+  }
+  if (!r.plan.solved()) state.SkipWithError(("not solved: " + r.plan.reason).c_str());
+  state.SetLabel("makespan " + std::to_string(r.plan.report.makespan_s) + " s, " + r.plan.report.method);
+  state.counters["queries"] = static_cast<double>(r.plan.report.collision_checks);
+  state.counters["map_evaluations"] = static_cast<double>(r.steps.at(0).map->evaluations());
+  state.counters["map_cells_per_axis"] = r.steps.at(0).map->resolution();
+  state.counters["min_clearance_mm"] = 1e3 * r.plan.report.min_clearance_m;
+  for (const mp::PhaseTime& p : r.plan.report.phases) state.counters[p.phase + "_us"] = 1e6 * p.seconds;
+}
+
+// Default options: minimum delay (refined) and space-time, the shorter kept, certified.
+void BM_TimeAdjustment_Crossing(benchmark::State& state) { runStrategy(state, mp::ScheduleMethod::Best, 6); }
+// Minimum delay only, at the map's resolution (no refinement).
+void BM_TimeAdjustment_Crossing_DelayUnrefined(benchmark::State& state) {
+  runStrategy(state, mp::ScheduleMethod::MinimumDelay, 0);
+}
+void BM_TimeAdjustment_Crossing_Delay(benchmark::State& state) { runStrategy(state, mp::ScheduleMethod::MinimumDelay, 6); }
+void BM_TimeAdjustment_Crossing_SpaceTime(benchmark::State& state) { runStrategy(state, mp::ScheduleMethod::SpaceTime, 0); }
+
+// The certified adaptive map alone vs a brute-force grid of distance queries.
+struct Fixture {
+  const ms::Scene& scene = sandPool();
+  std::vector<multiarm::trajectory::JointTrajectory> nominal;
+  multiarm::collision::CollisionWorld world{scene};
+  Eigen::VectorXd q;
+  Fixture() {
+    mp::PlanOptions o;
+    nominal = mp::timeAdjust(scene, scene.problem("crossing"), o).nominal;
+    q = Eigen::VectorXd::Zero(scene.totalDof());
+  }
+  double clearance(double s1, double s2, double needed) {
+    for (int r = 0; r < 2; ++r) {
+      const double t = (r == 0 ? s1 : s2) * nominal[r].endTime();
+      for (int j = 0; j < scene.robots()[r].dof(); ++j) q[scene.robots()[r].offset + j] = nominal[r].joint(j).position(t);
+    }
+    multiarm::collision::DistanceRequest req;
+    req.self = false;
+    req.obstacles = false;
+    req.cap = scene.safetyDistance() + needed;
+    return world.distance(q, req).robot_robot.distance - scene.safetyDistance();
+  }
+};
+
+void BM_BruteForceGrid100(benchmark::State& state) {
+  Fixture f;
+  long blocked = 0;
+  for (auto _ : state) {
+    blocked = 0;
+    for (int j = 0; j < 100; ++j)
+      for (int i = 0; i < 100; ++i) blocked += f.clearance((i + 0.5) / 100, (j + 0.5) / 100, 0.0) <= 0.0;
+    benchmark::DoNotOptimize(blocked);
+  }
+  state.counters["queries"] = 10000;
+  state.counters["blocked_cells"] = static_cast<double>(blocked);
+}
+
+}  // namespace
+
+BENCHMARK(BM_TimeAdjustment_Crossing)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TimeAdjustment_Crossing_Delay)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TimeAdjustment_Crossing_DelayUnrefined)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TimeAdjustment_Crossing_SpaceTime)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BruteForceGrid100)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
