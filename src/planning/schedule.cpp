@@ -213,10 +213,20 @@ Schedule spaceTimeSchedule(const CollisionMap& map, const AxisTiming& axis1, con
 
   // Blocked grid cells, then dilated by the margin (separable max filter).
   std::vector<std::uint8_t> blocked(static_cast<std::size_t>(N1) * N2, 0), tmp(blocked.size(), 0);
-  if (!map.empty())
-    for (int j = 0; j < N2; ++j)
-      for (int i = 0; i < N1; ++i)
-        blocked[idx(i, j)] = map.rectangleFree(tau1(i) / T1, tau1(i + 1) / T1, tau2(j) / T2, tau2(j + 1) / T2) ? 0 : 1;
+  // Rasterize the obstacle leaves: a grid cell is blocked when its interior meets one. A cell
+  // that only touches obstacle leaves on its border is free: each of its points is a limit of
+  // interior points, which lie in the (finitely many, closed) free leaves.
+  const double hm = map.cellSize();
+  for (const MapCell& c : map.leaves()) {
+    if (c.free) continue;
+    const double a1 = c.i * hm * T1, b1 = (c.i + c.size) * hm * T1, a2 = c.j * hm * T2, b2 = (c.j + c.size) * hm * T2;
+    const int i0 = std::max(0, static_cast<int>(std::floor(a1 / h + 1e-9)));
+    const int i1 = std::min(N1 - 1, static_cast<int>(std::ceil(b1 / h - 1e-9)) - 1);
+    const int j0 = std::max(0, static_cast<int>(std::floor(a2 / h + 1e-9)));
+    const int j1 = std::min(N2 - 1, static_cast<int>(std::ceil(b2 / h - 1e-9)) - 1);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) blocked[idx(i, j)] = 1;
+  }
   const int m = request.margin_cells;
   if (m > 0 && !map.empty()) {
     // Dilation by a (2m+1)² window: a cell is blocked when the window holds a blocked cell,
