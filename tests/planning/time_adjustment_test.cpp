@@ -10,7 +10,12 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/certification.hpp"
 #include "multiarm/planning/plan.hpp"
+#include "multiarm/planning/space_information.hpp"
+#include "multiarm/planning/time_adjust_planner.hpp"
 #include "multiarm/planning/time_adjustment.hpp"
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/geometric/PathGeometric.h>
 #include "multiarm/scene/scene.hpp"
 #include "support/test_support.hpp"
 
@@ -247,4 +252,42 @@ TEST(Certification, RejectsCollidingSynchronousMotion) {
   EXPECT_FALSE(bad.within_limits);
   EXPECT_FALSE(bad.certified);
   EXPECT_THROW(mp::certifyTrajectories(world, {r.plan.trajectories[0]}), multiarm::Error);
+}
+
+TEST(TimeAdjustPlanner, SolvesCrossingAsAnOmplPlanner) {
+  const ms::Scene& scene = sandPool();
+  const auto si = mp::makeSpaceInformation(scene);
+  const auto& space = mp::compositeSpace(*si);
+  auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
+  ompl::base::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
+  space.fromVector(scene.problem("crossing").start, start.get());
+  space.fromVector(scene.problem("crossing").goal, goal.get());
+  pdef->setStartAndGoalStates(start, goal);
+  auto planner = std::make_shared<mp::TimeAdjustPlanner>(si, scene);
+  EXPECT_EQ(planner->getName(), "TimeAdjustment");
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  const ompl::base::PlannerStatus status = planner->solve(1.0);
+  ASSERT_EQ(status, ompl::base::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_TRUE(planner->lastResult().plan.solved());
+  const auto path = pdef->getSolutionPath();
+  ASSERT_TRUE(path);
+  const auto& geo = static_cast<const ompl::geometric::PathGeometric&>(*path);
+  EXPECT_EQ(geo.getStateCount(), static_cast<std::size_t>(planner->pathSamples()));
+  EXPECT_TRUE(multiarm::test::matrixNear(space.toVector(geo.getState(0)), scene.problem("crossing").start, 1e-9));
+  EXPECT_TRUE(multiarm::test::matrixNear(space.toVector(geo.getState(geo.getStateCount() - 1)),
+                                         scene.problem("crossing").goal, 1e-9));
+  ompl::base::PlannerData data(si);
+  planner->getPlannerData(data);
+  EXPECT_EQ(data.numVertices(), geo.getStateCount());
+
+  // head_on: no schedule, reported as ABORT with the reason kept.
+  auto pdef2 = std::make_shared<ompl::base::ProblemDefinition>(si);
+  space.fromVector(scene.problem("head_on").start, start.get());
+  space.fromVector(scene.problem("head_on").goal, goal.get());
+  pdef2->setStartAndGoalStates(start, goal);
+  planner->clear();
+  planner->setProblemDefinition(pdef2);
+  EXPECT_EQ(planner->solve(1.0), ompl::base::PlannerStatus::ABORT);
+  EXPECT_EQ(planner->lastResult().plan.status, mp::PlanStatus::NoSolution);
 }

@@ -36,6 +36,7 @@ class TimeAdjustPlanner : public ompl::base::Planner {
   /// found; ABORT when time adjustment has no solution (lastResult().plan.reason says why);
   /// INVALID_START / INVALID_GOAL / UNRECOGNIZED_GOAL_TYPE for a bad problem definition.
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  using ompl::base::Planner::solve;  // solve(double seconds) and friends
   void clear() override;
   /// The states of the last solution as vertices, consecutive ones joined by edges.
   void getPlannerData(ompl::base::PlannerData& data) const override;
