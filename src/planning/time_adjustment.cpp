@@ -43,7 +43,8 @@ class PhaseClock {
 };
 
 constexpr int kBoundSamples = 256;  // samples of a displacement bound along a path
-constexpr int kRefineCells = 8;     // delay refinement searches this many map cells below the map's delay
+constexpr int kRefineCells = 8;
+constexpr int kAllOrdersUpTo = 4;   // default priority: every order up to this many robots     // delay refinement searches this many map cells below the map's delay
 
 // A(s), s = t / T: displacement bound of the robots in @p group following @p trajs over [0, T].
 // Between samples δ apart a joint moves at most |Δq| + â δ² (â its peak acceleration).
@@ -302,6 +303,9 @@ Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const
       if (pass.reason.empty()) pass.reason = step.delay.reason;
       pass.reason = "no schedule of " + scene.robots()[robot].name + " against " + robotList(scene, scheduled) +
                     ": " + pass.reason;
+      if (!pair)
+        pass.reason += " (conservative: this map also counts the fixed robots' clearance to each other and to "
+                       "robots not yet scheduled, standing at their starts)";
       pass.steps.push_back(std::move(step));
       return pass;
     }
@@ -342,8 +346,16 @@ std::vector<std::vector<int>> ordersToTry(const scene::Scene& scene, const PlanO
   }
   std::vector<int> id(n);
   std::iota(id.begin(), id.end(), 0);
-  std::vector<std::vector<int>> orders{id};
-  if (n > 2) orders.emplace_back(id.rbegin(), id.rend());
+  std::vector<std::vector<int>> orders;
+  if (n <= kAllOrdersUpTo) {
+    // Every order (the first two form the pair, so orders differing only there are the same).
+    do {
+      if (n < 2 || id[0] < id[1]) orders.push_back(id);
+    } while (std::next_permutation(id.begin(), id.end()));
+  } else {
+    orders.push_back(id);
+    orders.emplace_back(id.rbegin(), id.rend());
+  }
   return orders;
 }
 

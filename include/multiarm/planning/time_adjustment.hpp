@@ -20,7 +20,8 @@
 /// (both may wait or slow down); robot k > 2 is scheduled against the group 1…k−1 whose
 /// timings are then fixed (its map's first axis is the group's time). Robots not yet scheduled
 /// stand at their starts while a map is built (conservative). Empty PlanOptions::priority
-/// tries the scene order and its reverse and keeps the shorter makespan.
+/// tries every order for up to 4 robots (the scene order and its reverse beyond) and keeps the
+/// shortest certified makespan.
 ///
 /// When no schedule exists the result is NoSolution with the reason and the sec. 4.1 type of
 /// the synchronous motion's collision (head-on and San-Diego paths overlap, timing cannot help).
