@@ -94,12 +94,10 @@ int runPlanCommand(int argc, char** argv) {
   const std::string problem_name = args.getOr("problem", scene.problems().front().name);
   const planning::PlanResult result = planning::plan(scene, problem_name, options);
 
-  std::vector<std::vector<std::string>> joint_names;
-  for (const auto& robot : scene.robots()) joint_names.push_back(robot.jointNames());
-  if (auto out = args.get("out")) {
-    io::writeFileAtomically(*out, io::planToJson(result, joint_names, dt).dump(1) + "\n");
+  if (auto out = args.get("out")) io::writeFileAtomically(*out, io::planToJson(result, scene, dt).dump(1) + "\n");
+  if (auto csv = args.get("csv")) {
+    io::writeFileAtomically(*csv, io::planToCsv(result, io::sceneJointNames(scene), dt));
   }
-  if (auto csv = args.get("csv")) io::writeFileAtomically(*csv, io::planToCsv(result, joint_names, dt));
   if (auto map = args.get("collision-map")) {
     const int index = scene.problemIndex(problem_name);
     writeCollisionMap(scene, scene.problems()[static_cast<size_t>(index)], options, *map);

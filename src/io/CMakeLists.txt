@@ -2,4 +2,4 @@ multiarm_add_module(io
   SOURCES
     atomic_file.cpp
     plan_json.cpp
-  DEPENDS multiarm_planning nlohmann_json::nlohmann_json)
+  DEPENDS multiarm_planning multiarm_collision multiarm_scene nlohmann_json::nlohmann_json)

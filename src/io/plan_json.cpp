@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
 
 namespace multiarm::io {
@@ -94,6 +95,44 @@ nlohmann::json planToJson(const planning::PlanResult& result, const std::vector<
           {"collision_type", collision::toString(result.collision_type)},
           {"robots", std::move(robots)},
           {"report", reportToJson(result.report)}};
+}
+
+std::vector<std::vector<std::string>> sceneJointNames(const scene::Scene& scene) {
+  std::vector<std::vector<std::string>> names;
+  for (const auto& robot : scene.robots()) names.push_back(robot.jointNames());
+  return names;
+}
+
+nlohmann::json planToJson(const planning::PlanResult& result, const scene::Scene& scene, double dt) {
+  if (!result.trajectories.empty() && result.trajectories.size() != scene.robots().size()) {
+    throw Error(scene.source() + ": plan has " + std::to_string(result.trajectories.size()) + " trajectories for " +
+                std::to_string(scene.robots().size()) + " robots");
+  }
+  nlohmann::json j = planToJson(result, sceneJointNames(scene), dt);
+  nlohmann::json limits = nlohmann::json::object();
+  for (const auto& robot : scene.robots()) {
+    limits[robot.name] = {{"lower", toStd(robot.lower)},
+                          {"upper", toStd(robot.upper)},
+                          {"velocity", toStd(robot.velocity)},
+                          {"acceleration", toStd(robot.acceleration)}};
+  }
+  j["report"]["joint_limits"] = std::move(limits);
+  j["report"]["safety_distance_m"] = scene.safetyDistance();
+  if (result.trajectories.empty() || scene.robotCount() < 2) return j;
+
+  collision::CollisionWorld world(scene);
+  collision::DistanceRequest request;
+  request.self = false;
+  request.obstacles = false;
+  nlohmann::json ts = nlohmann::json::array(), ds = nlohmann::json::array(), pairs = nlohmann::json::array();
+  for (double t : planSampleTimes(result, dt)) {
+    const collision::DistanceResult d = world.distance(result.positionsAt(t), request);
+    ts.push_back(t);
+    ds.push_back(finiteOrNull(d.robot_robot.distance));
+    pairs.push_back({world.bodyName(d.robot_robot.a), world.bodyName(d.robot_robot.b)});
+  }
+  j["report"]["min_distance_series"] = {{"t", std::move(ts)}, {"distance_m", std::move(ds)}, {"pairs", std::move(pairs)}};
+  return j;
 }
 
 std::string planToCsv(const planning::PlanResult& result, const std::vector<std::vector<std::string>>& joint_names,

@@ -6,6 +6,7 @@
 
 #include "multiarm/core/error.hpp"
 #include "multiarm/io/atomic_file.hpp"
+#include "multiarm/collision/collision_world.hpp"
 #include "multiarm/io/plan_json.hpp"
 #include "support/test_support.hpp"
 
@@ -98,6 +99,37 @@ TEST(PlanJson, UnsolvedPlanKeepsRobotNamesWithNoPoints) {
   ASSERT_EQ(j["robots"].size(), 2u);
   EXPECT_TRUE(j["robots"][0]["points"].empty());
   EXPECT_EQ(multiarm::test::lineCount(multiarm::io::planToCsv(r, kNames, 0.1)), 1);
+}
+
+TEST(PlanJson, WithTheSceneItCarriesLimitsSafetyDistanceAndTheDistanceSeries) {
+  const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
+  const auto& problem = scene.problems().front();
+  PlanResult r;
+  r.status = multiarm::planning::PlanStatus::Solved;
+  for (int k = 0; k < scene.robotCount(); ++k) {
+    const auto& robot = scene.robots()[static_cast<size_t>(k)];
+    r.robot_names.push_back(robot.name);
+    std::vector<PiecewisePolynomial> joints;
+    for (int j = 0; j < robot.dof(); ++j) {
+      joints.push_back(PiecewisePolynomial::constant(problem.arms[static_cast<size_t>(k)].start[j], 0.0, 1.0));
+    }
+    r.trajectories.emplace_back(std::move(joints));
+  }
+  const auto j = multiarm::io::planToJson(r, scene, 0.5);
+  EXPECT_DOUBLE_EQ(j["report"]["safety_distance_m"].get<double>(), scene.safetyDistance());
+  const auto& limits = j["report"]["joint_limits"][scene.robots()[0].name];
+  EXPECT_DOUBLE_EQ(limits["acceleration"][0].get<double>(), scene.robots()[0].acceleration[0]);
+  EXPECT_EQ(j["robots"][0]["joint_names"][0], scene.robots()[0].jointNames()[0]);
+  // Robots standing at their starts: the series is the start's robot–robot distance throughout.
+  multiarm::collision::CollisionWorld world(scene);
+  const double d0 = world.distance(problem.start).robot_robot.distance;
+  const auto& series = j["report"]["min_distance_series"];
+  ASSERT_EQ(series["t"].size(), 3u);
+  for (const auto& d : series["distance_m"]) EXPECT_NEAR(d.get<double>(), d0, 1e-9);
+  EXPECT_EQ(series["pairs"][0].size(), 2u);
+  // A plan with another robot count is not of this scene.
+  r.trajectories.pop_back();
+  EXPECT_THROW(multiarm::io::planToJson(r, scene, 0.5), multiarm::Error);
 }
 
 TEST(AtomicFile, WritesWholeFileAndLeavesNoTemporary) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "multiarm/planning/plan_result.hpp"
+#include "multiarm/scene/scene.hpp"
 
 namespace multiarm::io {
 
@@ -22,6 +23,16 @@ std::vector<double> planSampleTimes(const planning::PlanResult& result, double d
 /// @param joint_names per robot (scene order), the names written in "joint_names".
 nlohmann::json planToJson(const planning::PlanResult& result, const std::vector<std::vector<std::string>>& joint_names,
                           double dt);
+
+/// planToJson() with the scene's joint names, plus what plots and the viewer read from the
+/// scene: `report.joint_limits` ({robot: {lower, upper, velocity, acceleration}} in joint_names
+/// order), `report.safety_distance_m`, and `report.min_distance_series` ({t, distance_m, pairs}:
+/// the robot–robot minimum distance and its closest link pair at every sample time, measured
+/// with the scene's collision world). @throws multiarm::Error when the plan is not of this scene.
+nlohmann::json planToJson(const planning::PlanResult& result, const scene::Scene& scene, double dt);
+
+/// Each robot's joint names, scene order.
+std::vector<std::vector<std::string>> sceneJointNames(const scene::Scene& scene);
 
 /// The report part alone (planning_time_s, makespan_s, min_clearance_m, collision_checks, ...).
 nlohmann::json reportToJson(const planning::PlanReport& report);
