@@ -1,7 +1,7 @@
 # The standard multiarm benchmark suite:  multiarm bench --suite benchmarks/suites/standard.yaml --out DIR
 # Scenes are relative to this file. Units: SI (time_limit in seconds).
 runs: 5
-time_limit: 5.0
+time_limit: 2.0
 strategies: [time-adjust, path-modify, reactive]
 planners: [RRTConnect, PRM, BITstar, KPIECE1]
 entries:
