@@ -33,6 +33,15 @@ double limitDuration(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const E
 constexpr double kSmoothstepPeakVelocity = 15.0 / 8.0;
 constexpr double kSmoothstepPeakAcceleration = 5.773502691896258;
 
+/// True when @p t starts or ends with a non-zero acceleration. Robots are at rest before and
+/// after their motion (and time adjustment may hold one at its start), so C2 continuity across
+/// those rests needs zero end accelerations, which a clamped cubic spline does not impose.
+bool accelerationAtRestEnds(const tr::JointTrajectory& t) {
+  constexpr double kTolerance = 1e-9;  // [m/s² or rad/s²]
+  const tr::JointState first = t.evaluate(t.startTime()), last = t.evaluate(t.endTime());
+  return first.accelerations.cwiseAbs().maxCoeff() > kTolerance || last.accelerations.cwiseAbs().maxCoeff() > kTolerance;
+}
+
 /// True when some joint of @p t leaves the robot's position limits (exact extrema).
 bool leavesPositionLimits(const tr::JointTrajectory& t, const scene::Robot& robot) {
   for (int j = 0; j < t.dof(); ++j) {
@@ -137,7 +146,9 @@ std::vector<tr::JointTrajectory> profiledTrajectories(const scene::Scene& scene,
     limits.max_acceleration = robot.acceleration;
     limits.allow_speed_up = !task.durations.has_value();
     tr::JointTrajectory profiled = tr::scaleUniformly(tr::solveProfile(req), limits).trajectory;
-    if (leavesPositionLimits(profiled, robot)) profiled = restAtKnots(knots, d, robot);
+    if (leavesPositionLimits(profiled, robot) || accelerationAtRestEnds(profiled)) {
+      profiled = restAtKnots(knots, d, robot);
+    }
     out.push_back(std::move(profiled));
   }
   return out;

@@ -37,10 +37,16 @@ PlanResult plan(const scene::Scene& scene, const scene::Problem& problem, const 
       return planReactive(scene, problem, options);
     case Strategy::Auto: {
       PlanResult r = planTimeAdjustment(scene, problem, options);
-      if (r.status != PlanStatus::NoSolution) return r;
+      // Path modification also when time adjustment failed for another reason (e.g. its
+      // smoothed schedule did not certify): Auto promises a plan whenever either strategy has one.
+      if (r.solved()) return r;
       PlanOptions other = options;
       other.strategy = Strategy::PathModification;
       PlanResult alt = plan(scene, problem, other);
+      // The time spent on the failed attempt is part of the call.
+      alt.report.phases.insert(alt.report.phases.begin(), {"time_adjustment_attempt", r.report.planning_time_s});
+      alt.report.planning_time_s += r.report.planning_time_s;
+      alt.report.collision_checks += r.report.collision_checks;
       if (alt.solved()) {
         alt.collision_type = r.collision_type;
         return alt;

@@ -86,6 +86,15 @@ struct BadInput {
   std::string mentions;
 };
 
+// "plan --problem nope" -> "plan_problem_nope": readable ctest names.
+std::string badInputName(const ::testing::TestParamInfo<BadInput>& info) {
+  std::string name = info.param.args.substr(0, info.param.args.find(' ')) + "_" + info.param.mentions;
+  for (char& c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return name + "_" + std::to_string(info.index);
+}
+
 class PlanCommandBadInput : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(PlanCommandBadInput, OneLineExitTwo) {
@@ -111,6 +120,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"bench " + kScene + " --runs 0 --out /tmp/x", "--runs"},
                       BadInput{"bench " + kScene + " --planners Nope --out /tmp/x", "Nope"},
                       BadInput{"bench " + kScene + " --problems nope --out /tmp/x", "nope"},
-                      BadInput{"bench " + kScene, "--out"}));
+                      BadInput{"bench " + kScene, "--out"}),
+    badInputName);
 
 }  // namespace

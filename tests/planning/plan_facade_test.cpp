@@ -82,6 +82,24 @@ TEST(PlanFacade, HeadOnNeedsPathModificationAndAutoSaysWhichStrategyItUsed) {
   EXPECT_EQ(autoplan.report.strategy, mp::strategyName(mp::Strategy::PathModification));
 }
 
+// A two-knot problem with the spline profile: the robot must still start and stop at rest
+// (zero acceleration), or the delayed robot's acceleration would jump when it sets off.
+TEST(PlanFacade, ThesisRobotsCrossingIsSolvedByTimeAdjustmentAlone) {
+  const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/thesis_robots.yaml"));
+  mp::PlanOptions options;
+  options.strategy = mp::Strategy::TimeAdjustment;
+  options.profile = multiarm::trajectory::ProfileType::CubicSpline;
+  const mp::PlanResult r = mp::plan(scene, "crossing", options);
+  ASSERT_TRUE(r.solved()) << r.reason;
+  const auto check = multiarm::test::denseCheck(scene, r.trajectories, 1e-3);
+  EXPECT_FALSE(check.collision || check.safety || check.limits || check.continuity)
+      << check.what << " at t = " << check.first_violation;
+  for (const auto& traj : r.trajectories) {
+    EXPECT_NEAR(traj.evaluate(traj.startTime()).accelerations.cwiseAbs().maxCoeff(), 0.0, 1e-9);
+    EXPECT_NEAR(traj.evaluate(traj.endTime()).accelerations.cwiseAbs().maxCoeff(), 0.0, 1e-9);
+  }
+}
+
 TEST(PlanFacade, UnknownProblemIsAnErrorNamingSceneAndProblem) {
   const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
   try {

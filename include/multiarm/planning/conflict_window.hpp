@@ -34,8 +34,10 @@ namespace multiarm::planning {
 /// durations, sped up to the limits). A profile through knots with θ1 = θ2 (a level transfer)
 /// can swing far past them (the sand pool's crossing: a 4-3-4 with 4/16/4 s segments takes the
 /// mast 0.7 m past its end stop); when the profiled trajectory leaves the robot's position
-/// limits, the robot rests at every knot instead (a quintic smoothstep per knot segment,
-/// straight in joint space, no shorter than the given durations). All start at t = 0.
+/// limits, or starts or ends with a non-zero acceleration (a clamped spline does: the robot
+/// would jerk out of its rest), the robot rests at every knot instead (a quintic smoothstep
+/// per knot segment, straight in joint space, no shorter than the given durations). All start
+/// at t = 0.
 /// @throws multiarm::Error when the problem does not match the scene.
 std::vector<trajectory::JointTrajectory> profiledTrajectories(const scene::Scene& scene, const scene::Problem& problem,
                                                               trajectory::ProfileType profile);

@@ -14,8 +14,9 @@ namespace multiarm::planning {
 
 /// Plans @p problem of @p scene with the strategy of @p options.
 ///
-/// Strategy::Auto runs time adjustment and, when it reports NoSolution (e.g. a head-on or
-/// San-Diego collision, which timing alone cannot avoid), path modification.
+/// Strategy::Auto runs time adjustment and, when it does not solve the problem (NoSolution,
+/// e.g. a head-on or San-Diego collision, which timing alone cannot avoid, or Failed), path
+/// modification; the report then counts both attempts' time and collision checks.
 /// A strategy that is not available returns status Failed with the reason.
 /// @throws multiarm::Error on bad input (problem not of this scene, bad options).
 PlanResult plan(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options = {});
