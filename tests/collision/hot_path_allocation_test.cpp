@@ -8,19 +8,11 @@
 #include <random>
 
 #include "multiarm/collision/collision_world.hpp"
+#include "support/allocation_counter.hpp"
 #include "support/test_support.hpp"
 
-extern "C" void* __libc_malloc(std::size_t size);
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-extern "C" void* malloc(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
+using multiarm::test::g_allocations;
+using multiarm::test::g_counting;
 
 namespace multiarm::collision {
 namespace {
@@ -52,6 +44,12 @@ TEST(CollisionHotPath, CollideAndDistanceDoNotAllocate) {
     EXPECT_EQ(g_allocations.load(), 0);
     EXPECT_GT(valid, 0);
     EXPECT_GT(sum, 0.0);
+    // The counter works: copying a world allocates its workspaces.
+    g_allocations = 0;
+    g_counting = true;
+    const CollisionWorld copy(w);
+    g_counting = false;
+    EXPECT_GT(g_allocations.load(), 0);
   }
 }
 

@@ -9,19 +9,11 @@
 
 #include "kinematics_test_util.hpp"
 #include "multiarm/kinematics/jacobian.hpp"
+#include "support/allocation_counter.hpp"
 #include "support/test_support.hpp"
 
-extern "C" void* __libc_malloc(std::size_t size);
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-extern "C" void* malloc(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
+using multiarm::test::g_allocations;
+using multiarm::test::g_counting;
 
 namespace multiarm::kinematics {
 namespace {
