@@ -1,5 +1,6 @@
 # The standard multiarm benchmark suite:  multiarm bench --suite benchmarks/suites/standard.yaml --out DIR
-# Scenes are relative to this file. Units: SI (time_limit in seconds).
+# Scenes are relative to this file. Units: SI (time_limit in seconds). An entry without
+# `problems` runs all of its scene's problems, or only its random ones when it asks for some.
 runs: 5
 time_limit: 2.0
 strategies: [time-adjust, path-modify, reactive]

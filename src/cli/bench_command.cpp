@@ -56,7 +56,7 @@ constexpr const char* kUsage =
 /// What to run on one scene.
 struct SuiteEntry {
   std::string scene_path;
-  std::vector<std::string> problems;  ///< empty: all problems of the scene
+  std::vector<std::string> problems;  ///< empty: all problems of the scene (none when random_problems > 0)
   int random_problems = 0;            ///< extra seeded random start/goal pairs
   std::uint32_t random_seed = 1;
 };
@@ -445,7 +445,8 @@ int runBenchCommand(int argc, char** argv) {
   std::vector<Job> jobs;
   for (const auto& entry : suite.entries) {
     auto scene = std::make_shared<scene::Scene>(scene::Scene::fromFile(entry.scene_path));
-    if (entry.problems.empty()) {
+    // No `problems`: all of the scene's, unless the entry asks for random problems only.
+    if (entry.problems.empty() && entry.random_problems == 0) {
       for (const auto& p : scene->problems()) jobs.push_back({scene, p});
     } else {
       for (const auto& name : entry.problems) {
