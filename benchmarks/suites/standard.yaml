@@ -2,7 +2,7 @@
 # Scenes are relative to this file. Units: SI (time_limit in seconds). An entry without
 # `problems` runs all of its scene's problems, or only its random ones when it asks for some.
 runs: 5
-time_limit: 2.0
+time_limit: 1.0
 strategies: [time-adjust, path-modify, reactive]
 planners: [RRTConnect, PRM, BITstar, KPIECE1]
 entries:
