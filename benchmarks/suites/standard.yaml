@@ -4,7 +4,9 @@
 runs: 5
 time_limit: 1.0
 strategies: [time-adjust, path-modify, reactive]
-planners: [RRTConnect, PRM, BITstar, KPIECE1]
+# BITstar is left out: OMPL 1.5's Benchmark reads BIT*'s progress properties from a second
+# thread while it plans, and its nearest-neighbour structure is not thread-safe (segfaults).
+planners: [RRTConnect, PRM, RRTstar, KPIECE1]
 entries:
   # The five collision types of thesis sec. 4.1 in the sand pool.
   - scene: ../../environments/sand_pool.yaml

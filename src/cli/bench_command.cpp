@@ -65,7 +65,8 @@ struct Suite {
   std::vector<SuiteEntry> entries;
   std::vector<planning::Strategy> strategies{planning::Strategy::TimeAdjustment, planning::Strategy::PathModification,
                                              planning::Strategy::Reactive};
-  std::vector<std::string> planners{"RRTConnect", "PRM", "BITstar", "KPIECE1"};
+  // Not BITstar: OMPL 1.5's Benchmark polls its progress from another thread, which races.
+  std::vector<std::string> planners{"RRTConnect", "PRM", "RRTstar", "KPIECE1"};
   int runs = 5;
   double time_limit_s = 5.0;
 };

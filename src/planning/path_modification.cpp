@@ -203,8 +203,11 @@ SmoothingVerdict verdictOf(const CertificationResult& c) {
 PlanResult planPathModification(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options,
                                 const PathModificationOptions& pm) {
   const Clock::time_point t0 = Clock::now();
-  if (scene.problemIndex(problem.name) < 0) {
-    throw Error("path modification: problem '" + problem.name + "' is not a problem of scene '" + scene.source() + "'");
+  // Any problem shaped for this scene is accepted (benchmarks make random ones); a mismatch
+  // in robot or joint counts is rejected by profiledTrajectories() with the sizes named.
+  if (problem.arms.size() != scene.robots().size()) {
+    throw Error("path modification: problem '" + problem.name + "' has " + std::to_string(problem.arms.size()) +
+                " arms, scene '" + scene.source() + "' has " + std::to_string(scene.robots().size()) + " robots");
   }
   if (!(options.time_limit_s > 0.0) || !std::isfinite(options.time_limit_s)) {
     throw Error("option time_limit: " + formatValue(options.time_limit_s) + " (must be a positive number of seconds)");

@@ -87,8 +87,11 @@ void check(bool ok, const std::string& what, double value) {
 
 ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options,
                                  const ReactiveOptions& ro) {
-  if (scene.problemIndex(problem.name) < 0) {
-    throw Error("reactive: problem '" + problem.name + "' is not a problem of scene '" + scene.source() + "'");
+  // Any problem shaped for this scene is accepted (benchmarks make random ones); a mismatch
+  // in robot or joint counts is rejected by profiledTrajectories() with the sizes named.
+  if (problem.arms.size() != scene.robots().size()) {
+    throw Error("reactive: problem '" + problem.name + "' has " + std::to_string(problem.arms.size()) +
+                " arms, scene '" + scene.source() + "' has " + std::to_string(scene.robots().size()) + " robots");
   }
   if (ro.reacting_robot < 0 || ro.reacting_robot >= scene.robotCount() || scene.robotCount() < 2) {
     throw Error("reactive option reacting_robot: " + std::to_string(ro.reacting_robot) + " (scene '" + scene.source() +
