@@ -6,3 +6,6 @@ planners: [RRTConnect]
 entries:
   - scene: ../../environments/sand_pool.yaml
     problems: [crossing]
+  # One seeded random start/goal pair: problems not in the scene file go through every strategy.
+  - scene: ../../environments/sand_pool.yaml
+    random_problems: {count: 1, seed: 3}
