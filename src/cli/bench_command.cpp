@@ -180,17 +180,16 @@ std::vector<scene::Problem> randomProblems(const scene::Scene& scene, int count,
     Eigen::VectorXd q(scene.totalDof());
     int offset = 0;
     for (const auto& robot : scene.robots()) {
-      const auto& chain = robot.chain;
-      for (int j = 0; j < chain.dof(); ++j) {
-        double lo = chain.lowerLimits()[j], hi = chain.upperLimits()[j];
-        const bool prismatic = chain.joints()[0].type == kinematics::JointType::Prismatic && j < 3;
-        if (!prismatic) {
+      // The scene's limits: they may narrow the URDF's (e.g. a gantry mounted crosswise).
+      for (int j = 0; j < robot.dof(); ++j) {
+        double lo = robot.lower[j], hi = robot.upper[j];
+        if (!robot.chain.dofJoints()[static_cast<size_t>(j)].prismatic) {
           lo = std::max(lo, -0.3);
           hi = std::min(hi, 0.3);
         }
         q[offset + j] = std::uniform_real_distribution<double>(lo, hi)(rng);
       }
-      offset += chain.dof();
+      offset += robot.dof();
     }
     return q;
   };
