@@ -14,6 +14,7 @@
 #include "multiarm/kinematics/jacobian.hpp"
 #include "multiarm/kinematics/soa_operators.hpp"
 #include "multiarm/kinematics/spatial.hpp"
+#include "multiarm/kinematics/urdf_pose.hpp"
 #include "multiarm/planning/certification.hpp"
 #include "multiarm/planning/certified_motion_validator.hpp"
 #include "multiarm/planning/certified_segment.hpp"

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "multiarm/core/error.hpp"
+#include "multiarm/kinematics/urdf_pose.hpp"
 
 namespace multiarm::kinematics {
 
@@ -51,15 +52,6 @@ urdf::ModelInterfaceSharedPtr parseCapturing(const std::string& xml, std::string
     if (c == '\n' || c == '\r') c = ' ';
   }
   return model;
-}
-
-Eigen::Isometry3d toIsometry(const urdf::Pose& p) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  double x = 0, y = 0, z = 0, w = 1;
-  p.rotation.getQuaternion(x, y, z, w);
-  t.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
-  t.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
-  return t;
 }
 
 /// Depth-first search over child_joints (kinematic order, not the alphabetical joints_ map).

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "multiarm/core/error.hpp"
+#include "multiarm/kinematics/urdf_pose.hpp"
 
 namespace multiarm::scene {
 
@@ -260,15 +261,6 @@ class SceneLoader {
     return s;
   }
 
-  static Eigen::Isometry3d toIsometry(const urdf::Pose& p) {
-    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-    double x = 0, y = 0, z = 0, w = 1;
-    p.rotation.getQuaternion(x, y, z, w);
-    t.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
-    t.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
-    return t;
-  }
-
   Robot loadRobot(const YAML::Node& n, const std::string& path) {
     checkKeys(n, path, {"name", "urdf", "root_link", "tip_link", "base", "position_limits", "velocity_limits",
                         "acceleration_limits", "allow_adjacent_links"});
@@ -358,7 +350,7 @@ class SceneLoader {
         if (!c || !c->geometry) continue;
         CollisionShape cs;
         cs.shape = urdfShape(*c->geometry, urdf_path + ": link " + quote(cl.name) + " <collision>");
-        cs.origin = toIsometry(c->origin);
+        cs.origin = kinematics::toIsometry(c->origin);
         rl.shapes.push_back(cs);
       }
       if (!rl.shapes.empty()) robot.links.push_back(std::move(rl));
