@@ -81,12 +81,7 @@ std::vector<std::string> splitList(const std::string& text) {
 }
 
 void checkPlanners(const std::vector<std::string>& names, const std::string& what) {
-  const auto& known = planning::plannerNames();
-  for (const auto& n : names) {
-    if (std::find(known.begin(), known.end(), n) == known.end()) {
-      throw Error(what + ": unknown planner '" + n + "'");
-    }
-  }
+  for (const auto& n : names) planning::checkPlannerName(n, what);
 }
 
 void checkRuns(long runs, const std::string& what) {

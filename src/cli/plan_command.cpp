@@ -36,15 +36,6 @@ std::string fixed(double x, int digits) {
   return s.str();
 }
 
-void checkPlannerName(const std::string& name) {
-  for (const auto& known : planning::plannerNames()) {
-    if (known == name) return;
-  }
-  std::string list;
-  for (const auto& known : planning::plannerNames()) list += (list.empty() ? "" : ", ") + known;
-  throw Error("--planner: unknown planner '" + name + "' (known: " + list + ")");
-}
-
 // The collision map belongs to time adjustment; it is recomputed here (deterministic, a few
 // ms) rather than carried in every PlanResult.
 void writeCollisionMap(const scene::Scene& scene, const scene::Problem& problem,
@@ -80,7 +71,7 @@ int runPlanCommand(int argc, char** argv) {
   options.strategy = planning::parseStrategy(args.getOr("strategy", "auto"), "--strategy");
   options.profile = trajectory::parseProfileType(args.getOr("profile", "spline"), "--profile");
   options.planner = args.getOr("planner", "RRTConnect");
-  checkPlannerName(options.planner);
+  planning::checkPlannerName(options.planner, "--planner");
   options.time_limit_s = args.getDouble("time-limit", 5.0);
   if (!(options.time_limit_s > 0.0)) {
     throw Error("--time-limit: must be positive, got " + formatValue(options.time_limit_s));

@@ -142,14 +142,17 @@ void ensureDefaultProjection(const ob::SpaceInformationPtr& si) {
   }
 }
 
+void checkPlannerName(const std::string& name, const std::string& what) {
+  if (registry().count(name)) return;
+  std::string known;
+  for (const auto& n : plannerNames()) known += (known.empty() ? "" : ", ") + n;
+  throw Error(what + ": unknown OMPL planner '" + name + "' (known: " + known + ")");
+}
+
 ob::PlannerPtr makePlanner(const ob::SpaceInformationPtr& si, const std::string& name) {
   if (!si) throw Error("makePlanner: planner '" + name + "': the space information is null");
+  checkPlannerName(name);
   const auto it = registry().find(name);
-  if (it == registry().end()) {
-    std::string known;
-    for (const auto& n : plannerNames()) known += (known.empty() ? "" : ", ") + n;
-    throw Error("option planner: unknown OMPL planner '" + name + "' (known: " + known + ")");
-  }
   if (it->second.needs_projection) ensureDefaultProjection(si);
   return it->second.make(si);
 }

@@ -26,6 +26,10 @@ namespace multiarm::planning {
 /// (ompl::geometric::<name>), e.g. "RRTConnect", "PRM", "BITstar", "KPIECE1".
 const std::vector<std::string>& plannerNames();
 
+/// Checks that @p name is one of plannerNames() before any work is done (e.g. when parsing
+/// options). @throws multiarm::Error naming @p what, the value and the known names otherwise.
+void checkPlannerName(const std::string& name, const std::string& what = "option planner");
+
 /// Allocates the OMPL geometric planner called @p name on @p si (not yet set up).
 /// Planners that need a projection (KPIECE1, BKPIECE1, LBKPIECE1, SBL, ProjEST, PDST, STRIDE)
 /// get a random linear projection of the state's real coordinates registered as the space's
