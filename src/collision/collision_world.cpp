@@ -18,6 +18,10 @@ namespace multiarm::collision {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kMaxRobots = 64;  // bits of CollisionRequest::robots / DistanceRequest::robots
+
+/// True when robot r takes part in a query with this robot mask.
+inline bool inMask(std::uint64_t mask, int r) { return ((mask >> r) & 1u) != 0; }
 
 /// One FCL shape: a collision element of a robot link, or an obstacle.
 struct Body {
@@ -120,6 +124,11 @@ struct CollisionWorld::Workspace {
 CollisionWorld::CollisionWorld(const scene::Scene& scene) : scene_(&scene) {
   auto g = std::make_shared<Geometry>();
   const auto& robots = scene.robots();
+  if (scene.robotCount() > kMaxRobots) {
+    throw Error(scene.source() + ": robots: a collision world takes at most " + std::to_string(kMaxRobots) +
+                " robots (one bit each in the query's robot mask), the scene has " +
+                std::to_string(scene.robotCount()));
+  }
   g->link_origin_radius.resize(robots.size());
   for (int r = 0; r < static_cast<int>(robots.size()); ++r) {
     g->first_body.push_back(static_cast<int>(g->bodies.size()));
@@ -227,7 +236,7 @@ CollisionWorld::CollisionWorld(const scene::Scene& scene) : scene_(&scene) {
   w.contacts.reserve(8);
   geometry_ = g;
   // Pose at the middle of the limits so linkPose/tipPose are defined before any query.
-  pose((scene.compositeLower() + scene.compositeUpper()) * 0.5);
+  pose((scene.compositeLower() + scene.compositeUpper()) * 0.5, ~std::uint64_t{0});
   // Boxes whose orientation cannot change (only prismatic joints above them) and is
   // axis-aligned in the world.
   for (int i = 0; i < n; ++i) {
@@ -278,14 +287,15 @@ void CollisionWorld::checkSize(const Eigen::Ref<const Eigen::VectorXd>& q) const
 
 void CollisionWorld::setConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q) {
   checkSize(q);
-  pose(q);
+  pose(q, ~std::uint64_t{0});
 }
 
-void CollisionWorld::pose(const Eigen::Ref<const Eigen::VectorXd>& q) {
+void CollisionWorld::pose(const Eigen::Ref<const Eigen::VectorXd>& q, std::uint64_t mask) {
   Workspace& w = *work_;
   const Geometry& g = *geometry_;
   const auto& robots = scene_->robots();
-  for (size_t r = 0; r < robots.size(); ++r) {
+  for (int r = 0; r < static_cast<int>(robots.size()); ++r) {
+    if (!inMask(mask, r)) continue;  // not posed: its joint values may be anything
     const scene::Robot& robot = robots[r];
     kinematics::forwardKinematics(robot.chain, q.segment(robot.offset, robot.dof()), w.fk[r]);
     // Link and tip world poses are composed on demand (linkPose, tipPose); the hot path
@@ -464,7 +474,8 @@ inline double aabbGap(const Eigen::Vector3d& lo_a, const Eigen::Vector3d& hi_a, 
 
 CollisionResult CollisionWorld::collide(const Eigen::Ref<const Eigen::VectorXd>& q, const CollisionRequest& request) {
   checkSize(q);
-  pose(q);
+  const std::uint64_t mask = request.robots;
+  pose(q, mask);
   Workspace& w = *work_;
   const Geometry& g = *geometry_;
   CollisionResult result;
@@ -492,6 +503,7 @@ CollisionResult CollisionWorld::collide(const Eigen::Ref<const Eigen::VectorXd>&
   };
   auto scanRobots = [&]() {
     for (const Group& gr : g.robot_groups) {
+      if (!inMask(mask, gr.robot) || !inMask(mask, gr.other_robot)) continue;
       if (separatedAabb(w.robot_min[gr.robot], w.robot_max[gr.robot], w.robot_min[gr.other_robot],
                         w.robot_max[gr.other_robot], 0.0)) {
         continue;
@@ -502,6 +514,7 @@ CollisionResult CollisionWorld::collide(const Eigen::Ref<const Eigen::VectorXd>&
   };
   auto scanObstacles = [&]() {
     for (const Group& gr : g.obstacle_groups) {
+      if (!inMask(mask, gr.robot)) continue;
       const Eigen::Vector3d& c = w.pose[gr.other_body].translation();
       const Eigen::Vector3d& h = w.aabb_half[gr.other_body];
       if (separatedAabb(w.robot_min[gr.robot], w.robot_max[gr.robot], c - h, c + h, 0.0)) continue;
@@ -509,8 +522,14 @@ CollisionResult CollisionWorld::collide(const Eigen::Ref<const Eigen::VectorXd>&
     }
     return false;
   };
+  auto scanSelf = [&]() {
+    for (const Group& gr : g.self_groups) {
+      if (inMask(mask, gr.robot) && scan(gr.pairs)) return true;
+    }
+    return false;
+  };
   if ((request.robot_robot && scanRobots()) || (request.obstacles && scanObstacles()) ||
-      (request.self_collision && scan(g.self_pairs))) {
+      (request.self_collision && scanSelf())) {
     if (request.enforce_safety_distance && result.first_a.isRobot() && result.first_b.isRobot() &&
         result.first_a.robot != result.first_b.robot) {
       result.safety_violation = true;  // contact between robots violates any safety distance
@@ -520,6 +539,7 @@ CollisionResult CollisionWorld::collide(const Eigen::Ref<const Eigen::VectorXd>&
   const double margin = scene_->safetyDistance();
   if (request.enforce_safety_distance && request.robot_robot && margin > 0.0) {
     for (const Group& gr : g.robot_groups) {
+      if (!inMask(mask, gr.robot) || !inMask(mask, gr.other_robot)) continue;
       if (separatedAabb(w.robot_min[gr.robot], w.robot_max[gr.robot], w.robot_min[gr.other_robot],
                         w.robot_max[gr.other_robot], margin)) {
         continue;
@@ -555,7 +575,8 @@ CollisionResult CollisionWorld::collide(const Eigen::Ref<const Eigen::VectorXd>&
 
 DistanceResult CollisionWorld::distance(const Eigen::Ref<const Eigen::VectorXd>& q, const DistanceRequest& request) {
   checkSize(q);
-  pose(q);
+  const std::uint64_t mask = request.robots;
+  pose(q, mask);
   Workspace& w = *work_;
   const Geometry& g = *geometry_;
   DistanceResult result;
@@ -567,6 +588,7 @@ DistanceResult CollisionWorld::distance(const Eigen::Ref<const Eigen::VectorXd>&
     w.group_order.clear();
     for (int k = 0; k < static_cast<int>(groups.size()); ++k) {
       const Group& gr = groups[k];
+      if (!inMask(mask, gr.robot) || (gr.other_robot >= 0 && !inMask(mask, gr.other_robot))) continue;
       double bound = 0.0;
       if (gr.other_robot >= 0) {
         bound = aabbGap(w.robot_min[gr.robot], w.robot_max[gr.robot], w.robot_min[gr.other_robot],

@@ -284,7 +284,14 @@ std::shared_ptr<fcl::CollisionGeometryd> fclShape(const scene::Shape& s) {
   return nullptr;
 }
 
-BruteForce bruteForce(const Scene& s, CollisionWorld& w, const Eigen::VectorXd& q) {
+/// One non-allowed pair measured by plain FCL.
+struct BrutePair {
+  BodyRef a, b;
+  double distance = 0.0;  // clamped at 0
+  bool contact = false;
+};
+
+std::vector<BrutePair> brutePairs(const Scene& s, CollisionWorld& w, const Eigen::VectorXd& q) {
   w.setConfiguration(q);
   struct Item {
     BodyRef ref;
@@ -302,7 +309,7 @@ BruteForce bruteForce(const Scene& s, CollisionWorld& w, const Eigen::VectorXd& 
   for (int o = 0; o < static_cast<int>(s.obstacles().size()); ++o) {
     items.push_back({BodyRef{-1, -1, o}, fclShape(s.obstacles()[o].shape), s.obstacles()[o].pose});
   }
-  BruteForce out;
+  std::vector<BrutePair> out;
   fcl::DistanceRequestd req(true);
   req.gjk_solver_type = fcl::GST_INDEP;
   for (size_t i = 0; i < items.size(); ++i) {
@@ -316,16 +323,30 @@ BruteForce bruteForce(const Scene& s, CollisionWorld& w, const Eigen::VectorXd& 
       double d = fcl::distance(items[i].g.get(), items[i].pose, items[j].g.get(), items[j].pose, req, res);
       fcl::CollisionRequestd creq;
       fcl::CollisionResultd cres;
-      if (fcl::collide(items[i].g.get(), items[i].pose, items[j].g.get(), items[j].pose, creq, cres) > 0) {
-        d = 0.0;
-        out.contact = true;
-      }
-      d = std::max(d, 0.0);
-      double& slot = !b.isRobot() ? out.obstacle : (a.robot == b.robot ? out.self : out.robot_robot);
-      slot = std::min(slot, d);
+      const bool contact =
+          fcl::collide(items[i].g.get(), items[i].pose, items[j].g.get(), items[j].pose, creq, cres) > 0;
+      out.push_back({a, b, contact ? 0.0 : std::max(d, 0.0), contact});
     }
   }
   return out;
+}
+
+bool inMask(std::uint64_t mask, const BodyRef& body) { return !body.isRobot() || ((mask >> body.robot) & 1u); }
+
+/// The per-category minima over the pairs whose robots are all in the mask.
+BruteForce reduce(const std::vector<BrutePair>& pairs, std::uint64_t mask = ~std::uint64_t{0}) {
+  BruteForce out;
+  for (const BrutePair& p : pairs) {
+    if (!inMask(mask, p.a) || !inMask(mask, p.b)) continue;
+    out.contact = out.contact || p.contact;
+    double& slot = !p.b.isRobot() ? out.obstacle : (p.a.robot == p.b.robot ? out.self : out.robot_robot);
+    slot = std::min(slot, p.distance);
+  }
+  return out;
+}
+
+BruteForce bruteForce(const Scene& s, CollisionWorld& w, const Eigen::VectorXd& q) {
+  return reduce(brutePairs(s, w, q));
 }
 
 TEST(CollisionWorldBruteForce, SandPoolAndThreeGantriesMatchPlainFcl) {
@@ -353,6 +374,164 @@ TEST(CollisionWorldBruteForce, SandPoolAndThreeGantriesMatchPlainFcl) {
         }
       }
     }
+  }
+}
+
+/// Equal within 1e-6, or both +inf (no pair to measure).
+bool sameDistance(double a, double b) { return (std::isinf(a) && std::isinf(b)) || std::abs(a - b) <= 1e-6; }
+
+/// Every robot mask of the three-gantry scene against plain FCL restricted to the masked
+/// robots' pairs: distances per category and the contact flag.
+TEST(CollisionWorldRobotMask, EveryMaskMatchesPlainFclOverTheMaskedPairs) {
+  const Scene s = Scene::fromFile(sourcePath("environments/three_gantries.yaml"));
+  CollisionWorld w(s);
+  std::mt19937 rng(23);
+  const Eigen::VectorXd lo = s.compositeLower(), hi = s.compositeUpper();
+  CollisionRequest contact_only;
+  contact_only.enforce_safety_distance = false;
+  int masked_away = 0;  // states whose contact disappears under some mask
+  for (int k = 0; k < 80; ++k) {
+    Eigen::VectorXd q(s.totalDof());
+    for (int i = 0; i < q.size(); ++i) q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+    const std::vector<BrutePair> pairs = brutePairs(s, w, q);
+    const bool full_contact = reduce(pairs).contact;
+    for (std::uint64_t mask = 0; mask < 8; ++mask) {
+      SCOPED_TRACE("state " + std::to_string(k) + " mask " + std::to_string(mask));
+      const BruteForce b = reduce(pairs, mask);
+      DistanceRequest dr;
+      dr.robots = mask;
+      const DistanceResult d = w.distance(q, dr);
+      EXPECT_TRUE(sameDistance(d.robot_robot.distance, b.robot_robot)) << d.robot_robot.distance << " " << b.robot_robot;
+      EXPECT_TRUE(sameDistance(d.self.distance, b.self)) << d.self.distance << " " << b.self;
+      EXPECT_TRUE(sameDistance(d.obstacle.distance, b.obstacle)) << d.obstacle.distance << " " << b.obstacle;
+      for (const PairDistance* p : {&d.robot_robot, &d.self, &d.obstacle}) {
+        if (std::isfinite(p->distance)) {
+          EXPECT_TRUE(inMask(mask, p->a) && inMask(mask, p->b));
+        }
+      }
+      CollisionRequest cr = contact_only;
+      cr.robots = mask;
+      const CollisionResult c = w.collide(q, cr);
+      EXPECT_EQ(c.in_collision, b.contact);
+      if (c.in_collision) {
+        EXPECT_TRUE(inMask(mask, c.first_a) && inMask(mask, c.first_b));
+      }
+      masked_away += full_contact && !b.contact;
+      // The full (safety-enforcing) query under the mask: a violation names masked robots only.
+      CollisionRequest strict;
+      strict.robots = mask;
+      const CollisionResult v = w.collide(q, strict);
+      EXPECT_EQ(v.in_collision, b.contact);
+      if (v.safety_violation) {
+        EXPECT_TRUE(inMask(mask, v.first_a) && inMask(mask, v.first_b));
+        EXPECT_LT(b.robot_robot, s.safetyDistance() + 1e-9);
+      } else if (!v.in_collision) {
+        EXPECT_GE(b.robot_robot, s.safetyDistance() - 1e-9);
+      }
+    }
+  }
+  EXPECT_GT(masked_away, 10);  // masks did take contacts away
+}
+
+TEST_F(SandPoolWorld, MaskExcludingARobotRemovesItsCollisions) {
+  // Both tools at one spot: robot-robot contact, each robot alone is free.
+  const Eigen::VectorXd same_spot = q(7, 3, 0.5, 7, 3, 0.0);
+  CollisionRequest only_tx, only_rx;
+  only_tx.robots = 0b01;
+  only_rx.robots = 0b10;
+  EXPECT_FALSE(world_.collide(same_spot).valid());
+  EXPECT_TRUE(world_.collide(same_spot, only_tx).valid());
+  EXPECT_TRUE(world_.collide(same_spot, only_rx).valid());
+  DistanceRequest dist_tx;
+  dist_tx.robots = 0b01;
+  const DistanceResult d_tx = world_.distance(same_spot, dist_tx);
+  EXPECT_TRUE(std::isinf(d_tx.robot_robot.distance));
+  EXPECT_EQ(d_tx.obstacle.a.robot, 0);
+  EXPECT_EQ(d_tx.self.a.robot, 0);
+  EXPECT_NEAR(d_tx.obstacle.distance, 0.65, 1e-9);  // the transmitter's antenna over the sand
+  // The receiver's antenna in the sand: only a query with the receiver sees it.
+  const Eigen::VectorXd in_sand = q(2, 2, 0.0, 7, 3, 1.0);
+  EXPECT_TRUE(world_.collide(in_sand, only_tx).valid());
+  const CollisionResult c = world_.collide(in_sand, only_rx);
+  EXPECT_TRUE(c.in_collision);
+  EXPECT_EQ(world_.bodyName(c.first_a), "receiver/antenna");
+  EXPECT_EQ(world_.bodyName(c.first_b), "sand");
+  // Safety distance: antennas 0.05 m apart violate it only when both robots take part.
+  const Eigen::VectorXd close = q(5.0, 3.0, 0.5, 5.35, 3.0, 0.0);
+  EXPECT_TRUE(world_.collide(close).safety_violation);
+  EXPECT_TRUE(world_.collide(close, only_tx).valid());
+  // A self collision of the transmitter (its antenna tilted into its mast) disappears without it.
+  CollisionRequest self_only;
+  self_only.robot_robot = self_only.obstacles = false;
+  std::mt19937 rng(3);
+  const Eigen::VectorXd lo = scene_.compositeLower(), hi = scene_.compositeUpper();
+  int found = 0;
+  for (int k = 0; k < 2000 && found < 5; ++k) {
+    Eigen::VectorXd v(12);
+    for (int i = 0; i < 12; ++i) v[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+    v.segment(6, 6) = q(2, 2, 0.5, 8, 5, 0.5).segment(6, 6);  // the receiver upright, free
+    const CollisionResult full = world_.collide(v, self_only);
+    if (!full.in_collision) continue;
+    ++found;
+    EXPECT_EQ(full.first_a.robot, 0);
+    EXPECT_EQ(full.first_b.robot, 0);
+    CollisionRequest rx_self = self_only;
+    rx_self.robots = 0b10;
+    EXPECT_TRUE(world_.collide(v, rx_self).valid());
+  }
+  EXPECT_EQ(found, 5);
+  // The empty mask checks nothing.
+  CollisionRequest none;
+  none.robots = 0;
+  EXPECT_TRUE(world_.collide(same_spot, none).valid());
+  DistanceRequest dist_none;
+  dist_none.robots = 0;
+  EXPECT_TRUE(std::isinf(world_.distance(same_spot, dist_none).minimum()));
+}
+
+TEST_F(SandPoolWorld, RobotOutsideTheMaskIsNotPosed) {
+  // The receiver's joints are NaN / far out of bounds: with it masked out, the answers equal
+  // those with any valid receiver values, and the receiver keeps its last pose.
+  std::mt19937 rng(5);
+  const Eigen::VectorXd lo = scene_.compositeLower(), hi = scene_.compositeUpper();
+  CollisionRequest cr;
+  cr.robots = 0b01;
+  DistanceRequest dr;
+  dr.robots = 0b01;
+  for (int k = 0; k < 50; ++k) {
+    Eigen::VectorXd v(12);
+    for (int i = 0; i < 12; ++i) v[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+    world_.setConfiguration(v);
+    const Eigen::Isometry3d receiver_tip = world_.tipPose(1);
+    const CollisionResult c_ref = world_.collide(v, cr);
+    const DistanceResult d_ref = world_.distance(v, dr);
+    Eigen::VectorXd garbage = v;
+    garbage.segment(6, 6).setConstant(k % 2 ? std::numeric_limits<double>::quiet_NaN() : 1e9);
+    const CollisionResult c = world_.collide(garbage, cr);
+    const DistanceResult d = world_.distance(garbage, dr);
+    EXPECT_EQ(c.in_collision, c_ref.in_collision) << "state " << k;
+    EXPECT_EQ(c.safety_violation, c_ref.safety_violation) << "state " << k;
+    EXPECT_EQ(d.obstacle.distance, d_ref.obstacle.distance) << "state " << k;
+    EXPECT_EQ(d.self.distance, d_ref.self.distance) << "state " << k;
+    EXPECT_TRUE(std::isinf(d.robot_robot.distance));
+    EXPECT_TRUE(matrixNear(world_.tipPose(1).translation(), receiver_tip.translation(), 0.0)) << "state " << k;
+    EXPECT_NEAR(world_.linkPose(0, 0).translation().x(), v[0] + 0.5, 1e-12);  // the transmitter's carriage
+  }
+}
+
+TEST(CollisionWorldRobotMask, MoreThan64RobotsAreRefused) {
+  std::string yaml = "units: SI\nrobots:\n";
+  for (int r = 0; r < 65; ++r) {
+    yaml += "  - name: g" + std::to_string(r) + "\n    urdf: robots/gantry.urdf\n    acceleration_limits: 1\n" +
+            "    base: {xyz: [" + std::to_string(20.0 * r) + ", 0, 0]}\n";
+  }
+  const Scene s = Scene::fromString(yaml, "many.yaml", sourcePath("environments"));
+  try {
+    CollisionWorld w(s);
+    FAIL() << "65 robots accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("many.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("65"), std::string::npos) << e.what();
   }
 }
 

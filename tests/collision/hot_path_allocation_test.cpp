@@ -3,6 +3,7 @@
 // interposes malloc (glibc's __libc_malloc does the work) and counts calls during the queries.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <random>
@@ -36,9 +37,15 @@ TEST(CollisionHotPath, CollideAndDistanceDoNotAllocate) {
     double sum = 0.0;
     g_allocations = 0;
     g_counting = true;
+    CollisionRequest masked_collide;
+    masked_collide.robots = 0b101;
+    DistanceRequest masked_distance;
+    masked_distance.robots = 0b011;
     for (const auto& q : qs) {
       valid += w.collide(q).valid();
       sum += w.distance(q).minimum();
+      valid += w.collide(q, masked_collide).valid();
+      sum += std::min(1.0, w.distance(q, masked_distance).minimum());
     }
     g_counting = false;
     EXPECT_EQ(g_allocations.load(), 0);

@@ -13,6 +13,7 @@
 /// lower bound and skipped once the bound exceeds the best distance found (branch and bound).
 
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
@@ -35,6 +36,10 @@ struct CollisionRequest {
   bool obstacles = true;
   /// Check links of different robots against each other.
   bool robot_robot = true;
+  /// Robots taking part, one bit per robot index (bit r = robot r). Pairs involving a robot whose bit is clear
+  /// are skipped (its self pairs, its obstacle pairs, and robot–robot pairs with it), and such a robot is not
+  /// posed: its joint values are ignored (they may be anything, even NaN). Default: all robots.
+  std::uint64_t robots = ~std::uint64_t{0};
 };
 
 /// Result of a collision query. Pairs are (robot link, robot link) or (robot link, obstacle).
@@ -60,6 +65,10 @@ struct DistanceRequest {
   /// Distances at or above this cap need not be exact: the query may then report any
   /// lower bound >= cap (and exact == false). Lower it to save FCL calls [m].
   double cap = std::numeric_limits<double>::infinity();
+  /// Robots taking part, one bit per robot index (bit r = robot r). Pairs involving a robot whose bit is clear
+  /// are skipped (its self pairs, its obstacle pairs, and robot–robot pairs with it), and such a robot is not
+  /// posed: its joint values are ignored (they may be anything, even NaN). Default: all robots.
+  std::uint64_t robots = ~std::uint64_t{0};
 };
 
 /// One minimum-distance figure: the closest pair and its nearest points (eq. 4.3).
@@ -92,6 +101,8 @@ struct DistanceResult {
 /// The Scene must outlive the world.
 class CollisionWorld {
  public:
+  /// Builds the FCL geometry and pair lists of the scene.
+  /// @throws multiarm::Error when the scene has more than 64 robots (the request masks are 64 bits).
   explicit CollisionWorld(const scene::Scene& scene);
   CollisionWorld(const CollisionWorld& other);
   CollisionWorld& operator=(const CollisionWorld& other);
@@ -108,7 +119,8 @@ class CollisionWorld {
   DistanceResult distance(const Eigen::Ref<const Eigen::VectorXd>& q, const DistanceRequest& request = {});
 
   /// World pose of a robot link frame (Robot::links()[link]) at the last posed q (after
-  /// collide/distance/setConfiguration). The reference stays valid until the next query.
+  /// collide/distance/setConfiguration; a query whose robot mask excludes the robot leaves its
+  /// pose at the last q that posed it). The reference stays valid until the next query.
   const Eigen::Isometry3d& linkPose(int robot, int link) const;
   /// World pose of a robot's tip at the last posed q; valid until the next query.
   const Eigen::Isometry3d& tipPose(int robot) const;
@@ -131,7 +143,7 @@ class CollisionWorld {
  private:
   struct Geometry;   // immutable: FCL shapes, pair lists (shared between copies)
   struct Workspace;  // mutable: FK results, poses, bounds, FCL result buffers
-  void pose(const Eigen::Ref<const Eigen::VectorXd>& q);
+  void pose(const Eigen::Ref<const Eigen::VectorXd>& q, std::uint64_t robots);
   void checkSize(const Eigen::Ref<const Eigen::VectorXd>& q) const;
   void reserve();
   const scene::Scene* scene_ = nullptr;
