@@ -10,6 +10,7 @@ multiarm_add_module(planning
     planner_factory.cpp
     composite_smoothing.cpp
     conflict_window.cpp
+    fixed_paths.cpp
     path_modification.cpp
     path_modification_planner.cpp
     reactive.cpp

@@ -104,53 +104,59 @@ struct StateHolder {
 
 }  // namespace
 
-std::vector<tr::JointTrajectory> profiledTrajectories(const scene::Scene& scene, const scene::Problem& problem,
-                                                      tr::ProfileType profile) {
+tr::JointTrajectory profiledTrajectory(const scene::Scene& scene, const scene::Problem& problem, int r,
+                                       tr::ProfileType profile, bool* rest_at_knots) {
   if (static_cast<int>(problem.arms.size()) != scene.robotCount()) {
     throw Error("problem '" + problem.name + "' has " + std::to_string(problem.arms.size()) +
                 " arms, the scene '" + scene.source() + "' has " + std::to_string(scene.robotCount()) + " robots");
   }
-  std::vector<tr::JointTrajectory> out;
-  for (int r = 0; r < scene.robotCount(); ++r) {
-    const scene::Robot& robot = scene.robots()[static_cast<size_t>(r)];
-    const scene::ArmTask& task = problem.arms[static_cast<size_t>(r)];
-    const std::vector<Eigen::VectorXd> knots = task.knots();
-    const int K = static_cast<int>(knots.size());
-    for (const auto& k : knots) {
-      if (k.size() != robot.dof()) {
-        throw Error("problem '" + problem.name + "': robot '" + robot.name + "' knot has " +
-                    std::to_string(k.size()) + " entries, expected " + std::to_string(robot.dof()));
-      }
-    }
-    tr::ProfileRequest req;
-    req.type = (K == 4) ? profile : tr::ProfileType::CubicSpline;
-    req.knots.resize(robot.dof(), K);
-    for (int k = 0; k < K; ++k) req.knots.col(k) = knots[static_cast<size_t>(k)];
-    std::vector<double> d;
-    if (task.durations && K == 4) {
-      d.assign(task.durations->begin(), task.durations->end());
-    } else {
-      for (int k = 0; k + 1 < K; ++k) {
-        d.push_back(limitDuration(knots[static_cast<size_t>(k)], knots[static_cast<size_t>(k) + 1], robot.velocity,
-                                  robot.acceleration));
-      }
-    }
-    if (req.type == tr::ProfileType::FiveCubic) {
-      req.durations.resize(5);
-      req.durations << d[0], d[1] / 3.0, d[1] / 3.0, d[1] / 3.0, d[2];
-    } else {
-      req.durations = Eigen::Map<const Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size()));
-    }
-    tr::TimeScalingRequest limits;
-    limits.max_velocity = robot.velocity;
-    limits.max_acceleration = robot.acceleration;
-    limits.allow_speed_up = !task.durations.has_value();
-    tr::JointTrajectory profiled = tr::scaleUniformly(tr::solveProfile(req), limits).trajectory;
-    if (leavesPositionLimits(profiled, robot) || accelerationAtRestEnds(profiled)) {
-      profiled = restAtKnots(knots, d, robot);
-    }
-    out.push_back(std::move(profiled));
+  if (r < 0 || r >= scene.robotCount()) {
+    throw Error("problem '" + problem.name + "': robot index " + std::to_string(r) + " out of range");
   }
+  const scene::Robot& robot = scene.robots()[static_cast<size_t>(r)];
+  const scene::ArmTask& task = problem.arms[static_cast<size_t>(r)];
+  const std::vector<Eigen::VectorXd> knots = task.knots();
+  const int K = static_cast<int>(knots.size());
+  for (const auto& k : knots) {
+    if (k.size() != robot.dof()) {
+      throw Error("problem '" + problem.name + "': robot '" + robot.name + "' knot has " + std::to_string(k.size()) +
+                  " entries, expected " + std::to_string(robot.dof()));
+    }
+  }
+  tr::ProfileRequest req;
+  req.type = (K == 4) ? profile : tr::ProfileType::CubicSpline;
+  req.knots.resize(robot.dof(), K);
+  for (int k = 0; k < K; ++k) req.knots.col(k) = knots[static_cast<size_t>(k)];
+  std::vector<double> d;
+  if (task.durations && K == 4) {
+    d.assign(task.durations->begin(), task.durations->end());
+  } else {
+    for (int k = 0; k + 1 < K; ++k) {
+      d.push_back(limitDuration(knots[static_cast<size_t>(k)], knots[static_cast<size_t>(k) + 1], robot.velocity,
+                                robot.acceleration));
+    }
+  }
+  if (req.type == tr::ProfileType::FiveCubic) {
+    req.durations.resize(5);
+    req.durations << d[0], d[1] / 3.0, d[1] / 3.0, d[1] / 3.0, d[2];
+  } else {
+    req.durations = Eigen::Map<const Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size()));
+  }
+  tr::TimeScalingRequest limits;
+  limits.max_velocity = robot.velocity;
+  limits.max_acceleration = robot.acceleration;
+  limits.allow_speed_up = !task.durations.has_value();
+  tr::JointTrajectory profiled = tr::scaleUniformly(tr::solveProfile(req), limits).trajectory;
+  const bool rest = leavesPositionLimits(profiled, robot) || accelerationAtRestEnds(profiled);
+  if (rest_at_knots) *rest_at_knots = rest;
+  if (rest) profiled = restAtKnots(knots, d, robot);
+  return profiled;
+}
+
+std::vector<tr::JointTrajectory> profiledTrajectories(const scene::Scene& scene, const scene::Problem& problem,
+                                                      tr::ProfileType profile) {
+  std::vector<tr::JointTrajectory> out;
+  for (int r = 0; r < scene.robotCount(); ++r) out.push_back(profiledTrajectory(scene, problem, r, profile));
   return out;
 }
 

@@ -11,6 +11,7 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/certification.hpp"
 #include "multiarm/planning/conflict_window.hpp"
+#include "multiarm/planning/fixed_paths.hpp"
 #include "multiarm/planning/motion_bound.hpp"
 #include "multiarm/trajectory/time_scaling.hpp"
 
@@ -93,66 +94,6 @@ double firstMotionTime(const tr::JointTrajectory& traj) {
       if (c.size() > 1 && c.tail(c.size() - 1).cwiseAbs().maxCoeff() > 1e-12) return traj.joint(j).segmentStart(s);
     }
   return traj.endTime();
-}
-
-// Limit-safe fixed path: rest at every knot, a quintic rest-to-rest segment between consecutive
-// knots (monotone per joint, so it never leaves the box of its knots, and C2 since velocity
-// and acceleration vanish at every knot). Used when the chosen profile through the knots
-// overshoots a joint's position limits (the thesis's polynomials are only velocity/acceleration
-// continuous, so a joint that goes down and up again through its knots can overshoot).
-// Durations: the problem's when given, else the shortest the limits allow; then stretched to
-// the limits.
-tr::JointTrajectory restAtKnots(const scene::Robot& robot, const scene::ArmTask& task) {
-  std::vector<Eigen::VectorXd> knots = task.knots();
-  std::vector<double> durations;
-  const bool given = task.durations.has_value() && knots.size() == 4;
-  std::vector<Eigen::VectorXd> kept{knots.front()};
-  for (std::size_t k = 1; k < knots.size(); ++k) {
-    const Eigen::VectorXd delta = (knots[k] - kept.back()).cwiseAbs();
-    double T = 0.0;
-    if (given) {
-      T = (*task.durations)[k - 1];
-    } else {
-      // Quintic rest-to-rest: peak speed 1.875 Δ/T, peak acceleration 5.7735 Δ/T².
-      for (int j = 0; j < robot.dof(); ++j)
-        T = std::max({T, 1.875 * delta[j] / robot.velocity[j], std::sqrt(5.7735 * delta[j] / robot.acceleration[j])});
-      if (T <= 0.0) continue;  // repeated knot
-    }
-    kept.push_back(knots[k]);
-    durations.push_back(T);
-  }
-  if (durations.empty()) {
-    kept.push_back(kept.front());
-    durations.push_back(1e-3);
-  }
-  std::vector<double> times{0.0};
-  for (double d : durations) times.push_back(times.back() + d);
-  std::vector<tr::PiecewisePolynomial> joints;
-  for (int j = 0; j < robot.dof(); ++j) {
-    std::vector<Eigen::VectorXd> coeffs;
-    for (std::size_t k = 0; k < durations.size(); ++k) {
-      const double T = durations[k], d = kept[k + 1][j] - kept[k][j];
-      Eigen::VectorXd c = Eigen::VectorXd::Zero(6);
-      c[0] = kept[k][j];
-      c[3] = 10.0 * d / std::pow(T, 3);
-      c[4] = -15.0 * d / std::pow(T, 4);
-      c[5] = 6.0 * d / std::pow(T, 5);
-      coeffs.push_back(c);
-    }
-    joints.emplace_back(times, coeffs);
-  }
-  tr::TimeScalingRequest limits;
-  limits.max_velocity = robot.velocity;
-  limits.max_acceleration = robot.acceleration;
-  return tr::scaleUniformly(tr::JointTrajectory(std::move(joints)), limits).trajectory;
-}
-
-bool withinPositionLimits(const scene::Robot& robot, const tr::JointTrajectory& traj) {
-  for (int j = 0; j < robot.dof(); ++j) {
-    const auto [lo, hi] = positionRange(traj.joint(j));
-    if (lo < robot.lower[j] - 1e-9 || hi > robot.upper[j] + 1e-9) return false;
-  }
-  return true;
 }
 
 struct Candidate {
@@ -376,17 +317,22 @@ TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem&
   const std::vector<std::vector<int>> orders = ordersToTry(scene, options);
   PhaseClock clock(plan.report);
 
-  // ---- fixed paths: the nominal trajectories
-  out.nominal = profiledTrajectories(scene, problem, options.profile);
-  std::string path_note;
-  for (int r = 0; r < scene.robotCount(); ++r)
-    if (!withinPositionLimits(scene.robots()[r], out.nominal[r])) {
-      out.nominal[r] = restAtKnots(scene.robots()[r], problem.arms[r]);
-      path_note += (path_note.empty() ? "" : ", ") + scene.robots()[r].name;
-    }
-  if (!path_note.empty())
-    path_note = "; rest-at-knots paths for " + path_note + " (the " + tr::profileTypeName(options.profile) +
-                " profile through the knots leaves the joint limits)";
+  // ---- fixed paths: the nominal trajectories (profiled; a single-arm detour where a profiled
+  // path hits the static scene, fixed_paths.hpp)
+  const FixedPathsResult fixed = fixedPaths(scene, problem, fixedPathsRequest(options, scene.robotCount()));
+  plan.report.collision_checks += fixed.distance_queries;
+  if (!fixed.ok) {
+    plan.status = fixed.knot_in_collision ? PlanStatus::NoSolution : PlanStatus::Failed;
+    plan.reason = "fixed paths: " + fixed.reason;
+    clock.lap("paths");
+    plan.report.planning_time_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+    return out;
+  }
+  out.nominal = fixed.trajectories();
+  out.fixed_kinds.clear();
+  for (const FixedPath& p : fixed.paths) out.fixed_kinds.push_back(p.kind);
+  std::string path_note = fixed.note(options.profile);
+  if (!path_note.empty()) path_note = "; " + path_note;
   for (int r = 0; r < scene.robotCount(); ++r)
     if (!(out.nominal[r].endTime() > 0.0))
       throw Error("problem " + problem.name + ": robot " + scene.robots()[r].name + " has a zero-length motion");

@@ -584,6 +584,59 @@ Eigen::VectorXd Scene::compositeAcceleration() const {
   return gather(robots_, total_dof_, [](const Robot& r) { return r.acceleration; });
 }
 
+Scene Scene::withRobots(const std::vector<int>& robots) const {
+  if (robots.empty()) throw Error(source_ + ": withRobots needs at least one robot");
+  std::vector<int> renumber(robots_.size(), -1);
+  for (size_t k = 0; k < robots.size(); ++k) {
+    const int r = robots[k];
+    if (r < 0 || r >= robotCount()) {
+      throw Error(source_ + ": withRobots: robot index " + std::to_string(r) + " out of range (" +
+                  std::to_string(robotCount()) + " robots)");
+    }
+    if (renumber[static_cast<size_t>(r)] >= 0) {
+      throw Error(source_ + ": withRobots: robot '" + robots_[static_cast<size_t>(r)].name + "' listed twice");
+    }
+    renumber[static_cast<size_t>(r)] = static_cast<int>(k);
+  }
+  Scene out;
+  out.name_ = name_;
+  out.source_ = source_;
+  out.obstacles_ = obstacles_;
+  out.safety_distance_ = safety_distance_;
+  for (int r : robots) {
+    out.robots_.push_back(robots_[static_cast<size_t>(r)]);
+    out.robots_.back().offset = out.total_dof_;
+    out.total_dof_ += out.robots_.back().dof();
+  }
+  auto keep = [&](BodyRef b, bool& kept) {
+    if (b.robot >= 0) {
+      b.robot = renumber[static_cast<size_t>(b.robot)];
+      kept = kept && b.robot >= 0;
+    }
+    return b;
+  };
+  for (const AllowedPair& p : allowed_) {
+    bool kept = true;
+    const BodyRef a = keep(p.a, kept), b = keep(p.b, kept);
+    if (kept) out.allowed_.push_back(AllowedPair{a, b, p.reason});
+  }
+  for (const Problem& p : problems_) {
+    Problem q;
+    q.name = p.name;
+    q.description = p.description;
+    std::vector<Eigen::VectorXd> starts, goals;
+    for (int r : robots) {
+      q.arms.push_back(p.arms[static_cast<size_t>(r)]);
+      starts.push_back(q.arms.back().start);
+      goals.push_back(q.arms.back().goal);
+    }
+    q.start = out.compose(starts);
+    q.goal = out.compose(goals);
+    out.problems_.push_back(std::move(q));
+  }
+  return out;
+}
+
 bool Scene::isAllowed(const BodyRef& a, const BodyRef& b) const {
   for (const auto& p : allowed_) {
     if ((p.a == a && p.b == b) || (p.a == b && p.b == a)) return true;

@@ -8,3 +8,4 @@ multiarm_add_test(certified_validator_test SOURCES certified_validator_test.cpp 
 multiarm_add_test(check_command_test SOURCES check_command_test.cpp DEPENDS multiarm_scene nlohmann_json::nlohmann_json)
 multiarm_add_test(reactive_test SOURCES reactive_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(plan_facade_test SOURCES plan_facade_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(fixed_paths_test SOURCES fixed_paths_test.cpp DEPENDS multiarm_planning)

@@ -205,6 +205,47 @@ TEST(TimeAdjustment, ThreeGantries) {
   for (double d : p.report.start_delays_s) EXPECT_NEAR(d, 0.0, 1e-9);
 }
 
+// The loader's own profiled path runs through the press: its fixed path is a single-arm
+// detour against the static scene, and the coordination works on that path.
+TEST(TimeAdjustment, PortalCellUsesTheStaticDetourAsTheLoadersPath) {
+  const ms::Scene scene = ms::Scene::fromFile(sourcePath("environments/portal_cell.yaml"));
+  const mp::TimeAdjustmentResult r = mp::timeAdjust(scene, scene.problem("transfer"), timeAdjustOptions());
+  expectSolvedAndClean(scene, r.plan);
+  ASSERT_EQ(r.fixed_kinds.size(), 2u);
+  EXPECT_EQ(r.fixed_kinds[0], mp::FixedPathKind::StaticDetour);
+  EXPECT_NE(r.fixed_kinds[1], mp::FixedPathKind::StaticDetour);
+  EXPECT_NE(r.plan.report.method.find("static detour for loader"), std::string::npos) << r.plan.report.method;
+  // The coordinated loader follows its fixed path: the same positions, only retimed. Sample the
+  // plan densely and find each sample on the nominal path (monotone in time).
+  const tr::JointTrajectory& nominal = r.nominal[0];
+  const tr::JointTrajectory& planned = r.plan.trajectories[0];
+  double tau = 0.0;
+  for (double t = 0.0; t <= planned.endTime(); t += 0.05) {
+    const Eigen::VectorXd q = planned.evaluate(t).positions;
+    double best = 1e9;
+    for (double s = tau; s <= nominal.endTime() + 1e-12 && s <= tau + 2.0; s += 1e-3) {
+      const double e = (nominal.evaluate(s).positions - q).norm();
+      if (e < best) best = e, tau = s;
+    }
+    EXPECT_LT(best, 2e-3) << "t = " << t;
+  }
+}
+
+// A knot inside the press: no plan can exist, and the reason says where.
+TEST(TimeAdjustment, KnotInsideAnObstacleIsNoSolution) {
+  std::string yaml = multiarm::test::readFile(sourcePath("environments/portal_cell.yaml"));
+  const std::string from = "loader:   [3.5, 1.25, 0.45, 0.0, 0.0, 0.0]\n    goal:";
+  const auto at = yaml.find(from);
+  ASSERT_NE(at, std::string::npos);
+  yaml.replace(at, from.size(), "loader:   [2.0, 1.25, 0.45, 0.0, 0.0, 0.0]\n    goal:");
+  const ms::Scene scene = ms::Scene::fromString(yaml, "knot_in_press.yaml", sourcePath("environments"));
+  const mp::PlanResult p = mp::plan(scene, "transfer", timeAdjustOptions());
+  EXPECT_EQ(p.status, mp::PlanStatus::NoSolution);
+  EXPECT_TRUE(p.trajectories.empty());
+  EXPECT_NE(p.reason.find("set_down"), std::string::npos) << p.reason;
+  EXPECT_NE(p.reason.find("press"), std::string::npos) << p.reason;
+}
+
 TEST(TimeAdjustment, PriorityOrderIsValidated) {
   const ms::Scene& scene = sandPool();
   mp::PlanOptions o = timeAdjustOptions();

@@ -119,7 +119,8 @@ TEST_F(SandPool, Problems) {
 }
 
 TEST(Scenes, AllShippedScenesLoad) {
-  for (const char* file : {"environments/sand_pool.yaml", "environments/three_gantries.yaml", "environments/thesis_robots.yaml"}) {
+  for (const char* file : {"environments/sand_pool.yaml", "environments/three_gantries.yaml", "environments/thesis_robots.yaml",
+                           "environments/portal_cell.yaml"}) {
     SCOPED_TRACE(file);
     const Scene s = Scene::fromFile(sourcePath(file));
     EXPECT_GE(s.robotCount(), 2);
@@ -131,6 +132,58 @@ TEST(Scenes, AllShippedScenesLoad) {
     }
   }
   EXPECT_EQ(Scene::fromFile(sourcePath("environments/three_gantries.yaml")).robotCount(), 3);
+}
+
+// A scene restricted to some of its robots: same obstacles and safety distance, robots
+// renumbered in the order given, allowed pairs and problems restricted to them.
+TEST(Scenes, WithRobotsKeepsTheWorldAndRenumbers) {
+  const Scene full = Scene::fromFile(sourcePath("environments/three_gantries.yaml"));
+  const Scene two = full.withRobots({2, 0});
+  ASSERT_EQ(two.robotCount(), 2);
+  EXPECT_EQ(two.robots()[0].name, "surveyor");
+  EXPECT_EQ(two.robots()[1].name, "transmitter");
+  EXPECT_EQ(two.robots()[0].offset, 0);
+  EXPECT_EQ(two.robots()[1].offset, full.robots()[2].dof());
+  EXPECT_EQ(two.totalDof(), full.robots()[0].dof() + full.robots()[2].dof());
+  EXPECT_EQ(two.obstacles().size(), full.obstacles().size());
+  EXPECT_EQ(two.safetyDistance(), full.safetyDistance());
+  ASSERT_EQ(two.problems().size(), full.problems().size());
+  for (size_t i = 0; i < full.problems().size(); ++i) {
+    const Problem& p = two.problems()[i];
+    const Problem& f = full.problems()[i];
+    EXPECT_EQ(p.name, f.name);
+    ASSERT_EQ(p.arms.size(), 2u);
+    EXPECT_TRUE(matrixNear(p.arms[0].start, f.arms[2].start, 0.0));
+    EXPECT_TRUE(matrixNear(p.arms[1].goal, f.arms[0].goal, 0.0));
+    EXPECT_TRUE(matrixNear(p.start, two.compose({f.arms[2].start, f.arms[0].start}), 0.0));
+  }
+  // Allowed pairs: every kept pair refers to kept robots, and the surveyor's adjacent pairs
+  // are now robot 0's.
+  int adjacent_of_surveyor = 0, adjacent_of_robot0 = 0;
+  for (const auto& a : full.allowedPairs())
+    if (a.a.robot == 2 && a.b.robot == 2) ++adjacent_of_surveyor;
+  for (const auto& a : two.allowedPairs()) {
+    EXPECT_LT(a.a.robot, 2);
+    EXPECT_LT(a.b.robot, 2);
+    if (a.a.robot == 0 && a.b.robot == 0) ++adjacent_of_robot0;
+  }
+  EXPECT_EQ(adjacent_of_robot0, adjacent_of_surveyor);
+  EXPECT_GT(adjacent_of_robot0, 0);
+  EXPECT_TRUE(two.isAllowed(BodyRef{0, 0, -1}, BodyRef{0, 1, -1}));
+}
+
+TEST(Scenes, WithRobotsRejectsBadLists) {
+  const Scene full = Scene::fromFile(sourcePath("environments/three_gantries.yaml"));
+  EXPECT_THROW(full.withRobots({}), Error);
+  EXPECT_THROW(full.withRobots({3}), Error);
+  EXPECT_THROW(full.withRobots({-1}), Error);
+  try {
+    full.withRobots({1, 1});
+    ADD_FAILURE() << "no error for a repeated robot";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("receiver"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("three_gantries.yaml"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

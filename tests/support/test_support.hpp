@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -17,6 +18,14 @@ namespace multiarm::test {
 /// Absolute path of a file in the source tree, e.g. sourcePath("environments/sand_pool.yaml").
 inline std::string sourcePath(const std::string& relative) {
   return std::string(MULTIARM_SOURCE_DIR) + "/" + relative;
+}
+
+/// The whole text of a file ("" when it cannot be read; the test then fails on its content).
+inline std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 /// Element-wise |a - b| <= tol, with a readable failure showing both matrices.

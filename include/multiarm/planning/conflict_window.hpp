@@ -42,6 +42,12 @@ namespace multiarm::planning {
 std::vector<trajectory::JointTrajectory> profiledTrajectories(const scene::Scene& scene, const scene::Problem& problem,
                                                               trajectory::ProfileType profile);
 
+/// Robot @p robot's trajectory of profiledTrajectories(); @p rest_at_knots (when given) is set
+/// to whether it fell back to resting at every knot.
+/// @throws multiarm::Error when the problem does not match the scene or robot is out of range.
+trajectory::JointTrajectory profiledTrajectory(const scene::Scene& scene, const scene::Problem& problem, int robot,
+                                               trajectory::ProfileType profile, bool* rest_at_knots = nullptr);
+
 /// The synchronous execution sampled at common times.
 struct SynchronousPath {
   std::vector<double> times;            ///< sample times [s], increasing, first 0, last the makespan

@@ -5,9 +5,10 @@
 /// delay, Wu's space/time graph; O'Donnell & Lozano-Pérez's coordination diagram, Kant &
 /// Zucker's path–velocity decomposition).
 ///
-/// 1. Paths: each robot's knots joined by the chosen profile and time-scaled to its limits
-///    (profiledTrajectories, conflict_window.hpp) — the nominal trajectory P_i(τ), τ ∈ [0, T_i];
-///    the path parameter is s_i = τ_i / T_i.
+/// 1. Paths: each robot's knots joined by the chosen profile and time-scaled to its limits, or,
+///    where that path hits the static scene, a single-arm OMPL plan around the obstacles
+///    (fixedPaths, fixed_paths.hpp) — the nominal trajectory P_i(τ), τ ∈ [0, T_i]; the path
+///    parameter is s_i = τ_i / T_i. A knot in collision with the static scene is NoSolution.
 /// 2. Collision map (collision_map.hpp) of the robot being scheduled against the robots already
 ///    scheduled, certified with the displacement bounds of motion_bound.hpp.
 /// 3. Schedule (schedule.hpp): minimum delay and/or space-time search; the shorter makespan wins.
@@ -30,6 +31,7 @@
 #include <vector>
 
 #include "multiarm/planning/collision_map.hpp"
+#include "multiarm/planning/fixed_paths.hpp"
 #include "multiarm/planning/plan_options.hpp"
 #include "multiarm/planning/plan_result.hpp"
 #include "multiarm/planning/schedule.hpp"
@@ -53,6 +55,7 @@ struct CoordinationStep {
 struct TimeAdjustmentResult {
   PlanResult plan;
   std::vector<trajectory::JointTrajectory> nominal;  ///< per robot, scene order: P_i
+  std::vector<FixedPathKind> fixed_kinds;            ///< per robot: how P_i was made (fixed_paths.hpp)
   std::vector<int> order;                            ///< the priority order used (scene indices)
   std::vector<CoordinationStep> steps;               ///< one per robot after the first, in order
   double time_scale = 1.0;                           ///< uniform slow-down applied for acceleration limits

@@ -98,6 +98,14 @@ class Scene {
   /// "robot/link" for a robot link, the obstacle's name for an obstacle.
   std::string bodyName(const BodyRef& body) const;
 
+  /// The same world with only the robots @p robots (scene indices, in that order; the new
+  /// scene's robot k is this scene's robots[k]): all obstacles, the allowed pairs among what is
+  /// kept (robot indices renumbered), the safety distance, and every problem restricted to those
+  /// robots' arms. With one robot it is "that arm against the static scene only" — how a
+  /// single-arm plan around the obstacles is made before the robots are coordinated.
+  /// @throws multiarm::Error on an empty list, an index out of range or a repeated index.
+  Scene withRobots(const std::vector<int>& robots) const;
+
  private:
   Scene() = default;
   friend class SceneLoader;
