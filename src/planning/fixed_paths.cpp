@@ -102,17 +102,20 @@ std::vector<tr::JointTrajectory> FixedPathsResult::trajectories() const {
 
 std::string FixedPathsResult::note(tr::ProfileType profile) const {
   const std::string name = tr::profileTypeName(profile);
-  std::string out;
+  std::string detours, rests;
   for (const FixedPath& p : paths) {
-    if (p.kind == FixedPathKind::Profiled) continue;
-    out += out.empty() ? "" : "; ";
     if (p.kind == FixedPathKind::StaticDetour) {
-      out += "static detour for " + p.robot + " (" + p.static_hit + " on the " + name + " path)";
-    } else {
-      out += "rest-at-knots path for " + p.robot + " (the " + name + " profile leaves the joint limits or the rest)";
+      detours += (detours.empty() ? "static detour for " : "; static detour for ") + p.robot + " (" + p.static_hit +
+                 " on the " + name + " path)";
+    } else if (p.kind == FixedPathKind::RestAtKnots) {
+      rests += (rests.empty() ? "" : ", ") + p.robot;
     }
   }
-  return out;
+  if (!rests.empty()) {
+    rests = "rest-at-knots paths for " + rests + " (the " + name +
+            " profile through the knots leaves the joint limits or does not start and end at rest)";
+  }
+  return detours + (!detours.empty() && !rests.empty() ? "; " : "") + rests;
 }
 
 FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& problem, const FixedPathsRequest& request) {

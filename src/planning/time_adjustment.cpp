@@ -1,8 +1,10 @@
 #include "multiarm/planning/time_adjustment.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -174,12 +176,21 @@ Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const
       }
       const scene::Robot& rr = scene.robots()[robot];
       for (int j = 0; j < rr.dof(); ++j) q[rr.offset + j] = nominal[robot].joint(j).position(s2 * T2);
+      // The map is exactly "robot against each scheduled robot": one query per pair (robot
+      // masks), so neither the fixed robots' clearance to each other (proved in earlier steps)
+      // nor robots not yet scheduled (their own maps cover them) constrain it.
       collision::DistanceRequest req;
       req.self = false;
       req.obstacles = false;
       req.cap = safety + std::max(needed, 0.0);
-      ++queries;
-      return world.distance(q, req).robot_robot.distance - safety;
+      double d = std::numeric_limits<double>::infinity();
+      for (int g : scheduled) {
+        req.robots = (std::uint64_t{1} << robot) | (std::uint64_t{1} << g);
+        ++queries;
+        d = std::min(d, world.distance(q, req).robot_robot.distance);
+        if (d - safety <= 0.0) break;
+      }
+      return d - safety;
     };
     CollisionMapRequest mreq;
     mreq.max_depth = ta.map_depth;
@@ -244,9 +255,6 @@ Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const
       if (pass.reason.empty()) pass.reason = step.delay.reason;
       pass.reason = "no schedule of " + scene.robots()[robot].name + " against " + robotList(scene, scheduled) +
                     ": " + pass.reason;
-      if (!pair)
-        pass.reason += " (conservative: this map also counts the fixed robots' clearance to each other and to "
-                       "robots not yet scheduled, standing at their starts)";
       pass.steps.push_back(std::move(step));
       return pass;
     }

@@ -188,16 +188,13 @@ TEST(TimeAdjustment, SanDiegoHasNoSolution) {
 
 TEST(TimeAdjustment, ThreeGantries) {
   const ms::Scene scene = ms::Scene::fromFile(sourcePath("environments/three_gantries.yaml"));
+  // All three tool paths pass (7, 3) near mid-time: prioritized delays solve it (each map counts
+  // only the pairs of the robot being scheduled with the scheduled ones).
   for (const char* name : {"three_way", "parallel_scan"}) {
+    SCOPED_TRACE(name);
     const mp::TimeAdjustmentResult r = mp::timeAdjust(scene, scene.problem(name), timeAdjustOptions());
-    if (r.plan.solved()) {
-      expectSolvedAndClean(scene, r.plan);
-      EXPECT_EQ(r.steps.size(), 2u);
-    } else {
-      EXPECT_EQ(r.plan.status, mp::PlanStatus::NoSolution) << name << ": " << r.plan.reason;
-      EXPECT_FALSE(r.plan.reason.empty());
-      EXPECT_TRUE(r.plan.trajectories.empty());
-    }
+    expectSolvedAndClean(scene, r.plan);
+    EXPECT_EQ(r.steps.size(), 2u);
   }
   // Side-by-side scans never meet: nothing to adjust.
   const mp::PlanResult p = mp::plan(scene, "parallel_scan", timeAdjustOptions());

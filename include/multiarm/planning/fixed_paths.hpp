@@ -89,9 +89,8 @@ struct FixedPathsResult {
 
   /// paths[r].trajectory for every robot.
   std::vector<trajectory::JointTrajectory> trajectories() const;
-  /// "" when every path is the profiled one, else e.g. "static detour for transmitter
-  /// (transmitter/antenna touches press at t = 6.2 s on the 4-3-4 path); rest-at-knots path for
-  /// receiver (the 4-3-4 profile leaves the joint limits or the rest)".
+  /// "" when every path is the profiled one, else e.g. "static detour for loader (loader/gripper
+  /// touches press at t = 4.3 s on the 4-3-4 path); rest-at-knots paths for unloader (...)".
   std::string note(trajectory::ProfileType profile) const;
 };
 

@@ -19,8 +19,9 @@
 ///
 /// N robots: prioritized. The first two robots of the priority order are coordinated as a pair
 /// (both may wait or slow down); robot k > 2 is scheduled against the group 1…k−1 whose
-/// timings are then fixed (its map's first axis is the group's time). Robots not yet scheduled
-/// stand at their starts while a map is built (conservative). Empty PlanOptions::priority
+/// timings are then fixed (its map's first axis is the group's time). A map counts only the
+/// pairs (robot, scheduled robot), by robot-masked distance queries: robots not yet scheduled
+/// get their own map later, the group's own clearance was proved before. Empty PlanOptions::priority
 /// tries every order for up to 4 robots (the scene order and its reverse beyond) and keeps the
 /// shortest certified makespan.
 ///
