@@ -1,6 +1,7 @@
 // multiarm check SCENE [--problem NAME]
 //   Prints, for each problem (or the named one), whether its start and goal states are valid
-//   and the sec. 4.1 collision type of the synchronous straight-line execution of its paths.
+//   and the sec. 4.1 collision type of the synchronous straight-line execution of its paths,
+//   and which robots' own straight paths touch the static scene (path_obstacle_hits).
 //   Exit 0 when every start and goal is valid, 1 otherwise.
 // multiarm check SCENE --trajectory FILE.json
 //   Re-checks a trajectory (DESIGN.md JSON): joint position, velocity and acceleration limits,
@@ -9,6 +10,7 @@
 // Bad input (unreadable files, malformed JSON, wrong vector lengths): one line, exit 2.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -64,6 +66,31 @@ ordered_json stateJson(collision::CollisionWorld& world, const Eigen::VectorXd& 
   return j;
 }
 
+/// Per robot whose own straight joint path (alone with the static scene: the robot mask) touches
+/// an obstacle or itself: {"robot", "colliding_pair", "s"} at the first such sample, s in [0, 1].
+/// The planners give such a robot a single-arm detour (planning/fixed_paths.hpp).
+ordered_json staticHits(collision::CollisionWorld& world, const std::vector<Eigen::VectorXd>& samples) {
+  ordered_json hits = ordered_json::array();
+  const scene::Scene& scene = world.scene();
+  for (int r = 0; r < scene.robotCount(); ++r) {
+    collision::CollisionRequest request;
+    request.robot_robot = false;
+    request.enforce_safety_distance = false;
+    request.robots = std::uint64_t{1} << r;
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      const collision::CollisionResult c = world.collide(samples[k], request);
+      if (!c.in_collision) continue;
+      ordered_json h;
+      h["robot"] = scene.robots()[static_cast<std::size_t>(r)].name;
+      h["colliding_pair"] = pairJson(world, c.first_a, c.first_b);
+      h["s"] = static_cast<double>(k) / static_cast<double>(samples.size() - 1);
+      hits.push_back(h);
+      break;
+    }
+  }
+  return hits;
+}
+
 int checkProblems(const scene::Scene& scene, const std::optional<std::string>& only) {
   collision::CollisionWorld world(scene);
   std::vector<const scene::Problem*> problems;
@@ -83,9 +110,11 @@ int checkProblems(const scene::Scene& scene, const std::optional<std::string>& o
     j["start"] = stateJson(world, p->start, start_ok);
     j["goal"] = stateJson(world, p->goal, goal_ok);
     all_valid = all_valid && start_ok && goal_ok;
-    const collision::MotionCheckResult m = collision::checkMotion(world, collision::synchronousSamples(scene, *p));
+    const std::vector<Eigen::VectorXd> samples = collision::synchronousSamples(scene, *p);
+    const collision::MotionCheckResult m = collision::checkMotion(world, samples);
     j["collision_type"] = collision::toString(m.type.type);
     j["time_adjustable"] = m.type.time_adjustable;
+    j["path_obstacle_hits"] = staticHits(world, samples);
     out["problems"].push_back(j);
   }
   std::cout << out.dump(2) << "\n";

@@ -90,6 +90,21 @@ json crossingTrajectory(bool blocker) {
   return j;
 }
 
+// The portal cell's loader runs through the press on its own straight path; the unloader passes
+// above it.
+TEST(CheckCommand, NamesTheRobotWhosePathHitsAnObstacle) {
+  const auto r = test::runCli("check " + test::sourcePath("environments/portal_cell.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json out = json::parse(r.out);
+  ASSERT_EQ(out["problems"].size(), 1u);
+  const json& hits = out["problems"][0]["path_obstacle_hits"];
+  ASSERT_EQ(hits.size(), 1u) << hits.dump();
+  EXPECT_EQ(hits[0]["robot"], "loader");
+  EXPECT_EQ(hits[0]["colliding_pair"][1], "press");
+  EXPECT_GT(hits[0]["s"].get<double>(), 0.0);
+  EXPECT_LT(hits[0]["s"].get<double>(), 1.0);
+}
+
 TEST(CheckCommand, ProblemsOfTheSandPool) {
   const auto r = test::runCli("check " + kScene);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -104,6 +119,7 @@ TEST(CheckCommand, ProblemsOfTheSandPool) {
     const auto& e = expected.at(p["name"]);
     EXPECT_EQ(p["collision_type"], e.first);
     EXPECT_EQ(p["time_adjustable"], e.second);
+    EXPECT_TRUE(p["path_obstacle_hits"].empty()) << p["path_obstacle_hits"].dump();  // antennas stay above the sand
     for (const char* state : {"start", "goal"}) {
       EXPECT_EQ(p[state]["valid"], true);
       EXPECT_TRUE(p[state]["colliding_pair"].is_null());
