@@ -4,12 +4,12 @@
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/detail/gjk_solver_indep.h>
-#include <fcl/narrowphase/detail/primitive_shape_algorithm/box_box.h>
 
 #include <algorithm>
 #include <cmath>
 #include <utility>
 
+#include "box_distance.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/kinematics/forward_kinematics.hpp"
 
@@ -37,6 +37,35 @@ struct Body {
   // mast, the pool's walls): its world AABB is the box itself, so AABB tests are exact for a
   // pair of such boxes and FCL is not needed.
   bool aligned_box = false;
+  // Posing (robot bodies): the actuated joint whose child frame carries the shape (-1: the
+  // robot's base; the pose then is constant) and the shape's frame in that joint's child frame.
+  int attach_dof = -1;
+  Eigen::Matrix3d attach_r = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d attach_t = Eigen::Vector3d::Zero();
+  bool attach_rotates = false;
+  // Only prismatic joints above: the world rotation (and so the AABB half extents) is constant
+  // and the shape's centre is the joint frame's position plus fixed_offset (world frame).
+  bool fixed_rotation = false;
+  Eigen::Vector3d fixed_offset = Eigen::Vector3d::Zero();
+};
+
+/// One actuated joint of a robot, prepared for posing straight in the world frame:
+/// frame_i = frame_{i-1} * parent_offset * motion(q_i), frame_{-1} = the robot's base pose
+/// (kinematics::forwardKinematics's recursion, eq. 2.24, with the base folded in).
+struct KinStep {
+  bool prismatic = true;
+  int axis_index = -1;  // 0/1/2: the local axis is ±x/±y/±z (axis_sign), -1: general
+  double axis_sign = 1.0;
+  Eigen::Vector3d local_axis = Eigen::Vector3d::UnitZ();
+  Eigen::Matrix3d offset_r = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d offset_t = Eigen::Vector3d::Zero();
+  bool offset_rotates = false;
+  // No revolute joint above: the rotation after the parent offset is the constant fixed_r, the
+  // offset moves the frame by fixed_delta and a prismatic motion by fixed_axis * q (world).
+  bool fixed_rotation = false;
+  Eigen::Matrix3d fixed_r = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d fixed_delta = Eigen::Vector3d::Zero();
+  Eigen::Vector3d fixed_axis = Eigen::Vector3d::Zero();
 };
 
 struct Pair {
@@ -101,14 +130,20 @@ struct CollisionWorld::Geometry {
   std::vector<Pair> robot_pairs, self_pairs, obstacle_pairs;  // flat lists (distance queries)
   std::vector<Group> robot_groups, obstacle_groups, self_groups;  // the same pairs grouped by robot (and other)
   std::vector<std::vector<double>> link_origin_radius;  // [robot][link]
+  std::vector<std::vector<int>> link_first_body;        // [robot][link]: index into bodies of its first shape
   std::vector<int> first_body;                          // per robot: first index into bodies
   std::vector<int> body_count;                          // per robot
+  std::vector<std::vector<KinStep>> kin;                // per robot: its actuated joints
   size_t max_pairs = 0;
   size_t max_groups = 0;
 };
 
 struct CollisionWorld::Workspace {
-  std::vector<kinematics::ForwardKinematicsResult> fk;     // per robot
+  std::vector<kinematics::ForwardKinematicsResult> fk;     // per robot, for linkPose/tipPose (lazy)
+  std::vector<Eigen::VectorXd> last_q;                     // per robot: the joint values last posed
+  std::vector<char> fk_valid;                              // per robot: fk matches last_q
+  std::vector<Eigen::Matrix3d> frame_r;                    // per actuated joint of the robot being posed
+  std::vector<Eigen::Vector3d> frame_t;
   std::vector<std::vector<Eigen::Isometry3d>> link_world;  // [robot][link]
   std::vector<Eigen::Isometry3d> tip_world;                // per robot
   std::vector<Eigen::Isometry3d> pose;                     // per body, world
@@ -130,11 +165,13 @@ CollisionWorld::CollisionWorld(const scene::Scene& scene) : scene_(&scene) {
                 std::to_string(scene.robotCount()));
   }
   g->link_origin_radius.resize(robots.size());
+  g->link_first_body.resize(robots.size());
   for (int r = 0; r < static_cast<int>(robots.size()); ++r) {
     g->first_body.push_back(static_cast<int>(g->bodies.size()));
     const scene::Robot& robot = robots[r];
     for (int l = 0; l < static_cast<int>(robot.links.size()); ++l) {
       const scene::RobotLink& link = robot.links[l];
+      g->link_first_body[r].push_back(static_cast<int>(g->bodies.size()));
       double lr = 0.0;
       for (const auto& cs : link.shapes) {
         Body b;
@@ -146,12 +183,52 @@ CollisionWorld::CollisionWorld(const scene::Scene& scene) : scene_(&scene) {
         b.kind = cs.shape.kind;
         b.radius = cs.shape.boundingRadius();
         b.half = cs.shape.halfExtents();
+        const kinematics::ChainLink& cl = robot.chain.links()[link.chain_link];
+        const Eigen::Isometry3d attach = cl.dof_offset * cs.origin;
+        b.attach_dof = cl.dof;
+        b.attach_r = attach.linear();
+        b.attach_t = attach.translation();
+        b.attach_rotates = !b.attach_r.isApprox(Eigen::Matrix3d::Identity(), 0.0);
         g->bodies.push_back(b);
         lr = std::max(lr, originRadius(cs));
       }
       g->link_origin_radius[r].push_back(lr);
     }
     g->body_count.push_back(static_cast<int>(g->bodies.size()) - g->first_body.back());
+    // The joints, with the constant part of the prismatic prefix precomputed in the world frame.
+    std::vector<KinStep> steps;
+    Eigen::Matrix3d rot = robot.base.linear();  // while only prismatic joints were passed: constant
+    bool fixed = true;
+    for (const kinematics::DofJoint& d : robot.chain.dofJoints()) {
+      KinStep st;
+      st.prismatic = d.prismatic;
+      st.axis_index = d.axis_index;
+      st.axis_sign = d.axis_sign;
+      st.local_axis = d.local_axis;
+      st.offset_r = d.parent_offset.linear();
+      st.offset_t = d.parent_offset.translation();
+      st.offset_rotates = d.offset_rotates;
+      st.fixed_rotation = fixed;
+      if (fixed) {
+        st.fixed_delta = rot * st.offset_t;
+        st.fixed_r = st.offset_rotates ? Eigen::Matrix3d(rot * st.offset_r) : rot;
+        st.fixed_axis = st.fixed_r * st.local_axis;
+        rot = st.fixed_r;
+        fixed = d.prismatic;
+      }
+      steps.push_back(st);
+    }
+    for (int k = g->first_body.back(); k < static_cast<int>(g->bodies.size()); ++k) {
+      Body& b = g->bodies[k];
+      if (b.attach_dof < 0) continue;
+      bool prismatic_above = true;
+      for (int i = 0; i <= b.attach_dof; ++i) prismatic_above = prismatic_above && steps[i].prismatic;
+      if (prismatic_above) {
+        b.fixed_rotation = true;
+        b.fixed_offset = steps[b.attach_dof].fixed_r * b.attach_t;
+      }
+    }
+    g->kin.push_back(std::move(steps));
   }
   const int robot_bodies = static_cast<int>(g->bodies.size());
   for (int o = 0; o < static_cast<int>(scene.obstacles().size()); ++o) {
@@ -216,13 +293,33 @@ CollisionWorld::CollisionWorld(const scene::Scene& scene) : scene_(&scene) {
 
   work_ = std::make_unique<Workspace>();
   Workspace& w = *work_;
+  int max_dof = 0;
   for (const auto& robot : robots) {
     w.fk.push_back(kinematics::makeForwardKinematicsResult(robot.chain));
+    w.last_q.push_back(Eigen::VectorXd::Zero(robot.dof()));
+    w.fk_valid.push_back(0);
     w.link_world.emplace_back(robot.links.size(), Eigen::Isometry3d::Identity());
     w.tip_world.push_back(robot.base);
+    max_dof = std::max(max_dof, robot.dof());
   }
+  w.frame_r.assign(max_dof, Eigen::Matrix3d::Identity());
+  w.frame_t.assign(max_dof, Eigen::Vector3d::Zero());
   w.pose.assign(n, Eigen::Isometry3d::Identity());
   w.aabb_half.assign(n, Eigen::Vector3d::Zero());
+  // Robot shapes whose world rotation is constant: rotation and AABB half extents once here.
+  for (int i = 0; i < robot_bodies; ++i) {
+    const Body& b = g->bodies[i];
+    const Eigen::Isometry3d& base = robots[b.ref.robot].base;
+    if (b.attach_dof < 0) {  // on the base: the whole pose is constant
+      w.pose[i].linear() = base.linear() * b.attach_r;
+      w.pose[i].translation() = base * b.attach_t;
+    } else if (b.fixed_rotation) {
+      w.pose[i].linear() = g->kin[b.ref.robot][b.attach_dof].fixed_r * b.attach_r;
+    } else {
+      continue;
+    }
+    w.aabb_half[i] = w.pose[i].linear().cwiseAbs() * b.half;
+  }
   for (int i = robot_bodies; i < n; ++i) {
     const Body& b = g->bodies[i];
     w.pose[i] = b.origin;
@@ -242,12 +339,7 @@ CollisionWorld::CollisionWorld(const scene::Scene& scene) : scene_(&scene) {
   for (int i = 0; i < n; ++i) {
     Body& b = g->bodies[i];
     if (b.geometry->getNodeType() != fcl::GEOM_BOX) continue;
-    bool fixed_rotation = true;
-    if (b.ref.isRobot()) {
-      const scene::Robot& robot = robots[b.ref.robot];
-      const int dof = robot.chain.links()[b.chain_link].dof;
-      for (int k = 0; k <= dof; ++k) fixed_rotation = fixed_rotation && robot.chain.dofJoints()[k].prismatic;
-    }
+    const bool fixed_rotation = !b.ref.isRobot() || b.attach_dof < 0 || b.fixed_rotation;
     b.aligned_box = fixed_rotation && isAxisAligned(w.pose[i].linear());
   }
 }
@@ -297,28 +389,65 @@ void CollisionWorld::pose(const Eigen::Ref<const Eigen::VectorXd>& q, std::uint6
   for (int r = 0; r < static_cast<int>(robots.size()); ++r) {
     if (!inMask(mask, r)) continue;  // not posed: its joint values may be anything
     const scene::Robot& robot = robots[r];
-    kinematics::forwardKinematics(robot.chain, q.segment(robot.offset, robot.dof()), w.fk[r]);
-    // Link and tip world poses are composed on demand (linkPose, tipPose); the hot path
-    // only needs the shapes' poses.
+    const int dof = robot.dof();
+    const double* qr = q.data() + robot.offset;
+    // linkPose/tipPose run the full forward kinematics on demand from these values.
+    w.last_q[r] = q.segment(robot.offset, dof);
+    w.fk_valid[r] = 0;
+    // The joint frames in the world (kinematics::forwardKinematics's recursion from the base).
+    const std::vector<KinStep>& steps = g.kin[r];
+    Eigen::Matrix3d rot = robot.base.linear();
+    Eigen::Vector3d pos = robot.base.translation();
+    for (int i = 0; i < dof; ++i) {
+      const KinStep& st = steps[i];
+      if (st.fixed_rotation) {
+        pos += st.fixed_delta;
+        if (st.prismatic) {
+          pos += st.fixed_axis * qr[i];
+          w.frame_t[i] = pos;  // frame_r of a fixed step is never read (fixed_r is used instead)
+          continue;
+        }
+        rot = st.fixed_r;
+      } else {
+        pos.noalias() += rot * st.offset_t;
+        if (st.offset_rotates) rot = (rot * st.offset_r).eval();
+        if (st.prismatic) pos.noalias() += rot * (st.local_axis * qr[i]);
+      }
+      if (!st.prismatic) {
+        if (st.axis_index >= 0) {
+          // Rodrigues about a coordinate axis: only the other two columns mix.
+          const double angle = st.axis_sign * qr[i];
+          const double sn = std::sin(angle), cs = std::cos(angle);
+          const int a = (st.axis_index + 1) % 3, b = (st.axis_index + 2) % 3;
+          const Eigen::Vector3d ca = rot.col(a), cb = rot.col(b);
+          rot.col(a) = cs * ca + sn * cb;
+          rot.col(b) = cs * cb - sn * ca;
+        } else {
+          rot = (rot * kinematics::rodrigues(st.local_axis, qr[i])).eval();
+        }
+      }
+      w.frame_r[i] = rot;
+      w.frame_t[i] = pos;
+    }
     const int first = g.first_body[r];
     for (int k = first; k < first + g.body_count[r]; ++k) {
       const Body& b = g.bodies[k];
-      const Eigen::Isometry3d& link = w.fk[r].link_poses[b.chain_link];
       Eigen::Isometry3d& out = w.pose[k];
-      // out = base * link * origin, written out so that it inlines (Eigen's Isometry product does not).
-      if (b.origin_identity) {
-        out.linear().noalias() = robot.base.linear() * link.linear();
-        out.translation().noalias() = robot.base.linear() * link.translation();
-      } else {
-        const Eigen::Matrix3d lr = link.linear() * b.origin.linear();
-        const Eigen::Vector3d lt = link.linear() * b.origin.translation() + link.translation();
-        out.linear().noalias() = robot.base.linear() * lr;
-        out.translation().noalias() = robot.base.linear() * lt;
+      if (b.fixed_rotation) {
+        out.translation() = w.frame_t[b.attach_dof] + b.fixed_offset;
+      } else if (b.attach_dof >= 0) {
+        const Eigen::Matrix3d& fr = w.frame_r[b.attach_dof];
+        if (b.attach_rotates) {
+          out.linear().noalias() = fr * b.attach_r;
+        } else {
+          out.linear() = fr;
+        }
+        out.translation() = w.frame_t[b.attach_dof];
+        out.translation().noalias() += fr * b.attach_t;
+        w.aabb_half[k].noalias() = out.linear().cwiseAbs() * b.half;
       }
-      out.translation() += robot.base.translation();
-      w.aabb_half[k].noalias() = w.pose[k].linear().cwiseAbs() * b.half;
-      const Eigen::Vector3d lo = w.pose[k].translation() - w.aabb_half[k];
-      const Eigen::Vector3d hi = w.pose[k].translation() + w.aabb_half[k];
+      const Eigen::Vector3d lo = out.translation() - w.aabb_half[k];
+      const Eigen::Vector3d hi = out.translation() + w.aabb_half[k];
       if (k == first) {
         w.robot_min[r] = lo;
         w.robot_max[r] = hi;
@@ -328,6 +457,13 @@ void CollisionWorld::pose(const Eigen::Ref<const Eigen::VectorXd>& q, std::uint6
       }
     }
   }
+}
+
+void CollisionWorld::updateKinematics(int robot) const {
+  Workspace& w = *work_;
+  if (w.fk_valid[robot]) return;
+  kinematics::forwardKinematics(scene_->robots()[robot].chain, w.last_q[robot], w.fk[robot]);
+  w.fk_valid[robot] = 1;
 }
 
 namespace {
@@ -356,25 +492,6 @@ inline bool separatedAabb(const Eigen::Vector3d& lo_a, const Eigen::Vector3d& hi
   return ((lo_a.array() - hi_b.array()) > margin).any() || ((lo_b.array() - hi_a.array()) > margin).any();
 }
 
-/// Exact distance and nearest points of two axis-aligned boxes (centre, half extents).
-inline double alignedBoxDistance(const Eigen::Vector3d& ci, const Eigen::Vector3d& hi, const Eigen::Vector3d& cj,
-                                 const Eigen::Vector3d& hj, Eigen::Vector3d& pi, Eigen::Vector3d& pj) {
-  for (int k = 0; k < 3; ++k) {
-    const double lo_i = ci[k] - hi[k], hi_i = ci[k] + hi[k];
-    const double lo_j = cj[k] - hj[k], hi_j = cj[k] + hj[k];
-    if (hi_i < lo_j) {
-      pi[k] = hi_i;
-      pj[k] = lo_j;
-    } else if (hi_j < lo_i) {
-      pi[k] = lo_i;
-      pj[k] = hi_j;
-    } else {  // the intervals overlap: any common coordinate, take the overlap's middle
-      pi[k] = pj[k] = 0.5 * (std::max(lo_i, lo_j) + std::min(hi_i, hi_j));
-    }
-  }
-  return (pi - pj).norm();
-}
-
 }  // namespace
 
 namespace {
@@ -393,50 +510,50 @@ bool visitShape(const Body& body, F&& f) {
   return false;
 }
 
-/// FCL's narrow-phase intersection test of two shapes; box-box goes to FCL's exact boxBox2
-/// directly with our contact buffer (FCL's boxBoxIntersect wrapper allocates a vector per call).
-/// `contacts` is cleared and receives up to 4 contact points (world frame).
-bool narrowIntersect(const fcl::detail::GJKSolver_indep<double>& solver, const Body& a, const Eigen::Isometry3d& ta,
-                     const Body& b, const Eigen::Isometry3d& tb, std::vector<fcl::ContactPointd>& contacts) {
+/// FCL's narrow-phase intersection test of two shapes (pairs with a cylinder or a sphere).
+/// `contacts` is cleared and receives FCL's contact points (world frame).
+bool fclIntersect(const fcl::detail::GJKSolver_indep<double>& solver, const Body& a, const Eigen::Isometry3d& ta,
+                  const Body& b, const Eigen::Isometry3d& tb, std::vector<fcl::ContactPointd>& contacts) {
   contacts.clear();
-  if (a.kind == scene::ShapeKind::Box && b.kind == scene::ShapeKind::Box) {
-    Eigen::Vector3d normal;
-    double depth = 0.0;
-    int code = 0;
-    fcl::detail::boxBox2(static_cast<const fcl::Boxd&>(*a.geometry).side, ta,
-                         static_cast<const fcl::Boxd&>(*b.geometry).side, tb, normal, &depth, &code, 4, contacts);
-    return code != 0;
-  }
   return visitShape(a, [&](const auto& sa) {
     return visitShape(b, [&](const auto& sb) { return solver.shapeIntersect(sa, ta, sb, tb, &contacts); });
   });
 }
 
 /// FCL's narrow-phase distance (GJK); false when the shapes intersect. Points in the world frame.
-bool narrowDistance(const fcl::detail::GJKSolver_indep<double>& solver, const Body& a, const Eigen::Isometry3d& ta,
-                    const Body& b, const Eigen::Isometry3d& tb, double& d, Eigen::Vector3d& pa, Eigen::Vector3d& pb) {
+bool fclDistance(const fcl::detail::GJKSolver_indep<double>& solver, const Body& a, const Eigen::Isometry3d& ta,
+                 const Body& b, const Eigen::Isometry3d& tb, double& d, Eigen::Vector3d& pa, Eigen::Vector3d& pb) {
   return visitShape(a, [&](const auto& sa) {
     return visitShape(b, [&](const auto& sb) { return solver.shapeDistance(sa, ta, sb, tb, &d, &pa, &pb); });
   });
 }
 
-/// Exact distance of a box `a` (any orientation: centre c, rotation r, half extents h, world
-/// AABB half extents ah) to an axis-aligned box `b` (centre cb, half extents hb) when a's AABB
-/// lies within b's extent on two axes and is separated from b on the third: the slab between
-/// them then is as wide as the AABB gap, and a's extreme vertex projects into b's face.
-/// Returns false when that does not hold (the caller falls back to FCL).
-inline bool faceDistance(const Eigen::Vector3d& c, const Eigen::Matrix3d& r, const Eigen::Vector3d& h,
+inline detail::BoxRef boxRef(const Body& b, const Eigen::Isometry3d& pose) {
+  return detail::BoxRef{pose.translation(), pose.linear(), b.half};
+}
+
+/// Box a (any orientation: centre c, rotation r, half extents h, world AABB half extents ah)
+/// against the axis-aligned box b (centre cb, half extents hb) when a's AABB lies within b's
+/// extent on at least two axes. Then the AABB test on the third axis is exact (a box's AABB is
+/// tight: its extreme vertices reach it, and a convex a spanning the slab there meets b): when
+/// the AABBs overlap the boxes touch (d = 0, pa = pb = b's point nearest to a's centre), else
+/// the gap is the distance, from a's extreme vertex, which projects into b's face.
+/// Returns false when a's AABB leaves b's extent on two or more axes (undecided).
+inline bool slabDistance(const Eigen::Vector3d& c, const Eigen::Matrix3d& r, const Eigen::Vector3d& h,
                          const Eigen::Vector3d& ah, const Eigen::Vector3d& cb, const Eigen::Vector3d& hb, double& d,
                          Eigen::Vector3d& pa, Eigen::Vector3d& pb) {
   int axis = -1;
   for (int k = 0; k < 3; ++k) {
-    const double lo = c[k] - ah[k], hi = c[k] + ah[k];
-    const double blo = cb[k] - hb[k], bhi = cb[k] + hb[k];
-    if (lo >= blo && hi <= bhi) continue;                   // inside b's extent on this axis
-    if (axis >= 0 || (hi > blo && lo < bhi)) return false;  // a second such axis, or a partial overlap
+    if (c[k] - ah[k] >= cb[k] - hb[k] && c[k] + ah[k] <= cb[k] + hb[k]) continue;  // inside b's extent
+    if (axis >= 0) return false;                                                  // a second such axis
     axis = k;
   }
-  if (axis < 0) return false;  // a's AABB inside b: let FCL decide
+  if (axis < 0 || (c[axis] + ah[axis] >= cb[axis] - hb[axis] && c[axis] - ah[axis] <= cb[axis] + hb[axis])) {
+    d = 0.0;  // contact
+    pb = c.cwiseMax(cb - hb).cwiseMin(cb + hb);
+    pa = pb;
+    return true;
+  }
   const double dir = cb[axis] > c[axis] ? 1.0 : -1.0;  // from a towards b
   // a's extreme vertex in direction dir * e_axis: the signs of that direction in a's frame.
   Eigen::Vector3d s;
@@ -448,20 +565,13 @@ inline bool faceDistance(const Eigen::Vector3d& c, const Eigen::Matrix3d& r, con
   return true;
 }
 
-/// Separating-axis lower bound on the distance of two boxes (centre, rotation, half extents):
-/// the largest gap between their projections on the six face normals. A projection onto a unit
-/// axis never increases distances, so this is a lower bound; it is exact when the boxes are
-/// separated along a face normal with the nearer face spanning the other box. Used to prune
-/// pairs before calling GJK (the nine edge-edge axes rarely help and cost more).
-inline double separatingAxisBound(const Eigen::Vector3d& ca, const Eigen::Matrix3d& ra, const Eigen::Vector3d& ha,
-                                  const Eigen::Vector3d& cb, const Eigen::Matrix3d& rb, const Eigen::Vector3d& hb) {
-  const Eigen::Vector3d t = cb - ca;
-  const Eigen::Matrix3d c = (ra.transpose() * rb).cwiseAbs();  // |a_i . b_j|
-  const Eigen::Vector3d ta = ra.transpose() * t;                // t in a's frame
-  const Eigen::Vector3d tb = rb.transpose() * t;                // t in b's frame
-  const Eigen::Vector3d gap_a = ta.cwiseAbs() - ha - c * hb;              // along a's axes
-  const Eigen::Vector3d gap_b = tb.cwiseAbs() - hb - c.transpose() * ha;  // along b's axes
-  return std::max({0.0, gap_a.maxCoeff(), gap_b.maxCoeff()});
+/// True when a's AABB (centre c, half extents ah) lies within the box [cb - hb, cb + hb] on at
+/// least two axes (then, for a box a and an aligned box b, overlapping AABBs mean contact).
+inline bool withinOnTwoAxes(const Eigen::Vector3d& c, const Eigen::Vector3d& ah, const Eigen::Vector3d& cb,
+                            const Eigen::Vector3d& hb) {
+  int inside = 0;
+  for (int k = 0; k < 3; ++k) inside += (c[k] - ah[k] >= cb[k] - hb[k] && c[k] + ah[k] <= cb[k] + hb[k]);
+  return inside >= 2;
 }
 
 /// Distance between two AABBs [lo, hi] (0 when they overlap).
@@ -471,6 +581,77 @@ inline double aabbGap(const Eigen::Vector3d& lo_a, const Eigen::Vector3d& hi_a, 
 }
 
 }  // namespace
+
+bool CollisionWorld::intersects(int i, int j) const {
+  Workspace& w = *work_;
+  const Body& a = geometry_->bodies[i];
+  const Body& b = geometry_->bodies[j];
+  if (a.kind == scene::ShapeKind::Box && b.kind == scene::ShapeKind::Box) {
+    // An aligned box and a box whose AABB (overlapping the aligned one's) lies within its extent
+    // on two axes touch (see slabDistance).
+    if (b.aligned_box && withinOnTwoAxes(w.pose[i].translation(), w.aabb_half[i], w.pose[j].translation(), b.half)) {
+      return true;
+    }
+    if (a.aligned_box && withinOnTwoAxes(w.pose[j].translation(), w.aabb_half[j], w.pose[i].translation(), a.half)) {
+      return true;
+    }
+    return detail::boxesIntersect(boxRef(a, w.pose[i]), boxRef(b, w.pose[j]));
+  }
+  return fclIntersect(w.solver, a, w.pose[i], b, w.pose[j], w.contacts);
+}
+
+double CollisionWorld::pairDistance(int i, int j, double bound, Eigen::Vector3d& pa, Eigen::Vector3d& pb,
+                                    int& narrow_checks) const {
+  Workspace& w = *work_;
+  const Body& a = geometry_->bodies[i];
+  const Body& b = geometry_->bodies[j];
+  const Eigen::Vector3d& ca = w.pose[i].translation();
+  const Eigen::Vector3d& cb = w.pose[j].translation();
+  if (a.aligned_box && b.aligned_box) {
+    // Per axis: the gap between the intervals, or a common coordinate.
+    for (int k = 0; k < 3; ++k) {
+      const double lo_a = ca[k] - a.half[k], hi_a = ca[k] + a.half[k];
+      const double lo_b = cb[k] - b.half[k], hi_b = cb[k] + b.half[k];
+      if (hi_a < lo_b) {
+        pa[k] = hi_a;
+        pb[k] = lo_b;
+      } else if (hi_b < lo_a) {
+        pa[k] = lo_a;
+        pb[k] = hi_b;
+      } else {  // overlap: the middle of the common interval
+        pa[k] = pb[k] = 0.5 * (std::max(lo_a, lo_b) + std::min(hi_a, hi_b));
+      }
+    }
+    return (pa - pb).norm();
+  }
+  double d = 0.0;
+  if (b.aligned_box && a.kind == scene::ShapeKind::Box &&
+      slabDistance(ca, w.pose[i].linear(), a.half, w.aabb_half[i], cb, b.half, d, pa, pb)) {
+    return d;
+  }
+  if (a.aligned_box && b.kind == scene::ShapeKind::Box &&
+      slabDistance(cb, w.pose[j].linear(), b.half, w.aabb_half[j], ca, a.half, d, pb, pa)) {
+    return d;
+  }
+  ++narrow_checks;
+  if (a.kind == scene::ShapeKind::Box && b.kind == scene::ShapeKind::Box) {
+    return detail::boxDistance(boxRef(a, w.pose[i]), boxRef(b, w.pose[j]), pa, pb);
+  }
+  // FCL for cylinders and spheres. The exact intersection test first: GJK's distance is
+  // unreliable for shapes in shallow contact (it may report a small positive distance).
+  if (fclIntersect(w.solver, a, w.pose[i], b, w.pose[j], w.contacts)) {
+    pa = pb = w.contacts.empty() ? Eigen::Vector3d(0.5 * (ca + cb)) : w.contacts.front().pos;
+    return 0.0;
+  }
+  if (!fclDistance(w.solver, a, w.pose[i], b, w.pose[j], d, pa, pb)) {
+    // GJK claims contact where the exact test found none: the shapes are barely apart; report
+    // the (conservative) lower bound.
+    pa = ca;
+    pb = cb;
+    return std::max(bound, 0.0);
+  }
+  return d;
+}
 
 CollisionResult CollisionWorld::collide(const Eigen::Ref<const Eigen::VectorXd>& q, const CollisionRequest& request) {
   checkSize(q);
@@ -488,7 +669,7 @@ CollisionResult CollisionWorld::collide(const Eigen::Ref<const Eigen::VectorXd>&
     }
     if (a.aligned_box && b.aligned_box) return true;  // overlapping AABBs of aligned boxes: exact contact
     ++result.narrow_phase_checks;
-    return narrowIntersect(w.solver, a, w.pose[p.i], b, w.pose[p.j], w.contacts);
+    return intersects(p.i, p.j);
   };
   auto scan = [&](const std::vector<Pair>& pairs) {
     for (const Pair& p : pairs) {
@@ -551,17 +732,12 @@ CollisionResult CollisionWorld::collide(const Eigen::Ref<const Eigen::VectorXd>&
                       w.aabb_half[p.j], margin)) {
           continue;
         }
-        double d = 0.0;
-        if (a.aligned_box && b.aligned_box) {
-          d = ((w.pose[p.i].translation() - w.pose[p.j].translation()).cwiseAbs() - w.aabb_half[p.i] - w.aabb_half[p.j])
-                  .cwiseMax(0.0)
-                  .norm();
-        } else {
-          ++result.narrow_phase_checks;
-          Eigen::Vector3d pa, pb;
-          if (!narrowDistance(w.solver, a, w.pose[p.i], b, w.pose[p.j], d, pa, pb)) d = 0.0;
+        if (a.kind == scene::ShapeKind::Box && b.kind == scene::ShapeKind::Box && !(a.aligned_box && b.aligned_box) &&
+            detail::faceAxisBound(boxRef(a, w.pose[p.i]), boxRef(b, w.pose[p.j])) >= margin) {
+          continue;  // a separating face axis keeps them apart by the margin
         }
-        if (d < margin) {
+        Eigen::Vector3d pa, pb;
+        if (pairDistance(p.i, p.j, 0.0, pa, pb, result.narrow_phase_checks) < margin) {
           result.safety_violation = true;
           result.first_a = a.ref;
           result.first_b = b.ref;
@@ -625,12 +801,13 @@ DistanceResult CollisionWorld::distance(const Eigen::Ref<const Eigen::VectorXd>&
         }
         if (k < 0 || bound >= best) break;
         const Pair& p = pairs[k];
-        if (!w.refined[k] && bound < request.cap && g.bodies[p.i].kind == scene::ShapeKind::Box &&
-            g.bodies[p.j].kind == scene::ShapeKind::Box && !(g.bodies[p.i].aligned_box && g.bodies[p.j].aligned_box)) {
-          // Tighten the bound before paying for GJK; re-select if another pair is now lower.
+        const Body& a = g.bodies[p.i];
+        const Body& b = g.bodies[p.j];
+        if (!w.refined[k] && bound < request.cap && a.kind == scene::ShapeKind::Box &&
+            b.kind == scene::ShapeKind::Box && !(a.aligned_box && b.aligned_box)) {
+          // Tighten the bound before measuring; re-select if another pair is now lower.
           w.refined[k] = 1;
-          const double sat = separatingAxisBound(w.pose[p.i].translation(), w.pose[p.i].linear(), g.bodies[p.i].half,
-                                                 w.pose[p.j].translation(), w.pose[p.j].linear(), g.bodies[p.j].half);
+          const double sat = detail::faceAxisBound(boxRef(a, w.pose[p.i]), boxRef(b, w.pose[p.j]));
           if (sat > bound) {
             w.bound[k] = sat;
             continue;
@@ -644,38 +821,8 @@ DistanceResult CollisionWorld::distance(const Eigen::Ref<const Eigen::VectorXd>&
           }
           break;  // every other pair of this group has a larger bound
         }
-        const Body& a = g.bodies[p.i];
-        const Body& b = g.bodies[p.j];
-        double d = 0.0;
         Eigen::Vector3d pa, pb;
-        bool done = false;
-        if (a.aligned_box && b.aligned_box) {
-          d = alignedBoxDistance(w.pose[p.i].translation(), w.aabb_half[p.i], w.pose[p.j].translation(),
-                                 w.aabb_half[p.j], pa, pb);
-          done = true;
-        } else if (b.aligned_box && a.kind == scene::ShapeKind::Box) {
-          done = faceDistance(w.pose[p.i].translation(), w.pose[p.i].linear(), a.half, w.aabb_half[p.i],
-                              w.pose[p.j].translation(), w.aabb_half[p.j], d, pa, pb);
-        } else if (a.aligned_box && b.kind == scene::ShapeKind::Box) {
-          done = faceDistance(w.pose[p.j].translation(), w.pose[p.j].linear(), b.half, w.aabb_half[p.j],
-                              w.pose[p.i].translation(), w.aabb_half[p.i], d, pb, pa);
-        }
-        if (!done) {
-          ++result.narrow_phase_checks;
-          // The exact intersection test first: GJK's distance is unreliable for shapes in
-          // shallow contact (it may report a small positive distance).
-          if (narrowIntersect(w.solver, a, w.pose[p.i], b, w.pose[p.j], w.contacts)) {
-            d = 0.0;  // in contact: a contact point as both nearest points
-            pa = pb = w.contacts.empty() ? Eigen::Vector3d(0.5 * (w.pose[p.i].translation() + w.pose[p.j].translation()))
-                                         : w.contacts.front().pos;
-          } else if (!narrowDistance(w.solver, a, w.pose[p.i], b, w.pose[p.j], d, pa, pb)) {
-            // GJK claims contact where the exact test found none: the shapes are barely apart;
-            // report the (conservative) lower bound.
-            d = std::max(bound, 0.0);
-            pa = w.pose[p.i].translation();
-            pb = w.pose[p.j].translation();
-          }
-        }
+        const double d = pairDistance(p.i, p.j, bound, pa, pb, result.narrow_phase_checks);
         if (d < best) {
           best = d;
           out.distance = d;
@@ -714,6 +861,7 @@ const Eigen::Isometry3d& CollisionWorld::linkPose(int robot, int link) const {
     throw Error(scene_->source() + ": no collision link " + std::to_string(link) + " of robot " +
                 std::to_string(robot));
   }
+  updateKinematics(robot);
   const scene::Robot& r = scene_->robots()[robot];
   work_->link_world[robot][link] = r.base * work_->fk[robot].link_poses[r.links[link].chain_link];
   return work_->link_world[robot][link];
@@ -723,8 +871,19 @@ const Eigen::Isometry3d& CollisionWorld::tipPose(int robot) const {
   if (robot < 0 || robot >= scene_->robotCount()) {
     throw Error(scene_->source() + ": no robot " + std::to_string(robot));
   }
+  updateKinematics(robot);
   work_->tip_world[robot] = scene_->robots()[robot].base * work_->fk[robot].tip_pose;
   return work_->tip_world[robot];
+}
+
+const Eigen::Isometry3d& CollisionWorld::shapePose(int robot, int link, int shape) const {
+  if (robot < 0 || robot >= scene_->robotCount() || link < 0 ||
+      link >= static_cast<int>(scene_->robots()[robot].links.size()) || shape < 0 ||
+      shape >= static_cast<int>(scene_->robots()[robot].links[link].shapes.size())) {
+    throw Error(scene_->source() + ": no collision shape " + std::to_string(shape) + " of link " +
+                std::to_string(link) + " of robot " + std::to_string(robot));
+  }
+  return work_->pose[geometry_->link_first_body[robot][link] + shape];
 }
 
 double CollisionWorld::linkOriginRadius(int robot, int link) const {

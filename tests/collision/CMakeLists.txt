@@ -3,7 +3,10 @@ multiarm_add_test(collision_tests
     collision_world_test.cpp
     collision_type_test.cpp
     sand_pool_problems_test.cpp
+    box_distance_test.cpp
   DEPENDS multiarm_collision)
+# box_distance_test.cpp tests an internal header of src/collision.
+target_include_directories(collision_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 # Its own binary: it interposes malloc.
 multiarm_add_test(collision_allocation_tests

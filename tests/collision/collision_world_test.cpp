@@ -310,8 +310,12 @@ std::vector<BrutePair> brutePairs(const Scene& s, CollisionWorld& w, const Eigen
     items.push_back({BodyRef{-1, -1, o}, fclShape(s.obstacles()[o].shape), s.obstacles()[o].pose});
   }
   std::vector<BrutePair> out;
-  fcl::DistanceRequestd req(true);
+  // Both of FCL's GJK solvers: each stops early on some box pairs (with parallel faces or
+  // edges), above the distance (GST_INDEP by up to ~0.1 m, see box_distance_test.cpp); each
+  // answer is the distance of two points of the shapes, so the smaller one is kept.
+  fcl::DistanceRequestd req(true), req_ccd(true);
   req.gjk_solver_type = fcl::GST_INDEP;
+  req_ccd.gjk_solver_type = fcl::GST_LIBCCD;
   for (size_t i = 0; i < items.size(); ++i) {
     for (size_t j = i + 1; j < items.size(); ++j) {
       const BodyRef& a = items[i].ref;
@@ -320,7 +324,10 @@ std::vector<BrutePair> brutePairs(const Scene& s, CollisionWorld& w, const Eigen
       if (a.robot == b.robot && a.link == b.link) continue;
       if (s.isAllowed(a, b)) continue;
       fcl::DistanceResultd res;
-      double d = fcl::distance(items[i].g.get(), items[i].pose, items[j].g.get(), items[j].pose, req, res);
+      fcl::DistanceResultd res_ccd;
+      const double d =
+          std::min(fcl::distance(items[i].g.get(), items[i].pose, items[j].g.get(), items[j].pose, req, res),
+                   fcl::distance(items[i].g.get(), items[i].pose, items[j].g.get(), items[j].pose, req_ccd, res_ccd));
       fcl::CollisionRequestd creq;
       fcl::CollisionResultd cres;
       const bool contact =
@@ -345,12 +352,16 @@ BruteForce reduce(const std::vector<BrutePair>& pairs, std::uint64_t mask = ~std
   return out;
 }
 
+/// Equal within 1e-6, or both +inf (no pair to measure).
+bool sameDistance(double a, double b) { return (std::isinf(a) && std::isinf(b)) || std::abs(a - b) <= 1e-6; }
+
 BruteForce bruteForce(const Scene& s, CollisionWorld& w, const Eigen::VectorXd& q) {
   return reduce(brutePairs(s, w, q));
 }
 
-TEST(CollisionWorldBruteForce, SandPoolAndThreeGantriesMatchPlainFcl) {
-  for (const char* file : {"environments/sand_pool.yaml", "environments/three_gantries.yaml"}) {
+TEST(CollisionWorldBruteForce, ShippedScenesMatchPlainFcl) {
+  for (const char* file : {"environments/sand_pool.yaml", "environments/three_gantries.yaml",
+                           "environments/thesis_robots.yaml", "environments/portal_cell.yaml"}) {
     SCOPED_TRACE(file);
     const Scene s = Scene::fromFile(sourcePath(file));
     CollisionWorld w(s);
@@ -363,9 +374,11 @@ TEST(CollisionWorldBruteForce, SandPoolAndThreeGantriesMatchPlainFcl) {
       for (int i = 0; i < q.size(); ++i) q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
       const DistanceResult d = w.distance(q);
       const BruteForce b = bruteForce(s, w, q);
-      EXPECT_NEAR(d.robot_robot.distance, b.robot_robot, 1e-6) << "state " << k;
-      EXPECT_NEAR(d.self.distance, b.self, 1e-6) << "state " << k;
-      EXPECT_NEAR(d.obstacle.distance, b.obstacle, 1e-6) << "state " << k;
+      EXPECT_TRUE(sameDistance(d.robot_robot.distance, b.robot_robot))
+          << "state " << k << ": " << d.robot_robot.distance << " vs " << b.robot_robot;
+      EXPECT_TRUE(sameDistance(d.self.distance, b.self)) << "state " << k << ": " << d.self.distance << " vs " << b.self;
+      EXPECT_TRUE(sameDistance(d.obstacle.distance, b.obstacle))
+          << "state " << k << ": " << d.obstacle.distance << " vs " << b.obstacle;
       EXPECT_EQ(w.collide(q, contact_only).in_collision, b.contact) << "state " << k;
       // The reported nearest points realise the reported distance.
       for (const PairDistance* p : {&d.robot_robot, &d.self, &d.obstacle}) {
@@ -376,9 +389,6 @@ TEST(CollisionWorldBruteForce, SandPoolAndThreeGantriesMatchPlainFcl) {
     }
   }
 }
-
-/// Equal within 1e-6, or both +inf (no pair to measure).
-bool sameDistance(double a, double b) { return (std::isinf(a) && std::isinf(b)) || std::abs(a - b) <= 1e-6; }
 
 /// Every robot mask of the three-gantry scene against plain FCL restricted to the masked
 /// robots' pairs: distances per category and the contact flag.
@@ -517,6 +527,45 @@ TEST_F(SandPoolWorld, RobotOutsideTheMaskIsNotPosed) {
     EXPECT_TRUE(matrixNear(world_.tipPose(1).translation(), receiver_tip.translation(), 0.0)) << "state " << k;
     EXPECT_NEAR(world_.linkPose(0, 0).translation().x(), v[0] + 0.5, 1e-12);  // the transmitter's carriage
   }
+}
+
+/// The shapes' poses the queries use (the world's own posing) against kinematics::forwardKinematics
+/// (through linkPose) times the shape's origin, on random configurations of every shipped scene.
+TEST(CollisionWorldPosing, ShapePosesAgreeWithForwardKinematics) {
+  for (const char* file :
+       {"environments/sand_pool.yaml", "environments/three_gantries.yaml", "environments/thesis_robots.yaml",
+        "environments/portal_cell.yaml"}) {
+    SCOPED_TRACE(file);
+    const Scene s = Scene::fromFile(sourcePath(file));
+    CollisionWorld w(s);
+    std::mt19937 rng(31);
+    const Eigen::VectorXd lo = s.compositeLower(), hi = s.compositeUpper();
+    int shapes = 0;
+    for (int k = 0; k < 300; ++k) {
+      Eigen::VectorXd q(s.totalDof());
+      for (int i = 0; i < q.size(); ++i) q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+      // Alternate the queries that pose the world.
+      if (k % 3 == 0) w.collide(q);
+      if (k % 3 == 1) w.distance(q);
+      if (k % 3 == 2) w.setConfiguration(q);
+      for (int r = 0; r < s.robotCount(); ++r) {
+        for (int l = 0; l < static_cast<int>(s.robots()[r].links.size()); ++l) {
+          const auto& link_shapes = s.robots()[r].links[l].shapes;
+          for (int c = 0; c < static_cast<int>(link_shapes.size()); ++c) {
+            const Eigen::Isometry3d expected = w.linkPose(r, l) * link_shapes[c].origin;
+            EXPECT_TRUE(matrixNear(w.shapePose(r, l, c).matrix(), expected.matrix(), 1e-12))
+                << "state " << k << " robot " << r << " link " << l;
+            ++shapes;
+          }
+        }
+      }
+    }
+    EXPECT_GT(shapes, 300);
+  }
+  const Scene s = Scene::fromFile(sourcePath("environments/sand_pool.yaml"));
+  const CollisionWorld w(s);
+  EXPECT_THROW(w.shapePose(0, 0, 1), Error);  // the carriage has one shape
+  EXPECT_THROW(w.shapePose(2, 0, 0), Error);
 }
 
 TEST(CollisionWorldRobotMask, MoreThan64RobotsAreRefused) {

@@ -8,9 +8,17 @@
 /// points; the thesis's minimum distance function r = min ||p_a - p_b||, eq. 4.3).
 ///
 /// Broad phase: every candidate pair is first tested with the bounding spheres of its two
-/// shapes, then with their world axis-aligned boxes; only pairs these cannot decide go to
-/// FCL. For distances the same bounds are lower bounds, pairs are visited in increasing
+/// shapes, then with their world axis-aligned boxes; only pairs these cannot decide go to the
+/// narrow phase. For distances the same bounds are lower bounds, pairs are visited in increasing
 /// lower bound and skipped once the bound exceeds the best distance found (branch and bound).
+///
+/// Narrow phase: box-box pairs (all of the shipped scenes) are decided exactly without FCL —
+/// the separating-axis test for contact (FCL's boxBox2 decision) and a certified closed-form
+/// distance (separating-axis lower bound met by a vertex-box or edge-edge pair); a box against an
+/// axis-aligned box (the pool's walls and sand, a gantry's carriage and mast) whose AABB lies
+/// within it on two axes is decided from the AABBs alone. Pairs with a cylinder or a sphere go
+/// to FCL. Joint frames are posed by a world-frame copy of kinematics::forwardKinematics's
+/// recursion with the prismatic prefix of each chain precomputed.
 
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -51,7 +59,7 @@ struct CollisionResult {
   /// The first offending pair found (contact if in_collision, else the safety violation);
   /// both refs are invalid (robot == obstacle == -1) when the state is free.
   BodyRef first_a, first_b;
-  int narrow_phase_checks = 0;    ///< FCL calls made (for statistics)
+  int narrow_phase_checks = 0;    ///< exact shape-pair tests made (FCL or the box-box routines; statistics)
 
   /// True when nothing the request asked for was violated.
   bool valid() const { return !in_collision && !safety_violation; }
@@ -124,6 +132,10 @@ class CollisionWorld {
   const Eigen::Isometry3d& linkPose(int robot, int link) const;
   /// World pose of a robot's tip at the last posed q; valid until the next query.
   const Eigen::Isometry3d& tipPose(int robot) const;
+  /// World pose of collision shape `shape` (RobotLink::shapes[shape]) of a robot link, as the
+  /// queries use it, at the last q that posed the robot; valid until the next query.
+  /// @throws multiarm::Error on an index out of range.
+  const Eigen::Isometry3d& shapePose(int robot, int link, int shape) const;
   /// Poses the world at q without querying (for linkPose/tipPose). @throws multiarm::Error on a wrong size.
   void setConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q);
 
@@ -144,6 +156,10 @@ class CollisionWorld {
   struct Geometry;   // immutable: FCL shapes, pair lists (shared between copies)
   struct Workspace;  // mutable: FK results, poses, bounds, FCL result buffers
   void pose(const Eigen::Ref<const Eigen::VectorXd>& q, std::uint64_t robots);
+  void updateKinematics(int robot) const;
+  bool intersects(int body_a, int body_b) const;
+  double pairDistance(int body_a, int body_b, double lower_bound, Eigen::Vector3d& point_a, Eigen::Vector3d& point_b,
+                      int& narrow_checks) const;
   void checkSize(const Eigen::Ref<const Eigen::VectorXd>& q) const;
   void reserve();
   const scene::Scene* scene_ = nullptr;
