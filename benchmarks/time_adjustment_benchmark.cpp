@@ -1,12 +1,17 @@
 // Time adjustment on the sand pool's `crossing`: the whole strategy end to end (paths, map,
 // schedule, smoothing, certification), its collision map alone, and the baseline it replaces:
-// a brute-force 100 × 100 grid of FCL distance queries over the same (s1, s2) square.
+// a brute-force 100 × 100 grid of FCL distance queries over the same (s1, s2) square. Also the
+// portal cell's `transfer`, where the loader's fixed path is a single-arm OMPL detour around
+// the press (fixed_paths.hpp) before the coordination.
 //
 //   ./build/time_adjustment_benchmark --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
+#include <ompl/util/Console.h>
+
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/planning/conflict_window.hpp"
+#include "multiarm/planning/fixed_paths.hpp"
 #include "multiarm/planning/time_adjustment.hpp"
 #include "multiarm/scene/scene.hpp"
 
@@ -20,9 +25,17 @@ const ms::Scene& sandPool() {
   return scene;
 }
 
-void runStrategy(benchmark::State& state, mp::ScheduleMethod method, int refinement) {
-  const ms::Scene& scene = sandPool();
-  const ms::Problem& problem = scene.problem("crossing");
+const ms::Scene& portalCell() {
+  static const ms::Scene scene = [] {
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);  // the detour's RRTConnect would log every run
+    return ms::Scene::fromFile(std::string(MULTIARM_SOURCE_DIR) + "/environments/portal_cell.yaml");
+  }();
+  return scene;
+}
+
+void runStrategy(benchmark::State& state, mp::ScheduleMethod method, int refinement, const ms::Scene& scene = sandPool(),
+                 const char* problem_name = "crossing") {
+  const ms::Problem& problem = scene.problem(problem_name);
   mp::PlanOptions options;
   options.strategy = mp::Strategy::TimeAdjustment;
   options.time_adjustment.schedule = method;
@@ -49,6 +62,35 @@ void BM_TimeAdjustment_Crossing_DelayUnrefined(benchmark::State& state) {
 }
 void BM_TimeAdjustment_Crossing_Delay(benchmark::State& state) { runStrategy(state, mp::ScheduleMethod::MinimumDelay, 6); }
 void BM_TimeAdjustment_Crossing_SpaceTime(benchmark::State& state) { runStrategy(state, mp::ScheduleMethod::SpaceTime, 0); }
+// The portal cell: a static detour for the loader (RRTConnect, certified), then the coordination.
+void BM_TimeAdjustment_PortalCell(benchmark::State& state) {
+  runStrategy(state, mp::ScheduleMethod::Best, 6, portalCell(), "transfer");
+}
+// The fixed paths alone: certification of both profiled paths against the static scene, the
+// loader's detour (repair, smoothing, certification).
+void BM_FixedPaths_PortalCell(benchmark::State& state) {
+  const ms::Scene& scene = portalCell();
+  const ms::Problem& problem = scene.problem("transfer");
+  mp::FixedPathsResult r;
+  for (auto _ : state) {
+    r = mp::fixedPaths(scene, problem, {});
+    benchmark::DoNotOptimize(r.paths.data());
+  }
+  if (!r.ok) state.SkipWithError(("no fixed paths: " + r.reason).c_str());
+  state.counters["queries"] = static_cast<double>(r.distance_queries);
+  state.counters["planner_calls"] = r.paths.empty() ? 0.0 : r.paths[0].planner_calls;
+}
+// The same on the sand pool's crossing, where both profiled paths are free (only their check).
+void BM_FixedPaths_Crossing(benchmark::State& state) {
+  const ms::Scene& scene = sandPool();
+  const ms::Problem& problem = scene.problem("crossing");
+  mp::FixedPathsResult r;
+  for (auto _ : state) {
+    r = mp::fixedPaths(scene, problem, {});
+    benchmark::DoNotOptimize(r.paths.data());
+  }
+  state.counters["queries"] = static_cast<double>(r.distance_queries);
+}
 
 // The certified adaptive map alone vs a brute-force grid of distance queries.
 struct Fixture {
@@ -94,5 +136,8 @@ BENCHMARK(BM_TimeAdjustment_Crossing_Delay)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TimeAdjustment_Crossing_DelayUnrefined)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TimeAdjustment_Crossing_SpaceTime)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BruteForceGrid100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TimeAdjustment_PortalCell)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FixedPaths_PortalCell)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FixedPaths_Crossing)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
