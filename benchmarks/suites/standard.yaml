@@ -15,6 +15,8 @@ entries:
   - scene: ../../environments/thesis_robots.yaml
   # Three gantries in one pool (N > 2).
   - scene: ../../environments/three_gantries.yaml
+  # Two pick-and-place portals; the loader's own path hits the press (a single-arm detour first).
+  - scene: ../../environments/portal_cell.yaml
   # Seeded random start/goal pairs in the sand pool (both states valid).
   - scene: ../../environments/sand_pool.yaml
     random_problems: {count: 20, seed: 7}

@@ -37,6 +37,7 @@
 #include "multiarm/io/atomic_file.hpp"
 #include "multiarm/planning/composite_space.hpp"
 #include "multiarm/planning/conflict_window.hpp"
+#include "multiarm/planning/fixed_paths.hpp"
 #include "multiarm/planning/path_modification_planner.hpp"
 #include "multiarm/planning/plan.hpp"
 #include "multiarm/planning/planner_factory.hpp"
@@ -279,7 +280,16 @@ void runOmplBenchmark(const scene::Scene& scene, const scene::Problem& problem, 
       options.profile = trajectory::ProfileType::CubicSpline;
       bench.addPlanner(std::make_shared<planning::TimeAdjustPlanner>(si, scene, options));
     } else if (strategy == planning::Strategy::PathModification) {
-      const auto paths = planning::profiledTrajectories(scene, problem, trajectory::ProfileType::CubicSpline);
+      // The fixed paths every strategy starts from (single-arm detours where a profiled path hits
+      // the static scene); the profiled paths when those cannot be made (the planner's own
+      // repairs then face the obstacles too).
+      planning::PlanOptions options;
+      options.profile = trajectory::ProfileType::CubicSpline;
+      options.time_limit_s = suite.time_limit_s;
+      const planning::FixedPathsResult fixed =
+          planning::fixedPaths(scene, problem, planning::fixedPathsRequest(options, scene.robotCount()));
+      const auto paths = fixed.ok ? fixed.trajectories()
+                                  : planning::profiledTrajectories(scene, problem, trajectory::ProfileType::CubicSpline);
       bench.addPlanner(std::make_shared<planning::PathModificationPlanner>(
           si, planning::sampleSynchronous(scene, paths, planning::PathModificationOptions{}.path_samples)));
     }
