@@ -176,6 +176,7 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
     CompositeSmoothingRequest smoothing;
     smoothing.waypoints = detour.waypoints;
     smoothing.profile = tr::ProfileType::CubicSpline;
+    smoothing.per_segment_scaling = true;  // the detour's slow corners must not slow the whole path
     smoothing.stops.assign(detour.waypoints.size(), detour.fallback ? 1 : 0);
     for (const PathRepair& repair : detour.repairs) {
       for (int w = repair.first_waypoint; w <= repair.last_waypoint; ++w) smoothing.stops[static_cast<std::size_t>(w)] = 1;
