@@ -49,16 +49,18 @@ std::string knotCollision(collision::CollisionWorld& alone, const scene::ArmTask
   return "";
 }
 
-/// What robot 0 of @p alone is closest to at time @p t of @p trajectory, as "transmitter/antenna
-/// touches press at t = 6.2 s" (the certifier's violation may only say the clearance got too
-/// small to certify, without the bodies).
+/// What robot 0 of @p alone is closest to at time @p t of @p trajectory, as "loader/gripper runs
+/// into press at t = 4.33 s" (the certifier's violation may only say the clearance got too small
+/// to certify, without the bodies).
 std::string closestAt(collision::CollisionWorld& alone, const tr::JointTrajectory& trajectory, double t) {
   const collision::DistanceResult d = alone.distance(trajectory.evaluate(t).positions);
   const collision::PairDistance& p = d.obstacle.distance <= d.self.distance ? d.obstacle : d.self;
   std::ostringstream o;
   o.precision(3);
-  o << alone.bodyName(p.a) << (p.distance > 0.0 ? " comes within " : " touches ");
-  if (p.distance > 0.0) o << p.distance << " m of ";
+  // The certifier stops where the clearance is too small to step past (a hair before contact).
+  constexpr double kContact = 1e-4;  // [m]
+  o << alone.bodyName(p.a) << (p.distance > kContact ? " comes within " : " runs into ");
+  if (p.distance > kContact) o << p.distance << " m of ";
   o << alone.bodyName(p.b) << " at t = " << t << " s";
   return o.str();
 }

@@ -68,8 +68,8 @@ struct FixedPath {
   std::string robot;                       ///< the robot's name
   trajectory::JointTrajectory trajectory;  ///< starts at t = 0, at rest at both ends
   FixedPathKind kind = FixedPathKind::Profiled;
-  /// StaticDetour: what the profiled path hit, as the certifier says it ("transmitter/antenna
-  /// touches press at t = 6.2 s").
+  /// StaticDetour: what the profiled path hit and when ("loader/gripper runs into press at
+  /// t = 4.33 s").
   std::string static_hit;
   int planner_calls = 0;       ///< OMPL planner runs of the detour
   int smoothing_refinements = 0;  ///< midpoints smoothAndCertify() inserted into the detour
@@ -90,7 +90,7 @@ struct FixedPathsResult {
   /// paths[r].trajectory for every robot.
   std::vector<trajectory::JointTrajectory> trajectories() const;
   /// "" when every path is the profiled one, else e.g. "static detour for loader (loader/gripper
-  /// touches press at t = 4.3 s on the 4-3-4 path); rest-at-knots paths for unloader (...)".
+  /// runs into press at t = 4.33 s on the 434 path); rest-at-knots paths for unloader (...)".
   std::string note(trajectory::ProfileType profile) const;
 };
 
