@@ -136,12 +136,11 @@ double boxDistance(const BoxRef& a, const BoxRef& b, Eigen::Vector3d& pa, Eigen:
       const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
       const double proj = std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j));
       const double r = A[i1] * Q(i2, j) + A[i2] * Q(i1, j) + B[j1] * Q(i, j2) + B[j2] * Q(i, j1);
-      const double gap = (proj - r) / std::sqrt(l2);
-      if (gap > lower) {
-        lower = gap;
-        best_i = i;
-        best_j = j;
-      }
+      const double num = proj - r;
+      if (num <= 0.0 || num * num <= lower * lower * l2) continue;  // gap = num / sqrt(l2) <= lower
+      lower = num / std::sqrt(l2);
+      best_i = i;
+      best_j = j;
     }
   }
 

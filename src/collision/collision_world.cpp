@@ -55,6 +55,7 @@ struct Body {
 struct KinStep {
   bool prismatic = true;
   int axis_index = -1;  // 0/1/2: the local axis is ±x/±y/±z (axis_sign), -1: general
+  int mix_a = 1, mix_b = 2;  // axis_index >= 0: the two columns a rotation about it mixes
   double axis_sign = 1.0;
   Eigen::Vector3d local_axis = Eigen::Vector3d::UnitZ();
   Eigen::Matrix3d offset_r = Eigen::Matrix3d::Identity();
@@ -203,6 +204,10 @@ CollisionWorld::CollisionWorld(const scene::Scene& scene) : scene_(&scene) {
       KinStep st;
       st.prismatic = d.prismatic;
       st.axis_index = d.axis_index;
+      if (d.axis_index >= 0) {
+        st.mix_a = (d.axis_index + 1) % 3;
+        st.mix_b = (d.axis_index + 2) % 3;
+      }
       st.axis_sign = d.axis_sign;
       st.local_axis = d.local_axis;
       st.offset_r = d.parent_offset.linear();
@@ -418,10 +423,9 @@ void CollisionWorld::pose(const Eigen::Ref<const Eigen::VectorXd>& q, std::uint6
           // Rodrigues about a coordinate axis: only the other two columns mix.
           const double angle = st.axis_sign * qr[i];
           const double sn = std::sin(angle), cs = std::cos(angle);
-          const int a = (st.axis_index + 1) % 3, b = (st.axis_index + 2) % 3;
-          const Eigen::Vector3d ca = rot.col(a), cb = rot.col(b);
-          rot.col(a) = cs * ca + sn * cb;
-          rot.col(b) = cs * cb - sn * ca;
+          const Eigen::Vector3d ca = rot.col(st.mix_a), cb = rot.col(st.mix_b);
+          rot.col(st.mix_a) = cs * ca + sn * cb;
+          rot.col(st.mix_b) = cs * cb - sn * ca;
         } else {
           rot = (rot * kinematics::rodrigues(st.local_axis, qr[i])).eval();
         }
