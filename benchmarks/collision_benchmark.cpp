@@ -2,8 +2,9 @@
 // - validity checks per second on uniformly random states (the CollisionWorld query, and the
 //   same through the OMPL validity checker with its bounds check and lock),
 // - full minimum-distance queries per second (robot–robot, self and obstacle, exact),
+// - the same two queries for one robot against the static scene (CollisionRequest::robots),
 // - motion validation of random segments: the certified validator vs OMPL's discrete one at 1 %.
-// Run: build/collision_benchmark --benchmark_min_time=1
+// Run: <builddir>/benchmarks/collision_benchmark --benchmark_min_time=1 (a Release build).
 #include <benchmark/benchmark.h>
 
 #include <ompl/base/ScopedState.h>
@@ -90,6 +91,40 @@ void BM_MinimumDistance(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_MinimumDistance);
+
+/// One robot (the transmitter) against the static scene only: the robot mask skips the
+/// receiver's posing and every pair with it.
+void BM_CollideOneRobotMasked(benchmark::State& state) {
+  collision::CollisionWorld world(sandPool());
+  const auto qs = uniformStates(kStates, kSeed);
+  collision::CollisionRequest request;
+  request.robots = 0b01;
+  std::size_t k = 0;
+  long valid = 0;
+  for (auto _ : state) {
+    const collision::CollisionResult r = world.collide(qs[k], request);
+    valid += r.valid();
+    benchmark::DoNotOptimize(r);
+    k = (k + 1) % qs.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["valid_fraction"] = static_cast<double>(valid) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_CollideOneRobotMasked);
+
+void BM_MinimumDistanceOneRobotMasked(benchmark::State& state) {
+  collision::CollisionWorld world(sandPool());
+  const auto qs = uniformStates(kStates, kSeed);
+  collision::DistanceRequest request;
+  request.robots = 0b01;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(world.distance(qs[k], request));
+    k = (k + 1) % qs.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_MinimumDistanceOneRobotMasked);
 
 /// Segments as an RRT makes them: from a valid random state towards a random state, at most
 /// OMPL's default range (0.2 × the space's maximum extent) long.

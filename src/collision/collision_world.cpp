@@ -593,10 +593,10 @@ bool CollisionWorld::intersects(int i, int j) const {
   if (a.kind == scene::ShapeKind::Box && b.kind == scene::ShapeKind::Box) {
     // An aligned box and a box whose AABB (overlapping the aligned one's) lies within its extent
     // on two axes touch (see slabDistance).
-    if (b.aligned_box && withinOnTwoAxes(w.pose[i].translation(), w.aabb_half[i], w.pose[j].translation(), b.half)) {
+    if (b.aligned_box && withinOnTwoAxes(w.pose[i].translation(), w.aabb_half[i], w.pose[j].translation(), w.aabb_half[j])) {
       return true;
     }
-    if (a.aligned_box && withinOnTwoAxes(w.pose[j].translation(), w.aabb_half[j], w.pose[i].translation(), a.half)) {
+    if (a.aligned_box && withinOnTwoAxes(w.pose[j].translation(), w.aabb_half[j], w.pose[i].translation(), w.aabb_half[i])) {
       return true;
     }
     return detail::boxesIntersect(boxRef(a, w.pose[i]), boxRef(b, w.pose[j]));
@@ -611,11 +611,14 @@ double CollisionWorld::pairDistance(int i, int j, double bound, Eigen::Vector3d&
   const Body& b = geometry_->bodies[j];
   const Eigen::Vector3d& ca = w.pose[i].translation();
   const Eigen::Vector3d& cb = w.pose[j].translation();
+  // An aligned box is its world AABB (half extents aabb_half: its own, permuted by its rotation).
+  const Eigen::Vector3d& ha = w.aabb_half[i];
+  const Eigen::Vector3d& hb = w.aabb_half[j];
   if (a.aligned_box && b.aligned_box) {
     // Per axis: the gap between the intervals, or a common coordinate.
     for (int k = 0; k < 3; ++k) {
-      const double lo_a = ca[k] - a.half[k], hi_a = ca[k] + a.half[k];
-      const double lo_b = cb[k] - b.half[k], hi_b = cb[k] + b.half[k];
+      const double lo_a = ca[k] - ha[k], hi_a = ca[k] + ha[k];
+      const double lo_b = cb[k] - hb[k], hi_b = cb[k] + hb[k];
       if (hi_a < lo_b) {
         pa[k] = hi_a;
         pb[k] = lo_b;
@@ -630,11 +633,11 @@ double CollisionWorld::pairDistance(int i, int j, double bound, Eigen::Vector3d&
   }
   double d = 0.0;
   if (b.aligned_box && a.kind == scene::ShapeKind::Box &&
-      slabDistance(ca, w.pose[i].linear(), a.half, w.aabb_half[i], cb, b.half, d, pa, pb)) {
+      slabDistance(ca, w.pose[i].linear(), a.half, ha, cb, hb, d, pa, pb)) {
     return d;
   }
   if (a.aligned_box && b.kind == scene::ShapeKind::Box &&
-      slabDistance(cb, w.pose[j].linear(), b.half, w.aabb_half[j], ca, a.half, d, pb, pa)) {
+      slabDistance(cb, w.pose[j].linear(), b.half, hb, ca, ha, d, pb, pa)) {
     return d;
   }
   ++narrow_checks;

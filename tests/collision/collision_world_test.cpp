@@ -391,7 +391,8 @@ TEST(CollisionWorldBruteForce, ShippedScenesMatchPlainFcl) {
 }
 
 /// Cylinders and spheres go to FCL's narrow phase (the box routines only take box pairs): one
-/// gantry among a cylinder, a sphere, a tilted box and the sand, against plain FCL.
+/// gantry among a cylinder, a sphere, a tilted box, an oblong box turned by 90 degrees (still
+/// axis-aligned, its world extents permuted) and the sand, against plain FCL.
 TEST(CollisionWorldBruteForce, CylindersSpheresAndTiltedBoxesMatchPlainFcl) {
   const std::string yaml =
       "units: SI\nrobots:\n  - name: g\n    urdf: robots/gantry.urdf\n    acceleration_limits: 1\n"
@@ -399,6 +400,7 @@ TEST(CollisionWorldBruteForce, CylindersSpheresAndTiltedBoxesMatchPlainFcl) {
       "  - {name: post, type: cylinder, radius: 0.2, length: 1.6, pose: {xyz: [4, 2.5, 0.8]}}\n"
       "  - {name: ball, type: sphere, radius: 0.3, pose: {xyz: [2, 3.5, 1.0]}}\n"
       "  - {name: ramp, type: box, size: [1.0, 0.6, 0.3], pose: {xyz: [6, 1.5, 0.9], rpy: [0.3, 0.2, 0.5]}}\n"
+      "  - {name: beam, type: box, size: [1.2, 0.3, 0.4], pose: {xyz: [7.5, 4, 1.1], rpy: [0, 0, 1.5707963267948966]}}\n"
       "  - {name: sand, type: box, size: [10, 6, 0.5], pose: {xyz: [5, 3, 0.25]}}\n";
   const Scene s = Scene::fromString(yaml, "shapes.yaml", sourcePath("environments"));
   CollisionWorld w(s);
@@ -408,12 +410,13 @@ TEST(CollisionWorldBruteForce, CylindersSpheresAndTiltedBoxesMatchPlainFcl) {
   contact_only.enforce_safety_distance = false;
   int contacts = 0;
   int near_round = 0;  // states whose nearest obstacle is the cylinder or the sphere
+  int near_beam = 0;
   for (int k = 0; k < 400; ++k) {
     Eigen::VectorXd q(s.totalDof());
     for (int i = 0; i < q.size(); ++i) q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
     // Bias the tool towards the obstacles: x and y near one of the three.
-    const Eigen::Vector2d targets[3] = {{3.5, 2.0}, {1.5, 3.0}, {5.5, 1.0}};
-    q.head(2) = targets[k % 3] + Eigen::Vector2d(std::uniform_real_distribution<double>(-0.6, 0.6)(rng),
+    const Eigen::Vector2d targets[4] = {{3.5, 2.0}, {1.5, 3.0}, {5.5, 1.0}, {7.0, 3.5}};
+    q.head(2) = targets[k % 4] + Eigen::Vector2d(std::uniform_real_distribution<double>(-0.6, 0.6)(rng),
                                                  std::uniform_real_distribution<double>(-0.6, 0.6)(rng));
     const DistanceResult d = w.distance(q);
     const BruteForce b = bruteForce(s, w, q);
@@ -425,9 +428,11 @@ TEST(CollisionWorldBruteForce, CylindersSpheresAndTiltedBoxesMatchPlainFcl) {
     EXPECT_EQ(w.collide(q, contact_only).in_collision, b.contact) << "state " << k;
     contacts += b.contact;
     near_round += d.obstacle.b.obstacle == 0 || d.obstacle.b.obstacle == 1;
+    near_beam += d.obstacle.b.obstacle == 3;
   }
   EXPECT_GT(contacts, 20);
   EXPECT_GT(near_round, 40);
+  EXPECT_GT(near_beam, 20);
 }
 
 /// Every robot mask of the three-gantry scene against plain FCL restricted to the masked

@@ -85,7 +85,9 @@ struct PairDistance {
   /// no pair to measure (e.g. robot_robot with one robot).
   double distance = std::numeric_limits<double>::infinity();
   BodyRef a, b;                                     ///< the closest pair (invalid when none)
-  Eigen::Vector3d point_a = Eigen::Vector3d::Zero();  ///< nearest point on a, world frame [m]
+  /// Nearest point on a, world frame [m]. In contact (distance 0) point_a == point_b, a point
+  /// near the contact (for two boxes: b's point nearest to a's centre).
+  Eigen::Vector3d point_a = Eigen::Vector3d::Zero();
   Eigen::Vector3d point_b = Eigen::Vector3d::Zero();  ///< nearest point on b, world frame [m]
   bool exact = true;  ///< false when distance is only a lower bound >= DistanceRequest::cap
 };
