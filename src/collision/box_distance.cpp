@@ -110,11 +110,6 @@ double segmentSegment(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, cons
 }
 
 double boxDistance(const BoxRef& a, const BoxRef& b, Eigen::Vector3d& pa, Eigen::Vector3d& pb) noexcept {
-  if (boxesIntersect(a, b)) {
-    pb = b.c + b.r * clampToBox(b.r.transpose() * (a.c - b.c), b.h);
-    pa = pb;
-    return 0.0;
-  }
   const Eigen::Vector3d& A = a.h;
   const Eigen::Vector3d& B = b.h;
   // Everything in a's frame: b's centre t and axes R.
@@ -123,11 +118,17 @@ double boxDistance(const BoxRef& a, const BoxRef& b, Eigen::Vector3d& pa, Eigen:
   const Eigen::Matrix3d Q = R.cwiseAbs();
   const Eigen::Vector3d tb = R.transpose() * t;  // t in b's frame
 
-  // Lower bound: the largest gap over the 15 separating axes.
+  // Lower bound: the largest gap over the 15 separating axes; the face axes first.
   double lower = 0.0;
-  int best_i = -1, best_j = -1;  // the edge-edge axis a_i x b_j attaining it, if one does
   for (int i = 0; i < 3; ++i) lower = std::max(lower, std::abs(t[i]) - (A[i] + Q.row(i).dot(B)));
   for (int j = 0; j < 3; ++j) lower = std::max(lower, std::abs(tb[j]) - (B[j] + Q.col(j).dot(A)));
+  // A face axis clearly separating them settles the contact question; else the exact test.
+  if (lower <= kMeetTolerance && boxesIntersect(a, b)) {
+    pb = b.c + b.r * clampToBox(b.r.transpose() * (a.c - b.c), b.h);
+    pa = pb;
+    return 0.0;
+  }
+  int best_i = -1, best_j = -1;  // the edge-edge axis a_i x b_j attaining it, if one does
   for (int i = 0; i < 3; ++i) {
     const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
     for (int j = 0; j < 3; ++j) {

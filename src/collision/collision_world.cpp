@@ -26,9 +26,7 @@ inline bool inMask(std::uint64_t mask, int r) { return ((mask >> r) & 1u) != 0; 
 /// One FCL shape: a collision element of a robot link, or an obstacle.
 struct Body {
   BodyRef ref;
-  int chain_link = -1;                                       // robot bodies: index into link_poses
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // shape in link frame (robot) / in world (obstacle)
-  bool origin_identity = true;
   std::shared_ptr<fcl::CollisionGeometryd> geometry;
   scene::ShapeKind kind = scene::ShapeKind::Box;
   double radius = 0.0;                  // bounding sphere about the shape centre [m]
@@ -177,9 +175,7 @@ CollisionWorld::CollisionWorld(const scene::Scene& scene) : scene_(&scene) {
       for (const auto& cs : link.shapes) {
         Body b;
         b.ref = BodyRef{r, l, -1};
-        b.chain_link = link.chain_link;
         b.origin = cs.origin;
-        b.origin_identity = cs.origin.isApprox(Eigen::Isometry3d::Identity(), 0.0);
         b.geometry = makeGeometry(cs.shape);
         b.kind = cs.shape.kind;
         b.radius = cs.shape.boundingRadius();
