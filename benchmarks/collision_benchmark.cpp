@@ -10,6 +10,7 @@
 #include <ompl/base/ScopedState.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -46,13 +47,17 @@ std::vector<Eigen::VectorXd> uniformStates(int n, unsigned seed) {
   return out;
 }
 
-void BM_CollideRandomStates(benchmark::State& state) {
+/// Validity checks (collide with the default request: contact and safety distance) on the
+/// uniformly random states, for the robots in the mask.
+void collideRandomStates(benchmark::State& state, std::uint64_t robots) {
   collision::CollisionWorld world(sandPool());
   const auto qs = uniformStates(kStates, kSeed);
+  collision::CollisionRequest request;
+  request.robots = robots;
   std::size_t k = 0;
   long valid = 0;
   for (auto _ : state) {
-    const collision::CollisionResult r = world.collide(qs[k]);
+    const collision::CollisionResult r = world.collide(qs[k], request);
     valid += r.valid();
     benchmark::DoNotOptimize(r);
     k = (k + 1) % qs.size();
@@ -60,6 +65,25 @@ void BM_CollideRandomStates(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
   state.counters["valid_fraction"] = static_cast<double>(valid) / static_cast<double>(state.iterations());
 }
+
+/// Full minimum-distance queries (robot-robot, self, obstacle, exact) for the robots in the mask.
+void minimumDistance(benchmark::State& state, std::uint64_t robots) {
+  collision::CollisionWorld world(sandPool());
+  const auto qs = uniformStates(kStates, kSeed);
+  collision::DistanceRequest request;
+  request.robots = robots;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(world.distance(qs[k], request));
+    k = (k + 1) % qs.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+constexpr std::uint64_t kAllRobots = ~std::uint64_t{0};
+constexpr std::uint64_t kTransmitterOnly = 0b01;  // one arm against the static scene
+
+void BM_CollideRandomStates(benchmark::State& state) { collideRandomStates(state, kAllRobots); }
 BENCHMARK(BM_CollideRandomStates);
 
 void BM_OmplValidityChecker(benchmark::State& state) {
@@ -80,50 +104,15 @@ void BM_OmplValidityChecker(benchmark::State& state) {
 }
 BENCHMARK(BM_OmplValidityChecker);
 
-void BM_MinimumDistance(benchmark::State& state) {
-  collision::CollisionWorld world(sandPool());
-  const auto qs = uniformStates(kStates, kSeed);
-  std::size_t k = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(world.distance(qs[k]));
-    k = (k + 1) % qs.size();
-  }
-  state.SetItemsProcessed(state.iterations());
-}
+void BM_MinimumDistance(benchmark::State& state) { minimumDistance(state, kAllRobots); }
 BENCHMARK(BM_MinimumDistance);
 
 /// One robot (the transmitter) against the static scene only: the robot mask skips the
 /// receiver's posing and every pair with it.
-void BM_CollideOneRobotMasked(benchmark::State& state) {
-  collision::CollisionWorld world(sandPool());
-  const auto qs = uniformStates(kStates, kSeed);
-  collision::CollisionRequest request;
-  request.robots = 0b01;
-  std::size_t k = 0;
-  long valid = 0;
-  for (auto _ : state) {
-    const collision::CollisionResult r = world.collide(qs[k], request);
-    valid += r.valid();
-    benchmark::DoNotOptimize(r);
-    k = (k + 1) % qs.size();
-  }
-  state.SetItemsProcessed(state.iterations());
-  state.counters["valid_fraction"] = static_cast<double>(valid) / static_cast<double>(state.iterations());
-}
+void BM_CollideOneRobotMasked(benchmark::State& state) { collideRandomStates(state, kTransmitterOnly); }
 BENCHMARK(BM_CollideOneRobotMasked);
 
-void BM_MinimumDistanceOneRobotMasked(benchmark::State& state) {
-  collision::CollisionWorld world(sandPool());
-  const auto qs = uniformStates(kStates, kSeed);
-  collision::DistanceRequest request;
-  request.robots = 0b01;
-  std::size_t k = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(world.distance(qs[k], request));
-    k = (k + 1) % qs.size();
-  }
-  state.SetItemsProcessed(state.iterations());
-}
+void BM_MinimumDistanceOneRobotMasked(benchmark::State& state) { minimumDistance(state, kTransmitterOnly); }
 BENCHMARK(BM_MinimumDistanceOneRobotMasked);
 
 /// Segments as an RRT makes them: from a valid random state towards a random state, at most
