@@ -59,6 +59,7 @@ struct KinStep {
   Eigen::Matrix3d offset_r = Eigen::Matrix3d::Identity();
   Eigen::Vector3d offset_t = Eigen::Vector3d::Zero();
   bool offset_rotates = false;
+  bool offset_translates = false;  // offset_t != 0 (a spherical wrist's joints share one origin)
   // No revolute joint above: the rotation after the parent offset is the constant fixed_r, the
   // offset moves the frame by fixed_delta and a prismatic motion by fixed_axis * q (world).
   bool fixed_rotation = false;
@@ -209,6 +210,7 @@ CollisionWorld::CollisionWorld(const scene::Scene& scene) : scene_(&scene) {
       st.offset_r = d.parent_offset.linear();
       st.offset_t = d.parent_offset.translation();
       st.offset_rotates = d.offset_rotates;
+      st.offset_translates = !st.offset_t.isZero(0.0);
       st.fixed_rotation = fixed;
       if (fixed) {
         st.fixed_delta = rot * st.offset_t;
@@ -410,7 +412,7 @@ void CollisionWorld::pose(const Eigen::Ref<const Eigen::VectorXd>& q, std::uint6
         }
         rot = st.fixed_r;
       } else {
-        pos.noalias() += rot * st.offset_t;
+        if (st.offset_translates) pos.noalias() += rot * st.offset_t;
         if (st.offset_rotates) rot = (rot * st.offset_r).eval();
         if (st.prismatic) pos.noalias() += rot * (st.local_axis * qr[i]);
       }
