@@ -1,12 +1,15 @@
 // Path modification (strategy B), whole strategy: fixed paths, conflict windows, certified
 // RRTConnect repairs + PathSimplifier, smoothing with shared waypoint times, time scaling,
 // continuous-time certification. Counters: solved fraction, certified fraction, fraction of
-// results that collide on an independent 1 ms re-check (must be 0), phase times.
+// results that collide on an independent 1 ms re-check (must be 0), phase times, and the
+// median of the per-run wall times (median_ms: Google Benchmark's own "_median" row is the
+// median of the repetitions' means, not of single runs).
 #include <benchmark/benchmark.h>
 
 #include <ompl/util/Console.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <string>
@@ -49,9 +52,12 @@ void BM_PathModification(benchmark::State& state, const std::string& problem_nam
   int runs = 0, solved = 0, certified = 0, colliding = 0;
   std::map<std::string, double> phases;
   std::vector<mp::PlanResult> results;
+  std::vector<double> wall_ms;
   for (auto _ : state) {
     options.seed = seed++;
+    const auto t0 = std::chrono::steady_clock::now();
     mp::PlanResult r = mp::planPathModification(scene, problem, options);
+    wall_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     ++runs;
     solved += r.solved() ? 1 : 0;
     certified += r.report.certified ? 1 : 0;
@@ -64,6 +70,10 @@ void BM_PathModification(benchmark::State& state, const std::string& problem_nam
   state.counters["certified"] = static_cast<double>(certified) / runs;
   state.counters["colliding"] = static_cast<double>(colliding) / runs;
   for (const auto& [name, seconds] : phases) state.counters[name + "_ms"] = 1e3 * seconds / runs;
+  // Median of the single runs' wall times (the middle one, or the mean of the middle two).
+  std::sort(wall_ms.begin(), wall_ms.end());
+  const std::size_t n = wall_ms.size();
+  state.counters["median_ms"] = n % 2 == 1 ? wall_ms[n / 2] : 0.5 * (wall_ms[n / 2 - 1] + wall_ms[n / 2]);
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
+#include <vector>
 
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
@@ -39,6 +41,72 @@ std::string continuityViolation(const tr::PiecewisePolynomial& p, double pos_tol
     }
   }
   return {};
+}
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+/// Exact per-segment peaks of one robot's joint speeds and accelerations, and the largest |q_j|
+/// each joint takes (the prismatic extents of the motion bound's lever arms).
+struct RobotPeaks {
+  std::vector<Eigen::VectorXd> velocity;      ///< per segment, per joint [m/s or rad/s]
+  std::vector<Eigen::VectorXd> acceleration;  ///< per segment, per joint [m/s² or rad/s²]
+  Eigen::VectorXd extent;                     ///< per joint [m or rad]
+};
+
+/// Bounds of one robot on one interval of the merged knot grid: the speed of any point of its
+/// links [m/s] and its rate of change [m/s²], and the same for the distance of two of its own links.
+struct IntervalBound {
+  double speed = 0.0, acceleration = 0.0, self_speed = 0.0, self_acceleration = 0.0;
+};
+
+/// Every robot's knots (and 0, t_end) merged, and per interval and robot (row-major) its bounds:
+/// the motion bound of the segment's peak joint speeds / accelerations; 0 where it rests.
+struct SpeedBounds {
+  std::vector<double> grid;
+  std::vector<IntervalBound> interval;
+};
+
+SpeedBounds speedBounds(const scene::Scene& sc, const std::vector<tr::JointTrajectory>& trajectories,
+                        const std::vector<RobotPeaks>& peaks, double t_end) {
+  SpeedBounds out;
+  out.grid = {0.0, t_end};
+  for (const tr::JointTrajectory& traj : trajectories) out.grid.insert(out.grid.end(), traj.knots().begin(), traj.knots().end());
+  std::sort(out.grid.begin(), out.grid.end());
+  out.grid.erase(std::unique(out.grid.begin(), out.grid.end()), out.grid.end());
+  const int n = sc.robotCount();
+  if (out.grid.size() < 2) return out;
+  out.interval.resize((out.grid.size() - 1) * static_cast<std::size_t>(n));
+  for (std::size_t m = 0; m + 1 < out.grid.size(); ++m) {
+    const double mid = 0.5 * (out.grid[m] + out.grid[m + 1]);
+    for (int r = 0; r < n; ++r) {
+      const tr::JointTrajectory& traj = trajectories[static_cast<std::size_t>(r)];
+      if (mid <= traj.startTime() || mid >= traj.endTime()) continue;  // at rest (clamped)
+      // The grid holds this robot's knots, so the interval lies inside one of its segments.
+      const std::size_t seg = static_cast<std::size_t>(traj.joint(0).segmentIndex(mid));
+      const scene::Robot& robot = sc.robots()[static_cast<std::size_t>(r)];
+      const RobotPeaks& rp = peaks[static_cast<std::size_t>(r)];
+      IntervalBound& ib = out.interval[m * static_cast<std::size_t>(n) + static_cast<std::size_t>(r)];
+      ib.speed = robotDisplacementBound(robot, rp.velocity[seg], rp.extent);
+      ib.acceleration = robotDisplacementBound(robot, rp.acceleration[seg], rp.extent);
+      ib.self_speed = robotSelfDisplacementBound(sc, r, rp.velocity[seg], rp.extent);
+      ib.self_acceleration = robotSelfDisplacementBound(sc, r, rp.acceleration[seg], rp.extent);
+    }
+  }
+  return out;
+}
+
+/// Largest h >= 0 with min(c h, a h + b h² / 2) <= m for m > 0, a, b, c >= 0: a distance
+/// with margin m whose rate of change is at most c, and at most a + b τ after τ, keeps a
+/// positive margin for h (either bound alone proves it, so the larger root).
+double allowedStep(double m, double a, double b, double c) {
+  const double linear = c > 0.0 ? m / c : kInfinity;
+  double quadratic = kInfinity;
+  if (!std::isfinite(a)) {
+    quadratic = 0.0;
+  } else if (a > 0.0 || b > 0.0) {
+    quadratic = 2.0 * m / (a + std::sqrt(a * a + 2.0 * b * m));  // root of b h²/2 + a h - m
+  }
+  return std::max(linear, quadratic);
 }
 
 }  // namespace
@@ -90,15 +158,32 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
     }
   };
 
-  // ---- limits and continuity (exact, per segment)
+  // ---- limits and continuity (exact, per segment). The per-segment peaks are kept: the
+  // collision check below bounds the robots' speeds with them.
   const double tol = settings.limit_tolerance;
+  const int n_robots = sc.robotCount();
   double t_end = 0.0;
-  for (int r = 0; r < sc.robotCount(); ++r) {
+  std::vector<RobotPeaks> peaks(static_cast<std::size_t>(n_robots));
+  for (int r = 0; r < n_robots; ++r) {
     const scene::Robot& robot = sc.robots()[r];
     const tr::JointTrajectory& traj = trajectories[r];
     t_end = std::max(t_end, traj.endTime());
-    const Eigen::VectorXd pv = traj.peakVelocities();
-    const Eigen::VectorXd pa = traj.peakAccelerations();
+    RobotPeaks& rp = peaks[static_cast<std::size_t>(r)];
+    const int segments = traj.segmentCount();
+    rp.velocity.assign(static_cast<std::size_t>(segments), Eigen::VectorXd(robot.dof()));
+    rp.acceleration.assign(static_cast<std::size_t>(segments), Eigen::VectorXd(robot.dof()));
+    rp.extent.resize(robot.dof());
+    Eigen::VectorXd pv = Eigen::VectorXd::Zero(robot.dof()), pa = Eigen::VectorXd::Zero(robot.dof());
+    for (int j = 0; j < robot.dof(); ++j) {
+      const tr::PiecewisePolynomial& p = traj.joint(j);
+      for (int sg = 0; sg < segments; ++sg) {
+        const double v = p.maxAbsDerivative(1, sg), a = p.maxAbsDerivative(2, sg);
+        rp.velocity[static_cast<std::size_t>(sg)][j] = v;
+        rp.acceleration[static_cast<std::size_t>(sg)][j] = a;
+        pv[j] = std::max(pv[j], v);
+        pa[j] = std::max(pa[j], a);
+      }
+    }
     for (int j = 0; j < robot.dof(); ++j) {
       const std::string joint = robot.name + "/" + robot.jointNames()[j];
       if (pv[j] > robot.velocity[j] * (1.0 + tol)) {
@@ -110,6 +195,7 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
         violate(0.0, joint + " acceleration " + fmt(pa[j]) + " exceeds " + fmt(robot.acceleration[j]));
       }
       const auto [lo, hi] = positionRange(traj.joint(j));
+      rp.extent[j] = std::max(std::abs(lo), std::abs(hi));
       if (lo < robot.lower[j] - settings.position_tolerance || hi > robot.upper[j] + settings.position_tolerance) {
         out.within_limits = false;
         violate(0.0, joint + " position range [" + fmt(lo) + ", " + fmt(hi) + "] leaves [" + fmt(robot.lower[j]) +
@@ -124,27 +210,81 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
     }
   }
 
-  // ---- collision: distance stepping (see header). Rates [m/s] from the motion bound of the
-  // joint step "peak speed × 1 s", per kind of distance.
-  Eigen::VectorXd peak(sc.totalDof());
-  for (int r = 0; r < sc.robotCount(); ++r)
-    peak.segment(sc.robots()[r].offset, sc.robots()[r].dof()) = trajectories[r].peakVelocities();
-  const MotionBoundResult rates = motionBoundForDelta(sc, peak);
-  const double rate_rr = rates.robot_robot, rate_obstacle = rates.obstacle, rate_self = rates.self_max;
+  // ---- collision: distance stepping (see header).
+  const SpeedBounds bounds = speedBounds(sc, trajectories, peaks, t_end);
   const double safety = sc.safetyDistance();
+  const double h_max = settings.max_time_step_s;
   Eigen::VectorXd q(sc.totalDof());
   tr::JointState state;
   collision::DistanceRequest request;
-  // Distances that allow the largest step anyway need not be exact.
-  request.cap = std::max({safety + rate_rr * settings.max_time_step_s, rate_obstacle * settings.max_time_step_s,
-                          rate_self * settings.max_time_step_s}) + 1e-9;
+  // Per robot at the current time: point speed A_r and same-robot pair speed As_r from the
+  // joint speeds |q̇(t)|, and the window maxima C (speed), B (acceleration) of the intervals.
+  std::vector<double> A(static_cast<std::size_t>(n_robots)), As(A), C(A), B(A), Cs(A), Bs(A);
+  Eigen::VectorXd abs_velocity;
+  std::size_t interval = 0;  // grid interval holding t
+  const std::size_t intervals = bounds.grid.size() >= 2 ? bounds.grid.size() - 1 : 0;
+  // Window maxima over the grid intervals from `interval` up to and including `last`.
+  auto windowUpTo = [&](std::size_t last) {
+    std::fill(C.begin(), C.end(), 0.0);
+    std::fill(B.begin(), B.end(), 0.0);
+    std::fill(Cs.begin(), Cs.end(), 0.0);
+    std::fill(Bs.begin(), Bs.end(), 0.0);
+    for (std::size_t m = interval; m <= last && m < intervals; ++m) {
+      for (int r = 0; r < n_robots; ++r) {
+        const IntervalBound& ib = bounds.interval[m * static_cast<std::size_t>(n_robots) + static_cast<std::size_t>(r)];
+        C[r] = std::max(C[r], ib.speed);
+        B[r] = std::max(B[r], ib.acceleration);
+        Cs[r] = std::max(Cs[r], ib.self_speed);
+        Bs[r] = std::max(Bs[r], ib.self_acceleration);
+      }
+    }
+  };
+  // Largest step the margins allow under the current window maxima (min over kinds).
+  auto allowed = [&](double m_rr, double m_self, double m_obs) {
+    double h = kInfinity;
+    for (int a = 0; a < n_robots; ++a) {
+      if (std::isfinite(m_obs)) h = std::min(h, allowedStep(m_obs, A[a], B[a], C[a]));
+      if (std::isfinite(m_self)) h = std::min(h, allowedStep(m_self, As[a], Bs[a], Cs[a]));
+      if (!std::isfinite(m_rr)) continue;
+      for (int b = a + 1; b < n_robots; ++b) h = std::min(h, allowedStep(m_rr, A[a] + A[b], B[a] + B[b], C[a] + C[b]));
+    }
+    return h;
+  };
+  // The margin each kind needs for the largest step under the current window maxima.
+  auto needed = [&](double h) {
+    double rr = 0.0, self = 0.0, obs = 0.0;
+    for (int a = 0; a < n_robots; ++a) {
+      obs = std::max(obs, std::min(C[a] * h, A[a] * h + 0.5 * B[a] * h * h));
+      self = std::max(self, std::min(Cs[a] * h, As[a] * h + 0.5 * Bs[a] * h * h));
+      for (int b = a + 1; b < n_robots; ++b) {
+        rr = std::max(rr, std::min((C[a] + C[b]) * h, (A[a] + A[b]) * h + 0.5 * (B[a] + B[b]) * h * h));
+      }
+    }
+    return std::max({safety + rr, self, obs});
+  };
   out.collision_free = true;
   double t = 0.0;
   while (true) {
-    for (int r = 0; r < sc.robotCount(); ++r) {
+    while (interval + 1 < intervals && bounds.grid[interval + 1] <= t) ++interval;
+    for (int r = 0; r < n_robots; ++r) {
+      const scene::Robot& robot = sc.robots()[r];
       trajectories[r].evaluate(t, state);
-      q.segment(sc.robots()[r].offset, sc.robots()[r].dof()) = state.positions;
+      q.segment(robot.offset, robot.dof()) = state.positions;
+      const RobotPeaks& rp = peaks[static_cast<std::size_t>(r)];
+      if (out.continuous) {
+        // |q̇_j(τ)| <= |q̇_j(t)| + (τ - t) max |q̈_j|: the velocity is continuous.
+        abs_velocity = state.velocities.cwiseAbs();
+        A[r] = robotDisplacementBound(robot, abs_velocity, rp.extent);
+        As[r] = robotSelfDisplacementBound(sc, r, abs_velocity, rp.extent);
+      } else {
+        A[r] = As[r] = kInfinity;  // only the peak-speed bound holds across a jump
+      }
     }
+    // Distances that allow the largest step anyway need not be exact.
+    std::size_t last = interval;
+    while (last + 1 < intervals && bounds.grid[last + 1] < t + h_max) ++last;
+    windowUpTo(last);
+    request.cap = needed(h_max) + 1e-9;
     const collision::DistanceResult d = world.distance(q, request);
     ++out.distance_queries;
     ++out.time_steps;
@@ -170,10 +310,15 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
       break;
     }
     if (t >= t_end) break;
-    double step = settings.max_time_step_s;
-    if (rate_rr > 0.0 && std::isfinite(m_rr)) step = std::min(step, m_rr / rate_rr);
-    if (rate_obstacle > 0.0 && std::isfinite(m_obs)) step = std::min(step, m_obs / rate_obstacle);
-    if (rate_self > 0.0 && std::isfinite(m_self)) step = std::min(step, m_self / rate_self);
+    // Grow the window interval by interval until the step it allows ends inside it: the
+    // maxima then bound the speeds on the whole step (see the header).
+    double step = 0.0;
+    for (last = interval;; ++last) {
+      windowUpTo(last);
+      step = std::min(allowed(m_rr, m_self, m_obs), h_max);
+      const double reach = last + 1 < intervals ? bounds.grid[last + 1] - t : kInfinity;
+      if (step <= reach) break;
+    }
     if (step < settings.min_time_step_s) {
       out.collision_free = false;
       violate(t, "clearance " + fmt(clearance) + " m at t = " + fmt(t) +

@@ -65,18 +65,60 @@ bool leavesLimits(const tr::JointTrajectory& all, const Eigen::VectorXd& lower, 
   return false;
 }
 
-/// Peak |velocity| and |acceleration| of one polynomial segment of duration T, sampled (an
-/// estimate for the per-segment scaling passes; the final uniform factor uses exact peaks).
-std::pair<double, double> sampledPeaks(const Eigen::VectorXd& c, double T) {
-  const Eigen::VectorXd dc = tr::poly::derivative(c, 1);
-  const Eigen::VectorXd ddc = tr::poly::derivative(c, 2);
+/// Peak |velocity| and |acceleration| of one quintic segment c (ascending powers) of duration
+/// T, sampled (an estimate for the per-segment scaling passes; the final uniform factor uses
+/// exact peaks). Allocation-free: the passes call it for every joint and segment.
+std::pair<double, double> sampledPeaks(const double (&c)[6], double T) {
+  double dc[5], ddc[4];
+  for (int k = 1; k < 6; ++k) dc[k - 1] = static_cast<double>(k) * c[k];
+  for (int k = 1; k < 5; ++k) ddc[k - 1] = static_cast<double>(k) * dc[k];
   double v = 0.0, a = 0.0;
   for (int i = 0; i <= kPeakSamples; ++i) {
     const double x = T * i / kPeakSamples;
-    v = std::max(v, std::abs(tr::poly::evaluate(dc, x)));
-    a = std::max(a, std::abs(tr::poly::evaluate(ddc, x)));
+    double dv = 0.0, da = 0.0;
+    for (int k = 4; k >= 0; --k) dv = dv * x + dc[k];
+    for (int k = 3; k >= 0; --k) da = da * x + ddc[k];
+    v = std::max(v, std::abs(dv));
+    a = std::max(a, std::abs(da));
   }
   return {v, a};
+}
+
+/// Waypoint velocities of coordinate j of the monotone quintic (see the header) [unit/s]:
+/// zero at the ends, at rest waypoints and where the path turns; the harmonic mean of the
+/// neighbouring slopes otherwise, at most kMaxSlopeRatio times either.
+void waypointVelocities(const std::vector<Eigen::VectorXd>& pts, const std::vector<double>& durations,
+                        const std::vector<char>& stops, int j, std::vector<double>& v) {
+  const int K = static_cast<int>(pts.size());
+  v.assign(static_cast<size_t>(K), 0.0);
+  for (int k = 1; k + 1 < K; ++k) {
+    const double a = (pts[k][j] - pts[k - 1][j]) / durations[static_cast<size_t>(k) - 1];
+    const double b = (pts[k + 1][j] - pts[k][j]) / durations[static_cast<size_t>(k)];
+    double vk = 0.0;
+    if (a * b > 0.0) {
+      vk = 2.0 * a * b / (a + b);
+      const double cap = kMaxSlopeRatio * std::min(std::abs(a), std::abs(b));
+      vk = std::copysign(std::min(std::abs(vk), cap), a);
+    }
+    if (!stops.empty() && stops[static_cast<size_t>(k)]) vk = 0.0;
+    v[static_cast<size_t>(k)] = vk;
+  }
+}
+
+/// Coefficients of segment k of coordinate j: q(u) = p0 + d h_p(u) + v0 T h_v0(u) + v1 T h_v1(u),
+/// u = τ/T, zero end accelerations.
+void segmentCoefficients(const std::vector<Eigen::VectorXd>& pts, const std::vector<double>& durations,
+                         const std::vector<double>& v, int j, int k, double (&c)[6]) {
+  const double T = durations[static_cast<size_t>(k)];
+  const double d = pts[k + 1][j] - pts[k][j];
+  const double v0 = v[static_cast<size_t>(k)] * T;
+  const double v1 = v[static_cast<size_t>(k) + 1] * T;
+  c[0] = pts[k][j];
+  c[1] = v0 / T;
+  c[2] = 0.0;
+  c[3] = (10.0 * d - 6.0 * v0 - 4.0 * v1) / (T * T * T);
+  c[4] = (-15.0 * d + 8.0 * v0 + 7.0 * v1) / (T * T * T * T);
+  c[5] = (6.0 * d - 3.0 * v0 - 3.0 * v1) / (T * T * T * T * T);
 }
 
 /// Monotone quintic Hermite through pts at the given durations (see the header), one
@@ -90,34 +132,15 @@ tr::JointTrajectory monotoneQuintic(const std::vector<Eigen::VectorXd>& pts, con
   for (int k = 1; k < K; ++k) knots[static_cast<size_t>(k)] = knots[static_cast<size_t>(k) - 1] + durations[static_cast<size_t>(k) - 1];
   std::vector<tr::PiecewisePolynomial> joints;
   joints.reserve(static_cast<size_t>(n));
-  std::vector<double> v(static_cast<size_t>(K));
+  std::vector<double> v;
   for (int j = 0; j < n; ++j) {
-    v.front() = 0.0;
-    v.back() = 0.0;
-    for (int k = 1; k + 1 < K; ++k) {
-      const double a = (pts[k][j] - pts[k - 1][j]) / durations[static_cast<size_t>(k) - 1];
-      const double b = (pts[k + 1][j] - pts[k][j]) / durations[static_cast<size_t>(k)];
-      double vk = 0.0;
-      if (a * b > 0.0) {
-        vk = 2.0 * a * b / (a + b);
-        const double cap = kMaxSlopeRatio * std::min(std::abs(a), std::abs(b));
-        vk = std::copysign(std::min(std::abs(vk), cap), a);
-      }
-      if (!stops.empty() && stops[static_cast<size_t>(k)]) vk = 0.0;
-      v[static_cast<size_t>(k)] = vk;
-    }
+    waypointVelocities(pts, durations, stops, j, v);
     std::vector<Eigen::VectorXd> coefficients;
     coefficients.reserve(static_cast<size_t>(K - 1));
     for (int k = 0; k + 1 < K; ++k) {
-      const double T = durations[static_cast<size_t>(k)];
-      const double d = pts[k + 1][j] - pts[k][j];
-      const double v0 = v[static_cast<size_t>(k)] * T;
-      const double v1 = v[static_cast<size_t>(k) + 1] * T;
-      Eigen::VectorXd c(6);
-      // q(u) = p0 + d h_p(u) + v0 T h_v0(u) + v1 T h_v1(u), u = τ/T, zero end accelerations.
-      c << pts[k][j], v0 / T, 0.0, (10.0 * d - 6.0 * v0 - 4.0 * v1) / (T * T * T),
-          (-15.0 * d + 8.0 * v0 + 7.0 * v1) / (T * T * T * T), (6.0 * d - 3.0 * v0 - 3.0 * v1) / (T * T * T * T * T);
-      coefficients.push_back(std::move(c));
+      double c[6];
+      segmentCoefficients(pts, durations, v, j, k, c);
+      coefficients.push_back(Eigen::Map<const Eigen::VectorXd>(c, 6));
     }
     joints.emplace_back(knots, std::move(coefficients));
   }
@@ -186,16 +209,21 @@ CompositeSmoothingResult smoothCompositePath(const scene::Scene& scene, const Co
     // velocities depend on the neighbouring durations, so a few passes), then one uniform
     // factor that puts the whole trajectory exactly on its tightest limit.
     std::vector<double> durations = chord;
+    std::vector<std::vector<double>> velocities(static_cast<size_t>(n));
     for (int pass = 0; pass < kMonotoneScalingPasses + kMonotoneStretchPasses; ++pass) {
       // First passes fit each segment to its limits both ways; the later ones only stretch,
       // so the coupling through the waypoint velocities settles instead of oscillating.
       const bool stretch_only = pass >= kMonotoneScalingPasses;
-      const tr::JointTrajectory trial = monotoneQuintic(pts, durations, stops, request.start_time);
+      // The trial's waypoint velocities, then each segment's sampled peaks (the coefficients
+      // monotoneQuintic() would build, without building the trajectory).
+      for (int j = 0; j < n; ++j) waypointVelocities(pts, durations, stops, j, velocities[static_cast<size_t>(j)]);
       double worst = 0.0;
       for (int k = 0; k + 1 < K; ++k) {
         double f = 0.0;
         for (int j = 0; j < n; ++j) {
-          const auto [v, a] = sampledPeaks(trial.joint(j).coefficients(k), durations[static_cast<size_t>(k)]);
+          double c[6];
+          segmentCoefficients(pts, durations, velocities[static_cast<size_t>(j)], j, k, c);
+          const auto [v, a] = sampledPeaks(c, durations[static_cast<size_t>(k)]);
           f = std::max({f, v / vmax[j], std::sqrt(a / amax[j])});
         }
         worst = std::max(worst, f);

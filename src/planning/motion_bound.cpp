@@ -17,26 +17,49 @@ using Eigen::VectorXd;
 /// c_i = 1 for a prismatic joint and the lever arm bound for a revolute one (see the header).
 /// When `revolute_only_to` >= 0, joints i <= revolute_only_to count only if revolute (the
 /// prismatic ones move both links of a same-robot pair alike) — used for self pairs.
+/// Number of leading joints 0..k-1 of @p chain that are prismatic along distinct coordinate
+/// axes of one frame (no rotation between them, nothing revolute above them): they translate
+/// every link by the vector Σ Δq_i u_i with orthonormal u_i, of length (Σ Δq_i²)^½ exactly —
+/// a gantry's x, y, z — where the joint-by-joint sum Σ |Δq_i| would overestimate it up to √3 times.
+int leadingOrthogonalPrismatic(const kinematics::Chain& chain) noexcept {
+  bool seen[3] = {false, false, false};
+  int lead = 0;
+  for (const kinematics::DofJoint& j : chain.dofJoints()) {
+    if (!j.prismatic || j.axis_index < 0 || j.axis_index > 2 || seen[j.axis_index]) break;
+    if (lead > 0 && j.offset_rotates) break;  // the first joint's offset rotates all axes alike
+    seen[j.axis_index] = true;
+    ++lead;
+  }
+  return lead;
+}
+
 double linkBound(const scene::Robot& robot, int link, const Ref<const VectorXd>& abs_delta,
                  const Ref<const VectorXd>& extent, int revolute_only_to = -1) noexcept {
   const kinematics::Chain& chain = robot.chain;
   const kinematics::ChainLink& cl = chain.links()[static_cast<std::size_t>(robot.links[static_cast<std::size_t>(link)].chain_link)];
   if (cl.dof < 0) return 0.0;  // fixed to the robot's base
   const auto& joints = chain.dofJoints();
+  const int lead = leadingOrthogonalPrismatic(chain);
   // Walk from the link's own joint up to the root, growing the lever arm as we go.
   double lever = cl.dof_offset.translation().norm() + linkOriginRadius(robot, link);
-  double total = 0.0;
+  double total = 0.0, lead_squared = 0.0;
   for (int i = cl.dof; i >= 0; --i) {
     const kinematics::DofJoint& j = joints[static_cast<std::size_t>(i)];
     if (j.prismatic) {
-      if (i > revolute_only_to) total += abs_delta[i];
+      if (i > revolute_only_to) {
+        if (i < lead) {
+          lead_squared += abs_delta[i] * abs_delta[i];
+        } else {
+          total += abs_delta[i];
+        }
+      }
       lever += extent[i];  // joint i's own travel separates joint i-1's axis from the link
     } else {
       total += abs_delta[i] * lever;
     }
     lever += j.parent_offset.translation().norm();
   }
-  return total;
+  return total + std::sqrt(lead_squared);
 }
 
 void checkRobotSize(const scene::Robot& robot, Eigen::Index size, const char* what) {
@@ -115,6 +138,11 @@ double robotDisplacementBound(const scene::Robot& robot, const Ref<const VectorX
     best = std::max(best, linkBound(robot, l, abs_delta, prismatic_extent));
   }
   return best;
+}
+
+double robotSelfDisplacementBound(const scene::Scene& scene, int robot, const Ref<const VectorXd>& abs_delta,
+                                  const Ref<const VectorXd>& prismatic_extent) {
+  return selfBound(scene, robot, abs_delta, prismatic_extent);
 }
 
 double robotMotionBound(const scene::Robot& robot, const Ref<const VectorXd>& qa, const Ref<const VectorXd>& qb) {

@@ -15,6 +15,7 @@
 #include "multiarm/planning/certification.hpp"
 #include "multiarm/planning/certified_motion_validator.hpp"
 #include "multiarm/planning/composite_smoothing.hpp"
+#include "multiarm/planning/composite_space.hpp"
 #include "multiarm/planning/planner_factory.hpp"
 #include "multiarm/planning/space_information.hpp"
 #include "multiarm/planning/state_validity.hpp"
@@ -34,6 +35,10 @@ constexpr double kGoalThreshold = 1e-9;
 constexpr int kSimplifyPasses = 6;
 constexpr unsigned int kShortcutSteps = 40;
 constexpr unsigned int kShortcutEmptySteps = 10;
+/// Shortcut end points closer to a vertex than this fraction of the path length are snapped to
+/// it (OMPL's default is 0.005). Fewer near-duplicate vertices: each is a rest of the smoothed
+/// motion and one more segment to certify (measured: shorter makespans and half the checks).
+constexpr double kShortcutSnap = 0.05;
 
 Eigen::VectorXd toVector(const ob::SpaceInformation& si, const ob::State* s) {
   std::vector<double> reals;
@@ -48,10 +53,37 @@ ob::ScopedState<> toState(const ob::SpaceInformationPtr& si, const Eigen::Vector
   return s;
 }
 
+/// Holds the joints @p hold that have the same value at @p a and @p b (a wrist the fixed paths
+/// do not turn in this window) at that value on every interior vertex of @p path, when the
+/// motion validator accepts every segment of the result; one attempt, all vertices at once,
+/// the path is left as it was otherwise. A planner's random samples leave such joints
+/// wandering, which lengthens the motion and makes every later certified check of it costlier.
+void holdUnchangedJoints(const ob::SpaceInformation& si, const std::vector<int>& hold, const Eigen::VectorXd& a,
+                         const Eigen::VectorXd& b, og::PathGeometric& path) {
+  const std::size_t n = path.getStateCount();
+  if (n < 3) return;
+  const CompositeSpace& space = compositeSpace(si);
+  og::PathGeometric candidate(path);
+  bool changed = false;
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    auto q = space.view(candidate.getState(i));
+    for (const int j : hold) {
+      if (a[j] != b[j]) continue;
+      changed |= q[j] != a[j];
+      q[j] = a[j];
+    }
+  }
+  if (!changed) return;
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    if (!si.checkMotion(candidate.getState(i), candidate.getState(i + 1))) return;
+  }
+  path = candidate;
+}
+
 /// Plans a certified composite connection from @p a to @p b; the interior waypoints (without a
 /// and b) on success.
 bool connect(const ob::SpaceInformationPtr& si, const std::string& planner_name, const Eigen::VectorXd& a,
-             const Eigen::VectorXd& b, const ob::PlannerTerminationCondition& ptc, bool simplify,
+             const Eigen::VectorXd& b, const ob::PlannerTerminationCondition& ptc, const PathModificationOptions& options,
              std::vector<Eigen::VectorXd>& interior) {
   ob::ScopedState<> start = toState(si, a);
   ob::ScopedState<> goal = toState(si, b);
@@ -75,14 +107,16 @@ bool connect(const ob::SpaceInformationPtr& si, const std::string& planner_name,
     path->append(goal.get());
   }
   if (si->distance(path->getState(0), start.get()) > 0.0) return false;
-  if (simplify && path->getStateCount() > 2) {
+  if (options.simplify && path->getStateCount() > 2) {
     og::PathSimplifier simplifier(si);
     // Bounded, deterministic passes (no wall-clock loop, so the result does not depend on the
-    // machine's speed): vertex reduction, then shortcuts between points inside segments, which
-    // pull a planner's random vertex towards the straight connection, until nothing changes.
+    // machine's speed): vertex reduction, the held joints, then shortcuts between points
+    // inside segments, which pull a planner's random vertex towards the straight connection,
+    // until nothing changes.
     simplifier.reduceVertices(*path);
+    if (!options.hold_joints.empty()) holdUnchangedJoints(*si, options.hold_joints, a, b, *path);
     for (int pass = 0; pass < kSimplifyPasses; ++pass) {
-      const bool shortened = simplifier.shortcutPath(*path, kShortcutSteps, kShortcutEmptySteps, 1.0);
+      const bool shortened = simplifier.shortcutPath(*path, kShortcutSteps, kShortcutEmptySteps, 1.0, kShortcutSnap);
       const bool reduced = simplifier.reduceVertices(*path, 0, 0, 1.0);
       if (!shortened && !reduced) break;
     }
@@ -105,6 +139,13 @@ PathModificationResult modifyPath(const ob::SpaceInformationPtr& si, const Synch
   if (options.widen_step < 1 || options.max_widenings < 0) {
     throw Error("path modification: widen_step = " + std::to_string(options.widen_step) +
                 ", max_widenings = " + std::to_string(options.max_widenings) + " (need >= 1 and >= 0)");
+  }
+
+  for (const int j : options.hold_joints) {
+    if (j < 0 || j >= static_cast<int>(original.states.front().size())) {
+      throw Error("path modification option hold_joints: index " + std::to_string(j) + " is not a joint of the " +
+                  std::to_string(original.states.front().size()) + "-joint composite space");
+    }
   }
 
   PathModificationResult result;
@@ -137,7 +178,7 @@ PathModificationResult modifyPath(const ob::SpaceInformationPtr& si, const Synch
       const ob::PlannerTerminationCondition attempt =
           ob::plannerOrTerminationCondition(ptc, ob::timedPlannerTerminationCondition(options.attempt_time_s));
       if (connect(si, planner, original.states[static_cast<std::size_t>(a)], original.states[static_cast<std::size_t>(b)],
-                  attempt, options.simplify, interior)) {
+                  attempt, options, interior)) {
         for (int k = last + 1; k <= a; ++k) out.push_back(original.states[static_cast<std::size_t>(k)]);
         PathRepair repair;
         repair.entry = a;
@@ -167,7 +208,7 @@ PathModificationResult modifyPath(const ob::SpaceInformationPtr& si, const Synch
   out.clear();
   std::vector<Eigen::VectorXd> interior;
   ++result.planner_calls;
-  if (!ptc() && connect(si, planner, original.states.front(), original.states.back(), ptc, options.simplify, interior)) {
+  if (!ptc() && connect(si, planner, original.states.front(), original.states.back(), ptc, options, interior)) {
     out.push_back(original.states.front());
     for (auto& q : interior) out.push_back(std::move(q));
     out.push_back(original.states.back());
@@ -182,9 +223,12 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// Sampling step of the report's path lengths [s]: the motions last tens of seconds, and the
-/// lengths are figures for comparison, not part of any guarantee.
-constexpr double kMetricsStep = 0.05;
+/// Sampling step of the report's path lengths [s] (every knot is sampled too): the motions
+/// last tens of seconds, and the lengths are figures for comparison, not part of any
+/// guarantee. Between knots the paths are nearly straight (rest-to-rest detour segments are
+/// exactly straight in joint space): on crossing, head_on and san_diego, seeds 1-10, the
+/// lengths at 0.2 s differ from those at 1 ms by at most 3e-5 (relative).
+constexpr double kMetricsStep = 0.2;
 
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -266,13 +310,22 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
 
   // Conflict windows, local repairs, fallback.
   tp = Clock::now();
+  PathModificationOptions repair_options = pm;
+  if (pm.hold_revolute_joints) {
+    for (const scene::Robot& robot : scene.robots()) {
+      const auto& joints = robot.chain.dofJoints();
+      for (int j = 0; j < robot.dof(); ++j) {
+        if (!joints[static_cast<std::size_t>(j)].prismatic) repair_options.hold_joints.push_back(robot.offset + j);
+      }
+    }
+  }
   const OmplSeedScope seed(options.seed);
   const ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(options.time_limit_s);
-  PathModificationResult modified = modifyPath(si, original, options.planner, ptc, pm);
+  PathModificationResult modified = modifyPath(si, original, options.planner, ptc, repair_options);
   if (!modified.solved && pm.planning_margin_m > 0.0 && !ptc()) {
     // Without the margin (e.g. a start closer than safety distance + margin).
     si = makeSpaceInformation(world);
-    modified = modifyPath(si, original, options.planner, ptc, pm);
+    modified = modifyPath(si, original, options.planner, ptc, repair_options);
   }
   phase("path_modification", tp);
   if (!modified.solved) {

@@ -106,7 +106,8 @@ TEST(MotionBound, PrismaticStepMovesPointsOneToOne) {
   qb = qa;
   qb[0] += 0.3;  // bridge along x
   qb[2] -= 0.4;  // mast up
-  EXPECT_NEAR(robotMotionBound(tx, qa, qb), 0.7, 1e-12);
+  // x, y, z are orthogonal axes of one frame: every point moves by exactly (0.3² + 0.4²)^½.
+  EXPECT_NEAR(robotMotionBound(tx, qa, qb), 0.5, 1e-12);
 }
 
 TEST(MotionBound, WristLeverArmCoversTheAntenna) {

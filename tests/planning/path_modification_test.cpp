@@ -129,6 +129,69 @@ TEST(PathModification, LocalRepairTouchesOnlyTheConflictWindow) {
   }
 }
 
+TEST(PathModification, HeldJointsStayPutWhereTheValidatorAllows) {
+  // The wrists (revolute joints) do not turn in the fixed paths: held, a detour that the
+  // validator accepts without them turning leaves them at their entry values. Every segment of
+  // the result is certified either way, and bad indices are refused.
+  const ms::Scene& scene = sandPool();
+  std::vector<int> wrists;
+  for (const ms::Robot& robot : scene.robots()) {
+    for (int j = 0; j < robot.dof(); ++j) {
+      if (!robot.chain.dofJoints()[static_cast<size_t>(j)].prismatic) wrists.push_back(robot.offset + j);
+    }
+  }
+  ASSERT_EQ(wrists.size(), 6u);
+  // Detours whose waypoints all keep the wrists at the entry values, with and without holding.
+  auto stillDetours = [&](const mp::PathModificationOptions& options, int& repairs) {
+    int still_count = 0;
+    repairs = 0;
+    for (const std::string name : {"head_on", "crossing", "san_diego"}) {
+      const auto fixed = mp::profiledTrajectories(scene, scene.problem(name), mt::ProfileType::FourThreeFour);
+      const mp::SynchronousPath original = mp::sampleSynchronous(scene, fixed, 17);
+      const auto si = mp::makeSpaceInformation(scene);
+      for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+        const mp::OmplSeedScope scope(seed);
+        const mp::PathModificationResult r =
+            mp::modifyPath(si, original, "RRTConnect", ompl::base::timedPlannerTerminationCondition(10.0), options);
+        EXPECT_TRUE(r.solved) << name << ": " << r.reason;
+        ompl::base::ScopedState<> a(si), b(si);
+        for (size_t i = 0; i + 1 < r.waypoints.size(); ++i) {
+          for (int j = 0; j < scene.totalDof(); ++j) {
+            a[static_cast<unsigned>(j)] = r.waypoints[i][j];
+            b[static_cast<unsigned>(j)] = r.waypoints[i + 1][j];
+          }
+          EXPECT_TRUE(si->checkMotion(a.get(), b.get())) << name << " seed " << seed << " segment " << i;
+        }
+        for (const mp::PathRepair& repair : r.repairs) {
+          ++repairs;
+          bool still = true;
+          const Eigen::VectorXd& entry = r.waypoints[static_cast<size_t>(repair.first_waypoint)];
+          for (int w = repair.first_waypoint; w <= repair.last_waypoint; ++w) {
+            for (int j : wrists) still &= r.waypoints[static_cast<size_t>(w)][j] == entry[j];
+          }
+          still_count += still ? 1 : 0;
+        }
+      }
+    }
+    return still_count;
+  };
+  mp::PathModificationOptions options;
+  int repairs_free = 0, repairs_held = 0;
+  const int free_still = stillDetours(options, repairs_free);
+  options.hold_joints = wrists;
+  const int held_still = stillDetours(options, repairs_held);
+  // Not every detour can keep the wrists still, but these do (seeded: 12 of 12); unheld, a
+  // planner's random samples turn them (0 of 12).
+  EXPECT_GT(held_still, repairs_held / 2) << held_still << " of " << repairs_held;
+  EXPECT_GT(held_still, free_still) << free_still << " of " << repairs_free << " without holding";
+  options.hold_joints = {12};
+  const auto si = mp::makeSpaceInformation(scene);
+  const auto fixed = mp::profiledTrajectories(scene, scene.problem("head_on"), mt::ProfileType::FourThreeFour);
+  EXPECT_THROW(mp::modifyPath(si, mp::sampleSynchronous(scene, fixed, 17), "RRTConnect",
+                              ompl::base::timedPlannerTerminationCondition(10.0), options),
+               multiarm::Error);
+}
+
 TEST(PathModification, SameSeedSameTrajectory) {
   const ms::Scene& scene = sandPool();
   const mp::PlanResult a = mp::planPathModification(scene, scene.problem("head_on"), pathModifyOptions(11));

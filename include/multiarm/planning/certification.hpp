@@ -5,13 +5,17 @@
 ///
 /// Collision: at time t the world is posed at q(t) and the clearance c(t) is measured (the
 /// robot–robot distance minus Scene::safetyDistance(), and the robot–obstacle and self
-/// distances). No point of robot r moves faster than V_r, the motion bound (motion_bound.hpp,
-/// robotMotionBoundForDelta) of the joint step given by its exact peak joint speeds
-/// max_t |q̇_rj(t)| over one second, so two bodies of different robots close by at
-/// most V_a + V_b per second and c stays positive on [t, t + c(t)/(V_a + V_b)]. The certifier
-/// steps by that amount (clamped to [min_time_step_s, max_time_step_s]; a step clamped up from a
-/// smaller value is a violation), which proves the motion free in continuous time, not only at
-/// samples.
+/// distances). No point of robot r moves faster than the motion bound (motion_bound.hpp,
+/// robotDisplacementBound) of its joint speeds, so two bodies of different robots close by at
+/// most the sum of both robots' point speeds. Two speed bounds are used, on the knot grid of
+/// all robots' segments: (a) the motion bound C_r of the exact peak joint speeds
+/// max |q̇_rj| of the segments the step spans, and (b) because velocities are continuous,
+/// A_r + B_r (τ - t), with A_r the motion bound of |q̇_r(t)| and B_r that of the segments' exact
+/// peak accelerations max |q̈_rj|. A margin m then lasts for any h with min(C h, A h + B h²/2)
+/// <= m (summed over the two robots of a pair); the certifier steps by the largest such h
+/// (clamped to [min_time_step_s, max_time_step_s]; a step clamped up from a smaller value is a
+/// violation), which proves the motion free in continuous time, not only at samples. Near a
+/// rest (q̇ ≈ 0) the acceleration bound allows far longer steps than the peak speed would.
 ///
 /// Limits: per joint, the exact peaks of |q̇| and |q̈| (polynomial roots) against the robot's
 /// velocity and acceleration limits, the position range against the joint limits (extrema of

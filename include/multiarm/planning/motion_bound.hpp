@@ -14,6 +14,9 @@
 ///   bounded by the triangle inequality along the chain from joint i to L:
 ///   Σ_{j=i+1..dof(L)} (|parent_offset_j| + [j prismatic] max_s |q_j(s)|) + |dof_offset_L| + ρ_L,
 ///   with ρ_L the radius of the sphere about L's frame origin containing L's collision shapes;
+/// - leading prismatic joints along distinct axes of one frame (a gantry's x, y, z, with
+///   nothing revolute above them) translate every point by Σ Δq_i u_i, u_i orthonormal, so
+///   they count together as (Σ Δq_i²)^½ instead of Σ |Δq_i|;
 /// - summed over the joints above L (the displacement is the integral of the point's speed,
 ///   each joint's share bounded separately), maximised over the robot's collision links.
 /// Robot–robot distances change at most by the sum of both robots' bounds, robot–obstacle
@@ -54,6 +57,14 @@ double linkOriginRadius(const scene::Robot& robot, int link);
 /// joints above a prismatic one; ignored for the other joints). Does not allocate.
 double robotDisplacementBound(const scene::Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& abs_delta,
                               const Eigen::Ref<const Eigen::VectorXd>& prismatic_extent) noexcept;
+
+/// Largest change of the distance between two non-allowed links of robot @p robot (index into
+/// scene.robots()) [m] when its joints move by @p abs_delta (robot.dof() entries), prismatic
+/// extents as robotDisplacementBound() (0 for a robot without such pairs): the entry
+/// MotionBoundResult::self holds, for any joint step. Like robotDisplacementBound() it is a
+/// maximum of functions linear in @p abs_delta, so b(x + y) <= b(x) + b(y) and b(k x) = k b(x), k >= 0.
+double robotSelfDisplacementBound(const scene::Scene& scene, int robot, const Eigen::Ref<const Eigen::VectorXd>& abs_delta,
+                                  const Eigen::Ref<const Eigen::VectorXd>& prismatic_extent);
 
 /// Same for the straight segment from @p qa to @p qb (robot vectors, robot.dof() entries).
 /// @throws multiarm::Error on a wrong size.

@@ -39,6 +39,14 @@ struct PathModificationOptions {
   /// ends it earlier); what a failed attempt leaves is kept for widenings and the fallback.
   double attempt_time_s = 0.5;
   bool simplify = true;       ///< shorten each detour with OMPL's PathSimplifier (certified validator)
+  /// Composite joint indices each detour tries to hold still where the window's entry and exit
+  /// agree on them: after the planner and a vertex reduction, every interior vertex takes the
+  /// entry value of those joints, kept when the motion validator accepts every segment of the
+  /// result (one attempt per detour; needs `simplify`). A planner's random samples leave e.g. a
+  /// wrist wandering, which lengthens the motion and makes every certified check of it costlier.
+  std::vector<int> hold_joints;
+  /// planPathModification: add every robot's revolute joints (a gantry's wrist) to hold_joints.
+  bool hold_revolute_joints = true;
   int max_smoothing_refinements = 16;  ///< midpoint insertions of smoothAndCertify()
   /// planPathModification: conflict windows and detours are planned keeping the robots this much
   /// further apart than the safety distance [m] (not for obstacles), so that the result has
