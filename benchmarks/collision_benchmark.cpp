@@ -54,6 +54,7 @@ void collideRandomStates(benchmark::State& state, std::uint64_t robots) {
   const auto qs = uniformStates(kStates, kSeed);
   collision::CollisionRequest request;
   request.robots = robots;
+  for (const auto& q : qs) benchmark::DoNotOptimize(world.collide(q, request));  // warm-up, untimed
   std::size_t k = 0;
   long valid = 0;
   for (auto _ : state) {
@@ -72,6 +73,7 @@ void minimumDistance(benchmark::State& state, std::uint64_t robots) {
   const auto qs = uniformStates(kStates, kSeed);
   collision::DistanceRequest request;
   request.robots = robots;
+  for (const auto& q : qs) benchmark::DoNotOptimize(world.distance(q, request));  // warm-up, untimed
   std::size_t k = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(world.distance(qs[k], request));
