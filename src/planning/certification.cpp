@@ -45,8 +45,95 @@ std::string continuityViolation(const tr::PiecewisePolynomial& p, double pos_tol
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-/// Exact per-segment peaks of one robot's joint speeds and accelerations, and the largest |q_j|
-/// each joint takes (the prismatic extents of the motion bound's lever arms).
+/// Samples per segment of the range bounds, and the largest coefficient count they handle
+/// (longer polynomials take the exact path).
+constexpr int kRangeSamples = 16;
+constexpr int kMaxCoefficients = 16;
+
+double horner(const double* c, int n, double x) {
+  double v = 0.0;
+  for (int k = n - 1; k >= 0; --k) v = v * x + c[k];
+  return v;
+}
+
+/// Coefficients of the order-th derivative of c[0..n) into out; returns their count (0: zero).
+int derivativeOf(const double* c, int n, int order, double* out) {
+  if (order >= n) return 0;
+  for (int k = order; k < n; ++k) {
+    double f = 1.0;
+    for (int i = 0; i < order; ++i) f *= static_cast<double>(k - i);
+    out[k - order] = f * c[k];
+  }
+  return n - order;
+}
+
+/// max |c(x)| over [0, T] is at most the largest |Bernstein coefficient| of c on [0, T] (the
+/// curve lies in the convex hull of its Bernstein control points).
+double bernsteinBound(const double* c, int n, double T) {
+  if (n == 0) return 0.0;
+  const int degree = n - 1;
+  double a[kMaxCoefficients];
+  double power = 1.0;
+  for (int k = 0; k < n; ++k, power *= T) a[k] = c[k] * power;
+  auto binomial = [](int top, int k) {
+    double b = 1.0;
+    for (int i = 1; i <= k; ++i) b = b * static_cast<double>(top - k + i) / static_cast<double>(i);
+    return b;
+  };
+  double best = 0.0;
+  for (int i = 0; i <= degree; ++i) {
+    double b = 0.0;
+    for (int k = 0; k <= i; ++k) b += binomial(i, k) / binomial(degree, k) * a[k];
+    best = std::max(best, std::abs(b));
+  }
+  return best;
+}
+
+/// Proven enclosure [lo, hi] of the order-th derivative d of segment polynomial c on [0, T],
+/// without root finding: d at kRangeSamples + 1 equally spaced points, widened by ½ M h²,
+/// h = T / (2 kRangeSamples), M the Bernstein bound of |d''|. An extremum of d inside the
+/// segment has d' = 0 there, so the nearest sample (at most h away) differs from it by at most
+/// ½ M h² (Taylor); an extremum at an end is a sample. {NaN, NaN} for a polynomial too long.
+std::pair<double, double> sampledRange(const Eigen::VectorXd& c, double T, int order) {
+  const int n = static_cast<int>(c.size());
+  if (n > kMaxCoefficients) return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  double d[kMaxCoefficients], dd[kMaxCoefficients];
+  const int m = derivativeOf(c.data(), n, order, d);
+  if (m == 0) return {0.0, 0.0};
+  const double first = d[0], last = horner(d, m, T);
+  if (m <= 2) return {std::min(first, last), std::max(first, last)};  // linear: extrema at the ends
+  double lo = std::min(first, last), hi = std::max(first, last);
+  for (int i = 1; i < kRangeSamples; ++i) {
+    const double v = horner(d, m, T * i / kRangeSamples);
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  const int m2 = derivativeOf(d, m, 2, dd);
+  const double h = T / (2.0 * kRangeSamples);
+  const double slack = 0.5 * bernsteinBound(dd, m2, T) * h * h;
+  return {lo - slack, hi + slack};
+}
+
+/// Exact range of segment s of p (ends and the real roots of the velocity inside).
+std::pair<double, double> segmentRange(const tr::PiecewisePolynomial& p, int s) {
+  const Eigen::VectorXd& c = p.coefficients(s);
+  const double d = p.segmentDuration(s);
+  double lo = tr::poly::evaluate(c, 0.0), hi = lo;
+  auto consider = [&](double x) {
+    const double v = tr::poly::evaluate(c, x);
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  };
+  consider(d);
+  const Eigen::VectorXd dc = tr::poly::derivative(c, 1);
+  if (dc.size() > 0)
+    for (double x : tr::poly::realRootsIn(dc, 0.0, d)) consider(x);
+  return {lo, hi};
+}
+
+/// Per-segment upper bounds on one robot's joint speeds and accelerations (sampledRange, or
+/// the exact peaks where those are near a limit), and an upper bound on the largest |q_j| each
+/// joint takes (the prismatic extents of the motion bound's lever arms).
 struct RobotPeaks {
   std::vector<Eigen::VectorXd> velocity;      ///< per segment, per joint [m/s or rad/s]
   std::vector<Eigen::VectorXd> acceleration;  ///< per segment, per joint [m/s² or rad/s²]
@@ -60,7 +147,7 @@ struct IntervalBound {
 };
 
 /// Every robot's knots (and 0, t_end) merged, and per interval and robot (row-major) its bounds:
-/// the motion bound of the segment's peak joint speeds / accelerations; 0 where it rests.
+/// the motion bound of the segment's joint speed / acceleration bounds; 0 where it rests.
 struct SpeedBounds {
   std::vector<double> grid;
   std::vector<IntervalBound> interval;
@@ -116,18 +203,9 @@ double allowedStep(double m, double a, double b, double c) {
 std::pair<double, double> positionRange(const tr::PiecewisePolynomial& p) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (int s = 0; s < p.segmentCount(); ++s) {
-    const Eigen::VectorXd& c = p.coefficients(s);
-    const double d = p.segmentDuration(s);
-    auto consider = [&](double x) {
-      const double v = tr::poly::evaluate(c, x);
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-    };
-    consider(0.0);
-    consider(d);
-    const Eigen::VectorXd dc = tr::poly::derivative(c, 1);
-    if (dc.size() > 0)
-      for (double x : tr::poly::realRootsIn(dc, 0.0, d)) consider(x);
+    const auto [a, b] = segmentRange(p, s);
+    lo = std::min(lo, a);
+    hi = std::max(hi, b);
   }
   return {lo, hi};
 }
@@ -173,30 +251,53 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
     rp.velocity.assign(static_cast<std::size_t>(segments), Eigen::VectorXd(robot.dof()));
     rp.acceleration.assign(static_cast<std::size_t>(segments), Eigen::VectorXd(robot.dof()));
     rp.extent.resize(robot.dof());
-    Eigen::VectorXd pv = Eigen::VectorXd::Zero(robot.dof()), pa = Eigen::VectorXd::Zero(robot.dof());
-    for (int j = 0; j < robot.dof(); ++j) {
-      const tr::PiecewisePolynomial& p = traj.joint(j);
-      for (int sg = 0; sg < segments; ++sg) {
-        const double v = p.maxAbsDerivative(1, sg), a = p.maxAbsDerivative(2, sg);
-        rp.velocity[static_cast<std::size_t>(sg)][j] = v;
-        rp.acceleration[static_cast<std::size_t>(sg)][j] = a;
-        pv[j] = std::max(pv[j], v);
-        pa[j] = std::max(pa[j], a);
-      }
-    }
+    const bool has_acceleration = robot.acceleration.size() == robot.dof();
     for (int j = 0; j < robot.dof(); ++j) {
       const std::string joint = robot.name + "/" + robot.jointNames()[j];
-      if (pv[j] > robot.velocity[j] * (1.0 + tol)) {
-        out.within_limits = false;
-        violate(0.0, joint + " velocity " + fmt(pv[j]) + " exceeds " + fmt(robot.velocity[j]));
+      const tr::PiecewisePolynomial& p = traj.joint(j);
+      const double v_limit = robot.velocity[j] * (1.0 + tol);
+      const double a_limit = has_acceleration ? robot.acceleration[j] * (1.0 + tol) : kInfinity;
+      const double lower = robot.lower[j] - settings.position_tolerance;
+      const double upper = robot.upper[j] + settings.position_tolerance;
+      // Per segment: the proven sampled enclosures (sampledRange) decide where they are within
+      // the limit; the exact peaks (polynomial roots) are computed only where they are not.
+      double v_peak = 0.0, a_peak = 0.0;  // exact peaks found above the limits
+      bool leaves = false;
+      rp.extent[j] = 0.0;
+      for (int sg = 0; sg < segments; ++sg) {
+        const Eigen::VectorXd& c = p.coefficients(sg);
+        const double T = p.segmentDuration(sg);
+        const auto [vlo, vhi] = sampledRange(c, T, 1);
+        double v = std::max(std::abs(vlo), std::abs(vhi));
+        if (!(v <= v_limit)) {
+          v = p.maxAbsDerivative(1, sg);
+          if (v > v_limit) v_peak = std::max(v_peak, v);
+        }
+        const auto [alo, ahi] = sampledRange(c, T, 2);
+        double a = std::max(std::abs(alo), std::abs(ahi));
+        if (!(a <= a_limit)) {
+          a = p.maxAbsDerivative(2, sg);
+          if (a > a_limit) a_peak = std::max(a_peak, a);
+        }
+        std::pair<double, double> range = sampledRange(c, T, 0);
+        if (!(range.first >= lower && range.second <= upper)) {
+          range = segmentRange(p, sg);
+          leaves |= range.first < lower || range.second > upper;
+        }
+        rp.velocity[static_cast<std::size_t>(sg)][j] = v;
+        rp.acceleration[static_cast<std::size_t>(sg)][j] = a;
+        rp.extent[j] = std::max({rp.extent[j], std::abs(range.first), std::abs(range.second)});
       }
-      if (robot.acceleration.size() == robot.dof() && pa[j] > robot.acceleration[j] * (1.0 + tol)) {
+      if (v_peak > 0.0) {
         out.within_limits = false;
-        violate(0.0, joint + " acceleration " + fmt(pa[j]) + " exceeds " + fmt(robot.acceleration[j]));
+        violate(0.0, joint + " velocity " + fmt(v_peak) + " exceeds " + fmt(robot.velocity[j]));
       }
-      const auto [lo, hi] = positionRange(traj.joint(j));
-      rp.extent[j] = std::max(std::abs(lo), std::abs(hi));
-      if (lo < robot.lower[j] - settings.position_tolerance || hi > robot.upper[j] + settings.position_tolerance) {
+      if (a_peak > 0.0) {
+        out.within_limits = false;
+        violate(0.0, joint + " acceleration " + fmt(a_peak) + " exceeds " + fmt(robot.acceleration[j]));
+      }
+      if (leaves) {
+        const auto [lo, hi] = positionRange(p);
         out.within_limits = false;
         violate(0.0, joint + " position range [" + fmt(lo) + ", " + fmt(hi) + "] leaves [" + fmt(robot.lower[j]) +
                          ", " + fmt(robot.upper[j]) + "]");

@@ -11,6 +11,7 @@
 
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
+#include "multiarm/planning/certification.hpp"
 #include "multiarm/planning/composite_smoothing.hpp"
 #include "multiarm/planning/conflict_window.hpp"
 #include "multiarm/planning/path_modification.hpp"
@@ -190,6 +191,45 @@ TEST(PathModification, HeldJointsStayPutWhereTheValidatorAllows) {
   EXPECT_THROW(mp::modifyPath(si, mp::sampleSynchronous(scene, fixed, 17), "RRTConnect",
                               ompl::base::timedPlannerTerminationCondition(10.0), options),
                multiarm::Error);
+}
+
+TEST(PathModification, CertificationLimitsAreExactAtTheEdge) {
+  // Smoothing scales the motion onto its tightest velocity or acceleration limit. The certifier
+  // encloses each segment without root finding and computes exact peaks only near a limit: the
+  // result passes, 0.1 % faster it fails, naming the exact peak, and 0.1 % slower it passes.
+  const ms::Scene& scene = sandPool();
+  const mp::PlanResult plan = mp::planPathModification(scene, scene.problem("crossing"), pathModifyOptions());
+  ASSERT_TRUE(plan.solved()) << plan.reason;
+  mc::CollisionWorld world(scene);
+  EXPECT_TRUE(mp::certifyTrajectories(world, plan.trajectories).certified);
+  auto scaled = [&](double factor) {
+    std::vector<mt::JointTrajectory> out;
+    for (const auto& t : plan.trajectories) out.push_back(t.timeScaled(factor));
+    return out;
+  };
+  const auto slower = scaled(1.001);
+  const mp::CertificationResult ok = mp::certifyTrajectories(world, slower);
+  EXPECT_TRUE(ok.certified) << ok.violation;
+  const auto faster = scaled(1.0 / 1.001);
+  const mp::CertificationResult bad = mp::certifyTrajectories(world, faster);
+  EXPECT_FALSE(bad.certified);
+  EXPECT_FALSE(bad.within_limits);
+  EXPECT_TRUE(bad.collision_free);  // the same path, so still free (the timing only)
+  // The reported peak is the exact one of the first joint over its limit.
+  double worst = 0.0;
+  std::string exact;
+  for (size_t r = 0; r < faster.size() && exact.empty(); ++r) {
+    const ms::Robot& robot = scene.robots()[r];
+    const Eigen::VectorXd v = faster[r].peakVelocities(), a = faster[r].peakAccelerations();
+    for (int j = 0; j < robot.dof() && exact.empty(); ++j) {
+      if (v[j] > robot.velocity[j] * (1 + 1e-6)) exact = multiarm::formatValue(v[j]);
+      if (exact.empty() && a[j] > robot.acceleration[j] * (1 + 1e-6)) exact = multiarm::formatValue(a[j]);
+      worst = std::max({worst, v[j] / robot.velocity[j], a[j] / robot.acceleration[j]});
+    }
+  }
+  EXPECT_GT(worst, 1.0 + 1e-6);
+  ASSERT_FALSE(exact.empty());
+  EXPECT_NE(bad.violation.find(exact), std::string::npos) << bad.violation << " (exact " << exact << ")";
 }
 
 TEST(PathModification, SameSeedSameTrajectory) {

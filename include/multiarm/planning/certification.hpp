@@ -8,18 +8,22 @@
 /// distances). No point of robot r moves faster than the motion bound (motion_bound.hpp,
 /// robotDisplacementBound) of its joint speeds, so two bodies of different robots close by at
 /// most the sum of both robots' point speeds. Two speed bounds are used, on the knot grid of
-/// all robots' segments: (a) the motion bound C_r of the exact peak joint speeds
-/// max |q̇_rj| of the segments the step spans, and (b) because velocities are continuous,
-/// A_r + B_r (τ - t), with A_r the motion bound of |q̇_r(t)| and B_r that of the segments' exact
-/// peak accelerations max |q̈_rj|. A margin m then lasts for any h with min(C h, A h + B h²/2)
+/// all robots' segments: (a) the motion bound C_r of the peak joint speeds max |q̇_rj| of the
+/// segments the step spans (upper bounds, see Limits), and (b) because velocities are
+/// continuous, A_r + B_r (τ - t), with A_r the motion bound of |q̇_r(t)| and B_r that of the
+/// segments' peak accelerations max |q̈_rj|. A margin m then lasts for any h with min(C h, A h + B h²/2)
 /// <= m (summed over the two robots of a pair); the certifier steps by the largest such h
 /// (clamped to [min_time_step_s, max_time_step_s]; a step clamped up from a smaller value is a
 /// violation), which proves the motion free in continuous time, not only at samples. Near a
 /// rest (q̇ ≈ 0) the acceleration bound allows far longer steps than the peak speed would.
 ///
-/// Limits: per joint, the exact peaks of |q̇| and |q̈| (polynomial roots) against the robot's
-/// velocity and acceleration limits, the position range against the joint limits (extrema of
-/// each segment), and C2 continuity at every knot.
+/// Limits: per joint and segment, q, q̇ and q̈ against the robot's position, velocity and
+/// acceleration limits, and C2 continuity at every knot. A segment is first enclosed without
+/// root finding (16 samples, widened by ½ max|d''| h² with h half the sample spacing and
+/// max|d''| bounded by Bernstein coefficients: an interior extremum has d' = 0, so the nearest
+/// sample is that close to it); only where the enclosure reaches a limit are the exact extrema
+/// computed (polynomial roots), and a violation is always reported with the exact value. The
+/// enclosures (or exact peaks) are also the speed bounds of the collision check.
 
 #include <limits>
 #include <string>
