@@ -363,6 +363,16 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
     }
     return std::max({safety + rr, self, obs});
   };
+  // The acceleration bound needs velocities without jumps: inside each trajectory (checked
+  // above) and where a robot starts later than t = 0 from rest (it rests before its start).
+  bool velocity_continuous = out.continuous;
+  for (int r = 0; r < n_robots && velocity_continuous; ++r) {
+    const tr::JointTrajectory& traj = trajectories[r];
+    if (traj.startTime() > 0.0) {
+      traj.evaluate(traj.startTime(), state);
+      velocity_continuous = state.velocities.cwiseAbs().maxCoeff() == 0.0;
+    }
+  }
   out.collision_free = true;
   double t = 0.0;
   while (true) {
@@ -372,11 +382,13 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
       trajectories[r].evaluate(t, state);
       q.segment(robot.offset, robot.dof()) = state.positions;
       const RobotPeaks& rp = peaks[static_cast<std::size_t>(r)];
-      if (out.continuous) {
-        // |q̇_j(τ)| <= |q̇_j(t)| + (τ - t) max |q̈_j|: the velocity is continuous.
+      if (velocity_continuous) {
+        // |q̇_j(τ)| <= |q̇_j(t)| + (τ - t) max |q̈_j|: the velocity is continuous. Where the
+        // interval's speed bound is 0 so is the motion bound of |q̇(t)| (it is monotone).
+        const IntervalBound* ib = intervals ? &bounds.interval[interval * static_cast<std::size_t>(n_robots) + static_cast<std::size_t>(r)] : nullptr;
         abs_velocity = state.velocities.cwiseAbs();
-        A[r] = robotDisplacementBound(robot, abs_velocity, rp.extent);
-        As[r] = robotSelfDisplacementBound(sc, r, abs_velocity, rp.extent);
+        A[r] = ib && ib->speed == 0.0 ? 0.0 : robotDisplacementBound(robot, abs_velocity, rp.extent);
+        As[r] = ib && ib->self_speed == 0.0 ? 0.0 : robotSelfDisplacementBound(sc, r, abs_velocity, rp.extent);
       } else {
         A[r] = As[r] = kInfinity;  // only the peak-speed bound holds across a jump
       }

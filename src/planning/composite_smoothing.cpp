@@ -268,26 +268,35 @@ CompositeSmoothingResult smoothCompositePath(const scene::Scene& scene, const Co
     }
   }
 
-  const tr::TimeScalingResult scaled = (moving_ends || request.per_segment_scaling)
-                                           ? tr::scalePerSegment(profile, limits)
-                                           : tr::scaleUniformly(tr::solveProfile(profile), limits);
-  if (scaled.status != tr::TimeScalingStatus::Ok) {
-    result.ok = false;
-    result.reason = "time scaling: " + scaled.reason;
+  auto useSpline = [&](const tr::TimeScalingResult& scaled) {
+    if (scaled.status != tr::TimeScalingStatus::Ok) {
+      result.ok = false;
+      result.reason = "time scaling: " + scaled.reason;
+      return result;
+    }
+    result.robots = splitByRobot(scene, scaled.trajectory);
+    const std::vector<double>& knots = scaled.trajectory.knots();
+    if (profile.type == tr::ProfileType::FiveCubic) {
+      result.waypoint_times = {knots[0], knots[1], knots[4], knots[5]};
+    } else {
+      result.waypoint_times = knots;
+    }
+    result.ok = true;
     return result;
+  };
+  // The C2 profile may ring past a joint limit (see the header). Uniform time scaling does not
+  // move the path, so that is decided before scaling: a ringing profile is not scaled at all.
+  if (!moving_ends && !request.per_segment_scaling) {
+    const tr::JointTrajectory raw = tr::solveProfile(profile);
+    if (leavesLimits(raw, scene.compositeLower(), scene.compositeUpper())) return useMonotone();
+    return useSpline(tr::scaleUniformly(raw, limits));
   }
-  if (!moving_ends && leavesLimits(scaled.trajectory, scene.compositeLower(), scene.compositeUpper())) {
-    return useMonotone();  // the C2 profile rings past a joint limit (see the header)
+  const tr::TimeScalingResult scaled = tr::scalePerSegment(profile, limits);
+  if (scaled.status == tr::TimeScalingStatus::Ok && !moving_ends &&
+      leavesLimits(scaled.trajectory, scene.compositeLower(), scene.compositeUpper())) {
+    return useMonotone();  // per-segment scaling reshapes the path between knots
   }
-  result.robots = splitByRobot(scene, scaled.trajectory);
-  const std::vector<double>& knots = scaled.trajectory.knots();
-  if (profile.type == tr::ProfileType::FiveCubic) {
-    result.waypoint_times = {knots[0], knots[1], knots[4], knots[5]};
-  } else {
-    result.waypoint_times = knots;
-  }
-  result.ok = true;
-  return result;
+  return useSpline(scaled);
 }
 
 std::string smoothingProfileName(const CompositeSmoothingResult& result) {
