@@ -20,36 +20,10 @@ namespace {
 
 std::string fmt(double v) { return formatValue(v); }
 
-// First discontinuity (value, velocity or acceleration) at an interior knot, or "".
-std::string continuityViolation(const tr::PiecewisePolynomial& p, double pos_tol, double rel_tol, double& at) {
-  for (int s = 1; s < p.segmentCount(); ++s) {
-    const Eigen::VectorXd& prev = p.coefficients(s - 1);
-    const Eigen::VectorXd& next = p.coefficients(s);
-    const double d = p.segmentDuration(s - 1);
-    for (int order = 0; order <= 2; ++order) {
-      const Eigen::VectorXd dp = tr::poly::derivative(prev, order);
-      const Eigen::VectorXd dn = tr::poly::derivative(next, order);
-      const double left = dp.size() ? tr::poly::evaluate(dp, d) : 0.0;
-      const double right = dn.size() ? tr::poly::evaluate(dn, 0.0) : 0.0;
-      const double tol = order == 0 ? pos_tol + 1e-12 * std::max(1.0, std::abs(left))
-                                    : rel_tol * std::max(1.0, std::abs(left)) + 1e-9;
-      if (std::abs(left - right) > tol) {
-        at = p.segmentStart(s);
-        static const char* names[] = {"position", "velocity", "acceleration"};
-        return std::string(names[order]) + " jumps by " + fmt(right - left) + " at t = " + fmt(at) + " s";
-      }
-    }
-  }
-  return {};
-}
-
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
-
-/// Samples per segment of the range bounds, and the largest coefficient count they handle
-/// (longer polynomials take the exact path).
-constexpr int kRangeSamples = 16;
+/// Longest polynomial (coefficient count) the allocation-free helpers below handle.
 constexpr int kMaxCoefficients = 16;
 
+/// Σ c_k x^k for c[0..n) (Horner).
 double horner(const double* c, int n, double x) {
   double v = 0.0;
   for (int k = n - 1; k >= 0; --k) v = v * x + c[k];
@@ -66,6 +40,45 @@ int derivativeOf(const double* c, int n, int order, double* out) {
   }
   return n - order;
 }
+
+// The order-th derivative of segment polynomial c at x (without allocating when it is short).
+double derivativeAt(const Eigen::VectorXd& c, int order, double x) {
+  const int n = static_cast<int>(c.size());
+  if (n > kMaxCoefficients) {
+    const Eigen::VectorXd d = tr::poly::derivative(c, order);
+    return d.size() ? tr::poly::evaluate(d, x) : 0.0;
+  }
+  double d[kMaxCoefficients];
+  const int m = derivativeOf(c.data(), n, order, d);
+  return m ? horner(d, m, x) : 0.0;
+}
+
+// First discontinuity (value, velocity or acceleration) at an interior knot, or "".
+std::string continuityViolation(const tr::PiecewisePolynomial& p, double pos_tol, double rel_tol, double& at) {
+  for (int s = 1; s < p.segmentCount(); ++s) {
+    const Eigen::VectorXd& prev = p.coefficients(s - 1);
+    const Eigen::VectorXd& next = p.coefficients(s);
+    const double d = p.segmentDuration(s - 1);
+    for (int order = 0; order <= 2; ++order) {
+      const double left = derivativeAt(prev, order, d);
+      const double right = derivativeAt(next, order, 0.0);
+      const double tol = order == 0 ? pos_tol + 1e-12 * std::max(1.0, std::abs(left))
+                                    : rel_tol * std::max(1.0, std::abs(left)) + 1e-9;
+      if (std::abs(left - right) > tol) {
+        at = p.segmentStart(s);
+        static const char* names[] = {"position", "velocity", "acceleration"};
+        return std::string(names[order]) + " jumps by " + fmt(right - left) + " at t = " + fmt(at) + " s";
+      }
+    }
+  }
+  return {};
+}
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+/// Samples per segment of the range bounds (polynomials of more than kMaxCoefficients
+/// coefficients take the exact path).
+constexpr int kRangeSamples = 16;
 
 /// max |c(x)| over [0, T] is at most the largest |Bernstein coefficient| of c on [0, T] (the
 /// curve lies in the convex hull of its Bernstein control points).
