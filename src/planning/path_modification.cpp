@@ -244,6 +244,17 @@ SmoothingVerdict verdictOf(const CertificationResult& c) {
 
 }  // namespace
 
+std::vector<int> revoluteJointIndices(const scene::Scene& scene) {
+  std::vector<int> out;
+  for (const scene::Robot& robot : scene.robots()) {
+    const auto& joints = robot.chain.dofJoints();
+    for (int j = 0; j < robot.dof(); ++j) {
+      if (!joints[static_cast<std::size_t>(j)].prismatic) out.push_back(robot.offset + j);
+    }
+  }
+  return out;
+}
+
 PlanResult planPathModification(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options,
                                 const PathModificationOptions& pm) {
   const Clock::time_point t0 = Clock::now();
@@ -312,12 +323,7 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
   tp = Clock::now();
   PathModificationOptions repair_options = pm;
   if (pm.hold_revolute_joints) {
-    for (const scene::Robot& robot : scene.robots()) {
-      const auto& joints = robot.chain.dofJoints();
-      for (int j = 0; j < robot.dof(); ++j) {
-        if (!joints[static_cast<std::size_t>(j)].prismatic) repair_options.hold_joints.push_back(robot.offset + j);
-      }
-    }
+    for (const int j : revoluteJointIndices(scene)) repair_options.hold_joints.push_back(j);
   }
   const OmplSeedScope seed(options.seed);
   const ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(options.time_limit_s);

@@ -135,13 +135,8 @@ TEST(PathModification, HeldJointsStayPutWhereTheValidatorAllows) {
   // validator accepts without them turning leaves them at their entry values. Every segment of
   // the result is certified either way, and bad indices are refused.
   const ms::Scene& scene = sandPool();
-  std::vector<int> wrists;
-  for (const ms::Robot& robot : scene.robots()) {
-    for (int j = 0; j < robot.dof(); ++j) {
-      if (!robot.chain.dofJoints()[static_cast<size_t>(j)].prismatic) wrists.push_back(robot.offset + j);
-    }
-  }
-  ASSERT_EQ(wrists.size(), 6u);
+  const std::vector<int> wrists = mp::revoluteJointIndices(scene);
+  EXPECT_EQ(wrists, (std::vector<int>{3, 4, 5, 9, 10, 11}));  // roll, pitch, yaw of each gantry
   // Detours whose waypoints all keep the wrists at the entry values, with and without holding.
   auto stillDetours = [&](const mp::PathModificationOptions& options, int& repairs) {
     int still_count = 0;

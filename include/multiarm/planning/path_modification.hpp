@@ -45,7 +45,8 @@ struct PathModificationOptions {
   /// result (one attempt per detour; needs `simplify`). A planner's random samples leave e.g. a
   /// wrist wandering, which lengthens the motion and makes every certified check of it costlier.
   std::vector<int> hold_joints;
-  /// planPathModification: add every robot's revolute joints (a gantry's wrist) to hold_joints.
+  /// planPathModification: add every robot's revolute joints (a gantry's wrist, see
+  /// revoluteJointIndices()) to hold_joints.
   bool hold_revolute_joints = true;
   int max_smoothing_refinements = 16;  ///< midpoint insertions of smoothAndCertify()
   /// planPathModification: conflict windows and detours are planned keeping the robots this much
@@ -85,6 +86,11 @@ struct PathModificationResult {
 PathModificationResult modifyPath(const ompl::base::SpaceInformationPtr& si, const SynchronousPath& original,
                                   const std::string& planner, const ompl::base::PlannerTerminationCondition& ptc,
                                   const PathModificationOptions& options = {});
+
+/// Composite indices of every robot's revolute joints (a gantry's wrist), in scene order: what
+/// planPathModification() holds with hold_revolute_joints, for callers of modifyPath() or
+/// PathModificationPlanner that want the same (PathModificationOptions::hold_joints).
+std::vector<int> revoluteJointIndices(const scene::Scene& scene);
 
 /// The whole strategy for plan(): fixed paths (profiledTrajectories with options.profile),
 /// conflict windows, local repairs / fallback with options.planner under the certified
