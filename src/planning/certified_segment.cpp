@@ -42,7 +42,8 @@ class Stepper {
     const scene::Scene& scene = world.scene();
     const double safety = request.safety_distance.value_or(scene.safetyDistance());
     const MotionBoundResult bound = motionBound(scene, qa, qb);
-    robot_ = {safety + 2.0 * request.padding, bound.robot_robot};
+    // Robots translating alike close in far slower than the sum of their speeds.
+    robot_ = {safety + 2.0 * request.padding, bound.robot_robot_relative};
     self_ = {2.0 * request.padding, bound.self_max};
     obstacle_ = {request.padding, bound.obstacle};
   }

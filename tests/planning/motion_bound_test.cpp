@@ -84,6 +84,46 @@ TEST(MotionBound, BoundsCornerDisplacementAndDistanceChange) {
   EXPECT_EQ(distance_checks, 800);
 }
 
+TEST(MotionBound, RobotPairBoundTakesTheTranslationsAsVectors) {
+  // No corner of the transmitter moves relative to any corner of the receiver by more than the
+  // pair bound (so no distance between the robots changes by more), and it never exceeds the
+  // sum of both robots' bounds.
+  const scene::Scene& scene = sandPool();
+  collision::CollisionWorld world(scene);
+  std::mt19937 rng(17);
+  for (int k = 0; k < 100; ++k) {
+    const Eigen::VectorXd qa = randomWithin(scene, rng);
+    const double scale = k % 2 ? 1.0 : 0.05;
+    Eigen::VectorXd qb = qa + scale * (randomWithin(scene, rng) - qa);
+    if (k % 4 == 3) qb.segment(3, 3) = qa.segment(3, 3);  // wrists still: translations only
+    const double pair = robotRobotMotionBound(scene, qa, qb);
+    EXPECT_LE(pair, motionBound(scene, qa, qb).robot_robot + 1e-12) << "segment " << k;
+    world.setConfiguration(qa);
+    const auto start0 = corners(world, 0), start1 = corners(world, 1);
+    const double d0 = world.distance(qa).robot_robot.distance;
+    for (int i = 1; i <= 10; ++i) {
+      const double s = i / 10.0;
+      const Eigen::VectorXd q = qa + s * (qb - qa);
+      world.setConfiguration(q);
+      const auto now0 = corners(world, 0), now1 = corners(world, 1);
+      for (std::size_t a = 0; a < now0.size(); ++a) {
+        for (std::size_t b = 0; b < now1.size(); ++b) {
+          ASSERT_LE(((now0[a] - now1[b]) - (start0[a] - start1[b])).norm(), pair * s + 1e-12) << "segment " << k;
+        }
+      }
+      EXPECT_LE(std::abs(world.distance(q).robot_robot.distance - d0), pair * s + 1e-9) << "segment " << k;
+    }
+  }
+  // The transmitter's x and the receiver's -y both run along world +x: moving both by 0.5 m
+  // moves neither relative to the other, where the sum of the robots' bounds says 1 m.
+  Eigen::VectorXd qa = scene.problem("crossing").start, qb = qa;
+  qb[0] += 0.5;
+  qb[7] -= 0.5;
+  EXPECT_NEAR(robotRobotMotionBound(scene, qa, qb), 0.0, 1e-12);
+  EXPECT_NEAR(motionBound(scene, qa, qb).robot_robot, 1.0, 1e-12);
+  EXPECT_THROW(robotRobotMotionBound(scene, qa, Eigen::VectorXd::Zero(11)), Error);
+}
+
 TEST(MotionBound, RobotPairsOfThreeArms) {
   const scene::Scene scene = scene::Scene::fromFile(test::sourcePath("environments/three_gantries.yaml"));
   ASSERT_EQ(scene.robotCount(), 3);

@@ -41,6 +41,10 @@ struct MotionBoundResult {
   /// Largest change of any robot–robot distance: max over pairs a < b of robot[a] + robot[b]
   /// (0 with fewer than two robots) [m].
   double robot_robot = 0.0;
+  /// The same with the robots' leading prismatic translations taken as vectors (see
+  /// robotRobotMotionBound()) [m]: at most robot_robot, far less where the robots translate
+  /// alike. From motionBoundForDelta(), which knows no directions, equal to robot_robot.
+  double robot_robot_relative = 0.0;
   /// Largest change of any robot–obstacle distance: max of robot[] [m].
   double obstacle = 0.0;
   /// Largest change of any same-robot link distance: max of self[] [m].
@@ -80,6 +84,15 @@ double robotMotionBoundForDelta(const scene::Robot& robot, const Eigen::Ref<cons
 /// @throws multiarm::Error on a wrong size.
 MotionBoundResult motionBound(const scene::Scene& scene, const Eigen::Ref<const Eigen::VectorXd>& qa,
                               const Eigen::Ref<const Eigen::VectorXd>& qb);
+
+/// Largest change of any robot–robot distance along the straight composite segment from @p qa
+/// to @p qb [m], with the leading prismatic translations taken as vectors: for links La, Lb of
+/// robots a != b, |D_a,La - D_b,Lb| + R_a,La + R_b,Lb, D the world-frame translation by the
+/// leading orthogonal prismatic joints that move the link and R the bound of what its other
+/// joints add. At most motionBound().robot_robot, and far less where the robots move alike (or
+/// at right angles: √2 instead of 2 for equal speeds). @throws multiarm::Error on a wrong size.
+double robotRobotMotionBound(const scene::Scene& scene, const Eigen::Ref<const Eigen::VectorXd>& qa,
+                             const Eigen::Ref<const Eigen::VectorXd>& qb);
 
 /// All bounds for per-joint steps |Δq| = @p abs_delta (composite, Scene::totalDof() entries)
 /// anywhere within the joint limits. @throws multiarm::Error on a wrong size.
