@@ -24,7 +24,7 @@ namespace tr = multiarm::trajectory;
 
 /// Samples of the profiled path that a detour keeps where the path is free: a colliding
 /// stretch of a 24 s scan is then replaced by a window of a few seconds, not by a whole leg.
-constexpr int kDetourPathSamples = 33;
+constexpr int kDetourPathSamples = 17;
 /// Share of PlanOptions::time_limit_s given to the detours of all robots together.
 constexpr double kDetourBudgetShare = 0.25;
 

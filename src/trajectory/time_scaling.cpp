@@ -21,6 +21,11 @@ constexpr double kMaxStepRatio = 2.0;
 constexpr double kScanStep = 1.25;
 constexpr double kMaxStretch = 1e4;
 constexpr int kBisections = 40;
+// Per-segment iteration: stop once kStallIterations iterations in a row shorten the best total
+// duration by less than this fraction of it (the damped fixed point creeps for dozens of
+// iterations to gain the last 0.01 %; each iteration re-solves the whole profile).
+constexpr double kConvergence = 1e-4;
+constexpr int kStallIterations = 2;
 
 /// Per-joint limits expanded to dof entries, validated.
 void expandLimits(const TimeScalingRequest& limits, int dof, Eigen::VectorXd& vmax, Eigen::VectorXd& amax) {
@@ -167,7 +172,8 @@ TimeScalingResult scalePerSegment(const ProfileRequest& request, const TimeScali
   // that at the fixed point every segment touches a limit. Each iterate is made feasible on
   // a copy by a uniform correction and kept when it is the shortest so far.
   Eigen::VectorXd raw = d;
-  for (int it = 0; it < limits.max_iterations; ++it) {
+  int stalled = 0;
+  for (int it = 0; it < limits.max_iterations && stalled < kStallIterations; ++it) {
     Eigen::VectorXd next = raw;
     try {
       const JointTrajectory current = solveWith(raw);
@@ -188,7 +194,9 @@ TimeScalingResult scalePerSegment(const ProfileRequest& request, const TimeScali
     } catch (const Error&) {
       break;
     }
-    if (candidate.sum() < best_d.sum()) {
+    const double gain = best_d.sum() - candidate.sum();
+    stalled = gain < kConvergence * best_d.sum() ? stalled + 1 : 0;
+    if (gain > 0.0) {
       best_d = candidate;
       best = *candidate_traj;
     }
