@@ -290,8 +290,10 @@ void runOmplBenchmark(const scene::Scene& scene, const scene::Problem& problem, 
           planning::fixedPaths(scene, problem, planning::fixedPathsRequest(options, scene.robotCount()));
       const auto paths = fixed.ok ? fixed.trajectories()
                                   : planning::profiledTrajectories(scene, problem, trajectory::ProfileType::CubicSpline);
+      planning::PathModificationOptions pm;
+      pm.hold_joints = planning::revoluteJointIndices(scene);  // as planPathModification holds the wrists
       bench.addPlanner(std::make_shared<planning::PathModificationPlanner>(
-          si, planning::sampleSynchronous(scene, paths, planning::PathModificationOptions{}.path_samples)));
+          si, planning::sampleSynchronous(scene, paths, pm.path_samples), pm));
     }
   }
   for (const auto& name : suite.planners) bench.addPlanner(planning::makePlanner(si, name));

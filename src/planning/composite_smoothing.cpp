@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "multiarm/core/error.hpp"
+#include "multiarm/planning/certification.hpp"
 #include "multiarm/scene/scene.hpp"
 #include "multiarm/trajectory/time_scaling.hpp"
 
@@ -346,6 +347,15 @@ CertifiedSmoothingResult smoothAndCertify(const scene::Scene& scene, CompositeSm
     request.monotone = out.smoothing.monotone;  // once the spline rang past a limit, stay monotone
     ++out.refinements;
   }
+}
+
+SmoothingVerdict verdictOf(const CertificationResult& c) {
+  SmoothingVerdict v;
+  v.ok = c.certified;
+  v.first_violation_time = std::isnan(c.first_violation_time_s) ? 0.0 : c.first_violation_time_s;
+  v.limit_violation = c.collision_free && !c.certified;
+  v.reason = c.violation;
+  return v;
 }
 
 }  // namespace multiarm::planning

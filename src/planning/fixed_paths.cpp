@@ -65,15 +65,6 @@ std::string closestAt(collision::CollisionWorld& alone, const tr::JointTrajector
   return o.str();
 }
 
-SmoothingVerdict verdict(const CertificationResult& c) {
-  SmoothingVerdict v;
-  v.ok = c.certified;
-  v.first_violation_time = std::isnan(c.first_violation_time_s) ? 0.0 : c.first_violation_time_s;
-  v.limit_violation = c.collision_free && !c.certified;
-  v.reason = c.violation;
-  return v;
-}
-
 }  // namespace
 
 const char* toString(FixedPathKind kind) {
@@ -186,7 +177,7 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
     const TrajectoryCertifier certify = [&](const std::vector<tr::JointTrajectory>& trajectories) {
       const CertificationResult c = certifyTrajectories(world, trajectories, request.certification);
       out.distance_queries += c.distance_queries;
-      return verdict(c);
+      return verdictOf(c);
     };
     CertifiedSmoothingResult smooth = smoothAndCertify(alone, smoothing, certify);
     if (!smooth.ok) {

@@ -15,6 +15,7 @@
 #include "multiarm/planning/certification.hpp"
 #include "multiarm/planning/certified_motion_validator.hpp"
 #include "multiarm/planning/composite_smoothing.hpp"
+#include "multiarm/planning/fixed_paths.hpp"
 #include "multiarm/planning/composite_space.hpp"
 #include "multiarm/planning/planner_factory.hpp"
 #include "multiarm/planning/space_information.hpp"
@@ -232,16 +233,6 @@ constexpr double kMetricsStep = 0.2;
 
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-/// The certification path every strategy uses, as a smoothing verdict.
-SmoothingVerdict verdictOf(const CertificationResult& c) {
-  SmoothingVerdict v;
-  v.ok = c.certified;
-  v.first_violation_time = std::isnan(c.first_violation_time_s) ? 0.0 : c.first_violation_time_s;
-  v.limit_violation = c.collision_free && !c.certified;
-  v.reason = c.violation;
-  return v;
-}
-
 }  // namespace
 
 std::vector<int> revoluteJointIndices(const scene::Scene& scene) {
@@ -259,7 +250,7 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
                                 const PathModificationOptions& pm) {
   const Clock::time_point t0 = Clock::now();
   // Any problem shaped for this scene is accepted (benchmarks make random ones); a mismatch
-  // in robot or joint counts is rejected by profiledTrajectories() with the sizes named.
+  // in robot or joint counts is rejected with the sizes named.
   if (problem.arms.size() != scene.robots().size()) {
     throw Error("path modification: problem '" + problem.name + "' has " + std::to_string(problem.arms.size()) +
                 " arms, scene '" + scene.source() + "' has " + std::to_string(scene.robots().size()) + " robots");
@@ -308,9 +299,19 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
     return result;
   };
 
-  // Fixed paths (the same profiled paths as time adjustment) and their synchronous execution.
+  // Fixed paths (the same as time adjustment's: profiled, or a single-arm detour where a
+  // profiled path hits the static scene) and their synchronous execution.
   Clock::time_point tp = Clock::now();
-  const std::vector<trajectory::JointTrajectory> fixed = profiledTrajectories(scene, problem, options.profile);
+  const FixedPathsResult fixed_paths = fixedPaths(scene, problem, fixedPathsRequest(options, scene.robotCount()));
+  certification_queries += fixed_paths.distance_queries;
+  if (!fixed_paths.ok) {
+    phase("paths", tp);
+    result.status = fixed_paths.knot_in_collision ? PlanStatus::NoSolution : PlanStatus::Failed;
+    result.reason = "fixed paths: " + fixed_paths.reason;
+    return finish();
+  }
+  const std::vector<trajectory::JointTrajectory> fixed = fixed_paths.trajectories();
+  const std::string path_note = fixed_paths.note(options.profile);
   const SynchronousPath original = sampleSynchronous(scene, fixed, pm.path_samples);
   result.profile = trajectory::profileTypeName(options.profile);
   {
@@ -349,6 +350,7 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
       result.status = PlanStatus::Solved;
       result.trajectories = fixed;
       result.report.certified = c.certified;
+      if (!path_note.empty()) result.report.method += " (nothing to repair); " + path_note;
       return finish();
     }
   }
@@ -385,7 +387,8 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
   result.trajectories = smooth.smoothing.robots;
   result.report.certified = options.certification.enabled;
   result.report.method = options.planner + (modified.fallback ? " start-to-goal fallback" : " local repair") + ", " +
-                         std::to_string(smooth.refinements) + " smoothing refinements";
+                         std::to_string(smooth.refinements) + " smoothing refinements" +
+                         (path_note.empty() ? "" : "; " + path_note);
   return finish();
 }
 

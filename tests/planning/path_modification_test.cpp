@@ -50,8 +50,12 @@ mp::PlanOptions pathModifyOptions(std::uint32_t seed = 7) {
   return o;
 }
 
-void expectSolvedAndClean(const std::string& problem) {
-  const ms::Scene& scene = sandPool();
+const ms::Scene& portalCell() {
+  static const ms::Scene scene = ms::Scene::fromFile(multiarm::test::sourcePath("environments/portal_cell.yaml"));
+  return scene;
+}
+
+void expectSolvedAndClean(const std::string& problem, const ms::Scene& scene = sandPool()) {
   const mp::PlanResult result = mp::planPathModification(scene, scene.problem(problem), pathModifyOptions());
   ASSERT_TRUE(result.solved()) << problem << ": " << result.reason;
   EXPECT_TRUE(result.report.certified);
@@ -72,6 +76,14 @@ void expectSolvedAndClean(const std::string& problem) {
 TEST(PathModification, SolvesHeadOn) { expectSolvedAndClean("head_on"); }
 TEST(PathModification, SolvesSanDiego) { expectSolvedAndClean("san_diego"); }
 TEST(PathModification, SolvesCrossing) { expectSolvedAndClean("crossing"); }
+// The loader's profiled path runs into the press: path modification starts from its static
+// detour (the same fixed paths as time adjustment).
+TEST(PathModification, SolvesThePortalCellFromTheStaticDetour) {
+  expectSolvedAndClean("transfer", portalCell());
+  const mp::PlanResult result =
+      mp::planPathModification(portalCell(), portalCell().problem("transfer"), pathModifyOptions());
+  EXPECT_NE(result.report.method.find("static detour for loader"), std::string::npos) << result.report.method;
+}
 
 TEST(PathModification, FixedPathsOfHeadOnConflict) {
   // The unmodified synchronous execution really breaks the safety distance (else the test

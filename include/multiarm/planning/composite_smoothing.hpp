@@ -99,6 +99,12 @@ struct SmoothingVerdict {
   std::string reason;
 };
 
+struct CertificationResult;
+
+/// A certification result (certification.hpp) as a smoothing verdict: a failure with
+/// collision_free true is a limit or continuity violation.
+SmoothingVerdict verdictOf(const CertificationResult& certification);
+
 /// Certifies one set of per-robot trajectories (the planning module's certification path).
 using TrajectoryCertifier = std::function<SmoothingVerdict(const std::vector<trajectory::JointTrajectory>&)>;
 

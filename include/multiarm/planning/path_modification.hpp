@@ -92,7 +92,9 @@ PathModificationResult modifyPath(const ompl::base::SpaceInformationPtr& si, con
 /// PathModificationPlanner that want the same (PathModificationOptions::hold_joints).
 std::vector<int> revoluteJointIndices(const scene::Scene& scene);
 
-/// The whole strategy for plan(): fixed paths (profiledTrajectories with options.profile),
+/// The whole strategy for plan(): fixed paths (fixedPaths with options.profile: profiled, or a
+/// single-arm detour where a profiled path hits the static scene; a knot in collision with it
+/// is NoSolution),
 /// conflict windows, local repairs / fallback with options.planner under the certified
 /// validator, smoothing with options.profile (four-knot shape) or a cubic spline, time scaling,
 /// certification (certifyTrajectories with options.certification). Seeded by options.seed
