@@ -25,6 +25,8 @@ namespace tr = multiarm::trajectory;
 /// Samples of the profiled path that a detour keeps where the path is free: a colliding
 /// stretch of a 24 s scan is then replaced by a window of a few seconds, not by a whole leg.
 constexpr int kDetourPathSamples = 17;
+/// Clearance a detour keeps from the obstacles where it can [m].
+constexpr double kDetourPadding = 0.02;
 /// Share of PlanOptions::time_limit_s given to the detours of all robots together.
 constexpr double kDetourBudgetShare = 0.25;
 
@@ -151,12 +153,20 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
     // Single-arm plan against the static scene: repair only the stretches of the profiled path
     // that the certified validator rejects, in the robot's own joint space.
     path.static_hit = closestAt(world, path.trajectory, profiled.first_violation_time_s);
-    const ob::SpaceInformationPtr si = makeSpaceInformation(world);
     const SynchronousPath original = sampleSynchronous(alone, {path.trajectory}, kDetourPathSamples);
     const OmplSeedScope seed(request.seed);
     const ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(request.detour_time_limit_s);
-    const PathModificationResult detour = modifyPath(si, original, request.planner, ptc);
+    // Plan keeping kDetourPadding from the obstacles (a shortcut detour otherwise grazes the
+    // obstacle it goes round); without it when the path has to run closer (e.g. a pick from a
+    // table a few millimetres below the gripper).
+    SpaceInformationOptions padded;
+    padded.certified.padding = kDetourPadding;
+    PathModificationResult detour = modifyPath(makeSpaceInformation(world, padded), original, request.planner, ptc);
     path.planner_calls = detour.planner_calls;
+    if (!detour.solved && !ptc()) {
+      detour = modifyPath(makeSpaceInformation(world), original, request.planner, ptc);
+      path.planner_calls += detour.planner_calls;
+    }
     if (!detour.solved) {
       out.reason = "robot " + path.robot + ": " + path.static_hit + " on its " +
                    tr::profileTypeName(request.profile) + " path, and no single-arm plan around the obstacles: " +

@@ -59,8 +59,17 @@ TEST(FixedPaths, ProfiledPathThroughThePressIsReplacedByACertifiedDetour) {
   EXPECT_NE(fixed.note(request.profile).find("static detour for loader"), std::string::npos)
       << fixed.note(request.profile);
 
-  // Independent dense check of the detour against the static scene: no contact.
+  // Independent dense check of the detour against the static scene: no contact, and it keeps
+  // clear of the press it goes round instead of grazing it (planned with 2 cm padding).
   EXPECT_LT(firstStaticHit(scene, 0, fixed.paths[0].trajectory), 0.0);
+  {
+    const ms::Scene alone = scene.withRobots({0});
+    mc::CollisionWorld world(alone);
+    double closest = 1e9;
+    for (double t = 0.0; t <= fixed.paths[0].trajectory.endTime(); t += 1e-3)
+      closest = std::min(closest, world.distance(fixed.paths[0].trajectory.evaluate(t).positions).obstacle.distance);
+    EXPECT_GT(closest, 0.015);
+  }
   // Same start and goal, at rest at both ends, within the loader's limits (certifier's limit checks).
   const mt::JointTrajectory& detour = fixed.paths[0].trajectory;
   const auto& arm = problem.arms[0];
