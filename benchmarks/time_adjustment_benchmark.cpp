@@ -66,11 +66,9 @@ void BM_TimeAdjustment_Crossing_SpaceTime(benchmark::State& state) { runStrategy
 void BM_TimeAdjustment_PortalCell(benchmark::State& state) {
   runStrategy(state, mp::ScheduleMethod::Best, 6, portalCell(), "transfer");
 }
-// The fixed paths alone: certification of both profiled paths against the static scene, the
-// loader's detour (repair, smoothing, certification).
-void BM_FixedPaths_PortalCell(benchmark::State& state) {
-  const ms::Scene& scene = portalCell();
-  const ms::Problem& problem = scene.problem("transfer");
+
+void runFixedPaths(benchmark::State& state, const ms::Scene& scene, const char* problem_name) {
+  const ms::Problem& problem = scene.problem(problem_name);
   mp::FixedPathsResult r;
   for (auto _ : state) {
     r = mp::fixedPaths(scene, problem, {});
@@ -78,19 +76,15 @@ void BM_FixedPaths_PortalCell(benchmark::State& state) {
   }
   if (!r.ok) state.SkipWithError(("no fixed paths: " + r.reason).c_str());
   state.counters["queries"] = static_cast<double>(r.distance_queries);
-  state.counters["planner_calls"] = r.paths.empty() ? 0.0 : r.paths[0].planner_calls;
+  int planner_calls = 0;
+  for (const mp::FixedPath& p : r.paths) planner_calls += p.planner_calls;
+  state.counters["planner_calls"] = planner_calls;
 }
+// The fixed paths alone: certification of both profiled paths against the static scene, the
+// loader's detour (repair, smoothing, certification).
+void BM_FixedPaths_PortalCell(benchmark::State& state) { runFixedPaths(state, portalCell(), "transfer"); }
 // The same on the sand pool's crossing, where both profiled paths are free (only their check).
-void BM_FixedPaths_Crossing(benchmark::State& state) {
-  const ms::Scene& scene = sandPool();
-  const ms::Problem& problem = scene.problem("crossing");
-  mp::FixedPathsResult r;
-  for (auto _ : state) {
-    r = mp::fixedPaths(scene, problem, {});
-    benchmark::DoNotOptimize(r.paths.data());
-  }
-  state.counters["queries"] = static_cast<double>(r.distance_queries);
-}
+void BM_FixedPaths_Crossing(benchmark::State& state) { runFixedPaths(state, sandPool(), "crossing"); }
 
 // The certified adaptive map alone vs a brute-force grid of distance queries.
 struct Fixture {

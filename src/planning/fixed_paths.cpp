@@ -114,10 +114,6 @@ std::string FixedPathsResult::note(tr::ProfileType profile) const {
 }
 
 FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& problem, const FixedPathsRequest& request) {
-  if (static_cast<int>(problem.arms.size()) != scene.robotCount()) {
-    throw Error("problem '" + problem.name + "' has " + std::to_string(problem.arms.size()) + " arms, the scene '" +
-                scene.source() + "' has " + std::to_string(scene.robotCount()) + " robots");
-  }
   checkPlannerName(request.planner, "option planner");
   if (!(request.detour_time_limit_s > 0.0) || !std::isfinite(request.detour_time_limit_s)) {
     throw Error("fixed paths: detour_time_limit_s = " + formatValue(request.detour_time_limit_s) +
@@ -180,10 +176,7 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
     smoothing.waypoints = detour.waypoints;
     smoothing.profile = tr::ProfileType::CubicSpline;
     smoothing.per_segment_scaling = true;  // the detour's slow corners must not slow the whole path
-    smoothing.stops.assign(detour.waypoints.size(), detour.fallback ? 1 : 0);
-    for (const PathRepair& repair : detour.repairs) {
-      for (int w = repair.first_waypoint; w <= repair.last_waypoint; ++w) smoothing.stops[static_cast<std::size_t>(w)] = 1;
-    }
+    smoothing.stops = restAtPlannerCorners(detour);
     const TrajectoryCertifier certify = [&](const std::vector<tr::JointTrajectory>& trajectories) {
       const CertificationResult c = certifyTrajectories(world, trajectories, request.certification);
       out.distance_queries += c.distance_queries;

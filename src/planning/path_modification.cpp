@@ -235,6 +235,14 @@ double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>
 
 }  // namespace
 
+std::vector<char> restAtPlannerCorners(const PathModificationResult& result) {
+  std::vector<char> stops(result.waypoints.size(), result.fallback ? 1 : 0);
+  for (const PathRepair& repair : result.repairs) {
+    for (int w = repair.first_waypoint; w <= repair.last_waypoint; ++w) stops[static_cast<std::size_t>(w)] = 1;
+  }
+  return stops;
+}
+
 std::vector<int> revoluteJointIndices(const scene::Scene& scene) {
   std::vector<int> out;
   for (const scene::Robot& robot : scene.robots()) {
@@ -360,12 +368,7 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
   CompositeSmoothingRequest request;
   request.waypoints = modified.waypoints;
   request.profile = options.profile;
-  // Rest at the planner's corners (repair entry, detour vertices, exit; or every vertex of a
-  // fallback path), so that the smoothed motion is the certified polyline there.
-  request.stops.assign(modified.waypoints.size(), modified.fallback ? 1 : 0);
-  for (const PathRepair& repair : modified.repairs) {
-    for (int w = repair.first_waypoint; w <= repair.last_waypoint; ++w) request.stops[static_cast<size_t>(w)] = 1;
-  }
+  request.stops = restAtPlannerCorners(modified);
   const TrajectoryCertifier certifier = [&](const std::vector<trajectory::JointTrajectory>& trajectories) {
     if (!options.certification.enabled) {
       SmoothingVerdict v;

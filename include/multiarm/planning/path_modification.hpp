@@ -79,6 +79,12 @@ struct PathModificationResult {
   int planner_calls = 0;                    ///< OMPL planner runs made
 };
 
+/// Rest flags for smoothing @p result's waypoints (CompositeSmoothingRequest::stops): 1 at the
+/// planner's corners — every waypoint of a repair (entry, detour vertices, exit), or every
+/// waypoint after a start-to-goal fallback — so that the smoothed motion follows the certified
+/// polyline there; 0 at the original samples kept between repairs.
+std::vector<char> restAtPlannerCorners(const PathModificationResult& result);
+
 /// Repairs @p original (sampled synchronous execution) in @p si, which must be set up with
 /// the validity checker and motion validator to plan under. Planner names: plannerNames().
 /// Random choices come from OMPL's RNGs: wrap the call in an OmplSeedScope for reproducibility.
