@@ -15,10 +15,10 @@
 #include <vector>
 
 #include "multiarm/collision/collision_world.hpp"
-#include "multiarm/planning/certified_motion_validator.hpp"
-#include "multiarm/planning/certified_segment.hpp"
-#include "multiarm/planning/space_information.hpp"
-#include "multiarm/planning/state_validity.hpp"
+#include "multiarm/planning/certification/certified_segment.hpp"
+#include "multiarm/planning/ompl/certified_motion_validator.hpp"
+#include "multiarm/planning/ompl/space_information.hpp"
+#include "multiarm/planning/ompl/state_validity.hpp"
 #include "multiarm/scene/scene.hpp"
 
 namespace {

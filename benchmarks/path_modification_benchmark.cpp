@@ -15,7 +15,8 @@
 #include <string>
 
 #include "multiarm/collision/collision_world.hpp"
-#include "multiarm/planning/path_modification.hpp"
+#include "multiarm/planning/path_modification/path_modification.hpp"
+#include "multiarm/planning/repair/path_repair.hpp"
 #include "multiarm/scene/scene.hpp"
 
 namespace mp = multiarm::planning;

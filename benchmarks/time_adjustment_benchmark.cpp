@@ -10,9 +10,9 @@
 #include <ompl/util/Console.h>
 
 #include "multiarm/collision/collision_world.hpp"
-#include "multiarm/planning/conflict_window.hpp"
-#include "multiarm/planning/fixed_paths.hpp"
-#include "multiarm/planning/time_adjustment.hpp"
+#include "multiarm/planning/fixed_paths/fixed_paths.hpp"
+#include "multiarm/planning/repair/conflict_window.hpp"
+#include "multiarm/planning/time_adjustment/time_adjustment.hpp"
 #include "multiarm/scene/scene.hpp"
 
 namespace mp = multiarm::planning;

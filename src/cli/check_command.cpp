@@ -27,8 +27,8 @@
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/collision/synchronous_motion.hpp"
 #include "multiarm/core/error.hpp"
-#include "multiarm/planning/certified_segment.hpp"
-#include "multiarm/planning/motion_bound.hpp"
+#include "multiarm/planning/certification/certified_segment.hpp"
+#include "multiarm/planning/certification/motion_bound.hpp"
 #include "multiarm/scene/scene.hpp"
 
 namespace multiarm::cli {

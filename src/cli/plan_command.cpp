@@ -16,9 +16,10 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/io/atomic_file.hpp"
 #include "multiarm/io/plan_json.hpp"
+#include "multiarm/io/png_collision_map.hpp"
+#include "multiarm/planning/ompl/planner_factory.hpp"
 #include "multiarm/planning/plan.hpp"
-#include "multiarm/planning/planner_factory.hpp"
-#include "multiarm/planning/time_adjustment.hpp"
+#include "multiarm/planning/time_adjustment/time_adjustment.hpp"
 #include "multiarm/scene/scene.hpp"
 
 namespace multiarm::cli {
@@ -43,7 +44,7 @@ void writeCollisionMap(const scene::Scene& scene, const scene::Problem& problem,
   const planning::TimeAdjustmentResult ta = planning::timeAdjust(scene, problem, options);
   for (const auto& step : ta.steps) {
     if (step.map) {
-      planning::writeStepImage(step, path);
+      io::writeStepImage(step, path);
       return;
     }
   }

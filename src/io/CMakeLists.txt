@@ -1,5 +1,7 @@
+find_package(ZLIB REQUIRED)  # PNG export of collision maps
 multiarm_add_module(io
   SOURCES
     atomic_file.cpp
     plan_json.cpp
-  DEPENDS multiarm_planning multiarm_collision multiarm_scene nlohmann_json::nlohmann_json)
+    png_collision_map.cpp
+  DEPENDS multiarm_planning multiarm_collision multiarm_scene nlohmann_json::nlohmann_json ZLIB::ZLIB)

@@ -1,26 +1,31 @@
-find_package(ZLIB REQUIRED)  # PNG export of collision maps
+# Planning in layers, lowest first (a layer includes only the layers before it; the
+# include_order test checks it): types < certification < smoothing < ompl < repair <
+# fixed_paths < strategies (time_adjustment, path_modification, reactive) < the facade plan()
+# < ompl_planners.
 multiarm_add_module(planning
   SOURCES
-    composite_space.cpp
-    motion_bound.cpp
-    certified_segment.cpp
-    state_validity.cpp
-    certified_motion_validator.cpp
-    space_information.cpp
-    planner_factory.cpp
-    composite_smoothing.cpp
-    conflict_window.cpp
-    fixed_paths.cpp
-    path_modification.cpp
-    path_modification_planner.cpp
-    reactive.cpp
-    # time adjustment and the shared plan types
-    plan_options.cpp
-    plan_result.cpp
-    certification.cpp
-    collision_map.cpp
-    schedule.cpp
-    time_adjustment.cpp
-    time_adjust_planner.cpp
+    types/plan_options.cpp
+    types/plan_result.cpp
+    certification/motion_bound.cpp
+    certification/certified_segment.cpp
+    certification/certification.cpp
+    smoothing/composite_smoothing.cpp
+    ompl/composite_space.cpp
+    ompl/state_validity.cpp
+    ompl/certified_motion_validator.cpp
+    ompl/space_information.cpp
+    ompl/planner_factory.cpp
+    repair/synchronous_path.cpp
+    repair/conflict_window.cpp
+    repair/path_repair.cpp
+    fixed_paths/profiled_paths.cpp
+    fixed_paths/fixed_paths.cpp
+    time_adjustment/collision_map.cpp
+    time_adjustment/schedule.cpp
+    time_adjustment/time_adjustment.cpp
+    path_modification/path_modification.cpp
+    reactive/reactive.cpp
     plan.cpp
-  DEPENDS multiarm_collision multiarm_scene multiarm_trajectory multiarm_kinematics ompl::ompl ZLIB::ZLIB)
+    ompl_planners/time_adjust_planner.cpp
+    ompl_planners/path_modification_planner.cpp
+  DEPENDS multiarm_collision multiarm_scene multiarm_trajectory multiarm_kinematics ompl::ompl)

@@ -1,9 +1,9 @@
 #include "multiarm/planning/plan.hpp"
 
 #include "multiarm/core/error.hpp"
-#include "multiarm/planning/path_modification.hpp"
-#include "multiarm/planning/reactive.hpp"
-#include "multiarm/planning/time_adjustment.hpp"
+#include "multiarm/planning/reactive/reactive.hpp"
+#include "multiarm/planning/path_modification/path_modification.hpp"
+#include "multiarm/planning/time_adjustment/time_adjustment.hpp"
 
 namespace multiarm::planning {
 

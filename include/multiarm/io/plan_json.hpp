@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "multiarm/planning/plan_result.hpp"
+#include "multiarm/planning/types/plan_result.hpp"
 #include "multiarm/scene/scene.hpp"
 
 namespace multiarm::io {

@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "multiarm/planning/plan_options.hpp"
-#include "multiarm/planning/plan_result.hpp"
+#include "multiarm/planning/types/plan_options.hpp"
+#include "multiarm/planning/types/plan_result.hpp"
 #include "multiarm/scene/scene.hpp"
 
 namespace multiarm::planning {

@@ -1,0 +1,95 @@
+#pragma once
+/// @file
+/// Path repair, the geometric core of strategy B (path modification, thesis ch. 4): only the
+/// conflict windows (conflict_window.hpp) of a sampled synchronous execution are replanned:
+/// for each, an OMPL geometric planner in the composite space (RRTConnect by default, any
+/// planner_factory.hpp name) connects the last free composite state before the window to the
+/// first free one after it under the space information's motion validator (the certified
+/// one), and the detour, shortened by OMPL's PathSimplifier under the same validator, is
+/// spliced in. A failed local repair widens its window; when every widening fails, the whole
+/// motion is planned start to goal in the composite space. Used by the path-modification
+/// strategy and by the fixed paths' static detours (a single robot against the static scene).
+
+#include <Eigen/Core>
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <string>
+#include <vector>
+
+#include "multiarm/planning/repair/conflict_window.hpp"
+
+namespace multiarm::scene {
+class Scene;
+}  // namespace multiarm::scene
+
+namespace multiarm::planning {
+
+/// Settings of path repair and of the path-modification strategy (defaults used by plan()).
+struct PathModificationOptions {
+  int path_samples = 17;      ///< samples of the synchronous execution (conflict windows are unions of their segments)
+  int max_widenings = 3;      ///< widenings of a window before the start-to-goal fallback
+  int widen_step = 2;         ///< samples added on each side of a window per widening
+  /// Wall-clock budget of one local attempt [s] (the caller's termination condition still
+  /// ends it earlier); what a failed attempt leaves is kept for widenings and the fallback.
+  double attempt_time_s = 0.5;
+  bool simplify = true;       ///< shorten each detour with OMPL's PathSimplifier (certified validator)
+  /// Composite joint indices each detour tries to hold still where the window's entry and exit
+  /// agree on them: after the planner and a vertex reduction, every interior vertex takes the
+  /// entry value of those joints, kept when the motion validator accepts every segment of the
+  /// result (one attempt per detour; needs `simplify`). A planner's random samples leave e.g. a
+  /// wrist wandering, which lengthens the motion and makes every certified check of it costlier.
+  std::vector<int> hold_joints;
+  /// planPathModification: add every robot's revolute joints (a gantry's wrist, see
+  /// revoluteJointIndices()) to hold_joints.
+  bool hold_revolute_joints = true;
+  int max_smoothing_refinements = 16;  ///< midpoint insertions of smoothAndCertify()
+  /// planPathModification: conflict windows and detours are planned keeping the robots this much
+  /// further apart than the safety distance [m] (not for obstacles), so that the result has
+  /// clearance to spare for smoothing and certification steps longer than a hair's breadth.
+  /// Falls back to the bare safety distance when the start or goal does not have the margin.
+  double planning_margin_m = 0.02;
+  /// Sample count of the fallback's fixed path when the planner is given a start and goal
+  /// only (PathModificationPlanner with other states than the problem's): a straight line.
+  int straight_line_samples = 9;
+};
+
+/// One replanned piece of the path.
+struct PathRepair {
+  int entry = 0;            ///< index of its first original sample (kept)
+  int exit = 0;             ///< index of its last original sample (kept)
+  int widenings = 0;        ///< how often the window was widened before this succeeded
+  int first_waypoint = 0;   ///< index of the entry sample in PathModificationResult::waypoints
+  int last_waypoint = 0;    ///< index of the exit sample there
+};
+
+/// The geometric outcome of path modification.
+struct PathModificationResult {
+  bool solved = false;
+  std::string reason;                       ///< why not, when !solved
+  std::vector<Eigen::VectorXd> waypoints;   ///< the composite path (start ... goal)
+  std::vector<ConflictWindow> windows;      ///< conflict windows of the original path
+  std::vector<PathRepair> repairs;          ///< the local repairs spliced in (empty after a fallback)
+  bool fallback = false;                    ///< the whole path was planned start to goal
+  int planner_calls = 0;                    ///< OMPL planner runs made
+};
+
+/// Rest flags for smoothing @p result's waypoints (CompositeSmoothingRequest::stops): 1 at the
+/// planner's corners — every waypoint of a repair (entry, detour vertices, exit), or every
+/// waypoint after a start-to-goal fallback — so that the smoothed motion follows the certified
+/// polyline there; 0 at the original samples kept between repairs.
+std::vector<char> restAtPlannerCorners(const PathModificationResult& result);
+
+/// Repairs @p original (sampled synchronous execution) in @p si, which must be set up with
+/// the validity checker and motion validator to plan under. Planner names: plannerNames().
+/// Random choices come from OMPL's RNGs: wrap the call in an OmplSeedScope for reproducibility.
+/// @throws multiarm::Error on an unknown planner name or a path with fewer than two samples.
+PathModificationResult modifyPath(const ompl::base::SpaceInformationPtr& si, const SynchronousPath& original,
+                                  const std::string& planner, const ompl::base::PlannerTerminationCondition& ptc,
+                                  const PathModificationOptions& options = {});
+
+/// Composite indices of every robot's revolute joints (a gantry's wrist), in scene order: what
+/// planPathModification() holds with hold_revolute_joints, for callers of modifyPath() or
+/// PathModificationPlanner that want the same (PathModificationOptions::hold_joints).
+std::vector<int> revoluteJointIndices(const scene::Scene& scene);
+
+}  // namespace multiarm::planning

@@ -1,0 +1,19 @@
+#pragma once
+/// @file
+/// Settings of the continuous-time certification (certification/certification.hpp): a type of
+/// the planning vocabulary, held by PlanOptions and by the certifier's callers in every layer.
+
+namespace multiarm::planning {
+
+/// Continuous-time certification of returned trajectories (see certification.hpp).
+struct CertificationSettings {
+  bool enabled = true;            ///< false only for experiments; an uncertified plan is never "solved" otherwise
+  double min_time_step_s = 1e-5;  ///< smallest step; a clearance needing less is a violation [s]
+  double max_time_step_s = 0.25;  ///< largest step even far from everything [s]
+  /// Relative tolerance on velocity/acceleration limits (peak ≤ limit·(1 + tol)).
+  double limit_tolerance = 1e-6;
+  /// Tolerance on position limits and continuity [m or rad].
+  double position_tolerance = 1e-9;
+};
+
+}  // namespace multiarm::planning

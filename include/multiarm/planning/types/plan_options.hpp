@@ -1,0 +1,72 @@
+#pragma once
+/// @file
+/// Options of one planning call (`plan(scene, problem, options)`): which strategy, which joint
+/// profile, which OMPL planner, limits on time, the seed, certification settings and the
+/// priority order of the robots. Shared by every strategy.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "multiarm/planning/types/certification_settings.hpp"
+#include "multiarm/trajectory/profiles.hpp"
+
+namespace multiarm::planning {
+
+/// The collision-avoidance strategies of thesis ch. 4 (and the reactive baseline of ch. 5).
+enum class Strategy {
+  TimeAdjustment,    ///< fixed paths, adjusted timing: collision map, minimum delay, space-time search
+  PathModification,  ///< an OMPL planner in the composite space changes the paths
+  Reactive,          ///< the thesis's minimum-distance deviation (sec. 5.4), a baseline
+  Auto,              ///< time adjustment first; path modification when timing alone cannot help
+};
+
+/// "time-adjust", "path-modify", "reactive", "auto" (the CLI spellings).
+std::string strategyName(Strategy strategy);
+/// Inverse of strategyName(); also accepts "time-adjustment", "path-modification".
+/// @throws multiarm::Error naming `what` and the value otherwise.
+Strategy parseStrategy(const std::string& text, const std::string& what = "strategy");
+
+/// How the time-adjustment strategy picks a schedule on the collision map.
+enum class ScheduleMethod {
+  Best,          ///< both below, keep the shorter makespan (default)
+  MinimumDelay,  ///< Chang's minimum time delay: one robot starts Δ later, both keep their own timing
+  SpaceTime,     ///< Wu's space/time graph: least-makespan monotone path, robots may wait or slow down
+};
+
+/// "best", "delay", "space-time". parseScheduleMethod() throws multiarm::Error naming `what`.
+std::string scheduleMethodName(ScheduleMethod method);
+ScheduleMethod parseScheduleMethod(const std::string& text, const std::string& what = "schedule");
+
+/// Settings of the time-adjustment strategy.
+struct TimeAdjustmentOptions {
+  ScheduleMethod schedule = ScheduleMethod::Best;
+  /// Depth of the collision map's quadtree: finest cells are 2^-depth of each axis (7 → 128×128).
+  int map_depth = 7;
+  /// Finest cells of clearance kept around the space-time path so that its C2 smoothing (a
+  /// window spanning this many cells in time) stays in certified free cells. 0: automatic, a
+  /// window long enough to stop from the nominal speed at the acceleration limit
+  /// (2 max_j v̂_j / a_max_j), so the smoothed timing rarely needs a slow-down.
+  int smoothing_cells = 0;
+  /// Bisection steps that shrink the minimum delay below the map's cell size, each checked in
+  /// continuous time against the clearance itself (refineDelay); 0 keeps the map's delay.
+  int delay_refinement_steps = 6;
+};
+
+/// Everything a planning call needs besides the scene and the problem.
+struct PlanOptions {
+  Strategy strategy = Strategy::Auto;
+  /// Joint profile joining each robot's knots (thesis ch. 3); also used to smooth plans.
+  trajectory::ProfileType profile = trajectory::ProfileType::FourThreeFour;
+  /// OMPL planner for strategies that call one (see planner_factory.hpp for the names).
+  std::string planner = "RRTConnect";
+  double time_limit_s = 5.0;  ///< wall-clock budget of the planning call [s]
+  std::uint32_t seed = 1;     ///< every random choice derives from it
+  CertificationSettings certification;
+  /// Priority order of the robots (scene indices, highest priority first) for prioritized
+  /// strategies; empty: the strategy tries the obvious orders (scene order, reversed, ...).
+  std::vector<int> priority;
+  TimeAdjustmentOptions time_adjustment;
+};
+
+}  // namespace multiarm::planning

@@ -1,0 +1,206 @@
+#include "multiarm/planning/fixed_paths/fixed_paths.hpp"
+
+#include <ompl/base/PlannerTerminationCondition.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "multiarm/collision/collision_world.hpp"
+#include "multiarm/core/error.hpp"
+#include "multiarm/planning/certification/certification.hpp"
+#include "multiarm/planning/fixed_paths/profiled_paths.hpp"
+#include "multiarm/planning/ompl/planner_factory.hpp"
+#include "multiarm/planning/ompl/space_information.hpp"
+#include "multiarm/planning/repair/conflict_window.hpp"
+#include "multiarm/planning/repair/path_repair.hpp"
+#include "multiarm/planning/smoothing/composite_smoothing.hpp"
+#include "multiarm/scene/scene.hpp"
+
+namespace multiarm::planning {
+namespace {
+
+namespace ob = ompl::base;
+namespace tr = multiarm::trajectory;
+
+/// Samples of the profiled path that a detour keeps where the path is free: a colliding
+/// stretch of a 24 s scan is then replaced by a window of a few seconds, not by a whole leg.
+constexpr int kDetourPathSamples = 17;
+/// Clearance a detour keeps from the obstacles where it can [m].
+constexpr double kDetourPadding = 0.02;
+/// Share of PlanOptions::time_limit_s given to the detours of all robots together.
+constexpr double kDetourBudgetShare = 0.25;
+
+std::string knotName(std::size_t k, std::size_t count) {
+  if (k == 0) return "start";
+  if (k + 1 == count) return "goal";
+  if (count == 4) return k == 1 ? "lift_off" : "set_down";
+  return "knot " + std::to_string(k);
+}
+
+/// The first knot of @p task that touches the static scene of @p alone (a one-robot world), as
+/// "its lift_off: transmitter/antenna touches sand"; "" when every knot is free.
+std::string knotCollision(collision::CollisionWorld& alone, const scene::ArmTask& task) {
+  const std::vector<Eigen::VectorXd> knots = task.knots();
+  for (std::size_t k = 0; k < knots.size(); ++k) {
+    const collision::CollisionResult c = alone.collide(knots[k]);
+    if (c.in_collision) {
+      return "its " + knotName(k, knots.size()) + " is in collision: " + alone.bodyName(c.first_a) + " touches " +
+             alone.bodyName(c.first_b);
+    }
+  }
+  return "";
+}
+
+/// What robot 0 of @p alone is closest to at time @p t of @p trajectory, as "loader/gripper runs
+/// into press at t = 4.33 s" (the certifier's violation may only say the clearance got too small
+/// to certify, without the bodies).
+std::string closestAt(collision::CollisionWorld& alone, const tr::JointTrajectory& trajectory, double t) {
+  const collision::DistanceResult d = alone.distance(trajectory.evaluate(t).positions);
+  const collision::PairDistance& p = d.obstacle.distance <= d.self.distance ? d.obstacle : d.self;
+  std::ostringstream o;
+  o.precision(3);
+  // The certifier stops where the clearance is too small to step past (a hair before contact).
+  constexpr double kContact = 1e-4;  // [m]
+  o << alone.bodyName(p.a) << (p.distance > kContact ? " comes within " : " runs into ");
+  if (p.distance > kContact) o << p.distance << " m of ";
+  o << alone.bodyName(p.b) << " at t = " << t << " s";
+  return o.str();
+}
+
+}  // namespace
+
+const char* toString(FixedPathKind kind) {
+  switch (kind) {
+    case FixedPathKind::Profiled: return "profiled";
+    case FixedPathKind::RestAtKnots: return "rest-at-knots";
+    case FixedPathKind::StaticDetour: return "static-detour";
+  }
+  return "?";
+}
+
+FixedPathsRequest fixedPathsRequest(const PlanOptions& options, int robot_count) {
+  FixedPathsRequest r;
+  r.profile = options.profile;
+  r.planner = options.planner;
+  r.seed = options.seed;
+  r.certification = options.certification;
+  r.detour_time_limit_s = kDetourBudgetShare * options.time_limit_s / std::max(1, robot_count);
+  return r;
+}
+
+std::vector<tr::JointTrajectory> FixedPathsResult::trajectories() const {
+  std::vector<tr::JointTrajectory> out;
+  out.reserve(paths.size());
+  for (const FixedPath& p : paths) out.push_back(p.trajectory);
+  return out;
+}
+
+std::string FixedPathsResult::note(tr::ProfileType profile) const {
+  const std::string name = tr::profileTypeName(profile);
+  std::string detours, rests;
+  for (const FixedPath& p : paths) {
+    if (p.kind == FixedPathKind::StaticDetour) {
+      detours += (detours.empty() ? "static detour for " : "; static detour for ") + p.robot + " (" + p.static_hit +
+                 " on the " + name + " path)";
+    } else if (p.kind == FixedPathKind::RestAtKnots) {
+      rests += (rests.empty() ? "" : ", ") + p.robot;
+    }
+  }
+  if (!rests.empty()) {
+    rests = "rest-at-knots paths for " + rests + " (the " + name +
+            " profile through the knots leaves the joint limits or does not start and end at rest)";
+  }
+  return detours + (!detours.empty() && !rests.empty() ? "; " : "") + rests;
+}
+
+FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& problem, const FixedPathsRequest& request) {
+  checkPlannerName(request.planner, "option planner");
+  if (!(request.detour_time_limit_s > 0.0) || !std::isfinite(request.detour_time_limit_s)) {
+    throw Error("fixed paths: detour_time_limit_s = " + formatValue(request.detour_time_limit_s) +
+                " (must be a positive number of seconds)");
+  }
+  FixedPathsResult out;
+  for (int r = 0; r < scene.robotCount(); ++r) {
+    bool rest = false;
+    FixedPath path(scene.robots()[static_cast<std::size_t>(r)].name,
+                   profiledTrajectory(scene, problem, r, request.profile, &rest));
+    path.kind = rest ? FixedPathKind::RestAtKnots : FixedPathKind::Profiled;
+    if (!request.certification.enabled) {
+      out.paths.push_back(std::move(path));
+      continue;
+    }
+    // The robot alone with the obstacles: the other robots are the coordination's business.
+    const scene::Scene alone = scene.withRobots({r});
+    collision::CollisionWorld world(alone);
+    const CertificationResult profiled = certifyTrajectories(world, {path.trajectory}, request.certification);
+    out.distance_queries += profiled.distance_queries;
+    if (profiled.collision_free) {
+      out.paths.push_back(std::move(path));
+      continue;
+    }
+    const scene::ArmTask& task = problem.arms[static_cast<std::size_t>(r)];
+    const std::string knot = knotCollision(world, task);
+    if (!knot.empty()) {
+      out.knot_in_collision = true;
+      out.reason = "robot " + path.robot + ": " + knot + " (no motion can start, pass or end there)";
+      return out;
+    }
+
+    // Single-arm plan against the static scene: repair only the stretches of the profiled path
+    // that the certified validator rejects, in the robot's own joint space.
+    path.static_hit = closestAt(world, path.trajectory, profiled.first_violation_time_s);
+    const SynchronousPath original = sampleSynchronous(alone, {path.trajectory}, kDetourPathSamples);
+    const OmplSeedScope seed(request.seed);
+    const ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(request.detour_time_limit_s);
+    // Plan keeping kDetourPadding from the obstacles (a shortcut detour otherwise grazes the
+    // obstacle it goes round); without it when the path has to run closer (e.g. a pick from a
+    // table a few millimetres below the gripper).
+    SpaceInformationOptions padded;
+    padded.certified.padding = kDetourPadding;
+    PathModificationResult detour = modifyPath(makeSpaceInformation(world, padded), original, request.planner, ptc);
+    path.planner_calls = detour.planner_calls;
+    if (!detour.solved && !ptc()) {
+      detour = modifyPath(makeSpaceInformation(world), original, request.planner, ptc);
+      path.planner_calls += detour.planner_calls;
+    }
+    if (!detour.solved) {
+      out.reason = "robot " + path.robot + ": " + path.static_hit + " on its " +
+                   tr::profileTypeName(request.profile) + " path, and no single-arm plan around the obstacles: " +
+                   detour.reason;
+      return out;
+    }
+    // A cubic spline through the waypoints, resting at the detour's corners so that it follows
+    // the certified polyline there; if smoothing still cuts into an obstacle, rest everywhere
+    // (the certified polyline exactly).
+    CompositeSmoothingRequest smoothing;
+    smoothing.waypoints = detour.waypoints;
+    smoothing.profile = tr::ProfileType::CubicSpline;
+    smoothing.per_segment_scaling = true;  // the detour's slow corners must not slow the whole path
+    smoothing.stops = restAtPlannerCorners(detour);
+    const TrajectoryCertifier certify = [&](const std::vector<tr::JointTrajectory>& trajectories) {
+      const CertificationResult c = certifyTrajectories(world, trajectories, request.certification);
+      out.distance_queries += c.distance_queries;
+      return verdictOf(c);
+    };
+    CertifiedSmoothingResult smooth = smoothAndCertify(alone, smoothing, certify);
+    if (!smooth.ok) {
+      smoothing.stops.assign(detour.waypoints.size(), 1);
+      smoothing.monotone = true;
+      smooth = smoothAndCertify(alone, smoothing, certify, 0);
+    }
+    if (!smooth.ok) {
+      out.reason = "robot " + path.robot + ": the single-arm detour around the obstacles does not certify: " +
+                   smooth.reason;
+      return out;
+    }
+    path.trajectory = smooth.smoothing.robots.front();
+    path.kind = FixedPathKind::StaticDetour;
+    path.smoothing_refinements = smooth.refinements;
+    out.paths.push_back(std::move(path));
+  }
+  out.ok = true;
+  return out;
+}
+
+}  // namespace multiarm::planning

@@ -1,0 +1,154 @@
+#include "multiarm/planning/fixed_paths/profiled_paths.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "multiarm/core/error.hpp"
+#include "multiarm/scene/scene.hpp"
+#include "multiarm/trajectory/time_scaling.hpp"
+
+namespace multiarm::planning {
+namespace {
+
+namespace tr = multiarm::trajectory;
+
+/// Initial durations before scaling: the slowest joint's bang-bang time times this margin.
+constexpr double kDurationMargin = 1.5;
+constexpr double kMinDuration = 1e-3;  ///< [s]
+
+/// A segment's initial duration: max over joints of the time at the velocity limit and the
+/// bang-bang time at the acceleration limit.
+double limitDuration(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& vmax,
+                     const Eigen::VectorXd& amax) {
+  double d = kMinDuration;
+  for (Eigen::Index j = 0; j < a.size(); ++j) {
+    const double dq = std::abs(b[j] - a[j]);
+    d = std::max({d, dq / vmax[j], 2.0 * std::sqrt(dq / amax[j])});
+  }
+  return kDurationMargin * d;
+}
+
+/// Peak velocity and acceleration of the quintic smoothstep 10u³ − 15u⁴ + 6u⁵ per unit
+/// displacement and duration: v̂ = 15/8 Δ/T, â = 10/√3 Δ/T².
+constexpr double kSmoothstepPeakVelocity = 15.0 / 8.0;
+constexpr double kSmoothstepPeakAcceleration = 5.773502691896258;
+
+/// True when @p t starts or ends with a non-zero acceleration. Robots are at rest before and
+/// after their motion (and time adjustment may hold one at its start), so C2 continuity across
+/// those rests needs zero end accelerations, which a clamped cubic spline does not impose.
+bool accelerationAtRestEnds(const tr::JointTrajectory& t) {
+  constexpr double kTolerance = 1e-9;  // [m/s² or rad/s²]
+  const tr::JointState first = t.evaluate(t.startTime()), last = t.evaluate(t.endTime());
+  return first.accelerations.cwiseAbs().maxCoeff() > kTolerance || last.accelerations.cwiseAbs().maxCoeff() > kTolerance;
+}
+
+/// True when some joint of @p t leaves the robot's position limits (exact extrema).
+bool leavesPositionLimits(const tr::JointTrajectory& t, const scene::Robot& robot) {
+  for (int j = 0; j < t.dof(); ++j) {
+    const tr::PiecewisePolynomial& p = t.joint(j);
+    for (int s = 0; s < p.segmentCount(); ++s) {
+      const Eigen::VectorXd& c = p.coefficients(s);
+      std::vector<double> at = tr::poly::realRootsIn(tr::poly::derivative(c, 1), 0.0, p.segmentDuration(s));
+      at.push_back(0.0);
+      at.push_back(p.segmentDuration(s));
+      for (double x : at) {
+        const double v = tr::poly::evaluate(c, x);
+        if (v < robot.lower[j] - 1e-9 || v > robot.upper[j] + 1e-9) return true;
+      }
+    }
+  }
+  return false;
+}
+
+/// Rest at every knot: each knot-to-knot segment a quintic smoothstep, straight in joint space
+/// (so within the limits, as the knots are), at least @p given long and as short as the
+/// robot's velocity and acceleration limits allow.
+tr::JointTrajectory restAtKnots(const std::vector<Eigen::VectorXd>& knots, const std::vector<double>& given,
+                                const scene::Robot& robot) {
+  const int K = static_cast<int>(knots.size());
+  std::vector<double> times{0.0};
+  for (int k = 0; k + 1 < K; ++k) {
+    double T = kMinDuration;
+    if (static_cast<size_t>(k) < given.size()) T = std::max(T, given[static_cast<size_t>(k)]);
+    for (int j = 0; j < robot.dof(); ++j) {
+      const double dq = std::abs(knots[static_cast<size_t>(k) + 1][j] - knots[static_cast<size_t>(k)][j]);
+      T = std::max({T, kSmoothstepPeakVelocity * dq / robot.velocity[j],
+                    std::sqrt(kSmoothstepPeakAcceleration * dq / robot.acceleration[j])});
+    }
+    times.push_back(times.back() + T);
+  }
+  std::vector<tr::PiecewisePolynomial> joints;
+  for (int j = 0; j < robot.dof(); ++j) {
+    std::vector<Eigen::VectorXd> coefficients;
+    for (int k = 0; k + 1 < K; ++k) {
+      const double T = times[static_cast<size_t>(k) + 1] - times[static_cast<size_t>(k)];
+      const double a = knots[static_cast<size_t>(k)][j];
+      const double d = knots[static_cast<size_t>(k) + 1][j] - a;
+      Eigen::VectorXd c(6);
+      c << a, 0.0, 0.0, 10.0 * d / (T * T * T), -15.0 * d / (T * T * T * T), 6.0 * d / (T * T * T * T * T);
+      coefficients.push_back(std::move(c));
+    }
+    joints.emplace_back(times, std::move(coefficients));
+  }
+  return tr::JointTrajectory(std::move(joints));
+}
+
+}  // namespace
+
+tr::JointTrajectory profiledTrajectory(const scene::Scene& scene, const scene::Problem& problem, int r,
+                                       tr::ProfileType profile, bool* rest_at_knots) {
+  if (static_cast<int>(problem.arms.size()) != scene.robotCount()) {
+    throw Error("problem '" + problem.name + "' has " + std::to_string(problem.arms.size()) +
+                " arms, the scene '" + scene.source() + "' has " + std::to_string(scene.robotCount()) + " robots");
+  }
+  if (r < 0 || r >= scene.robotCount()) {
+    throw Error("problem '" + problem.name + "': robot index " + std::to_string(r) + " out of range");
+  }
+  const scene::Robot& robot = scene.robots()[static_cast<size_t>(r)];
+  const scene::ArmTask& task = problem.arms[static_cast<size_t>(r)];
+  const std::vector<Eigen::VectorXd> knots = task.knots();
+  const int K = static_cast<int>(knots.size());
+  for (const auto& k : knots) {
+    if (k.size() != robot.dof()) {
+      throw Error("problem '" + problem.name + "': robot '" + robot.name + "' knot has " + std::to_string(k.size()) +
+                  " entries, expected " + std::to_string(robot.dof()));
+    }
+  }
+  tr::ProfileRequest req;
+  req.type = (K == 4) ? profile : tr::ProfileType::CubicSpline;
+  req.knots.resize(robot.dof(), K);
+  for (int k = 0; k < K; ++k) req.knots.col(k) = knots[static_cast<size_t>(k)];
+  std::vector<double> d;
+  if (task.durations && K == 4) {
+    d.assign(task.durations->begin(), task.durations->end());
+  } else {
+    for (int k = 0; k + 1 < K; ++k) {
+      d.push_back(limitDuration(knots[static_cast<size_t>(k)], knots[static_cast<size_t>(k) + 1], robot.velocity,
+                                robot.acceleration));
+    }
+  }
+  if (req.type == tr::ProfileType::FiveCubic) {
+    req.durations.resize(5);
+    req.durations << d[0], d[1] / 3.0, d[1] / 3.0, d[1] / 3.0, d[2];
+  } else {
+    req.durations = Eigen::Map<const Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size()));
+  }
+  tr::TimeScalingRequest limits;
+  limits.max_velocity = robot.velocity;
+  limits.max_acceleration = robot.acceleration;
+  limits.allow_speed_up = !task.durations.has_value();
+  tr::JointTrajectory profiled = tr::scaleUniformly(tr::solveProfile(req), limits).trajectory;
+  const bool rest = leavesPositionLimits(profiled, robot) || accelerationAtRestEnds(profiled);
+  if (rest_at_knots) *rest_at_knots = rest;
+  if (rest) profiled = restAtKnots(knots, d, robot);
+  return profiled;
+}
+
+std::vector<tr::JointTrajectory> profiledTrajectories(const scene::Scene& scene, const scene::Problem& problem,
+                                                      tr::ProfileType profile) {
+  std::vector<tr::JointTrajectory> out;
+  for (int r = 0; r < scene.robotCount(); ++r) out.push_back(profiledTrajectory(scene, problem, r, profile));
+  return out;
+}
+
+}  // namespace multiarm::planning

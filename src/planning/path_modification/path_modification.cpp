@@ -1,0 +1,180 @@
+#include "multiarm/planning/path_modification/path_modification.hpp"
+
+#include <ompl/base/PlannerTerminationCondition.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "multiarm/collision/collision_world.hpp"
+#include "multiarm/collision/synchronous_motion.hpp"
+#include "multiarm/core/error.hpp"
+#include "multiarm/planning/certification/certification.hpp"
+#include "multiarm/planning/fixed_paths/fixed_paths.hpp"
+#include "multiarm/planning/ompl/certified_motion_validator.hpp"
+#include "multiarm/planning/ompl/planner_factory.hpp"
+#include "multiarm/planning/ompl/space_information.hpp"
+#include "multiarm/planning/ompl/state_validity.hpp"
+#include "multiarm/planning/smoothing/composite_smoothing.hpp"
+#include "multiarm/scene/scene.hpp"
+
+namespace multiarm::planning {
+
+namespace ob = ompl::base;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Sampling step of the report's path lengths [s] (every knot is sampled too): the motions
+/// last tens of seconds, and the lengths are figures for comparison, not part of any
+/// guarantee. Between knots the paths are nearly straight (rest-to-rest detour segments are
+/// exactly straight in joint space): on crossing, head_on and san_diego, seeds 1-10, the
+/// lengths at 0.2 s differ from those at 1 ms by at most 3e-5 (relative).
+constexpr double kMetricsStep = 0.2;
+
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+}  // namespace
+
+PlanResult planPathModification(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options,
+                                const PathModificationOptions& pm) {
+  const Clock::time_point t0 = Clock::now();
+  // Any problem shaped for this scene is accepted (benchmarks make random ones); a mismatch
+  // in robot or joint counts is rejected with the sizes named.
+  if (problem.arms.size() != scene.robots().size()) {
+    throw Error("path modification: problem '" + problem.name + "' has " + std::to_string(problem.arms.size()) +
+                " arms, scene '" + scene.source() + "' has " + std::to_string(scene.robots().size()) + " robots");
+  }
+  if (!(options.time_limit_s > 0.0) || !std::isfinite(options.time_limit_s)) {
+    throw Error("option time_limit: " + formatValue(options.time_limit_s) + " (must be a positive number of seconds)");
+  }
+  PlanResult result;
+  result.scene = scene.name();
+  result.problem = problem.name;
+  for (const auto& r : scene.robots()) result.robot_names.push_back(r.name);
+  result.report.strategy = strategyName(Strategy::PathModification);
+  result.report.method = options.planner;
+
+  auto phase = [&](const char* name, Clock::time_point since) { result.report.phases.push_back({name, secondsSince(since)}); };
+  collision::CollisionWorld world(scene);
+  if (!(pm.planning_margin_m >= 0.0) || !std::isfinite(pm.planning_margin_m)) {
+    throw Error("path modification option planning_margin_m: " + formatValue(pm.planning_margin_m) + " (must be >= 0)");
+  }
+  SpaceInformationOptions padded;
+  padded.safety_distance = scene.safetyDistance() + pm.planning_margin_m;
+  ob::SpaceInformationPtr si = makeSpaceInformation(world, padded);
+  phase("setup", t0);
+  long certification_queries = 0;
+  auto certify = [&](const std::vector<trajectory::JointTrajectory>& trajectories) {
+    const CertificationResult c = certifyTrajectories(world, trajectories, options.certification);
+    certification_queries += c.distance_queries;
+    result.report.min_clearance_m = c.min_clearance_m;
+    return c;
+  };
+  auto finish = [&]() {
+    long checks = certification_queries;
+    if (auto vc = std::dynamic_pointer_cast<CompositeValidityChecker>(si->getStateValidityChecker())) {
+      checks += static_cast<long>(vc->checkCount());
+    }
+    if (auto mv = std::dynamic_pointer_cast<CertifiedMotionValidator>(si->getMotionValidator())) {
+      checks += static_cast<long>(mv->distanceQueries());
+    }
+    result.report.collision_checks = checks;
+    if (result.solved()) {
+      const Clock::time_point tm = Clock::now();
+      fillTrajectoryMetrics(scene, result.trajectories, result.report, kMetricsStep);
+      phase("metrics", tm);
+    }
+    result.report.planning_time_s = secondsSince(t0);
+    return result;
+  };
+
+  // Fixed paths (the same as time adjustment's: profiled, or a single-arm detour where a
+  // profiled path hits the static scene) and their synchronous execution.
+  Clock::time_point tp = Clock::now();
+  const FixedPathsResult fixed_paths = fixedPaths(scene, problem, fixedPathsRequest(options, scene.robotCount()));
+  certification_queries += fixed_paths.distance_queries;
+  if (!fixed_paths.ok) {
+    phase("paths", tp);
+    result.status = fixed_paths.knot_in_collision ? PlanStatus::NoSolution : PlanStatus::Failed;
+    result.reason = "fixed paths: " + fixed_paths.reason;
+    return finish();
+  }
+  const std::vector<trajectory::JointTrajectory> fixed = fixed_paths.trajectories();
+  const std::string path_note = fixed_paths.note(options.profile);
+  const SynchronousPath original = sampleSynchronous(scene, fixed, pm.path_samples);
+  result.profile = trajectory::profileTypeName(options.profile);
+  {
+    const collision::MotionCheckResult motion = collision::checkMotion(world, original.states);
+    result.collision_type = motion.type.type;
+  }
+  phase("paths", tp);
+
+  // Conflict windows, local repairs, fallback.
+  tp = Clock::now();
+  PathModificationOptions repair_options = pm;
+  if (pm.hold_revolute_joints) {
+    for (const int j : revoluteJointIndices(scene)) repair_options.hold_joints.push_back(j);
+  }
+  const OmplSeedScope seed(options.seed);
+  const ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(options.time_limit_s);
+  PathModificationResult modified = modifyPath(si, original, options.planner, ptc, repair_options);
+  if (!modified.solved && pm.planning_margin_m > 0.0 && !ptc()) {
+    // Without the margin (e.g. a start closer than safety distance + margin).
+    si = makeSpaceInformation(world);
+    modified = modifyPath(si, original, options.planner, ptc, repair_options);
+  }
+  phase("path_modification", tp);
+  if (!modified.solved) {
+    result.status = PlanStatus::Failed;
+    result.reason = modified.reason;
+    return finish();
+  }
+
+  // Nothing to change: the fixed trajectories themselves, when they certify.
+  if (modified.windows.empty()) {
+    tp = Clock::now();
+    const CertificationResult c = certify(fixed);
+    phase("certification", tp);
+    if (c.certified || !options.certification.enabled) {
+      result.status = PlanStatus::Solved;
+      result.trajectories = fixed;
+      result.report.certified = c.certified;
+      if (!path_note.empty()) result.report.method += " (nothing to repair); " + path_note;
+      return finish();
+    }
+  }
+
+  // Smoothing with shared waypoint times, certification, midpoint refinement.
+  tp = Clock::now();
+  CompositeSmoothingRequest request;
+  request.waypoints = modified.waypoints;
+  request.profile = options.profile;
+  request.stops = restAtPlannerCorners(modified);
+  const TrajectoryCertifier certifier = [&](const std::vector<trajectory::JointTrajectory>& trajectories) {
+    if (!options.certification.enabled) {
+      SmoothingVerdict v;
+      v.ok = true;
+      return v;
+    }
+    return verdictOf(certify(trajectories));
+  };
+  const CertifiedSmoothingResult smooth =
+      smoothAndCertify(scene, request, certifier, pm.max_smoothing_refinements);
+  phase("smoothing_and_certification", tp);
+  result.profile = smoothingProfileName(smooth.smoothing);
+  if (!smooth.ok) {
+    result.status = PlanStatus::Failed;
+    result.reason = "smoothing: " + smooth.reason;
+    return finish();
+  }
+  result.status = PlanStatus::Solved;
+  result.trajectories = smooth.smoothing.robots;
+  result.report.certified = options.certification.enabled;
+  result.report.method = options.planner + (modified.fallback ? " start-to-goal fallback" : " local repair") + ", " +
+                         std::to_string(smooth.refinements) + " smoothing refinements" +
+                         (path_note.empty() ? "" : "; " + path_note);
+  return finish();
+}
+
+}  // namespace multiarm::planning

@@ -1,0 +1,241 @@
+#include "multiarm/planning/repair/path_repair.hpp"
+
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "multiarm/collision/collision_world.hpp"
+#include "multiarm/collision/synchronous_motion.hpp"
+#include "multiarm/core/error.hpp"
+#include "multiarm/planning/certification/certification.hpp"
+#include "multiarm/planning/ompl/certified_motion_validator.hpp"
+#include "multiarm/planning/ompl/composite_space.hpp"
+#include "multiarm/planning/ompl/planner_factory.hpp"
+#include "multiarm/planning/ompl/space_information.hpp"
+#include "multiarm/planning/ompl/state_validity.hpp"
+#include "multiarm/planning/smoothing/composite_smoothing.hpp"
+#include "multiarm/scene/scene.hpp"
+
+namespace multiarm::planning {
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+/// The goal region of a local connection: the exit state itself (planners that end near the
+/// goal get the exact exit appended when the last step to it is valid).
+constexpr double kGoalThreshold = 1e-9;
+/// Simplification budget: passes of shortcut + vertex reduction, shortcut attempts per pass,
+/// and consecutive failed attempts that end a pass.
+constexpr int kSimplifyPasses = 6;
+constexpr unsigned int kShortcutSteps = 40;
+constexpr unsigned int kShortcutEmptySteps = 10;
+/// Shortcut end points closer to a vertex than this fraction of the path length are snapped to
+/// it (OMPL's default is 0.005). Fewer near-duplicate vertices: each is a rest of the smoothed
+/// motion and one more segment to certify (measured: shorter makespans and half the checks).
+constexpr double kShortcutSnap = 0.05;
+
+Eigen::VectorXd toVector(const ob::SpaceInformation& si, const ob::State* s) {
+  std::vector<double> reals;
+  si.getStateSpace()->copyToReals(reals, s);
+  return Eigen::Map<const Eigen::VectorXd>(reals.data(), static_cast<Eigen::Index>(reals.size()));
+}
+
+ob::ScopedState<> toState(const ob::SpaceInformationPtr& si, const Eigen::VectorXd& q) {
+  ob::ScopedState<> s(si);
+  std::vector<double> reals(q.data(), q.data() + q.size());
+  si->getStateSpace()->copyFromReals(s.get(), reals);
+  return s;
+}
+
+/// Holds the joints @p hold that have the same value at @p a and @p b (a wrist the fixed paths
+/// do not turn in this window) at that value on every interior vertex of @p path, when the
+/// motion validator accepts every segment of the result; one attempt, all vertices at once,
+/// the path is left as it was otherwise. A planner's random samples leave such joints
+/// wandering, which lengthens the motion and makes every later certified check of it costlier.
+void holdUnchangedJoints(const ob::SpaceInformation& si, const std::vector<int>& hold, const Eigen::VectorXd& a,
+                         const Eigen::VectorXd& b, og::PathGeometric& path) {
+  const std::size_t n = path.getStateCount();
+  if (n < 3) return;
+  const CompositeSpace& space = compositeSpace(si);
+  og::PathGeometric candidate(path);
+  bool changed = false;
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    auto q = space.view(candidate.getState(i));
+    for (const int j : hold) {
+      if (a[j] != b[j]) continue;
+      changed |= q[j] != a[j];
+      q[j] = a[j];
+    }
+  }
+  if (!changed) return;
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    if (!si.checkMotion(candidate.getState(i), candidate.getState(i + 1))) return;
+  }
+  path = candidate;
+}
+
+/// Plans a certified composite connection from @p a to @p b; the interior waypoints (without a
+/// and b) on success.
+bool connect(const ob::SpaceInformationPtr& si, const std::string& planner_name, const Eigen::VectorXd& a,
+             const Eigen::VectorXd& b, const ob::PlannerTerminationCondition& ptc, const PathModificationOptions& options,
+             std::vector<Eigen::VectorXd>& interior) {
+  ob::ScopedState<> start = toState(si, a);
+  ob::ScopedState<> goal = toState(si, b);
+  // The direct segment first: no planner needed when it is free.
+  if (si->checkMotion(start.get(), goal.get())) {
+    interior.clear();
+    return true;
+  }
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  pdef->setStartAndGoalStates(start, goal, kGoalThreshold);
+  ob::PlannerPtr planner = makePlanner(si, planner_name);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  const ob::PlannerStatus status = planner->solve(ptc);
+  if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) return false;
+  auto path = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
+  if (!path || path->getStateCount() < 2) return false;
+  // Make both ends exact (planners may stop within the goal threshold).
+  if (si->distance(path->getState(path->getStateCount() - 1), goal.get()) > 0.0) {
+    if (!si->checkMotion(path->getState(path->getStateCount() - 1), goal.get())) return false;
+    path->append(goal.get());
+  }
+  if (si->distance(path->getState(0), start.get()) > 0.0) return false;
+  if (options.simplify && path->getStateCount() > 2) {
+    og::PathSimplifier simplifier(si);
+    // Bounded, deterministic passes (no wall-clock loop, so the result does not depend on the
+    // machine's speed): vertex reduction, the held joints, then shortcuts between points
+    // inside segments, which pull a planner's random vertex towards the straight connection,
+    // until nothing changes.
+    simplifier.reduceVertices(*path);
+    if (!options.hold_joints.empty()) holdUnchangedJoints(*si, options.hold_joints, a, b, *path);
+    for (int pass = 0; pass < kSimplifyPasses; ++pass) {
+      const bool shortened = simplifier.shortcutPath(*path, kShortcutSteps, kShortcutEmptySteps, 1.0, kShortcutSnap);
+      const bool reduced = simplifier.reduceVertices(*path, 0, 0, 1.0);
+      if (!shortened && !reduced) break;
+    }
+  }
+  interior.clear();
+  for (std::size_t i = 1; i + 1 < path->getStateCount(); ++i) interior.push_back(toVector(*si, path->getState(i)));
+  return true;
+}
+
+
+}  // namespace
+
+PathModificationResult modifyPath(const ob::SpaceInformationPtr& si, const SynchronousPath& original,
+                                  const std::string& planner, const ob::PlannerTerminationCondition& ptc,
+                                  const PathModificationOptions& options) {
+  if (!si) throw Error("path modification: the space information is null");
+  const int M = static_cast<int>(original.states.size());
+  if (M < 2) throw Error("path modification: the original path has " + std::to_string(M) + " samples, need >= 2");
+  (void)makePlanner(si, planner);  // validates the name before any work (throws multiarm::Error)
+  if (options.widen_step < 1 || options.max_widenings < 0) {
+    throw Error("path modification: widen_step = " + std::to_string(options.widen_step) +
+                ", max_widenings = " + std::to_string(options.max_widenings) + " (need >= 1 and >= 0)");
+  }
+
+  for (const int j : options.hold_joints) {
+    if (j < 0 || j >= static_cast<int>(original.states.front().size())) {
+      throw Error("path modification option hold_joints: index " + std::to_string(j) + " is not a joint of the " +
+                  std::to_string(original.states.front().size()) + "-joint composite space");
+    }
+  }
+
+  PathModificationResult result;
+  const ConflictWindowResult found = findConflictWindows(*si, original);
+  result.windows = found.windows;
+  if (!found.start_valid || !found.goal_valid) {
+    result.reason = std::string("the ") + (!found.start_valid ? "start" : "goal") +
+                    " state is in collision or closer than the safety distance";
+    return result;
+  }
+
+  std::vector<Eigen::VectorXd>& out = result.waypoints;
+  out.push_back(original.states.front());
+  int last = 0;  // last original sample appended
+  const auto& W = found.windows;
+  bool local_ok = true;
+  for (std::size_t i = 0; i < W.size() && local_ok;) {
+    std::size_t j = i;
+    bool repaired = false;
+    for (int widen = 0; widen <= options.max_widenings && !repaired && !ptc(); ++widen) {
+      const int a = std::max(last, W[i].entry - widen * options.widen_step);
+      int b = std::min(M - 1, W[j].exit + widen * options.widen_step);
+      while (j + 1 < W.size() && W[j + 1].entry < b) {
+        ++j;
+        b = std::max(b, W[j].exit);
+      }
+      std::vector<Eigen::VectorXd> interior;
+      ++result.planner_calls;
+      // One attempt may use attempt_time_s; the rest is kept for widenings and the fallback.
+      const ob::PlannerTerminationCondition attempt =
+          ob::plannerOrTerminationCondition(ptc, ob::timedPlannerTerminationCondition(options.attempt_time_s));
+      if (connect(si, planner, original.states[static_cast<std::size_t>(a)], original.states[static_cast<std::size_t>(b)],
+                  attempt, options, interior)) {
+        for (int k = last + 1; k <= a; ++k) out.push_back(original.states[static_cast<std::size_t>(k)]);
+        PathRepair repair;
+        repair.entry = a;
+        repair.exit = b;
+        repair.widenings = widen;
+        repair.first_waypoint = static_cast<int>(out.size()) - 1;
+        for (auto& q : interior) out.push_back(std::move(q));
+        out.push_back(original.states[static_cast<std::size_t>(b)]);
+        repair.last_waypoint = static_cast<int>(out.size()) - 1;
+        result.repairs.push_back(repair);
+        last = b;
+        repaired = true;
+      }
+    }
+    if (!repaired) local_ok = false;
+    i = j + 1;
+  }
+  if (local_ok) {
+    for (int k = last + 1; k < M; ++k) out.push_back(original.states[static_cast<std::size_t>(k)]);
+    result.solved = true;
+    return result;
+  }
+
+  // Fallback: the whole motion, start to goal, in the composite space.
+  result.fallback = true;
+  result.repairs.clear();
+  out.clear();
+  std::vector<Eigen::VectorXd> interior;
+  ++result.planner_calls;
+  if (!ptc() && connect(si, planner, original.states.front(), original.states.back(), ptc, options, interior)) {
+    out.push_back(original.states.front());
+    for (auto& q : interior) out.push_back(std::move(q));
+    out.push_back(original.states.back());
+    result.solved = true;
+    return result;
+  }
+  result.reason = "planner " + planner + " found no certified composite path (local repairs and start-to-goal) within the time limit";
+  return result;
+}
+
+std::vector<char> restAtPlannerCorners(const PathModificationResult& result) {
+  std::vector<char> stops(result.waypoints.size(), result.fallback ? 1 : 0);
+  for (const PathRepair& repair : result.repairs) {
+    for (int w = repair.first_waypoint; w <= repair.last_waypoint; ++w) stops[static_cast<std::size_t>(w)] = 1;
+  }
+  return stops;
+}
+
+std::vector<int> revoluteJointIndices(const scene::Scene& scene) {
+  std::vector<int> out;
+  for (const scene::Robot& robot : scene.robots()) {
+    const auto& joints = robot.chain.dofJoints();
+    for (int j = 0; j < robot.dof(); ++j) {
+      if (!joints[static_cast<std::size_t>(j)].prismatic) out.push_back(robot.offset + j);
+    }
+  }
+  return out;
+}
+
+}  // namespace multiarm::planning

@@ -1,0 +1,194 @@
+#include "multiarm/planning/time_adjustment/collision_map.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <unordered_map>
+
+#include "multiarm/core/error.hpp"
+
+namespace multiarm::planning {
+
+// ---------------------------------------------------------------- DisplacementBound
+
+DisplacementBound DisplacementBound::linear(double rate) {
+  if (!std::isfinite(rate) || rate < 0.0)
+    throw Error("DisplacementBound::linear: rate must be finite and >= 0, got " + formatValue(rate));
+  return DisplacementBound({0.0, rate});
+}
+
+DisplacementBound DisplacementBound::fromSamples(std::vector<double> samples) {
+  if (samples.size() < 2)
+    throw Error("DisplacementBound::fromSamples: need at least 2 samples, got " + std::to_string(samples.size()));
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    if (!std::isfinite(samples[k]))
+      throw Error("DisplacementBound::fromSamples: samples[" + std::to_string(k) + "] is " + formatValue(samples[k]));
+    if (k > 0 && samples[k] < samples[k - 1])
+      throw Error("DisplacementBound::fromSamples: samples[" + std::to_string(k) + "] = " + formatValue(samples[k]) +
+                  " decreases");
+  }
+  const double first = samples.front();
+  for (double& v : samples) v -= first;
+  return DisplacementBound(std::move(samples));
+}
+
+double DisplacementBound::operator()(double s) const {
+  const double n = static_cast<double>(samples_.size() - 1);
+  const double x = std::clamp(s, 0.0, 1.0) * n;
+  const auto k = std::min(static_cast<std::size_t>(x), samples_.size() - 2);
+  const double f = x - static_cast<double>(k);
+  return samples_[k] + f * (samples_[k + 1] - samples_[k]);
+}
+
+double DisplacementBound::maxRate() const {
+  const double n = static_cast<double>(samples_.size() - 1);
+  double m = 0.0;
+  for (std::size_t k = 0; k + 1 < samples_.size(); ++k) m = std::max(m, (samples_[k + 1] - samples_[k]) * n);
+  return m;
+}
+
+double DisplacementBound::radius(double a, double c, double b) const {
+  const double ac = (*this)(c);
+  return std::max(ac - (*this)(a), (*this)(b) - ac);
+}
+
+// ---------------------------------------------------------------- CollisionMap::compute
+
+namespace {
+
+struct Builder {
+  const ClearanceFunction& clearance;
+  const DisplacementBound& bound1;
+  const DisplacementBound& bound2;
+  const CollisionMapRequest& request;
+  int n;        // finest cells per axis
+  double h;     // finest cell width
+  std::vector<MapCell> leaves;
+  long evaluations = 0;
+  // Evaluations keyed by the point on the half-cell lattice; value and the `needed` it was
+  // asked with (a value >= needed is only a lower bound, see ClearanceFunction).
+  struct Cached {
+    double value, needed;
+  };
+  std::unordered_map<std::uint64_t, Cached> cache;
+
+  double eval(int x2, int y2, double needed) {
+    const std::uint64_t key = (static_cast<std::uint64_t>(x2) << 32) | static_cast<std::uint32_t>(y2);
+    auto it = cache.find(key);
+    if (it != cache.end() && (it->second.value < it->second.needed || needed <= it->second.needed))
+      return it->second.value;
+    const double v = clearance(0.5 * h * x2, 0.5 * h * y2, needed);
+    ++evaluations;
+    cache[key] = {v, needed};
+    return v;
+  }
+
+  void visit(int i, int j, int size, int depth) {
+    if (depth >= request.min_depth) {
+      const double a1 = i * h, b1 = (i + size) * h, a2 = j * h, b2 = (j + size) * h;
+      const double c1 = 0.5 * (a1 + b1), c2 = 0.5 * (a2 + b2);
+      const double r = bound1.radius(a1, c1, b1) + bound2.radius(a2, c2, b2);
+      // Strictly above r: the closed cell has clearance > 0 everywhere.
+      const double needed = r + 1e-12;
+      const double cl = eval(2 * i + size, 2 * j + size, needed);
+      if (cl > r) {
+        leaves.push_back({i, j, size, true});
+        return;
+      }
+      if (depth >= request.max_depth) {
+        leaves.push_back({i, j, size, false});
+        return;
+      }
+      if (depth >= request.interior_depth && cl <= 0.0) {
+        const double tiny = 1e-12;
+        const bool inside = eval(2 * i, 2 * j, tiny) <= 0.0 && eval(2 * (i + size), 2 * j, tiny) <= 0.0 &&
+                            eval(2 * i, 2 * (j + size), tiny) <= 0.0 &&
+                            eval(2 * (i + size), 2 * (j + size), tiny) <= 0.0;
+        if (inside) {
+          leaves.push_back({i, j, size, false});
+          return;
+        }
+      }
+    }
+    const int half = size / 2;
+    visit(i, j, half, depth + 1);
+    visit(i + half, j, half, depth + 1);
+    visit(i, j + half, half, depth + 1);
+    visit(i + half, j + half, half, depth + 1);
+  }
+};
+
+}  // namespace
+
+CollisionMap CollisionMap::compute(const ClearanceFunction& clearance, const DisplacementBound& bound1,
+                                   const DisplacementBound& bound2, const CollisionMapRequest& request) {
+  if (!clearance) throw Error("CollisionMap::compute: clearance function is empty");
+  if (request.max_depth < 1 || request.max_depth > 12)
+    throw Error("CollisionMapRequest.max_depth must be in 1..12, got " + std::to_string(request.max_depth));
+  if (request.min_depth < 0 || request.min_depth > request.max_depth)
+    throw Error("CollisionMapRequest.min_depth must be in 0..max_depth, got " + std::to_string(request.min_depth));
+  if (request.interior_depth < 0)
+    throw Error("CollisionMapRequest.interior_depth must be >= 0, got " + std::to_string(request.interior_depth));
+
+  CollisionMap map;
+  map.depth_ = request.max_depth;
+  map.n_ = 1 << request.max_depth;
+  Builder b{clearance, bound1, bound2, request, map.n_, 1.0 / map.n_, {}, 0, {}};
+  b.cache.reserve(4096);
+  b.visit(0, 0, map.n_, 0);
+  map.leaves_ = std::move(b.leaves);
+  map.evaluations_ = b.evaluations;
+  map.blocked_.assign(static_cast<std::size_t>(map.n_) * map.n_, 0);
+  for (const MapCell& c : map.leaves_) {
+    if (c.free) continue;
+    for (int y = c.j; y < c.j + c.size; ++y)
+      for (int x = c.i; x < c.i + c.size; ++x) map.blocked_[static_cast<std::size_t>(y) * map.n_ + x] = 1;
+    map.obstacle_cells_ += static_cast<long>(c.size) * c.size;
+  }
+  return map;
+}
+
+// ---------------------------------------------------------------- queries
+
+namespace {
+// Finest-cell index range [lo, hi] covering [a, b] (closed); a degenerate range on a cell
+// boundary takes the cell above it, which is conservative.
+std::pair<int, int> cellRange(double a, double b, int n) {
+  const double x0 = std::clamp(a, 0.0, 1.0) * n, x1 = std::clamp(b, 0.0, 1.0) * n;
+  int lo = static_cast<int>(std::floor(x0));
+  int hi = std::max(lo, static_cast<int>(std::ceil(x1)) - 1);
+  lo = std::clamp(lo, 0, n - 1);
+  hi = std::clamp(hi, 0, n - 1);
+  return {lo, hi};
+}
+}  // namespace
+
+bool CollisionMap::rectangleFree(double s1a, double s1b, double s2a, double s2b) const {
+  if (obstacle_cells_ == 0) return true;
+  if (s1b < s1a) std::swap(s1a, s1b);
+  if (s2b < s2a) std::swap(s2a, s2b);
+  const auto [i0, i1] = cellRange(s1a, s1b, n_);
+  const auto [j0, j1] = cellRange(s2a, s2b, n_);
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i)
+      if (blocked_[static_cast<std::size_t>(j) * n_ + i]) return false;
+  return true;
+}
+
+bool CollisionMap::segmentFree(double s1a, double s2a, double s1b, double s2b) const {
+  if (obstacle_cells_ == 0) return true;
+  // Pieces no longer than half a cell per axis; their bounding boxes cover the segment.
+  const double span = std::max(std::abs(s1b - s1a), std::abs(s2b - s2a));
+  const int pieces = std::max(1, static_cast<int>(std::ceil(span * n_ * 2.0)));
+  for (int k = 0; k < pieces; ++k) {
+    const double f0 = static_cast<double>(k) / pieces, f1 = static_cast<double>(k + 1) / pieces;
+    if (!rectangleFree(s1a + f0 * (s1b - s1a), s1a + f1 * (s1b - s1a), s2a + f0 * (s2b - s2a),
+                       s2a + f1 * (s2b - s2a)))
+      return false;
+  }
+  return true;
+}
+
+}  // namespace multiarm::planning

@@ -1,0 +1,443 @@
+#include "multiarm/planning/time_adjustment/time_adjustment.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
+#include "multiarm/collision/collision_world.hpp"
+#include "multiarm/collision/synchronous_motion.hpp"
+#include "multiarm/core/error.hpp"
+#include "multiarm/planning/certification/certification.hpp"
+#include "multiarm/planning/certification/motion_bound.hpp"
+#include "multiarm/planning/fixed_paths/fixed_paths.hpp"
+#include "multiarm/planning/repair/conflict_window.hpp"
+#include "multiarm/trajectory/time_scaling.hpp"
+
+namespace multiarm::planning {
+
+namespace tr = multiarm::trajectory;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class PhaseClock {
+ public:
+  explicit PhaseClock(PlanReport& report) : report_(report), last_(Clock::now()) {}
+  void lap(const std::string& phase) {
+    const auto now = Clock::now();
+    const double s = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    for (PhaseTime& p : report_.phases)
+      if (p.phase == phase) {
+        p.seconds += s;
+        return;
+      }
+    report_.phases.push_back({phase, s});
+  }
+
+ private:
+  PlanReport& report_;
+  Clock::time_point last_;
+};
+
+constexpr int kBoundSamples = 256;  // samples of a displacement bound along a path
+constexpr int kRefineCells = 8;
+constexpr int kAllOrdersUpTo = 4;   // default priority: every order up to this many robots     // delay refinement searches this many map cells below the map's delay
+
+// A(s), s = t / T: displacement bound of the robots in @p group following @p trajs over [0, T].
+// Between samples δ apart a joint moves at most |Δq| + â δ² (â its peak acceleration).
+DisplacementBound groupBound(const scene::Scene& scene, const std::vector<int>& group,
+                             const std::vector<tr::JointTrajectory>& trajs, double T) {
+  std::vector<double> A(kBoundSamples + 1, 0.0);
+  const double dt = T / kBoundSamples;
+  for (int r : group) {
+    const scene::Robot& robot = scene.robots()[r];
+    const tr::JointTrajectory& traj = trajs[r];
+    const Eigen::VectorXd pad = traj.peakAccelerations() * dt * dt;
+    Eigen::VectorXd prev(robot.dof()), cur(robot.dof());
+    for (int j = 0; j < robot.dof(); ++j) prev[j] = traj.joint(j).position(0.0);
+    double acc = 0.0;
+    for (int k = 1; k <= kBoundSamples; ++k) {
+      for (int j = 0; j < robot.dof(); ++j) cur[j] = traj.joint(j).position(k * dt);
+      acc += robotMotionBoundForDelta(robot, (cur - prev).cwiseAbs() + pad);
+      A[k] += acc;
+      prev = cur;
+    }
+  }
+  return DisplacementBound::fromSamples(std::move(A));
+}
+
+double endTime(const std::vector<int>& group, const std::vector<tr::JointTrajectory>& trajs) {
+  double T = 0.0;
+  for (int r : group) T = std::max(T, trajs[r].endTime());
+  return T;
+}
+
+// The trajectory of a robot whose nominal trajectory runs on the timing polyline (t, tau).
+tr::JointTrajectory retimed(const tr::JointTrajectory& nominal, const std::vector<double>& t,
+                            const std::vector<double>& tau, double window) {
+  const tr::PiecewisePolynomial timing = smoothTiming(t, tau, window);
+  std::vector<tr::PiecewisePolynomial> joints;
+  joints.reserve(nominal.dof());
+  for (int j = 0; j < nominal.dof(); ++j) joints.push_back(composeTiming(nominal.joint(j), timing));
+  return tr::JointTrajectory(std::move(joints));
+}
+
+// First time any joint leaves its start value [s].
+double firstMotionTime(const tr::JointTrajectory& traj) {
+  for (int s = 0; s < traj.segmentCount(); ++s)
+    for (int j = 0; j < traj.dof(); ++j) {
+      const Eigen::VectorXd& c = traj.joint(j).coefficients(s);
+      if (c.size() > 1 && c.tail(c.size() - 1).cwiseAbs().maxCoeff() > 1e-12) return traj.joint(j).segmentStart(s);
+    }
+  return traj.endTime();
+}
+
+struct Candidate {
+  Schedule schedule;
+  std::vector<tr::JointTrajectory> trajs;  // all robots, scene order
+  double makespan = 0.0;
+  double scale = 1.0;
+};
+
+tr::TimeScalingRequest limitsOf(const scene::Robot& robot) {
+  tr::TimeScalingRequest req;
+  req.max_velocity = robot.velocity;
+  req.max_acceleration = robot.acceleration;
+  return req;
+}
+
+// Uniform slow-down of the scheduled robots when the retiming broke an acceleration limit.
+void scaleToLimits(const scene::Scene& scene, const std::vector<int>& scheduled, Candidate& c) {
+  double k = 1.0;
+  for (int r : scheduled)
+    k = std::max(k, tr::requiredUniformFactor(c.trajs[r], limitsOf(scene.robots()[r])));
+  if (k > 1.0 + 1e-12) {
+    k *= 1.0 + 1e-9;  // land strictly inside the limits
+    for (int r : scheduled) c.trajs[r] = c.trajs[r].timeScaled(k);
+    c.scale = k;
+  }
+  c.makespan = endTime(scheduled, c.trajs);
+}
+
+std::string robotList(const scene::Scene& scene, const std::vector<int>& robots) {
+  std::string s;
+  for (int r : robots) s += (s.empty() ? "" : ", ") + scene.robots()[r].name;
+  return s;
+}
+
+// One full prioritized pass with a given order. Returns the candidates of the last step
+// sorted by makespan (the earlier steps keep their shortest candidate), or a reason.
+struct Pass {
+  bool ok = false;
+  std::string reason;
+  std::vector<CoordinationStep> steps;
+  std::vector<Candidate> finals;  // candidates for the whole set, best first
+  long queries = 0;
+};
+
+Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const std::vector<int>& order,
+              const std::vector<tr::JointTrajectory>& nominal, const std::vector<DisplacementBound>& nominal_bounds,
+              const PlanOptions& options, PhaseClock& clock) {
+  Pass pass;
+  const TimeAdjustmentOptions& ta = options.time_adjustment;
+  const int n = scene.robotCount();
+  Eigen::VectorXd q_base = Eigen::VectorXd::Zero(scene.totalDof());
+  for (int r = 0; r < n; ++r)
+    q_base.segment(scene.robots()[r].offset, scene.robots()[r].dof()) = nominal[r].evaluate(0.0).positions;
+
+  std::vector<tr::JointTrajectory> current = nominal;
+  std::vector<int> scheduled{order[0]};
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    const int robot = order[k];
+    const bool pair = k == 1;
+    CoordinationStep step;
+    step.robot = robot;
+    step.fixed = scheduled;
+    const double T1 = endTime(scheduled, current), T2 = nominal[robot].endTime();
+    step.axis1 = {T1, pair};
+    step.axis2 = {T2, true};
+
+    // ---- collision map: the group along its (fixed or nominal) timing vs the robot's path
+    const DisplacementBound b1 = pair ? nominal_bounds[order[0]] : groupBound(scene, scheduled, current, T1);
+    const DisplacementBound& b2 = nominal_bounds[robot];
+    Eigen::VectorXd q = q_base;
+    const double safety = scene.safetyDistance();
+    long queries = 0;
+    auto clearance = [&](double s1, double s2, double needed) {
+      for (int g : scheduled) {
+        const scene::Robot& rb = scene.robots()[g];
+        for (int j = 0; j < rb.dof(); ++j) q[rb.offset + j] = current[g].joint(j).position(s1 * T1);
+      }
+      const scene::Robot& rr = scene.robots()[robot];
+      for (int j = 0; j < rr.dof(); ++j) q[rr.offset + j] = nominal[robot].joint(j).position(s2 * T2);
+      // The map is exactly "robot against each scheduled robot": one query per pair (robot
+      // masks), so neither the fixed robots' clearance to each other (proved in earlier steps)
+      // nor robots not yet scheduled (their own maps cover them) constrain it.
+      collision::DistanceRequest req;
+      req.self = false;
+      req.obstacles = false;
+      req.cap = safety + std::max(needed, 0.0);
+      double d = std::numeric_limits<double>::infinity();
+      for (int g : scheduled) {
+        req.robots = (std::uint64_t{1} << robot) | (std::uint64_t{1} << g);
+        ++queries;
+        d = std::min(d, world.distance(q, req).robot_robot.distance);
+        if (d - safety <= 0.0) break;
+      }
+      return d - safety;
+    };
+    CollisionMapRequest mreq;
+    mreq.max_depth = ta.map_depth;
+    step.map.emplace(CollisionMap::compute(clearance, b1, b2, mreq));
+    pass.queries += queries;
+    queries = 0;
+    clock.lap("collision_map");
+
+    // ---- schedules
+    const bool want_delay = ta.schedule != ScheduleMethod::SpaceTime;
+    const bool want_st = ta.schedule != ScheduleMethod::MinimumDelay;
+    if (want_delay) {
+      step.delay = minimumDelaySchedule(*step.map, step.axis1, step.axis2);
+      if (ta.delay_refinement_steps > 0)
+        step.delay = refineDelay(step.delay, step.axis1, step.axis2, step.map->resolution(), clearance, b1, b2,
+                                 ta.delay_refinement_steps, kRefineCells);
+      pass.queries += queries;
+      queries = 0;
+    }
+    // Smoothing window: long enough to stop from the nominal speed at the acceleration limit.
+    SpaceTimeRequest sreq;
+    double window = 0.0;
+    if (want_st) {
+      const double h = std::min(T1, T2) / step.map->resolution();
+      if (ta.smoothing_cells > 0) {
+        sreq.margin_cells = ta.smoothing_cells;
+      } else {
+        double stop = 0.0;
+        std::vector<int> movers{robot};
+        if (pair) movers.push_back(order[0]);
+        for (int r : movers) {
+          const Eigen::VectorXd pv = nominal[r].peakVelocities();
+          for (int j = 0; j < pv.size(); ++j) stop = std::max(stop, pv[j] / scene.robots()[r].acceleration[j]);
+        }
+        sreq.margin_cells = std::clamp(static_cast<int>(std::ceil(2.0 * stop / h)), 1, 64);
+      }
+      window = sreq.margin_cells * h;
+      step.space_time = spaceTimeSchedule(*step.map, step.axis1, step.axis2, sreq);
+    }
+    clock.lap("schedule");
+
+    // ---- candidates: retime, smooth, scale
+    std::vector<int> now_scheduled = scheduled;
+    now_scheduled.push_back(robot);
+    std::vector<Candidate> cands;
+    for (const Schedule* s : {&step.delay, &step.space_time}) {
+      if (!s->found) continue;
+      // Smoothing and scaling only lengthen a schedule: skip one that cannot beat a candidate.
+      if (!cands.empty() && s->makespan_s >= cands.front().makespan) continue;
+      Candidate c;
+      c.schedule = *s;
+      c.trajs = current;
+      const double w = s == &step.space_time ? window : 0.0;
+      c.trajs[robot] = retimed(nominal[robot], s->t, s->tau2, w);
+      if (pair) c.trajs[order[0]] = retimed(nominal[order[0]], s->t, s->tau1, w);
+      scaleToLimits(scene, now_scheduled, c);
+      cands.push_back(std::move(c));
+    }
+    clock.lap("smoothing");
+    if (cands.empty()) {
+      pass.reason = step.delay.found || !want_delay ? step.space_time.reason : step.delay.reason;
+      if (pass.reason.empty()) pass.reason = step.delay.reason;
+      pass.reason = "no schedule of " + scene.robots()[robot].name + " against " + robotList(scene, scheduled) +
+                    ": " + pass.reason;
+      pass.steps.push_back(std::move(step));
+      return pass;
+    }
+    std::stable_sort(cands.begin(), cands.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.makespan < b.makespan; });
+    step.chosen = cands.front().schedule;
+    pass.steps.push_back(std::move(step));
+    scheduled = now_scheduled;
+    if (k + 1 == order.size()) {
+      pass.finals = std::move(cands);
+    } else {
+      current = cands.front().trajs;
+    }
+  }
+  if (order.size() == 1) {
+    Candidate c;
+    c.trajs = nominal;
+    c.makespan = nominal[order[0]].endTime();
+    pass.finals.push_back(std::move(c));
+  }
+  pass.ok = true;
+  return pass;
+}
+
+std::vector<std::vector<int>> ordersToTry(const scene::Scene& scene, const PlanOptions& options) {
+  const int n = scene.robotCount();
+  if (!options.priority.empty()) {
+    std::vector<int> seen(n, 0);
+    if (static_cast<int>(options.priority.size()) != n)
+      throw Error("option priority: expected a permutation of the " + std::to_string(n) + " robots, got " +
+                  std::to_string(options.priority.size()) + " entries");
+    for (int r : options.priority) {
+      if (r < 0 || r >= n || seen[r]++)
+        throw Error("option priority: entry " + std::to_string(r) + " is not a robot index or repeats (0.." +
+                    std::to_string(n - 1) + ")");
+    }
+    return {options.priority};
+  }
+  std::vector<int> id(n);
+  std::iota(id.begin(), id.end(), 0);
+  std::vector<std::vector<int>> orders;
+  if (n <= kAllOrdersUpTo) {
+    // Every order (the first two form the pair, so orders differing only there are the same).
+    do {
+      if (n < 2 || id[0] < id[1]) orders.push_back(id);
+    } while (std::next_permutation(id.begin(), id.end()));
+  } else {
+    orders.push_back(id);
+    orders.emplace_back(id.rbegin(), id.rend());
+  }
+  return orders;
+}
+
+}  // namespace
+
+TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options) {
+  const auto t_start = Clock::now();
+  TimeAdjustmentResult out;
+  PlanResult& plan = out.plan;
+  plan.scene = scene.name();
+  plan.problem = problem.name;
+  plan.profile = tr::profileTypeName(options.profile);
+  for (const scene::Robot& r : scene.robots()) plan.robot_names.push_back(r.name);
+  plan.report.strategy = strategyName(Strategy::TimeAdjustment);
+  if (options.time_adjustment.map_depth < 2 || options.time_adjustment.map_depth > 10)
+    throw Error("option time_adjustment.map_depth must be in 2..10, got " +
+                std::to_string(options.time_adjustment.map_depth));
+  const std::vector<std::vector<int>> orders = ordersToTry(scene, options);
+  PhaseClock clock(plan.report);
+
+  // ---- fixed paths: the nominal trajectories (profiled; a single-arm detour where a profiled
+  // path hits the static scene, fixed_paths.hpp)
+  const FixedPathsResult fixed = fixedPaths(scene, problem, fixedPathsRequest(options, scene.robotCount()));
+  plan.report.collision_checks += fixed.distance_queries;
+  if (!fixed.ok) {
+    plan.status = fixed.knot_in_collision ? PlanStatus::NoSolution : PlanStatus::Failed;
+    plan.reason = "fixed paths: " + fixed.reason;
+    clock.lap("paths");
+    plan.report.planning_time_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+    return out;
+  }
+  out.nominal = fixed.trajectories();
+  out.fixed_kinds.clear();
+  for (const FixedPath& p : fixed.paths) out.fixed_kinds.push_back(p.kind);
+  std::string path_note = fixed.note(options.profile);
+  if (!path_note.empty()) path_note = "; " + path_note;
+  for (int r = 0; r < scene.robotCount(); ++r)
+    if (!(out.nominal[r].endTime() > 0.0))
+      throw Error("problem " + problem.name + ": robot " + scene.robots()[r].name + " has a zero-length motion");
+  std::vector<int> all(scene.robotCount());
+  std::iota(all.begin(), all.end(), 0);
+  std::vector<DisplacementBound> bounds;
+  for (int r = 0; r < scene.robotCount(); ++r)
+    bounds.push_back(groupBound(scene, {r}, out.nominal, out.nominal[r].endTime()));
+  clock.lap("paths");
+
+  collision::CollisionWorld world(scene);
+  // ---- sec. 4.1 type of the unadjusted (synchronous) motion
+  {
+    const double T = endTime(all, out.nominal);
+    const int samples = 101;
+    std::vector<Eigen::VectorXd> qs;
+    qs.reserve(samples);
+    for (int k = 0; k < samples; ++k) {
+      Eigen::VectorXd q(scene.totalDof());
+      for (int r = 0; r < scene.robotCount(); ++r)
+        q.segment(scene.robots()[r].offset, scene.robots()[r].dof()) =
+            out.nominal[r].evaluate(T * k / (samples - 1)).positions;
+      qs.push_back(std::move(q));
+    }
+    const collision::MotionCheckResult mc = collision::checkMotion(world, qs);
+    plan.collision_type = mc.type.type;
+    plan.report.collision_checks += samples;
+    clock.lap("classification");
+  }
+
+  // ---- prioritized coordination over the orders to try
+  std::string reason;
+  bool any = false;
+  Candidate best;
+  for (const std::vector<int>& order : orders) {
+    Pass pass = runOrder(scene, world, order, out.nominal, bounds, options, clock);
+    plan.report.collision_checks += pass.queries;
+    if (!pass.ok) {
+      if (reason.empty()) reason = pass.reason;
+      if (!any) out.steps = std::move(pass.steps), out.order = order;
+      continue;
+    }
+    // Certify the candidates best first; keep the first that passes.
+    for (Candidate& c : pass.finals) {
+      CertificationResult cert;
+      if (options.certification.enabled) {
+        cert = certifyTrajectories(world, c.trajs, options.certification);
+        plan.report.collision_checks += cert.distance_queries;
+      } else {
+        cert.certified = true;
+        cert.min_clearance_m = std::numeric_limits<double>::quiet_NaN();
+      }
+      clock.lap("certification");
+      if (!cert.certified) {
+        if (reason.empty()) reason = "certification failed: " + cert.violation;
+        continue;
+      }
+      if (!any || c.makespan < best.makespan) {
+        any = true;
+        best = c;
+        plan.report.min_clearance_m = cert.min_clearance_m;
+        plan.report.certified = options.certification.enabled;
+        out.steps = pass.steps;
+        out.order = order;
+        if (!out.steps.empty()) out.steps.back().chosen = c.schedule;
+      }
+      break;
+    }
+  }
+
+  if (any) {
+    plan.status = PlanStatus::Solved;
+    plan.trajectories = best.trajs;
+    out.time_scale = best.scale;
+    std::string method;
+    for (const CoordinationStep& s : out.steps) method += (method.empty() ? "" : "+") + s.chosen.method;
+    plan.report.method = (method.empty() ? "nominal" : method) + path_note;
+    fillTrajectoryMetrics(scene, plan.trajectories, plan.report, std::max(1e-3, best.makespan / 400.0));
+    for (const tr::JointTrajectory& t : plan.trajectories) plan.report.start_delays_s.push_back(firstMotionTime(t));
+  } else {
+    const bool proved = reason.rfind("certification failed", 0) != 0;
+    plan.status = proved ? PlanStatus::NoSolution : PlanStatus::Failed;
+    std::ostringstream why;
+    if (proved && plan.collision_type != collision::CollisionType::None) {
+      why << collision::toString(plan.collision_type) << " collision (thesis sec. 4.1)";
+      if (!collision::timeAdjustable(plan.collision_type)) why << ", which timing alone cannot avoid";
+      why << ": ";
+    }
+    why << reason;
+    plan.reason = why.str() + path_note;
+  }
+  plan.report.planning_time_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+  return out;
+}
+
+PlanResult planTimeAdjustment(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options) {
+  return timeAdjust(scene, problem, options).plan;
+}
+
+}  // namespace multiarm::planning

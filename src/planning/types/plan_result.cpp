@@ -1,0 +1,86 @@
+#include "multiarm/planning/types/plan_result.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "multiarm/core/error.hpp"
+#include "multiarm/kinematics/forward_kinematics.hpp"
+#include "multiarm/scene/scene.hpp"
+#include "multiarm/trajectory/piecewise_polynomial.hpp"
+
+namespace multiarm::planning {
+
+const char* toString(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::Solved:
+      return "solved";
+    case PlanStatus::NoSolution:
+      return "no_solution";
+    case PlanStatus::Failed:
+      return "failed";
+  }
+  return "failed";
+}
+
+Eigen::VectorXd PlanResult::positionsAt(double t) const {
+  if (trajectories.empty()) throw Error("PlanResult::positionsAt: the plan has no trajectories (status " +
+                                        std::string(toString(status)) + ")");
+  int total = 0;
+  for (const auto& tr : trajectories) total += tr.dof();
+  Eigen::VectorXd q(total);
+  int offset = 0;
+  for (const auto& tr : trajectories) {
+    for (int j = 0; j < tr.dof(); ++j) q[offset + j] = tr.joint(j).position(t);
+    offset += tr.dof();
+  }
+  return q;
+}
+
+void fillTrajectoryMetrics(const scene::Scene& scene, const std::vector<trajectory::JointTrajectory>& trajectories,
+                           PlanReport& report, double dt) {
+  if (static_cast<int>(trajectories.size()) != scene.robotCount())
+    throw Error("fillTrajectoryMetrics: " + std::to_string(trajectories.size()) + " trajectories for " +
+                std::to_string(scene.robotCount()) + " robots of scene " + scene.source());
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw Error("fillTrajectoryMetrics: dt must be > 0, got " + formatValue(dt));
+  const int n = scene.robotCount();
+  report.makespan_s = 0.0;
+  report.joint_path_length.assign(n, 0.0);
+  report.tip_path_length_m.assign(n, 0.0);
+  report.peak_velocity_fraction.assign(n, 0.0);
+  report.peak_acceleration_fraction.assign(n, 0.0);
+  report.integrated_squared_jerk.assign(n, 0.0);
+  for (int r = 0; r < n; ++r) {
+    const scene::Robot& robot = scene.robots()[r];
+    const trajectory::JointTrajectory& tr = trajectories[r];
+    if (tr.dof() != robot.dof())
+      throw Error("fillTrajectoryMetrics: trajectory " + std::to_string(r) + " has " + std::to_string(tr.dof()) +
+                  " joints, robot " + robot.name + " has " + std::to_string(robot.dof()));
+    report.makespan_s = std::max(report.makespan_s, tr.endTime());
+    const Eigen::VectorXd pv = tr.peakVelocities(), pa = tr.peakAccelerations();
+    for (int j = 0; j < robot.dof(); ++j) {
+      report.peak_velocity_fraction[r] = std::max(report.peak_velocity_fraction[r], pv[j] / robot.velocity[j]);
+      if (robot.acceleration.size() == robot.dof())
+        report.peak_acceleration_fraction[r] =
+            std::max(report.peak_acceleration_fraction[r], pa[j] / robot.acceleration[j]);
+    }
+    report.integrated_squared_jerk[r] = tr.integratedSquaredJerk().sum();
+    // Path lengths: joint-space polyline and tip polyline at the sample times (and knots).
+    const std::vector<double> times = trajectory::sampleTimes(tr.knots(), dt);
+    kinematics::ForwardKinematicsResult fk = kinematics::makeForwardKinematicsResult(robot.chain);
+    Eigen::VectorXd q(robot.dof()), q_prev(robot.dof());
+    Eigen::Vector3d tip_prev = Eigen::Vector3d::Zero();
+    for (std::size_t k = 0; k < times.size(); ++k) {
+      for (int j = 0; j < robot.dof(); ++j) q[j] = tr.joint(j).position(times[k]);
+      kinematics::forwardKinematics(robot.chain, q, fk);
+      const Eigen::Vector3d tip = robot.base * fk.tip_pose.translation();
+      if (k > 0) {
+        report.joint_path_length[r] += (q - q_prev).norm();
+        report.tip_path_length_m[r] += (tip - tip_prev).norm();
+      }
+      q_prev = q;
+      tip_prev = tip;
+    }
+  }
+}
+
+}  // namespace multiarm::planning

@@ -1,0 +1,149 @@
+// Fixed paths: the profiled path when it is free of the static scene, a single-arm OMPL detour
+// (certified against the static scene only) when it hits an obstacle, and a clear refusal when
+// a knot itself is in collision.
+#include "multiarm/planning/fixed_paths/fixed_paths.hpp"
+
+#include <gtest/gtest.h>
+
+#include <ompl/util/Console.h>
+
+#include "planning/dense_check.hpp"
+#include "multiarm/collision/collision_world.hpp"
+#include "multiarm/core/error.hpp"
+#include "multiarm/planning/certification/certification.hpp"
+#include "multiarm/planning/fixed_paths/profiled_paths.hpp"
+#include "multiarm/planning/repair/conflict_window.hpp"
+#include "multiarm/scene/scene.hpp"
+#include "support/test_support.hpp"
+
+namespace {
+
+namespace mp = multiarm::planning;
+namespace ms = multiarm::scene;
+namespace mc = multiarm::collision;
+namespace mt = multiarm::trajectory;
+
+const ms::Scene& portalCell() {
+  static const ms::Scene scene = [] {
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    return ms::Scene::fromFile(multiarm::test::sourcePath("environments/portal_cell.yaml"));
+  }();
+  return scene;
+}
+
+/// First time (1 ms steps) robot r alone touches the static scene; -1 when never.
+double firstStaticHit(const ms::Scene& scene, int r, const mt::JointTrajectory& t) {
+  const ms::Scene alone = scene.withRobots({r});
+  mc::CollisionWorld world(alone);
+  for (double s = 0.0; s <= t.endTime() + 1e-12; s += 1e-3) {
+    if (world.collide(t.evaluate(s).positions).in_collision) return s;
+  }
+  return -1.0;
+}
+
+TEST(FixedPaths, ProfiledPathThroughThePressIsReplacedByACertifiedDetour) {
+  const ms::Scene& scene = portalCell();
+  const ms::Problem& problem = scene.problem("transfer");
+  // The premise: the loader's own profiled path runs into the press, the unloader's does not.
+  const auto profiled = mp::profiledTrajectories(scene, problem, mt::ProfileType::FourThreeFour);
+  ASSERT_GE(firstStaticHit(scene, 0, profiled[0]), 0.0);
+  ASSERT_LT(firstStaticHit(scene, 1, profiled[1]), 0.0);
+
+  mp::FixedPathsRequest request;
+  const mp::FixedPathsResult fixed = mp::fixedPaths(scene, problem, request);
+  ASSERT_TRUE(fixed.ok) << fixed.reason;
+  ASSERT_EQ(fixed.paths.size(), 2u);
+  EXPECT_EQ(fixed.paths[0].kind, mp::FixedPathKind::StaticDetour);
+  EXPECT_NE(fixed.paths[0].static_hit.find("press"), std::string::npos) << fixed.paths[0].static_hit;
+  EXPECT_GE(fixed.paths[0].planner_calls, 1);
+  EXPECT_NE(fixed.paths[1].kind, mp::FixedPathKind::StaticDetour);
+  EXPECT_NE(fixed.note(request.profile).find("static detour for loader"), std::string::npos)
+      << fixed.note(request.profile);
+
+  // Independent dense check of the detour against the static scene: no contact, and it keeps
+  // clear of the press it goes round instead of grazing it (planned with 2 cm padding).
+  EXPECT_LT(firstStaticHit(scene, 0, fixed.paths[0].trajectory), 0.0);
+  {
+    const ms::Scene alone = scene.withRobots({0});
+    mc::CollisionWorld world(alone);
+    double closest = 1e9;
+    for (double t = 0.0; t <= fixed.paths[0].trajectory.endTime(); t += 1e-3)
+      closest = std::min(closest, world.distance(fixed.paths[0].trajectory.evaluate(t).positions).obstacle.distance);
+    EXPECT_GT(closest, 0.015);
+  }
+  // Same start and goal, at rest at both ends, within the loader's limits (certifier's limit checks).
+  const mt::JointTrajectory& detour = fixed.paths[0].trajectory;
+  const auto& arm = problem.arms[0];
+  EXPECT_TRUE(multiarm::test::matrixNear(detour.evaluate(0.0).positions, arm.start, 1e-9));
+  EXPECT_TRUE(multiarm::test::matrixNear(detour.evaluate(detour.endTime()).positions, arm.goal, 1e-9));
+  EXPECT_LT(detour.evaluate(0.0).velocities.norm(), 1e-9);
+  EXPECT_LT(detour.evaluate(detour.endTime()).velocities.norm(), 1e-9);
+  const ms::Scene alone = scene.withRobots({0});
+  const multiarm::test::DenseCheck dense = multiarm::test::denseCheck(alone, {detour});
+  EXPECT_TRUE(dense.clean()) << dense.what << " at t = " << dense.first_violation;
+}
+
+TEST(FixedPaths, FreeProfiledPathsAreKeptAsTheyAre) {
+  const ms::Scene scene = ms::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
+  const ms::Problem& problem = scene.problem("crossing");
+  const mp::FixedPathsResult fixed = mp::fixedPaths(scene, problem, {});
+  ASSERT_TRUE(fixed.ok) << fixed.reason;
+  const auto profiled = mp::profiledTrajectories(scene, problem, mt::ProfileType::FourThreeFour);
+  for (int r = 0; r < 2; ++r) {
+    EXPECT_NE(fixed.paths[r].kind, mp::FixedPathKind::StaticDetour);
+    const auto& a = fixed.paths[r].trajectory;
+    ASSERT_DOUBLE_EQ(a.endTime(), profiled[r].endTime());
+    for (double t = 0.0; t <= a.endTime(); t += 0.5)
+      EXPECT_TRUE(multiarm::test::matrixNear(a.evaluate(t).positions, profiled[r].evaluate(t).positions, 0.0));
+  }
+}
+
+TEST(FixedPaths, SameSeedSameDetour) {
+  const ms::Scene& scene = portalCell();
+  mp::FixedPathsRequest request;
+  request.seed = 7;
+  const auto a = mp::fixedPaths(scene, scene.problem("transfer"), request);
+  const auto b = mp::fixedPaths(scene, scene.problem("transfer"), request);
+  ASSERT_TRUE(a.ok && b.ok);
+  const auto& ta = a.paths[0].trajectory;
+  const auto& tb = b.paths[0].trajectory;
+  ASSERT_DOUBLE_EQ(ta.endTime(), tb.endTime());
+  for (double t = 0.0; t <= ta.endTime(); t += 0.01)
+    EXPECT_TRUE(multiarm::test::matrixNear(ta.evaluate(t).positions, tb.evaluate(t).positions, 0.0));
+}
+
+/// The portal cell with the loader's lift-off moved into the press.
+ms::Scene cellWithKnotInPress() {
+  std::string yaml = multiarm::test::readFile(multiarm::test::sourcePath("environments/portal_cell.yaml"));
+  const std::string from = "loader:   [3.5, 1.25, 0.45, 0.0, 0.0, 0.0]\n    goal:";
+  const std::string to = "loader:   [2.0, 1.25, 0.45, 0.0, 0.0, 0.0]\n    goal:";
+  const auto at = yaml.find(from);
+  EXPECT_NE(at, std::string::npos);
+  yaml.replace(at, from.size(), to);
+  return ms::Scene::fromString(yaml, "knot_in_press.yaml", multiarm::test::sourcePath("environments"));
+}
+
+TEST(FixedPaths, KnotInCollisionIsReportedNotPlannedAround) {
+  const ms::Scene scene = cellWithKnotInPress();
+  const mp::FixedPathsResult fixed = mp::fixedPaths(scene, scene.problem("transfer"), {});
+  EXPECT_FALSE(fixed.ok);
+  EXPECT_TRUE(fixed.knot_in_collision);
+  EXPECT_NE(fixed.reason.find("loader"), std::string::npos) << fixed.reason;
+  EXPECT_NE(fixed.reason.find("set_down"), std::string::npos) << fixed.reason;
+  EXPECT_NE(fixed.reason.find("press"), std::string::npos) << fixed.reason;
+}
+
+TEST(FixedPaths, BadRequestIsAnError) {
+  const ms::Scene& scene = portalCell();
+  mp::FixedPathsRequest request;
+  request.planner = "NoSuchPlanner";
+  EXPECT_THROW(mp::fixedPaths(scene, scene.problem("transfer"), request), multiarm::Error);
+  request = {};
+  request.detour_time_limit_s = 0.0;
+  EXPECT_THROW(mp::fixedPaths(scene, scene.problem("transfer"), request), multiarm::Error);
+  ms::Problem wrong = scene.problem("transfer");
+  wrong.arms.pop_back();
+  EXPECT_THROW(mp::fixedPaths(scene, wrong, {}), multiarm::Error);
+}
+
+}  // namespace

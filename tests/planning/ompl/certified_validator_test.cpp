@@ -1,0 +1,310 @@
+// The certified segment check never calls a colliding segment free (against a brute-force check
+// at 0.1 mm of maximum point motion), accepts clearly free segments, and catches collisions that
+// OMPL's discrete validator at 1 % resolution misses.
+#include <gtest/gtest.h>
+
+#include <ompl/base/ScopedState.h>
+
+#include <cmath>
+#include <random>
+
+#include "multiarm/collision/collision_world.hpp"
+#include "multiarm/collision/synchronous_motion.hpp"
+#include "multiarm/core/error.hpp"
+#include "multiarm/planning/certification/certified_segment.hpp"
+#include "multiarm/planning/certification/motion_bound.hpp"
+#include "multiarm/planning/ompl/certified_motion_validator.hpp"
+#include "multiarm/planning/ompl/space_information.hpp"
+#include "multiarm/scene/scene.hpp"
+#include "support/test_support.hpp"
+
+namespace multiarm::planning {
+namespace {
+
+constexpr double kBruteForceStep = 1e-4;  // [m] of maximum point motion between brute-force samples
+
+const scene::Scene& sandPool() {
+  static const scene::Scene s = scene::Scene::fromFile(test::sourcePath("environments/sand_pool.yaml"));
+  return s;
+}
+
+double uniform(std::mt19937& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+
+Eigen::VectorXd randomWithin(const scene::Scene& scene, std::mt19937& rng) {
+  const Eigen::VectorXd lo = scene.compositeLower(), hi = scene.compositeUpper();
+  Eigen::VectorXd q(lo.size());
+  for (Eigen::Index i = 0; i < q.size(); ++i) q[i] = uniform(rng, lo[i], hi[i]);
+  return q;
+}
+
+/// States where something is close: samples of the problems' synchronous executions around
+/// their robot–robot collisions (robots near each other, antennas near the sand), perturbed,
+/// or uniform states (the receiver's antenna often in the sand, masts against walls).
+class SegmentSource {
+ public:
+  explicit SegmentSource(collision::CollisionWorld& world) : scene_(world.scene()) {
+    for (const scene::Problem& p : scene_.problems()) {
+      const auto samples = collision::synchronousSamples(scene_, p, {401});
+      const collision::MotionCheckResult m = collision::checkMotion(world, samples);
+      if (!m.robots_collide) continue;
+      for (int k = std::max(0, m.sample - 40); k < std::min<int>(samples.size(), m.sample + 40); ++k) {
+        near_.push_back(samples[k]);
+      }
+    }
+  }
+  std::size_t nearCount() const { return near_.size(); }
+
+  /// A state, then a segment from it whose largest point motion is about `reach` metres.
+  std::pair<Eigen::VectorXd, Eigen::VectorXd> segment(std::mt19937& rng, double reach) const {
+    Eigen::VectorXd qa;
+    if (rng() % 3 != 0) {
+      qa = near_[rng() % near_.size()];
+      for (Eigen::Index i = 0; i < qa.size(); ++i) qa[i] += uniform(rng, -0.05, 0.05);
+      qa = qa.cwiseMax(scene_.compositeLower()).cwiseMin(scene_.compositeUpper());
+    } else {
+      qa = randomWithin(scene_, rng);
+    }
+    Eigen::VectorXd dir(qa.size());
+    for (Eigen::Index i = 0; i < dir.size(); ++i) dir[i] = uniform(rng, -1.0, 1.0);
+    const MotionBoundResult unit = motionBound(scene_, qa, qa + dir);
+    const double m = std::max({unit.robot_robot, unit.obstacle, unit.self_max});
+    return {qa, qa + dir * (reach / m)};
+  }
+
+ private:
+  const scene::Scene& scene_;
+  std::vector<Eigen::VectorXd> near_;
+};
+
+/// First invalid brute-force sample parameter, -1 if none: samples so dense that no point of
+/// any link moves more than kBruteForceStep between two of them.
+double bruteForce(collision::CollisionWorld& world, const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) {
+  const MotionBoundResult b = motionBound(world.scene(), qa, qb);
+  const double m = std::max({b.robot_robot, b.obstacle, b.self_max});
+  const int n = std::max(1, static_cast<int>(std::ceil(m / kBruteForceStep)));
+  for (int k = 0; k <= n; ++k) {
+    const double s = static_cast<double>(k) / n;
+    if (!world.collide(qa + s * (qb - qa)).valid()) return s;
+  }
+  return -1.0;
+}
+
+/// Runs `count` seeded random short segments of a scene against the brute force; returns the
+/// number of segments the brute force found colliding.
+int neverCallsACollidingSegmentFree(const scene::Scene& scene, int count, unsigned seed) {
+  collision::CollisionWorld world(scene);
+  const SegmentSource source(world);
+  EXPECT_GE(source.nearCount(), 40u);  // states around at least one robot–robot collision
+  std::mt19937 rng(seed);
+  int colliding = 0, free_by_brute_force = 0, certified_free = 0, misses = 0;
+  for (int k = 0; k < count; ++k) {
+    const auto [qa, qb] = source.segment(rng, uniform(rng, 0.005, 0.04));
+    const SegmentCertificationResult c = certifySegment(world, qa, qb);
+    const double hit = bruteForce(world, qa, qb);
+    if (hit >= 0.0) {
+      ++colliding;
+      if (c.free()) {
+        ++misses;
+        ADD_FAILURE() << "segment " << k << " collides at s = " << hit << " but was certified free";
+      }
+    } else {
+      ++free_by_brute_force;
+      if (c.free()) ++certified_free;
+    }
+  }
+  EXPECT_EQ(misses, 0);
+  // Not vacuous: most free segments are certified (the rest graze within a fraction of a
+  // millimetre, where the certificate rightly cannot be given).
+  EXPECT_GT(certified_free, free_by_brute_force * 8 / 10) << "of " << free_by_brute_force;
+  return colliding;
+}
+
+TEST(CertifiedSegment, NeverCallsACollidingSegmentFree) {
+  EXPECT_GT(neverCallsACollidingSegmentFree(sandPool(), 1000, 2024), 150);
+}
+
+TEST(CertifiedSegment, NeverCallsACollidingSegmentFreeWithThreeArms) {
+  const scene::Scene scene = scene::Scene::fromFile(test::sourcePath("environments/three_gantries.yaml"));
+  EXPECT_GT(neverCallsACollidingSegmentFree(scene, 300, 77), 30);
+}
+
+TEST(CertifiedSegment, AcceptsClearlyFreeSegmentsWithFewQueries) {
+  const scene::Scene& scene = sandPool();
+  collision::CollisionWorld world(scene);
+  // Each robot alone moving along its path while the other stays at its start: free here.
+  const scene::Problem& p = scene.problem("crossing");
+  Eigen::VectorXd qa = p.start, qb = p.start;
+  qb.segment(0, 6) = p.arms[0].lift_off.value();  // transmitter antenna rises 0.6 m
+  SegmentCertificationResult r = certifySegment(world, qa, qb);
+  EXPECT_TRUE(r.free());
+  EXPECT_LT(r.distance_queries, 40);
+  EXPECT_NEAR(r.min_obstacle_distance, 0.15, 1e-9);
+  // From the start, reporting the furthest point reached: the whole segment.
+  SegmentCertificationRequest forward;
+  forward.from_start = true;
+  r = certifySegment(world, qa, qb, forward);
+  EXPECT_TRUE(r.free());
+  EXPECT_EQ(r.last_free, 1.0);
+  // A segment of zero length is one query.
+  r = certifySegment(world, qa, qa);
+  EXPECT_TRUE(r.free());
+  EXPECT_EQ(r.distance_queries, 1);
+}
+
+TEST(CertifiedSegment, StopsAtTheFirstBlockedPointFromTheStart) {
+  const scene::Scene& scene = sandPool();
+  collision::CollisionWorld world(scene);
+  // Transmitter drives its antenna (at cruise height) along x straight through the receiver's,
+  // which stands at the crossing point (7, 3, 1.15).
+  Eigen::VectorXd qa = scene.problem("crossing").start;
+  qa.segment(0, 3) << 4.5, 2.5, 0.5;  // transmitter tool (5, 3, 1.15)
+  qa.segment(6, 3) << 2.5, 2.5, 0.0;  // receiver tool (7, 3, 1.15)
+  Eigen::VectorXd qb = qa;
+  qb[0] = 8.5;  // transmitter tool to (9, 3)
+  SegmentCertificationRequest forward;
+  forward.from_start = true;
+  const SegmentCertificationResult r = certifySegment(world, qa, qb, forward);
+  EXPECT_EQ(r.status, SegmentStatus::Blocked);
+  // Each mast (0.15 m wide) sweeps the other's carriage (0.5 m wide) at their height: they touch
+  // when 0.325 m apart, the 0.1 m safety distance is lost at tool x = 6.575, s = 0.394 (the
+  // antennas would follow at 6.6). Blocking happens within min_margin of that, every sample
+  // before it was free.
+  EXPECT_NEAR(r.blocked_at, 0.394, 0.002);
+  EXPECT_LE(r.last_free, r.blocked_at);
+  EXPECT_GT(r.last_free, 0.35);
+  EXPECT_TRUE(world.collide(qa + r.last_free * (qb - qa)).valid());
+  EXPECT_EQ(bruteForce(world, qa, qb) >= 0.0, true);
+}
+
+TEST(CertifiedSegment, RejectsBadRequests) {
+  collision::CollisionWorld world(sandPool());
+  const Eigen::VectorXd q = sandPool().problem("crossing").start;
+  SegmentCertificationRequest r;
+  r.min_margin = 0.0;
+  EXPECT_THROW(certifySegment(world, q, q, r), Error);
+  r = {};
+  r.padding = -1.0;
+  EXPECT_THROW(certifySegment(world, q, q, r), Error);
+  r = {};
+  r.max_distance_queries = 0;
+  EXPECT_THROW(certifySegment(world, q, q, r), Error);
+  EXPECT_THROW(certifySegment(world, q, Eigen::VectorXd::Zero(3)), Error);
+  // A query budget too small to cover a long segment: unresolved, never free.
+  r = {};
+  r.max_distance_queries = 2;
+  Eigen::VectorXd qb = q;
+  qb[0] += 3.0;
+  const auto res = certifySegment(world, q, qb, r);
+  EXPECT_EQ(res.status, SegmentStatus::Unresolved);
+  EXPECT_EQ(res.distance_queries, 2);
+}
+
+TEST(CertifiedSegment, PaddingAndSafetyDistanceTightenTheCheck) {
+  const scene::Scene& scene = sandPool();
+  collision::CollisionWorld world(scene);
+  // The crossing start's antennas hang 0.15 m above the sand: free, but not with 0.2 m padding.
+  const Eigen::VectorXd q = scene.problem("crossing").start;
+  SegmentCertificationRequest r;
+  EXPECT_TRUE(certifySegment(world, q, q, r).free());
+  r.padding = 0.2;
+  EXPECT_FALSE(certifySegment(world, q, q, r).free());
+  // San Diego start: robots 0.54 m apart; blocked with a 0.6 m safety distance.
+  const Eigen::VectorXd sd = scene.problem("san_diego").start;
+  r = {};
+  EXPECT_TRUE(certifySegment(world, sd, sd, r).free());
+  r.safety_distance = 0.6;
+  EXPECT_FALSE(certifySegment(world, sd, sd, r).free());
+}
+
+TEST(CertifiedMotionValidator, OmplInterfaceAndLastValid) {
+  const scene::Scene& scene = sandPool();
+  auto si = makeSpaceInformation(scene);
+  const auto& space = compositeSpace(*si);
+  auto mv = std::dynamic_pointer_cast<CertifiedMotionValidator>(si->getMotionValidator());
+  ASSERT_NE(mv, nullptr);
+  Eigen::VectorXd qa = scene.problem("crossing").start;
+  qa.segment(0, 3) << 4.5, 2.5, 0.5;
+  qa.segment(6, 3) << 2.5, 2.5, 0.0;
+  Eigen::VectorXd qb = qa;
+  qb[0] = 8.5;
+  ompl::base::ScopedState<> a(si), b(si), last(si);
+  space.fromVector(qa, a.get());
+  space.fromVector(qb, b.get());
+  EXPECT_FALSE(si->checkMotion(a.get(), b.get()));
+  std::pair<ompl::base::State*, double> lv{last.get(), -1.0};
+  EXPECT_FALSE(mv->checkMotion(a.get(), b.get(), lv));
+  EXPECT_GT(lv.second, 0.35);
+  EXPECT_LT(lv.second, 0.394);
+  EXPECT_TRUE(si->isValid(last.get()));
+  EXPECT_NEAR(space.view(last.get())[0], 4.5 + 4.0 * lv.second, 1e-9);
+  // The free half of it.
+  qb[0] = 5.5;
+  space.fromVector(qb, b.get());
+  EXPECT_TRUE(si->checkMotion(a.get(), b.get()));
+  EXPECT_EQ(mv->getValidMotionCount(), 1u);
+  EXPECT_EQ(mv->getInvalidMotionCount(), 2u);
+  EXPECT_GT(mv->distanceQueries(), 3u);
+  // An end state outside the bounds is invalid.
+  qb[0] = -0.5;
+  space.fromVector(qb, b.get());
+  EXPECT_FALSE(si->checkMotion(a.get(), b.get()));
+}
+
+/// The measured fact in one segment: OMPL's discrete validator at 1 % resolution
+/// accepts a segment that collides between its samples; the certified validator rejects it.
+///
+/// Both robots stand at cruise height; the transmitter's mast at the crossing point (7, 3). The
+/// receiver drives diagonally past it (its x and y axes at once, 4 m in joint space), so that
+/// its carriage (0.5 m square) passes the transmitter's mast (0.15 m square) corner to corner
+/// at 0.099 m: within the 0.1 m safety distance for only ±14 mm of travel, placed midway
+/// between two of the discrete validator's samples.
+TEST(CertifiedMotionValidator, CatchesWhatTheDiscreteValidatorMisses) {
+  const scene::Scene& scene = sandPool();
+  collision::CollisionWorld world(scene);
+  SpaceInformationOptions discrete_options;
+  discrete_options.motion_validation = MotionValidation::Discrete;
+  discrete_options.discrete_resolution = 0.01;
+  auto discrete = makeSpaceInformation(world, discrete_options);
+  auto certified = makeSpaceInformation(world);
+  const auto& space = compositeSpace(*discrete);
+
+  const double half_sum = 0.25 + 0.075;    // carriage + mast half widths [m]
+  const double travel = 4.0;               // along the diagonal [m]
+  auto segment = [&](double graze_s, double closest) {  // closest: corner-to-corner distance [m]
+    // Receiver tool relative to the transmitter's: p = (2.5 - y_r, x_r - 2.5) (sand_pool.yaml frames).
+    const Eigen::Vector2d corner = Eigen::Vector2d::Constant(half_sum + closest / std::sqrt(2.0));
+    const Eigen::Vector2d along = Eigen::Vector2d(1.0, -1.0) / std::sqrt(2.0);
+    std::pair<Eigen::VectorXd, Eigen::VectorXd> ends{scene.problem("head_on").start, scene.problem("head_on").start};
+    for (auto [q, s] : {std::pair{&ends.first, 0.0}, std::pair{&ends.second, 1.0}}) {
+      const Eigen::Vector2d p = corner + (s - graze_s) * travel * along;
+      q->segment(0, 3) << 6.5, 2.5, 0.5;              // transmitter tool (7, 3, 1.15)
+      q->segment(6, 3) << 2.5 + p.y(), 2.5 - p.x(), 0.0;  // receiver tool (7, 3, 1.15) + p
+    }
+    return ends;
+  };
+  ompl::base::ScopedState<> a(discrete), b(discrete);
+  auto [qa, qb] = segment(0.5, 0.099);
+  space.fromVector(qa, a.get());
+  space.fromVector(qb, b.get());
+  // The graze midway between two discrete samples (at j / n, j = 1..n).
+  const unsigned n = discrete->getStateSpace()->validSegmentCount(a.get(), b.get());
+  ASSERT_GT(n, 10u);
+  std::tie(qa, qb) = segment((n / 2 + 0.5) / n, 0.099);
+  space.fromVector(qa, a.get());
+  space.fromVector(qb, b.get());
+  ASSERT_TRUE(discrete->isValid(a.get()));
+  ASSERT_TRUE(discrete->isValid(b.get()));
+  EXPECT_TRUE(discrete->checkMotion(a.get(), b.get())) << "the discrete validator caught it after all";
+  const double hit = bruteForce(world, qa, qb);
+  EXPECT_NEAR(hit, (n / 2 + 0.5) / n, 0.01) << "brute force: first invalid sample";
+  EXPECT_FALSE(certified->checkMotion(a.get(), b.get()));
+  // With a little more room the same pass is certified free.
+  std::tie(qa, qb) = segment((n / 2 + 0.5) / n, 0.11);
+  space.fromVector(qa, a.get());
+  space.fromVector(qb, b.get());
+  EXPECT_LT(bruteForce(world, qa, qb), 0.0);
+  EXPECT_TRUE(certified->checkMotion(a.get(), b.get()));
+}
+
+}  // namespace
+}  // namespace multiarm::planning
