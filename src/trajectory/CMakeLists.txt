@@ -6,4 +6,6 @@ multiarm_add_module(trajectory
     time_scaling.cpp
     cartesian_path.cpp
     cartesian_to_joint.cpp
+    blended_path.cpp
+    time_optimal.cpp
   DEPENDS multiarm_core multiarm_kinematics Eigen3::Eigen)

@@ -70,6 +70,7 @@ Layout layoutFor(ProfileType type, int knot_count) {
       L.uniform_cubic = true;
       L.impose_end_accelerations = false;
       break;
+    case ProfileType::TimeOptimal: break;  // rejected by validate(): no polynomial system
   }
   return L;
 }
@@ -177,6 +178,10 @@ const BoundaryConditions& boundaryOf(const ProfileRequest& r, int joint) {
 
 void validate(const ProfileRequest& r) {
   const std::string name = profileTypeName(r.type);
+  if (r.type == ProfileType::TimeOptimal) {
+    throw Error("profile time-optimal: not a fixed-duration polynomial profile; time a BlendedPath with "
+                "timeOptimalTrajectory() (time_optimal.hpp)");
+  }
   const int dof = static_cast<int>(r.knots.rows());
   const int K = static_cast<int>(r.knots.cols());
   if (dof < 1) throw Error("profile " + name + ": knots: no joints (0 rows)");
@@ -278,7 +283,8 @@ ProfileType parseProfileType(const std::string& text, const std::string& what) {
   if (text == "353") return ProfileType::ThreeFiveThree;
   if (text == "five-cubic") return ProfileType::FiveCubic;
   if (text == "spline") return ProfileType::CubicSpline;
-  throw Error(what + ": unknown profile '" + text + "' (expected 434, 353, five-cubic or spline)");
+  if (text == "time-optimal") return ProfileType::TimeOptimal;
+  throw Error(what + ": unknown profile '" + text + "' (expected 434, 353, five-cubic, spline or time-optimal)");
 }
 
 std::string profileTypeName(ProfileType type) {
@@ -287,18 +293,22 @@ std::string profileTypeName(ProfileType type) {
     case ProfileType::ThreeFiveThree: return "353";
     case ProfileType::FiveCubic: return "five-cubic";
     case ProfileType::CubicSpline: return "spline";
+    case ProfileType::TimeOptimal: return "time-optimal";
   }
   return "?";
 }
 
-int requiredKnotCount(ProfileType type) { return type == ProfileType::CubicSpline ? -1 : 4; }
+int requiredKnotCount(ProfileType type) {
+  return type == ProfileType::CubicSpline || type == ProfileType::TimeOptimal ? -1 : 4;
+}
 
 int segmentCountFor(ProfileType type, int knot_count) {
   switch (type) {
     case ProfileType::FourThreeFour:
     case ProfileType::ThreeFiveThree: return 3;
     case ProfileType::FiveCubic: return 5;
-    case ProfileType::CubicSpline: return knot_count - 1;
+    case ProfileType::CubicSpline:
+    case ProfileType::TimeOptimal: return knot_count - 1;
   }
   return 0;
 }

@@ -106,6 +106,7 @@ Case randomCase(std::mt19937& rng, tr::ProfileType type) {
       knots = std::uniform_int_distribution<int>(2, 9)(rng);
       c.degrees.assign(knots - 1, 3);
       break;
+    case tr::ProfileType::TimeOptimal: ADD_FAILURE() << "time-optimal has no polynomial system"; break;
   }
   for (int k = 0; k < knots; ++k) c.knots.push_back(pos(rng));
   for (size_t s = 0; s < c.degrees.size(); ++s) c.durations.push_back(dur(rng));

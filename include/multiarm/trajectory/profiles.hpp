@@ -24,15 +24,19 @@ enum class ProfileType {
   ThreeFiveThree,  ///< "353": cubic, quintic, cubic; 4 knots, 3 durations
   FiveCubic,       ///< "five-cubic": 5 cubics; 4 knots, 5 durations (see below)
   CubicSpline,     ///< "spline": N knots, N−1 durations, N−1 cubics
+  /// "time-optimal": not a fixed-duration polynomial system but the timing of a blended path
+  /// (time_optimal.hpp, timeOptimalTrajectory()); solveProfile() rejects it.
+  TimeOptimal,
 };
 
-/// "434", "353", "five-cubic", "spline". @throws multiarm::Error on any other text (naming `what`).
+/// "434", "353", "five-cubic", "spline", "time-optimal". @throws multiarm::Error on any other text (naming `what`).
 ProfileType parseProfileType(const std::string& text, const std::string& what = "profile type");
 /// The inverse of parseProfileType.
 std::string profileTypeName(ProfileType type);
-/// Number of knots the type takes (4), or −1 for the spline (any N ≥ 2).
+/// Number of knots the type takes (4), or −1 for the spline and time-optimal (any N ≥ 2).
 int requiredKnotCount(ProfileType type);
-/// Number of segments for `knot_count` knots: 3, 3, 5, or knot_count − 1.
+/// Number of segments for `knot_count` knots: 3, 3, 5, or knot_count − 1 (spline and
+/// time-optimal: the waypoint path's straight segments).
 int segmentCountFor(ProfileType type, int knot_count);
 
 /// Velocity and acceleration at both ends of a profile (thesis: "magnitudes v0, a0, vf, af").

@@ -1,0 +1,87 @@
+#pragma once
+/// @file
+/// Time-optimal, jerk-limited timing of a BlendedPath, rest to rest.
+///
+/// Stage 1 is time-optimal path parameterisation by reachability analysis (TOPP-RA):
+/// H. Pham and Q.-C. Pham, "A New Approach to Time-Optimal Path Parameterization Based on
+/// Reachability Analysis", IEEE Transactions on Robotics 34(3):645–659, 2018. The path
+/// parameter is discretised, s_0 < … < s_N; in the variables x = ṡ² and u = s̈ (constant on
+/// each interval, x_{i+1} = x_i + 2 Δ_i u_i) the joint limits at every grid point are linear:
+///   |q'_j| √x ≤ v_j  and  |q'_j u + q''_j x| ≤ a_j.
+/// The controllable sets K_N = {0}, K_i = {x : ∃u feasible with x + 2Δ_i u ∈ K_{i+1}} are
+/// computed backward (each a two-variable LP, solved exactly by eliminating u), then a greedy
+/// forward pass takes the largest u that stays controllable. Break points of the path (corners
+/// without a blend) are grid points with x = 0.
+///
+/// Stage 2 limits jerk. Stage 1's s̈ jumps, so s(t) is filtered by a moving average of width
+/// T_f = max_j a_j / j_j (a FIR filter, as in Biagiotti & Melchiorri's FIR trajectory
+/// generators): the filtered s(t) is C2 and piecewise cubic, with s⃛ = (s̈(t) − s̈(t − T_f))/T_f.
+/// The path rests T_f at each break point, so the filtered motion stops there too. The joint
+/// trajectory q(s(t)) is then checked exactly (segment extrema from polynomial roots) against
+/// every velocity, acceleration and jerk limit; where a segment breaks one, ṡ² of stage 1 is
+/// capped below its current value over the stretch of path the filter mixed into that segment,
+/// and both stages run again. A last uniform slow-down (velocity /k, acceleration /k², jerk /k³)
+/// removes what is left after max_iterations, so the result always holds every limit.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "multiarm/trajectory/blended_path.hpp"
+#include "multiarm/trajectory/joint_trajectory.hpp"
+
+namespace multiarm::trajectory {
+
+/// The default jerk limit is the acceleration limit divided by this time [s] (issue #15).
+inline constexpr double kDefaultJerkTime = 0.25;
+
+/// Limits and settings for timeOptimalTrajectory().
+struct TimeOptimalRequest {
+  Eigen::VectorXd max_velocity;      ///< per joint, > 0 [m/s or rad/s]; one entry: all joints
+  Eigen::VectorXd max_acceleration;  ///< per joint, > 0 [m/s² or rad/s²]; one entry: all joints
+  /// Per joint, > 0 [m/s³ or rad/s³]; one entry: all joints; empty: max_acceleration / kDefaultJerkTime.
+  Eigen::VectorXd max_jerk;
+  /// Number of TOPP-RA grid intervals over the whole path (≥ 2 per stretch between break points).
+  int grid_intervals = 400;
+  /// Stage-1/stage-2 rounds before the final uniform slow-down (≥ 0).
+  int max_iterations = 30;
+  double start_time = 0.0;  ///< time of the first point [s]
+};
+
+/// Stage 1: the phase-plane profile ṡ(s) on the TOPP-RA grid.
+struct PhaseProfile {
+  std::vector<double> s;           ///< grid s_0 = 0 < … < s_N = length() [path units]
+  std::vector<double> x;           ///< ṡ² at each grid point (0 at both ends and at break points)
+  std::vector<double> u;           ///< s̈ on each interval (N entries)
+  std::vector<double> x_max;       ///< upper end of the controllable set K_i
+  std::vector<double> t;           ///< time at each grid point, t_0 = 0 [s]
+  double duration = 0.0;           ///< t_N [s]
+};
+
+/// The result of timeOptimalTrajectory().
+struct TimeOptimalResult {
+  /// dof() joints, piecewise quintic (C2), from start_time at rest to the goal at rest;
+  /// positions, velocities and accelerations of q(s(t)) are matched exactly at every knot.
+  JointTrajectory trajectory;
+  PhaseProfile phase;              ///< the last stage-1 profile
+  double topp_duration = 0.0;      ///< the first stage-1 duration: time-optimal under v, a only [s]
+  double duration = 0.0;           ///< trajectory.duration() [s]
+  double filter_time = 0.0;        ///< T_f [s]
+  int iterations = 0;              ///< stage-1/stage-2 rounds run
+  double uniform_factor = 1.0;     ///< the final uniform slow-down k ≥ 1 (1: none needed)
+  Eigen::VectorXd peak_velocity;     ///< exact per joint [unit/s]
+  Eigen::VectorXd peak_acceleration; ///< exact per joint [unit/s²]
+  Eigen::VectorXd peak_jerk;         ///< exact per joint [unit/s³]
+};
+
+/// Stage 1 alone (TOPP-RA, no jerk limit): the time-optimal ṡ(s) under velocity and
+/// acceleration limits. max_jerk and max_iterations are ignored.
+/// @throws multiarm::Error as timeOptimalTrajectory().
+PhaseProfile timeOptimalPhaseProfile(const BlendedPath& path, const TimeOptimalRequest& request);
+
+/// Time-optimal, jerk-limited trajectory along `path` (both stages, see the file comment).
+/// @throws multiarm::Error when a limit vector has neither 1 nor path.dof() entries, a limit is
+/// not finite or ≤ 0, grid_intervals < 2 or max_iterations < 0; the message names the field,
+/// the index and the value.
+TimeOptimalResult timeOptimalTrajectory(const BlendedPath& path, const TimeOptimalRequest& request);
+
+}  // namespace multiarm::trajectory
