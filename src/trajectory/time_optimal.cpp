@@ -304,6 +304,7 @@ JointTrajectory jointTrajectory(const BlendedPath& path, const FilteredMotion& m
 /// Worst ratio peak/limit of each segment over velocity, acceleration and jerk (with which).
 struct SegmentCheck {
   std::vector<double> rv, ra, rj;  // per segment, max over joints
+  Eigen::VectorXd pv, pa, pj;      // per joint, max over segments
   double worst = 0.0;
 };
 
@@ -313,13 +314,20 @@ SegmentCheck check(const JointTrajectory& traj, const Limits& L) {
   c.rv.assign(static_cast<size_t>(S), 0.0);
   c.ra = c.rv;
   c.rj = c.rv;
+  c.pv = Eigen::VectorXd::Zero(traj.dof());
+  c.pa = c.pv;
+  c.pj = c.pv;
   for (int j = 0; j < traj.dof(); ++j) {
     const PiecewisePolynomial& p = traj.joint(j);
     for (int s = 0; s < S; ++s) {
       const auto k = static_cast<size_t>(s);
-      c.rv[k] = std::max(c.rv[k], p.maxAbsDerivative(1, s) / L.v[j]);
-      c.ra[k] = std::max(c.ra[k], p.maxAbsDerivative(2, s) / L.a[j]);
-      c.rj[k] = std::max(c.rj[k], p.maxAbsDerivative(3, s) / L.j[j]);
+      const double v = p.maxAbsDerivative(1, s), a = p.maxAbsDerivative(2, s), jerk = p.maxAbsDerivative(3, s);
+      c.pv[j] = std::max(c.pv[j], v);
+      c.pa[j] = std::max(c.pa[j], a);
+      c.pj[j] = std::max(c.pj[j], jerk);
+      c.rv[k] = std::max(c.rv[k], v / L.v[j]);
+      c.ra[k] = std::max(c.ra[k], a / L.a[j]);
+      c.rj[k] = std::max(c.rj[k], jerk / L.j[j]);
     }
   }
   for (int s = 0; s < S; ++s) {
@@ -356,6 +364,7 @@ TimeOptimalResult timeOptimalTrajectory(const BlendedPath& path, const TimeOptim
     PhaseProfile phase;
     int iterations;
     double factor;
+    SegmentCheck check;
   };
   std::optional<Candidate> best;
   for (int iterations = 1;; ++iterations) {
@@ -364,7 +373,7 @@ TimeOptimalResult timeOptimalTrajectory(const BlendedPath& path, const TimeOptim
     const SegmentCheck c = check(traj, L);
     const double k = std::max(1.0, c.worst);
     if (!best || k * traj.duration() < best->factor * best->trajectory.duration()) {
-      best = Candidate{traj, P, iterations, k};
+      best = Candidate{traj, P, iterations, k, c};
     }
     if (c.worst <= 1.0 + kUniformSlack || iterations > request.max_iterations) break;
     // Cap ṡ² over the stretch of stage 1 each offending segment averaged.
@@ -385,10 +394,10 @@ TimeOptimalResult timeOptimalTrajectory(const BlendedPath& path, const TimeOptim
   TimeOptimalResult result{k > 1.0 ? best->trajectory.timeScaled(k) : std::move(best->trajectory),
                            std::move(best->phase), topp_duration, 0.0, T, best->iterations, k, {}, {}, {}};
   result.duration = result.trajectory.duration();
-  result.peak_velocity = result.trajectory.peakVelocities();
-  result.peak_acceleration = result.trajectory.peakAccelerations();
-  result.peak_jerk.resize(path.dof());
-  for (int j = 0; j < path.dof(); ++j) result.peak_jerk[j] = result.trajectory.joint(j).maxAbsDerivative(3);
+  // Exact peaks of the checked round, through the uniform slow-down.
+  result.peak_velocity = best->check.pv / k;
+  result.peak_acceleration = best->check.pa / (k * k);
+  result.peak_jerk = best->check.pj / (k * k * k);
   return result;
 }
 

@@ -13,15 +13,19 @@
 /// forward pass takes the largest u that stays controllable. Break points of the path (corners
 /// without a blend) are grid points with x = 0.
 ///
-/// Stage 2 limits jerk. Stage 1's s̈ jumps, so s(t) is filtered by a moving average of width
-/// T_f = max_j a_j / j_j (a FIR filter, as in Biagiotti & Melchiorri's FIR trajectory
-/// generators): the filtered s(t) is C2 and piecewise cubic, with s⃛ = (s̈(t) − s̈(t − T_f))/T_f.
-/// The path rests T_f at each break point, so the filtered motion stops there too. The joint
-/// trajectory q(s(t)) is then checked exactly (segment extrema from polynomial roots) against
-/// every velocity, acceleration and jerk limit; where a segment breaks one, ṡ² of stage 1 is
-/// capped below its current value over the stretch of path the filter mixed into that segment,
-/// and both stages run again. A last uniform slow-down (velocity /k, acceleration /k², jerk /k³)
-/// removes what is left after max_iterations, so the result always holds every limit.
+/// Stage 2 limits jerk (it is jerk-LIMITED, not jerk-time-optimal). Stage 1's s̈ jumps, so s(t)
+/// is filtered by a moving average of width T_f (a FIR filter, as in Biagiotti & Melchiorri's FIR
+/// trajectory generators): the filtered s(t) is C2 and piecewise cubic, with
+/// s⃛ = (s̈(t) − s̈(t − T_f))/T_f. The path rests T_f at each break point, so the filtered motion
+/// stops there too. The joint jerk is q⃛ = q''' ṡ³ + 3 q'' ṡ s̈ + q' s⃛: on a path with blends,
+/// half of each joint's jerk limit goes to the path term (stage 1 then also bounds
+/// |q'''_j| ṡ³ ≤ j_j / 2) and half to the filter (T_f = max_j 2 a_j / j_j); without blends the
+/// filter has it all (T_f = max_j a_j / j_j). The joint trajectory q(s(t)) is then checked exactly
+/// (segment extrema from polynomial roots) against every velocity, acceleration and jerk limit;
+/// where a segment breaks one by more than 1 %, ṡ² of stage 1 is capped below its current value
+/// over the stretch of path the filter mixed into that segment, and both stages run again. Each
+/// round's trajectory, slowed down uniformly onto its limits (velocity /k, acceleration /k²,
+/// jerk /k³), is valid; the shortest is returned, so the result always holds every limit.
 
 #include <Eigen/Core>
 #include <vector>
@@ -62,11 +66,11 @@ struct TimeOptimalResult {
   /// dof() joints, piecewise quintic (C2), from start_time at rest to the goal at rest;
   /// positions, velocities and accelerations of q(s(t)) are matched exactly at every knot.
   JointTrajectory trajectory;
-  PhaseProfile phase;              ///< the last stage-1 profile
-  double topp_duration = 0.0;      ///< the first stage-1 duration: time-optimal under v, a only [s]
+  PhaseProfile phase;              ///< the stage-1 profile (with stage 2's caps) it was made from
+  double topp_duration = 0.0;      ///< stage 1 alone: the time-optimal duration under v, a only [s]
   double duration = 0.0;           ///< trajectory.duration() [s]
   double filter_time = 0.0;        ///< T_f [s]
-  int iterations = 0;              ///< stage-1/stage-2 rounds run
+  int iterations = 0;              ///< the round it comes from (1: the first)
   double uniform_factor = 1.0;     ///< the final uniform slow-down k ≥ 1 (1: none needed)
   Eigen::VectorXd peak_velocity;     ///< exact per joint [unit/s]
   Eigen::VectorXd peak_acceleration; ///< exact per joint [unit/s²]
