@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(MULTIARM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MULTIARM_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+option(MULTIARM_BUILD_FUZZERS "Build the libFuzzer targets (clang; see tools/fuzz.sh)" OFF)
 
 include(GNUInstallDirs)
 
@@ -70,6 +71,10 @@ endif()
 if(MULTIARM_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(benchmarks)
+endif()
+
+if(MULTIARM_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # ---- Install and export: find_package(multiarm) then link multiarm::multiarm.

@@ -9,7 +9,7 @@ packages=(
   libfcl-dev libccd-dev
   libeigen3-dev
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-program-options-dev
-  liburdfdom-dev
+  liburdfdom-dev libtinyxml2-dev
   libyaml-cpp-dev
   nlohmann-json3-dev
   googletest libgtest-dev libgmock-dev
@@ -17,6 +17,8 @@ packages=(
   python3 python3-matplotlib python3-numpy python3-yaml
   chromium
   zlib1g-dev
+  clang-14 libclang-rt-14-dev  # tools/fuzz.sh: libFuzzer with ASan/UBSan
+  libasan8 libubsan1           # tools/sanitizers.sh (gcc's runtimes; build-essential brings them too)
 )
 
 # Node.js and npm build and test the browser viewer; install Debian's only when there is no `node`.

@@ -1,3 +1,3 @@
 multiarm_add_module(core
-  SOURCES error.cpp
+  SOURCES error.cpp read_file.cpp
   DEPENDS Eigen3::Eigen)

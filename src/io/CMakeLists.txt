@@ -2,4 +2,5 @@ multiarm_add_module(io
   SOURCES
     atomic_file.cpp
     plan_json.cpp
+    json_guard.cpp
   DEPENDS multiarm_planning multiarm_collision multiarm_scene nlohmann_json::nlohmann_json)

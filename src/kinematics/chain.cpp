@@ -1,15 +1,19 @@
 #include "multiarm/kinematics/chain.hpp"
 
 #include <console_bridge/console.h>
+#include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <filesystem>
 #include <limits>
+#include <map>
 #include <mutex>
-#include <sstream>
+#include <system_error>
 
 #include "multiarm/core/error.hpp"
+#include "multiarm/core/read_file.hpp"
 #include "multiarm/kinematics/urdf_pose.hpp"
 
 namespace multiarm::kinematics {
@@ -54,23 +58,123 @@ urdf::ModelInterfaceSharedPtr parseCapturing(const std::string& xml, std::string
   return model;
 }
 
-/// Depth-first search over child_joints (kinematic order, not the alphabetical joints_ map).
-bool findPath(const urdf::LinkConstSharedPtr& link, const std::string& tip,
-              std::vector<urdf::JointConstSharedPtr>& path) {
-  if (link->name == tip) return true;
-  for (const auto& j : link->child_joints) {
-    path.push_back(j);
-    for (const auto& child : link->child_links) {
-      if (child->name == j->child_link_name && findPath(child, tip, path)) return true;
+/// Breaks the shared_ptr cycles a malformed URDF leaves in urdfdom's tree (a link listed among
+/// its own descendants' child_links), so the model is freed whatever the checks below find.
+struct ModelReleaser {
+  urdf::ModelInterfaceSharedPtr model;
+  ~ModelReleaser() {
+    if (!model) return;
+    for (auto& entry : model->links_) {
+      entry.second->child_links.clear();
+      entry.second->child_joints.clear();
     }
-    path.pop_back();
   }
-  return false;
+};
+
+/// One joint as an edge of the link graph.
+struct JointEdge {
+  std::string name, parent, child;
+};
+
+/// urdfdom accepts a joint whose parent is its own child and a link that is the child of two
+/// joints (the later one silently wins), i.e. kinematic cycles such as a fixed joint from the tool
+/// back to the bridge. Every walk below assumes a tree, so both are rejected here, naming the joint.
+void checkTree(const std::vector<JointEdge>& joints, const std::string& where) {
+  std::map<std::string, const JointEdge*> parent_joint;  // child link -> the joint that carries it
+  for (const JointEdge& joint : joints) {
+    if (joint.parent == joint.child) {
+      throw Error(where + ": joint '" + joint.name + "': link '" + joint.child +
+                  "' is both its parent and its child (a kinematic cycle)");
+    }
+    const auto [it, inserted] = parent_joint.emplace(joint.child, &joint);
+    if (!inserted) {
+      const auto [first, second] = std::minmax(it->second->name, joint.name);
+      throw Error(where + ": link '" + joint.child + "' is the child of two joints, '" + first + "' and '" + second +
+                  "' (a kinematic cycle or a second parent; a URDF must be a tree)");
+    }
+  }
+  // One parent each: a cycle is a loop of parent links. Walk up from every link, marking the
+  // links of the current walk (1) and those known to reach a root (2); linear in the links.
+  std::map<std::string, int> state;
+  for (const auto& start : parent_joint) {
+    std::vector<std::string> walk;
+    std::string link = start.first;
+    while (true) {
+      int& s = state[link];
+      if (s == 2) break;
+      if (s == 1) {
+        throw Error(where + ": joint '" + parent_joint.at(link)->name + "' closes a kinematic cycle through link '" +
+                    link + "' (a URDF must be a tree)");
+      }
+      s = 1;
+      walk.push_back(link);
+      const auto up = parent_joint.find(link);
+      if (up == parent_joint.end()) break;
+      link = up->second->parent;
+    }
+    for (const auto& l : walk) state[l] = 2;
+  }
 }
 
-void collectLeaves(const urdf::LinkConstSharedPtr& link, std::vector<std::string>& leaves) {
-  if (link->child_links.empty()) leaves.push_back(link->name);
-  for (const auto& c : link->child_links) collectLeaves(c, leaves);
+std::vector<JointEdge> jointEdges(const urdf::ModelInterface& model) {
+  std::vector<JointEdge> edges;
+  for (const auto& [name, joint] : model.joints_) edges.push_back({name, joint->parent_link_name, joint->child_link_name});
+  return edges;
+}
+
+/// Checks the XML before urdfdom sees it, with tinyxml2 (which caps element nesting): urdfdom's
+/// TinyXML recurses once per nested element, so a deep document would overflow the stack, and
+/// urdfdom links a kinematic cycle's shared_ptrs before it may fail on something else (it then
+/// returns null and leaks them). A document tinyxml2 cannot read otherwise is left to urdfdom,
+/// whose messages users know.
+void checkXml(const std::string& xml, const std::string& source) {
+  tinyxml2::XMLDocument doc;
+  const tinyxml2::XMLError status = doc.Parse(xml.data(), xml.size());
+  if (status == tinyxml2::XML_ELEMENT_DEPTH_EXCEEDED) {
+    throw Error(source + ": malformed URDF: XML elements nested deeper than " +
+                std::to_string(TINYXML2_MAX_ELEMENT_DEPTH) + " levels (line " +
+                std::to_string(doc.ErrorLineNum()) + ")");
+  }
+  if (status != tinyxml2::XML_SUCCESS) return;
+  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (!robot) return;
+  std::vector<JointEdge> edges;
+  for (const tinyxml2::XMLElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const tinyxml2::XMLElement* parent = j->FirstChildElement("parent");
+    const tinyxml2::XMLElement* child = j->FirstChildElement("child");
+    const char* name = j->Attribute("name");
+    const char* parent_link = parent ? parent->Attribute("link") : nullptr;
+    const char* child_link = child ? child->Attribute("link") : nullptr;
+    if (name && parent_link && child_link) edges.push_back({name, parent_link, child_link});
+  }
+  const char* robot_name = robot->Attribute("name");
+  checkTree(edges, source + ": robot '" + (robot_name ? robot_name : "") + "'");
+}
+
+/// The joints from root down to tip, in kinematic order (walked up from the tip: the tree has
+/// one parent per link, and no recursion, so a chain of any length fits the stack).
+bool findPath(const urdf::ModelInterface& model, const std::string& root, const std::string& tip,
+              std::vector<urdf::JointConstSharedPtr>& path) {
+  urdf::LinkConstSharedPtr link = model.getLink(tip);
+  while (link && link->name != root) {
+    if (!link->parent_joint) return false;
+    path.push_back(link->parent_joint);
+    link = model.getLink(link->parent_joint->parent_link_name);
+  }
+  std::reverse(path.begin(), path.end());
+  return link != nullptr;
+}
+
+std::vector<std::string> collectLeaves(const urdf::LinkConstSharedPtr& root) {
+  std::vector<std::string> leaves;
+  std::vector<urdf::LinkConstSharedPtr> stack{root};
+  while (!stack.empty()) {
+    const urdf::LinkConstSharedPtr link = stack.back();
+    stack.pop_back();
+    if (link->child_links.empty()) leaves.push_back(link->name);
+    for (auto c = link->child_links.rbegin(); c != link->child_links.rend(); ++c) stack.push_back(*c);
+  }
+  return leaves;
 }
 
 constexpr double kCoincidentTolerance = 1e-9;  // [m] wrist joint origins that count as one point
@@ -86,6 +190,7 @@ class ChainBuilder {
     Chain chain;
     chain.source_ = source;
     const std::string where = source + ": robot '" + model.getName() + "'";
+    checkTree(jointEdges(model), where);  // checkXml saw the XML; this is what the walks below use
     if (root_name.empty()) {
       if (!model.getRoot()) throw Error(where + ": URDF has no root link");
       root_name = model.getRoot()->name;
@@ -93,8 +198,7 @@ class ChainBuilder {
     urdf::LinkConstSharedPtr root = model.getLink(root_name);
     if (!root) throw Error(where + ": root link '" + root_name + "' is not a link of the URDF");
     if (tip_name.empty()) {
-      std::vector<std::string> leaves;
-      collectLeaves(root, leaves);
+      const std::vector<std::string> leaves = collectLeaves(root);
       if (leaves.size() != 1) {
         std::string list;
         for (const auto& l : leaves) list += (list.empty() ? "" : ", ") + l;
@@ -104,7 +208,7 @@ class ChainBuilder {
     }
     if (!model.getLink(tip_name)) throw Error(where + ": tip link '" + tip_name + "' is not a link of the URDF");
     std::vector<urdf::JointConstSharedPtr> path;
-    if (!findPath(root, tip_name, path)) {
+    if (!findPath(model, root_name, tip_name, path)) {
       throw Error(where + ": tip link '" + tip_name + "' is not below root link '" + root_name + "'");
     }
     chain.root_link_ = root_name;
@@ -129,6 +233,10 @@ class ChainBuilder {
           if (!(axis.norm() > 1e-12) || !axis.allFinite()) {
             throw Error(where + ": joint '" + j->name + "': axis must be a non-zero vector");
           }
+          if (j->mimic) {
+            throw Error(where + ": joint '" + j->name + "' mimics joint '" + j->mimic->joint_name +
+                        "': <mimic> joints are not supported (the planner would move it on its own)");
+          }
           DofJoint d;
           d.name = j->name;
           d.prismatic = j->type == urdf::Joint::PRISMATIC;
@@ -147,6 +255,10 @@ class ChainBuilder {
                 throw Error(where + ": joint '" + j->name + "': limit lower=" + formatValue(lo) +
                             " is above upper=" + formatValue(hi));
               }
+            }
+            if (!(j->limits->velocity >= 0.0)) {
+              throw Error(where + ": joint '" + j->name + "': limit velocity=" + formatValue(j->limits->velocity) +
+                          " must be positive (0 or no velocity: no URDF limit, the scene gives one)");
             }
             if (j->limits->velocity > 0.0) vel = j->limits->velocity;
           }
@@ -243,21 +355,30 @@ class ChainBuilder {
 };
 
 Chain Chain::fromUrdfFile(const std::string& path, const std::string& root_link, const std::string& tip_link) {
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": cannot read URDF file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return fromUrdfString(text.str(), path, root_link, tip_link);
+  return fromUrdfString(readFileCapped(path, kMaxUrdfBytes, "URDF"), path, root_link, tip_link);
 }
 
 Chain Chain::fromUrdfString(const std::string& xml, const std::string& source_name, const std::string& root_link,
                             const std::string& tip_link) {
+  if (xml.size() > kMaxUrdfBytes) {
+    throw Error(source_name + ": URDF is larger than the limit of " + formatByteLimit(kMaxUrdfBytes));
+  }
+  if (xml.find_first_not_of(" \t\r\n") == std::string::npos) {
+    // Callers that read the file themselves get "" from a directory (or from `urdf: ""`).
+    std::error_code ec;
+    if (source_name.empty()) throw Error("the URDF file path is empty");
+    if (std::filesystem::is_directory(source_name, ec)) {
+      throw Error(source_name + ": is a directory, not a URDF file");
+    }
+    throw Error(source_name + ": the URDF file is empty");
+  }
+  checkXml(xml, source_name);
   std::string message;
-  const urdf::ModelInterfaceSharedPtr model = parseCapturing(xml, message);
-  if (!model) {
+  ModelReleaser parsed{parseCapturing(xml, message)};
+  if (!parsed.model) {
     throw Error(source_name + ": malformed URDF" + (message.empty() ? std::string() : ": " + message));
   }
-  return ChainBuilder::build(*model, source_name, root_link, tip_link);
+  return ChainBuilder::build(*parsed.model, source_name, root_link, tip_link);
 }
 
 int Chain::linkIndex(const std::string& link_name) const {

@@ -14,6 +14,7 @@
 #include "multiarm/planning/path_modification.hpp"
 #include "multiarm/planning/planner_factory.hpp"
 #include "multiarm/planning/space_information.hpp"
+#include "multiarm/planning/time_limit.hpp"
 #include "multiarm/scene/scene.hpp"
 
 namespace multiarm::planning {
@@ -151,7 +152,7 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
     path.static_hit = closestAt(world, path.trajectory, profiled.first_violation_time_s);
     const SynchronousPath original = sampleSynchronous(alone, {path.trajectory}, kDetourPathSamples);
     const OmplSeedScope seed(request.seed);
-    const ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(request.detour_time_limit_s);
+    const ob::PlannerTerminationCondition ptc = timeLimitCondition(request.detour_time_limit_s);
     // Plan keeping kDetourPadding from the obstacles (a shortcut detour otherwise grazes the
     // obstacle it goes round); without it when the path has to run closer (e.g. a pick from a
     // table a few millimetres below the gripper).

@@ -20,6 +20,7 @@
 #include "multiarm/planning/planner_factory.hpp"
 #include "multiarm/planning/space_information.hpp"
 #include "multiarm/planning/state_validity.hpp"
+#include "multiarm/planning/time_limit.hpp"
 #include "multiarm/scene/scene.hpp"
 
 namespace multiarm::planning {
@@ -177,7 +178,7 @@ PathModificationResult modifyPath(const ob::SpaceInformationPtr& si, const Synch
       ++result.planner_calls;
       // One attempt may use attempt_time_s; the rest is kept for widenings and the fallback.
       const ob::PlannerTerminationCondition attempt =
-          ob::plannerOrTerminationCondition(ptc, ob::timedPlannerTerminationCondition(options.attempt_time_s));
+          ob::plannerOrTerminationCondition(ptc, timeLimitCondition(options.attempt_time_s));
       if (connect(si, planner, original.states[static_cast<std::size_t>(a)], original.states[static_cast<std::size_t>(b)],
                   attempt, options, interior)) {
         for (int k = last + 1; k <= a; ++k) out.push_back(original.states[static_cast<std::size_t>(k)]);
@@ -335,7 +336,7 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
     for (const int j : revoluteJointIndices(scene)) repair_options.hold_joints.push_back(j);
   }
   const OmplSeedScope seed(options.seed);
-  const ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(options.time_limit_s);
+  const ob::PlannerTerminationCondition ptc = timeLimitCondition(options.time_limit_s);
   PathModificationResult modified = modifyPath(si, original, options.planner, ptc, repair_options);
   if (!modified.solved && pm.planning_margin_m > 0.0 && !ptc()) {
     // Without the margin (e.g. a start closer than safety distance + margin).

@@ -258,8 +258,8 @@ PlanResult planReactive(const scene::Scene& scene, const scene::Problem& problem
   plan.profile = trajectory::profileTypeName(options.profile);
   for (const auto& robot : scene.robots()) plan.robot_names.push_back(robot.name);
   plan.report.strategy = strategyName(Strategy::Reactive);
+  ReactiveResult r = reactiveDeviation(scene, problem, options, reactive);  // checks reacting_robot first
   plan.report.method = "minimum-distance deviation of " + scene.robots()[static_cast<size_t>(reactive.reacting_robot)].name;
-  ReactiveResult r = reactiveDeviation(scene, problem, options, reactive);
   const CertificationResult& c = r.certification;
   plan.report.certified = c.certified;
   plan.report.min_clearance_m = c.min_clearance_m;

@@ -3,4 +3,5 @@ multiarm_add_module(scene
     shape.cpp
     robot.cpp
     scene.cpp
+    yaml_guard.cpp
   DEPENDS multiarm_core multiarm_kinematics Eigen3::Eigen yaml-cpp urdfdom::urdfdom_model)

@@ -14,6 +14,7 @@
 
 #include "multiarm/core/error.hpp"
 #include "multiarm/kinematics/urdf_pose.hpp"
+#include "multiarm/scene/yaml_guard.hpp"
 
 namespace multiarm::scene {
 
@@ -31,6 +32,7 @@ class SceneLoader {
   SceneLoader(std::string source, std::string base_dir) : source_(std::move(source)), base_dir_(std::move(base_dir)) {}
 
   Scene load(const std::string& text) {
+    checkYaml(text, source_);  // size, duplicate keys, depth, node count: before the tree is built
     YAML::Node root;
     try {
       root = YAML::Load(text);
@@ -510,7 +512,7 @@ Scene Scene::fromFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw Error(path + ": cannot read scene file");
   std::ostringstream text;
-  text << in.rdbuf();
+  text << readYamlFile(path);
   const std::string base = std::filesystem::path(path).parent_path().string();
   return fromString(text.str(), path, base.empty() ? "." : base);
 }

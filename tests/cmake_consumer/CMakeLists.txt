@@ -8,3 +8,5 @@ add_test(NAME cmake_consumer.find_package_and_plan
     -DSCENE=${PROJECT_SOURCE_DIR}/environments/sand_pool.yaml
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 set_tests_properties(cmake_consumer.find_package_and_plan PROPERTIES TIMEOUT 600)
+# The consumer project is built without the sanitizer flags, so it cannot link a sanitized build.
+set_tests_properties(cmake_consumer.find_package_and_plan PROPERTIES LABELS no_sanitizer)

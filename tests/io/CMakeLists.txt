@@ -1,3 +1,7 @@
 multiarm_add_test(io_tests
   SOURCES plan_json_test.cpp
   DEPENDS multiarm_io)
+
+multiarm_add_test(json_guard_tests
+  SOURCES json_guard_test.cpp
+  DEPENDS multiarm_io)

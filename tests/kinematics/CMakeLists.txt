@@ -1,6 +1,7 @@
 multiarm_add_test(kinematics_tests
   SOURCES
     chain_test.cpp
+    chain_bad_urdf_test.cpp
     jacobian_test.cpp
     inverse_kinematics_test.cpp
     soa_operators_test.cpp

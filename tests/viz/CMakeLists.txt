@@ -33,3 +33,7 @@ add_test(NAME viz_viewer_browser
           --fixtures ${_viz_fixtures} --artifacts ${_viz_artifacts}/browser
           --node-modules ${PROJECT_SOURCE_DIR}/tools/viewer/node_modules)
 set_tests_properties(viz_viewer_browser PROPERTIES TIMEOUT 240)
+
+# Python and the browser are not instrumented: tools/sanitizers.sh runs `ctest -LE no_sanitizer`.
+set_tests_properties(viz_plots viz_plots_planned viz_view_cli viz_viewer_distance viz_viewer_browser
+  PROPERTIES LABELS no_sanitizer)

@@ -6,6 +6,7 @@
 /// spherical body with H_k = [I; 0] (eq. 2.13).
 
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,10 @@ struct ChainLink {
   bool dof_offset_rotates = true;  ///< dof_offset has a non-identity rotation (hot-path shortcut)
 };
 
+/// The largest URDF document a Chain reads [bytes]: far above any real robot description
+/// (meshes live in their own files), far below what would exhaust memory.
+inline constexpr std::size_t kMaxUrdfBytes = std::size_t{16} << 20;
+
 /// Immutable serial chain from a root link to a tip link of a URDF.
 /// Build once; all per-query results live in the result structs of the free functions.
 class Chain {
@@ -64,7 +69,10 @@ class Chain {
   /// Fixed joints are folded into offsets; three consecutive revolute joints with coincident
   /// origins and independent axes become one spherical body (eq. 2.13). Position limits of
   /// continuous joints are ±inf; a missing or zero velocity limit is +inf.
-  /// @throws multiarm::Error naming the file and the link on any problem.
+  /// @throws multiarm::Error naming the file and the link or joint on any problem: an empty
+  ///         document or a directory, more than kMaxUrdfBytes, a kinematic cycle (a link that is
+  ///         its own parent or the child of two joints), a <mimic> joint on the chain, a negative
+  ///         velocity limit.
   static Chain fromUrdfFile(const std::string& path, const std::string& root_link = "",
                             const std::string& tip_link = "");
   /// Same, from URDF text; source_name is used in error messages.
