@@ -14,6 +14,7 @@
 
 #include "multiarm/core/error.hpp"
 #include "multiarm/kinematics/urdf_pose.hpp"
+#include "multiarm/scene/motion_horizon.hpp"
 #include "multiarm/scene/yaml_guard.hpp"
 
 namespace multiarm::scene {
@@ -103,6 +104,7 @@ class SceneLoader {
         }
       }
     }
+    checkMotionHorizon(scene);  // limits so small that a problem outlasts the horizon are bad input
     return scene;
   }
 

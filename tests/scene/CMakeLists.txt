@@ -3,4 +3,5 @@ multiarm_add_test(scene_tests
     scene_test.cpp
     bad_scene_test.cpp
     yaml_guard_test.cpp
+    motion_horizon_test.cpp
   DEPENDS multiarm_scene)

@@ -127,7 +127,7 @@ TEST(YamlGuard, SceneLoaderIsGuarded) {
     Scene::fromFile("/dev/zero");
     ADD_FAILURE() << "/dev/zero accepted";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("/dev/zero: YAML file is larger than the limit of 64 MiB"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("/dev/zero: YAML file is larger than the limit of 32 MiB"), std::string::npos)
         << e.what();
   }
 }

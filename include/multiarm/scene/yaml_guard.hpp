@@ -9,12 +9,14 @@
 
 namespace multiarm::scene {
 
-/// Documented caps of a YAML input (README "Input limits"). The defaults take a one-hour survey
-/// scene with stations listed at 100 Hz (two robots, 6 values each: about 4.3 M numbers, 40 MB of
-/// YAML) and refuse what would exhaust memory: yaml-cpp's tree takes about 200 bytes per node.
+/// Documented caps of a YAML input (README "Input limits"). yaml-cpp's tree takes about 475 bytes
+/// and 2-5 us per node (measured: 1 M scalars, 464 MB), so the node cap bounds a load to about
+/// 1 GB; a one-hour survey scene needs a few thousand nodes (its lines), and even one listing
+/// every station of a 1 Hz stop-and-go survey of two robots (7 200 stations of 6 values) needs
+/// fewer than 60 000. The byte cap leaves room for comments; the depth is far above any scene's 6.
 struct YamlLimits {
-  std::size_t max_bytes = std::size_t{64} << 20;  ///< file size [bytes]
-  std::size_t max_nodes = 6'000'000;              ///< scalars, sequences and maps, aliases counted expanded
+  std::size_t max_bytes = std::size_t{32} << 20;  ///< file size [bytes]
+  std::size_t max_nodes = 2'000'000;              ///< scalars, sequences and maps, aliases counted expanded
   int max_depth = 64;                             ///< nested sequences and maps
 };
 
