@@ -4,4 +4,5 @@ multiarm_add_module(io
     atomic_file.cpp
     plan_json.cpp
     png_collision_map.cpp
+    json_guard.cpp
   DEPENDS multiarm_planning multiarm_collision multiarm_scene nlohmann_json::nlohmann_json ZLIB::ZLIB)

@@ -8,4 +8,5 @@ multiarm_add_test(time_adjustment_test SOURCES time_adjustment/time_adjustment_t
 multiarm_add_test(path_modification_test SOURCES path_modification/path_modification_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(reactive_test SOURCES reactive/reactive_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(plan_facade_test SOURCES plan_facade_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(hostile_options_test SOURCES hostile_options_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(check_command_test SOURCES check_command_test.cpp DEPENDS multiarm_scene nlohmann_json::nlohmann_json)

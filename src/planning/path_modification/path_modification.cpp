@@ -15,6 +15,7 @@
 #include "multiarm/planning/ompl/space_information.hpp"
 #include "multiarm/planning/ompl/state_validity.hpp"
 #include "multiarm/planning/smoothing/composite_smoothing.hpp"
+#include "multiarm/planning/ompl/time_limit.hpp"
 #include "multiarm/scene/scene.hpp"
 
 namespace multiarm::planning {
@@ -117,7 +118,7 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
     for (const int j : revoluteJointIndices(scene)) repair_options.hold_joints.push_back(j);
   }
   const OmplSeedScope seed(options.seed);
-  const ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(options.time_limit_s);
+  const ob::PlannerTerminationCondition ptc = timeLimitCondition(options.time_limit_s);
   PathModificationResult modified = modifyPath(si, original, options.planner, ptc, repair_options);
   if (!modified.solved && pm.planning_margin_m > 0.0 && !ptc()) {
     // Without the margin (e.g. a start closer than safety distance + margin).

@@ -19,6 +19,7 @@
 #include "multiarm/planning/ompl/space_information.hpp"
 #include "multiarm/planning/ompl/state_validity.hpp"
 #include "multiarm/planning/smoothing/composite_smoothing.hpp"
+#include "multiarm/planning/ompl/time_limit.hpp"
 #include "multiarm/scene/scene.hpp"
 
 namespace multiarm::planning {
@@ -176,7 +177,7 @@ PathModificationResult modifyPath(const ob::SpaceInformationPtr& si, const Synch
       ++result.planner_calls;
       // One attempt may use attempt_time_s; the rest is kept for widenings and the fallback.
       const ob::PlannerTerminationCondition attempt =
-          ob::plannerOrTerminationCondition(ptc, ob::timedPlannerTerminationCondition(options.attempt_time_s));
+          ob::plannerOrTerminationCondition(ptc, timeLimitCondition(options.attempt_time_s));
       if (connect(si, planner, original.states[static_cast<std::size_t>(a)], original.states[static_cast<std::size_t>(b)],
                   attempt, options, interior)) {
         for (int k = last + 1; k <= a; ++k) out.push_back(original.states[static_cast<std::size_t>(k)]);
