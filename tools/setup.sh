@@ -17,6 +17,8 @@ packages=(
   python3 python3-matplotlib python3-numpy python3-yaml
   chromium
   zlib1g-dev
+  libcli11-dev
+  clang-format-14
 )
 
 # Node.js and npm build and test the browser viewer; install Debian's only when there is no `node`.

@@ -26,15 +26,14 @@
 
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/tools/benchmark/Benchmark.h>
+#include <ompl/util/Console.h>
 #include <yaml-cpp/yaml.h>
 
-#include <ompl/util/Console.h>
-
-#include "cli_args.hpp"
 #include "commands.hpp"
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/io/atomic_file.hpp"
+#include "multiarm/io/comparison_table.hpp"
 #include "multiarm/planning/composite_space.hpp"
 #include "multiarm/planning/conflict_window.hpp"
 #include "multiarm/planning/fixed_paths.hpp"
@@ -44,15 +43,12 @@
 #include "multiarm/planning/space_information.hpp"
 #include "multiarm/planning/time_adjust_planner.hpp"
 #include "multiarm/scene/scene.hpp"
+#include "values.hpp"
 
 namespace multiarm::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr const char* kUsage =
-    "multiarm bench SCENE... [--suite FILE.yaml] [--problems a,b] [--strategies time-adjust,path-modify,reactive] "
-    "[--planners RRTConnect,PRM,...] [--runs N] [--time-limit S] [--random-problems N] [--seed N] --out DIR";
 
 /// What to run on one scene.
 struct SuiteEntry {
@@ -71,15 +67,6 @@ struct Suite {
   int runs = 5;
   double time_limit_s = 5.0;
 };
-
-std::vector<std::string> splitList(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
 
 void checkPlanners(const std::vector<std::string>& names, const std::string& what) {
   for (const auto& n : names) planning::checkPlannerName(n, what);
@@ -120,7 +107,8 @@ Suite loadSuite(const std::string& path) {
         suite.time_limit_s = v.as<double>();
       } else if (key == "strategies") {
         suite.strategies.clear();
-        for (const auto& s : v) suite.strategies.push_back(planning::parseStrategy(s.as<std::string>(), path + ": strategies"));
+        for (const auto& s : v)
+          suite.strategies.push_back(planning::parseStrategy(s.as<std::string>(), path + ": strategies"));
       } else if (key == "planners") {
         suite.planners = v.as<std::vector<std::string>>();
         checkPlanners(suite.planners, path + ": planners");
@@ -220,48 +208,6 @@ std::vector<scene::Problem> randomProblems(const scene::Scene& scene, int count,
   return problems;
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(pos));
-  const size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
-double maxOf(const std::vector<double>& v) {
-  double m = 0.0;
-  for (double x : v) m = std::max(m, x);
-  return m;
-}
-
-double sumOf(const std::vector<double>& v) {
-  double s = 0.0;
-  for (double x : v) s += x;
-  return s;
-}
-
-// Empty cell for a figure that could not be measured (e.g. no successful run).
-std::string cell(double x, int digits = 6) {
-  if (!std::isfinite(x)) return "";
-  std::ostringstream s;
-  s << std::setprecision(digits) << x;
-  return s.str();
-}
-
-struct ComparisonRow {
-  std::string problem, strategy;
-  double success_rate = 0, certified_rate = 0, median_time_s = 0, p90_time_s = 0;
-  double median_makespan_s = NAN, tip_path_length_m = NAN, min_clearance_m = NAN, peak_acc_ratio = NAN,
-         squared_jerk = NAN;
-};
-
-struct RunRow {
-  std::string problem, strategy, status;
-  int seed = 0;
-  double planning_time_s = 0, makespan_s = NAN;
-};
-
 // One OMPL benchmark log for a problem: the strategies as OMPL planners beside the stock ones.
 void runOmplBenchmark(const scene::Scene& scene, const scene::Problem& problem, const Suite& suite,
                       const std::string& experiment, const std::string& log_path) {
@@ -288,8 +234,9 @@ void runOmplBenchmark(const scene::Scene& scene, const scene::Problem& problem, 
       options.time_limit_s = suite.time_limit_s;
       const planning::FixedPathsResult fixed =
           planning::fixedPaths(scene, problem, planning::fixedPathsRequest(options, scene.robotCount()));
-      const auto paths = fixed.ok ? fixed.trajectories()
-                                  : planning::profiledTrajectories(scene, problem, trajectory::ProfileType::CubicSpline);
+      const auto paths = fixed.ok
+                             ? fixed.trajectories()
+                             : planning::profiledTrajectories(scene, problem, trajectory::ProfileType::CubicSpline);
       planning::PathModificationOptions pm;
       pm.hold_joints = planning::revoluteJointIndices(scene);  // as planPathModification holds the wrists
       bench.addPlanner(std::make_shared<planning::PathModificationPlanner>(
@@ -300,7 +247,8 @@ void runOmplBenchmark(const scene::Scene& scene, const scene::Problem& problem, 
 
   int run_index = 0;
   // Each run gets its own seed (1, 2, ...), so the logs are reproducible.
-  bench.setPreRunEvent([&run_index](const ompl::base::PlannerPtr&) { ompl::RNG::setSeed(static_cast<std::uint32_t>(++run_index)); });
+  bench.setPreRunEvent(
+      [&run_index](const ompl::base::PlannerPtr&) { ompl::RNG::setSeed(static_cast<std::uint32_t>(++run_index)); });
   ompl::tools::Benchmark::Request request;
   request.maxTime = suite.time_limit_s;
   request.maxMem = 4096.0;
@@ -312,134 +260,65 @@ void runOmplBenchmark(const scene::Scene& scene, const scene::Problem& problem, 
   if (!bench.saveResultsToFile(log_path.c_str())) throw Error(log_path + ": cannot write the OMPL benchmark log");
 }
 
-ComparisonRow compare(const scene::Scene& scene, const scene::Problem& problem, planning::Strategy strategy,
-                      const Suite& suite, const std::string& label, std::vector<RunRow>& runs) {
-  ComparisonRow row;
-  row.problem = label;
-  row.strategy = planning::strategyName(strategy);
-  std::vector<double> times, makespans, tips, clearances, accs, jerks;
-  int solved = 0, certified = 0;
+io::ComparisonRow compare(const scene::Scene& scene, const scene::Problem& problem, planning::Strategy strategy,
+                          const Suite& suite, const std::string& label, std::vector<io::BenchmarkRun>& all_runs) {
+  std::vector<io::BenchmarkRun> runs;
   for (int run = 1; run <= suite.runs; ++run) {
     planning::PlanOptions options;
     options.strategy = strategy;
     options.profile = trajectory::ProfileType::CubicSpline;
     options.time_limit_s = suite.time_limit_s;
     options.seed = static_cast<std::uint32_t>(run);
-    const planning::PlanResult r = planning::plan(scene, problem, options);
-    times.push_back(r.report.planning_time_s);
-    RunRow rr{label, row.strategy, planning::toString(r.status), run, r.report.planning_time_s, NAN};
-    if (r.solved()) {
-      ++solved;
-      certified += r.report.certified ? 1 : 0;
-      makespans.push_back(r.report.makespan_s);
-      tips.push_back(sumOf(r.report.tip_path_length_m));
-      clearances.push_back(r.report.min_clearance_m);
-      accs.push_back(maxOf(r.report.peak_acceleration_fraction));
-      jerks.push_back(sumOf(r.report.integrated_squared_jerk));
-      rr.makespan_s = r.report.makespan_s;
-    }
-    runs.push_back(rr);
+    runs.push_back(
+        io::benchmarkRun(label, planning::strategyName(strategy), run, planning::plan(scene, problem, options)));
   }
-  row.success_rate = static_cast<double>(solved) / suite.runs;
-  row.certified_rate = static_cast<double>(certified) / suite.runs;
-  row.median_time_s = quantile(times, 0.5);
-  row.p90_time_s = quantile(times, 0.9);
-  row.median_makespan_s = quantile(makespans, 0.5);
-  row.tip_path_length_m = quantile(tips, 0.5);
-  row.min_clearance_m = clearances.empty() ? NAN : *std::min_element(clearances.begin(), clearances.end());
-  row.peak_acc_ratio = quantile(accs, 0.5);
-  row.squared_jerk = quantile(jerks, 0.5);
-  return row;
+  all_runs.insert(all_runs.end(), runs.begin(), runs.end());
+  return io::summarizeRuns(runs);
 }
 
-std::string comparisonCsv(const std::vector<ComparisonRow>& rows) {
-  std::ostringstream out;
-  out << "problem,strategy,success_rate,certified_rate,median_time_s,p90_time_s,median_makespan_s,"
-         "tip_path_length_m,min_clearance_m,peak_acc_ratio,squared_jerk\n";
-  for (const auto& r : rows) {
-    out << r.problem << "," << r.strategy << "," << cell(r.success_rate) << "," << cell(r.certified_rate) << ","
-        << cell(r.median_time_s) << "," << cell(r.p90_time_s) << "," << cell(r.median_makespan_s) << ","
-        << cell(r.tip_path_length_m) << "," << cell(r.min_clearance_m) << "," << cell(r.peak_acc_ratio) << ","
-        << cell(r.squared_jerk) << "\n";
-  }
-  return out.str();
-}
+struct BenchArgs {
+  std::vector<std::string> scenes;
+  std::string suite, problems, strategies, planners, out;
+  int runs = 0;
+  double time_limit_s = 0.0;
+  long random_problems = 0;
+  long long seed = 1;
+};
 
-std::string fmt(double x, int digits) {
-  if (!std::isfinite(x)) return "–";
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << x;
-  return s.str();
-}
-
-std::string comparisonMarkdown(const std::vector<ComparisonRow>& rows, const Suite& suite) {
-  std::ostringstream out;
-  out << "# multiarm strategy comparison\n\n"
-      << suite.runs << " run(s) per problem and strategy (seeds 1.." << suite.runs << "), time limit "
-      << suite.time_limit_s << " s, spline smoothing. Success = solved and certified collision-free in "
-      << "continuous time; times are wall-clock planning times including smoothing and certification.\n\n"
-      << "| problem | strategy | success | certified | median time [ms] | p90 time [ms] | median makespan [s] | "
-         "tip path [m] | min clearance [m] | peak acc / limit | squared jerk |\n"
-      << "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
-  for (const auto& r : rows) {
-    out << "| " << r.problem << " | " << r.strategy << " | " << fmt(100 * r.success_rate, 0) << "% | "
-        << fmt(100 * r.certified_rate, 0) << "% | " << fmt(1e3 * r.median_time_s, 2) << " | "
-        << fmt(1e3 * r.p90_time_s, 2) << " | " << fmt(r.median_makespan_s, 2) << " | " << fmt(r.tip_path_length_m, 2)
-        << " | " << fmt(r.min_clearance_m, 3) << " | " << fmt(r.peak_acc_ratio, 2) << " | " << fmt(r.squared_jerk, 3)
-        << " |\n";
-  }
-  return out.str();
-}
-
-std::string runsCsv(const std::vector<RunRow>& runs) {
-  std::ostringstream out;
-  out << "problem,strategy,seed,status,planning_time_s,makespan_s\n";
-  for (const auto& r : runs) {
-    out << r.problem << "," << r.strategy << "," << r.seed << "," << r.status << "," << cell(r.planning_time_s) << ","
-        << cell(r.makespan_s) << "\n";
-  }
-  return out.str();
-}
-
-}  // namespace
-
-int runBenchCommand(int argc, char** argv) {
+int runBench(const BenchArgs& a, const CLI::App& cmd) {
   // OMPL's informational messages would drown the summary; warnings and errors still show.
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  const Args args(argc, argv, 2,
-                  {"suite", "problems", "strategies", "planners", "runs", "time-limit", "random-problems", "seed", "out"},
-                  {"help"});
-  if (args.has("help")) {
-    std::cout << kUsage << "\n";
-    return 0;
-  }
   Suite suite;
-  if (auto file = args.get("suite")) suite = loadSuite(*file);
-  const std::vector<std::string> problems = splitList(args.getOr("problems", ""));
-  const long random_count = args.getInt("random-problems", 0);
-  if (random_count < 0) throw Error("--random-problems: must be >= 0, got " + std::to_string(random_count));
-  const long seed = args.getInt("seed", 1);
-  for (const auto& path : args.positional()) {
-    suite.entries.push_back({path, problems, static_cast<int>(random_count), static_cast<std::uint32_t>(seed)});
+  if (cmd.count("--suite")) suite = loadSuite(a.suite);
+  const std::vector<std::string> problems = splitList(a.problems);
+  if (a.random_problems < 0) throw Error("--random-problems: must be >= 0, got " + std::to_string(a.random_problems));
+  if (a.seed < 0 || a.seed > 0xffffffffLL)
+    throw Error("--seed: must be in [0, 4294967295], got " + std::to_string(a.seed));
+  for (const auto& path : a.scenes) {
+    suite.entries.push_back({path, problems, static_cast<int>(a.random_problems), static_cast<std::uint32_t>(a.seed)});
   }
-  if (suite.entries.empty()) throw Error("expected at least one SCENE or --suite FILE; usage: " + std::string(kUsage));
-  if (auto s = args.get("strategies")) {
+  if (suite.entries.empty()) {
+    throw Error("expected at least one SCENE or --suite FILE (usage: multiarm bench SCENE... --out DIR; see --help)");
+  }
+  if (cmd.count("--strategies")) {
     suite.strategies.clear();
-    for (const auto& name : splitList(*s)) suite.strategies.push_back(planning::parseStrategy(name, "--strategies"));
+    for (const auto& name : splitList(a.strategies))
+      suite.strategies.push_back(planning::parseStrategy(name, "--strategies"));
   }
-  if (auto p = args.get("planners")) {
-    suite.planners = splitList(*p);
+  if (cmd.count("--planners")) {
+    suite.planners = splitList(a.planners);
     checkPlanners(suite.planners, "--planners");
   }
-  if (args.has("runs")) {
-    checkRuns(args.getInt("runs", 1), "--runs");
-    suite.runs = static_cast<int>(args.getInt("runs", 1));
+  if (cmd.count("--runs")) {
+    checkRuns(a.runs, "--runs");
+    suite.runs = a.runs;
   }
-  if (args.has("time-limit")) {
-    checkTimeLimit(args.getDouble("time-limit", 1.0), "--time-limit");
-    suite.time_limit_s = args.getDouble("time-limit", 1.0);
+  if (cmd.count("--time-limit")) {
+    checkTimeLimit(a.time_limit_s, "--time-limit");
+    suite.time_limit_s = a.time_limit_s;
   }
-  const std::string out_dir = args.require("out");
+  if (a.out == kStandardOutput) throw Error("--out: needs a directory, got '-' (the comparison goes to stdout anyway)");
+  const std::string& out_dir = a.out;
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) throw Error("--out: cannot create directory '" + out_dir + "': " + ec.message());
@@ -462,11 +341,12 @@ int runBenchCommand(int argc, char** argv) {
         jobs.push_back({scene, scene->problems()[static_cast<size_t>(index)]});
       }
     }
-    for (auto& p : randomProblems(*scene, entry.random_problems, entry.random_seed)) jobs.push_back({scene, std::move(p)});
+    for (auto& p : randomProblems(*scene, entry.random_problems, entry.random_seed))
+      jobs.push_back({scene, std::move(p)});
   }
 
-  std::vector<ComparisonRow> rows;
-  std::vector<RunRow> runs;
+  std::vector<io::ComparisonRow> rows;
+  std::vector<io::BenchmarkRun> runs;
   int done = 0;
   for (const auto& job : jobs) {
     const std::string label = job.scene->name() + "/" + job.problem.name;
@@ -479,11 +359,41 @@ int runBenchCommand(int argc, char** argv) {
       rows.push_back(compare(*job.scene, job.problem, strategy, suite, label, runs));
     }
   }
-  io::writeFileAtomically((fs::path(out_dir) / "comparison.csv").string(), comparisonCsv(rows));
-  io::writeFileAtomically((fs::path(out_dir) / "comparison.md").string(), comparisonMarkdown(rows, suite));
-  io::writeFileAtomically((fs::path(out_dir) / "runs.csv").string(), runsCsv(runs));
-  std::cout << comparisonMarkdown(rows, suite);
+  const std::string markdown = io::comparisonMarkdown(rows, suite.runs, suite.time_limit_s);
+  io::writeFileAtomically((fs::path(out_dir) / "comparison.csv").string(), io::comparisonCsv(rows));
+  io::writeFileAtomically((fs::path(out_dir) / "comparison.md").string(), markdown);
+  io::writeFileAtomically((fs::path(out_dir) / "runs.csv").string(), io::runsCsv(runs));
+  std::cout << markdown;
   return 0;
+}
+
+}  // namespace
+
+Run addBenchCommand(CLI::App& app) {
+  auto a = std::make_shared<BenchArgs>();
+  const Suite defaults;
+  a->runs = defaults.runs;
+  a->time_limit_s = defaults.time_limit_s;
+  CLI::App* cmd =
+      app.add_subcommand("bench", "benchmark suites: OMPL logs (Planner Arena) and the strategy comparison table");
+  cmd->footer(
+      "Writes into DIR one OMPL benchmark log per scene/problem (<scene>_<problem>.log: the strategies as OMPL "
+      "planners beside the stock ones; ompl_benchmark_statistics DIR/*.log -d DIR/results.db makes a Planner Arena "
+      "database), comparison.csv / comparison.md (per problem and strategy over plan() runs with seeds 1..N) and "
+      "runs.csv (one row per run). Options override the suite file. Progress goes to stderr.");
+  cmd->add_option("SCENE", a->scenes, "scene files (YAML), added to the suite's entries");
+  cmd->add_option("--suite", a->suite, "suite file (YAML: runs, time_limit, strategies, planners, entries)");
+  cmd->add_option("--problems", a->problems, "problems of the SCENEs, comma-separated (default: all)");
+  cmd->add_option("--strategies", a->strategies, "comma-separated (default: time-adjust,path-modify,reactive)");
+  cmd->add_option("--planners", a->planners,
+                  "stock OMPL planners, comma-separated (default: RRTConnect,PRM,RRTstar,KPIECE1)");
+  cmd->add_option("--runs", a->runs, "runs per problem and strategy (seeds 1..N)")->capture_default_str();
+  cmd->add_option("--time-limit", a->time_limit_s, "budget of each run [s]")->capture_default_str();
+  cmd->add_option("--random-problems", a->random_problems, "extra seeded random start/goal pairs per SCENE")
+      ->capture_default_str();
+  cmd->add_option("--seed", a->seed, "seed of the random problems")->capture_default_str();
+  cmd->add_option("--out", a->out, "output directory (created)")->required();
+  return [a, cmd] { return runBench(*a, *cmd); };
 }
 
 }  // namespace multiarm::cli

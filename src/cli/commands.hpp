@@ -1,15 +1,23 @@
 #pragma once
-// The multiarm sub-commands; each lives in its own <name>_command.cpp and is
-// dispatched from main.cpp. Each returns the process exit code and throws
-// multiarm::Error on bad input (main prints one line, exits 2).
+// The multiarm sub-commands. Each <name>_command.cpp adds its CLI11 sub-command to the app (its
+// options with their defaults and units, so `multiarm <name> --help` lists them) and returns what
+// runs once the command line is parsed: the process exit code. Bad input throws multiarm::Error;
+// main() prints it on one line and exits 2.
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
 
 namespace multiarm::cli {
 
-int runKinematicsCommand(int argc, char** argv);  // multiarm kinematics ...
-int runCheckCommand(int argc, char** argv);       // multiarm check ...
-int runViewCommand(int argc, char** argv);        // multiarm view SCENE PLAN.json ...
-int runProfileCommand(int argc, char** argv);     // multiarm profile ...
-int runPlanCommand(int argc, char** argv);        // multiarm plan SCENE ...
-int runBenchCommand(int argc, char** argv);       // multiarm bench SCENE... --out DIR
+/// Runs a parsed sub-command; returns the exit code.
+using Run = std::function<int()>;
+
+Run addPlanCommand(CLI::App& app);        // multiarm plan SCENE ...
+Run addBenchCommand(CLI::App& app);       // multiarm bench SCENE... --out DIR
+Run addKinematicsCommand(CLI::App& app);  // multiarm kinematics --urdf FILE --q ...
+Run addCheckCommand(CLI::App& app);       // multiarm check SCENE [--problem NAME | --trajectory FILE]
+Run addViewCommand(CLI::App& app);        // multiarm view SCENE [PLAN.json] ...
+Run addProfileCommand(CLI::App& app);     // multiarm profile --type ... --knots ... --durations ...
 
 }  // namespace multiarm::cli

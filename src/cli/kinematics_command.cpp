@@ -2,17 +2,19 @@
 // Prints forward kinematics, the SOA operators and the Jacobian of one chain as JSON.
 #include <cmath>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
-#include "cli_args.hpp"
 #include "commands.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/kinematics/chain.hpp"
 #include "multiarm/kinematics/forward_kinematics.hpp"
 #include "multiarm/kinematics/jacobian.hpp"
 #include "multiarm/kinematics/soa_operators.hpp"
+#include "values.hpp"
 
 namespace multiarm::cli {
 
@@ -42,8 +44,8 @@ std::string jointList(const kinematics::Chain& chain) {
   return s;
 }
 
-Eigen::VectorXd readJointVector(const Args& args, const std::string& option, const kinematics::Chain& chain) {
-  const Eigen::VectorXd v = parseVector(args.require(option), "--" + option);
+Eigen::VectorXd readJointVector(const std::string& text, const std::string& option, const kinematics::Chain& chain) {
+  const Eigen::VectorXd v = parseVector(text, "--" + option);
   if (v.size() != chain.dof()) {
     throw Error("--" + option + ": expected " + std::to_string(chain.dof()) + " values (" + jointList(chain) +
                 "), got " + std::to_string(v.size()));
@@ -51,16 +53,15 @@ Eigen::VectorXd readJointVector(const Args& args, const std::string& option, con
   return v;
 }
 
-}  // namespace
+struct KinematicsArgs {
+  std::string urdf, root, tip, q, qd;
+};
 
-int runKinematicsCommand(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"urdf", "root", "tip", "q", "qd"});
-  if (!args.positional().empty()) throw Error("unexpected argument '" + args.positional().front() + "'");
-  const std::string urdf = args.require("urdf");
-  const kinematics::Chain chain =
-      kinematics::Chain::fromUrdfFile(urdf, args.getOr("root", ""), args.getOr("tip", ""));
+int runKinematics(const KinematicsArgs& a, const CLI::App& cmd) {
+  const std::string& urdf = a.urdf;
+  const kinematics::Chain chain = kinematics::Chain::fromUrdfFile(urdf, a.root, a.tip);
 
-  const Eigen::VectorXd q = readJointVector(args, "q", chain);
+  const Eigen::VectorXd q = readJointVector(a.q, "q", chain);
   for (int i = 0; i < chain.dof(); ++i) {
     if (q[i] < chain.lowerLimits()[i] || q[i] > chain.upperLimits()[i]) {
       throw Error("--q[" + std::to_string(i) + "] = " + formatValue(q[i]) + " is outside the limits [" +
@@ -69,8 +70,8 @@ int runKinematicsCommand(int argc, char** argv) {
     }
   }
   std::optional<Eigen::VectorXd> qd;
-  if (args.has("qd")) {
-    qd = readJointVector(args, "qd", chain);
+  if (cmd.count("--qd")) {
+    qd = readJointVector(a.qd, "qd", chain);
     for (int i = 0; i < chain.dof(); ++i) {
       if (std::abs((*qd)[i]) > chain.velocityLimits()[i]) {
         throw Error("--qd[" + std::to_string(i) + "] = " + formatValue((*qd)[i]) + " exceeds the velocity limit " +
@@ -106,6 +107,22 @@ int runKinematicsCommand(int argc, char** argv) {
   }
   std::cout << out.dump(2) << "\n";
   return 0;
+}
+
+}  // namespace
+
+Run addKinematicsCommand(CLI::App& app) {
+  auto a = std::make_shared<KinematicsArgs>();
+  CLI::App* cmd = app.add_subcommand("kinematics", "forward kinematics, SOA operators and Jacobian of a URDF chain");
+  cmd->footer(
+      "Prints JSON: joint_names, tip_position [m], tip_rotation (3x3, row-major), jacobian (6xn, rows wx wy wz vx "
+      "vy vz), phi, H, sigma; with --qd also tip_velocity and joint_velocities (6 per body).");
+  cmd->add_option("--urdf", a->urdf, "robot description (URDF)")->required();
+  cmd->add_option("--root", a->root, "root link of the chain (default: the URDF's root)");
+  cmd->add_option("--tip", a->tip, "tip link of the chain (default: the single leaf)");
+  cmd->add_option("--q", a->q, "joint positions, comma-separated, root to tip [m or rad]")->required();
+  cmd->add_option("--qd", a->qd, "joint velocities, comma-separated [m/s or rad/s]");
+  return [a, cmd] { return runKinematics(*a, *cmd); };
 }
 
 }  // namespace multiarm::cli

@@ -1,60 +1,83 @@
-// The multiarm command: dispatches to the sub-commands of commands.hpp.
+// The multiarm command: a CLI11 app with one sub-command per <name>_command.cpp (commands.hpp).
+// Errors are one line on stderr, "multiarm <command>: error: ...", and exit code 2; --help and
+// --version print to stdout and exit 0.
 #include <cstring>
 #include <exception>
 #include <iostream>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "commands.hpp"
 #include "multiarm/core/error.hpp"
 
+#ifndef MULTIARM_VERSION
+#define MULTIARM_VERSION "unknown"
+#endif
+
 namespace {
 
-struct Command {
-  const char* name;
-  const char* summary;
-  int (*run)(int, char**);
-};
-
-const Command kCommands[] = {
-    {"plan", "plan collision-free trajectories for a scene's problem (JSON/CSV out)",
-     multiarm::cli::runPlanCommand},
-    {"bench", "benchmark suites: OMPL logs (Planner Arena) and the strategy comparison table",
-     multiarm::cli::runBenchCommand},
-    {"kinematics", "forward kinematics, SOA operators and Jacobian of a URDF chain",
-     multiarm::cli::runKinematicsCommand},
-    {"check", "validity of a scene's problems, or re-check of a trajectory file (limits, continuity, certified collisions)",
-     multiarm::cli::runCheckCommand},
-    {"view", "the 3D browser viewer of a scene and a plan (serves on 127.0.0.1, or --export DIR)",
-     multiarm::cli::runViewCommand},
-    {"profile", "a 434/353/five-cubic/spline joint profile (optionally time-scaled) as JSON",
-     multiarm::cli::runProfileCommand},
-};
-
-void printUsage(std::ostream& out) {
-  out << "usage: multiarm <command> [options]\n\ncommands:\n";
-  for (const auto& c : kCommands) out << "  " << c.name << "  " << c.summary << "\n";
+/// "multiarm plan" when a sub-command was selected, else "multiarm".
+std::string prefix(const CLI::App& app) {
+  const auto selected = app.get_subcommands();
+  return selected.empty() ? "multiarm" : "multiarm " + selected.front()->get_name();
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
-    printUsage(argc < 2 ? std::cerr : std::cout);
-    return argc < 2 ? 2 : 0;
+  namespace cli = multiarm::cli;
+  CLI::App app{
+      "multiarm: collision-free, smooth, time-parameterized motions for several Cartesian (gantry) arms "
+      "sharing one workspace. Units are SI (m, rad, s).",
+      "multiarm"};
+  app.set_version_flag("--version", std::string("multiarm ") + MULTIARM_VERSION);
+  app.require_subcommand(1);
+  app.footer("See `multiarm <command> --help` for each command's options.");
+  std::vector<std::pair<CLI::App*, cli::Run>> commands;
+  for (auto add : {cli::addPlanCommand, cli::addBenchCommand, cli::addKinematicsCommand, cli::addCheckCommand,
+                   cli::addViewCommand, cli::addProfileCommand}) {
+    cli::Run run = add(app);
+    commands.emplace_back(app.get_subcommands({}).back(), std::move(run));
   }
-  for (const auto& c : kCommands) {
-    if (std::strcmp(argv[1], c.name) != 0) continue;
+
+  if (argc >= 2 && argv[1][0] != '-') {
+    bool known = false;
+    std::string names;
+    for (const auto& c : commands) {
+      known = known || c.first->get_name() == argv[1];
+      names += (names.empty() ? "" : ", ") + c.first->get_name();
+    }
+    if (!known) {
+      std::cerr << "multiarm: error: unknown command '" << argv[1] << "' (commands: " << names
+                << "; try multiarm --help)\n";
+      return 2;
+    }
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version: to stdout, exit 0
+    std::string message = e.what();
+    if (e.get_name() == "ArgumentMismatch" && message.find("At Most") != std::string::npos) {
+      message += " (each option may be given once)";
+    }
+    std::cerr << prefix(app) << ": error: " << message << "\n";
+    return 2;
+  }
+  for (const auto& [command, run] : commands) {
+    if (!command->parsed()) continue;
     try {
-      // Sub-commands see argv[2..]; argv[0] stays the program name for messages.
-      return c.run(argc, argv);
+      return run();
     } catch (const multiarm::Error& e) {
-      std::cerr << "multiarm " << c.name << ": error: " << e.what() << "\n";
+      std::cerr << "multiarm " << command->get_name() << ": error: " << e.what() << "\n";
       return 2;
     } catch (const std::exception& e) {
-      std::cerr << "multiarm " << c.name << ": internal error: " << e.what() << "\n";
+      std::cerr << "multiarm " << command->get_name() << ": internal error: " << e.what() << "\n";
       return 3;
     }
   }
-  std::cerr << "multiarm: error: unknown command '" << argv[1] << "' (try multiarm --help)\n";
-  return 2;
+  return 2;  // unreachable: require_subcommand(1)
 }

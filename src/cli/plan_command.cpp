@@ -3,31 +3,38 @@
 //   [--out FILE.json] [--csv FILE.csv] [--collision-map FILE.png]
 // Plans one problem of a scene (default: its first), prints a short human summary, and writes
 // the trajectory in the DESIGN.md JSON format and/or CSV (each file written whole: temporary
-// file, then rename). Exit 0 when solved, 1 when not (no_solution / failed), 2 on bad input.
+// file, then rename; `-` writes to standard output, and the summary then goes to stderr).
+// Exit 0 when solved, 1 when not (no_solution / failed), 2 on bad input.
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <memory>
+#include <sstream>
 #include <string>
 
 #include <ompl/util/Console.h>
 
-#include "cli_args.hpp"
 #include "commands.hpp"
 #include "multiarm/core/error.hpp"
-#include "multiarm/io/atomic_file.hpp"
 #include "multiarm/io/plan_json.hpp"
 #include "multiarm/planning/plan.hpp"
 #include "multiarm/planning/planner_factory.hpp"
 #include "multiarm/planning/time_adjustment.hpp"
 #include "multiarm/scene/scene.hpp"
+#include "values.hpp"
 
 namespace multiarm::cli {
 namespace {
 
-constexpr const char* kUsage =
-    "multiarm plan SCENE [--problem NAME] [--strategy auto|time-adjust|path-modify|reactive] "
-    "[--profile 434|353|five-cubic|spline] [--planner NAME] [--time-limit S] [--seed N] [--dt S] "
-    "[--out FILE.json] [--csv FILE.csv] [--collision-map FILE.png]";
+/// Sample period of the written trajectory [s].
+constexpr double kDefaultSamplePeriod = 0.01;
+
+struct PlanArgs {
+  std::string scene, problem, strategy, profile, planner;
+  double time_limit_s = 0.0, dt = kDefaultSamplePeriod;
+  long long seed = 0;
+  std::string out, csv, collision_map;
+};
 
 std::string fixed(double x, int digits) {
   if (!std::isfinite(x)) return x > 0 ? "inf" : "nan";
@@ -38,8 +45,8 @@ std::string fixed(double x, int digits) {
 
 // The collision map belongs to time adjustment; it is recomputed here (deterministic, a few
 // ms) rather than carried in every PlanResult.
-void writeCollisionMap(const scene::Scene& scene, const scene::Problem& problem,
-                       const planning::PlanOptions& options, const std::string& path) {
+void writeCollisionMap(const scene::Scene& scene, const scene::Problem& problem, const planning::PlanOptions& options,
+                       const std::string& path) {
   const planning::TimeAdjustmentResult ta = planning::timeAdjust(scene, problem, options);
   for (const auto& step : ta.steps) {
     if (step.map) {
@@ -50,63 +57,100 @@ void writeCollisionMap(const scene::Scene& scene, const scene::Problem& problem,
   throw Error("--collision-map: problem '" + problem.name + "' has no collision map (fewer than two robots)");
 }
 
-}  // namespace
-
-int runPlanCommand(int argc, char** argv) {
-  // OMPL's informational messages would drown the summary; warnings and errors still show.
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  const Args args(argc, argv, 2,
-                  {"problem", "strategy", "profile", "planner", "time-limit", "seed", "dt", "out", "csv",
-                   "collision-map"},
-                  {"help"});
-  if (args.has("help")) {
-    std::cout << kUsage << "\n";
-    return 0;
-  }
-  if (args.positional().size() != 1) throw Error("expected one SCENE argument; usage: " + std::string(kUsage));
-  const scene::Scene scene = scene::Scene::fromFile(args.positional()[0]);
-  if (scene.problems().empty()) throw Error(scene.source() + ": problems: the scene has no problem to plan");
-
+planning::PlanOptions planOptions(const PlanArgs& a) {
   planning::PlanOptions options;
-  options.strategy = planning::parseStrategy(args.getOr("strategy", "auto"), "--strategy");
-  options.profile = trajectory::parseProfileType(args.getOr("profile", "spline"), "--profile");
-  options.planner = args.getOr("planner", "RRTConnect");
+  options.strategy = planning::parseStrategy(a.strategy, "--strategy");
+  options.profile = trajectory::parseProfileType(a.profile, "--profile");
+  options.planner = a.planner;
   planning::checkPlannerName(options.planner, "--planner");
-  options.time_limit_s = args.getDouble("time-limit", 5.0);
-  if (!(options.time_limit_s > 0.0)) {
+  options.time_limit_s = a.time_limit_s;
+  if (!(options.time_limit_s > 0.0) || !std::isfinite(options.time_limit_s)) {
     throw Error("--time-limit: must be positive, got " + formatValue(options.time_limit_s));
   }
-  const long seed = args.getInt("seed", 1);
-  if (seed < 0 || seed > 0xffffffffL) throw Error("--seed: must be in [0, 4294967295], got " + std::to_string(seed));
-  options.seed = static_cast<std::uint32_t>(seed);
-  const double dt = args.getDouble("dt", 0.01);
-  if (!(dt > 0.0)) throw Error("--dt: must be positive, got " + formatValue(dt));
+  if (a.seed < 0 || a.seed > 0xffffffffLL) {
+    throw Error("--seed: must be in [0, 4294967295], got " + std::to_string(a.seed));
+  }
+  options.seed = static_cast<std::uint32_t>(a.seed);
+  return options;
+}
 
-  const std::string problem_name = args.getOr("problem", scene.problems().front().name);
+void printSummary(const planning::PlanResult& result, std::ostream& out) {
+  const auto& r = result.report;
+  out << "scene " << result.scene << ", problem " << result.problem << ": " << planning::toString(result.status)
+      << "\n";
+  if (!result.reason.empty()) out << "  reason: " << result.reason << "\n";
+  out << "  strategy:       " << r.strategy << (r.method.empty() ? "" : " (" + r.method + ")") << "\n"
+      << "  collision type: " << collision::toString(result.collision_type) << "\n";
+  if (result.solved()) {
+    out << "  makespan:       " << fixed(r.makespan_s, 3) << " s\n"
+        << "  min clearance:  " << fixed(r.min_clearance_m, 4) << " m beyond the safety distance\n";
+  }
+  out << "  planning time:  " << fixed(r.planning_time_s * 1e3, 2) << " ms, " << r.collision_checks
+      << " collision checks\n";
+}
+
+int runPlan(const PlanArgs& a) {
+  // OMPL's informational messages would drown the summary; warnings and errors still show.
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  if (a.scene.empty()) throw Error("expected one SCENE argument (usage: multiarm plan SCENE [OPTIONS]; see --help)");
+  if (a.out == kStandardOutput && a.csv == kStandardOutput) {
+    throw Error("--out - and --csv -: only one of them can go to standard output");
+  }
+  if (a.collision_map == kStandardOutput) throw Error("--collision-map: needs a file name, got '-'");
+  const scene::Scene scene = scene::Scene::fromFile(a.scene);
+  if (scene.problems().empty()) throw Error(scene.source() + ": problems: the scene has no problem to plan");
+  const planning::PlanOptions options = planOptions(a);
+  if (!(a.dt > 0.0) || !std::isfinite(a.dt)) throw Error("--dt: must be positive, got " + formatValue(a.dt));
+
+  const std::string problem_name = a.problem.empty() ? scene.problems().front().name : a.problem;
   const planning::PlanResult result = planning::plan(scene, problem_name, options);
 
-  if (auto out = args.get("out")) io::writeFileAtomically(*out, io::planToJson(result, scene, dt).dump(1) + "\n");
-  if (auto csv = args.get("csv")) {
-    io::writeFileAtomically(*csv, io::planToCsv(result, io::sceneJointNames(scene), dt));
+  if (!a.out.empty()) writeOutput(a.out, io::planToJson(result, scene, a.dt).dump(1) + "\n");
+  if (!a.csv.empty()) writeOutput(a.csv, io::planToCsv(result, io::sceneJointNames(scene), a.dt));
+  if (!a.collision_map.empty()) {
+    writeCollisionMap(scene, scene.problem(problem_name), options, a.collision_map);
   }
-  if (auto map = args.get("collision-map")) {
-    const int index = scene.problemIndex(problem_name);
-    writeCollisionMap(scene, scene.problems()[static_cast<size_t>(index)], options, *map);
-  }
-
-  const auto& r = result.report;
-  std::cout << "scene " << result.scene << ", problem " << result.problem << ": " << planning::toString(result.status)
-            << "\n";
-  if (!result.reason.empty()) std::cout << "  reason: " << result.reason << "\n";
-  std::cout << "  strategy:       " << r.strategy << (r.method.empty() ? "" : " (" + r.method + ")") << "\n"
-            << "  collision type: " << collision::toString(result.collision_type) << "\n";
-  if (result.solved()) {
-    std::cout << "  makespan:       " << fixed(r.makespan_s, 3) << " s\n"
-              << "  min clearance:  " << fixed(r.min_clearance_m, 4) << " m beyond the safety distance\n";
-  }
-  std::cout << "  planning time:  " << fixed(r.planning_time_s * 1e3, 2) << " ms, " << r.collision_checks
-            << " collision checks\n";
+  const bool to_stdout = a.out == kStandardOutput || a.csv == kStandardOutput;
+  printSummary(result, to_stdout ? std::cerr : std::cout);
   return result.solved() ? 0 : 1;
+}
+
+}  // namespace
+
+Run addPlanCommand(CLI::App& app) {
+  // The library's defaults are the command's: one PlanOptions.
+  const planning::PlanOptions defaults;
+  auto a = std::make_shared<PlanArgs>();
+  a->strategy = planning::strategyName(defaults.strategy);
+  a->profile = trajectory::profileTypeName(defaults.profile);
+  a->planner = defaults.planner;
+  a->time_limit_s = defaults.time_limit_s;
+  a->seed = defaults.seed;
+
+  CLI::App* cmd = app.add_subcommand("plan", "plan collision-free trajectories for a scene's problem (JSON/CSV out)");
+  cmd->footer(
+      "Prints a summary (status, strategy, collision type, makespan, clearance, planning time). Exit 0 when "
+      "solved, 1 when not (no_solution / failed, with the reason), 2 on bad input.");
+  cmd->add_option("SCENE", a->scene, "scene file (YAML)");
+  cmd->add_option("--problem", a->problem, "a named problem of the scene (default: its first problem)");
+  cmd->add_option("--strategy", a->strategy,
+                  "auto (time adjustment first, path modification when timing alone cannot help), time-adjust, "
+                  "path-modify or reactive")
+      ->capture_default_str();
+  cmd->add_option("--profile", a->profile,
+                  "joint profile that joins the knots and smooths plans: 434, 353, "
+                  "five-cubic or spline")
+      ->capture_default_str();
+  cmd->add_option("--planner", a->planner, "OMPL geometric planner (class name) for path modification")
+      ->capture_default_str();
+  cmd->add_option("--time-limit", a->time_limit_s, "planning budget [s]")->capture_default_str();
+  cmd->add_option("--seed", a->seed, "every random choice derives from it: same seed, same plan")
+      ->capture_default_str();
+  cmd->add_option("--dt", a->dt, "sample period of the written trajectory [s]")->capture_default_str();
+  cmd->add_option("--out", a->out, "trajectory JSON (`-`: standard output)");
+  cmd->add_option("--csv", a->csv, "one row per sample: t, then every robot's joints (`-`: standard output)");
+  cmd->add_option("--collision-map", a->collision_map, "PNG of the time-adjustment collision map");
+  return [a] { return runPlan(*a); };
 }
 
 }  // namespace multiarm::cli

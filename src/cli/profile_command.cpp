@@ -9,13 +9,13 @@
 // adds "tip" and "joints" (θ̇ = J⁻¹ V_tip, eqs. 5.3-5.5) to the output.
 #include <cmath>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
-#include "cli_args.hpp"
 #include "commands.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/kinematics/chain.hpp"
@@ -23,6 +23,7 @@
 #include "multiarm/trajectory/cartesian_to_joint.hpp"
 #include "multiarm/trajectory/profiles.hpp"
 #include "multiarm/trajectory/time_scaling.hpp"
+#include "values.hpp"
 
 namespace multiarm::cli {
 
@@ -39,28 +40,18 @@ ordered_json vectorJson(const Eigen::Ref<const Eigen::VectorXd>& v) {
   return out;
 }
 
-/// "a,b,c;d,e,f;..." → rows (all the same length).
-Eigen::MatrixXd parseRows(const std::string& text, const std::string& what) {
-  std::vector<Eigen::VectorXd> rows;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ';')) rows.push_back(parseVector(item, what + " row " + std::to_string(rows.size())));
-  if (rows.empty()) throw Error(what + ": empty");
-  Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()), rows.front().size());
-  for (size_t r = 0; r < rows.size(); ++r) {
-    if (rows[r].size() != rows.front().size()) {
-      throw Error(what + ": row " + std::to_string(r) + " has " + std::to_string(rows[r].size()) + " values, row 0 has " +
-                  std::to_string(rows.front().size()));
-    }
-    m.row(static_cast<Eigen::Index>(r)) = rows[r].transpose();
-  }
-  return m;
-}
+/// Default sample period of the printed profile [s].
+constexpr double kDefaultSamplePeriod = 0.01;
 
-tr::BoundaryConditions parseBoundary(const Args& args) {
+struct ProfileArgs {
+  std::string type, knots, durations, boundary, scaling = "uniform", tip_knots, urdf, q0;
+  double vmax = 0.0, amax = 0.0, dt = kDefaultSamplePeriod;
+};
+
+tr::BoundaryConditions parseBoundary(const ProfileArgs& a, const CLI::App& cmd) {
   tr::BoundaryConditions bc;
-  if (auto b = args.get("boundary")) {
-    const Eigen::VectorXd v = parseVector(*b, "--boundary");
+  if (cmd.count("--boundary")) {
+    const Eigen::VectorXd v = parseVector(a.boundary, "--boundary");
     if (v.size() != 4) throw Error("--boundary: expected 4 values v0,a0,vf,af, got " + std::to_string(v.size()));
     bc.v0 = v[0], bc.a0 = v[1], bc.vf = v[2], bc.af = v[3];
   }
@@ -70,35 +61,36 @@ tr::BoundaryConditions parseBoundary(const Args& args) {
 ordered_json segmentsJson(const tr::PiecewisePolynomial& p) {
   ordered_json segs = ordered_json::array();
   for (int s = 0; s < p.segmentCount(); ++s) {
-    segs.push_back({{"start", p.knots()[s]}, {"end", p.knots()[s + 1]}, {"coefficients", vectorJson(p.coefficients(s))}});
+    segs.push_back(
+        {{"start", p.knots()[s]}, {"end", p.knots()[s + 1]}, {"coefficients", vectorJson(p.coefficients(s))}});
   }
   return segs;
 }
 
-}  // namespace
+void checkPositive(double x, const std::string& what) {
+  if (!(x > 0.0) || !std::isfinite(x)) throw Error(what + ": must be positive, got " + formatValue(x));
+}
 
-int runProfileCommand(int argc, char** argv) {
-  const Args args(argc, argv, 2,
-                  {"type", "knots", "durations", "boundary", "vmax", "amax", "scaling", "dt", "tip-knots", "urdf", "q0"});
-  if (!args.positional().empty()) throw Error("unexpected argument '" + args.positional().front() + "'");
-
+int runProfile(const ProfileArgs& a, const CLI::App& cmd) {
+  auto given = [&cmd](const char* name) { return cmd.count(name) > 0; };
   tr::ProfileRequest request;
-  request.type = tr::parseProfileType(args.require("type"), "--type");
-  const bool tip_mode = args.has("tip-knots");
-  if (tip_mode && args.has("knots")) throw Error("--knots and --tip-knots are exclusive");
-  if (tip_mode != args.has("urdf")) throw Error("--tip-knots and --urdf go together");
+  request.type = tr::parseProfileType(a.type, "--type");
+  const bool tip_mode = given("--tip-knots");
+  if (tip_mode && given("--knots")) throw Error("--knots and --tip-knots are exclusive");
+  if (tip_mode != given("--urdf")) throw Error("--tip-knots and --urdf go together");
   if (tip_mode) {
-    request.knots = parseRows(*args.get("tip-knots"), "--tip-knots");
+    request.knots = parseRows(a.tip_knots, "--tip-knots");
     if (request.knots.rows() != 3) {
       throw Error("--tip-knots: expected 3 rows (x;y;z), got " + std::to_string(request.knots.rows()));
     }
   } else {
-    request.knots = parseVector(args.require("knots"), "--knots").transpose();
+    if (!given("--knots")) throw Error("--knots (or --tip-knots with --urdf) is required");
+    request.knots = parseVector(a.knots, "--knots").transpose();
   }
-  request.durations = parseVector(args.require("durations"), "--durations");
-  request.boundary = {parseBoundary(args)};
-  const double dt = args.getDouble("dt", 0.01);
-  if (!(dt > 0.0)) throw Error("--dt: must be positive, got " + formatValue(dt));
+  request.durations = parseVector(a.durations, "--durations");
+  request.boundary = {parseBoundary(a, cmd)};
+  const double dt = a.dt;
+  checkPositive(dt, "--dt");
 
   // Bad counts, durations and boundary values are reported by the solver, naming the field
   // (knots, durations[i], boundary[0].a0) and the value.
@@ -107,17 +99,15 @@ int runProfileCommand(int argc, char** argv) {
   ordered_json out;
   out["type"] = tr::profileTypeName(request.type);
   out["status"] = "ok";
-  if (args.has("vmax") != args.has("amax")) throw Error("--vmax and --amax go together");
-  if (args.has("scaling") && !args.has("vmax")) throw Error("--scaling needs --vmax and --amax");
-  if (args.has("vmax")) {
+  if (given("--vmax") != given("--amax")) throw Error("--vmax and --amax go together");
+  if (given("--scaling") && !given("--vmax")) throw Error("--scaling needs --vmax and --amax");
+  if (given("--vmax")) {
+    checkPositive(a.vmax, "--vmax");
+    checkPositive(a.amax, "--amax");
     tr::TimeScalingRequest limits;
-    limits.max_velocity = Eigen::VectorXd::Constant(1, parseDouble(*args.get("vmax"), "--vmax"));
-    limits.max_acceleration = Eigen::VectorXd::Constant(1, parseDouble(*args.get("amax"), "--amax"));
-    if (!(limits.max_velocity[0] > 0.0)) throw Error("--vmax: must be positive, got " + formatValue(limits.max_velocity[0]));
-    if (!(limits.max_acceleration[0] > 0.0)) {
-      throw Error("--amax: must be positive, got " + formatValue(limits.max_acceleration[0]));
-    }
-    const std::string mode = args.getOr("scaling", "uniform");
+    limits.max_velocity = Eigen::VectorXd::Constant(1, a.vmax);
+    limits.max_acceleration = Eigen::VectorXd::Constant(1, a.amax);
+    const std::string& mode = a.scaling;
     if (mode != "uniform" && mode != "per-segment") {
       throw Error("--scaling: expected uniform or per-segment, got '" + mode + "'");
     }
@@ -146,7 +136,8 @@ int runProfileCommand(int argc, char** argv) {
     out["segments"] = segmentsJson(p);
     ordered_json samples = ordered_json::array();
     for (double t : tr::sampleTimes(p.knots(), dt)) {
-      samples.push_back({{"t", t}, {"position", p.position(t)}, {"velocity", p.velocity(t)}, {"acceleration", p.acceleration(t)}});
+      samples.push_back(
+          {{"t", t}, {"position", p.position(t)}, {"velocity", p.velocity(t)}, {"acceleration", p.acceleration(t)}});
     }
     out["samples"] = std::move(samples);
     std::cout << out.dump(1) << "\n";
@@ -154,10 +145,10 @@ int runProfileCommand(int argc, char** argv) {
   }
 
   // Tip mode: the knots are displacements of the tip from its pose at q0.
-  const kinematics::Chain chain = kinematics::Chain::fromUrdfFile(*args.get("urdf"));
+  const kinematics::Chain chain = kinematics::Chain::fromUrdfFile(a.urdf);
   tr::CartesianToJointRequest ik;
   ik.dt = dt;
-  ik.q0 = args.has("q0") ? parseVector(*args.get("q0"), "--q0") : Eigen::VectorXd::Zero(chain.dof());
+  ik.q0 = given("--q0") ? parseVector(a.q0, "--q0") : Eigen::VectorXd::Zero(chain.dof());
   if (ik.q0.size() != chain.dof()) {
     throw Error("--q0: expected " + std::to_string(chain.dof()) + " values, got " + std::to_string(ik.q0.size()));
   }
@@ -198,7 +189,7 @@ int runProfileCommand(int argc, char** argv) {
     if (k < J.accelerations.size()) pt["accelerations"] = vectorJson(J.accelerations[k]);
     points.push_back(std::move(pt));
   }
-  out["joints"] = {{"urdf", *args.get("urdf")},
+  out["joints"] = {{"urdf", a.urdf},
                    {"joint_names", std::move(names)},
                    {"reachable", J.reachable},
                    {"damped", J.damped},
@@ -208,6 +199,32 @@ int runProfileCommand(int argc, char** argv) {
                    {"points", std::move(points)}};
   std::cout << out.dump(1) << "\n";
   return out["status"] == "ok" ? 0 : 1;
+}
+
+}  // namespace
+
+Run addProfileCommand(CLI::App& app) {
+  auto a = std::make_shared<ProfileArgs>();
+  CLI::App* cmd =
+      app.add_subcommand("profile", "a 434/353/five-cubic/spline joint profile (optionally time-scaled) as JSON");
+  cmd->footer(
+      "Prints JSON: type, durations (after scaling) [s], segments (start, end, coefficients in ascending powers of "
+      "the time since the segment's start) and samples (t, position, velocity, acceleration). Tip mode "
+      "(--tip-knots with --urdf): the profile is planned on the tip's x, y, z displacements [m] and the output "
+      "adds the resolved-rate joint motion (joints).");
+  cmd->add_option("--type", a->type, "434, 353, five-cubic or spline")->required();
+  cmd->add_option("--knots", a->knots, "knot positions, comma-separated [m or rad]");
+  cmd->add_option("--durations", a->durations, "segment durations, comma-separated [s]")->required();
+  cmd->add_option("--boundary", a->boundary, "v0,a0,vf,af at the ends (default: zeros) [unit/s, unit/s²]");
+  cmd->add_option("--vmax", a->vmax, "velocity limit for time scaling (with --amax) [unit/s]");
+  cmd->add_option("--amax", a->amax, "acceleration limit for time scaling (with --vmax) [unit/s²]");
+  cmd->add_option("--scaling", a->scaling, "uniform or per-segment (with --vmax and --amax)")->capture_default_str();
+  cmd->add_option("--dt", a->dt, "sample period [s]")->capture_default_str();
+  cmd->add_option("--tip-knots", a->tip_knots,
+                  "tip knots \"x0,x1,..;y0,..;z0,..\": displacements from the start pose [m]");
+  cmd->add_option("--urdf", a->urdf, "robot description for --tip-knots (URDF)");
+  cmd->add_option("--q0", a->q0, "start joint positions for --tip-knots (default: zeros) [m or rad]");
+  return [a, cmd] { return runProfile(*a, *cmd); };
 }
 
 }  // namespace multiarm::cli

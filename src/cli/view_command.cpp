@@ -10,14 +10,7 @@
 // from disk. A scene that does not load is an error (exit 2). A plan that does not fit the scene (missing
 // file, not JSON, made for another scene, unknown robots or joints) is an error for --export (nothing
 // written, exit 2); when serving, it is printed on stderr and the page shows it over the scene.
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <sys/time.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -25,17 +18,16 @@
 #include <iostream>
 #include <map>
 #include <optional>
-#include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
-#include "cli_args.hpp"
 #include "commands.hpp"
+#include "http_server.hpp"
 #include "multiarm/core/error.hpp"
+#include "multiarm/io/atomic_file.hpp"
 #include "multiarm/scene/scene.hpp"
 
 #ifndef MULTIARM_VIEWER_BUILD_DIR
@@ -50,32 +42,11 @@ namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 
 constexpr int kDefaultPort = 8000;
-constexpr std::size_t kMaxRequestBytes = 64 * 1024;
-constexpr int kReceiveTimeoutSeconds = 10;
 
 /// The bundled page: these files must be in the viewer folder.
 const char* const kAssetFiles[] = {"index.html", "viewer.js", "viewer.css"};
 /// Optional files copied along when present (licences of the bundled libraries).
 const char* const kOptionalAssetFiles[] = {"LICENSE.three.txt", "NOTICE.urdf-loader.txt"};
-
-std::string readFile(const fs::path& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(what + " " + path.string() + ": cannot open file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void writeFile(const fs::path& path, const std::string& content) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw Error("--export: cannot write " + tmp.string());
-    out << content;
-    if (!out) throw Error("--export: cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
-}
 
 // ---- the viewer's assets ---------------------------------------------------------------------------
 
@@ -94,7 +65,8 @@ fs::path findAssets(const std::optional<std::string>& option) {
     return *option;
   }
   if (const char* env = std::getenv("MULTIARM_VIEWER_DIR"); env && *env) {
-    if (!hasAssets(env)) throw Error(std::string("MULTIARM_VIEWER_DIR=") + env + ": no index.html/viewer.js/viewer.css there");
+    if (!hasAssets(env))
+      throw Error(std::string("MULTIARM_VIEWER_DIR=") + env + ": no index.html/viewer.js/viewer.css there");
     return env;
   }
   std::vector<fs::path> candidates;
@@ -121,8 +93,9 @@ ordered_json poseJson(const Eigen::Isometry3d& pose) {
 ordered_json sceneJson(const scene::Scene& sc) {
   ordered_json robots = ordered_json::array();
   for (const auto& r : sc.robots()) {
-    ordered_json robot = {{"name", r.name}, {"urdf_file", r.urdf_path},
-                          {"urdf", readFile(r.urdf_path, "robot '" + r.name + "': URDF")},
+    ordered_json robot = {{"name", r.name},
+                          {"urdf_file", r.urdf_path},
+                          {"urdf", io::readFile(r.urdf_path)},
                           {"joint_names", r.jointNames()}};
     robot.update(poseJson(r.base));
     robots.push_back(robot);
@@ -170,7 +143,8 @@ void checkPlan(const ordered_json& plan, const std::string& file, const scene::S
   if (plan["robots"].empty()) {
     // A plan that was not found (DESIGN.md: status "no_solution" with a reason) has nothing to animate.
     const std::string status = plan.value("status", std::string("?"));
-    const std::string reason = plan.contains("reason") && plan["reason"].is_string() ? plan["reason"].get<std::string>() : "";
+    const std::string reason =
+        plan.contains("reason") && plan["reason"].is_string() ? plan["reason"].get<std::string>() : "";
     throw Error(file + ": status '" + status + "'" + (reason.empty() ? "" : " (" + reason + ")") +
                 ": the plan has no trajectories to show");
   }
@@ -213,7 +187,8 @@ void checkPlan(const ordered_json& plan, const std::string& file, const scene::S
           throw Error(pat + "." + key + " must have " + std::to_string(n) + " entries (joint_names)");
         }
         for (std::size_t j = 0; j < n; ++j) {
-          if (!v[j].is_number()) throw Error(pat + "." + key + "[" + std::to_string(j) + "]: not a number: " + v[j].dump());
+          if (!v[j].is_number())
+            throw Error(pat + "." + key + "[" + std::to_string(j) + "]: not a number: " + v[j].dump());
         }
       }
     }
@@ -257,163 +232,73 @@ std::string dataJs(const PageData& d) {
 
 // ---- files of the page -------------------------------------------------------------------------------
 
-struct File {
-  std::string content_type;
-  std::string body;
-};
-
-std::string contentType(const std::string& name) {
-  const std::string ext = fs::path(name).extension().string();
-  if (ext == ".html") return "text/html; charset=utf-8";
-  if (ext == ".js") return "text/javascript; charset=utf-8";
-  if (ext == ".css") return "text/css; charset=utf-8";
-  if (ext == ".json") return "application/json";
-  return "text/plain; charset=utf-8";
-}
-
-std::map<std::string, File> pageFiles(const fs::path& assets, const PageData& data) {
-  std::map<std::string, File> files;
-  for (const char* f : kAssetFiles) files[f] = {contentType(f), readFile(assets / f, "viewer asset")};
+std::map<std::string, HttpFile> pageFiles(const fs::path& assets, const PageData& data) {
+  std::map<std::string, HttpFile> files;
+  for (const char* f : kAssetFiles) files[f] = {contentType(f), io::readFile((assets / f).string())};
   for (const char* f : kOptionalAssetFiles) {
-    if (fs::is_regular_file(assets / f)) files[f] = {contentType(f), readFile(assets / f, "viewer asset")};
+    if (fs::is_regular_file(assets / f)) files[f] = {contentType(f), io::readFile((assets / f).string())};
   }
   files["data.js"] = {contentType("data.js"), dataJs(data)};
   return files;
 }
 
-// ---- a small HTTP/1.1 server on 127.0.0.1 (GET and HEAD of the in-memory files) ----------------------
-
-void sendAll(int fd, const std::string& bytes) {
-  std::size_t sent = 0;
-  while (sent < bytes.size()) {
-    const ssize_t n = ::send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
-    if (n <= 0) {
-      if (n < 0 && errno == EINTR) continue;
-      return;  // the browser went away; nothing to do for this connection
-    }
-    sent += static_cast<std::size_t>(n);
-  }
-}
-
-void respond(int fd, int status, const std::string& reason, const std::string& type, const std::string& body,
-             bool head) {
-  std::ostringstream h;
-  h << "HTTP/1.1 " << status << ' ' << reason << "\r\n"
-    << "Content-Type: " << type << "\r\n"
-    << "Content-Length: " << body.size() << "\r\n"
-    << "Cache-Control: no-store\r\n"
-    << "X-Content-Type-Options: nosniff\r\n"
-    << "Connection: close\r\n\r\n";
-  sendAll(fd, head ? h.str() : h.str() + body);
-}
-
-void serveConnection(int fd, const std::map<std::string, File>* files) {
-  timeval timeout{kReceiveTimeoutSeconds, 0};
-  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
-  std::string request;
-  char buffer[4096];
-  while (request.find("\r\n\r\n") == std::string::npos && request.size() < kMaxRequestBytes) {
-    const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    request.append(buffer, static_cast<std::size_t>(n));
-  }
-  std::istringstream line(request.substr(0, request.find("\r\n")));
-  std::string method, target, version;
-  line >> method >> target >> version;
-  if (method.empty()) {
-    ::close(fd);
-    return;
-  }
-  const bool head = method == "HEAD";
-  if (method != "GET" && !head) {
-    respond(fd, 405, "Method Not Allowed", "text/plain", "only GET and HEAD\n", false);
-  } else {
-    std::string path = target.substr(0, target.find_first_of("?#"));
-    if (path == "/") path = "/index.html";
-    const auto it = files->find(path.substr(1));
-    if (path.empty() || path[0] != '/' || it == files->end()) {
-      respond(fd, 404, "Not Found", "text/plain", "not found: " + path + "\n", head);
-    } else {
-      respond(fd, 200, "OK", it->second.content_type, it->second.body, head);
-    }
-  }
-  ::close(fd);
-}
-
-[[noreturn]] void serve(int port, const std::map<std::string, File>& files) {
-  const int listener = ::socket(AF_INET, SOCK_STREAM, 0);
-  if (listener < 0) throw Error(std::string("cannot open a socket: ") + std::strerror(errno));
-  const int yes = 1;
-  ::setsockopt(listener, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_port = htons(static_cast<uint16_t>(port));
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);  // 127.0.0.1 only: the page is never exposed
-  if (::bind(listener, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
-    const std::string why = std::strerror(errno);
-    ::close(listener);
-    throw Error("--port " + std::to_string(port) + ": cannot listen on 127.0.0.1:" + std::to_string(port) + ": " + why);
-  }
-  if (::listen(listener, 64) != 0) throw Error(std::string("cannot listen: ") + std::strerror(errno));
-  socklen_t length = sizeof address;
-  ::getsockname(listener, reinterpret_cast<sockaddr*>(&address), &length);
-  std::cout << "multiarm view: serving http://127.0.0.1:" << ntohs(address.sin_port) << "/ (Ctrl-C to stop)"
-            << std::endl;
-  for (;;) {
-    const int fd = ::accept(listener, nullptr, nullptr);
-    if (fd < 0) {
-      if (errno == EINTR || errno == ECONNABORTED) continue;
-      throw Error(std::string("accept failed: ") + std::strerror(errno));
-    }
-    // One short-lived thread per connection, so a browser's idle pre-connection cannot stall the
-    // others; the files are immutable, so the threads share them read-only.
-    std::thread(serveConnection, fd, &files).detach();
-  }
-}
-
-void exportTo(const fs::path& dir, const std::map<std::string, File>& files) {
+void exportTo(const fs::path& dir, const std::map<std::string, HttpFile>& files) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw Error("--export " + dir.string() + ": cannot create the folder: " + ec.message());
-  for (const auto& [name, file] : files) writeFile(dir / name, file.body);
+  if (ec || !fs::is_directory(dir)) {
+    throw Error("--export " + dir.string() + ": cannot create the folder: " + ec.message());
+  }
+  for (const auto& [name, file] : files) io::writeFileAtomically((dir / name).string(), file.body);
 }
 
-}  // namespace
+struct ViewArgs {
+  std::string scene, plan;
+  int port = kDefaultPort;
+  std::string export_dir, viewer_dir;
+};
 
-int runViewCommand(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"port", "export", "viewer-dir"}, {"help"});
-  if (args.has("help")) {
-    std::cout << "usage: multiarm view SCENE [PLAN.json] [--port P] [--export DIR] [--viewer-dir DIR]\n"
-                 "  serves the 3D viewer of SCENE animating PLAN on http://127.0.0.1:P/ (default 8000, 0: any\n"
-                 "  free port), or writes it into DIR (--export) as a folder whose index.html opens from disk\n";
-    return 0;
-  }
-  const auto& pos = args.positional();
-  if (pos.empty()) throw Error("missing SCENE (usage: multiarm view SCENE [PLAN.json] [--port P] [--export DIR])");
-  if (pos.size() > 2) throw Error("unexpected argument '" + pos[2] + "'");
-  const long port = args.getInt("port", kDefaultPort);
-  if (port < 0 || port > 65535) throw Error("--port: must be 0..65535, got " + std::to_string(port));
-  const std::optional<std::string> plan_file = pos.size() == 2 ? std::optional<std::string>(pos[1]) : std::nullopt;
+int runView(const ViewArgs& a, const CLI::App& cmd) {
+  if (a.scene.empty()) throw Error("missing SCENE (usage: multiarm view SCENE [PLAN.json] [--port P] [--export DIR])");
+  if (a.port < 0 || a.port > 65535) throw Error("--port: must be 0..65535, got " + std::to_string(a.port));
+  const std::optional<std::string> plan_file = a.plan.empty() ? std::nullopt : std::optional<std::string>(a.plan);
+  const bool exporting = cmd.count("--export") > 0;
 
-  const fs::path assets = findAssets(args.get("viewer-dir"));
-  const PageData data = loadPageData(pos[0], plan_file);
+  const fs::path assets =
+      findAssets(cmd.count("--viewer-dir") ? std::optional<std::string>(a.viewer_dir) : std::nullopt);
+  const PageData data = loadPageData(a.scene, plan_file);
   const auto files = pageFiles(assets, data);
 
-  if (const auto dir = args.get("export")) {
+  if (exporting) {
     if (!data.error.empty()) throw Error(data.error);
-    exportTo(*dir, files);
-    std::cout << "multiarm view: wrote " << (fs::path(*dir) / "index.html").string() << std::endl;
+    exportTo(a.export_dir, files);
+    std::cout << "multiarm view: wrote " << (fs::path(a.export_dir) / "index.html").string() << std::endl;
     return 0;
   }
   if (!data.error.empty()) {
-    std::cerr << "multiarm view: error: " << data.error << " (the page shows the scene and this message)"
-              << std::endl;
+    std::cerr << "multiarm view: error: " << data.error << " (the page shows the scene and this message)" << std::endl;
   }
   auto served = files;
   served["scene.json"] = {contentType("scene.json"), data.scene.dump(1)};
   served["plan.json"] = {contentType("plan.json"), data.plan.dump(1)};
-  serve(static_cast<int>(port), served);
+  serveHttp(a.port, served);
+}
+
+}  // namespace
+
+Run addViewCommand(CLI::App& app) {
+  auto a = std::make_shared<ViewArgs>();
+  CLI::App* cmd =
+      app.add_subcommand("view", "the 3D browser viewer of a scene and a plan (serves on 127.0.0.1, or --export DIR)");
+  cmd->footer(
+      "Serves the viewer of SCENE animating PLAN on http://127.0.0.1:PORT/ (127.0.0.1 only; the URL is printed), "
+      "or writes it into DIR (--export) as a folder whose index.html opens from disk.");
+  cmd->add_option("SCENE", a->scene, "scene file (YAML)");
+  cmd->add_option("PLAN", a->plan, "trajectory JSON of `multiarm plan` (optional)");
+  cmd->add_option("--port", a->port, "TCP port on 127.0.0.1; 0 picks a free one (printed)")->capture_default_str();
+  cmd->add_option("--export", a->export_dir, "write the page into this folder instead of serving it");
+  cmd->add_option("--viewer-dir", a->viewer_dir,
+                  "folder of the built page (default: $MULTIARM_VIEWER_DIR, the build tree's, or the installed one)");
+  return [a, cmd] { return runView(*a, *cmd); };
 }
 
 }  // namespace multiarm::cli

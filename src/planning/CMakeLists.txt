@@ -18,6 +18,7 @@ multiarm_add_module(planning
     plan_options.cpp
     plan_result.cpp
     certification.cpp
+    certification/verify_trajectories.cpp
     collision_map.cpp
     schedule.cpp
     time_adjustment.cpp

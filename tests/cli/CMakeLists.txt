@@ -1,6 +1,9 @@
 multiarm_add_test(plan_command_test
   SOURCES plan_command_test.cpp
   DEPENDS nlohmann_json::nlohmann_json)
+multiarm_add_test(cli_options_test
+  SOURCES cli_options_test.cpp
+  DEPENDS nlohmann_json::nlohmann_json)
 
 # `multiarm bench` on the one-run suite; Debian's ompl_benchmark_statistics (ompl-demos) must
 # turn its logs into a Planner Arena database.

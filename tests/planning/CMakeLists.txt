@@ -5,6 +5,7 @@ multiarm_add_test(path_modification_test SOURCES path_modification_test.cpp DEPE
 multiarm_add_test(composite_space_test SOURCES composite_space_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(motion_bound_test SOURCES motion_bound_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(certified_validator_test SOURCES certified_validator_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(verify_trajectories_test SOURCES certification/verify_trajectories_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(check_command_test SOURCES check_command_test.cpp DEPENDS multiarm_scene nlohmann_json::nlohmann_json)
 multiarm_add_test(reactive_test SOURCES reactive_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(plan_facade_test SOURCES plan_facade_test.cpp DEPENDS multiarm_planning)

@@ -66,8 +66,9 @@ struct TimeAdjustmentOptions {
 /// Everything a planning call needs besides the scene and the problem.
 struct PlanOptions {
   Strategy strategy = Strategy::Auto;
-  /// Joint profile joining each robot's knots (thesis ch. 3); also used to smooth plans.
-  trajectory::ProfileType profile = trajectory::ProfileType::FourThreeFour;
+  /// Joint profile joining each robot's knots (thesis ch. 3); also used to smooth plans. The
+  /// `multiarm plan` command's default too (it reads this one).
+  trajectory::ProfileType profile = trajectory::ProfileType::CubicSpline;
   /// OMPL planner for strategies that call one (see planner_factory.hpp for the names).
   std::string planner = "RRTConnect";
   double time_limit_s = 5.0;  ///< wall-clock budget of the planning call [s]

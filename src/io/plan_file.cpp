@@ -1,0 +1,143 @@
+#include "multiarm/io/plan_file.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "multiarm/core/error.hpp"
+
+namespace multiarm::io {
+namespace {
+
+using nlohmann::json;
+
+/// Field access that names the file, the key path and the value on failure.
+class JsonReader {
+ public:
+  explicit JsonReader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
+    throw Error(file_ + ": " + path + ": " + what);
+  }
+  static std::string shown(const json& j) {
+    std::string s = j.dump();
+    return s.size() > 40 ? s.substr(0, 37) + "..." : s;
+  }
+  const json& member(const json& object, const std::string& key, const std::string& path) const {
+    if (!object.is_object()) fail(path, "expected an object, got " + shown(object));
+    auto it = object.find(key);
+    if (it == object.end()) fail(path + (path.empty() ? "" : ".") + key, "missing");
+    return *it;
+  }
+  const std::string& string(const json& j, const std::string& path) const {
+    if (!j.is_string()) fail(path, "expected a string, got " + shown(j));
+    return j.get_ref<const std::string&>();
+  }
+  double number(const json& j, const std::string& path) const {
+    if (!j.is_number()) fail(path, "expected a number, got " + shown(j));
+    const double x = j.get<double>();
+    if (!std::isfinite(x)) fail(path, "expected a finite number, got " + formatValue(x));
+    return x;
+  }
+  /// A vector of `to_robot.size()` numbers in the file's joint order, returned in robot order.
+  Eigen::VectorXd vector(const json& j, const std::string& path, const std::vector<int>& to_robot) const {
+    if (!j.is_array()) fail(path, "expected an array of numbers, got " + shown(j));
+    if (j.size() != to_robot.size()) {
+      fail(path,
+           "expected " + std::to_string(to_robot.size()) + " numbers (one per joint), got " + std::to_string(j.size()));
+    }
+    Eigen::VectorXd v(static_cast<Eigen::Index>(to_robot.size()));
+    for (std::size_t i = 0; i < j.size(); ++i) v[to_robot[i]] = number(j[i], path + "[" + std::to_string(i) + "]");
+    return v;
+  }
+
+ private:
+  std::string file_;
+};
+
+/// joint_names: a permutation of the robot's joints; returns file index -> robot joint index.
+std::vector<int> jointOrder(const JsonReader& r, const json& names, const scene::Robot& robot, const std::string& rp) {
+  if (!names.is_array() || names.size() != static_cast<std::size_t>(robot.dof())) {
+    r.fail(rp + ".joint_names", "expected the " + std::to_string(robot.dof()) + " joint names of robot '" + robot.name +
+                                    "', got " + JsonReader::shown(names));
+  }
+  std::vector<int> to_robot(names.size(), -1);
+  std::vector<bool> seen(names.size(), false);
+  const auto& joints = robot.jointNames();
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const std::string np = rp + ".joint_names[" + std::to_string(k) + "]";
+    const std::string& name = r.string(names[k], np);
+    const auto it = std::find(joints.begin(), joints.end(), name);
+    if (it == joints.end()) r.fail(np, "'" + name + "' is not a joint of robot '" + robot.name + "'");
+    const auto j = static_cast<std::size_t>(it - joints.begin());
+    if (seen[j]) r.fail(np, "joint '" + *it + "' appears twice");
+    seen[j] = true;
+    to_robot[k] = static_cast<int>(j);
+  }
+  return to_robot;
+}
+
+}  // namespace
+
+PlanFile readPlanJson(const std::string& file, const scene::Scene& scene) {
+  std::ifstream in(file);
+  if (!in) throw Error(file + ": cannot open the trajectory file");
+  json root;
+  try {
+    root = json::parse(in);
+  } catch (const json::exception& e) {
+    throw Error(file + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+  const JsonReader r(file);
+  if (!root.is_object()) r.fail("(root)", "expected an object, got " + JsonReader::shown(root));
+  PlanFile out;
+  if (auto it = root.find("problem"); it != root.end() && !it->is_null()) {
+    const std::string& problem = r.string(*it, "problem");
+    if (!problem.empty()) out.problem = problem;
+    if (out.problem && scene.problemIndex(*out.problem) < 0) {
+      r.fail("problem",
+             "'" + *out.problem + "' is not a problem of scene '" + scene.name() + "' (" + scene.source() + ")");
+    }
+  }
+  if (auto it = root.find("status"); it != root.end() && it->is_string()) out.status = it->get<std::string>();
+  const json& robots = r.member(root, "robots", "");
+  if (!robots.is_array()) r.fail("robots", "expected an array, got " + JsonReader::shown(robots));
+  out.trajectories.resize(static_cast<std::size_t>(scene.robotCount()));
+  std::vector<bool> present(out.trajectories.size(), false);
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    const std::string rp = "robots[" + std::to_string(i) + "]";
+    const std::string& name = r.string(r.member(robots[i], "name", rp), rp + ".name");
+    const int index = scene.robotIndex(name);
+    if (index < 0) r.fail(rp + ".name", "robot '" + name + "' is not in scene '" + scene.name() + "'");
+    if (present[static_cast<std::size_t>(index)]) r.fail(rp + ".name", "robot '" + name + "' appears twice");
+    present[static_cast<std::size_t>(index)] = true;
+    const scene::Robot& robot = scene.robots()[static_cast<std::size_t>(index)];
+    const std::vector<int> to_robot = jointOrder(r, r.member(robots[i], "joint_names", rp), robot, rp);
+
+    const json& points = r.member(robots[i], "points", rp);
+    if (points.is_array() && points.empty() && !out.status.empty() && out.status != "solved") {
+      r.fail(rp + ".points", "empty: the plan's status is '" + out.status + "', there is no trajectory to check");
+    }
+    if (!points.is_array() || points.empty()) {
+      r.fail(rp + ".points", "expected a non-empty array, got " + JsonReader::shown(points));
+    }
+    planning::SampledTrajectory& s = out.trajectories[static_cast<std::size_t>(index)];
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const std::string pp = rp + ".points[" + std::to_string(k) + "]";
+      s.t.push_back(r.number(r.member(points[k], "t", pp), pp + ".t"));
+      s.positions.push_back(r.vector(r.member(points[k], "positions", pp), pp + ".positions", to_robot));
+      s.velocities.push_back(r.vector(r.member(points[k], "velocities", pp), pp + ".velocities", to_robot));
+      s.accelerations.push_back(r.vector(r.member(points[k], "accelerations", pp), pp + ".accelerations", to_robot));
+    }
+  }
+  for (std::size_t k = 0; k < present.size(); ++k) {
+    if (!present[k]) {
+      r.fail("robots", "robot '" + scene.robots()[k].name + "' of scene '" + scene.name() + "' has no trajectory");
+    }
+  }
+  return out;
+}
+
+}  // namespace multiarm::io
