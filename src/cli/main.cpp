@@ -43,13 +43,15 @@ int main(int argc, char** argv) {
     commands.emplace_back(app.get_subcommands({}).back(), std::move(run));
   }
 
-  if (argc >= 2 && argv[1][0] != '-') {
+  std::string names;
+  for (const auto& c : commands) names += (names.empty() ? "" : ", ") + c.first->get_name();
+  if (argc < 2) {
+    std::cerr << "multiarm: error: a command is required (" << names << "; try multiarm --help)\n";
+    return 2;
+  }
+  if (argv[1][0] != '-') {
     bool known = false;
-    std::string names;
-    for (const auto& c : commands) {
-      known = known || c.first->get_name() == argv[1];
-      names += (names.empty() ? "" : ", ") + c.first->get_name();
-    }
+    for (const auto& c : commands) known = known || c.first->get_name() == argv[1];
     if (!known) {
       std::cerr << "multiarm: error: unknown command '" << argv[1] << "' (commands: " << names
                 << "; try multiarm --help)\n";
