@@ -19,6 +19,8 @@ packages=(
   zlib1g-dev
   clang-14 libclang-rt-14-dev  # tools/fuzz.sh: libFuzzer with ASan/UBSan
   libasan8 libubsan1           # tools/sanitizers.sh (gcc's runtimes; build-essential brings them too)
+  libcli11-dev
+  clang-format-14
 )
 
 # Node.js and npm build and test the browser viewer; install Debian's only when there is no `node`.
