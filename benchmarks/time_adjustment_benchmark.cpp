@@ -74,7 +74,7 @@ void runFixedPaths(benchmark::State& state, const ms::Scene& scene, const char* 
     r = mp::fixedPaths(scene, problem, {});
     benchmark::DoNotOptimize(r.paths.data());
   }
-  if (!r.ok) state.SkipWithError(("no fixed paths: " + r.reason).c_str());
+  if (!r.ok()) state.SkipWithError(("no fixed paths: " + r.reason).c_str());
   state.counters["queries"] = static_cast<double>(r.distance_queries);
   int planner_calls = 0;
   for (const mp::FixedPath& p : r.paths) planner_calls += p.planner_calls;

@@ -142,7 +142,7 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
     const scene::ArmTask& task = problem.arms[static_cast<std::size_t>(r)];
     const std::string knot = knotCollision(world, task);
     if (!knot.empty()) {
-      out.knot_in_collision = true;
+      out.outcome = Outcome::Impossible;
       out.reason = "robot " + path.robot + ": " + knot + " (no motion can start, pass or end there)";
       return out;
     }
@@ -199,7 +199,7 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
     path.smoothing_refinements = smooth.refinements;
     out.paths.push_back(std::move(path));
   }
-  out.ok = true;
+  out.outcome = Outcome::Done;
   return out;
 }
 

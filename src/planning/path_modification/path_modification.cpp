@@ -94,9 +94,9 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
   Clock::time_point tp = Clock::now();
   const FixedPathsResult fixed_paths = fixedPaths(scene, problem, fixedPathsRequest(options, scene.robotCount()));
   certification_queries += fixed_paths.distance_queries;
-  if (!fixed_paths.ok) {
+  if (!fixed_paths.ok()) {
     phase("paths", tp);
-    result.status = fixed_paths.knot_in_collision ? PlanStatus::NoSolution : PlanStatus::Failed;
+    result.status = planStatus(fixed_paths.outcome);
     result.reason = "fixed paths: " + fixed_paths.reason;
     return finish();
   }

@@ -329,8 +329,8 @@ TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem&
   // path hits the static scene, fixed_paths.hpp)
   const FixedPathsResult fixed = fixedPaths(scene, problem, fixedPathsRequest(options, scene.robotCount()));
   plan.report.collision_checks += fixed.distance_queries;
-  if (!fixed.ok) {
-    plan.status = fixed.knot_in_collision ? PlanStatus::NoSolution : PlanStatus::Failed;
+  if (!fixed.ok()) {
+    plan.status = planStatus(fixed.outcome);
     plan.reason = "fixed paths: " + fixed.reason;
     clock.lap("paths");
     plan.report.planning_time_s = std::chrono::duration<double>(Clock::now() - t_start).count();
@@ -373,6 +373,9 @@ TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem&
 
   // ---- prioritized coordination over the orders to try
   std::string reason;
+  // Impossible when the first failure was a pass that proved no schedule exists (a blocked map);
+  // GaveUp when it was a candidate that did not certify.
+  Outcome failure = Outcome::Impossible;
   bool any = false;
   Candidate best;
   for (const std::vector<int>& order : orders) {
@@ -395,7 +398,10 @@ TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem&
       }
       clock.lap("certification");
       if (!cert.certified) {
-        if (reason.empty()) reason = "certification failed: " + cert.violation;
+        if (reason.empty()) {
+          reason = "certification failed: " + cert.violation;
+          failure = Outcome::GaveUp;
+        }
         continue;
       }
       if (!any || c.makespan < best.makespan) {
@@ -421,8 +427,8 @@ TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem&
     fillTrajectoryMetrics(scene, plan.trajectories, plan.report, std::max(1e-3, best.makespan / 400.0));
     for (const tr::JointTrajectory& t : plan.trajectories) plan.report.start_delays_s.push_back(firstMotionTime(t));
   } else {
-    const bool proved = reason.rfind("certification failed", 0) != 0;
-    plan.status = proved ? PlanStatus::NoSolution : PlanStatus::Failed;
+    const bool proved = failure == Outcome::Impossible;
+    plan.status = planStatus(failure);
     std::ostringstream why;
     if (proved && plan.collision_type != collision::CollisionType::None) {
       why << collision::toString(plan.collision_type) << " collision (thesis sec. 4.1)";

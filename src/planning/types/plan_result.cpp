@@ -22,6 +22,30 @@ const char* toString(PlanStatus status) {
   return "failed";
 }
 
+const char* toString(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::Done:
+      return "done";
+    case Outcome::Impossible:
+      return "impossible";
+    case Outcome::GaveUp:
+      return "gave_up";
+  }
+  return "gave_up";
+}
+
+PlanStatus planStatus(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::Done:
+      return PlanStatus::Solved;
+    case Outcome::Impossible:
+      return PlanStatus::NoSolution;
+    case Outcome::GaveUp:
+      return PlanStatus::Failed;
+  }
+  return PlanStatus::Failed;
+}
+
 Eigen::VectorXd PlanResult::positionsAt(double t) const {
   if (trajectories.empty()) throw Error("PlanResult::positionsAt: the plan has no trajectories (status " +
                                         std::string(toString(status)) + ")");

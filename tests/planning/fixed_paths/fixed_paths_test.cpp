@@ -51,7 +51,7 @@ TEST(FixedPaths, ProfiledPathThroughThePressIsReplacedByACertifiedDetour) {
 
   mp::FixedPathsRequest request;
   const mp::FixedPathsResult fixed = mp::fixedPaths(scene, problem, request);
-  ASSERT_TRUE(fixed.ok) << fixed.reason;
+  ASSERT_TRUE(fixed.ok()) << fixed.reason;
   ASSERT_EQ(fixed.paths.size(), 2u);
   EXPECT_EQ(fixed.paths[0].kind, mp::FixedPathKind::StaticDetour);
   EXPECT_NE(fixed.paths[0].static_hit.find("press"), std::string::npos) << fixed.paths[0].static_hit;
@@ -87,7 +87,7 @@ TEST(FixedPaths, FreeProfiledPathsAreKeptAsTheyAre) {
   const ms::Scene scene = ms::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
   const ms::Problem& problem = scene.problem("crossing");
   const mp::FixedPathsResult fixed = mp::fixedPaths(scene, problem, {});
-  ASSERT_TRUE(fixed.ok) << fixed.reason;
+  ASSERT_TRUE(fixed.ok()) << fixed.reason;
   const auto profiled = mp::profiledTrajectories(scene, problem, mt::ProfileType::FourThreeFour);
   for (int r = 0; r < 2; ++r) {
     EXPECT_NE(fixed.paths[r].kind, mp::FixedPathKind::StaticDetour);
@@ -104,7 +104,7 @@ TEST(FixedPaths, SameSeedSameDetour) {
   request.seed = 7;
   const auto a = mp::fixedPaths(scene, scene.problem("transfer"), request);
   const auto b = mp::fixedPaths(scene, scene.problem("transfer"), request);
-  ASSERT_TRUE(a.ok && b.ok);
+  ASSERT_TRUE(a.ok() && b.ok());
   const auto& ta = a.paths[0].trajectory;
   const auto& tb = b.paths[0].trajectory;
   ASSERT_DOUBLE_EQ(ta.endTime(), tb.endTime());
@@ -126,8 +126,8 @@ ms::Scene cellWithKnotInPress() {
 TEST(FixedPaths, KnotInCollisionIsReportedNotPlannedAround) {
   const ms::Scene scene = cellWithKnotInPress();
   const mp::FixedPathsResult fixed = mp::fixedPaths(scene, scene.problem("transfer"), {});
-  EXPECT_FALSE(fixed.ok);
-  EXPECT_TRUE(fixed.knot_in_collision);
+  EXPECT_FALSE(fixed.ok());
+  EXPECT_EQ(fixed.outcome, mp::Outcome::Impossible);
   EXPECT_NE(fixed.reason.find("loader"), std::string::npos) << fixed.reason;
   EXPECT_NE(fixed.reason.find("set_down"), std::string::npos) << fixed.reason;
   EXPECT_NE(fixed.reason.find("press"), std::string::npos) << fixed.reason;

@@ -24,6 +24,7 @@
 #include <utility>
 #include <vector>
 
+#include "multiarm/planning/types/outcome.hpp"
 #include "multiarm/planning/types/plan_options.hpp"
 #include "multiarm/trajectory/joint_trajectory.hpp"
 #include "multiarm/trajectory/profiles.hpp"
@@ -77,12 +78,12 @@ struct FixedPath {
 
 /// Result of fixedPaths().
 struct FixedPathsResult {
-  /// Every robot has a fixed path free of the static scene (proved by certification; when the
-  /// request's certification is disabled, profiled paths are taken as they are).
-  bool ok = false;
-  /// !ok because a knot itself is in collision with the static scene (no plan can exist);
-  /// otherwise !ok means the detour planner found nothing within its budget.
-  bool knot_in_collision = false;
+  /// Done: every robot has a fixed path free of the static scene (proved by certification;
+  /// when the request's certification is disabled, profiled paths are taken as they are).
+  /// Impossible: a knot itself is in collision with the static scene (no plan can exist).
+  /// GaveUp: the detour planner found nothing within its budget.
+  Outcome outcome = Outcome::GaveUp;
+  bool ok() const { return outcome == Outcome::Done; }
   std::string reason;            ///< why not ok: robot, knot or stretch, bodies
   std::vector<FixedPath> paths;  ///< one per robot, scene order (filled when ok)
   long distance_queries = 0;     ///< distance queries of the static certification and detours

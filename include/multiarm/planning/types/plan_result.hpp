@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "multiarm/collision/collision_type.hpp"
+#include "multiarm/planning/types/outcome.hpp"
 #include "multiarm/trajectory/joint_trajectory.hpp"
 
 namespace multiarm::scene {
@@ -27,6 +28,10 @@ enum class PlanStatus {
 
 /// "solved", "no_solution", "failed" (the JSON spellings).
 const char* toString(PlanStatus status);
+
+/// The status of a plan whose inner step came to @p outcome: Done → Solved, Impossible →
+/// NoSolution, GaveUp → Failed.
+PlanStatus planStatus(Outcome outcome);
 
 /// Wall-clock time of one phase of a planning call.
 struct PhaseTime {
