@@ -9,12 +9,14 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 
 #include <ompl/util/Console.h>
 
 #include "commands.hpp"
+#include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/io/plan_json.hpp"
 #include "multiarm/io/png_collision_map.hpp"
@@ -44,18 +46,27 @@ std::string fixed(double x, int digits) {
   return s.str();
 }
 
-// The collision map belongs to time adjustment; it is recomputed here (deterministic, a few
-// ms) rather than carried in every PlanResult.
-void writeCollisionMap(const scene::Scene& scene, const scene::Problem& problem, const planning::PlanOptions& options,
-                       const std::string& path) {
-  const planning::TimeAdjustmentResult ta = planning::timeAdjust(scene, problem, options);
-  for (const auto& step : ta.steps) {
-    if (step.map) {
-      io::writeStepImage(step, path);
-      return;
+// The map of the plan that was made (time adjustment's, kept in the result), else the fixed
+// paths' map computed once (path modification makes none). Returns which map was written.
+std::string writeCollisionMap(const scene::Scene& scene, const scene::Problem& problem,
+                              const planning::PlanOptions& options, const planning::PlanResult& result,
+                              const std::string& path) {
+  if (result.coordination) {
+    for (const auto& step : *result.coordination) {
+      if (step.map) {
+        io::writeStepImage(step, path);
+        return "the time-adjustment map of this plan (" + scene.robots()[step.robot].name + " against " +
+               scene.robots()[step.fixed.front()].name + ")";
+      }
     }
   }
-  throw Error("--collision-map: problem '" + problem.name + "' has no collision map (fewer than two robots)");
+  const std::optional<planning::CoordinationStep> step = planning::fixedPathCollisionMap(scene, problem, options);
+  if (!step) {
+    throw Error("--collision-map: problem '" + problem.name + "' has no collision map (fewer than two robots)");
+  }
+  io::writeStepImage(*step, path);
+  return "the fixed paths' map (" + scene.robots()[step->robot].name + " against " +
+         scene.robots()[step->fixed.front()].name + "; this plan made none)";
 }
 
 planning::PlanOptions planOptions(const PlanArgs& a) {
@@ -64,6 +75,8 @@ planning::PlanOptions planOptions(const PlanArgs& a) {
   options.profile = trajectory::parseProfileType(a.profile, "--profile");
   options.planner = a.planner;
   planning::checkPlannerName(options.planner, "--planner");
+  options.keep_collision_map = !a.collision_map.empty();
+  if (!a.out.empty()) options.distance_series_dt_s = a.dt;
   options.time_limit_s = a.time_limit_s;
   if (!(options.time_limit_s > 0.0) || !std::isfinite(options.time_limit_s)) {
     throw Error("--time-limit: must be positive, got " + formatValue(options.time_limit_s));
@@ -88,6 +101,9 @@ void printSummary(const planning::PlanResult& result, std::ostream& out) {
   }
   out << "  planning time:  " << fixed(r.planning_time_s * 1e3, 2) << " ms, " << r.collision_checks
       << " collision checks\n";
+  const planning::PlanStatistics& st = r.statistics;
+  out << "  built:          " << st.fixed_path_builds << " fixed-path build(s), " << st.collision_models_built
+      << " collision model(s), " << st.time_adjustment_runs << " time-adjustment run(s)\n";
 }
 
 int runPlan(const PlanArgs& a) {
@@ -100,19 +116,30 @@ int runPlan(const PlanArgs& a) {
   if (a.collision_map == kStandardOutput) throw Error("--collision-map: needs a file name, got '-'");
   const scene::Scene scene = scene::Scene::fromFile(a.scene);
   if (scene.problems().empty()) throw Error(scene.source() + ": problems: the scene has no problem to plan");
-  const planning::PlanOptions options = planOptions(a);
   if (!(a.dt > 0.0) || !std::isfinite(a.dt)) throw Error("--dt: must be positive, got " + formatValue(a.dt));
+  const planning::PlanOptions options = planOptions(a);
 
   const std::string problem_name = a.problem.empty() ? scene.problems().front().name : a.problem;
   const planning::PlanResult result = planning::plan(scene, problem_name, options);
 
+  // The output files reuse what planning recorded: these counters show what they cost.
+  const long runs_before = planning::timeAdjustmentRuns(), models_before = collision::collisionModelsBuilt();
   if (!a.out.empty()) writeOutput(a.out, io::planToJson(result, scene, a.dt).dump(1) + "\n");
   if (!a.csv.empty()) writeOutput(a.csv, io::planToCsv(result, io::sceneJointNames(scene), a.dt));
+  std::string map_note;
   if (!a.collision_map.empty()) {
-    writeCollisionMap(scene, scene.problem(problem_name), options, a.collision_map);
+    map_note = writeCollisionMap(scene, scene.problem(problem_name), options, result, a.collision_map);
   }
+  const long output_runs = planning::timeAdjustmentRuns() - runs_before;
+  const long output_models = collision::collisionModelsBuilt() - models_before;
   const bool to_stdout = a.out == kStandardOutput || a.csv == kStandardOutput;
-  printSummary(result, to_stdout ? std::cerr : std::cout);
+  std::ostream& summary = to_stdout ? std::cerr : std::cout;
+  printSummary(result, summary);
+  if (!map_note.empty()) summary << "  collision map:  " << a.collision_map << ": " << map_note << "\n";
+  if (!a.out.empty() || !a.csv.empty() || !a.collision_map.empty()) {
+    summary << "  output files:   " << output_runs << " more time-adjustment run(s), " << output_models
+            << " more collision model(s)\n";
+  }
   return result.solved() ? 0 : 1;
 }
 

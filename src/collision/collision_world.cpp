@@ -156,7 +156,14 @@ struct CollisionWorld::Workspace {
   fcl::detail::GJKSolver_indep<double> solver;
 };
 
+namespace {
+thread_local long models_built = 0;
+}  // namespace
+
+long collisionModelsBuilt() { return models_built; }
+
 CollisionWorld::CollisionWorld(const scene::Scene& scene) : scene_(&scene) {
+  ++models_built;
   auto g = std::make_shared<Geometry>();
   const auto& robots = scene.robots();
   if (scene.robotCount() > kMaxRobots) {

@@ -7,4 +7,4 @@ multiarm_add_module(io
     json_guard.cpp
     plan_file.cpp
     comparison_table.cpp
-  DEPENDS multiarm_planning multiarm_collision multiarm_scene nlohmann_json::nlohmann_json ZLIB::ZLIB)
+  DEPENDS multiarm_planning multiarm_scene nlohmann_json::nlohmann_json ZLIB::ZLIB)

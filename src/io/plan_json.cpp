@@ -5,7 +5,6 @@
 #include <limits>
 #include <sstream>
 
-#include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
 
 namespace multiarm::io {
@@ -33,23 +32,15 @@ void checkNames(const planning::PlanResult& result, const std::vector<std::vecto
 
 }  // namespace
 
-std::vector<double> planSampleTimes(const planning::PlanResult& result, double dt) {
-  if (!(dt > 0.0) || !std::isfinite(dt)) throw Error("dt: must be positive and finite, got " + formatValue(dt));
-  std::vector<double> times;
-  if (result.trajectories.empty()) return times;
-  double end = 0.0;
-  for (const auto& traj : result.trajectories) end = std::max(end, traj.endTime());
-  const long steps = static_cast<long>(std::floor(end / dt + 1e-9));
-  times.reserve(static_cast<size_t>(steps) + 2);
-  for (long k = 0; k <= steps; ++k) times.push_back(static_cast<double>(k) * dt);
-  // The final rest state is always a sample, even when the makespan is not a multiple of dt.
-  if (end - times.back() > 1e-9) times.push_back(end);
-  return times;
-}
-
 nlohmann::json reportToJson(const planning::PlanReport& report) {
   nlohmann::json phases = nlohmann::json::object();
   for (const auto& p : report.phases) phases[p.phase] = p.seconds;
+  nlohmann::json queries = nlohmann::json::object();
+  for (const auto& q : report.statistics.distance_queries) queries[q.phase] = q.queries;
+  const nlohmann::json statistics = {{"fixed_path_builds", report.statistics.fixed_path_builds},
+                                     {"collision_models_built", report.statistics.collision_models_built},
+                                     {"time_adjustment_runs", report.statistics.time_adjustment_runs},
+                                     {"distance_queries", queries}};
   return {
       {"strategy", report.strategy},
       {"method", report.method},
@@ -65,13 +56,14 @@ nlohmann::json reportToJson(const planning::PlanReport& report) {
       {"peak_velocity_fraction", report.peak_velocity_fraction},
       {"peak_acceleration_fraction", report.peak_acceleration_fraction},
       {"integrated_squared_jerk", report.integrated_squared_jerk},
+      {"statistics", statistics},
   };
 }
 
 nlohmann::json planToJson(const planning::PlanResult& result, const std::vector<std::vector<std::string>>& joint_names,
                           double dt) {
   checkNames(result, joint_names);
-  const std::vector<double> times = planSampleTimes(result, dt);
+  const std::vector<double> times = planning::planSampleTimes(result, dt);
   nlohmann::json robots = nlohmann::json::array();
   for (size_t r = 0; r < joint_names.size(); ++r) {
     nlohmann::json points = nlohmann::json::array();
@@ -120,18 +112,12 @@ nlohmann::json planToJson(const planning::PlanResult& result, const scene::Scene
   j["report"]["safety_distance_m"] = scene.safetyDistance();
   if (result.trajectories.empty() || scene.robotCount() < 2) return j;
 
-  collision::CollisionWorld world(scene);
-  collision::DistanceRequest request;
-  request.self = false;
-  request.obstacles = false;
-  nlohmann::json ts = nlohmann::json::array(), ds = nlohmann::json::array(), pairs = nlohmann::json::array();
-  for (double t : planSampleTimes(result, dt)) {
-    const collision::DistanceResult d = world.distance(result.positionsAt(t), request);
-    ts.push_back(t);
-    ds.push_back(finiteOrNull(d.robot_robot.distance));
-    pairs.push_back({world.bodyName(d.robot_robot.a), world.bodyName(d.robot_robot.b)});
-  }
-  j["report"]["min_distance_series"] = {{"t", std::move(ts)}, {"distance_m", std::move(ds)}, {"pairs", std::move(pairs)}};
+  const planning::DistanceSeries& series = result.distance_series;
+  if (series.empty()) return j;
+  nlohmann::json ds = nlohmann::json::array(), pairs = nlohmann::json::array();
+  for (double d : series.distance_m) ds.push_back(finiteOrNull(d));
+  for (const auto& p : series.pairs) pairs.push_back({p.first, p.second});
+  j["report"]["min_distance_series"] = {{"t", series.t}, {"distance_m", std::move(ds)}, {"pairs", std::move(pairs)}};
   return j;
 }
 
@@ -147,7 +133,7 @@ std::string planToCsv(const planning::PlanResult& result, const std::vector<std:
   }
   out << "\n";
   trajectory::JointState state;
-  for (double t : planSampleTimes(result, dt)) {
+  for (double t : planning::planSampleTimes(result, dt)) {
     out << t;
     for (const auto& traj : result.trajectories) {
       traj.evaluate(t, state);

@@ -10,6 +10,7 @@ multiarm_add_module(planning
     certification/certified_segment.cpp
     certification/certification.cpp
     certification/verify_trajectories.cpp
+    certification/distance_series.cpp
     smoothing/composite_smoothing.cpp
     ompl/composite_space.cpp
     ompl/state_validity.cpp
@@ -21,6 +22,7 @@ multiarm_add_module(planning
     repair/path_repair.cpp
     fixed_paths/profiled_paths.cpp
     fixed_paths/fixed_paths.cpp
+    fixed_paths/plan_context.cpp
     time_adjustment/collision_map.cpp
     time_adjustment/schedule.cpp
     time_adjustment/time_adjustment.cpp

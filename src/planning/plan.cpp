@@ -1,6 +1,9 @@
 #include "multiarm/planning/plan.hpp"
 
+#include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
+#include "multiarm/planning/certification/distance_series.hpp"
+#include "multiarm/planning/fixed_paths/plan_context.hpp"
 #include "multiarm/planning/reactive/reactive.hpp"
 #include "multiarm/planning/path_modification/path_modification.hpp"
 #include "multiarm/planning/time_adjustment/time_adjustment.hpp"
@@ -9,53 +12,54 @@ namespace multiarm::planning {
 
 namespace {
 
-PlanResult unavailable(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options,
-                       const std::string& what) {
-  PlanResult r;
-  r.status = PlanStatus::Failed;
-  r.reason = what;
-  r.scene = scene.name();
-  r.problem = problem.name;
-  r.profile = trajectory::profileTypeName(options.profile);
-  for (const scene::Robot& robot : scene.robots()) r.robot_names.push_back(robot.name);
-  r.report.strategy = strategyName(options.strategy);
-  return r;
+// The strategy of @p options on @p context's shared work (not finished).
+PlanResult runStrategy(PlanContext& context, Strategy strategy) {
+  switch (strategy) {
+    case Strategy::TimeAdjustment:
+      return timeAdjust(context).plan;
+    case Strategy::PathModification:
+      return planPathModification(context);
+    case Strategy::Reactive: {
+      PlanResult r = planReactive(context.scene(), context.problem(), context.options());
+      // The baseline keeps its own report (its own clock and queries); the call's counters.
+      context.statistics().addQueries("reactive", r.report.collision_checks);
+      return r;
+    }
+    case Strategy::Auto: {
+      PlanResult r = timeAdjust(context).plan;
+      // Path modification also when time adjustment failed for another reason (e.g. its
+      // smoothed schedule did not certify): Auto promises a plan whenever either strategy has
+      // one. It reuses the same fixed paths, collision model and classification.
+      if (r.solved()) return r;
+      double attempt = 0.0;
+      for (const PhaseTime& p : r.report.phases) attempt += p.seconds;
+      PlanResult alt = planPathModification(context);
+      // The time spent on the failed attempt is part of the call.
+      alt.report.phases.insert(alt.report.phases.begin(), {"time_adjustment_attempt", attempt});
+      alt.coordination = r.coordination;
+      if (alt.solved()) return alt;
+      r.reason += "; path modification: " + alt.reason;
+      return r;
+    }
+  }
+  throw Error("plan: unknown strategy " + std::to_string(static_cast<int>(strategy)));
 }
 
 }  // namespace
 
 PlanResult plan(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options) {
-  if (static_cast<int>(problem.arms.size()) != scene.robotCount())
-    throw Error("plan: problem " + problem.name + " has " + std::to_string(problem.arms.size()) +
-                " arms, scene " + scene.source() + " has " + std::to_string(scene.robotCount()) + " robots");
-  switch (options.strategy) {
-    case Strategy::TimeAdjustment:
-      return planTimeAdjustment(scene, problem, options);
-    case Strategy::PathModification:
-      return planPathModification(scene, problem, options);
-    case Strategy::Reactive:
-      return planReactive(scene, problem, options);
-    case Strategy::Auto: {
-      PlanResult r = planTimeAdjustment(scene, problem, options);
-      // Path modification also when time adjustment failed for another reason (e.g. its
-      // smoothed schedule did not certify): Auto promises a plan whenever either strategy has one.
-      if (r.solved()) return r;
-      PlanOptions other = options;
-      other.strategy = Strategy::PathModification;
-      PlanResult alt = plan(scene, problem, other);
-      // The time spent on the failed attempt is part of the call.
-      alt.report.phases.insert(alt.report.phases.begin(), {"time_adjustment_attempt", r.report.planning_time_s});
-      alt.report.planning_time_s += r.report.planning_time_s;
-      alt.report.collision_checks += r.report.collision_checks;
-      if (alt.solved()) {
-        alt.collision_type = r.collision_type;
-        return alt;
-      }
-      r.reason += "; path modification: " + alt.reason;
-      return r;
-    }
+  PlanContext context(scene, problem, options);
+  PlanResult result = runStrategy(context, options.strategy);
+  if (options.distance_series_dt_s > 0.0 && !result.trajectories.empty()) {
+    context.clock().skip();
+    long queries = 0;
+    // The reactive baseline builds its own world; the series then uses the context's.
+    result.distance_series = distanceSeries(context.world(), result, options.distance_series_dt_s, &queries);
+    context.statistics().addQueries("distance_series", queries);
+    context.clock().lap(result.report, "distance_series");
   }
-  return unavailable(scene, problem, options, "unknown strategy");
+  context.finish(result);
+  return result;
 }
 
 PlanResult plan(const scene::Scene& scene, const std::string& problem_name, const PlanOptions& options) {

@@ -70,6 +70,31 @@ TEST(PlanCommand, EveryOptionIsAcceptedAndShapesTheOutput) {
   EXPECT_EQ(std::string(magic + 1, 3), "PNG");
 }
 
+// Issue #13: the output files reuse what planning made. After a time-adjustment plan, --out
+// (its distance series) and --collision-map (the plan's own map) run no time adjustment again
+// and build no collision model; a path-modification plan made no map, so the CLI draws the
+// fixed paths' map and says so.
+TEST(PlanCommand, OutputFilesAfterATimeAdjustmentPlanAddNoTimeAdjustmentRun) {
+  const std::string out = tempPath("reuse.json"), map = tempPath("reuse.png");
+  const auto r = runCli("plan " + kScene + " --problem crossing --strategy time-adjust --out " + out +
+                        " --collision-map " + map);
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("1 time-adjustment run(s)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("output files:   0 more time-adjustment run(s), 0 more collision model(s)"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("the time-adjustment map of this plan"), std::string::npos) << r.out;
+  const auto j = readJson(out);
+  EXPECT_EQ(j["report"]["statistics"]["time_adjustment_runs"], 1);
+  EXPECT_EQ(j["report"]["statistics"]["fixed_path_builds"], 1);
+  EXPECT_GT(j["report"]["statistics"]["distance_queries"]["distance_series"].get<long>(), 0);
+  EXPECT_EQ(j["report"]["min_distance_series"]["t"].size(), j["robots"][0]["points"].size());
+
+  const auto pm = runCli("plan " + kScene + " --problem crossing --strategy path-modify --collision-map " + map);
+  ASSERT_EQ(pm.exit_code, 0) << pm.err << pm.out;
+  EXPECT_NE(pm.out.find("the fixed paths' map"), std::string::npos) << pm.out;
+  EXPECT_NE(pm.out.find("output files:   0 more time-adjustment run(s)"), std::string::npos) << pm.out;
+}
+
 TEST(PlanCommand, HeadOnWithTimeAdjustmentAloneIsNoSolutionExitOne) {
   const std::string out = tempPath("head_on.json");
   const auto r = runCli("plan " + kScene + " --problem head_on --strategy time-adjust --out " + out);

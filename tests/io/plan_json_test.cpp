@@ -8,6 +8,7 @@
 #include "multiarm/io/atomic_file.hpp"
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/io/plan_json.hpp"
+#include "multiarm/planning/certification/distance_series.hpp"
 #include "support/test_support.hpp"
 
 namespace {
@@ -45,12 +46,12 @@ const std::vector<std::vector<std::string>> kNames = {{"a", "b"}, {"c", "d"}};
 
 TEST(PlanJson, SampleTimesCoverTheMakespanIncludingAnOffGridEnd) {
   PlanResult r = twoRobotPlan();
-  const auto t = multiarm::io::planSampleTimes(r, 0.3);
+  const auto t = multiarm::planning::planSampleTimes(r, 0.3);
   ASSERT_EQ(t.size(), 5u);  // 0, 0.3, 0.6, 0.9, 1.0
   EXPECT_DOUBLE_EQ(t.front(), 0.0);
   EXPECT_DOUBLE_EQ(t.back(), 1.0);
-  EXPECT_THROW(multiarm::io::planSampleTimes(r, 0.0), multiarm::Error);
-  EXPECT_THROW(multiarm::io::planSampleTimes(r, std::nan("")), multiarm::Error);
+  EXPECT_THROW(multiarm::planning::planSampleTimes(r, 0.0), multiarm::Error);
+  EXPECT_THROW(multiarm::planning::planSampleTimes(r, std::nan("")), multiarm::Error);
 }
 
 TEST(PlanJson, FollowsTheDesignFormatAndHoldsRobotsAtRestAfterTheirEnd) {
@@ -115,6 +116,10 @@ TEST(PlanJson, WithTheSceneItCarriesLimitsSafetyDistanceAndTheDistanceSeries) {
     }
     r.trajectories.emplace_back(std::move(joints));
   }
+  // Without a recorded series the JSON has none: io only writes what planning measured.
+  EXPECT_FALSE(multiarm::io::planToJson(r, scene, 0.5)["report"].contains("min_distance_series"));
+  multiarm::collision::CollisionWorld recorder(scene);
+  r.distance_series = multiarm::planning::distanceSeries(recorder, r, 0.5);
   const auto j = multiarm::io::planToJson(r, scene, 0.5);
   EXPECT_DOUBLE_EQ(j["report"]["safety_distance_m"].get<double>(), scene.safetyDistance());
   const auto& limits = j["report"]["joint_limits"][scene.robots()[0].name];

@@ -5,8 +5,10 @@
 #include <filesystem>
 
 #include "dense_check.hpp"
+#include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/plan.hpp"
+#include "multiarm/planning/time_adjustment/time_adjustment.hpp"
 #include "support/test_support.hpp"
 
 namespace {
@@ -127,3 +129,103 @@ TEST(PlanFacade, SameSeedSamePlan) {
 }
 
 }  // namespace
+
+namespace pipeline {
+
+namespace mc = multiarm::collision;
+
+// Item 2 of issue #13: Auto on head_on (time adjustment proves no schedule, path modification
+// solves it) builds the fixed paths once and one collision model of the scene; before, each
+// strategy built its own (two fixed-path builds, six collision worlds). The count is the
+// collision module's own (collisionModelsBuilt), not the planner's word: the plan's world plus
+// the one-robot static worlds fixed paths certify each robot in.
+TEST(PlanPipeline, AutoOnHeadOnBuildsTheFixedPathsOnceAndOneSceneModel) {
+  const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
+  mp::PlanOptions options;
+  options.strategy = mp::Strategy::Auto;
+  const long models_before = mc::collisionModelsBuilt();
+  const long runs_before = mp::timeAdjustmentRuns();
+  const mp::PlanResult r = mp::plan(scene, "head_on", options);
+  const long models = mc::collisionModelsBuilt() - models_before;
+  ASSERT_TRUE(r.solved()) << r.reason;
+  EXPECT_EQ(r.report.strategy, "path-modify");
+  EXPECT_EQ(r.report.statistics.fixed_path_builds, 1);
+  EXPECT_EQ(r.report.statistics.time_adjustment_runs, 1);
+  EXPECT_EQ(mp::timeAdjustmentRuns() - runs_before, 1);
+  // One model of the whole scene + one static world per robot inside fixedPaths.
+  EXPECT_EQ(models, 1 + scene.robotCount());
+  EXPECT_EQ(r.report.statistics.collision_models_built, models);
+  // The classification is the one time adjustment made, kept in the path-modification result.
+  EXPECT_EQ(r.collision_type, mc::CollisionType::HeadOn);
+  // Every query is counted once, by phase.
+  long sum = 0;
+  for (const auto& p : r.report.statistics.distance_queries) sum += p.queries;
+  EXPECT_EQ(sum, r.report.collision_checks);
+  EXPECT_GT(sum, 0);
+}
+
+// keep_collision_map keeps the map of the plan that was made (the CLI draws it); no second run.
+TEST(PlanPipeline, KeepCollisionMapKeepsTheTimeAdjustmentStepsOfThePlan) {
+  const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
+  mp::PlanOptions options;
+  options.strategy = mp::Strategy::TimeAdjustment;
+  mp::PlanResult plain = mp::plan(scene, "crossing", options);
+  EXPECT_FALSE(plain.coordination);
+  options.keep_collision_map = true;
+  const long runs_before = mp::timeAdjustmentRuns();
+  const mp::PlanResult kept = mp::plan(scene, "crossing", options);
+  EXPECT_EQ(mp::timeAdjustmentRuns() - runs_before, 1);
+  ASSERT_TRUE(kept.solved()) << kept.reason;
+  ASSERT_TRUE(kept.coordination);
+  ASSERT_EQ(kept.coordination->size(), 1u);
+  ASSERT_TRUE(kept.coordination->front().map.has_value());
+  EXPECT_TRUE(kept.coordination->front().chosen.found);
+  EXPECT_NEAR(kept.coordination->front().chosen.makespan_s, plain.report.makespan_s, 1.0);
+  EXPECT_DOUBLE_EQ(kept.report.makespan_s, plain.report.makespan_s);  // keeping changes nothing else
+}
+
+// The JSON's distance series is recorded by planning, with the plan's collision model; an
+// independent world gives the same distances.
+TEST(PlanPipeline, DistanceSeriesIsRecordedByPlanning) {
+  const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
+  mp::PlanOptions options;
+  options.strategy = mp::Strategy::TimeAdjustment;
+  options.distance_series_dt_s = 0.5;
+  const mp::PlanResult r = mp::plan(scene, "crossing", options);
+  ASSERT_TRUE(r.solved()) << r.reason;
+  const std::vector<double> times = mp::planSampleTimes(r, 0.5);
+  ASSERT_EQ(r.distance_series.t.size(), times.size());
+  mc::CollisionWorld world(scene);
+  mc::DistanceRequest req;
+  req.self = false;
+  req.obstacles = false;
+  for (std::size_t k = 0; k < times.size(); k += 7) {
+    EXPECT_DOUBLE_EQ(r.distance_series.t[k], times[k]);
+    EXPECT_NEAR(r.distance_series.distance_m[k], world.distance(r.positionsAt(times[k]), req).robot_robot.distance,
+                1e-12);
+  }
+  bool counted = false;
+  for (const auto& p : r.report.statistics.distance_queries)
+    if (p.phase == "distance_series") counted = p.queries == static_cast<long>(times.size());
+  EXPECT_TRUE(counted);
+  options.distance_series_dt_s = -1.0;
+  EXPECT_THROW(mp::plan(scene, "crossing", options), multiarm::Error);
+}
+
+// Options are validated once, by plan(), before anything is built.
+TEST(PlanPipeline, BadOptionsAreRejectedBeforeAnythingIsBuilt) {
+  const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
+  mp::PlanOptions options;
+  options.time_adjustment.map_depth = 11;
+  const long models_before = mc::collisionModelsBuilt();
+  EXPECT_THROW(mp::plan(scene, "crossing", options), multiarm::Error);
+  options.time_adjustment.map_depth = 7;
+  options.priority = {0, 0};
+  EXPECT_THROW(mp::plan(scene, "crossing", options), multiarm::Error);
+  options.priority.clear();
+  options.time_limit_s = 0.0;
+  EXPECT_THROW(mp::plan(scene, "crossing", options), multiarm::Error);
+  EXPECT_EQ(mc::collisionModelsBuilt(), models_before);
+}
+
+}  // namespace pipeline

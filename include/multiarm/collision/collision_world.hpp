@@ -169,4 +169,8 @@ class CollisionWorld {
   std::unique_ptr<Workspace> work_;
 };
 
+/// Collision models (CollisionWorld geometry built from a scene; copies share it and are not
+/// counted) built so far on the calling thread; planning reports the difference over a call.
+long collisionModelsBuilt();
+
 }  // namespace multiarm::collision

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// A PlanResult as the trajectory JSON of DESIGN.md (MoveIt's JointTrajectory shape, `t` in
-/// seconds from the start) and as CSV (one row per sample: `t`, then `robot/joint` columns).
+/// seconds from the start, at planning::planSampleTimes()) and as CSV (one row per sample: `t`,
+/// then `robot/joint` columns).
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -11,11 +12,6 @@
 #include "multiarm/scene/scene.hpp"
 
 namespace multiarm::io {
-
-/// Sample times shared by every robot: 0, dt, 2dt, ... and the makespan (the longest
-/// trajectory's end), so all robots' points line up. Empty when there are no trajectories.
-/// @throws multiarm::Error when dt is not positive and finite.
-std::vector<double> planSampleTimes(const planning::PlanResult& result, double dt);
 
 /// `{"scene","problem","strategy","profile","status","reason","collision_type",
 ///   "robots":[{"name","joint_names","points":[{"t","positions","velocities","accelerations"}]}],
@@ -27,8 +23,9 @@ nlohmann::json planToJson(const planning::PlanResult& result, const std::vector<
 /// planToJson() with the scene's joint names, plus what plots and the viewer read from the
 /// scene: `report.joint_limits` ({robot: {lower, upper, velocity, acceleration}} in joint_names
 /// order), `report.safety_distance_m`, and `report.min_distance_series` ({t, distance_m, pairs}:
-/// the robot–robot minimum distance and its closest link pair at every sample time, measured
-/// with the scene's collision world). @throws multiarm::Error when the plan is not of this scene.
+/// the robot–robot minimum distance and its closest link pair at every sample time) when planning
+/// recorded it (PlanResult::distance_series, PlanOptions::distance_series_dt_s): io only writes it.
+/// @throws multiarm::Error when the plan is not of this scene.
 nlohmann::json planToJson(const planning::PlanResult& result, const scene::Scene& scene, double dt);
 
 /// Each robot's joint names, scene order.

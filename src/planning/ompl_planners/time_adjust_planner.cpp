@@ -7,6 +7,7 @@
 #include <algorithm>
 
 #include "multiarm/core/error.hpp"
+#include "multiarm/planning/fixed_paths/plan_context.hpp"
 #include "multiarm/planning/ompl/composite_space.hpp"
 #include "multiarm/planning/ompl/space_information.hpp"
 
@@ -46,7 +47,6 @@ void TimeAdjustPlanner::clear() {
 
 ob::PlannerStatus TimeAdjustPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
-  (void)ptc;  // the strategy is deterministic and short; it is not interruptible
   const CompositeSpace& space = compositeSpace(*si_);
   const ob::State* start = pdef_->getStartStateCount() > 0 ? pdef_->getStartState(0) : nullptr;
   if (start == nullptr) return ob::PlannerStatus::INVALID_START;
@@ -86,8 +86,16 @@ ob::PlannerStatus TimeAdjustPlanner::solve(const ob::PlannerTerminationCondition
     }
     problem = &line;
   }
-  last_ = timeAdjust(*scene_, *problem, options_);
-  if (!last_.plan.solved()) return ob::PlannerStatus::ABORT;
+  if (ptc()) return ob::PlannerStatus::TIMEOUT;
+  // The strategy asks the termination condition between its priority orders.
+  PlanContext context(*scene_, *problem, options_);
+  context.stop = [&ptc] { return ptc(); };
+  last_ = timeAdjust(context);
+  context.finish(last_.plan);
+  if (!last_.plan.solved()) {
+    const bool stopped = last_.plan.status == PlanStatus::Failed && ptc();
+    return stopped ? ob::PlannerStatus::TIMEOUT : ob::PlannerStatus::ABORT;
+  }
 
   solution_ = std::make_shared<ompl::geometric::PathGeometric>(si_);
   ob::State* s = si_->allocState();

@@ -6,10 +6,10 @@
 #include <cmath>
 
 #include "multiarm/collision/collision_world.hpp"
-#include "multiarm/collision/synchronous_motion.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/certification/certification.hpp"
 #include "multiarm/planning/fixed_paths/fixed_paths.hpp"
+#include "multiarm/planning/fixed_paths/plan_context.hpp"
 #include "multiarm/planning/ompl/certified_motion_validator.hpp"
 #include "multiarm/planning/ompl/planner_factory.hpp"
 #include "multiarm/planning/ompl/space_information.hpp"
@@ -24,8 +24,6 @@ namespace ob = ompl::base;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 /// Sampling step of the report's path lengths [s] (every knot is sampled too): the motions
 /// last tens of seconds, and the lengths are figures for comparison, not part of any
 /// guarantee. Between knots the paths are nearly straight (rest-to-rest detour segments are
@@ -33,70 +31,56 @@ using Clock = std::chrono::steady_clock;
 /// lengths at 0.2 s differ from those at 1 ms by at most 3e-5 (relative).
 constexpr double kMetricsStep = 0.2;
 
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
 }  // namespace
 
-PlanResult planPathModification(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options,
-                                const PathModificationOptions& pm) {
-  const Clock::time_point t0 = Clock::now();
-  // Any problem shaped for this scene is accepted (benchmarks make random ones); a mismatch
-  // in robot or joint counts is rejected with the sizes named.
-  if (problem.arms.size() != scene.robots().size()) {
-    throw Error("path modification: problem '" + problem.name + "' has " + std::to_string(problem.arms.size()) +
-                " arms, scene '" + scene.source() + "' has " + std::to_string(scene.robots().size()) + " robots");
-  }
-  if (!(options.time_limit_s > 0.0) || !std::isfinite(options.time_limit_s)) {
-    throw Error("option time_limit: " + formatValue(options.time_limit_s) + " (must be a positive number of seconds)");
-  }
-  PlanResult result;
-  result.scene = scene.name();
-  result.problem = problem.name;
-  for (const auto& r : scene.robots()) result.robot_names.push_back(r.name);
-  result.report.strategy = strategyName(Strategy::PathModification);
-  result.report.method = options.planner;
-
-  auto phase = [&](const char* name, Clock::time_point since) { result.report.phases.push_back({name, secondsSince(since)}); };
-  collision::CollisionWorld world(scene);
+PlanResult planPathModification(PlanContext& context, const PathModificationOptions& pm) {
+  const scene::Scene& scene = context.scene();
+  const PlanOptions& options = context.options();
+  PhaseClock& clock = context.clock();
+  PlanStatistics& stats = context.statistics();
   if (!(pm.planning_margin_m >= 0.0) || !std::isfinite(pm.planning_margin_m)) {
     throw Error("path modification option planning_margin_m: " + formatValue(pm.planning_margin_m) + " (must be >= 0)");
   }
+  // Fixed paths (the same as time adjustment's, built once per plan() call: profiled, or a
+  // single-arm detour where a profiled path hits the static scene) and their classification.
+  const FixedPathsResult& fixed_paths = context.fixedPaths();
+  context.classification();
+  PlanResult result = context.newResult(Strategy::PathModification);
+  result.report.method = options.planner;
+  clock.skip();
+
+  collision::CollisionWorld& world = context.world();
   SpaceInformationOptions padded;
   padded.safety_distance = scene.safetyDistance() + pm.planning_margin_m;
   ob::SpaceInformationPtr si = makeSpaceInformation(world, padded);
-  phase("setup", t0);
-  long certification_queries = 0;
+  clock.lap(result.report, "setup");
   auto certify = [&](const std::vector<trajectory::JointTrajectory>& trajectories) {
     const CertificationResult c = certifyTrajectories(world, trajectories, options.certification);
-    certification_queries += c.distance_queries;
+    stats.addQueries("certification", c.distance_queries);
     result.report.min_clearance_m = c.min_clearance_m;
     return c;
   };
-  auto finish = [&]() {
-    long checks = certification_queries;
+  long planner_queries = 0;  // of the space informations already replaced
+  auto plannerQueries = [&]() {
+    long checks = 0;
     if (auto vc = std::dynamic_pointer_cast<CompositeValidityChecker>(si->getStateValidityChecker())) {
       checks += static_cast<long>(vc->checkCount());
     }
     if (auto mv = std::dynamic_pointer_cast<CertifiedMotionValidator>(si->getMotionValidator())) {
       checks += static_cast<long>(mv->distanceQueries());
     }
-    result.report.collision_checks = checks;
+    return checks;
+  };
+  auto finish = [&]() {
+    stats.addQueries("path_modification", planner_queries + plannerQueries());
     if (result.solved()) {
-      const Clock::time_point tm = Clock::now();
       fillTrajectoryMetrics(scene, result.trajectories, result.report, kMetricsStep);
-      phase("metrics", tm);
+      clock.lap(result.report, "metrics");
     }
-    result.report.planning_time_s = secondsSince(t0);
     return result;
   };
 
-  // Fixed paths (the same as time adjustment's: profiled, or a single-arm detour where a
-  // profiled path hits the static scene) and their synchronous execution.
-  Clock::time_point tp = Clock::now();
-  const FixedPathsResult fixed_paths = fixedPaths(scene, problem, fixedPathsRequest(options, scene.robotCount()));
-  certification_queries += fixed_paths.distance_queries;
   if (!fixed_paths.ok()) {
-    phase("paths", tp);
     result.status = planStatus(fixed_paths.outcome);
     result.reason = "fixed paths: " + fixed_paths.reason;
     return finish();
@@ -104,15 +88,9 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
   const std::vector<trajectory::JointTrajectory> fixed = fixed_paths.trajectories();
   const std::string path_note = fixed_paths.note(options.profile);
   const SynchronousPath original = sampleSynchronous(scene, fixed, pm.path_samples);
-  result.profile = trajectory::profileTypeName(options.profile);
-  {
-    const collision::MotionCheckResult motion = collision::checkMotion(world, original.states);
-    result.collision_type = motion.type.type;
-  }
-  phase("paths", tp);
+  clock.lap(result.report, "paths");
 
   // Conflict windows, local repairs, fallback.
-  tp = Clock::now();
   PathModificationOptions repair_options = pm;
   if (pm.hold_revolute_joints) {
     for (const int j : revoluteJointIndices(scene)) repair_options.hold_joints.push_back(j);
@@ -122,10 +100,11 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
   PathModificationResult modified = modifyPath(si, original, options.planner, ptc, repair_options);
   if (!modified.solved && pm.planning_margin_m > 0.0 && !ptc()) {
     // Without the margin (e.g. a start closer than safety distance + margin).
+    planner_queries += plannerQueries();
     si = makeSpaceInformation(world);
     modified = modifyPath(si, original, options.planner, ptc, repair_options);
   }
-  phase("path_modification", tp);
+  clock.lap(result.report, "path_modification");
   if (!modified.solved) {
     result.status = PlanStatus::Failed;
     result.reason = modified.reason;
@@ -134,9 +113,8 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
 
   // Nothing to change: the fixed trajectories themselves, when they certify.
   if (modified.windows.empty()) {
-    tp = Clock::now();
     const CertificationResult c = certify(fixed);
-    phase("certification", tp);
+    clock.lap(result.report, "certification");
     if (c.certified || !options.certification.enabled) {
       result.status = PlanStatus::Solved;
       result.trajectories = fixed;
@@ -147,7 +125,6 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
   }
 
   // Smoothing with shared waypoint times, certification, midpoint refinement.
-  tp = Clock::now();
   CompositeSmoothingRequest request;
   request.waypoints = modified.waypoints;
   request.profile = options.profile;
@@ -162,7 +139,7 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
   };
   const CertifiedSmoothingResult smooth =
       smoothAndCertify(scene, request, certifier, pm.max_smoothing_refinements);
-  phase("smoothing_and_certification", tp);
+  clock.lap(result.report, "smoothing_and_certification");
   result.profile = smoothingProfileName(smooth.smoothing);
   if (!smooth.ok) {
     result.status = PlanStatus::Failed;
@@ -176,6 +153,14 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
                          std::to_string(smooth.refinements) + " smoothing refinements" +
                          (path_note.empty() ? "" : "; " + path_note);
   return finish();
+}
+
+PlanResult planPathModification(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options,
+                                const PathModificationOptions& pm) {
+  PlanContext context(scene, problem, options);
+  PlanResult result = planPathModification(context, pm);
+  context.finish(result);
+  return result;
 }
 
 }  // namespace multiarm::planning

@@ -14,6 +14,7 @@
 #include "multiarm/planning/certification/certification.hpp"
 #include "multiarm/planning/certification/motion_bound.hpp"
 #include "multiarm/planning/fixed_paths/fixed_paths.hpp"
+#include "multiarm/planning/fixed_paths/plan_context.hpp"
 #include "multiarm/planning/repair/conflict_window.hpp"
 #include "multiarm/trajectory/time_scaling.hpp"
 
@@ -22,28 +23,6 @@ namespace multiarm::planning {
 namespace tr = multiarm::trajectory;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-class PhaseClock {
- public:
-  explicit PhaseClock(PlanReport& report) : report_(report), last_(Clock::now()) {}
-  void lap(const std::string& phase) {
-    const auto now = Clock::now();
-    const double s = std::chrono::duration<double>(now - last_).count();
-    last_ = now;
-    for (PhaseTime& p : report_.phases)
-      if (p.phase == phase) {
-        p.seconds += s;
-        return;
-      }
-    report_.phases.push_back({phase, s});
-  }
-
- private:
-  PlanReport& report_;
-  Clock::time_point last_;
-};
 
 constexpr int kBoundSamples = 256;  // samples of a displacement bound along a path
 constexpr int kRefineCells = 8;
@@ -138,12 +117,13 @@ struct Pass {
   std::string reason;
   std::vector<CoordinationStep> steps;
   std::vector<Candidate> finals;  // candidates for the whole set, best first
-  long queries = 0;
+  long queries = 0;         // collision maps
+  long refine_queries = 0;  // delay refinement
 };
 
 Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const std::vector<int>& order,
               const std::vector<tr::JointTrajectory>& nominal, const std::vector<DisplacementBound>& nominal_bounds,
-              const PlanOptions& options, PhaseClock& clock) {
+              const PlanOptions& options, PhaseClock& clock, PlanReport& report) {
   Pass pass;
   const TimeAdjustmentOptions& ta = options.time_adjustment;
   const int n = scene.robotCount();
@@ -197,7 +177,7 @@ Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const
     step.map.emplace(CollisionMap::compute(clearance, b1, b2, mreq));
     pass.queries += queries;
     queries = 0;
-    clock.lap("collision_map");
+    clock.lap(report, "collision_map");
 
     // ---- schedules
     const bool want_delay = ta.schedule != ScheduleMethod::SpaceTime;
@@ -207,7 +187,7 @@ Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const
       if (ta.delay_refinement_steps > 0)
         step.delay = refineDelay(step.delay, step.axis1, step.axis2, step.map->resolution(), clearance, b1, b2,
                                  ta.delay_refinement_steps, kRefineCells);
-      pass.queries += queries;
+      pass.refine_queries += queries;
       queries = 0;
     }
     // Smoothing window: long enough to stop from the nominal speed at the acceleration limit.
@@ -230,7 +210,7 @@ Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const
       window = sreq.margin_cells * h;
       step.space_time = spaceTimeSchedule(*step.map, step.axis1, step.axis2, sreq);
     }
-    clock.lap("schedule");
+    clock.lap(report, "schedule");
 
     // ---- candidates: retime, smooth, scale
     std::vector<int> now_scheduled = scheduled;
@@ -249,7 +229,7 @@ Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const
       scaleToLimits(scene, now_scheduled, c);
       cands.push_back(std::move(c));
     }
-    clock.lap("smoothing");
+    clock.lap(report, "smoothing");
     if (cands.empty()) {
       pass.reason = step.delay.found || !want_delay ? step.space_time.reason : step.delay.reason;
       if (pass.reason.empty()) pass.reason = step.delay.reason;
@@ -282,15 +262,6 @@ Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const
 std::vector<std::vector<int>> ordersToTry(const scene::Scene& scene, const PlanOptions& options) {
   const int n = scene.robotCount();
   if (!options.priority.empty()) {
-    std::vector<int> seen(n, 0);
-    if (static_cast<int>(options.priority.size()) != n)
-      throw Error("option priority: expected a permutation of the " + std::to_string(n) + " robots, got " +
-                  std::to_string(options.priority.size()) + " entries");
-    for (int r : options.priority) {
-      if (r < 0 || r >= n || seen[r]++)
-        throw Error("option priority: entry " + std::to_string(r) + " is not a robot index or repeats (0.." +
-                    std::to_string(n - 1) + ")");
-    }
     return {options.priority};
   }
   std::vector<int> id(n);
@@ -310,32 +281,37 @@ std::vector<std::vector<int>> ordersToTry(const scene::Scene& scene, const PlanO
 
 }  // namespace
 
-TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options) {
-  const auto t_start = Clock::now();
+namespace {
+thread_local long runs_on_this_thread = 0;
+}  // namespace
+
+long timeAdjustmentRuns() { return runs_on_this_thread; }
+
+TimeAdjustmentResult timeAdjust(PlanContext& context) {
+  ++runs_on_this_thread;
+  const scene::Scene& scene = context.scene();
+  const scene::Problem& problem = context.problem();
+  const PlanOptions& options = context.options();
+  PhaseClock& clock = context.clock();
+  PlanStatistics& stats = context.statistics();
+  ++stats.time_adjustment_runs;
   TimeAdjustmentResult out;
   PlanResult& plan = out.plan;
-  plan.scene = scene.name();
-  plan.problem = problem.name;
-  plan.profile = tr::profileTypeName(options.profile);
-  for (const scene::Robot& r : scene.robots()) plan.robot_names.push_back(r.name);
-  plan.report.strategy = strategyName(Strategy::TimeAdjustment);
-  if (options.time_adjustment.map_depth < 2 || options.time_adjustment.map_depth > 10)
-    throw Error("option time_adjustment.map_depth must be in 2..10, got " +
-                std::to_string(options.time_adjustment.map_depth));
   const std::vector<std::vector<int>> orders = ordersToTry(scene, options);
-  PhaseClock clock(plan.report);
 
   // ---- fixed paths: the nominal trajectories (profiled; a single-arm detour where a profiled
-  // path hits the static scene, fixed_paths.hpp)
-  const FixedPathsResult fixed = fixedPaths(scene, problem, fixedPathsRequest(options, scene.robotCount()));
-  plan.report.collision_checks += fixed.distance_queries;
+  // path hits the static scene, fixed_paths.hpp), built once per plan() call
+  const FixedPathsResult& fixed = context.fixedPaths();
   if (!fixed.ok()) {
+    plan = context.newResult(Strategy::TimeAdjustment);
     plan.status = planStatus(fixed.outcome);
     plan.reason = "fixed paths: " + fixed.reason;
-    clock.lap("paths");
-    plan.report.planning_time_s = std::chrono::duration<double>(Clock::now() - t_start).count();
     return out;
   }
+  // ---- sec. 4.1 type of the unadjusted (synchronous) motion, classified once per call
+  context.classification();
+  plan = context.newResult(Strategy::TimeAdjustment);
+  clock.skip();
   out.nominal = fixed.trajectories();
   out.fixed_kinds.clear();
   for (const FixedPath& p : fixed.paths) out.fixed_kinds.push_back(p.kind);
@@ -344,32 +320,11 @@ TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem&
   for (int r = 0; r < scene.robotCount(); ++r)
     if (!(out.nominal[r].endTime() > 0.0))
       throw Error("problem " + problem.name + ": robot " + scene.robots()[r].name + " has a zero-length motion");
-  std::vector<int> all(scene.robotCount());
-  std::iota(all.begin(), all.end(), 0);
   std::vector<DisplacementBound> bounds;
   for (int r = 0; r < scene.robotCount(); ++r)
     bounds.push_back(groupBound(scene, {r}, out.nominal, out.nominal[r].endTime()));
-  clock.lap("paths");
-
-  collision::CollisionWorld world(scene);
-  // ---- sec. 4.1 type of the unadjusted (synchronous) motion
-  {
-    const double T = endTime(all, out.nominal);
-    const int samples = 101;
-    std::vector<Eigen::VectorXd> qs;
-    qs.reserve(samples);
-    for (int k = 0; k < samples; ++k) {
-      Eigen::VectorXd q(scene.totalDof());
-      for (int r = 0; r < scene.robotCount(); ++r)
-        q.segment(scene.robots()[r].offset, scene.robots()[r].dof()) =
-            out.nominal[r].evaluate(T * k / (samples - 1)).positions;
-      qs.push_back(std::move(q));
-    }
-    const collision::MotionCheckResult mc = collision::checkMotion(world, qs);
-    plan.collision_type = mc.type.type;
-    plan.report.collision_checks += samples;
-    clock.lap("classification");
-  }
+  clock.lap(plan.report, "paths");
+  collision::CollisionWorld& world = context.world();
 
   // ---- prioritized coordination over the orders to try
   std::string reason;
@@ -378,9 +333,21 @@ TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem&
   Outcome failure = Outcome::Impossible;
   bool any = false;
   Candidate best;
+  // Stopped before every order was tried: nothing is proved, the run gave up.
+  bool stopped = false;
+  auto stopNow = [&]() {
+    if (!context.stopRequested()) return false;
+    stopped = true;
+    failure = Outcome::GaveUp;
+    reason = reason.empty() ? "stopped by the termination condition"
+                            : "stopped by the termination condition after: " + reason;
+    return true;
+  };
   for (const std::vector<int>& order : orders) {
-    Pass pass = runOrder(scene, world, order, out.nominal, bounds, options, clock);
-    plan.report.collision_checks += pass.queries;
+    if (stopped || stopNow()) break;
+    Pass pass = runOrder(scene, world, order, out.nominal, bounds, options, clock, plan.report);
+    stats.addQueries("collision_map", pass.queries);
+    stats.addQueries("delay_refinement", pass.refine_queries);
     if (!pass.ok) {
       if (reason.empty()) reason = pass.reason;
       if (!any) out.steps = std::move(pass.steps), out.order = order;
@@ -388,15 +355,16 @@ TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem&
     }
     // Certify the candidates best first; keep the first that passes.
     for (Candidate& c : pass.finals) {
+      if (stopNow()) break;
       CertificationResult cert;
       if (options.certification.enabled) {
         cert = certifyTrajectories(world, c.trajs, options.certification);
-        plan.report.collision_checks += cert.distance_queries;
+        stats.addQueries("certification", cert.distance_queries);
       } else {
         cert.certified = true;
         cert.min_clearance_m = std::numeric_limits<double>::quiet_NaN();
       }
-      clock.lap("certification");
+      clock.lap(plan.report, "certification");
       if (!cert.certified) {
         if (reason.empty()) {
           reason = "certification failed: " + cert.violation;
@@ -438,8 +406,31 @@ TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem&
     why << reason;
     plan.reason = why.str() + path_note;
   }
-  plan.report.planning_time_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+  if (options.keep_collision_map)
+    plan.coordination = std::make_shared<const std::vector<CoordinationStep>>(out.steps);
   return out;
+}
+
+TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options) {
+  PlanContext context(scene, problem, options);
+  TimeAdjustmentResult out = timeAdjust(context);
+  context.finish(out.plan);
+  return out;
+}
+
+std::optional<CoordinationStep> fixedPathCollisionMap(const scene::Scene& scene, const scene::Problem& problem,
+                                                      const PlanOptions& options) {
+  if (scene.robotCount() < 2) return std::nullopt;
+  PlanContext context(scene, problem, options);
+  const FixedPathsResult& fixed = context.fixedPaths();
+  if (!fixed.ok()) throw Error("collision map of problem " + problem.name + ": fixed paths: " + fixed.reason);
+  const std::vector<tr::JointTrajectory> nominal = fixed.trajectories();
+  std::vector<DisplacementBound> bounds;
+  for (int r = 0; r < scene.robotCount(); ++r) bounds.push_back(groupBound(scene, {r}, nominal, nominal[r].endTime()));
+  PlanReport report;
+  Pass pass = runOrder(scene, context.world(), {0, 1}, nominal, bounds, options, context.clock(), report);
+  if (pass.steps.empty() || !pass.steps.front().map) return std::nullopt;
+  return std::move(pass.steps.front());
 }
 
 PlanResult planTimeAdjustment(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options) {

@@ -1,5 +1,8 @@
 #include "multiarm/planning/types/plan_options.hpp"
 
+#include <cmath>
+#include <vector>
+
 #include "multiarm/core/error.hpp"
 
 namespace multiarm::planning {
@@ -43,6 +46,30 @@ ScheduleMethod parseScheduleMethod(const std::string& text, const std::string& w
   if (text == "delay" || text == "minimum-delay") return ScheduleMethod::MinimumDelay;
   if (text == "space-time") return ScheduleMethod::SpaceTime;
   throw Error(what + ": unknown schedule '" + text + "' (expected best, delay or space-time)");
+}
+
+void validatePlanOptions(const PlanOptions& options, int robot_count) {
+  if (!(options.time_limit_s > 0.0) || !std::isfinite(options.time_limit_s)) {
+    throw Error("option time_limit: " + formatValue(options.time_limit_s) + " (must be a positive number of seconds)");
+  }
+  if (options.time_adjustment.map_depth < 2 || options.time_adjustment.map_depth > 10)
+    throw Error("option time_adjustment.map_depth must be in 2..10, got " +
+                std::to_string(options.time_adjustment.map_depth));
+  if (!options.priority.empty()) {
+    std::vector<int> seen(static_cast<std::size_t>(robot_count), 0);
+    if (static_cast<int>(options.priority.size()) != robot_count)
+      throw Error("option priority: expected a permutation of the " + std::to_string(robot_count) +
+                  " robots, got " + std::to_string(options.priority.size()) + " entries");
+    for (int r : options.priority) {
+      if (r < 0 || r >= robot_count || seen[static_cast<std::size_t>(r)]++)
+        throw Error("option priority: entry " + std::to_string(r) + " is not a robot index or repeats (0.." +
+                    std::to_string(robot_count - 1) + ")");
+    }
+  }
+  if (!(options.distance_series_dt_s >= 0.0) || !std::isfinite(options.distance_series_dt_s)) {
+    throw Error("option distance_series_dt_s: " + formatValue(options.distance_series_dt_s) +
+                " (must be 0 or a positive number of seconds)");
+  }
 }
 
 }  // namespace multiarm::planning

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "multiarm/core/error.hpp"
+#include "multiarm/planning/types/phase_clock.hpp"
 #include "multiarm/kinematics/forward_kinematics.hpp"
 #include "multiarm/scene/scene.hpp"
 #include "multiarm/trajectory/piecewise_polynomial.hpp"
@@ -105,6 +106,47 @@ void fillTrajectoryMetrics(const scene::Scene& scene, const std::vector<trajecto
       tip_prev = tip;
     }
   }
+}
+
+std::vector<double> planSampleTimes(const PlanResult& result, double dt) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw Error("dt: must be positive and finite, got " + formatValue(dt));
+  std::vector<double> times;
+  if (result.trajectories.empty()) return times;
+  double end = 0.0;
+  for (const auto& traj : result.trajectories) end = std::max(end, traj.endTime());
+  const long steps = static_cast<long>(std::floor(end / dt + 1e-9));
+  times.reserve(static_cast<size_t>(steps) + 2);
+  for (long k = 0; k <= steps; ++k) times.push_back(static_cast<double>(k) * dt);
+  // The final rest state is always a sample, even when the makespan is not a multiple of dt.
+  if (end - times.back() > 1e-9) times.push_back(end);
+  return times;
+}
+
+void PlanStatistics::addQueries(const std::string& phase, long queries) {
+  for (PhaseQueries& p : distance_queries)
+    if (p.phase == phase) {
+      p.queries += queries;
+      return;
+    }
+  distance_queries.push_back({phase, queries});
+}
+
+long PlanStatistics::totalQueries() const {
+  long n = 0;
+  for (const PhaseQueries& p : distance_queries) n += p.queries;
+  return n;
+}
+
+void PhaseClock::lap(PlanReport& report, const std::string& phase) {
+  const auto now = Clock::now();
+  const double s = std::chrono::duration<double>(now - last_).count();
+  last_ = now;
+  for (PhaseTime& p : report.phases)
+    if (p.phase == phase) {
+      p.seconds += s;
+      return;
+    }
+  report.phases.push_back({phase, s});
 }
 
 }  // namespace multiarm::planning

@@ -328,4 +328,19 @@ TEST(TimeAdjustPlanner, SolvesCrossingAsAnOmplPlanner) {
   planner->setProblemDefinition(pdef2);
   EXPECT_EQ(planner->solve(1.0), ompl::base::PlannerStatus::ABORT);
   EXPECT_EQ(planner->lastResult().plan.status, mp::PlanStatus::NoSolution);
+
+  // The termination condition is honoured: already true, nothing runs; true from its second
+  // question on (after the fixed paths, before the first priority order), the run stops.
+  planner->clear();
+  planner->setProblemDefinition(pdef);
+  EXPECT_EQ(planner->solve(ompl::base::PlannerTerminationCondition([] { return true; })),
+            ompl::base::PlannerStatus::TIMEOUT);
+  int asked = 0;
+  planner->clear();
+  planner->setProblemDefinition(pdef);
+  EXPECT_EQ(planner->solve(ompl::base::PlannerTerminationCondition([&asked] { return ++asked > 1; })),
+            ompl::base::PlannerStatus::TIMEOUT);
+  EXPECT_EQ(planner->lastResult().plan.status, mp::PlanStatus::Failed);
+  EXPECT_NE(planner->lastResult().plan.reason.find("stopped by the termination condition"), std::string::npos)
+      << planner->lastResult().plan.reason;
 }

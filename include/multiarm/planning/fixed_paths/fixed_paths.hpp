@@ -48,7 +48,7 @@ const char* toString(FixedPathKind kind);
 
 /// Options of fixedPaths().
 struct FixedPathsRequest {
-  trajectory::ProfileType profile = trajectory::ProfileType::FourThreeFour;
+  trajectory::ProfileType profile = kDefaultProfile;  ///< PlanOptions' default (one constant)
   std::string planner = "RRTConnect";  ///< OMPL planner of the single-arm detours (plannerNames())
   /// Wall-clock budget of one robot's detour [s].
   double detour_time_limit_s = 1.0;

@@ -35,6 +35,8 @@ class TimeAdjustPlanner : public ompl::base::Planner {
   /// GoalSampleableRegion: its first sample). EXACT_SOLUTION when a certified coordination was
   /// found; ABORT when time adjustment has no solution (lastResult().plan.reason says why);
   /// INVALID_START / INVALID_GOAL / UNRECOGNIZED_GOAL_TYPE for a bad problem definition.
+  /// Runs time adjustment; @p ptc is asked before it starts and between its priority orders
+  /// and certifications (TIMEOUT when it ended the run without a plan).
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
   using ompl::base::Planner::solve;  // solve(double seconds) and friends
   void clear() override;

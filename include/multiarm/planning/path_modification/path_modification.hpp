@@ -24,6 +24,12 @@ struct Problem;
 
 namespace multiarm::planning {
 
+class PlanContext;
+
+/// The strategy on @p context's fixed paths, collision model and classification (what plan()
+/// calls; context.finish() completes the report).
+PlanResult planPathModification(PlanContext& context, const PathModificationOptions& pm = {});
+
 /// The whole strategy for plan(): fixed paths (fixedPaths with options.profile: profiled, or a
 /// single-arm detour where a profiled path hits the static scene; a knot in collision with it
 /// is NoSolution),

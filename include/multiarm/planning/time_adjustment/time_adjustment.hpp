@@ -41,6 +41,8 @@
 
 namespace multiarm::planning {
 
+class PlanContext;
+
 /// One step of the prioritized coordination: @p robot scheduled against @p fixed.
 struct CoordinationStep {
   int robot = -1;               ///< scene index of the robot scheduled in this step (map axis 2)
@@ -66,6 +68,22 @@ struct TimeAdjustmentResult {
 /// @throws multiarm::Error when the problem does not belong to the scene or options are bad
 ///         (priority not a permutation of the robots, map depth out of range).
 TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options);
+
+/// The strategy on @p context's fixed paths, collision model and classification (what plan()
+/// calls; the result's report is completed by context.finish()). Honours context.stop between
+/// priority orders.
+TimeAdjustmentResult timeAdjust(PlanContext& context);
+
+/// Time-adjustment runs (timeAdjust) so far on the calling thread: what a caller compares
+/// before and after some work to show that the work ran none.
+long timeAdjustmentRuns();
+
+/// The collision map of the fixed paths of robots 0 and 1 (scene order) with its schedules, as
+/// time adjustment's first step would compute it — without certifying anything; for drawing the
+/// map when the plan made none (path modification). nullopt with fewer than two robots.
+/// @throws multiarm::Error when the fixed paths cannot be made (a knot in collision, ...).
+std::optional<CoordinationStep> fixedPathCollisionMap(const scene::Scene& scene, const scene::Problem& problem,
+                                                      const PlanOptions& options);
 
 /// timeAdjust(...).plan: what plan() returns for Strategy::TimeAdjustment.
 PlanResult planTimeAdjustment(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options);

@@ -53,12 +53,16 @@ struct TimeAdjustmentOptions {
   int delay_refinement_steps = 6;
 };
 
+/// The joint profile of a planning call and of fixed paths unless one is given (one constant
+/// for PlanOptions, FixedPathsRequest and the `multiarm plan` command).
+inline constexpr trajectory::ProfileType kDefaultProfile = trajectory::ProfileType::CubicSpline;
+
 /// Everything a planning call needs besides the scene and the problem.
 struct PlanOptions {
   Strategy strategy = Strategy::Auto;
   /// Joint profile joining each robot's knots (thesis ch. 3); also used to smooth plans. The
   /// `multiarm plan` command's default too (it reads this one).
-  trajectory::ProfileType profile = trajectory::ProfileType::CubicSpline;
+  trajectory::ProfileType profile = kDefaultProfile;
   /// OMPL planner for strategies that call one (see planner_factory.hpp for the names).
   std::string planner = "RRTConnect";
   double time_limit_s = 5.0;  ///< wall-clock budget of the planning call [s]
@@ -68,6 +72,17 @@ struct PlanOptions {
   /// strategies; empty: the strategy tries the obvious orders (scene order, reversed, ...).
   std::vector<int> priority;
   TimeAdjustmentOptions time_adjustment;
+  /// Keep the time-adjustment run's coordination steps (their collision maps) in
+  /// PlanResult::coordination, so that the map of the plan that was made can be drawn.
+  bool keep_collision_map = false;
+  /// > 0: record PlanResult::distance_series (the robot–robot minimum distance at
+  /// planSampleTimes(result, dt)) with the plan's own collision model [s]; 0: none.
+  double distance_series_dt_s = 0.0;
 };
+
+/// Checks @p options against a scene of @p robot_count robots (time limit, map depth, priority
+/// permutation, distance-series step); plan() calls it once per call.
+/// @throws multiarm::Error naming the option and the value.
+void validatePlanOptions(const PlanOptions& options, int robot_count);
 
 }  // namespace multiarm::planning

@@ -6,11 +6,14 @@
 /// the same way (fillTrajectoryMetrics) so strategies can be compared.
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "multiarm/collision/collision_type.hpp"
 #include "multiarm/planning/types/outcome.hpp"
+#include "multiarm/planning/types/plan_statistics.hpp"
 #include "multiarm/trajectory/joint_trajectory.hpp"
 
 namespace multiarm::scene {
@@ -18,6 +21,8 @@ class Scene;
 }
 
 namespace multiarm::planning {
+
+struct CoordinationStep;  // time_adjustment/time_adjustment.hpp (kept opaque at this layer)
 
 /// Outcome of a planning call.
 enum class PlanStatus {
@@ -57,6 +62,16 @@ struct PlanReport {
   std::vector<double> peak_velocity_fraction;      ///< per robot: max_j max_t |q̇_j| / vmax_j
   std::vector<double> peak_acceleration_fraction;  ///< per robot: max_j max_t |q̈_j| / amax_j
   std::vector<double> integrated_squared_jerk;     ///< per robot: Σ_j ∫ (d³q_j/dt³)² dt
+  PlanStatistics statistics;                       ///< what the call built and queried
+};
+
+/// The robot–robot minimum distance along a plan (PlanOptions::distance_series_dt_s), measured
+/// by planning with the plan's collision model (distanceSeries(), distance_series.hpp).
+struct DistanceSeries {
+  std::vector<double> t;           ///< sample times [s] (planSampleTimes)
+  std::vector<double> distance_m;  ///< minimum robot–robot distance at t [m] (+inf: nothing to measure)
+  std::vector<std::pair<std::string, std::string>> pairs;  ///< the closest bodies at t ("robot/link")
+  bool empty() const { return t.empty(); }
 };
 
 /// The result of plan() and of every strategy.
@@ -74,12 +89,23 @@ struct PlanResult {
   /// (PiecewisePolynomial clamps); empty unless status == Solved.
   std::vector<trajectory::JointTrajectory> trajectories;
   PlanReport report;
+  /// The time-adjustment run's coordination steps (each with its collision map), when
+  /// PlanOptions::keep_collision_map and time adjustment ran (also when Auto then solved by
+  /// path modification); null otherwise. Shared, so copies of the result stay cheap.
+  std::shared_ptr<const std::vector<CoordinationStep>> coordination;
+  /// Filled when PlanOptions::distance_series_dt_s > 0 and there are trajectories.
+  DistanceSeries distance_series;
 
   bool solved() const { return status == PlanStatus::Solved; }
   /// Composite joint vector (all robots, scene order) at time t [m or rad].
   /// @throws multiarm::Error when there are no trajectories.
   Eigen::VectorXd positionsAt(double t) const;
 };
+
+/// Sample times shared by every robot: 0, dt, 2dt, ... and the makespan (the longest
+/// trajectory's end), so all robots' points line up. Empty when there are no trajectories.
+/// @throws multiarm::Error when dt is not positive and finite.
+std::vector<double> planSampleTimes(const PlanResult& result, double dt);
 
 /// Fills makespan, joint/tip path lengths, peak velocity/acceleration fractions and integrated
 /// squared jerk of @p report from @p trajectories (one per robot of @p scene, scene order).

@@ -1,0 +1,94 @@
+#include "multiarm/planning/fixed_paths/plan_context.hpp"
+
+#include <algorithm>
+
+#include "multiarm/collision/collision_world.hpp"
+#include "multiarm/collision/synchronous_motion.hpp"
+#include "multiarm/core/error.hpp"
+#include "multiarm/planning/ompl/planner_factory.hpp"
+#include "multiarm/scene/scene.hpp"
+
+namespace multiarm::planning {
+
+PlanContext::PlanContext(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options)
+    : scene_(scene), problem_(problem), options_(options), models_at_start_(collision::collisionModelsBuilt()) {
+  if (static_cast<int>(problem.arms.size()) != scene.robotCount())
+    throw Error("plan: problem " + problem.name + " has " + std::to_string(problem.arms.size()) + " arms, scene " +
+                scene.source() + " has " + std::to_string(scene.robotCount()) + " robots");
+  validatePlanOptions(options, scene.robotCount());
+  if (options.strategy != Strategy::Reactive) checkPlannerName(options.planner, "option planner");
+}
+
+PlanContext::~PlanContext() = default;
+
+collision::CollisionWorld& PlanContext::world() {
+  if (!world_) world_ = std::make_unique<collision::CollisionWorld>(scene_);
+  return *world_;
+}
+
+const FixedPathsResult& PlanContext::fixedPaths() {
+  if (!fixed_) {
+    clock_.skip();
+    fixed_ = planning::fixedPaths(scene_, problem_, fixedPathsRequest(options_, scene_.robotCount()));
+    ++statistics_.fixed_path_builds;
+    statistics_.addQueries("fixed_paths", fixed_->distance_queries);
+    clock_.lap(shared_, "paths");
+  }
+  return *fixed_;
+}
+
+collision::CollisionType PlanContext::classification() {
+  if (!type_) {
+    const FixedPathsResult& fixed = fixedPaths();
+    type_ = collision::CollisionType::None;
+    if (fixed.ok()) {
+      clock_.skip();
+      collision::CollisionWorld& w = world();
+      double T = 0.0;
+      for (const FixedPath& p : fixed.paths) T = std::max(T, p.trajectory.endTime());
+      std::vector<Eigen::VectorXd> qs;
+      qs.reserve(kClassificationSamples);
+      for (int k = 0; k < kClassificationSamples; ++k) {
+        Eigen::VectorXd q(scene_.totalDof());
+        for (int r = 0; r < scene_.robotCount(); ++r)
+          q.segment(scene_.robots()[r].offset, scene_.robots()[r].dof()) =
+              fixed.paths[static_cast<std::size_t>(r)].trajectory.evaluate(T * k / (kClassificationSamples - 1)).positions;
+        qs.push_back(std::move(q));
+      }
+      type_ = collision::checkMotion(w, qs).type.type;
+      statistics_.addQueries("classification", kClassificationSamples);
+      clock_.lap(shared_, "classification");
+    }
+  }
+  return *type_;
+}
+
+PlanResult PlanContext::newResult(Strategy strategy) const {
+  PlanResult r;
+  r.scene = scene_.name();
+  r.problem = problem_.name;
+  r.profile = trajectory::profileTypeName(options_.profile);
+  for (const scene::Robot& robot : scene_.robots()) r.robot_names.push_back(robot.name);
+  r.report.strategy = strategyName(strategy);
+  if (type_) r.collision_type = *type_;
+  return r;
+}
+
+void PlanContext::finish(PlanResult& result) {
+  std::vector<PhaseTime> phases = shared_.phases;
+  for (const PhaseTime& p : result.report.phases) {
+    auto it = std::find_if(phases.begin(), phases.end(), [&](const PhaseTime& q) { return q.phase == p.phase; });
+    if (it == phases.end()) {
+      phases.push_back(p);
+    } else {
+      it->seconds += p.seconds;
+    }
+  }
+  result.report.phases = std::move(phases);
+  statistics_.collision_models_built = collision::collisionModelsBuilt() - models_at_start_;
+  result.report.statistics = statistics_;
+  result.report.collision_checks = statistics_.totalQueries();
+  result.report.planning_time_s = clock_.elapsed();
+}
+
+}  // namespace multiarm::planning
