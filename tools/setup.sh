@@ -9,7 +9,7 @@ packages=(
   libfcl-dev libccd-dev
   libeigen3-dev
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-program-options-dev
-  liburdfdom-dev libtinyxml2-dev
+  liburdfdom-dev libtinyxml-dev libtinyxml2-dev
   libyaml-cpp-dev
   nlohmann-json3-dev
   googletest libgtest-dev libgmock-dev

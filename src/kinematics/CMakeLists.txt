@@ -1,4 +1,4 @@
-# tinyxml2 (Debian's libtinyxml2-dev, in /usr/include and /usr/lib): the URDF pre-check in
+# tinyxml2 and tinyxml (Debian's libtinyxml2-dev, libtinyxml-dev): the URDF pre-check in
 # chain.cpp; linked by name so that find_package(multiarm) needs no extra dependency.
 multiarm_add_module(kinematics
   SOURCES
@@ -7,4 +7,4 @@ multiarm_add_module(kinematics
     jacobian.cpp
     soa_operators.cpp
     inverse_kinematics.cpp
-  DEPENDS multiarm_core Eigen3::Eigen urdfdom::urdfdom_model tinyxml2)
+  DEPENDS multiarm_core Eigen3::Eigen urdfdom::urdfdom_model tinyxml2 tinyxml)

@@ -1,6 +1,7 @@
 #include "multiarm/kinematics/chain.hpp"
 
 #include <console_bridge/console.h>
+#include <tinyxml.h>
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -122,26 +123,37 @@ std::vector<JointEdge> jointEdges(const urdf::ModelInterface& model) {
   return edges;
 }
 
-/// Checks the XML before urdfdom sees it, with tinyxml2 (which caps element nesting): urdfdom's
-/// TinyXML recurses once per nested element, so a deep document would overflow the stack, and
-/// urdfdom links a kinematic cycle's shared_ptrs before it may fail on something else (it then
-/// returns null and leaks them). A document tinyxml2 cannot read otherwise is left to urdfdom,
-/// whose messages users know.
+/// A document with fewer elements than this cannot nest deep enough to overflow TinyXML's
+/// recursion (measured: 20 000 levels pass, 50 000 overflow an 8 MB stack).
+constexpr std::size_t kUncheckedElementCount = 5000;
+
+/// Checks the XML before urdfdom sees it. urdfdom's TinyXML recurses once per nested element, so
+/// a deep document overflows the stack: tinyxml2 (which caps nesting) measures the depth first,
+/// and a document it cannot read is refused when it is big enough to be deep. urdfdom also links a
+/// kinematic cycle's shared_ptrs before it may fail on something else (it then returns null and
+/// leaks them), so the joint graph is checked first, read with TinyXML as urdfdom reads it.
 void checkXml(const std::string& xml, const std::string& source) {
-  tinyxml2::XMLDocument doc;
-  const tinyxml2::XMLError status = doc.Parse(xml.data(), xml.size());
+  tinyxml2::XMLDocument depth_check;
+  const tinyxml2::XMLError status = depth_check.Parse(xml.data(), xml.size());
   if (status == tinyxml2::XML_ELEMENT_DEPTH_EXCEEDED) {
     throw Error(source + ": malformed URDF: XML elements nested deeper than " +
                 std::to_string(TINYXML2_MAX_ELEMENT_DEPTH) + " levels (line " +
-                std::to_string(doc.ErrorLineNum()) + ")");
+                std::to_string(depth_check.ErrorLineNum()) + ")");
   }
-  if (status != tinyxml2::XML_SUCCESS) return;
-  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (status != tinyxml2::XML_SUCCESS &&
+      static_cast<std::size_t>(std::count(xml.begin(), xml.end(), '<')) > kUncheckedElementCount) {
+    throw Error(source + ": malformed URDF: XML error at line " + std::to_string(depth_check.ErrorLineNum()) + " (" +
+                tinyxml2::XMLDocument::ErrorIDToName(status) + ")");
+  }
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  if (doc.Error()) return;  // urdfdom reports it, with the messages users know
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
   if (!robot) return;
   std::vector<JointEdge> edges;
-  for (const tinyxml2::XMLElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
-    const tinyxml2::XMLElement* parent = j->FirstChildElement("parent");
-    const tinyxml2::XMLElement* child = j->FirstChildElement("child");
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const TiXmlElement* parent = j->FirstChildElement("parent");
+    const TiXmlElement* child = j->FirstChildElement("child");
     const char* name = j->Attribute("name");
     const char* parent_link = parent ? parent->Attribute("link") : nullptr;
     const char* child_link = child ? child->Attribute("link") : nullptr;

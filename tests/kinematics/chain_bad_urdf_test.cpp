@@ -161,6 +161,22 @@ TEST(ChainBadUrdf, SelfLoopBesideAnotherErrorDoesNotLeak) {
       << m;
 }
 
+// Found by the fuzzer: TinyXML (urdfdom's parser) reads "<)))box .../>" that tinyxml2 refuses, so
+// the joint graph is read with TinyXML, as urdfdom reads it; a cycle there used to leak.
+TEST(ChainBadUrdf, CycleInXmlOnlyTinyXmlReadsIsRejected) {
+  const std::string xml = "<robot name='r'><link name='base'/><link name='bridge'><visual><geometry><)))box "
+                          "size='1 1 1'/></geometry></visual></link><link name='carriage'/><link name='tool'/>" +
+                          prismatic("x_axis", "base", "bridge") + prismatic("y_axis", "bridge", "carriage") +
+                          fixed("tool_mount", "carriage", "tool") + fixed("loop", "tool", "carriage") + "</robot>";
+  const std::string m = errorOf([&] { Chain::fromUrdfString(xml, "lenient.urdf"); });
+  EXPECT_NE(m.find("link 'carriage' is the child of two joints, 'loop' and 'y_axis'"), std::string::npos) << m;
+  // The same junk in a document too big to rule out deep nesting is refused outright.
+  std::string big = xml;
+  for (std::size_t i = 0; i < 6000; ++i) big.insert(big.size() - 8, "<link name='l" + std::to_string(i) + "'/>");
+  EXPECT_NE(errorOf([&] { Chain::fromUrdfString(big, "big.urdf"); }).find("big.urdf: malformed URDF: XML error at line 1"),
+            std::string::npos);
+}
+
 // The walks are iterative: a chain of 20 000 links (far deeper than any robot) builds.
 TEST(ChainBadUrdf, DeepChainBuildsWithoutRecursion) {
   constexpr int kLinks = 20000;
