@@ -30,10 +30,13 @@
 
 #include "multiarm/planning/types/certification_settings.hpp"
 #include "multiarm/planning/types/plan_options.hpp"
+#include "multiarm/planning/types/phase_clock.hpp"
 #include "multiarm/planning/types/plan_result.hpp"
+#include "multiarm/planning/types/plan_statistics.hpp"
 
 #include "multiarm/planning/certification/certification.hpp"
 #include "multiarm/planning/certification/certified_segment.hpp"
+#include "multiarm/planning/certification/distance_series.hpp"
 #include "multiarm/planning/certification/motion_bound.hpp"
 
 #include "multiarm/planning/smoothing/composite_smoothing.hpp"
@@ -49,6 +52,7 @@
 #include "multiarm/planning/repair/synchronous_path.hpp"
 
 #include "multiarm/planning/fixed_paths/fixed_paths.hpp"
+#include "multiarm/planning/fixed_paths/plan_context.hpp"
 #include "multiarm/planning/fixed_paths/profiled_paths.hpp"
 
 #include "multiarm/planning/time_adjustment/collision_map.hpp"

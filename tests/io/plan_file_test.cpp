@@ -7,6 +7,7 @@
 
 #include "multiarm/core/error.hpp"
 #include "multiarm/io/plan_file.hpp"
+#include "support/scenes.hpp"
 #include "support/test_support.hpp"
 
 namespace {
@@ -14,10 +15,7 @@ namespace {
 using nlohmann::json;
 namespace io = multiarm::io;
 
-const multiarm::scene::Scene& sandPool() {
-  static const auto s = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
-  return s;
-}
+using multiarm::test::sandPool;
 
 std::vector<double> vec(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 

@@ -9,15 +9,13 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/certification/motion_bound.hpp"
 #include "multiarm/scene/scene.hpp"
+#include "support/scenes.hpp"
 #include "support/test_support.hpp"
 
 namespace multiarm::planning {
 namespace {
 
-const scene::Scene& sandPool() {
-  static const scene::Scene s = scene::Scene::fromFile(test::sourcePath("environments/sand_pool.yaml"));
-  return s;
-}
+using multiarm::test::sandPool;
 
 Eigen::VectorXd randomWithin(const scene::Scene& scene, std::mt19937& rng) {
   const Eigen::VectorXd lo = scene.compositeLower(), hi = scene.compositeUpper();

@@ -6,6 +6,7 @@
 
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/certification/verify_trajectories.hpp"
+#include "support/scenes.hpp"
 #include "support/test_support.hpp"
 
 namespace multiarm {
@@ -13,10 +14,7 @@ namespace {
 
 using planning::SampledTrajectory;
 
-const scene::Scene& sandPool() {
-  static const scene::Scene s = scene::Scene::fromFile(test::sourcePath("environments/sand_pool.yaml"));
-  return s;
-}
+using multiarm::test::sandPool;
 
 /// Rest-to-rest quintic from a to b in T seconds, sampled every dt, starting at t0.
 SampledTrajectory quintic(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double T, double dt, double t0 = 0.0) {

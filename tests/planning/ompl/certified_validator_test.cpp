@@ -16,6 +16,7 @@
 #include "multiarm/planning/ompl/certified_motion_validator.hpp"
 #include "multiarm/planning/ompl/space_information.hpp"
 #include "multiarm/scene/scene.hpp"
+#include "support/scenes.hpp"
 #include "support/test_support.hpp"
 
 namespace multiarm::planning {
@@ -23,10 +24,7 @@ namespace {
 
 constexpr double kBruteForceStep = 1e-4;  // [m] of maximum point motion between brute-force samples
 
-const scene::Scene& sandPool() {
-  static const scene::Scene s = scene::Scene::fromFile(test::sourcePath("environments/sand_pool.yaml"));
-  return s;
-}
+using multiarm::test::sandPool;
 
 double uniform(std::mt19937& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
 

@@ -13,15 +13,13 @@
 #include "multiarm/planning/ompl/space_information.hpp"
 #include "multiarm/planning/ompl/state_validity.hpp"
 #include "multiarm/scene/scene.hpp"
+#include "support/scenes.hpp"
 #include "support/test_support.hpp"
 
 namespace multiarm::planning {
 namespace {
 
-const scene::Scene& sandPool() {
-  static const scene::Scene s = scene::Scene::fromFile(test::sourcePath("environments/sand_pool.yaml"));
-  return s;
-}
+using multiarm::test::sandPool;
 
 Eigen::VectorXd randomWithin(const CompositeSpace& space, std::mt19937& rng) {
   Eigen::VectorXd q(space.dof());

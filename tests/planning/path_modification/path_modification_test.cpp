@@ -22,6 +22,7 @@
 #include "multiarm/planning/smoothing/composite_smoothing.hpp"
 #include "multiarm/scene/scene.hpp"
 #include "planning/dense_check.hpp"
+#include "support/scenes.hpp"
 #include "support/test_support.hpp"
 
 namespace mp = multiarm::planning;
@@ -39,10 +40,7 @@ const bool kQuietOmpl = [] {
   return true;
 }();
 
-const ms::Scene& sandPool() {
-  static const ms::Scene scene = ms::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
-  return scene;
-}
+using multiarm::test::sandPool;
 
 mp::PlanOptions pathModifyOptions(std::uint32_t seed = 7) {
   mp::PlanOptions o;
@@ -52,10 +50,7 @@ mp::PlanOptions pathModifyOptions(std::uint32_t seed = 7) {
   return o;
 }
 
-const ms::Scene& portalCell() {
-  static const ms::Scene scene = ms::Scene::fromFile(multiarm::test::sourcePath("environments/portal_cell.yaml"));
-  return scene;
-}
+using multiarm::test::portalCell;
 
 void expectSolvedAndClean(const std::string& problem, const ms::Scene& scene = sandPool()) {
   const mp::PlanResult result = mp::planPathModification(scene, scene.problem(problem), pathModifyOptions());

@@ -11,6 +11,7 @@
 #include "multiarm/planning/repair/conflict_window.hpp"
 #include "multiarm/scene/scene.hpp"
 #include "planning/dense_check.hpp"
+#include "support/scenes.hpp"
 #include "support/test_support.hpp"
 
 namespace mp = multiarm::planning;
@@ -19,10 +20,7 @@ namespace mt = multiarm::trajectory;
 
 namespace {
 
-const ms::Scene& sandPool() {
-  static const ms::Scene scene = ms::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
-  return scene;
-}
+using multiarm::test::sandPool;
 
 mp::PlanOptions reactiveOptions() {
   mp::PlanOptions o;

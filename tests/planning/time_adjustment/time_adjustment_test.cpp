@@ -17,6 +17,7 @@
 #include <ompl/base/ScopedState.h>
 #include <ompl/geometric/PathGeometric.h>
 #include "multiarm/scene/scene.hpp"
+#include "support/scenes.hpp"
 #include "support/test_support.hpp"
 
 namespace mp = multiarm::planning;
@@ -27,10 +28,7 @@ using multiarm::test::sourcePath;
 
 namespace {
 
-const ms::Scene& sandPool() {
-  static const ms::Scene scene = ms::Scene::fromFile(sourcePath("environments/sand_pool.yaml"));
-  return scene;
-}
+using multiarm::test::sandPool;
 
 mp::PlanOptions timeAdjustOptions() {
   mp::PlanOptions o;
