@@ -6,15 +6,24 @@
 # Walls 0.2 m thick and 1.2 m high surround it; the sand layer is 0.5 m thick (less than
 # half the pool depth), so its surface is at z = 0.5.
 #
-# transmitter: base at (0.5, 0.5, 0), no rotation: x_axis runs along world +x, y_axis
-#   along world +y. Tool (antenna bottom) at wrist zero = (0.5 + x, 0.5 + y, 1.65 - z).
-# receiver: base at (9.5, 0.5, -0.5), yaw +pi/2: its x_axis runs along world +y, its y_axis
-#   along world -x, mounted 0.5 m lower so the bridges and carriages pass one above the
-#   other. Tool at wrist zero = (9.5 - y, 0.5 + x, 1.15 - z). Its x_axis is narrowed to
-#   [0, 5] m so the mast stays inside the 6 m wide pool.
-# Both reach the overlap region x in [4.5, 9.5], y in [0.5, 5.5]. With the masts fully
-# lowered both antennas hang 0.15 m above the sand (transmitter z = 1.0, receiver z = 0.5);
-# the receiver can push its antenna into the sand (z > 0.65), which is a collision.
+# The rig (every body drawn is a collision body; see the URDFs):
+# transmitter (robots/gantry.urdf), the HIGH gantry: base at (0.5, 0.5, 0), no rotation. Its
+#   bridge girder (z 2.8-3.2) spans the pool's width (world y -0.3 to 6.3) and rides floor rails
+#   along x outside the south and north walls; x_axis runs along world +x, y_axis along +y.
+#   Tool (antenna bottom) at wrist zero = (0.5 + x, 0.5 + y, 1.65 - z): 0.15 m above the sand
+#   with the mast down (z = 1), at 1.65 with it up (z = 0).
+# receiver (robots/low_gantry.urdf), the LOW gantry: base at (9.5, 0.5, 0), yaw +pi/2: its
+#   x_axis runs along world +y, its y_axis along world -x. Its bridge girder (z 1.30-1.45)
+#   spans the pool's length (world x -0.2 to 10.2) with its end trucks on rails on top of the
+#   west and east walls, 0.1 m above them; the girder lies 0.3 m south of the receiver's
+#   antenna (world y = 0.2 + x). Tool at wrist zero = (9.5 - y, 0.5 + x, 1.15 - z), z in
+#   [0, 0.6]: 0.15 m above the sand at z = 0.5. Its x_axis is narrowed to [0, 5] m.
+# The receiver's whole structure stays below 2.5 m, under the transmitter's girder and carriage
+# (2.8 m and up). The transmitter's mast reaches down through the receiver's level, so the
+# receiver's girder is a moving obstacle across the whole pool: the transmitter crosses it only
+# with its antenna lifted over it (z <= 0.1: antenna bottom >= 1.55 = girder top + the 0.1 m
+# safety distance). Lifted, the transmitter's antenna still meets the receiver's carriage, mast
+# and wrist (up to 1.7-2.5 m) wherever the two tools meet: that is where they must coordinate.
 #
 # Joint vectors: [x_axis, y_axis, z_axis, wrist_roll, wrist_pitch, wrist_yaw] in m and rad.
 # Every problem below collides if both robots move at once along their straight joint paths
@@ -31,11 +40,8 @@ robots:
     # URDF has no acceleration limits: required here (m/s² for the axes, rad/s² for the wrist).
     acceleration_limits: [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]
   - name: receiver
-    urdf: robots/gantry.urdf
-    base: {xyz: [9.5, 0.5, -0.5], rpy: [0.0, 0.0, 1.5707963267948966]}
-    position_limits:
-      lower: [0.0, 0.0, 0.0, -1.5708, -1.5708, -3.1416]
-      upper: [5.0, 5.0, 1.0, 1.5708, 1.5708, 3.1416]
+    urdf: robots/low_gantry.urdf
+    base: {xyz: [9.5, 0.5, 0.0], rpy: [0.0, 0.0, 1.5707963267948966]}
     acceleration_limits: [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]
 
 obstacles:
@@ -60,79 +66,91 @@ obstacles:
     size: [10.0, 0.2, 1.2]
     pose: {xyz: [5.0, 6.1, 0.6]}
 
-# Adjacent links of each gantry (carriage-mast, mast-wrist, wrist-antenna) are allowed by
-# default; mast-antenna is checked (with roll near +-90 deg the laid-down antenna can reach
-# the mast's corner).
-allowed_collisions: []
+# Adjacent links of each gantry (bridge-carriage, carriage-mast, mast-wrist, wrist-antenna)
+# are allowed by default. The pairs below cannot touch by construction (the girder sits beside
+# the carriage, the mast and wrist at the carriage's centre; the transmitter's antenna cannot
+# swing up to its girder, 0.55 m above the lowest wrist); mast-antenna, carriage-antenna and the
+# receiver's bridge-antenna (a rolled antenna can swing into its low girder) are checked.
+allowed_collisions:
+  - [transmitter/bridge, transmitter/mast]
+  - [transmitter/bridge, transmitter/wrist]
+  - [transmitter/bridge, transmitter/antenna]
+  - [receiver/bridge, receiver/mast]
+  - [receiver/bridge, receiver/wrist]
 
-# Lift-off/set-down problems: the antennas start and end 0.15 m above the sand, rise
-# 0.6 m, travel level, and come down again; segments of 4 s, 16 s and 4 s.
-# All problems cross at the point (7, 3) of the pool.
+# Lift-off/set-down problems: the antennas start and end 0.15-0.17 m above the sand (the
+# transmitter's mast 2 cm short of its end stop: path modification rejects an end state that
+# the sampled trajectory puts a rounding error past a joint limit), rise (the
+# transmitter 0.94 m to 1.61 m, over the receiver's girder; the receiver 0.48 m), travel level,
+# and come down again; segments of 6 s, 16 s and 6 s (the transmitter's longer lift fits in 6 s
+# at its limits, so both robots reach the crossing point together). All problems cross at the point (7, 3) of the pool.
+# head_on and san_diego run at cruise height: the transmitter's antenna at 1.61 m (over the
+# receiver's girder), the receiver's at 1.13 m — so they meet the receiver's carriage and mast.
 problems:
   - name: crossing
     description: Perpendicular tip paths; the transmitter scans along x while the receiver scans along y.
     start:
-      transmitter: [4.5, 2.5, 1.0, 0.0, 0.0, 0.0]   # tool (5, 3)
+      transmitter: [4.5, 2.5, 0.98, 0.0, 0.0, 0.0]  # tool (5, 3, 0.67)
       receiver:    [0.5, 2.5, 0.5, 0.0, 0.0, 0.0]   # tool (7, 1)
     lift_off:
-      transmitter: [4.5, 2.5, 0.4, 0.0, 0.0, 0.0]
-      receiver:    [0.5, 2.5, 0.0, 0.0, 0.0, 0.0]
+      transmitter: [4.5, 2.5, 0.04, 0.0, 0.0, 0.0]
+      receiver:    [0.5, 2.5, 0.02, 0.0, 0.0, 0.0]
     set_down:
-      transmitter: [8.5, 2.5, 0.4, 0.0, 0.0, 0.0]
-      receiver:    [4.5, 2.5, 0.0, 0.0, 0.0, 0.0]
+      transmitter: [8.5, 2.5, 0.04, 0.0, 0.0, 0.0]
+      receiver:    [4.5, 2.5, 0.02, 0.0, 0.0, 0.0]
     goal:
-      transmitter: [8.5, 2.5, 1.0, 0.0, 0.0, 0.0]   # tool (9, 3)
+      transmitter: [8.5, 2.5, 0.98, 0.0, 0.0, 0.0]  # tool (9, 3, 0.67)
       receiver:    [4.5, 2.5, 0.5, 0.0, 0.0, 0.0]   # tool (7, 5)
     durations:
-      transmitter: [4.0, 16.0, 4.0]
-      receiver:    [4.0, 16.0, 4.0]
+      transmitter: [6.0, 16.0, 6.0]
+      receiver:    [6.0, 16.0, 6.0]
   - name: acute
     description: Tip paths at 45 degrees, both heading the same general way.
     start:
-      transmitter: [4.5, 2.5, 1.0, 0.0, 0.0, 0.0]   # tool (5, 3)
+      transmitter: [4.5, 2.5, 0.98, 0.0, 0.0, 0.0]  # tool (5, 3, 0.67)
       receiver:    [1.0, 4.0, 0.5, 0.0, 0.0, 0.0]   # tool (5.5, 1.5)
     lift_off:
-      transmitter: [4.5, 2.5, 0.4, 0.0, 0.0, 0.0]
-      receiver:    [1.0, 4.0, 0.0, 0.0, 0.0, 0.0]
+      transmitter: [4.5, 2.5, 0.04, 0.0, 0.0, 0.0]
+      receiver:    [1.0, 4.0, 0.02, 0.0, 0.0, 0.0]
     set_down:
-      transmitter: [8.5, 2.5, 0.4, 0.0, 0.0, 0.0]
-      receiver:    [4.0, 1.0, 0.0, 0.0, 0.0, 0.0]
+      transmitter: [8.5, 2.5, 0.04, 0.0, 0.0, 0.0]
+      receiver:    [4.0, 1.0, 0.02, 0.0, 0.0, 0.0]
     goal:
-      transmitter: [8.5, 2.5, 1.0, 0.0, 0.0, 0.0]   # tool (9, 3)
+      transmitter: [8.5, 2.5, 0.98, 0.0, 0.0, 0.0]  # tool (9, 3, 0.67)
       receiver:    [4.0, 1.0, 0.5, 0.0, 0.0, 0.0]   # tool (8.5, 4.5)
     durations:
-      transmitter: [4.0, 16.0, 4.0]
-      receiver:    [4.0, 16.0, 4.0]
+      transmitter: [6.0, 16.0, 6.0]
+      receiver:    [6.0, 16.0, 6.0]
   - name: obtuse
     description: Tip paths at 135 degrees, heading towards each other at an angle.
     start:
-      transmitter: [4.5, 2.5, 1.0, 0.0, 0.0, 0.0]   # tool (5, 3)
+      transmitter: [4.5, 2.5, 0.98, 0.0, 0.0, 0.0]  # tool (5, 3, 0.67)
       receiver:    [1.0, 1.0, 0.5, 0.0, 0.0, 0.0]   # tool (8.5, 1.5)
     lift_off:
-      transmitter: [4.5, 2.5, 0.4, 0.0, 0.0, 0.0]
-      receiver:    [1.0, 1.0, 0.0, 0.0, 0.0, 0.0]
+      transmitter: [4.5, 2.5, 0.04, 0.0, 0.0, 0.0]
+      receiver:    [1.0, 1.0, 0.02, 0.0, 0.0, 0.0]
     set_down:
-      transmitter: [8.5, 2.5, 0.4, 0.0, 0.0, 0.0]
-      receiver:    [4.0, 4.0, 0.0, 0.0, 0.0, 0.0]
+      transmitter: [8.5, 2.5, 0.04, 0.0, 0.0, 0.0]
+      receiver:    [4.0, 4.0, 0.02, 0.0, 0.0, 0.0]
     goal:
-      transmitter: [8.5, 2.5, 1.0, 0.0, 0.0, 0.0]   # tool (9, 3)
+      transmitter: [8.5, 2.5, 0.98, 0.0, 0.0, 0.0]  # tool (9, 3, 0.67)
       receiver:    [4.0, 4.0, 0.5, 0.0, 0.0, 0.0]   # tool (5.5, 4.5)
     durations:
-      transmitter: [4.0, 16.0, 4.0]
-      receiver:    [4.0, 16.0, 4.0]
+      transmitter: [6.0, 16.0, 6.0]
+      receiver:    [6.0, 16.0, 6.0]
   - name: head_on
-    description: The same line y = 3 in opposite directions, antennas at cruise height.
+    description: The same line y = 3 in opposite directions, antennas at cruise height (transmitter over the receiver).
     start:
-      transmitter: [4.5, 2.5, 0.5, 0.0, 0.0, 0.0]   # tool (5, 3, 1.15)
-      receiver:    [2.5, 0.5, 0.0, 0.0, 0.0, 0.0]   # tool (9, 3, 1.15)
+      transmitter: [4.5, 2.5, 0.04, 0.0, 0.0, 0.0]   # tool (5, 3, 1.61)
+      receiver:    [2.5, 0.5, 0.02, 0.0, 0.0, 0.0]   # tool (9, 3, 1.13)
     goal:
-      transmitter: [8.5, 2.5, 0.5, 0.0, 0.0, 0.0]   # tool (9, 3, 1.15)
-      receiver:    [2.5, 4.5, 0.0, 0.0, 0.0, 0.0]   # tool (5, 3, 1.15)
+      transmitter: [8.5, 2.5, 0.04, 0.0, 0.0, 0.0]   # tool (9, 3, 1.61)
+      receiver:    [2.5, 4.5, 0.02, 0.0, 0.0, 0.0]   # tool (5, 3, 1.13)
   - name: san_diego
     description: The same line y = 3 in the same direction; the receiver starts behind, is faster and must pass.
     start:
-      transmitter: [5.5, 2.5, 0.5, 0.0, 0.0, 0.0]   # tool (6, 3), front
-      receiver:    [2.5, 4.5, 0.0, 0.0, 0.0, 0.0]   # tool (5, 3), rear
+      transmitter: [5.5, 2.5, 0.04, 0.0, 0.0, 0.0]   # tool (6, 3, 1.61), front
+      receiver:    [2.5, 4.5, 0.02, 0.0, 0.0, 0.0]   # tool (5, 3), rear
     goal:
-      transmitter: [7.0, 2.5, 0.5, 0.0, 0.0, 0.0]   # tool (7.5, 3): 1.5 m
-      receiver:    [2.5, 0.5, 0.0, 0.0, 0.0, 0.0]   # tool (9, 3): 4 m in the same time
+      transmitter: [7.0, 2.5, 0.04, 0.0, 0.0, 0.0]   # tool (7.5, 3): 1.5 m
+      receiver:    [2.5, 0.5, 0.02, 0.0, 0.0, 0.0]   # tool (9, 3): 4 m in the same time

@@ -6,8 +6,12 @@
   Units: SI (m, rad, m/s, rad/s). The base_link frame sits at the rails' origin
   corner, z up. Acceleration limits are not part of URDF: the scene file gives
   them per robot (as MoveIt's joint_limits.yaml does).
-  Collision geometry: boxes for carriage, mast, wrist and antenna. The bridge beam
-  runs above the masts' travel and is left without collision geometry.
+  Collision geometry: every drawn body. The bridge is a box girder (0.3 m wide, 0.4 m deep) on
+  the -x side of the carriage, which runs along its +x face: the mast (at the carriage's centre)
+  never passes through it, so bridge-mast, bridge-wrist and bridge-antenna cannot touch by
+  construction (scenes allow those pairs). The girder is 6.6 m long, y in [-0.8, 5.8] of the base
+  frame: its end trucks stand on floor rails outside a 6 m pool and are not modelled (no arm
+  reaches them).
 -->
 <robot name="gantry">
   <link name="base_link"/>
@@ -22,12 +26,16 @@
   </joint>
   <link name="bridge">
     <visual>
-      <origin xyz="0 2.5 3.3" rpy="0 0 0"/>
-      <geometry><box size="0.3 5.6 0.2"/></geometry>
+      <origin xyz="-0.4 2.5 3.0" rpy="0 0 0"/>
+      <geometry><box size="0.3 6.6 0.4"/></geometry>
     </visual>
+    <collision>
+      <origin xyz="-0.4 2.5 3.0" rpy="0 0 0"/>
+      <geometry><box size="0.3 6.6 0.4"/></geometry>
+    </collision>
   </link>
 
-  <!-- Carriage: runs along the bridge (y), 3 m above the base. -->
+  <!-- Carriage: runs along the bridge's +x face (y), 3 m above the base. -->
   <joint name="y_axis" type="prismatic">
     <parent link="bridge"/>
     <child link="carriage"/>

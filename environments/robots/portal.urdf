@@ -6,6 +6,11 @@
   base_link frame sits at the rails' origin corner, z up; the carriage runs 2.6 m above it.
   Acceleration limits are not part of URDF: the scene file gives them.
   Tool (gripper fingertips) at wrist zero: (x, y, 1.73 - z) in the base frame.
+  Collision geometry: every drawn body. The bridge is a box girder (0.25 m wide, 0.3 m deep,
+  z in [2.45, 2.75]) on the -x side of the carriage, which runs along its +x face: mast, wrist
+  and gripper never reach it (bridge-mast, bridge-wrist, bridge-gripper cannot touch by
+  construction; scenes allow them). The girder spans y in [-0.2, 3.2]; its legs stand on floor
+  rails beyond that, out of any arm's reach, and are not modelled.
 -->
 <robot name="portal">
   <link name="base_link"/>
@@ -19,9 +24,13 @@
   </joint>
   <link name="bridge">
     <visual>
-      <origin xyz="0 1.5 2.85" rpy="0 0 0"/>
-      <geometry><box size="0.25 3.4 0.15"/></geometry>
+      <origin xyz="-0.325 1.5 2.6" rpy="0 0 0"/>
+      <geometry><box size="0.25 3.4 0.3"/></geometry>
     </visual>
+    <collision>
+      <origin xyz="-0.325 1.5 2.6" rpy="0 0 0"/>
+      <geometry><box size="0.25 3.4 0.3"/></geometry>
+    </collision>
   </link>
 
   <joint name="y_axis" type="prismatic">

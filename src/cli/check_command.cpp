@@ -27,6 +27,7 @@
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/collision/synchronous_motion.hpp"
 #include "multiarm/core/error.hpp"
+#include "multiarm/io/plan_json.hpp"
 #include "multiarm/planning/certified_segment.hpp"
 #include "multiarm/planning/motion_bound.hpp"
 #include "multiarm/scene/scene.hpp"
@@ -117,6 +118,7 @@ int checkProblems(const scene::Scene& scene, const std::optional<std::string>& o
     j["path_obstacle_hits"] = staticHits(world, samples);
     out["problems"].push_back(j);
   }
+  out["not_checked"] = io::coverageToJson(scene);
   std::cout << out.dump(2) << "\n";
   return all_valid ? 0 : 1;
 }
@@ -485,6 +487,7 @@ int checkTrajectory(const scene::Scene& scene, const std::string& file) {
   if (input.problem) checks["endpoints"] = endpoints.json();
   checks["collision"] = collision_json;
   out["checks"] = checks;
+  out["not_checked"] = io::coverageToJson(scene);
   std::cout << out.dump(2) << "\n";
   return ok ? 0 : 1;
 }

@@ -7,6 +7,7 @@
 
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
+#include "multiarm/scene/coverage.hpp"
 
 namespace multiarm::io {
 namespace {
@@ -103,6 +104,17 @@ std::vector<std::vector<std::string>> sceneJointNames(const scene::Scene& scene)
   return names;
 }
 
+nlohmann::json coverageToJson(const scene::Scene& scene) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const scene::RobotCoverage& c : scene::certificateCoverage(scene)) {
+    nlohmann::json links = nlohmann::json::array(), pairs = nlohmann::json::array();
+    for (const auto& v : c.visual_only) links.push_back({{"link", v.link}, {"reason", v.reason}});
+    for (const auto& p : c.allowed_pairs) pairs.push_back({{"a", p.a}, {"b", p.b}, {"reason", p.reason}});
+    out.push_back({{"robot", c.robot}, {"visual_only", std::move(links)}, {"allowed_pairs", std::move(pairs)}});
+  }
+  return out;
+}
+
 nlohmann::json planToJson(const planning::PlanResult& result, const scene::Scene& scene, double dt) {
   if (!result.trajectories.empty() && result.trajectories.size() != scene.robots().size()) {
     throw Error(scene.source() + ": plan has " + std::to_string(result.trajectories.size()) + " trajectories for " +
@@ -118,6 +130,7 @@ nlohmann::json planToJson(const planning::PlanResult& result, const scene::Scene
   }
   j["report"]["joint_limits"] = std::move(limits);
   j["report"]["safety_distance_m"] = scene.safetyDistance();
+  j["report"]["not_checked"] = coverageToJson(scene);
   if (result.trajectories.empty() || scene.robotCount() < 2) return j;
 
   collision::CollisionWorld world(scene);

@@ -11,6 +11,7 @@
 
 #include "multiarm/core/error.hpp"
 #include "multiarm/kinematics/urdf_pose.hpp"
+#include "urdf_model.hpp"
 
 namespace multiarm::kinematics {
 
@@ -34,12 +35,15 @@ std::mutex& parseMutex() {
   return m;
 }
 
+thread_local long parse_count = 0;  // URDF documents parsed by this thread (urdfParseCount)
+
 urdf::ModelInterfaceSharedPtr parseCapturing(const std::string& xml, std::string& message) {
   std::lock_guard<std::mutex> lock(parseMutex());
   CapturingOutputHandler handler;
   console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
   console_bridge::useOutputHandler(&handler);
   urdf::ModelInterfaceSharedPtr model;
+  ++parse_count;
   try {
     model = urdf::parseURDF(xml);
   } catch (...) {
@@ -252,13 +256,28 @@ Chain Chain::fromUrdfFile(const std::string& path, const std::string& root_link,
 
 Chain Chain::fromUrdfString(const std::string& xml, const std::string& source_name, const std::string& root_link,
                             const std::string& tip_link) {
+  return ChainBuilder::build(*detail::parseUrdf(xml, source_name), source_name, root_link, tip_link);
+}
+
+long urdfParseCount() { return parse_count; }
+
+namespace detail {
+
+urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& xml, const std::string& source_name) {
   std::string message;
-  const urdf::ModelInterfaceSharedPtr model = parseCapturing(xml, message);
+  urdf::ModelInterfaceSharedPtr model = parseCapturing(xml, message);
   if (!model) {
     throw Error(source_name + ": malformed URDF" + (message.empty() ? std::string() : ": " + message));
   }
-  return ChainBuilder::build(*model, source_name, root_link, tip_link);
+  return model;
 }
+
+Chain chainFromModel(const urdf::ModelInterface& model, const std::string& source_name, const std::string& root_link,
+                     const std::string& tip_link) {
+  return ChainBuilder::build(model, source_name, root_link, tip_link);
+}
+
+}  // namespace detail
 
 int Chain::linkIndex(const std::string& link_name) const {
   for (size_t i = 0; i < links_.size(); ++i) {

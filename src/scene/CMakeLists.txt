@@ -3,4 +3,7 @@ multiarm_add_module(scene
     shape.cpp
     robot.cpp
     scene.cpp
+    coverage.cpp
   DEPENDS multiarm_core multiarm_kinematics Eigen3::Eigen yaml-cpp urdfdom::urdfdom_model)
+# The URDF is parsed once through kinematics' library-internal header src/kinematics/urdf_model.hpp.
+target_include_directories(multiarm_scene PRIVATE ${PROJECT_SOURCE_DIR}/src)

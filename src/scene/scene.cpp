@@ -2,18 +2,18 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <urdf_parser/urdf_parser.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include "multiarm/core/error.hpp"
 #include "multiarm/kinematics/urdf_pose.hpp"
+#include "kinematics/urdf_model.hpp"
 
 namespace multiarm::scene {
 
@@ -107,6 +107,9 @@ class SceneLoader {
  private:
   std::string source_, base_dir_;
   std::vector<bool> allow_adjacent_;
+  /// Each URDF file is read and parsed once per scene load, however many robots use it; the
+  /// chain and the link geometry are both built from that one model.
+  std::map<std::string, urdf::ModelInterfaceSharedPtr> urdf_models_;
 
   [[noreturn]] void fail(const std::string& path, const std::string& what, const std::string& value,
                          const YAML::Node& node = YAML::Node()) const {
@@ -263,22 +266,30 @@ class SceneLoader {
 
   Robot loadRobot(const YAML::Node& n, const std::string& path) {
     checkKeys(n, path, {"name", "urdf", "root_link", "tip_link", "base", "position_limits", "velocity_limits",
-                        "acceleration_limits", "allow_adjacent_links"});
+                        "acceleration_limits", "allow_adjacent_links", "visual_only"});
     const std::string name = str(require(n, path, "name"), path + ".name");
     if (name.empty() || name.find('/') != std::string::npos) {
       fail(path + ".name", "must be non-empty and contain no '/'", quote(name), n["name"]);
     }
     const std::string urdf_rel = str(require(n, path, "urdf"), path + ".urdf");
     const std::string urdf_path = resolve(urdf_rel);
-    std::ifstream in(urdf_path);
-    if (!in) fail(path + ".urdf", "cannot read URDF file " + quote(urdf_path), quote(urdf_rel), n["urdf"]);
-    std::ostringstream text;
-    text << in.rdbuf();
+    urdf::ModelInterfaceSharedPtr& model = urdf_models_[urdf_path];
+    if (!model) {
+      std::ifstream in(urdf_path);
+      if (!in) fail(path + ".urdf", "cannot read URDF file " + quote(urdf_path), quote(urdf_rel), n["urdf"]);
+      std::ostringstream text;
+      text << in.rdbuf();
+      try {
+        model = kinematics::detail::parseUrdf(text.str(), urdf_path);
+      } catch (const Error& e) {
+        fail(path + ".urdf", e.what(), "");
+      }
+    }
     const std::string root_link = n["root_link"] ? str(n["root_link"], path + ".root_link") : "";
     const std::string tip_link = n["tip_link"] ? str(n["tip_link"], path + ".tip_link") : "";
     kinematics::Chain chain = [&] {
       try {
-        return kinematics::Chain::fromUrdfString(text.str(), urdf_path, root_link, tip_link);
+        return kinematics::detail::chainFromModel(*model, urdf_path, root_link, tip_link);
       } catch (const Error& e) {
         fail(path + ".urdf", e.what(), "");
       }
@@ -332,8 +343,6 @@ class SceneLoader {
                                                         : true);
 
     // Collision geometry of the chain's links, from the URDF's <collision> elements.
-    const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
-    if (!model) fail(path + ".urdf", "malformed URDF", quote(urdf_path));
     std::set<std::string> on_chain;
     for (size_t l = 0; l < robot.chain.links().size(); ++l) {
       const kinematics::ChainLink& cl = robot.chain.links()[l];
@@ -365,7 +374,64 @@ class SceneLoader {
       }
     }
     if (robot.links.empty()) fail(path + ".urdf", "the chain has no link with <collision> geometry", quote(urdf_path));
+    robot.visual_only = visualOnly(n, path, *model, all_links, urdf_path, name);
     return robot;
+  }
+
+  static bool hasVisual(const urdf::Link& link) { return link.visual || !link.visual_array.empty(); }
+  static bool hasCollision(const urdf::Link& link) { return link.collision || !link.collision_array.empty(); }
+
+  /// The robot's `visual_only` list, checked against the URDF: every link drawn without collision
+  /// geometry must be listed with a reason, and only such links may be listed.
+  std::vector<VisualOnlyLink> visualOnly(const YAML::Node& n, const std::string& path, const urdf::ModelInterface& model,
+                                         const std::vector<urdf::LinkSharedPtr>& all_links, const std::string& urdf_path,
+                                         const std::string& robot_name) const {
+    const std::string vp = path + ".visual_only";
+    std::map<std::string, std::string> listed;
+    if (const YAML::Node list = n["visual_only"]) {
+      if (!list.IsSequence()) fail(vp, "must be a list of {link, reason}", "", list);
+      for (size_t i = 0; i < list.size(); ++i) {
+        const std::string ep = vp + "[" + std::to_string(i) + "]";
+        std::string link, reason;
+        try {
+          checkKeys(list[i], ep, {"link", "reason"});
+          link = str(require(list[i], ep, "link"), ep + ".link");
+          reason = str(require(list[i], ep, "reason"), ep + ".reason");
+        } catch (const Error& e) {
+          throw Error(std::string(e.what()) + " (robot " + quote(robot_name) + ")");
+        }
+        const urdf::LinkConstSharedPtr l = model.getLink(link);
+        if (!l) {
+          fail(ep + ".link", "robot " + quote(robot_name) + ": not a link of " + quote(urdf_path), quote(link), list[i]["link"]);
+        }
+        if (hasCollision(*l)) {
+          fail(ep + ".link", "robot " + quote(robot_name) + ": the link has collision geometry, so it is checked; remove the entry",
+               quote(link), list[i]["link"]);
+        }
+        if (!hasVisual(*l)) {
+          fail(ep + ".link", "robot " + quote(robot_name) + ": the link has no visual geometry either; nothing to declare",
+               quote(link), list[i]["link"]);
+        }
+        if (reason.find_first_not_of(" \t") == std::string::npos) {
+          fail(ep + ".reason", "robot " + quote(robot_name) + ": must say why link " + quote(link) + " cannot touch anything",
+               quote(reason), list[i]["reason"]);
+        }
+        if (!listed.emplace(link, reason).second) {
+          fail(ep + ".link", "robot " + quote(robot_name) + ": link listed twice", quote(link), list[i]["link"]);
+        }
+      }
+    }
+    std::vector<VisualOnlyLink> out;
+    for (const auto& link : all_links) {
+      if (!hasVisual(*link) || hasCollision(*link)) continue;
+      const auto it = listed.find(link->name);
+      if (it == listed.end()) {
+        fail(path + ".urdf", "robot " + quote(robot_name) + ": link " + quote(link->name) + " of " + quote(urdf_path) +
+             " has visual but no collision geometry; give it <collision> or list it under " + vp + " with a reason", "");
+      }
+      out.push_back(VisualOnlyLink{link->name, it->second});
+    }
+    return out;
   }
 
   Obstacle loadObstacle(const YAML::Node& n, const std::string& path) const {

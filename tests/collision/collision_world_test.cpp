@@ -54,10 +54,11 @@ TEST(CollisionWorld, BoxDistanceByHandAxisAligned) {
   EXPECT_NEAR(d.obstacle.point_b.x(), x + 0.9, 1e-6);
   EXPECT_NEAR((d.obstacle.point_a - d.obstacle.point_b).norm(), 0.75, 1e-6);
   EXPECT_TRUE(std::isinf(d.robot_robot.distance));  // one robot
-  // Self: mast bottom (wrist centre + 0.1) over antenna top (wrist centre - 0.1).
-  EXPECT_NEAR(d.self.distance, 0.2, 1e-6);
-  EXPECT_EQ(w.bodyName(d.self.a), "g/mast");
-  EXPECT_EQ(w.bodyName(d.self.b), "g/antenna");
+  // Self (this scene allows no pairs beyond the adjacent ones): the mast beside its girder,
+  // 0.25 - 0.075 = 0.175 (nearer than mast bottom over antenna top, 0.2).
+  EXPECT_NEAR(d.self.distance, 0.175, 1e-6);
+  EXPECT_EQ(w.bodyName(d.self.a), "g/bridge");
+  EXPECT_EQ(w.bodyName(d.self.b), "g/mast");
   EXPECT_TRUE(w.collide(gantryQ(x, y, z)).valid());
 }
 
@@ -113,7 +114,8 @@ TEST(CollisionWorld, SelfCollisionMastAntenna) {
 }
 
 TEST(CollisionWorld, AdjacentLinksCheckedWhenAsked) {
-  // With allow_adjacent_links: false the mast, which slides through its carriage, always collides.
+  // With allow_adjacent_links: false the carriage, which rides on its girder, always collides
+  // (and the mast, which slides through the carriage).
   const std::string yaml = "units: SI\nrobots:\n  - name: g\n    urdf: robots/gantry.urdf\n"
                            "    acceleration_limits: 1\n    allow_adjacent_links: false\n";
   const Scene s = Scene::fromString(yaml, "adjacent.yaml", sourcePath("environments"));
@@ -121,8 +123,8 @@ TEST(CollisionWorld, AdjacentLinksCheckedWhenAsked) {
   CollisionWorld w(s);
   const CollisionResult c = w.collide(gantryQ(2, 1, 0.4));
   EXPECT_TRUE(c.in_collision);
-  EXPECT_EQ(w.bodyName(c.first_a), "g/carriage");
-  EXPECT_EQ(w.bodyName(c.first_b), "g/mast");
+  EXPECT_EQ(w.bodyName(c.first_a), "g/bridge");
+  EXPECT_EQ(w.bodyName(c.first_b), "g/carriage");
 }
 
 class SandPoolWorld : public ::testing::Test {
@@ -144,20 +146,21 @@ TEST_F(SandPoolWorld, TipsWhereTheSceneSaysTheyAre) {
   world_.setConfiguration(q(5, 3, 1.0, 7, 1, 0.5));
   EXPECT_TRUE(matrixNear(world_.tipPose(0).translation(), Eigen::Vector3d(5, 3, 0.65), 1e-12));
   EXPECT_TRUE(matrixNear(world_.tipPose(1).translation(), Eigen::Vector3d(7, 1, 0.65), 1e-12));
-  EXPECT_TRUE(matrixNear(world_.linkPose(1, 0).translation(), Eigen::Vector3d(7, 1, 2.5), 1e-12));  // carriage
+  EXPECT_TRUE(matrixNear(world_.linkPose(1, 1).translation(), Eigen::Vector3d(7, 1, 1.95), 1e-12));  // carriage
 }
 
 TEST_F(SandPoolWorld, RobotDistanceByHand) {
-  // Tools 2 m apart along x at cruise height: the carriages are the nearest pair:
-  // 1.5 m horizontally (2 - 0.25 - 0.25), 0.2 m vertically (2.85 - 2.65).
+  // Tools 2 m apart along x, both at 1.15 m: the transmitter's lowered antenna (y in [2.85, 3.15],
+  // z in [1.15, 1.5]) beside the receiver's girder (0.3 m south of the receiver's tool: y in
+  // [2.6, 2.8], z in [1.30, 1.45]) is the nearest pair, 0.05 m apart horizontally.
   const DistanceResult d = world_.distance(q(5, 3, 0.5, 7, 3, 0.0));
-  EXPECT_NEAR(d.robot_robot.distance, std::sqrt(1.5 * 1.5 + 0.2 * 0.2), 1e-9);
-  EXPECT_EQ(world_.bodyName(d.robot_robot.a), "transmitter/carriage");
-  EXPECT_EQ(world_.bodyName(d.robot_robot.b), "receiver/carriage");
-  EXPECT_NEAR(d.robot_robot.point_a.z(), 2.85, 1e-9);
-  EXPECT_NEAR(d.robot_robot.point_b.z(), 2.65, 1e-9);
-  // Antennas 0.5 m above the sand surface (tool at 1.15 - 0.0 and 1.65 - 0.5).
-  EXPECT_NEAR(d.obstacle.distance, 0.65, 1e-9);
+  EXPECT_NEAR(d.robot_robot.distance, 0.05, 1e-9);
+  EXPECT_EQ(world_.bodyName(d.robot_robot.a), "transmitter/antenna");
+  EXPECT_EQ(world_.bodyName(d.robot_robot.b), "receiver/bridge");
+  EXPECT_NEAR(d.robot_robot.point_a.y(), 2.85, 1e-9);
+  EXPECT_NEAR(d.robot_robot.point_b.y(), 2.8, 1e-9);
+  // The receiver's girder 0.1 m over the short walls it rides on (antennas 0.65 m above the sand).
+  EXPECT_NEAR(d.obstacle.distance, 0.1, 1e-9);
   EXPECT_NEAR(d.minimum(), std::min({d.robot_robot.distance, d.self.distance, d.obstacle.distance}), 0.0);
 }
 
@@ -177,8 +180,8 @@ TEST_F(SandPoolWorld, ObviousCollisions) {
   EXPECT_TRUE(c.valid());
   EXPECT_FALSE(c.in_collision);
   const DistanceResult d = world_.distance(q(2, 2, 1.0, 8, 5, 0.5));
-  EXPECT_NEAR(d.obstacle.distance, 0.15, 1e-9);
-  EXPECT_GT(d.robot_robot.distance, 5.0);
+  EXPECT_NEAR(d.obstacle.distance, 0.1, 1e-9);  // the receiver's girder over the walls
+  EXPECT_GT(d.robot_robot.distance, 1.0);        // the receiver's girder spans the pool
 }
 
 TEST_F(SandPoolWorld, SafetyDistanceViolation) {
@@ -242,15 +245,19 @@ TEST_F(SandPoolWorld, CopiesAreIndependent) {
 TEST_F(SandPoolWorld, LinkOriginRadius) {
   // Mast box 0.15 x 0.15 x 1.6 centred 0.9 above its frame: farthest corner at
   // sqrt(1.7^2 + 2 * 0.075^2); antenna 0.3 x 0.3 x 0.35 centred on its frame.
-  EXPECT_NEAR(world_.linkOriginRadius(0, 1), std::sqrt(1.7 * 1.7 + 2 * 0.075 * 0.075), 1e-12);
-  EXPECT_NEAR(world_.linkOriginRadius(1, 3), 0.5 * std::sqrt(0.09 + 0.09 + 0.35 * 0.35), 1e-12);
+  EXPECT_NEAR(world_.linkOriginRadius(0, 2), std::sqrt(1.7 * 1.7 + 2 * 0.075 * 0.075), 1e-12);
+  EXPECT_NEAR(world_.linkOriginRadius(1, 4), 0.5 * std::sqrt(0.09 + 0.09 + 0.35 * 0.35), 1e-12);
   EXPECT_THROW(world_.linkOriginRadius(2, 0), Error);
 }
 
 TEST_F(SandPoolWorld, PairCounts) {
-  EXPECT_EQ(world_.robotRobotPairCount(), 16);  // 4 x 4 links
-  EXPECT_EQ(world_.selfPairCount(), 6);         // per arm: carriage-wrist, carriage-antenna, mast-antenna
-  EXPECT_EQ(world_.obstaclePairCount(), 40);    // 8 links x 5 obstacles
+  // Shapes: transmitter 5 (bridge, carriage, mast, wrist, antenna), receiver 6 (its carriage is
+  // a shoe and a mast guide).
+  EXPECT_EQ(world_.robotRobotPairCount(), 30);  // 5 x 6 shapes
+  // Transmitter: carriage-wrist, carriage-antenna, mast-antenna; receiver: the same with two
+  // carriage shapes, and bridge-antenna.
+  EXPECT_EQ(world_.selfPairCount(), 9);
+  EXPECT_EQ(world_.obstaclePairCount(), 55);    // 11 shapes x 5 obstacles
 }
 
 TEST_F(SandPoolWorld, WrongSizeThrows) {

@@ -81,11 +81,11 @@ TEST_F(SandPoolProblems, OneRobotAloneIsFree) {
 }
 
 TEST_F(SandPoolProblems, LiftOffKnotsAreHit) {
-  // With durations [4, 16, 4] s the lift-off knot is at t = 4 s of 24 s.
+  // With durations [6, 16, 6] s the lift-off knot is at t = 6 s of 28 s, the set-down at 22 s.
   const auto& p = scene_->problem("crossing");
-  const auto samples = synchronousSamples(*scene_, p, {25});
-  EXPECT_TRUE(test::matrixNear(samples[4].head(6), *p.arms[0].lift_off, 1e-12));
-  EXPECT_TRUE(test::matrixNear(samples[20].tail(6), *p.arms[1].set_down, 1e-12));
+  const auto samples = synchronousSamples(*scene_, p, {29});
+  EXPECT_TRUE(test::matrixNear(samples[6].head(6), *p.arms[0].lift_off, 1e-12));
+  EXPECT_TRUE(test::matrixNear(samples[22].tail(6), *p.arms[1].set_down, 1e-12));
 }
 
 TEST(OtherScenes, ThreeGantriesAndThesisRobots) {

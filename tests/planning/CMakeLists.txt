@@ -9,3 +9,4 @@ multiarm_add_test(check_command_test SOURCES check_command_test.cpp DEPENDS mult
 multiarm_add_test(reactive_test SOURCES reactive_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(plan_facade_test SOURCES plan_facade_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(fixed_paths_test SOURCES fixed_paths_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(scene_sanity_test SOURCES scene_sanity_test.cpp DEPENDS multiarm_planning)

@@ -2,4 +2,5 @@ multiarm_add_test(scene_tests
   SOURCES
     scene_test.cpp
     bad_scene_test.cpp
+    visual_only_test.cpp
   DEPENDS multiarm_scene)

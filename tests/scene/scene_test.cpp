@@ -39,11 +39,13 @@ TEST_F(SandPool, RobotsAndComposite) {
   const Robot& rx = s.robots()[1];
   EXPECT_EQ(rx.jointNames().front(), "x_axis");
   EXPECT_EQ(rx.jointNames().back(), "wrist_yaw");
-  // Base: 0.5 m lower, yaw +pi/2 (its x axis along world +y).
-  EXPECT_TRUE(matrixNear(rx.base.translation(), Eigen::Vector3d(9.5, 0.5, -0.5), 1e-12));
+  // The low gantry: base at floor level, yaw +pi/2 (its x axis along world +y).
+  EXPECT_TRUE(matrixNear(rx.base.translation(), Eigen::Vector3d(9.5, 0.5, 0.0), 1e-12));
   EXPECT_TRUE(matrixNear(rx.base.linear() * Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), 1e-12));
-  // Limits: the receiver's x_axis narrowed to [0, 5]; velocities from the URDF; accelerations from the scene.
+  // Limits: the low gantry's x_axis [0, 5] and z_axis [0, 0.6]; velocities from the URDF;
+  // accelerations from the scene.
   EXPECT_DOUBLE_EQ(rx.upper[0], 5.0);
+  EXPECT_DOUBLE_EQ(rx.upper[2], 0.6);
   EXPECT_DOUBLE_EQ(s.robots()[0].upper[0], 9.0);
   EXPECT_DOUBLE_EQ(rx.velocity[2], 0.3);
   EXPECT_DOUBLE_EQ(rx.acceleration[3], 2.0);
@@ -59,18 +61,20 @@ TEST_F(SandPool, RobotsAndComposite) {
 
 TEST_F(SandPool, LinkGeometryFromUrdf) {
   const Robot& tx = scene_->robots()[0];
-  ASSERT_EQ(tx.links.size(), 4u);
-  EXPECT_EQ(tx.links[0].name, "carriage");
-  EXPECT_EQ(tx.links[1].name, "mast");
-  EXPECT_EQ(tx.links[2].name, "wrist");
-  EXPECT_EQ(tx.links[3].name, "antenna");
-  EXPECT_EQ(tx.linkIndex("antenna"), 3);
-  EXPECT_EQ(tx.linkIndex("bridge"), -1);  // no collision geometry
-  const CollisionShape& mast = tx.links[1].shapes.at(0);
+  ASSERT_EQ(tx.links.size(), 5u);
+  EXPECT_EQ(tx.links[0].name, "bridge");  // every drawn body is a collision body
+  EXPECT_EQ(tx.links[1].name, "carriage");
+  EXPECT_EQ(tx.links[2].name, "mast");
+  EXPECT_EQ(tx.links[3].name, "wrist");
+  EXPECT_EQ(tx.links[4].name, "antenna");
+  EXPECT_EQ(tx.linkIndex("antenna"), 4);
+  EXPECT_TRUE(tx.visual_only.empty());
+  EXPECT_TRUE(matrixNear(tx.links[0].shapes.at(0).shape.size, Eigen::Vector3d(0.3, 6.6, 0.4), 1e-12));
+  const CollisionShape& mast = tx.links[2].shapes.at(0);
   EXPECT_EQ(mast.shape.kind, ShapeKind::Box);
   EXPECT_TRUE(matrixNear(mast.shape.size, Eigen::Vector3d(0.15, 0.15, 1.6), 1e-12));
   EXPECT_TRUE(matrixNear(mast.origin.translation(), Eigen::Vector3d(0, 0, 0.9), 1e-12));
-  EXPECT_EQ(tx.chain.links()[tx.links[3].chain_link].name, "antenna");
+  EXPECT_EQ(tx.chain.links()[tx.links[4].chain_link].name, "antenna");
   EXPECT_NEAR(mast.shape.boundingRadius(), 0.5 * std::sqrt(0.15 * 0.15 * 2 + 1.6 * 1.6), 1e-12);
 }
 
@@ -83,12 +87,16 @@ TEST_F(SandPool, ObstaclesAndAllowedPairs) {
   // The sand fills less than half of the 1.2 m deep pool.
   EXPECT_LT(o.shape.size.z(), 0.6);
   EXPECT_NEAR(o.pose.translation().z() + 0.5 * o.shape.size.z(), 0.5, 1e-12);
-  // Adjacent links allowed by default; mast-antenna is checked.
+  // Adjacent links allowed by default (bridge-carriage, ..., wrist-antenna); mast-antenna is
+  // checked; the bridge-mast pairs that cannot touch are allowed by the scene, the receiver's
+  // bridge-antenna is checked.
   EXPECT_TRUE(s.isAllowed(BodyRef{0, 0, -1}, BodyRef{0, 1, -1}));
-  EXPECT_TRUE(s.isAllowed(BodyRef{1, 3, -1}, BodyRef{1, 2, -1}));
-  EXPECT_FALSE(s.isAllowed(BodyRef{0, 1, -1}, BodyRef{0, 3, -1}));
+  EXPECT_TRUE(s.isAllowed(BodyRef{1, 4, -1}, BodyRef{1, 3, -1}));
+  EXPECT_FALSE(s.isAllowed(BodyRef{0, 2, -1}, BodyRef{0, 4, -1}));
+  EXPECT_TRUE(s.isAllowed(BodyRef{0, 0, -1}, BodyRef{0, 2, -1}));
+  EXPECT_FALSE(s.isAllowed(BodyRef{1, 0, -1}, BodyRef{1, 4, -1}));
   EXPECT_FALSE(s.isAllowed(BodyRef{0, 0, -1}, BodyRef{1, 0, -1}));
-  EXPECT_EQ(s.bodyName(BodyRef{1, 3, -1}), "receiver/antenna");
+  EXPECT_EQ(s.bodyName(BodyRef{1, 4, -1}), "receiver/antenna");
   EXPECT_EQ(s.bodyName(BodyRef{-1, -1, sand}), "sand");
 }
 

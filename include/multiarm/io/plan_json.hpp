@@ -31,6 +31,11 @@ nlohmann::json planToJson(const planning::PlanResult& result, const std::vector<
 /// with the scene's collision world). @throws multiarm::Error when the plan is not of this scene.
 nlohmann::json planToJson(const planning::PlanResult& result, const scene::Scene& scene, double dt);
 
+/// What the scene's certificates leave out (scene/coverage.hpp), per robot:
+/// `[{"robot", "visual_only": [{"link", "reason"}], "allowed_pairs": [{"a", "b", "reason"}]}]`.
+/// planToJson(result, scene, dt) writes it as `report.not_checked`; `multiarm check` prints it.
+nlohmann::json coverageToJson(const scene::Scene& scene);
+
 /// Each robot's joint names, scene order.
 std::vector<std::vector<std::string>> sceneJointNames(const scene::Scene& scene);
 

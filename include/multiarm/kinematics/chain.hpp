@@ -102,4 +102,9 @@ class Chain {
   friend class ChainBuilder;
 };
 
+/// Number of URDF documents the calling thread has parsed so far (every Chain::fromUrdf* call
+/// and every scene load parse through one function). Lets tests prove that loading a scene
+/// parses each URDF file once.
+long urdfParseCount();
+
 }  // namespace multiarm::kinematics

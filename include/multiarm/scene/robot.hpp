@@ -24,6 +24,13 @@ struct RobotLink {
   std::vector<CollisionShape> shapes; ///< one per URDF `<collision>` element, at least one
 };
 
+/// A link drawn (URDF `<visual>`) but deliberately left out of the collision model, as the
+/// scene declares it under `robots[i].visual_only`. Certificates list it as not checked.
+struct VisualOnlyLink {
+  std::string link;    ///< URDF link name
+  std::string reason;  ///< why it cannot touch anything (non-empty)
+};
+
 /// An arm placed in the world. Immutable once the scene is loaded.
 ///
 /// Joint vectors of this robot are in Chain::jointNames() order (dof() entries) and in SI
@@ -44,6 +51,9 @@ struct Robot {
   Eigen::VectorXd acceleration;
   /// Links that carry collision geometry, in chain order (root to tip).
   std::vector<RobotLink> links;
+  /// Links with visual but no collision geometry, declared by the scene (URDF link order);
+  /// any other such link is a load error.
+  std::vector<VisualOnlyLink> visual_only;
   /// Index of this robot's first coordinate in the scene's composite joint vector.
   int offset = 0;
 
