@@ -134,11 +134,11 @@ TEST(CertifiedSegment, AcceptsClearlyFreeSegmentsWithFewQueries) {
   // Each robot alone moving along its path while the other stays at its start: free here.
   const scene::Problem& p = scene.problem("crossing");
   Eigen::VectorXd qa = p.start, qb = p.start;
-  qb.segment(0, 6) = p.arms[0].lift_off.value();  // transmitter antenna rises 0.6 m
+  qb.segment(0, 6) = p.arms[0].lift_off.value();  // transmitter antenna rises 0.94 m
   SegmentCertificationResult r = certifySegment(world, qa, qb);
   EXPECT_TRUE(r.free());
   EXPECT_LT(r.distance_queries, 40);
-  EXPECT_NEAR(r.min_obstacle_distance, 0.15, 1e-9);
+  EXPECT_NEAR(r.min_obstacle_distance, 0.1, 1e-9);  // the receiver's girder over the walls
   // From the start, reporting the furthest point reached: the whole segment.
   SegmentCertificationRequest forward;
   forward.from_start = true;
@@ -154,22 +154,22 @@ TEST(CertifiedSegment, AcceptsClearlyFreeSegmentsWithFewQueries) {
 TEST(CertifiedSegment, StopsAtTheFirstBlockedPointFromTheStart) {
   const scene::Scene& scene = sandPool();
   collision::CollisionWorld world(scene);
-  // Transmitter drives its antenna (at cruise height) along x straight through the receiver's,
-  // which stands at the crossing point (7, 3, 1.15).
+  // Transmitter drives its antenna (lifted over the receiver's girder) along x straight into the
+  // receiver's carriage, which stands at the crossing point with its tool at (7, 3, 1.15).
   Eigen::VectorXd qa = scene.problem("crossing").start;
-  qa.segment(0, 3) << 4.5, 2.5, 0.5;  // transmitter tool (5, 3, 1.15)
-  qa.segment(6, 3) << 2.5, 2.5, 0.0;  // receiver tool (7, 3, 1.15)
+  qa.segment(0, 3) << 4.5, 2.5, 0.04;  // transmitter tool (5, 3, 1.61)
+  qa.segment(6, 3) << 2.5, 2.5, 0.0;   // receiver tool (7, 3, 1.15)
   Eigen::VectorXd qb = qa;
   qb[0] = 8.5;  // transmitter tool to (9, 3)
   SegmentCertificationRequest forward;
   forward.from_start = true;
   const SegmentCertificationResult r = certifySegment(world, qa, qb, forward);
   EXPECT_EQ(r.status, SegmentStatus::Blocked);
-  // Each mast (0.15 m wide) sweeps the other's carriage (0.5 m wide) at their height: they touch
-  // when 0.325 m apart, the 0.1 m safety distance is lost at tool x = 6.575, s = 0.394 (the
-  // antennas would follow at 6.6). Blocking happens within min_margin of that, every sample
-  // before it was free.
-  EXPECT_NEAR(r.blocked_at, 0.394, 0.002);
+  // The transmitter's antenna (0.3 m wide, z 1.61-1.96) reaches the receiver's mast guide (x from
+  // 6.85, z 1.80-2.10): the 0.1 m safety distance is lost at tool x = 6.85 - 0.15 - 0.1 = 6.6,
+  // s = 0.4 (its wrist would follow at 6.65). Blocking happens within min_margin of that, every
+  // sample before it was free.
+  EXPECT_NEAR(r.blocked_at, 0.4, 0.002);
   EXPECT_LE(r.last_free, r.blocked_at);
   EXPECT_GT(r.last_free, 0.35);
   EXPECT_TRUE(world.collide(qa + r.last_free * (qb - qa)).valid());
@@ -223,7 +223,7 @@ TEST(CertifiedMotionValidator, OmplInterfaceAndLastValid) {
   auto mv = std::dynamic_pointer_cast<CertifiedMotionValidator>(si->getMotionValidator());
   ASSERT_NE(mv, nullptr);
   Eigen::VectorXd qa = scene.problem("crossing").start;
-  qa.segment(0, 3) << 4.5, 2.5, 0.5;
+  qa.segment(0, 3) << 4.5, 2.5, 0.04;  // as in StopsAtTheFirstBlockedPointFromTheStart
   qa.segment(6, 3) << 2.5, 2.5, 0.0;
   Eigen::VectorXd qb = qa;
   qb[0] = 8.5;
@@ -234,7 +234,7 @@ TEST(CertifiedMotionValidator, OmplInterfaceAndLastValid) {
   std::pair<ompl::base::State*, double> lv{last.get(), -1.0};
   EXPECT_FALSE(mv->checkMotion(a.get(), b.get(), lv));
   EXPECT_GT(lv.second, 0.35);
-  EXPECT_LT(lv.second, 0.394);
+  EXPECT_LT(lv.second, 0.4);
   EXPECT_TRUE(si->isValid(last.get()));
   EXPECT_NEAR(space.view(last.get())[0], 4.5 + 4.0 * lv.second, 1e-9);
   // The free half of it.
@@ -253,11 +253,11 @@ TEST(CertifiedMotionValidator, OmplInterfaceAndLastValid) {
 /// The measured fact in one segment: OMPL's discrete validator at 1 % resolution
 /// accepts a segment that collides between its samples; the certified validator rejects it.
 ///
-/// Both robots stand at cruise height; the transmitter's mast at the crossing point (7, 3). The
-/// receiver drives diagonally past it (its x and y axes at once, 4 m in joint space), so that
-/// its carriage (0.5 m square) passes the transmitter's mast (0.15 m square) corner to corner
-/// at 0.099 m: within the 0.1 m safety distance for only ±14 mm of travel, placed midway
-/// between two of the discrete validator's samples.
+/// Both robots stand at cruise height; the transmitter's lifted antenna at the crossing point
+/// (7, 3). The receiver drives diagonally past it (its x and y axes at once, 4 m in joint space),
+/// so that its mast guide passes the transmitter's antenna corner to corner at 0.099 m: within
+/// the 0.1 m safety distance for only ±14 mm of travel, placed midway between two of the
+/// discrete validator's samples.
 TEST(CertifiedMotionValidator, CatchesWhatTheDiscreteValidatorMisses) {
   const scene::Scene& scene = sandPool();
   collision::CollisionWorld world(scene);
@@ -268,16 +268,19 @@ TEST(CertifiedMotionValidator, CatchesWhatTheDiscreteValidatorMisses) {
   auto certified = makeSpaceInformation(world);
   const auto& space = compositeSpace(*discrete);
 
-  const double half_sum = 0.25 + 0.075;    // carriage + mast half widths [m]
-  const double travel = 4.0;               // along the diagonal [m]
+  // The transmitter's lifted antenna (half widths 0.15 x 0.15, z 1.61-1.96) and the receiver's
+  // mast guide (half widths 0.15 along x, 0.2 along y, z 1.80-2.10) pass corner to corner, the
+  // receiver south-east of the transmitter (its shoe and girder lie farther south).
+  const Eigen::Vector2d half_sum(0.15 + 0.15, 0.15 + 0.2);  // [m]
+  const double travel = 4.0;                                 // along the diagonal [m]
   auto segment = [&](double graze_s, double closest) {  // closest: corner-to-corner distance [m]
     // Receiver tool relative to the transmitter's: p = (2.5 - y_r, x_r - 2.5) (sand_pool.yaml frames).
-    const Eigen::Vector2d corner = Eigen::Vector2d::Constant(half_sum + closest / std::sqrt(2.0));
-    const Eigen::Vector2d along = Eigen::Vector2d(1.0, -1.0) / std::sqrt(2.0);
+    const Eigen::Vector2d corner(half_sum.x() + closest / std::sqrt(2.0), -(half_sum.y() + closest / std::sqrt(2.0)));
+    const Eigen::Vector2d along = Eigen::Vector2d(1.0, 1.0) / std::sqrt(2.0);
     std::pair<Eigen::VectorXd, Eigen::VectorXd> ends{scene.problem("head_on").start, scene.problem("head_on").start};
     for (auto [q, s] : {std::pair{&ends.first, 0.0}, std::pair{&ends.second, 1.0}}) {
       const Eigen::Vector2d p = corner + (s - graze_s) * travel * along;
-      q->segment(0, 3) << 6.5, 2.5, 0.5;              // transmitter tool (7, 3, 1.15)
+      q->segment(0, 3) << 6.5, 2.5, 0.04;                 // transmitter tool (7, 3, 1.61)
       q->segment(6, 3) << 2.5 + p.y(), 2.5 - p.x(), 0.0;  // receiver tool (7, 3, 1.15) + p
     }
     return ends;

@@ -83,9 +83,15 @@ json crossingTrajectory(bool blocker) {
     j["robots"] = {robotJson(scene.robots()[0], quintic(tx, tx, T, dt)),
                    robotJson(scene.robots()[1], quintic(rx0, rx1, T, dt))};
   } else {
+    // The transmitter lifts its antenna over the receiver's girder, the receiver crosses under it,
+    // then the transmitter travels lifted and sets down (its lowered mast cannot cross the girder).
+    Eigen::VectorXd up0 = tx0, up1 = tx1;
+    up0[2] = up1[2] = 0.04;
     j["problem"] = "crossing";
-    j["robots"] = {robotJson(scene.robots()[0], then(quintic(tx0, tx0, T, dt), quintic(tx0, tx1, T, dt))),
-                   robotJson(scene.robots()[1], then(quintic(rx0, rx1, T, dt), quintic(rx1, rx1, T, dt)))};
+    j["robots"] = {robotJson(scene.robots()[0], then(then(quintic(tx0, up0, T, dt), quintic(up0, up0, T, dt)),
+                                                     then(quintic(up0, up1, T, dt), quintic(up1, tx1, T, dt)))),
+                   robotJson(scene.robots()[1], then(then(quintic(rx0, rx0, T, dt), quintic(rx0, rx1, T, dt)),
+                                                     then(quintic(rx1, rx1, T, dt), quintic(rx1, rx1, T, dt))))};
   }
   return j;
 }
@@ -142,10 +148,10 @@ TEST(CheckCommand, GoodTrajectoryPasses) {
   for (const char* c : {"position_limits", "velocity_limits", "acceleration_limits", "continuity", "endpoints", "collision"}) {
     EXPECT_EQ(out["checks"][c]["ok"], true) << c;
   }
-  EXPECT_EQ(out["checks"]["collision"]["samples"], 321);
-  EXPECT_EQ(out["checks"]["collision"]["segments_certified"], 320);
-  EXPECT_GT(out["checks"]["collision"]["min_robot_distance_m"].get<double>(), 1.0);
-  EXPECT_NEAR(out["checks"]["collision"]["min_obstacle_distance_m"].get<double>(), 0.15, 1e-6);  // antennas over the sand
+  EXPECT_EQ(out["checks"]["collision"]["samples"], 641);
+  EXPECT_EQ(out["checks"]["collision"]["segments_certified"], 640);
+  EXPECT_GT(out["checks"]["collision"]["min_robot_distance_m"].get<double>(), 0.1);
+  EXPECT_NEAR(out["checks"]["collision"]["min_obstacle_distance_m"].get<double>(), 0.1, 1e-6);  // the receiver's girder over the walls
 }
 
 TEST(CheckCommand, CollidingTrajectoryFails) {

@@ -155,8 +155,9 @@ TEST(StateValidity, StartStatesValidAndClearanceMatchesDistances) {
     EXPECT_NEAR(checker->clearance(state.get()), expected, 1e-12);
     EXPECT_GT(checker->clearance(state.get()), 0.0);
   }
-  // The crossing start: antennas 0.15 m above the sand, robots 2.13 m apart (see `multiarm check`).
-  EXPECT_NEAR(checker->clearance(scene.problem("crossing").start), 0.15, 1e-9);
+  // The crossing start: the receiver's girder 0.1 m over the walls it rides on is the nearest
+  // (antennas 0.15-0.17 m above the sand, robots 1.35 m apart; see `multiarm check`).
+  EXPECT_NEAR(checker->clearance(scene.problem("crossing").start), 0.1, 1e-9);
   // Transmitter antenna lowered onto the receiver's at the crossing point: invalid, clearance <= 0.
   Eigen::VectorXd q = scene.problem("crossing").start;
   q.segment(0, 3) << 6.5, 2.5, 0.5;  // transmitter tool at (7, 3, 1.15)

@@ -115,11 +115,13 @@ TEST(MotionBound, RobotPairBoundTakesTheTranslationsAsVectors) {
     }
   }
   // The transmitter's x and the receiver's -y both run along world +x: moving both by 0.5 m
-  // moves neither relative to the other, where the sum of the robots' bounds says 1 m.
+  // moves the receiver's carriage and what hangs from it along with the whole transmitter; only
+  // the receiver's girder, which its y axis does not carry, moves relative to the transmitter:
+  // 0.5 m, where the sum of the robots' bounds says 1 m.
   Eigen::VectorXd qa = scene.problem("crossing").start, qb = qa;
   qb[0] += 0.5;
   qb[7] -= 0.5;
-  EXPECT_NEAR(robotRobotMotionBound(scene, qa, qb), 0.0, 1e-12);
+  EXPECT_NEAR(robotRobotMotionBound(scene, qa, qb), 0.5, 1e-12);
   EXPECT_NEAR(motionBound(scene, qa, qb).robot_robot, 1.0, 1e-12);
   EXPECT_THROW(robotRobotMotionBound(scene, qa, Eigen::VectorXd::Zero(11)), Error);
 }
