@@ -22,7 +22,7 @@
 # (2.8 m and up). The transmitter's mast reaches down through the receiver's level, so the
 # receiver's girder is a moving obstacle across the whole pool: the transmitter crosses it only
 # with its antenna lifted over it (z <= 0.1: antenna bottom >= 1.55 = girder top + the 0.1 m
-# safety distance). Lifted, the transmitter's antenna still meets the receiver's carriage, mast
+# safety distance; the problems lift it fully, to 1.65 m). Lifted, the transmitter's antenna still meets the receiver's carriage, mast
 # and wrist (up to 1.7-2.5 m) wherever the two tools meet: that is where they must coordinate.
 #
 # Joint vectors: [x_axis, y_axis, z_axis, wrist_roll, wrist_pitch, wrist_yaw] in m and rad.
@@ -81,10 +81,10 @@ allowed_collisions:
 # Lift-off/set-down problems: the antennas start and end 0.15-0.17 m above the sand (the
 # transmitter's mast 2 cm short of its end stop: path modification rejects an end state that
 # the sampled trajectory puts a rounding error past a joint limit), rise (the
-# transmitter 0.94 m to 1.61 m, over the receiver's girder; the receiver 0.48 m), travel level,
+# transmitter 0.98 m to 1.65 m, over the receiver's girder; the receiver 0.48 m), travel level,
 # and come down again; segments of 6 s, 16 s and 6 s (the transmitter's longer lift fits in 6 s
 # at its limits, so both robots reach the crossing point together). All problems cross at the point (7, 3) of the pool.
-# head_on and san_diego run at cruise height: the transmitter's antenna at 1.61 m (over the
+# head_on and san_diego run at cruise height: the transmitter's antenna at 1.65 m (over the
 # receiver's girder), the receiver's at 1.13 m — so they meet the receiver's carriage and mast.
 problems:
   - name: crossing
@@ -93,10 +93,10 @@ problems:
       transmitter: [4.5, 2.5, 0.98, 0.0, 0.0, 0.0]  # tool (5, 3, 0.67)
       receiver:    [0.5, 2.5, 0.5, 0.0, 0.0, 0.0]   # tool (7, 1)
     lift_off:
-      transmitter: [4.5, 2.5, 0.04, 0.0, 0.0, 0.0]
+      transmitter: [4.5, 2.5, 0.0, 0.0, 0.0, 0.0]
       receiver:    [0.5, 2.5, 0.02, 0.0, 0.0, 0.0]
     set_down:
-      transmitter: [8.5, 2.5, 0.04, 0.0, 0.0, 0.0]
+      transmitter: [8.5, 2.5, 0.0, 0.0, 0.0, 0.0]
       receiver:    [4.5, 2.5, 0.02, 0.0, 0.0, 0.0]
     goal:
       transmitter: [8.5, 2.5, 0.98, 0.0, 0.0, 0.0]  # tool (9, 3, 0.67)
@@ -110,10 +110,10 @@ problems:
       transmitter: [4.5, 2.5, 0.98, 0.0, 0.0, 0.0]  # tool (5, 3, 0.67)
       receiver:    [1.0, 4.0, 0.5, 0.0, 0.0, 0.0]   # tool (5.5, 1.5)
     lift_off:
-      transmitter: [4.5, 2.5, 0.04, 0.0, 0.0, 0.0]
+      transmitter: [4.5, 2.5, 0.0, 0.0, 0.0, 0.0]
       receiver:    [1.0, 4.0, 0.02, 0.0, 0.0, 0.0]
     set_down:
-      transmitter: [8.5, 2.5, 0.04, 0.0, 0.0, 0.0]
+      transmitter: [8.5, 2.5, 0.0, 0.0, 0.0, 0.0]
       receiver:    [4.0, 1.0, 0.02, 0.0, 0.0, 0.0]
     goal:
       transmitter: [8.5, 2.5, 0.98, 0.0, 0.0, 0.0]  # tool (9, 3, 0.67)
@@ -127,10 +127,10 @@ problems:
       transmitter: [4.5, 2.5, 0.98, 0.0, 0.0, 0.0]  # tool (5, 3, 0.67)
       receiver:    [1.0, 1.0, 0.5, 0.0, 0.0, 0.0]   # tool (8.5, 1.5)
     lift_off:
-      transmitter: [4.5, 2.5, 0.04, 0.0, 0.0, 0.0]
+      transmitter: [4.5, 2.5, 0.0, 0.0, 0.0, 0.0]
       receiver:    [1.0, 1.0, 0.02, 0.0, 0.0, 0.0]
     set_down:
-      transmitter: [8.5, 2.5, 0.04, 0.0, 0.0, 0.0]
+      transmitter: [8.5, 2.5, 0.0, 0.0, 0.0, 0.0]
       receiver:    [4.0, 4.0, 0.02, 0.0, 0.0, 0.0]
     goal:
       transmitter: [8.5, 2.5, 0.98, 0.0, 0.0, 0.0]  # tool (9, 3, 0.67)
@@ -141,16 +141,16 @@ problems:
   - name: head_on
     description: The same line y = 3 in opposite directions, antennas at cruise height (transmitter over the receiver).
     start:
-      transmitter: [4.5, 2.5, 0.04, 0.0, 0.0, 0.0]   # tool (5, 3, 1.61)
+      transmitter: [4.5, 2.5, 0.0, 0.0, 0.0, 0.0]   # tool (5, 3, 1.65)
       receiver:    [2.5, 0.5, 0.02, 0.0, 0.0, 0.0]   # tool (9, 3, 1.13)
     goal:
-      transmitter: [8.5, 2.5, 0.04, 0.0, 0.0, 0.0]   # tool (9, 3, 1.61)
+      transmitter: [8.5, 2.5, 0.0, 0.0, 0.0, 0.0]   # tool (9, 3, 1.65)
       receiver:    [2.5, 4.5, 0.02, 0.0, 0.0, 0.0]   # tool (5, 3, 1.13)
   - name: san_diego
     description: The same line y = 3 in the same direction; the receiver starts behind, is faster and must pass.
     start:
-      transmitter: [5.5, 2.5, 0.04, 0.0, 0.0, 0.0]   # tool (6, 3, 1.61), front
+      transmitter: [5.5, 2.5, 0.0, 0.0, 0.0, 0.0]   # tool (6, 3, 1.65), front
       receiver:    [2.5, 4.5, 0.02, 0.0, 0.0, 0.0]   # tool (5, 3), rear
     goal:
-      transmitter: [7.0, 2.5, 0.04, 0.0, 0.0, 0.0]   # tool (7.5, 3): 1.5 m
+      transmitter: [7.0, 2.5, 0.0, 0.0, 0.0, 0.0]   # tool (7.5, 3): 1.5 m
       receiver:    [2.5, 0.5, 0.02, 0.0, 0.0, 0.0]   # tool (9, 3): 4 m in the same time
