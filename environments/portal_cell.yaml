@@ -56,15 +56,19 @@ allowed_collisions:
 problems:
   - name: transfer
     description: The loader carries a part from (1, 1.25) to (4, 1.25) on the table, its
-      lift-off height below the press top; the unloader takes a part from beside the press at
-      (3.2, 2.3) to the out-feed at (4.4, 0.6), ahead of the loader.
+      lift-off height below the press top; the unloader carries a full tray from beside the
+      press at (3.2, 2.3) to the out-feed at (4.4, 0.6), slowly, across the loader's set-down place.
     start:
       loader:   [0.5, 1.25, 0.85, 0.0, 0.0, 0.0]   # tool (1.0, 1.25, 0.88)
-      unloader: [1.3, 0.7, 0.2, 0.0, 0.0, 0.0]     # tool (3.2, 2.3, 1.53)
+      unloader: [1.3, 0.7, 0.85, 0.0, 0.0, 0.0]    # tool (3.2, 2.3, 0.88)
     lift_off:
       loader:   [0.5, 1.25, 0.45, 0.0, 0.0, 0.0]   # tool z 1.28: under the press top
+      unloader: [1.3, 0.7, 0.2, 0.0, 0.0, 0.0]     # tool z 1.53
     set_down:
+      unloader: [0.1, 2.4, 0.2, 0.0, 0.0, 0.0]
       loader:   [3.5, 1.25, 0.45, 0.0, 0.0, 0.0]
     goal:
       loader:   [3.5, 1.25, 0.85, 0.0, 0.0, 0.0]   # tool (4.0, 1.25, 0.88)
-      unloader: [0.1, 2.4, 0.2, 0.0, 0.0, 0.0]     # tool (4.4, 0.6, 1.53)
+      unloader: [0.1, 2.4, 0.85, 0.0, 0.0, 0.0]    # tool (4.4, 0.6, 0.88)
+    durations:
+      unloader: [2.0, 20.0, 2.0]

@@ -78,10 +78,9 @@ allowed_collisions:
   - [receiver/bridge, receiver/mast]
   - [receiver/bridge, receiver/wrist]
 
-# Lift-off/set-down problems: the antennas start and end 0.15-0.17 m above the sand (the
-# transmitter's mast 2 cm short of its end stop: path modification rejects an end state that
-# the sampled trajectory puts a rounding error past a joint limit), rise (the
-# transmitter 0.98 m to 1.65 m, over the receiver's girder; the receiver 0.48 m), travel level,
+# Lift-off/set-down problems: the antennas start and end 0.15 m above the sand (the
+# transmitter's mast at its lower end stop, z = 1.0), rise (the
+# transmitter 1.0 m to 1.65 m, over the receiver's girder; the receiver 0.48 m), travel level,
 # and come down again; segments of 6 s, 16 s and 6 s (the transmitter's longer lift fits in 6 s
 # at its limits, so both robots reach the crossing point together). All problems cross at the point (7, 3) of the pool.
 # head_on and san_diego run at cruise height: the transmitter's antenna at 1.65 m (over the
@@ -90,7 +89,7 @@ problems:
   - name: crossing
     description: Perpendicular tip paths; the transmitter scans along x while the receiver scans along y.
     start:
-      transmitter: [4.5, 2.5, 0.98, 0.0, 0.0, 0.0]  # tool (5, 3, 0.67)
+      transmitter: [4.5, 2.5, 1.0, 0.0, 0.0, 0.0]  # tool (5, 3, 0.65)
       receiver:    [0.5, 2.5, 0.5, 0.0, 0.0, 0.0]   # tool (7, 1)
     lift_off:
       transmitter: [4.5, 2.5, 0.0, 0.0, 0.0, 0.0]
@@ -99,32 +98,36 @@ problems:
       transmitter: [8.5, 2.5, 0.0, 0.0, 0.0, 0.0]
       receiver:    [4.5, 2.5, 0.02, 0.0, 0.0, 0.0]
     goal:
-      transmitter: [8.5, 2.5, 0.98, 0.0, 0.0, 0.0]  # tool (9, 3, 0.67)
+      transmitter: [8.5, 2.5, 1.0, 0.0, 0.0, 0.0]  # tool (9, 3, 0.65)
       receiver:    [4.5, 2.5, 0.5, 0.0, 0.0, 0.0]   # tool (7, 5)
     durations:
       transmitter: [6.0, 16.0, 6.0]
       receiver:    [6.0, 16.0, 6.0]
   - name: acute
     description: Tip paths at 45 degrees, both heading the same general way.
+    # The receiver scans 2.8 m, (6, 2) to (8, 4). Over the old 4.2 m scan, (5.5, 1.5) to (8.5, 4.5),
+    # the least start delay on this rig (1.06 s by a 10 ms brute-force scan; 1.19 s, delaying the
+    # transmitter, when its scan height was 0.98) lies in a window of delays narrower than a
+    # collision-map cell (0.22 s) that the certified minimum delay cannot prove (it gave 1.39 s).
     start:
-      transmitter: [4.5, 2.5, 0.98, 0.0, 0.0, 0.0]  # tool (5, 3, 0.67)
-      receiver:    [1.0, 4.0, 0.5, 0.0, 0.0, 0.0]   # tool (5.5, 1.5)
+      transmitter: [4.5, 2.5, 1.0, 0.0, 0.0, 0.0]  # tool (5, 3, 0.65)
+      receiver:    [1.5, 3.5, 0.5, 0.0, 0.0, 0.0]   # tool (6, 2)
     lift_off:
       transmitter: [4.5, 2.5, 0.0, 0.0, 0.0, 0.0]
-      receiver:    [1.0, 4.0, 0.02, 0.0, 0.0, 0.0]
+      receiver:    [1.5, 3.5, 0.02, 0.0, 0.0, 0.0]
     set_down:
       transmitter: [8.5, 2.5, 0.0, 0.0, 0.0, 0.0]
-      receiver:    [4.0, 1.0, 0.02, 0.0, 0.0, 0.0]
+      receiver:    [3.5, 1.5, 0.02, 0.0, 0.0, 0.0]
     goal:
-      transmitter: [8.5, 2.5, 0.98, 0.0, 0.0, 0.0]  # tool (9, 3, 0.67)
-      receiver:    [4.0, 1.0, 0.5, 0.0, 0.0, 0.0]   # tool (8.5, 4.5)
+      transmitter: [8.5, 2.5, 1.0, 0.0, 0.0, 0.0]  # tool (9, 3, 0.65)
+      receiver:    [3.5, 1.5, 0.5, 0.0, 0.0, 0.0]   # tool (8, 4)
     durations:
       transmitter: [6.0, 16.0, 6.0]
       receiver:    [6.0, 16.0, 6.0]
   - name: obtuse
     description: Tip paths at 135 degrees, heading towards each other at an angle.
     start:
-      transmitter: [4.5, 2.5, 0.98, 0.0, 0.0, 0.0]  # tool (5, 3, 0.67)
+      transmitter: [4.5, 2.5, 1.0, 0.0, 0.0, 0.0]  # tool (5, 3, 0.65)
       receiver:    [1.0, 1.0, 0.5, 0.0, 0.0, 0.0]   # tool (8.5, 1.5)
     lift_off:
       transmitter: [4.5, 2.5, 0.0, 0.0, 0.0, 0.0]
@@ -133,7 +136,7 @@ problems:
       transmitter: [8.5, 2.5, 0.0, 0.0, 0.0, 0.0]
       receiver:    [4.0, 4.0, 0.02, 0.0, 0.0, 0.0]
     goal:
-      transmitter: [8.5, 2.5, 0.98, 0.0, 0.0, 0.0]  # tool (9, 3, 0.67)
+      transmitter: [8.5, 2.5, 1.0, 0.0, 0.0, 0.0]  # tool (9, 3, 0.65)
       receiver:    [4.0, 4.0, 0.5, 0.0, 0.0, 0.0]   # tool (5.5, 4.5)
     durations:
       transmitter: [6.0, 16.0, 6.0]

@@ -171,12 +171,15 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
                    detour.reason;
       return out;
     }
-    // A cubic spline through the waypoints, resting at the detour's corners so that it follows
-    // the certified polyline there; if smoothing still cuts into an obstacle, rest everywhere
-    // (the certified polyline exactly).
+    // The monotone quintic through the waypoints, resting at the detour's corners so that it
+    // follows the certified polyline there; if smoothing still cuts into an obstacle, rest
+    // everywhere (the certified polyline exactly). Not the clamped cubic spline: it starts and
+    // ends at rest but with an acceleration, and a fixed path must start and end with zero
+    // acceleration, since the coordination may hold the robot at its start (a delay) or goal.
     CompositeSmoothingRequest smoothing;
     smoothing.waypoints = detour.waypoints;
     smoothing.profile = tr::ProfileType::CubicSpline;
+    smoothing.monotone = true;
     smoothing.per_segment_scaling = true;  // the detour's slow corners must not slow the whole path
     smoothing.stops = restAtPlannerCorners(detour);
     const TrajectoryCertifier certify = [&](const std::vector<tr::JointTrajectory>& trajectories) {

@@ -9,6 +9,13 @@ namespace multiarm::planning {
 
 namespace tr = multiarm::trajectory;
 
+namespace {
+// [m or rad] a sample this far past a joint limit is the polynomial's rounding, not motion past
+// the limit: evaluating a profile at its end knot (a goal exactly at a limit) may land 1e-16
+// beyond it, and OMPL's bounds check would call the goal invalid. Same tolerance as the scene's.
+constexpr double kLimitRounding = 1e-9;
+}  // namespace
+
 SynchronousPath sampleSynchronous(const scene::Scene& scene, const std::vector<tr::JointTrajectory>& trajectories,
                                   int samples) {
   if (samples < 2) throw Error("synchronous sampling: samples = " + std::to_string(samples) + ", need >= 2");
@@ -33,6 +40,11 @@ SynchronousPath sampleSynchronous(const scene::Scene& scene, const std::vector<t
                     "' has " + std::to_string(robot.dof()));
       }
       trajectories[static_cast<size_t>(r)].evaluate(t, js);
+      for (int j = 0; j < robot.dof(); ++j) {
+        double& v = js.positions[j];
+        if (v > robot.upper[j] && v <= robot.upper[j] + kLimitRounding) v = robot.upper[j];
+        if (v < robot.lower[j] && v >= robot.lower[j] - kLimitRounding) v = robot.lower[j];
+      }
       path.states[static_cast<size_t>(k)].segment(robot.offset, robot.dof()) = js.positions;
     }
   }

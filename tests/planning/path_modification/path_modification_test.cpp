@@ -19,6 +19,7 @@
 #include "multiarm/planning/repair/conflict_window.hpp"
 #include "multiarm/planning/path_modification/path_modification.hpp"
 #include "multiarm/planning/repair/path_repair.hpp"
+#include "multiarm/planning/repair/synchronous_path.hpp"
 #include "multiarm/planning/smoothing/composite_smoothing.hpp"
 #include "multiarm/scene/scene.hpp"
 #include "planning/dense_check.hpp"
@@ -85,6 +86,28 @@ TEST(PathModification, SolvesThePortalCellFromTheStaticDetour) {
   const mp::PlanResult result =
       mp::planPathModification(portalCell(), portalCell().problem("transfer"), pathModifyOptions());
   EXPECT_NE(result.report.method.find("static detour for loader"), std::string::npos) << result.report.method;
+}
+
+// Regression: a goal exactly at a joint limit (the transmitter's mast at its lower end stop,
+// z = 1.0 m, after lift-off and set-down knots with 6/16/6 s segments) was refused as "the goal
+// state is in collision or closer than the safety distance": the profile evaluated at its end
+// lands a rounding error past the limit, and OMPL's bounds check rejected the sampled goal.
+TEST(PathModification, GoalExactlyAtAJointLimit) {
+  const ms::Scene& scene = sandPool();
+  const ms::Problem& problem = scene.problem("crossing");
+  const ms::Robot& transmitter = scene.robots()[0];
+  ASSERT_EQ(problem.goal[transmitter.offset + 2], transmitter.upper[2]);  // the goal is on the limit
+  const auto fixed = mp::profiledTrajectories(scene, problem, pathModifyOptions().profile);
+  const mp::SynchronousPath path = mp::sampleSynchronous(scene, fixed, 200);
+  for (const Eigen::VectorXd& q : {path.states.front(), path.states.back()}) {
+    for (const ms::Robot& r : scene.robots())
+      for (int j = 0; j < r.dof(); ++j) {
+        EXPECT_LE(q[r.offset + j], r.upper[j]) << r.name << " joint " << j;
+        EXPECT_GE(q[r.offset + j], r.lower[j]) << r.name << " joint " << j;
+      }
+  }
+  EXPECT_TRUE(multiarm::test::matrixNear(path.states.back(), problem.goal, 1e-9));
+  expectSolvedAndClean("crossing");
 }
 
 TEST(PathModification, FixedPathsOfHeadOnConflict) {

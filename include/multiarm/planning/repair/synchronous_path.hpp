@@ -21,7 +21,8 @@ struct SynchronousPath {
 };
 
 /// Samples @p trajectories (one per robot, scene order) at @p samples equal time steps over
-/// [0, longest end time]; a robot that has finished stays at its goal.
+/// [0, longest end time]; a robot that has finished stays at its goal. A position within 1e-9 past
+/// a joint limit (the rounding of a profile evaluated at a goal on the limit) is put on the limit.
 /// @throws multiarm::Error when samples < 2 or the trajectories do not match the scene.
 SynchronousPath sampleSynchronous(const scene::Scene& scene, const std::vector<trajectory::JointTrajectory>& trajectories,
                                   int samples);
