@@ -23,6 +23,7 @@
 #include "multiarm/collision/synchronous_motion.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/io/plan_file.hpp"
+#include "multiarm/io/plan_json.hpp"
 #include "multiarm/planning/certification/verify_trajectories.hpp"
 #include "multiarm/scene/scene.hpp"
 
@@ -103,6 +104,7 @@ int checkProblems(const scene::Scene& scene, const std::optional<std::string>& o
     j["path_obstacle_hits"] = staticHits(world, samples);
     out["problems"].push_back(j);
   }
+  out["not_checked"] = io::coverageToJson(scene);
   std::cout << out.dump(2) << "\n";
   return all_valid ? 0 : 1;
 }
@@ -161,6 +163,7 @@ int checkTrajectory(const scene::Scene& scene, const std::string& file) {
   if (v.endpoints_checked) checks["endpoints"] = checkJson(v.endpoints);
   checks["collision"] = collisionJson(v.collision);
   out["checks"] = checks;
+  out["not_checked"] = io::coverageToJson(scene);
   std::cout << out.dump(2) << "\n";
   return v.ok ? 0 : 1;
 }

@@ -11,3 +11,4 @@ multiarm_add_test(verify_trajectories_test SOURCES certification/verify_trajecto
 multiarm_add_test(plan_facade_test SOURCES plan_facade_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(hostile_options_test SOURCES hostile_options_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(check_command_test SOURCES check_command_test.cpp DEPENDS multiarm_scene nlohmann_json::nlohmann_json)
+multiarm_add_test(scene_sanity_test SOURCES scene_sanity_test.cpp DEPENDS multiarm_planning)
