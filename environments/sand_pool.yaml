@@ -30,6 +30,9 @@ robots:
     base: {xyz: [0.5, 0.5, 0.0], rpy: [0.0, 0.0, 0.0]}
     # URDF has no acceleration limits: required here (m/s² for the axes, rad/s² for the wrist).
     acceleration_limits: [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]
+    # The antennas stay level (tilt of the tool's z axis from the vertical) and keep their heading.
+    tool_orientation_tolerance_deg: 2
+    tool_yaw_tolerance_deg: 5
   - name: receiver
     urdf: robots/gantry.urdf
     base: {xyz: [9.5, 0.5, -0.5], rpy: [0.0, 0.0, 1.5707963267948966]}
@@ -37,6 +40,9 @@ robots:
       lower: [0.0, 0.0, 0.0, -1.5708, -1.5708, -3.1416]
       upper: [5.0, 5.0, 1.0, 1.5708, 1.5708, 3.1416]
     acceleration_limits: [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]
+    # The antennas stay level (tilt of the tool's z axis from the vertical) and keep their heading.
+    tool_orientation_tolerance_deg: 2
+    tool_yaw_tolerance_deg: 5
 
 obstacles:
   - name: sand

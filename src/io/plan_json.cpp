@@ -65,6 +65,10 @@ nlohmann::json reportToJson(const planning::PlanReport& report) {
       {"peak_velocity_fraction", report.peak_velocity_fraction},
       {"peak_acceleration_fraction", report.peak_acceleration_fraction},
       {"integrated_squared_jerk", report.integrated_squared_jerk},
+      {"peak_jerk_fraction", report.peak_jerk_fraction},
+      {"interior_stops", report.interior_stops},
+      {"worst_tilt_deg", report.worst_tilt_deg},
+      {"worst_yaw_deg", report.worst_yaw_deg},
   };
 }
 

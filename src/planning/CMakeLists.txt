@@ -6,10 +6,12 @@ multiarm_add_module(planning
   SOURCES
     types/plan_options.cpp
     types/plan_result.cpp
+    types/tool_orientation.cpp
     certification/motion_bound.cpp
     certification/certified_segment.cpp
     certification/certification.cpp
     smoothing/composite_smoothing.cpp
+    smoothing/blended_timing.cpp
     ompl/composite_space.cpp
     ompl/state_validity.cpp
     ompl/certified_motion_validator.cpp

@@ -16,6 +16,7 @@
 #include "multiarm/kinematics/urdf_pose.hpp"
 #include "multiarm/scene/motion_horizon.hpp"
 #include "multiarm/scene/yaml_guard.hpp"
+#include "multiarm/trajectory/time_optimal.hpp"
 
 namespace multiarm::scene {
 
@@ -267,7 +268,8 @@ class SceneLoader {
 
   Robot loadRobot(const YAML::Node& n, const std::string& path) {
     checkKeys(n, path, {"name", "urdf", "root_link", "tip_link", "base", "position_limits", "velocity_limits",
-                        "acceleration_limits", "allow_adjacent_links"});
+                        "acceleration_limits", "jerk_limits", "tool_orientation_tolerance_deg",
+                        "tool_yaw_tolerance_deg", "allow_adjacent_links"});
     const std::string name = str(require(n, path, "name"), path + ".name");
     if (name.empty() || name.find('/') != std::string::npos) {
       fail(path + ".name", "must be non-empty and contain no '/'", quote(name), n["name"]);
@@ -332,6 +334,17 @@ class SceneLoader {
     }
     // URDF has no acceleration limits, so the scene must give them (like MoveIt's joint_limits.yaml).
     robot.acceleration = perJoint(require(n, path, "acceleration_limits"), path + ".acceleration_limits", dof);
+    // Jerk limits (issue #15): enforced by the time-optimal profile only; default a / kDefaultJerkTime.
+    const std::string named = path + "(" + name + ")";
+    robot.jerk = robot.acceleration / trajectory::kDefaultJerkTime;
+    if (n["jerk_limits"]) robot.jerk = perJoint(n["jerk_limits"], named + ".jerk_limits", dof);
+    for (const char* key : {"tool_orientation_tolerance_deg", "tool_yaw_tolerance_deg"}) {
+      if (!n[key]) continue;
+      const double deg = number(n[key], named + "." + key);
+      if (deg < 0.0 || deg > 180.0) fail(named + "." + key, "must be in [0, 180] degrees", formatValue(deg), n[key]);
+      (std::string(key) == "tool_yaw_tolerance_deg" ? robot.tool_yaw_tolerance : robot.tool_tilt_tolerance) =
+          deg * M_PI / 180.0;
+    }
     allow_adjacent_.push_back(n["allow_adjacent_links"] ? boolean(n["allow_adjacent_links"], path + ".allow_adjacent_links")
                                                         : true);
 

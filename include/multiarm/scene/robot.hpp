@@ -3,6 +3,7 @@
 /// One arm of a scene: its URDF chain, base placement, limits and link collision geometry.
 
 #include <Eigen/Geometry>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,15 @@ struct Robot {
   Eigen::VectorXd velocity;
   /// Acceleration limits [m/s² or rad/s²]: URDF has none, so the scene must give them.
   Eigen::VectorXd acceleration;
+  /// Jerk limits [m/s³ or rad/s³]: scene `jerk_limits`, default acceleration / kDefaultJerkTime.
+  /// Enforced (and certified) by the time-optimal profile; the thesis polynomials report them only.
+  Eigen::VectorXd jerk;
+  /// Largest tilt of the tool's z axis from the world's z axis [rad] (scene
+  /// `tool_orientation_tolerance_deg`); infinity: not constrained.
+  double tool_tilt_tolerance = std::numeric_limits<double>::infinity();
+  /// Largest turn of the tool about the vertical from its heading at the start [rad] (scene
+  /// `tool_yaw_tolerance_deg`); infinity: not constrained.
+  double tool_yaw_tolerance = std::numeric_limits<double>::infinity();
   /// Links that carry collision geometry, in chain order (root to tip).
   std::vector<RobotLink> links;
   /// Index of this robot's first coordinate in the scene's composite joint vector.

@@ -9,6 +9,7 @@
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/certification/motion_bound.hpp"
+#include "multiarm/planning/types/tool_orientation.hpp"
 #include "multiarm/scene/scene.hpp"
 #include "multiarm/trajectory/piecewise_polynomial.hpp"
 
@@ -309,6 +310,13 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
         out.within_limits = false;
         violate(0.0, joint + " acceleration " + fmt(a_peak) + " exceeds " + fmt(robot.acceleration[j]));
       }
+      if (settings.check_jerk && robot.jerk.size() == robot.dof()) {
+        const double jerk = p.maxAbsDerivative(3);
+        if (jerk > robot.jerk[j] * (1.0 + tol)) {
+          out.within_limits = false;
+          violate(0.0, joint + " jerk " + fmt(jerk) + " exceeds " + fmt(robot.jerk[j]));
+        }
+      }
       if (leaves) {
         const auto [lo, hi] = positionRange(p);
         out.within_limits = false;
@@ -321,6 +329,20 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
         out.continuous = false;
         violate(at, joint + " " + jump);
       }
+    }
+  }
+
+  // ---- tool orientation (sampled), for robots with a tolerance.
+  out.orientation_held = true;
+  bool constrained = false;
+  for (const scene::Robot& robot : sc.robots()) {
+    constrained |= std::isfinite(robot.tool_tilt_tolerance) || std::isfinite(robot.tool_yaw_tolerance);
+  }
+  if (constrained) {
+    const ToolOrientationCheck orientation = checkToolOrientation(sc, trajectories, settings.orientation_step_s);
+    if (!orientation.ok) {
+      out.orientation_held = false;
+      violate(orientation.first_violation_time_s, orientation.violation);
     }
   }
 
@@ -453,7 +475,7 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
     }
     t = std::min(t + step, t_end);
   }
-  out.certified = out.collision_free && out.within_limits && out.continuous;
+  out.certified = out.collision_free && out.within_limits && out.continuous && out.orientation_held;
   if (out.certified) out.first_violation_time_s = std::numeric_limits<double>::quiet_NaN();
   return out;
 }

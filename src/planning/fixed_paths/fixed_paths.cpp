@@ -10,6 +10,7 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/certification/certification.hpp"
 #include "multiarm/planning/fixed_paths/profiled_paths.hpp"
+#include "multiarm/planning/types/tool_orientation.hpp"
 #include "multiarm/planning/ompl/planner_factory.hpp"
 #include "multiarm/planning/ompl/space_information.hpp"
 #include "multiarm/planning/repair/conflict_window.hpp"
@@ -122,6 +123,12 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
                 " (must be a positive number of seconds)");
   }
   FixedPathsResult out;
+  // A start, knot or goal that breaks a tool tolerance (issue #15) admits no motion either.
+  if (const std::string broken = problemToolOrientationViolation(scene, problem); !broken.empty()) {
+    out.knot_in_collision = true;
+    out.reason = broken;
+    return out;
+  }
   for (int r = 0; r < scene.robotCount(); ++r) {
     bool rest = false;
     FixedPath path(scene.robots()[static_cast<std::size_t>(r)].name,

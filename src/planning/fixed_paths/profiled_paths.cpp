@@ -4,7 +4,10 @@
 #include <cmath>
 
 #include "multiarm/core/error.hpp"
+#include "multiarm/planning/smoothing/blended_timing.hpp"
 #include "multiarm/scene/scene.hpp"
+#include "multiarm/trajectory/blended_path.hpp"
+#include "multiarm/trajectory/time_optimal.hpp"
 #include "multiarm/trajectory/time_scaling.hpp"
 
 namespace multiarm::planning {
@@ -93,6 +96,31 @@ tr::JointTrajectory restAtKnots(const std::vector<Eigen::VectorXd>& knots, const
   return tr::JointTrajectory(std::move(joints));
 }
 
+/// Blend tolerance of the time-optimal fixed paths at their knots [joint units]: the antenna
+/// leaves the lift-off / set-down knot by at most this much (the fixed path is then certified
+/// against the static scene like every other).
+constexpr double kKnotBlendTolerance = 0.02;
+
+/// The time-optimal, jerk-limited motion through @p knots (blended inside kKnotBlendTolerance)
+/// under the robot's velocity, acceleration and jerk limits; a robot whose knots are all equal
+/// rests (restAtKnots).
+tr::JointTrajectory timeOptimalThroughKnots(const std::vector<Eigen::VectorXd>& knots, const scene::Robot& robot) {
+  bool moves = false;
+  for (const auto& k : knots) moves |= (k - knots.front()).cwiseAbs().maxCoeff() > 1e-12;
+  if (!moves) return restAtKnots(knots, {}, robot);
+  std::vector<Eigen::VectorXd> inset = knots;
+  insetFromLimits(inset, robot.lower, robot.upper);
+  tr::BlendedPathRequest path_request;
+  path_request.waypoints.resize(robot.dof(), static_cast<Eigen::Index>(knots.size()));
+  for (size_t k = 0; k < knots.size(); ++k) path_request.waypoints.col(static_cast<Eigen::Index>(k)) = inset[k];
+  path_request.tolerance = kKnotBlendTolerance;
+  tr::TimeOptimalRequest limits;
+  limits.max_velocity = robot.velocity;
+  limits.max_acceleration = robot.acceleration;
+  if (robot.jerk.size() == robot.dof()) limits.max_jerk = robot.jerk;
+  return tr::timeOptimalTrajectory(tr::BlendedPath(path_request), limits).trajectory;
+}
+
 }  // namespace
 
 tr::JointTrajectory profiledTrajectory(const scene::Scene& scene, const scene::Problem& problem, int r,
@@ -113,6 +141,10 @@ tr::JointTrajectory profiledTrajectory(const scene::Scene& scene, const scene::P
       throw Error("problem '" + problem.name + "': robot '" + robot.name + "' knot has " + std::to_string(k.size()) +
                   " entries, expected " + std::to_string(robot.dof()));
     }
+  }
+  if (profile == tr::ProfileType::TimeOptimal) {  // the fastest motion: given durations are not kept
+    if (rest_at_knots) *rest_at_knots = false;
+    return timeOptimalThroughKnots(knots, robot);
   }
   tr::ProfileRequest req;
   req.type = (K == 4) ? profile : tr::ProfileType::CubicSpline;

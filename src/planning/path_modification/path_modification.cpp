@@ -14,6 +14,7 @@
 #include "multiarm/planning/ompl/planner_factory.hpp"
 #include "multiarm/planning/ompl/space_information.hpp"
 #include "multiarm/planning/ompl/state_validity.hpp"
+#include "multiarm/planning/smoothing/blended_timing.hpp"
 #include "multiarm/planning/smoothing/composite_smoothing.hpp"
 #include "multiarm/planning/ompl/time_limit.hpp"
 #include "multiarm/scene/scene.hpp"
@@ -66,8 +67,11 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
   ob::SpaceInformationPtr si = makeSpaceInformation(world, padded);
   phase("setup", t0);
   long certification_queries = 0;
-  auto certify = [&](const std::vector<trajectory::JointTrajectory>& trajectories) {
-    const CertificationResult c = certifyTrajectories(world, trajectories, options.certification);
+  const CertificationSettings certification = certificationFor(options);
+  auto certify = [&](const std::vector<trajectory::JointTrajectory>& trajectories, bool check_jerk = false) {
+    CertificationSettings settings = certification;
+    settings.check_jerk = settings.check_jerk || check_jerk;
+    const CertificationResult c = certifyTrajectories(world, trajectories, settings);
     certification_queries += c.distance_queries;
     result.report.min_clearance_m = c.min_clearance_m;
     return c;
@@ -146,8 +150,41 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
     }
   }
 
-  // Smoothing with shared waypoint times, certification, midpoint refinement.
+  // Corner blending (issue #15): the repaired composite path through a BlendedPath, timed
+  // time-optimal and jerk-limited, certified (jerk included); failing blends are shrunk.
   tp = Clock::now();
+  std::string blend_note;
+  if (pm.blend_tolerance > 0.0) {
+    BlendedTimingRequest blend;
+    blend.waypoints = modified.waypoints;
+    blend.tolerance = pm.blend_tolerance;
+    blend.deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_limit_s));
+    const BlendedTimingResult blended =
+        blendAndCertify(scene, blend, [&](const std::vector<trajectory::JointTrajectory>& trajectories) {
+          if (!options.certification.enabled) {
+            SmoothingVerdict v;
+            v.ok = true;
+            return v;
+          }
+          return verdictOf(certify(trajectories, true));
+        });
+    phase("blending_and_certification", tp);
+    if (blended.ok) {
+      result.status = PlanStatus::Solved;
+      result.trajectories = blended.robots;
+      result.profile = trajectory::profileTypeName(trajectory::ProfileType::TimeOptimal);
+      result.report.certified = options.certification.enabled;
+      result.report.method = options.planner + (modified.fallback ? " start-to-goal fallback" : " local repair") +
+                             ", blended corners, " + std::to_string(blended.shrinks) + " blend shrinks" +
+                             (path_note.empty() ? "" : "; " + path_note);
+      return finish();
+    }
+    // Not certified within the time limit: the stop-at-corner smoothing below.
+    blend_note = "; blended corners not certified (" + blended.reason + ")";
+    tp = Clock::now();
+  }
+
+  // Smoothing with shared waypoint times, certification, midpoint refinement.
   CompositeSmoothingRequest request;
   request.waypoints = modified.waypoints;
   request.profile = options.profile;
@@ -174,7 +211,7 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
   result.report.certified = options.certification.enabled;
   result.report.method = options.planner + (modified.fallback ? " start-to-goal fallback" : " local repair") + ", " +
                          std::to_string(smooth.refinements) + " smoothing refinements" +
-                         (path_note.empty() ? "" : "; " + path_note);
+                         (path_note.empty() ? "" : "; " + path_note) + blend_note;
   return finish();
 }
 

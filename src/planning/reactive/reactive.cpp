@@ -9,6 +9,7 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/kinematics/forward_kinematics.hpp"
 #include "multiarm/planning/fixed_paths/profiled_paths.hpp"
+#include "multiarm/planning/types/tool_orientation.hpp"
 #include "multiarm/planning/repair/conflict_window.hpp"
 #include "multiarm/scene/scene.hpp"
 
@@ -246,7 +247,7 @@ ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem
     }
     result.trajectories[static_cast<size_t>(r)] = tr::JointTrajectory(std::move(joints));
   }
-  result.certification = certifyTrajectories(world, result.trajectories, options.certification);
+  result.certification = certifyTrajectories(world, result.trajectories, certificationFor(options));
   return result;
 }
 
@@ -259,6 +260,11 @@ PlanResult planReactive(const scene::Scene& scene, const scene::Problem& problem
   plan.profile = trajectory::profileTypeName(options.profile);
   for (const auto& robot : scene.robots()) plan.robot_names.push_back(robot.name);
   plan.report.strategy = strategyName(Strategy::Reactive);
+  if (const std::string broken = problemToolOrientationViolation(scene, problem); !broken.empty()) {
+    plan.status = PlanStatus::NoSolution;  // a start, knot or goal already breaks a tool tolerance
+    plan.reason = broken;
+    return plan;
+  }
   ReactiveResult r = reactiveDeviation(scene, problem, options, reactive);  // checks reacting_robot first
   plan.report.method = "minimum-distance deviation of " + scene.robots()[static_cast<size_t>(reactive.reacting_robot)].name;
   const CertificationResult& c = r.certification;

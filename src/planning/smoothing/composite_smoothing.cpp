@@ -21,17 +21,6 @@ constexpr double kInitialDurationMargin = 1.5;
 /// Two waypoints closer than this in every coordinate are one [m or rad].
 constexpr double kRepeatTolerance = 1e-12;
 
-std::vector<tr::JointTrajectory> splitByRobot(const scene::Scene& scene, const tr::JointTrajectory& all) {
-  std::vector<tr::JointTrajectory> out;
-  out.reserve(static_cast<size_t>(scene.robotCount()));
-  for (const auto& robot : scene.robots()) {
-    std::vector<tr::PiecewisePolynomial> joints(all.joints().begin() + robot.offset,
-                                                all.joints().begin() + robot.offset + robot.dof());
-    out.emplace_back(std::move(joints));
-  }
-  return out;
-}
-
 bool isZero(const Eigen::VectorXd& v) { return v.size() == 0 || v.cwiseAbs().maxCoeff() == 0.0; }
 
 /// Largest ratio of a Fritsch–Butland waypoint velocity to either neighbouring slope, below the
@@ -347,6 +336,17 @@ CertifiedSmoothingResult smoothAndCertify(const scene::Scene& scene, CompositeSm
     request.monotone = out.smoothing.monotone;  // once the spline rang past a limit, stay monotone
     ++out.refinements;
   }
+}
+
+std::vector<tr::JointTrajectory> splitByRobot(const scene::Scene& scene, const tr::JointTrajectory& all) {
+  std::vector<tr::JointTrajectory> out;
+  out.reserve(static_cast<size_t>(scene.robotCount()));
+  for (const auto& robot : scene.robots()) {
+    std::vector<tr::PiecewisePolynomial> joints(all.joints().begin() + robot.offset,
+                                                all.joints().begin() + robot.offset + robot.dof());
+    out.emplace_back(std::move(joints));
+  }
+  return out;
 }
 
 SmoothingVerdict verdictOf(const CertificationResult& c) {

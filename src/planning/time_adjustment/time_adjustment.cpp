@@ -387,7 +387,7 @@ TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem&
     for (Candidate& c : pass.finals) {
       CertificationResult cert;
       if (options.certification.enabled) {
-        cert = certifyTrajectories(world, c.trajs, options.certification);
+        cert = certifyTrajectories(world, c.trajs, certificationFor(options));
         plan.report.collision_checks += cert.distance_queries;
       } else {
         cert.certified = true;

@@ -45,4 +45,10 @@ ScheduleMethod parseScheduleMethod(const std::string& text, const std::string& w
   throw Error(what + ": unknown schedule '" + text + "' (expected best, delay or space-time)");
 }
 
+CertificationSettings certificationFor(const PlanOptions& options) {
+  CertificationSettings settings = options.certification;
+  settings.check_jerk = settings.check_jerk || options.profile == trajectory::ProfileType::TimeOptimal;
+  return settings;
+}
+
 }  // namespace multiarm::planning

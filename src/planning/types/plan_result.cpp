@@ -5,10 +5,16 @@
 
 #include "multiarm/core/error.hpp"
 #include "multiarm/kinematics/forward_kinematics.hpp"
+#include "multiarm/planning/types/tool_orientation.hpp"
 #include "multiarm/scene/scene.hpp"
 #include "multiarm/trajectory/piecewise_polynomial.hpp"
 
 namespace multiarm::planning {
+
+namespace {
+/// Sampling step of the report's worst tilt / yaw [s] (certification checks the tolerances at 1 ms).
+constexpr double kOrientationReportStep = 0.01;
+}  // namespace
 
 const char* toString(PlanStatus status) {
   switch (status) {
@@ -36,6 +42,28 @@ Eigen::VectorXd PlanResult::positionsAt(double t) const {
   return q;
 }
 
+int countInteriorStops(const trajectory::JointTrajectory& trajectory) {
+  const std::vector<double> times = trajectory::sampleTimes(trajectory.knots(), kStopSampleStep);
+  std::vector<char> moving(times.size(), 0);
+  trajectory::JointState state;
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    trajectory.evaluate(times[k], state);
+    moving[k] = state.velocities.cwiseAbs().maxCoeff() >= kStopSpeed;
+  }
+  int stops = 0;
+  std::size_t k = 0;
+  while (k < times.size() && !moving[k]) ++k;  // before the first motion
+  while (k < times.size()) {
+    while (k < times.size() && moving[k]) ++k;
+    if (k == times.size()) break;
+    const std::size_t rest = k;
+    while (k < times.size() && !moving[k]) ++k;
+    if (k == times.size()) break;  // after the last motion
+    if (times[k - 1] - times[rest] >= kStopDuration - 1e-12) ++stops;
+  }
+  return stops;
+}
+
 void fillTrajectoryMetrics(const scene::Scene& scene, const std::vector<trajectory::JointTrajectory>& trajectories,
                            PlanReport& report, double dt) {
   if (static_cast<int>(trajectories.size()) != scene.robotCount())
@@ -49,6 +77,10 @@ void fillTrajectoryMetrics(const scene::Scene& scene, const std::vector<trajecto
   report.peak_velocity_fraction.assign(n, 0.0);
   report.peak_acceleration_fraction.assign(n, 0.0);
   report.integrated_squared_jerk.assign(n, 0.0);
+  report.peak_jerk_fraction.assign(n, 0.0);
+  report.interior_stops.assign(n, 0);
+  report.worst_tilt_deg.assign(n, 0.0);
+  report.worst_yaw_deg.assign(n, 0.0);
   for (int r = 0; r < n; ++r) {
     const scene::Robot& robot = scene.robots()[r];
     const trajectory::JointTrajectory& tr = trajectories[r];
@@ -64,6 +96,15 @@ void fillTrajectoryMetrics(const scene::Scene& scene, const std::vector<trajecto
             std::max(report.peak_acceleration_fraction[r], pa[j] / robot.acceleration[j]);
     }
     report.integrated_squared_jerk[r] = tr.integratedSquaredJerk().sum();
+    if (robot.jerk.size() == robot.dof()) {
+      for (int j = 0; j < robot.dof(); ++j) {
+        for (int sg = 0; sg < tr.segmentCount(); ++sg) {
+          report.peak_jerk_fraction[r] =
+              std::max(report.peak_jerk_fraction[r], tr.joint(j).maxAbsDerivative(3, sg) / robot.jerk[j]);
+        }
+      }
+    }
+    report.interior_stops[r] = countInteriorStops(tr);
     // Path lengths: joint-space polyline and tip polyline at the sample times (and knots).
     const std::vector<double> times = trajectory::sampleTimes(tr.knots(), dt);
     kinematics::ForwardKinematicsResult fk = kinematics::makeForwardKinematicsResult(robot.chain);
@@ -80,6 +121,11 @@ void fillTrajectoryMetrics(const scene::Scene& scene, const std::vector<trajecto
       q_prev = q;
       tip_prev = tip;
     }
+  }
+  const ToolOrientationCheck orientation = checkToolOrientation(scene, trajectories, kOrientationReportStep);
+  for (int r = 0; r < n; ++r) {
+    report.worst_tilt_deg[r] = orientation.robots[static_cast<std::size_t>(r)].worst_tilt * 180.0 / M_PI;
+    report.worst_yaw_deg[r] = orientation.robots[static_cast<std::size_t>(r)].worst_yaw * 180.0 / M_PI;
   }
 }
 

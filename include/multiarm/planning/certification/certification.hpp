@@ -17,13 +17,16 @@
 /// violation), which proves the motion free in continuous time, not only at samples. Near a
 /// rest (q̇ ≈ 0) the acceleration bound allows far longer steps than the peak speed would.
 ///
-/// Limits: per joint and segment, q, q̇ and q̈ against the robot's position, velocity and
+/// Limits: per joint and segment, q, q̇ and q̈ (and q⃛ with CertificationSettings::check_jerk) against the robot's position, velocity and
 /// acceleration limits, and C2 continuity at every knot. A segment is first enclosed without
 /// root finding (16 samples, widened by ½ max|d''| h² with h half the sample spacing and
 /// max|d''| bounded by Bernstein coefficients: an interior extremum has d' = 0, so the nearest
 /// sample is that close to it); only where the enclosure reaches a limit are the exact extrema
 /// computed (polynomial roots), and a violation is always reported with the exact value. The
 /// enclosures (or exact peaks) are also the speed bounds of the collision check.
+///
+/// Tool orientation: robots with a finite tool_orientation / tool_yaw tolerance are sampled
+/// (tool_orientation.hpp); a violation names the robot, the time and the angle.
 
 #include <limits>
 #include <string>
@@ -41,10 +44,13 @@ namespace multiarm::planning {
 
 /// What the certifier found.
 struct CertificationResult {
-  bool certified = false;       ///< collision_free && within_limits && continuous
+  bool certified = false;       ///< collision_free && within_limits && continuous && orientation_held
   bool collision_free = false;  ///< c(t) > 0 on the whole motion (proved, see above)
   bool within_limits = false;   ///< positions, velocities, accelerations within the robots' limits
   bool continuous = false;      ///< positions, velocities, accelerations continuous at every knot
+  /// Every robot's tool within its tool_orientation / tool_yaw tolerances (sampled every
+  /// CertificationSettings::orientation_step_s); true when no robot has a finite tolerance.
+  bool orientation_held = false;
   /// Minimum of c(t) over the evaluated times [m]. Between evaluations c cannot drop below the
   /// value at the last evaluation minus what the step allowed, so this is the motion's minimum
   /// clearance to within that step's margin (exact at the violation when not collision_free).

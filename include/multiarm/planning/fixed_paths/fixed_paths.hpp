@@ -80,7 +80,8 @@ struct FixedPathsResult {
   /// Every robot has a fixed path free of the static scene (proved by certification; when the
   /// request's certification is disabled, profiled paths are taken as they are).
   bool ok = false;
-  /// !ok because a knot itself is in collision with the static scene (no plan can exist);
+  /// !ok because a knot itself is in collision with the static scene, or breaks the robot's
+  /// tool orientation tolerances (tool_orientation.hpp) (no plan can exist);
   /// otherwise !ok means the detour planner found nothing within its budget.
   bool knot_in_collision = false;
   std::string reason;            ///< why not ok: robot, knot or stretch, bodies

@@ -26,7 +26,10 @@ namespace multiarm::planning {
 /// limits, or starts or ends with a non-zero acceleration (a clamped spline does: the robot
 /// would jerk out of its rest), the robot rests at every knot instead (a quintic smoothstep
 /// per knot segment, straight in joint space, no shorter than the given durations). All start
-/// at t = 0.
+/// at t = 0. The time-optimal profile (ProfileType::TimeOptimal) is instead the time-optimal,
+/// jerk-limited motion (trajectory/time_optimal.hpp) along the knots' polyline blended within
+/// 2 cm / 0.02 rad at the interior knots, under the robot's velocity, acceleration and jerk
+/// limits; given durations are not kept (it is the fastest motion along that path).
 /// @throws multiarm::Error when the problem does not match the scene.
 std::vector<trajectory::JointTrajectory> profiledTrajectories(const scene::Scene& scene, const scene::Problem& problem,
                                                               trajectory::ProfileType profile);

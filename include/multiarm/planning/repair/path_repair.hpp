@@ -43,6 +43,10 @@ struct PathModificationOptions {
   /// revoluteJointIndices()) to hold_joints.
   bool hold_revolute_joints = true;
   int max_smoothing_refinements = 16;  ///< midpoint insertions of smoothAndCertify()
+  /// planPathModification: the repaired path is blended at its corners within this distance of
+  /// the polyline [joint units, composite space] and timed time-optimal and jerk-limited
+  /// (smoothing/blended_timing.hpp); 0: stop at the planner's corners (smoothAndCertify).
+  double blend_tolerance = 0.05;
   /// planPathModification: conflict windows and detours are planned keeping the robots this much
   /// further apart than the safety distance [m] (not for obstacles), so that the result has
   /// clearance to spare for smoothing and certification steps longer than a hair's breadth.

@@ -79,6 +79,9 @@ struct CompositeSmoothingResult {
   std::vector<char> stops;                 ///< their rest flags (all 0 when none were given)
 };
 
+/// A composite trajectory (Scene::totalDof() joints) as one trajectory per robot (scene order).
+std::vector<trajectory::JointTrajectory> splitByRobot(const scene::Scene& scene, const trajectory::JointTrajectory& all);
+
 /// Smooths and time-scales a composite path (no certification).
 /// Initial segment durations are the time the slowest joint needs at its velocity limit
 /// (times 1.5, at least 1 ms), then the whole set is scaled to the limits (uniformly, or per

@@ -14,6 +14,12 @@ struct CertificationSettings {
   double limit_tolerance = 1e-6;
   /// Tolerance on position limits and continuity [m or rad].
   double position_tolerance = 1e-9;
+  /// Check every joint's jerk against the robot's jerk limits (exact peaks): set for the
+  /// time-optimal profile, which enforces them; the thesis polynomials only report them.
+  bool check_jerk = false;
+  /// Sampling step of the tool orientation check against the robots' tool tolerances [s]
+  /// (tool_orientation.hpp); only robots with a finite tolerance are constrained.
+  double orientation_step_s = 1e-3;
 };
 
 }  // namespace multiarm::planning

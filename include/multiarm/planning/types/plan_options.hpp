@@ -69,4 +69,8 @@ struct PlanOptions {
   TimeAdjustmentOptions time_adjustment;
 };
 
+/// The certification settings of a plan: options.certification, with the jerk check on for the
+/// time-optimal profile (which enforces the jerk limits).
+CertificationSettings certificationFor(const PlanOptions& options);
+
 }  // namespace multiarm::planning

@@ -52,6 +52,12 @@ struct PlanReport {
   std::vector<double> peak_velocity_fraction;      ///< per robot: max_j max_t |q̇_j| / vmax_j
   std::vector<double> peak_acceleration_fraction;  ///< per robot: max_j max_t |q̈_j| / amax_j
   std::vector<double> integrated_squared_jerk;     ///< per robot: Σ_j ∫ (d³q_j/dt³)² dt
+  /// Per robot: max_j max_t |d³q_j/dt³| / jerk limit_j (exact). Enforced (≤ 1) by the
+  /// time-optimal profile only; for the thesis polynomials a figure.
+  std::vector<double> peak_jerk_fraction;
+  std::vector<int> interior_stops;  ///< per robot: countInteriorStops() of its trajectory
+  std::vector<double> worst_tilt_deg;  ///< per robot: largest tilt of the tool from the vertical [deg]
+  std::vector<double> worst_yaw_deg;   ///< per robot: largest turn of the tool about the vertical from its start heading [deg]
 };
 
 /// The result of plan() and of every strategy.
@@ -76,8 +82,20 @@ struct PlanResult {
   Eigen::VectorXd positionsAt(double t) const;
 };
 
+/// Speed below which a robot counts as stopped [m/s or rad/s, every joint] and the time it must
+/// stay below it for a stop [s] (issue #15), and the sampling step of the count [s].
+inline constexpr double kStopSpeed = 1e-3;
+inline constexpr double kStopDuration = 0.01;
+inline constexpr double kStopSampleStep = 1e-3;
+
+/// Interior stops of @p trajectory: runs of samples (every kStopSampleStep and every knot) where
+/// every joint is slower than kStopSpeed, lasting ≥ kStopDuration, strictly between the first and
+/// the last sample where some joint is not.
+int countInteriorStops(const trajectory::JointTrajectory& trajectory);
+
 /// Fills makespan, joint/tip path lengths, peak velocity/acceleration fractions and integrated
-/// squared jerk of @p report from @p trajectories (one per robot of @p scene, scene order).
+/// squared jerk, peak jerk fractions, interior stops and worst tool tilt / yaw (sampled every
+/// 10 ms and at every knot) of @p report from @p trajectories (one per robot of @p scene, scene order).
 /// Peaks and jerk are exact (polynomial roots); path lengths are sampled every @p dt seconds.
 /// @throws multiarm::Error when the count or a dof does not match the scene.
 void fillTrajectoryMetrics(const scene::Scene& scene, const std::vector<trajectory::JointTrajectory>& trajectories,

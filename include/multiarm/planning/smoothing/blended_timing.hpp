@@ -1,0 +1,74 @@
+#pragma once
+/// @file
+/// Certified corner blending of composite paths (issue #15): the waypoints of a plan become one
+/// BlendedPath in the composite space (every corner blended inside a tolerance tube, all robots
+/// sharing the path parameter, so the coordination the planner found survives), timed by the
+/// time-optimal, jerk-limited profile (trajectory/time_optimal.hpp) under every joint's velocity,
+/// acceleration and jerk limits, and certified. Where certification fails, the blend of the
+/// corner nearest to the failure is halved (below 1/16 of its full size it is dropped: the path
+/// stops at that corner and follows the polyline there, which the planner's certified motion
+/// validator proved free), and the path is timed and certified again, until it certifies, no
+/// corner is left to shrink, or the deadline passes.
+
+#include <Eigen/Core>
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "multiarm/planning/smoothing/composite_smoothing.hpp"
+#include "multiarm/trajectory/joint_trajectory.hpp"
+
+namespace multiarm::scene {
+class Scene;
+}
+
+namespace multiarm::planning {
+
+/// What to blend and time.
+struct BlendedTimingRequest {
+  /// Composite joint vectors (Scene::totalDof() entries each), K ≥ 2, not all equal.
+  std::vector<Eigen::VectorXd> waypoints;
+  /// Largest distance of a blend from the polyline [joint units, Euclidean in the composite space].
+  double tolerance = 0.05;
+  /// Empty, or one flag per waypoint: 1 = never blend that corner (the motion rests there).
+  std::vector<char> stops;
+  int grid_intervals = 400;  ///< TOPP-RA grid (TimeOptimalRequest::grid_intervals)
+  /// Wall clock after which no further shrink is tried (the last result is returned).
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+};
+
+/// Outcome of blendAndCertify().
+struct BlendedTimingResult {
+  bool ok = false;        ///< the last timing was accepted by the certifier
+  std::string reason;     ///< why not
+  std::vector<trajectory::JointTrajectory> robots;  ///< one per robot (scene order), from t = 0, at rest at both ends
+  Eigen::VectorXd blend_scale;  ///< per waypoint: the blend scale used (0: stops there)
+  int shrinks = 0;              ///< blends halved or dropped before the end
+  SmoothingVerdict verdict;     ///< the certifier's verdict on the last timing
+};
+
+/// Distance interior waypoints keep from the joints' position limits in blendedTiming() [m or
+/// rad]: the quintic pieces of the time-optimal timing match the blends only at their knots and
+/// stray from them by up to ~1e-7 in between, which must not cross a limit the path runs along.
+inline constexpr double kBlendLimitInset = 1e-6;
+
+/// Moves every interior waypoint (not the first and last) of @p waypoints at least
+/// kBlendLimitInset inside [lower, upper], joint by joint (joints whose range is narrower
+/// than twice that are left alone).
+void insetFromLimits(std::vector<Eigen::VectorXd>& waypoints, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper);
+
+/// Time-optimal, jerk-limited timing of the composite path through @p waypoints with blend
+/// scales @p scale (BlendedPathRequest::blend_scale) under the scene's limits (velocity,
+/// acceleration and Robot::jerk), split per robot; interior waypoints inset from the position
+/// limits (insetFromLimits). @throws multiarm::Error as BlendedPath.
+std::vector<trajectory::JointTrajectory> blendedTiming(const scene::Scene& scene, const std::vector<Eigen::VectorXd>& waypoints,
+                                                       double tolerance, const Eigen::VectorXd& scale,
+                                                       int grid_intervals = 400);
+
+/// Blends, times, certifies and shrinks (see the file comment).
+/// @throws multiarm::Error on fewer than two waypoints, a waypoint of the wrong size, all
+/// waypoints equal, a stops vector of the wrong size or a bad tolerance.
+BlendedTimingResult blendAndCertify(const scene::Scene& scene, const BlendedTimingRequest& request,
+                                    const TrajectoryCertifier& certify);
+
+}  // namespace multiarm::planning

@@ -1,0 +1,70 @@
+#pragma once
+/// @file
+/// Tool orientation of a robot (issue #15, "antennas held"): the tilt of the tool's z axis from
+/// the world's z axis and its heading about the vertical, and a dense check of trajectories
+/// against the robots' `tool_orientation_tolerance_deg` / `tool_yaw_tolerance_deg`.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "multiarm/trajectory/joint_trajectory.hpp"
+#include "multiarm/trajectory/piecewise_polynomial.hpp"
+
+namespace multiarm::scene {
+struct Robot;
+struct Problem;
+class Scene;
+}  // namespace multiarm::scene
+
+namespace multiarm::planning {
+
+/// Orientation of a robot's tool (the chain's tip frame, in the world).
+struct ToolOrientation {
+  double tilt = 0.0;     ///< angle between the tool's z axis and the world's z axis [rad], in [0, π]
+  double heading = 0.0;  ///< angle about the world's z axis of the tool's x axis (projected) [rad], in (-π, π]
+};
+
+/// Tool orientation of @p robot at joint vector @p q (robot.dof() entries).
+ToolOrientation toolOrientation(const scene::Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q);
+
+/// Signed turn from heading @p from to @p to, wrapped into (-π, π] [rad].
+double headingChange(double from, double to);
+
+/// A configuration's violation of the robot's tolerances: "" when within them, else the robot,
+/// what (tilt / yaw) and the angle in degrees. @p start_heading is the heading yaw is measured from.
+std::string toolOrientationViolation(const scene::Robot& robot, const ToolOrientation& at, double start_heading);
+
+/// The first robot whose start, knots or goal in @p problem already break its tool tolerances
+/// (yaw measured from its start heading): "" when none does, else the robot, the knot and the
+/// angle. A plan of such a problem is `no_solution`.
+/// @throws multiarm::Error when the problem does not match the scene.
+std::string problemToolOrientationViolation(const scene::Scene& scene, const scene::Problem& problem);
+
+/// Worst tool orientation of one robot over a trajectory.
+struct ToolOrientationStats {
+  double worst_tilt = 0.0;       ///< [rad]
+  double worst_tilt_time = 0.0;  ///< [s]
+  double worst_yaw = 0.0;        ///< largest |turn| from the start heading [rad]
+  double worst_yaw_time = 0.0;   ///< [s]
+};
+
+/// What checkToolOrientation() found.
+struct ToolOrientationCheck {
+  bool ok = true;                            ///< no robot broke its tolerances at a sample
+  std::vector<ToolOrientationStats> robots;  ///< scene order
+  /// First violation (robot, time, angle), "" when ok; first_violation_time_s its time [s].
+  std::string violation;
+  double first_violation_time_s = 0.0;
+};
+
+/// Samples @p trajectories (one per robot of @p scene) every @p step_s seconds and at every knot,
+/// from each trajectory's start to the latest end, and compares every robot's tool orientation
+/// with its tolerances (heading from its trajectory's start). A sampled check: the orientation
+/// is a smooth function of q, so at 1 ms steps it misses at most what the wrist turns in 0.5 ms.
+/// @throws multiarm::Error when the count or a dof does not match the scene, or step_s <= 0.
+ToolOrientationCheck checkToolOrientation(const scene::Scene& scene,
+                                          const std::vector<trajectory::JointTrajectory>& trajectories,
+                                          double step_s = 1e-3);
+
+}  // namespace multiarm::planning

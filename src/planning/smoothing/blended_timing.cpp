@@ -1,0 +1,120 @@
+#include "multiarm/planning/smoothing/blended_timing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "multiarm/core/error.hpp"
+#include "multiarm/scene/scene.hpp"
+#include "multiarm/trajectory/blended_path.hpp"
+#include "multiarm/trajectory/time_optimal.hpp"
+
+namespace multiarm::planning {
+
+namespace tr = multiarm::trajectory;
+
+namespace {
+
+/// A blend scale below this is dropped (the corner becomes a stop): four halvings.
+constexpr double kSmallestScale = 1.0 / 16.0;
+
+Eigen::VectorXd compositeJerk(const scene::Scene& scene) {
+  Eigen::VectorXd j(scene.totalDof());
+  for (const auto& r : scene.robots()) {
+    j.segment(r.offset, r.dof()) = r.jerk.size() == r.dof() ? r.jerk : Eigen::VectorXd(r.acceleration / tr::kDefaultJerkTime);
+  }
+  return j;
+}
+
+}  // namespace
+
+void insetFromLimits(std::vector<Eigen::VectorXd>& waypoints, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  for (std::size_t k = 1; k + 1 < waypoints.size(); ++k) {
+    Eigen::VectorXd& w = waypoints[k];
+    for (Eigen::Index j = 0; j < w.size(); ++j) {
+      if (upper[j] - lower[j] > 2.0 * kBlendLimitInset) {
+        w[j] = std::clamp(w[j], lower[j] + kBlendLimitInset, upper[j] - kBlendLimitInset);
+      }
+    }
+  }
+}
+
+std::vector<tr::JointTrajectory> blendedTiming(const scene::Scene& scene, const std::vector<Eigen::VectorXd>& waypoints,
+                                               double tolerance, const Eigen::VectorXd& scale, int grid_intervals) {
+  const int K = static_cast<int>(waypoints.size());
+  tr::BlendedPathRequest path_request;
+  path_request.waypoints.resize(scene.totalDof(), K);
+  for (int k = 0; k < K; ++k) {
+    if (waypoints[static_cast<size_t>(k)].size() != scene.totalDof()) {
+      throw Error("blended timing: waypoint " + std::to_string(k) + " has " +
+                  std::to_string(waypoints[static_cast<size_t>(k)].size()) + " entries, the scene has " +
+                  std::to_string(scene.totalDof()) + " joints");
+    }
+  }
+  std::vector<Eigen::VectorXd> inset = waypoints;
+  insetFromLimits(inset, scene.compositeLower(), scene.compositeUpper());
+  for (int k = 0; k < K; ++k) path_request.waypoints.col(k) = inset[static_cast<size_t>(k)];
+  path_request.tolerance = tolerance;
+  path_request.blend_scale = scale;
+  const tr::BlendedPath path(path_request);
+  tr::TimeOptimalRequest limits;
+  limits.max_velocity = scene.compositeVelocity();
+  limits.max_acceleration = scene.compositeAcceleration();
+  limits.max_jerk = compositeJerk(scene);
+  limits.grid_intervals = grid_intervals;
+  return splitByRobot(scene, tr::timeOptimalTrajectory(path, limits).trajectory);
+}
+
+BlendedTimingResult blendAndCertify(const scene::Scene& scene, const BlendedTimingRequest& request,
+                                    const TrajectoryCertifier& certify) {
+  const int K = static_cast<int>(request.waypoints.size());
+  if (K < 2) throw Error("blended timing: " + std::to_string(K) + " waypoints (need at least 2)");
+  if (!request.stops.empty() && static_cast<int>(request.stops.size()) != K) {
+    throw Error("blended timing: stops has " + std::to_string(request.stops.size()) + " entries for " +
+                std::to_string(K) + " waypoints");
+  }
+  BlendedTimingResult out;
+  out.blend_scale = Eigen::VectorXd::Ones(K);
+  for (int k = 0; k < K; ++k) {
+    if (!request.stops.empty() && request.stops[static_cast<size_t>(k)]) out.blend_scale[k] = 0.0;
+  }
+  while (true) {
+    out.robots = blendedTiming(scene, request.waypoints, request.tolerance, out.blend_scale, request.grid_intervals);
+    out.verdict = certify(out.robots);
+    if (out.verdict.ok) {
+      out.ok = true;
+      out.reason.clear();
+      return out;
+    }
+    if (out.verdict.limit_violation) {
+      out.reason = "certification: " + out.verdict.reason;
+      return out;
+    }
+    // The corner nearest (in the composite space) to where it failed, among those still blended.
+    Eigen::VectorXd q(scene.totalDof());
+    for (const auto& r : scene.robots()) {
+      q.segment(r.offset, r.dof()) =
+          out.robots[static_cast<size_t>(&r - scene.robots().data())].evaluate(out.verdict.first_violation_time).positions;
+    }
+    int corner = -1;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int k = 1; k + 1 < K; ++k) {
+      if (out.blend_scale[k] == 0.0) continue;
+      const double d = (request.waypoints[static_cast<size_t>(k)] - q).norm();
+      if (d < nearest) nearest = d, corner = k;
+    }
+    if (corner < 0) {
+      out.reason = "certification fails with every corner unblended: " + out.verdict.reason;
+      return out;
+    }
+    if (std::chrono::steady_clock::now() >= request.deadline) {
+      out.reason = "time limit while shrinking blends: " + out.verdict.reason;
+      return out;
+    }
+    out.blend_scale[corner] *= 0.5;
+    if (out.blend_scale[corner] < kSmallestScale) out.blend_scale[corner] = 0.0;
+    ++out.shrinks;
+  }
+}
+
+}  // namespace multiarm::planning
