@@ -10,3 +10,4 @@ multiarm_add_test(reactive_test SOURCES reactive/reactive_test.cpp DEPENDS multi
 multiarm_add_test(plan_facade_test SOURCES plan_facade_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(hostile_options_test SOURCES hostile_options_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(check_command_test SOURCES check_command_test.cpp DEPENDS multiarm_scene nlohmann_json::nlohmann_json)
+multiarm_add_test(motion_quality_test SOURCES motion_quality/motion_quality_test.cpp DEPENDS multiarm_planning)

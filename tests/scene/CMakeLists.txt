@@ -4,4 +4,5 @@ multiarm_add_test(scene_tests
     bad_scene_test.cpp
     yaml_guard_test.cpp
     motion_horizon_test.cpp
+    motion_quality_keys_test.cpp
   DEPENDS multiarm_scene)

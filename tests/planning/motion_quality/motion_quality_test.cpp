@@ -1,0 +1,242 @@
+// Motion quality (issue #15): blended corners in path modification, the time-optimal profile for
+// time adjustment, jerk limits and tool orientation — every solved result certified by the
+// planner and re-checked here independently at 1 ms (collisions, limits, jerk, tilt, stops).
+#include <gtest/gtest.h>
+
+#include <ompl/util/Console.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "multiarm/collision/collision_world.hpp"
+#include "multiarm/core/error.hpp"
+#include "multiarm/planning/certification/certification.hpp"
+#include "multiarm/planning/path_modification/path_modification.hpp"
+#include "multiarm/planning/plan.hpp"
+#include "multiarm/planning/smoothing/blended_timing.hpp"
+#include "multiarm/planning/time_adjustment/time_adjustment.hpp"
+#include "multiarm/planning/types/tool_orientation.hpp"
+#include "multiarm/scene/scene.hpp"
+#include "planning/dense_check.hpp"
+#include "support/test_support.hpp"
+
+namespace mp = multiarm::planning;
+namespace ms = multiarm::scene;
+namespace mt = multiarm::trajectory;
+using multiarm::test::DenseCheck;
+using multiarm::test::denseCheck;
+
+namespace {
+
+const bool kQuietOmpl = [] {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  return true;
+}();
+
+const ms::Scene& sandPool() {
+  static const ms::Scene scene = ms::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
+  return scene;
+}
+
+std::string sandPoolText() {
+  std::ifstream in(multiarm::test::sourcePath("environments/sand_pool.yaml"));
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// The sand pool with the first occurrence of `from` replaced by `to`.
+ms::Scene sandPoolVariant(const std::string& from, const std::string& to) {
+  std::string text = sandPoolText();
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return ms::Scene::fromString(text, "variant.yaml", multiarm::test::sourcePath("environments"));
+}
+
+/// Largest |q⃛_j| / jerk limit over 1 ms samples, by central differences of the accelerations
+/// (independent of the polynomial coefficients' exact derivative).
+double sampledJerkRatio(const ms::Scene& scene, const std::vector<mt::JointTrajectory>& trajectories) {
+  constexpr double h = 1e-3;
+  double worst = 0.0;
+  for (int r = 0; r < scene.robotCount(); ++r) {
+    const ms::Robot& robot = scene.robots()[static_cast<std::size_t>(r)];
+    const mt::JointTrajectory& t = trajectories[static_cast<std::size_t>(r)];
+    for (double x = t.startTime() + h; x + h <= t.endTime(); x += h) {
+      const Eigen::VectorXd a0 = t.evaluate(x - 0.5 * h).accelerations, a1 = t.evaluate(x + 0.5 * h).accelerations;
+      for (int j = 0; j < robot.dof(); ++j) worst = std::max(worst, std::abs(a1[j] - a0[j]) / h / robot.jerk[j]);
+    }
+  }
+  return worst;
+}
+
+/// Worst tilt [deg] of any robot at 1 ms samples (toolOrientation at each sample).
+double sampledWorstTilt(const ms::Scene& scene, const std::vector<mt::JointTrajectory>& trajectories) {
+  double worst = 0.0;
+  for (int r = 0; r < scene.robotCount(); ++r) {
+    const mt::JointTrajectory& t = trajectories[static_cast<std::size_t>(r)];
+    for (double x = t.startTime(); x <= t.endTime(); x += 1e-3) {
+      worst = std::max(worst, mp::toolOrientation(scene.robots()[static_cast<std::size_t>(r)], t.evaluate(x).positions).tilt);
+    }
+  }
+  return worst * 180.0 / M_PI;
+}
+
+void expectClean(const ms::Scene& scene, const mp::PlanResult& result) {
+  ASSERT_TRUE(result.solved()) << result.reason;
+  EXPECT_TRUE(result.report.certified);
+  const DenseCheck check = denseCheck(scene, result.trajectories);
+  EXPECT_TRUE(check.clean()) << check.what << " at " << check.first_violation;
+}
+
+}  // namespace
+
+// Path modification flows through the planner's corners: no interior stop on crossing and
+// head_on, jerk within the limits at 1 ms, antennas within 2 deg, certified and clean at 1 ms.
+TEST(MotionQuality, PathModificationBlendsCorners) {
+  for (const char* problem : {"crossing", "head_on"}) {
+    SCOPED_TRACE(problem);
+    mp::PlanOptions options;
+    options.strategy = mp::Strategy::PathModification;
+    options.seed = 3;
+    options.time_limit_s = 10.0;
+    const mp::PlanResult result = mp::planPathModification(sandPool(), sandPool().problem(problem), options);
+    expectClean(sandPool(), result);
+    if (!result.solved()) continue;
+    EXPECT_EQ(result.profile, "time-optimal") << result.report.method;
+    int stops = 0;
+    for (const auto& t : result.trajectories) stops += mp::countInteriorStops(t);
+    EXPECT_EQ(stops, 0);
+    EXPECT_EQ(result.report.interior_stops, std::vector<int>({0, 0}));
+    EXPECT_LE(sampledJerkRatio(sandPool(), result.trajectories), 1.0 + 1e-3);
+    EXPECT_LE(sampledWorstTilt(sandPool(), result.trajectories), 2.0);
+    for (double f : result.report.peak_jerk_fraction) EXPECT_LE(f, 1.0 + 1e-6);
+  }
+}
+
+// Time adjustment times its fixed paths time-optimally: certified (jerk included), clean at
+// 1 ms, jerk within the limits, and at most 0.8 times the spline profile's makespan on crossing.
+TEST(MotionQuality, TimeAdjustmentTimeOptimalCrossing) {
+  mp::PlanOptions options;
+  options.strategy = mp::Strategy::TimeAdjustment;
+  options.profile = mt::ProfileType::CubicSpline;
+  const mp::PlanResult spline = mp::planTimeAdjustment(sandPool(), sandPool().problem("crossing"), options);
+  expectClean(sandPool(), spline);
+  options.profile = mt::ProfileType::TimeOptimal;
+  const mp::PlanResult fast = mp::planTimeAdjustment(sandPool(), sandPool().problem("crossing"), options);
+  expectClean(sandPool(), fast);
+  ASSERT_TRUE(spline.solved() && fast.solved());
+  EXPECT_EQ(fast.profile, "time-optimal");
+  EXPECT_LE(fast.report.makespan_s, 0.8 * spline.report.makespan_s);
+  EXPECT_LE(sampledJerkRatio(sandPool(), fast.trajectories), 1.0 + 1e-3);
+  // The thesis polynomials report their jerk as a fraction of the limit without enforcing it.
+  ASSERT_EQ(spline.report.peak_jerk_fraction.size(), 2u);
+  EXPECT_GT(spline.report.peak_jerk_fraction[0], 0.0);
+}
+
+// Certification with the jerk check rejects a trajectory over a jerk limit (naming the joint).
+TEST(MotionQuality, CertificationChecksJerk) {
+  mp::PlanOptions options;
+  options.strategy = mp::Strategy::TimeAdjustment;
+  options.profile = mt::ProfileType::TimeOptimal;
+  const mp::PlanResult fast = mp::planTimeAdjustment(sandPool(), sandPool().problem("crossing"), options);
+  ASSERT_TRUE(fast.solved()) << fast.reason;
+  const ms::Scene tight = sandPoolVariant("    acceleration_limits: [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]\n",
+                                          "    acceleration_limits: [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]\n    jerk_limits: 1.0\n");
+  multiarm::collision::CollisionWorld world(tight);
+  mp::CertificationSettings settings;
+  settings.check_jerk = true;
+  const mp::CertificationResult c = mp::certifyTrajectories(world, fast.trajectories, settings);
+  EXPECT_FALSE(c.certified);
+  EXPECT_NE(c.violation.find("jerk"), std::string::npos) << c.violation;
+  EXPECT_NE(c.violation.find("transmitter/"), std::string::npos) << c.violation;
+  settings.check_jerk = false;
+  EXPECT_TRUE(mp::certifyTrajectories(world, fast.trajectories, settings).certified);
+}
+
+// A tilted antenna is not certified: the violation names the robot, the time and the angle.
+TEST(MotionQuality, CertificationChecksToolTilt) {
+  const ms::Scene& scene = sandPool();
+  const ms::Problem& p = scene.problem("crossing");
+  // Both robots straight from start to goal, the transmitter's wrist turned 10 deg (0.1745 rad) about x on the way.
+  std::vector<Eigen::VectorXd> waypoints{p.start, p.start, p.goal};
+  waypoints[1] = 0.5 * (p.start + p.goal);
+  waypoints[1][3] = 0.1745;
+  const std::vector<mt::JointTrajectory> t = mp::blendedTiming(scene, waypoints, 0.0, Eigen::VectorXd());
+  multiarm::collision::CollisionWorld world(scene);
+  mp::CertificationSettings settings;
+  settings.max_time_step_s = 0.25;
+  const mp::CertificationResult c = mp::certifyTrajectories(world, t, settings);
+  EXPECT_FALSE(c.orientation_held);
+  EXPECT_FALSE(c.certified);
+  EXPECT_NE(c.violation.find("transmitter"), std::string::npos) << c.violation;
+  EXPECT_NE(c.violation.find("tilted"), std::string::npos) << c.violation;
+  EXPECT_NE(c.violation.find("deg"), std::string::npos) << c.violation;
+  EXPECT_NE(c.violation.find("t = "), std::string::npos) << c.violation;
+  const mp::ToolOrientationCheck o = mp::checkToolOrientation(scene, t);
+  EXPECT_NEAR(o.robots[0].worst_tilt, 0.1745, 1e-3);
+  EXPECT_LT(o.robots[1].worst_tilt, 1e-9);
+}
+
+// A start that already breaks the tolerance: no_solution naming the robot and the angle, by
+// every strategy.
+TEST(MotionQuality, StartBreakingToleranceIsNoSolution) {
+  const ms::Scene scene = sandPoolVariant("transmitter: [4.5, 2.5, 1.0, 0.0, 0.0, 0.0]", "transmitter: [4.5, 2.5, 1.0, 0.1, 0.0, 0.0]");
+  for (mp::Strategy s : {mp::Strategy::TimeAdjustment, mp::Strategy::PathModification, mp::Strategy::Reactive}) {
+    SCOPED_TRACE(mp::strategyName(s));
+    mp::PlanOptions options;
+    options.strategy = s;
+    const mp::PlanResult r = mp::plan(scene, scene.problem("crossing"), options);
+    EXPECT_EQ(r.status, mp::PlanStatus::NoSolution) << r.reason;
+    EXPECT_NE(r.reason.find("transmitter"), std::string::npos) << r.reason;
+    EXPECT_NE(r.reason.find("5.729"), std::string::npos) << r.reason;  // 0.1 rad in degrees
+  }
+}
+
+// Interior stops: a motion that rests 0.5 s between two moves has one; resting at the ends does not count.
+TEST(MotionQuality, InteriorStopsCounted) {
+  const ms::Scene& scene = sandPool();
+  const ms::Problem& p = scene.problem("crossing");
+  std::vector<Eigen::VectorXd> waypoints{p.start, 0.5 * (p.start + p.goal), p.goal};
+  waypoints[1][0] += 0.3;  // a corner
+  Eigen::VectorXd stop_there = Eigen::VectorXd::Ones(3);
+  stop_there[1] = 0.0;
+  const std::vector<mt::JointTrajectory> stopping = mp::blendedTiming(scene, waypoints, 0.05, stop_there);
+  const std::vector<mt::JointTrajectory> flowing = mp::blendedTiming(scene, waypoints, 0.05, Eigen::VectorXd());
+  EXPECT_EQ(mp::countInteriorStops(stopping[0]), 1);
+  EXPECT_EQ(mp::countInteriorStops(flowing[0]), 0);
+}
+
+// A certifier that rejects the blends near the corner makes blendAndCertify halve that blend,
+// then stop there; a limit violation ends the loop at once.
+TEST(MotionQuality, FailingBlendShrinks) {
+  const ms::Scene& scene = sandPool();
+  const ms::Problem& p = scene.problem("crossing");
+  mp::BlendedTimingRequest request;
+  request.waypoints = {p.start, 0.5 * (p.start + p.goal), p.goal};
+  request.waypoints[1][0] += 0.3;
+  int calls = 0;
+  const mp::BlendedTimingResult r = mp::blendAndCertify(scene, request, [&](const std::vector<mt::JointTrajectory>& t) {
+    mp::SmoothingVerdict v;
+    v.ok = ++calls > 3;
+    v.first_violation_time = 0.5 * t[0].endTime();
+    return v;
+  });
+  EXPECT_TRUE(r.ok);
+  EXPECT_EQ(r.shrinks, 3);
+  EXPECT_DOUBLE_EQ(r.blend_scale[1], 0.125);
+  int limit_calls = 0;
+  const mp::BlendedTimingResult lim = mp::blendAndCertify(scene, request, [&](const std::vector<mt::JointTrajectory>&) {
+    ++limit_calls;
+    mp::SmoothingVerdict v;
+    v.limit_violation = true;
+    v.reason = "over";
+    return v;
+  });
+  EXPECT_FALSE(lim.ok);
+  EXPECT_EQ(limit_calls, 1);
+  request.stops = {0, 0};
+  EXPECT_THROW(mp::blendAndCertify(scene, request, [](const std::vector<mt::JointTrajectory>&) { return mp::SmoothingVerdict{}; }),
+               multiarm::Error);
+}
