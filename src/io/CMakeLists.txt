@@ -5,4 +5,6 @@ multiarm_add_module(io
     plan_json.cpp
     png_collision_map.cpp
     json_guard.cpp
+    plan_file.cpp
+    comparison_table.cpp
   DEPENDS multiarm_planning multiarm_collision multiarm_scene nlohmann_json::nlohmann_json ZLIB::ZLIB)

@@ -10,6 +10,7 @@ multiarm_add_module(planning
     certification/motion_bound.cpp
     certification/certified_segment.cpp
     certification/certification.cpp
+    certification/verify_trajectories.cpp
     smoothing/composite_smoothing.cpp
     smoothing/blended_timing.cpp
     ompl/composite_space.cpp
