@@ -160,6 +160,9 @@ int checkTrajectory(const scene::Scene& scene, const std::string& file) {
   checks["continuity"] = checkJson(v.continuity);
   if (v.endpoints_checked) checks["endpoints"] = checkJson(v.endpoints);
   checks["collision"] = collisionJson(v.collision);
+  checks["tool_orientation"] = checkJson(v.tool_orientation);
+  checks["tool_orientation"]["worst_tilt_deg"] = v.worst_tilt_deg;
+  checks["tool_orientation"]["worst_yaw_deg"] = v.worst_yaw_deg;
   out["checks"] = checks;
   std::cout << out.dump(2) << "\n";
   return v.ok ? 0 : 1;

@@ -1,5 +1,5 @@
 // multiarm plan SCENE [--problem NAME] [--strategy auto|time-adjust|path-modify|reactive]
-//   [--profile 434|353|five-cubic|spline] [--planner NAME] [--time-limit S] [--seed N] [--dt S]
+//   [--profile 434|353|five-cubic|spline|time-optimal] [--planner NAME] [--time-limit S] [--seed N] [--dt S]
 //   [--out FILE.json] [--csv FILE.csv] [--collision-map FILE.png]
 // Plans one problem of a scene (default: its first), prints a short human summary, and writes
 // the trajectory in the DESIGN.md JSON format and/or CSV (each file written whole: temporary
@@ -140,7 +140,8 @@ Run addPlanCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--profile", a->profile,
                   "joint profile that joins the knots and smooths plans: 434, 353, "
-                  "five-cubic or spline")
+                  "five-cubic, spline or time-optimal (jerk-limited; path modification always times its "
+                  "repaired path time-optimally)")
       ->capture_default_str();
   cmd->add_option("--planner", a->planner, "OMPL geometric planner (class name) for path modification")
       ->capture_default_str();

@@ -59,6 +59,11 @@ BenchmarkRun benchmarkRun(const std::string& problem, const std::string& strateg
   run.min_clearance_m = run.solved ? r.min_clearance_m : kNaN;
   run.peak_acceleration_ratio = run.solved ? maxOf(r.peak_acceleration_fraction) : kNaN;
   run.squared_jerk = run.solved ? sumOf(r.integrated_squared_jerk) : kNaN;
+  run.peak_jerk_ratio = run.solved ? maxOf(r.peak_jerk_fraction) : kNaN;
+  double stops = 0.0;
+  for (const int n : r.interior_stops) stops += n;
+  run.interior_stops = run.solved ? stops : kNaN;
+  run.worst_tilt_deg = run.solved ? maxOf(r.worst_tilt_deg) : kNaN;
   return run;
 }
 
@@ -76,7 +81,7 @@ ComparisonRow summarizeRuns(const std::vector<BenchmarkRun>& runs) {
   ComparisonRow row;
   row.problem = runs.front().problem;
   row.strategy = runs.front().strategy;
-  std::vector<double> times, makespans, tips, clearances, accs, jerks;
+  std::vector<double> times, makespans, tips, clearances, accs, jerks, peak_jerks, stops, tilts;
   int solved = 0, certified = 0;
   for (const BenchmarkRun& run : runs) {
     times.push_back(run.planning_time_s);
@@ -88,6 +93,9 @@ ComparisonRow summarizeRuns(const std::vector<BenchmarkRun>& runs) {
     clearances.push_back(run.min_clearance_m);
     accs.push_back(run.peak_acceleration_ratio);
     jerks.push_back(run.squared_jerk);
+    peak_jerks.push_back(run.peak_jerk_ratio);
+    stops.push_back(run.interior_stops);
+    tilts.push_back(run.worst_tilt_deg);
   }
   const auto n = static_cast<double>(runs.size());
   row.success_rate = solved / n;
@@ -99,18 +107,22 @@ ComparisonRow summarizeRuns(const std::vector<BenchmarkRun>& runs) {
   row.min_clearance_m = clearances.empty() ? kNaN : *std::min_element(clearances.begin(), clearances.end());
   row.peak_acc_ratio = quantile(accs, 0.5);
   row.squared_jerk = quantile(jerks, 0.5);
+  row.peak_jerk_ratio = quantile(peak_jerks, 0.5);
+  row.interior_stops = quantile(stops, 0.5);
+  row.worst_tilt_deg = tilts.empty() ? kNaN : *std::max_element(tilts.begin(), tilts.end());
   return row;
 }
 
 std::string comparisonCsv(const std::vector<ComparisonRow>& rows) {
   std::ostringstream out;
   out << "problem,strategy,success_rate,certified_rate,median_time_s,p90_time_s,median_makespan_s,"
-         "tip_path_length_m,min_clearance_m,peak_acc_ratio,squared_jerk\n";
+         "tip_path_length_m,min_clearance_m,peak_acc_ratio,squared_jerk,peak_jerk_ratio,interior_stops,worst_tilt_deg\n";
   for (const auto& r : rows) {
     out << r.problem << "," << r.strategy << "," << cell(r.success_rate) << "," << cell(r.certified_rate) << ","
         << cell(r.median_time_s) << "," << cell(r.p90_time_s) << "," << cell(r.median_makespan_s) << ","
         << cell(r.tip_path_length_m) << "," << cell(r.min_clearance_m) << "," << cell(r.peak_acc_ratio) << ","
-        << cell(r.squared_jerk) << "\n";
+        << cell(r.squared_jerk) << "," << cell(r.peak_jerk_ratio) << "," << cell(r.interior_stops) << ","
+        << cell(r.worst_tilt_deg) << "\n";
   }
   return out.str();
 }
@@ -122,14 +134,16 @@ std::string comparisonMarkdown(const std::vector<ComparisonRow>& rows, int runs,
       << " s, spline smoothing. Success = solved and certified collision-free in "
       << "continuous time; times are wall-clock planning times including smoothing and certification.\n\n"
       << "| problem | strategy | success | certified | median time [ms] | p90 time [ms] | median makespan [s] | "
-         "tip path [m] | min clearance [m] | peak acc / limit | squared jerk |\n"
-      << "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+         "tip path [m] | min clearance [m] | peak acc / limit | squared jerk | peak jerk / limit | interior stops | "
+         "worst tilt [deg] |\n"
+      << "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
   for (const auto& r : rows) {
     out << "| " << r.problem << " | " << r.strategy << " | " << fixed(100 * r.success_rate, 0) << "% | "
         << fixed(100 * r.certified_rate, 0) << "% | " << fixed(1e3 * r.median_time_s, 2) << " | "
         << fixed(1e3 * r.p90_time_s, 2) << " | " << fixed(r.median_makespan_s, 2) << " | "
         << fixed(r.tip_path_length_m, 2) << " | " << fixed(r.min_clearance_m, 3) << " | " << fixed(r.peak_acc_ratio, 2)
-        << " | " << fixed(r.squared_jerk, 3) << " |\n";
+        << " | " << fixed(r.squared_jerk, 3) << " | " << fixed(r.peak_jerk_ratio, 2) << " | "
+        << fixed(r.interior_stops, 1) << " | " << fixed(r.worst_tilt_deg, 2) << " |\n";
   }
   return out.str();
 }

@@ -24,6 +24,9 @@ struct BenchmarkRun {
   double min_clearance_m = 0.0;          ///< beyond the safety distance [m]
   double peak_acceleration_ratio = 0.0;  ///< largest peak |q̈| / limit over all joints
   double squared_jerk = 0.0;             ///< ∫jerk² summed over the robots
+  double peak_jerk_ratio = 0.0;          ///< max over robots of the peak jerk / limit
+  double interior_stops = 0.0;           ///< summed over the robots
+  double worst_tilt_deg = 0.0;           ///< max over robots of the worst tool tilt [deg]
 };
 
 /// The run's figures from a plan result (NaN figures when it is not solved).
@@ -40,6 +43,9 @@ struct ComparisonRow {
   double min_clearance_m = 0;                   ///< smallest [m]
   double peak_acc_ratio = 0;                    ///< median
   double squared_jerk = 0;                      ///< median
+  double peak_jerk_ratio = 0;                   ///< median
+  double interior_stops = 0;                    ///< median
+  double worst_tilt_deg = 0;                    ///< max over the solved runs [deg]
 };
 
 /// Summarises the runs of one problem and strategy (all runs must share both).

@@ -8,6 +8,8 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/certification/certified_segment.hpp"
 #include "multiarm/planning/certification/motion_bound.hpp"
+#include "multiarm/kinematics/forward_kinematics.hpp"
+#include "multiarm/planning/types/tool_orientation.hpp"
 
 namespace multiarm::planning {
 
@@ -251,8 +253,34 @@ TrajectoryVerification verifyTrajectories(const scene::Scene& scene, const std::
   } else {
     out.collision.skipped = "time stamps do not increase";
   }
+  // Tool orientation at every sample (issue #15).
+  for (std::size_t r = 0; r < trajectories.size(); ++r) {
+    const scene::Robot& robot = scene.robots()[r];
+    kinematics::ForwardKinematicsResult fk = kinematics::makeForwardKinematicsResult(robot.chain);
+    const SampledTrajectory& st = trajectories[r];
+    const double heading = toolOrientation(robot, st.positions.front(), fk).heading;
+    double tilt = 0.0, yaw = 0.0;
+    for (std::size_t k = 0; k < st.t.size(); ++k) {
+      const ToolOrientation o = toolOrientation(robot, st.positions[k], fk);
+      tilt = std::max(tilt, o.tilt);
+      yaw = std::max(yaw, std::abs(headingChange(heading, o.heading)));
+      const std::string broken = toolOrientationViolation(robot, o, heading);
+      if (!broken.empty()) {
+        Violation v;
+        v.robot = robot.name;
+        v.t = st.t[k];
+        v.what = broken;
+        const bool tilted = o.tilt > robot.tool_tilt_tolerance;
+        v.value = (tilted ? o.tilt : std::abs(headingChange(heading, o.heading))) * 180.0 / M_PI;
+        v.limit = (tilted ? robot.tool_tilt_tolerance : robot.tool_yaw_tolerance) * 180.0 / M_PI;
+        out.tool_orientation.fail(v);
+      }
+    }
+    out.worst_tilt_deg.push_back(tilt * 180.0 / M_PI);
+    out.worst_yaw_deg.push_back(yaw * 180.0 / M_PI);
+  }
   out.ok = out.position_limits.ok() && out.velocity_limits.ok() && out.acceleration_limits.ok() &&
-           out.continuity.ok() && out.endpoints.ok() && times_ok && out.collision.ok();
+           out.continuity.ok() && out.endpoints.ok() && times_ok && out.collision.ok() && out.tool_orientation.ok();
   return out;
 }
 

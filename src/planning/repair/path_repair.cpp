@@ -56,8 +56,8 @@ ob::ScopedState<> toState(const ob::SpaceInformationPtr& si, const Eigen::Vector
 
 /// Holds the joints @p hold that have the same value at @p a and @p b (a wrist the fixed paths
 /// do not turn in this window) at that value on every interior vertex of @p path, when the
-/// motion validator accepts every segment of the result; one attempt, all vertices at once,
-/// the path is left as it was otherwise. A planner's random samples leave such joints
+/// motion validator accepts every segment of the result (all vertices at once, else vertex by
+/// vertex where both of its segments stay valid). A planner's random samples leave such joints
 /// wandering, which lengthens the motion and makes every later certified check of it costlier.
 void holdUnchangedJoints(const ob::SpaceInformation& si, const std::vector<int>& hold, const Eigen::VectorXd& a,
                          const Eigen::VectorXd& b, og::PathGeometric& path) {
@@ -75,10 +75,24 @@ void holdUnchangedJoints(const ob::SpaceInformation& si, const std::vector<int>&
     }
   }
   if (!changed) return;
-  for (std::size_t i = 0; i + 1 < n; ++i) {
-    if (!si.checkMotion(candidate.getState(i), candidate.getState(i + 1))) return;
+  bool all_valid = true;
+  for (std::size_t i = 0; i + 1 < n && all_valid; ++i) all_valid = si.checkMotion(candidate.getState(i), candidate.getState(i + 1));
+  if (all_valid) {
+    path = candidate;
+    return;
   }
-  path = candidate;
+  // Not all at once: vertex by vertex, each kept where both its segments stay valid (a wrist
+  // that must be held, e.g. under a tool orientation tolerance, then wanders at fewest vertices).
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    og::PathGeometric trial(path);
+    auto q = space.view(trial.getState(i));
+    for (const int j : hold) {
+      if (a[j] == b[j]) q[j] = a[j];
+    }
+    if (si.checkMotion(trial.getState(i - 1), trial.getState(i)) && si.checkMotion(trial.getState(i), trial.getState(i + 1))) {
+      path = trial;
+    }
+  }
 }
 
 /// Plans a certified composite connection from @p a to @p b; the interior waypoints (without a

@@ -13,10 +13,19 @@ namespace multiarm::planning {
 namespace {
 constexpr double kDegree = 180.0 / M_PI;
 constexpr double kTwoPi = 2.0 * M_PI;
+/// Longest step of the bounded orientation check [s] and the tilt up to which its heading bound is used [rad].
+constexpr double kMaxStep = 0.25;
+constexpr double kMaxBoundedTilt = 80.0 / kDegree;
 }  // namespace
 
 ToolOrientation toolOrientation(const scene::Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q) {
-  const kinematics::ForwardKinematicsResult fk = kinematics::forwardKinematics(robot.chain, q);
+  kinematics::ForwardKinematicsResult fk = kinematics::makeForwardKinematicsResult(robot.chain);
+  return toolOrientation(robot, q, fk);
+}
+
+ToolOrientation toolOrientation(const scene::Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                kinematics::ForwardKinematicsResult& fk) {
+  kinematics::forwardKinematics(robot.chain, q, fk);
   const Eigen::Matrix3d R = robot.base.linear() * fk.tip_pose.linear();
   ToolOrientation o;
   o.tilt = std::acos(std::clamp(R(2, 2), -1.0, 1.0));
@@ -90,13 +99,21 @@ ToolOrientationCheck checkToolOrientation(const scene::Scene& scene,
                   " joints, expected " + std::to_string(robot.dof()));
     }
     ToolOrientationStats stats;
-    const double start_heading = toolOrientation(robot, traj.evaluate(traj.startTime()).positions).heading;
+    kinematics::ForwardKinematicsResult fk = kinematics::makeForwardKinematicsResult(robot.chain);
+    const double start_heading = toolOrientation(robot, traj.evaluate(traj.startTime()).positions, fk).heading;
+    // The tool turns no faster than ω = Σ of the revolute joints' peak speeds (exact), and its
+    // heading no faster than ω / cos(tilt) while the tilt is below 80° (beyond, every step).
+    const Eigen::VectorXd peak = traj.peakVelocities();
+    double omega = 0.0;
+    for (int j = 0; j < robot.dof(); ++j) {
+      if (!robot.chain.dofJoints()[static_cast<std::size_t>(j)].prismatic) omega += peak[j];
+    }
+    const bool constrained = std::isfinite(robot.tool_tilt_tolerance) || std::isfinite(robot.tool_yaw_tolerance);
     trajectory::JointState state;
-    std::vector<double> times = trajectory::sampleTimes(traj.knots(), step_s);
-    if (end > traj.endTime()) times.push_back(end);
-    for (const double t : times) {
+    const double t_end = std::max(end, traj.endTime());
+    for (double t = traj.startTime();;) {
       traj.evaluate(t, state);
-      const ToolOrientation o = toolOrientation(robot, state.positions);
+      const ToolOrientation o = toolOrientation(robot, state.positions, fk);
       const double yaw = std::abs(headingChange(start_heading, o.heading));
       if (o.tilt > stats.worst_tilt) stats.worst_tilt = o.tilt, stats.worst_tilt_time = t;
       if (yaw > stats.worst_yaw) stats.worst_yaw = yaw, stats.worst_yaw_time = t;
@@ -106,6 +123,21 @@ ToolOrientationCheck checkToolOrientation(const scene::Scene& scene,
         check.first_violation_time_s = t;
         check.violation = v + " at t = " + formatValue(t) + " s";
       }
+      if (t >= t_end) break;
+      // Unconstrained robots (the report's figures) and fast wrists: every step_s; otherwise as
+      // far as the margins to the tolerances last at the bound, at least step_s.
+      double h = step_s;
+      if (constrained && v.empty()) {
+        const double slow_heading = o.tilt < kMaxBoundedTilt ? std::cos(o.tilt + std::min(omega * kMaxStep, 0.1)) : 0.0;
+        double reach = kMaxStep;
+        if (omega > 0.0) {
+          reach = std::min(reach, (robot.tool_tilt_tolerance - o.tilt) / omega);
+          if (slow_heading > 0.0) reach = std::min(reach, (robot.tool_yaw_tolerance - yaw) * slow_heading / omega);
+          else reach = 0.0;
+        }
+        h = std::max(h, reach);
+      }
+      t = std::min(t + h, t_end);
     }
     check.robots.push_back(stats);
   }

@@ -89,6 +89,12 @@ struct TrajectoryVerification {
   bool endpoints_checked = false;  ///< settings.problem was set
   CheckOutcome endpoints;
   CollisionVerification collision;
+  /// Every sample of a robot with tool tolerances (tool_orientation_tolerance_deg,
+  /// tool_yaw_tolerance_deg) within them, yaw from its first sample (tool_orientation.hpp); a
+  /// failure names the robot, the time and the angle [deg].
+  CheckOutcome tool_orientation;
+  std::vector<double> worst_tilt_deg;  ///< per robot, over its samples [deg]
+  std::vector<double> worst_yaw_deg;   ///< per robot, from its first sample's heading [deg]
 };
 
 /// Verifies @p trajectories (one per robot of @p scene, scene order) against the scene's joint

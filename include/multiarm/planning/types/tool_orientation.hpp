@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "multiarm/kinematics/forward_kinematics.hpp"
 #include "multiarm/trajectory/joint_trajectory.hpp"
 #include "multiarm/trajectory/piecewise_polynomial.hpp"
 
@@ -27,6 +28,9 @@ struct ToolOrientation {
 
 /// Tool orientation of @p robot at joint vector @p q (robot.dof() entries).
 ToolOrientation toolOrientation(const scene::Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q);
+/// Same with a forward-kinematics workspace of the robot's chain (makeForwardKinematicsResult), without allocating.
+ToolOrientation toolOrientation(const scene::Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                kinematics::ForwardKinematicsResult& fk);
 
 /// Signed turn from heading @p from to @p to, wrapped into (-π, π] [rad].
 double headingChange(double from, double to);
@@ -58,10 +62,14 @@ struct ToolOrientationCheck {
   double first_violation_time_s = 0.0;
 };
 
-/// Samples @p trajectories (one per robot of @p scene) every @p step_s seconds and at every knot,
-/// from each trajectory's start to the latest end, and compares every robot's tool orientation
-/// with its tolerances (heading from its trajectory's start). A sampled check: the orientation
-/// is a smooth function of q, so at 1 ms steps it misses at most what the wrist turns in 0.5 ms.
+/// Steps through @p trajectories (one per robot of @p scene) from each trajectory's start to the
+/// latest end and compares every robot's tool orientation with its tolerances (heading from its
+/// trajectory's start). The tool turns no faster than ω, the sum of the revolute joints' exact
+/// peak speeds, so for a robot with a tolerance each step is as long as its margins last at that
+/// rate (tilt margin / ω, yaw margin · cos(tilt) / ω; at most 0.25 s): a held wrist (ω = 0) takes
+/// 0.25 s steps, and between steps the tolerance provably holds. Steps are never shorter than
+/// @p step_s (a margin that needs less is checked only at step_s). Robots without a tolerance
+/// (the worst tilt and yaw of the report) are sampled every @p step_s.
 /// @throws multiarm::Error when the count or a dof does not match the scene, or step_s <= 0.
 ToolOrientationCheck checkToolOrientation(const scene::Scene& scene,
                                           const std::vector<trajectory::JointTrajectory>& trajectories,
