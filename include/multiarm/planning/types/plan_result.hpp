@@ -6,11 +6,14 @@
 /// the same way (fillTrajectoryMetrics) so strategies can be compared.
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "multiarm/collision/collision_type.hpp"
 #include "multiarm/planning/types/outcome.hpp"
+#include "multiarm/planning/types/plan_statistics.hpp"
 #include "multiarm/trajectory/joint_trajectory.hpp"
 
 namespace multiarm::scene {
@@ -18,6 +21,8 @@ class Scene;
 }
 
 namespace multiarm::planning {
+
+struct CoordinationStep;  // time_adjustment/time_adjustment.hpp (kept opaque at this layer)
 
 /// Outcome of a planning call.
 enum class PlanStatus {
@@ -63,6 +68,17 @@ struct PlanReport {
   std::vector<int> interior_stops;  ///< per robot: countInteriorStops() of its trajectory
   std::vector<double> worst_tilt_deg;  ///< per robot: largest tilt of the tool from the vertical [deg]
   std::vector<double> worst_yaw_deg;   ///< per robot: largest turn of the tool about the vertical from its start heading [deg]
+
+  PlanStatistics statistics;                       ///< what the call built and queried
+};
+
+/// The robot–robot minimum distance along a plan (PlanOptions::distance_series_dt_s), measured
+/// by planning with the plan's collision model (distanceSeries(), distance_series.hpp).
+struct DistanceSeries {
+  std::vector<double> t;           ///< sample times [s] (planSampleTimes)
+  std::vector<double> distance_m;  ///< minimum robot–robot distance at t [m] (+inf: nothing to measure)
+  std::vector<std::pair<std::string, std::string>> pairs;  ///< the closest bodies at t ("robot/link")
+  bool empty() const { return t.empty(); }
 };
 
 /// The result of plan() and of every strategy.
@@ -80,6 +96,12 @@ struct PlanResult {
   /// (PiecewisePolynomial clamps); empty unless status == Solved.
   std::vector<trajectory::JointTrajectory> trajectories;
   PlanReport report;
+  /// The time-adjustment run's coordination steps (each with its collision map), when
+  /// PlanOptions::keep_collision_map and time adjustment ran (also when Auto then solved by
+  /// path modification); null otherwise. Shared, so copies of the result stay cheap.
+  std::shared_ptr<const std::vector<CoordinationStep>> coordination;
+  /// Filled when PlanOptions::distance_series_dt_s > 0 and there are trajectories.
+  DistanceSeries distance_series;
 
   bool solved() const { return status == PlanStatus::Solved; }
   /// Composite joint vector (all robots, scene order) at time t [m or rad].
@@ -97,6 +119,11 @@ inline constexpr double kStopSampleStep = 1e-3;
 /// every joint is slower than kStopSpeed, lasting ≥ kStopDuration, strictly between the first and
 /// the last sample where some joint is not.
 int countInteriorStops(const trajectory::JointTrajectory& trajectory);
+
+/// Sample times shared by every robot: 0, dt, 2dt, ... and the makespan (the longest
+/// trajectory's end), so all robots' points line up. Empty when there are no trajectories.
+/// @throws multiarm::Error when dt is not positive and finite.
+std::vector<double> planSampleTimes(const PlanResult& result, double dt);
 
 /// Fills makespan, joint/tip path lengths, peak velocity/acceleration fractions and integrated
 /// squared jerk, peak jerk fractions, interior stops and worst tool tilt / yaw (sampled every
