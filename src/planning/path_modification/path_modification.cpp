@@ -14,6 +14,7 @@
 #include "multiarm/planning/ompl/planner_factory.hpp"
 #include "multiarm/planning/ompl/space_information.hpp"
 #include "multiarm/planning/ompl/state_validity.hpp"
+#include "multiarm/planning/smoothing/blended_timing.hpp"
 #include "multiarm/planning/smoothing/composite_smoothing.hpp"
 #include "multiarm/planning/ompl/time_limit.hpp"
 #include "multiarm/scene/scene.hpp"
@@ -54,8 +55,11 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
   padded.safety_distance = scene.safetyDistance() + pm.planning_margin_m;
   ob::SpaceInformationPtr si = makeSpaceInformation(world, padded);
   clock.lap(result.report, "setup");
-  auto certify = [&](const std::vector<trajectory::JointTrajectory>& trajectories) {
-    const CertificationResult c = certifyTrajectories(world, trajectories, options.certification);
+  const CertificationSettings certification = certificationFor(options);
+  auto certify = [&](const std::vector<trajectory::JointTrajectory>& trajectories, bool check_jerk = false) {
+    CertificationSettings settings = certification;
+    settings.check_jerk = settings.check_jerk || check_jerk;
+    const CertificationResult c = certifyTrajectories(world, trajectories, settings);
     stats.addQueries("certification", c.distance_queries);
     result.report.min_clearance_m = c.min_clearance_m;
     return c;
@@ -124,6 +128,38 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
     }
   }
 
+  // Corner blending (issue #15): the repaired composite path through a BlendedPath, timed
+  // time-optimal and jerk-limited, certified (jerk included); failing blends are shrunk.
+  std::string blend_note;
+  if (pm.blend_tolerance > 0.0) {
+    BlendedTimingRequest blend;
+    blend.waypoints = modified.waypoints;
+    blend.tolerance = pm.blend_tolerance;
+    blend.deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(options.time_limit_s));
+    const BlendedTimingResult blended =
+        blendAndCertify(scene, blend, [&](const std::vector<trajectory::JointTrajectory>& trajectories) {
+          if (!options.certification.enabled) {
+            SmoothingVerdict v;
+            v.ok = true;
+            return v;
+          }
+          return verdictOf(certify(trajectories, true));
+        });
+    clock.lap(result.report, "blending_and_certification");
+    if (blended.ok) {
+      result.status = PlanStatus::Solved;
+      result.trajectories = blended.robots;
+      result.profile = trajectory::profileTypeName(trajectory::ProfileType::TimeOptimal);
+      result.report.certified = options.certification.enabled;
+      result.report.method = options.planner + (modified.fallback ? " start-to-goal fallback" : " local repair") +
+                             ", blended corners, " + std::to_string(blended.shrinks) + " blend shrinks" +
+                             (path_note.empty() ? "" : "; " + path_note);
+      return finish();
+    }
+    // Not certified within the time limit: the stop-at-corner smoothing below.
+    blend_note = "; blended corners not certified (" + blended.reason + ")";
+  }
+
   // Smoothing with shared waypoint times, certification, midpoint refinement.
   CompositeSmoothingRequest request;
   request.waypoints = modified.waypoints;
@@ -151,7 +187,7 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
   result.report.certified = options.certification.enabled;
   result.report.method = options.planner + (modified.fallback ? " start-to-goal fallback" : " local repair") + ", " +
                          std::to_string(smooth.refinements) + " smoothing refinements" +
-                         (path_note.empty() ? "" : "; " + path_note);
+                         (path_note.empty() ? "" : "; " + path_note) + blend_note;
   return finish();
 }
 

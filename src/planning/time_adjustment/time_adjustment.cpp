@@ -358,7 +358,7 @@ TimeAdjustmentResult timeAdjust(PlanContext& context) {
       if (stopNow()) break;
       CertificationResult cert;
       if (options.certification.enabled) {
-        cert = certifyTrajectories(world, c.trajs, options.certification);
+        cert = certifyTrajectories(world, c.trajs, certificationFor(options));
         stats.addQueries("certification", cert.distance_queries);
       } else {
         cert.certified = true;

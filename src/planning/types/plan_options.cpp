@@ -48,6 +48,12 @@ ScheduleMethod parseScheduleMethod(const std::string& text, const std::string& w
   throw Error(what + ": unknown schedule '" + text + "' (expected best, delay or space-time)");
 }
 
+CertificationSettings certificationFor(const PlanOptions& options) {
+  CertificationSettings settings = options.certification;
+  settings.check_jerk = settings.check_jerk || options.profile == trajectory::ProfileType::TimeOptimal;
+  return settings;
+}
+
 void validatePlanOptions(const PlanOptions& options, int robot_count) {
   if (!(options.time_limit_s > 0.0) || !std::isfinite(options.time_limit_s)) {
     throw Error("option time_limit: " + formatValue(options.time_limit_s) + " (must be a positive number of seconds)");

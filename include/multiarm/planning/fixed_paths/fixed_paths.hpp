@@ -80,7 +80,8 @@ struct FixedPath {
 struct FixedPathsResult {
   /// Done: every robot has a fixed path free of the static scene (proved by certification;
   /// when the request's certification is disabled, profiled paths are taken as they are).
-  /// Impossible: a knot itself is in collision with the static scene (no plan can exist).
+  /// Impossible: a knot itself is in collision with the static scene, or breaks the robot's
+  /// tool orientation tolerances (tool_orientation.hpp) (no plan can exist).
   /// GaveUp: the detour planner found nothing within its budget.
   Outcome outcome = Outcome::GaveUp;
   bool ok() const { return outcome == Outcome::Done; }

@@ -80,6 +80,10 @@ struct PlanOptions {
   double distance_series_dt_s = 0.0;
 };
 
+/// The certification settings of a plan: options.certification, with the jerk check on for the
+/// time-optimal profile (which enforces the jerk limits).
+CertificationSettings certificationFor(const PlanOptions& options);
+
 /// Checks @p options against a scene of @p robot_count robots (time limit, map depth, priority
 /// permutation, distance-series step); plan() calls it once per call.
 /// @throws multiarm::Error naming the option and the value.
