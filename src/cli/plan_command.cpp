@@ -1,21 +1,31 @@
 // multiarm plan SCENE [--problem NAME] [--strategy auto|time-adjust|path-modify|reactive]
 //   [--profile 434|353|five-cubic|spline] [--planner NAME] [--time-limit S] [--seed N] [--dt S]
-//   [--out FILE.json] [--csv FILE.csv] [--collision-map FILE.png]
+//   [--out FILE.json] [--csv FILE.csv] [--collision-map FILE.png] [--write-unsolved [--force]]
 // Plans one problem of a scene (default: its first), prints a short human summary, and writes
 // the trajectory in the DESIGN.md JSON format and/or CSV (each file written whole: temporary
 // file, then rename; `-` writes to standard output, and the summary then goes to stderr).
+// Outputs are checked before planning (writable, regular, not an input) and written only when
+// all of them can be; an unsolved plan only with --write-unsolved, over a solved one only with
+// --force; the collision map also when no plan is found.
 // Exit 0 when solved, 1 when not (no_solution / failed), 2 on bad input.
 #include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <filesystem>
+#include <fstream>
+#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <ompl/util/Console.h>
 
 #include "commands.hpp"
 #include "multiarm/core/error.hpp"
+#include "multiarm/io/atomic_file.hpp"
+#include "multiarm/io/json_guard.hpp"
 #include "multiarm/io/plan_json.hpp"
 #include "multiarm/io/png_collision_map.hpp"
 #include "multiarm/planning/ompl/planner_factory.hpp"
@@ -27,6 +37,8 @@
 namespace multiarm::cli {
 namespace {
 
+namespace fs = std::filesystem;
+
 /// Sample period of the written trajectory [s].
 constexpr double kDefaultSamplePeriod = 0.01;
 
@@ -34,7 +46,8 @@ struct PlanArgs {
   std::string scene, problem, strategy, profile, planner;
   double time_limit_s = 0.0, dt = kDefaultSamplePeriod;
   long long seed = 0;
-  std::string out, csv, collision_map;
+  std::optional<std::string> out, csv, collision_map;  // given (even as '') or not
+  bool write_unsolved = false, force = false;
 };
 
 std::string fixed(double x, int digits) {
@@ -46,16 +59,80 @@ std::string fixed(double x, int digits) {
 
 // The collision map belongs to time adjustment; it is recomputed here (deterministic, a few
 // ms) rather than carried in every PlanResult.
-void writeCollisionMap(const scene::Scene& scene, const scene::Problem& problem, const planning::PlanOptions& options,
-                       const std::string& path) {
+std::string collisionMapBytes(const scene::Scene& scene, const scene::Problem& problem,
+                              const planning::PlanOptions& options, const std::string& path) {
   const planning::TimeAdjustmentResult ta = planning::timeAdjust(scene, problem, options);
   for (const auto& step : ta.steps) {
-    if (step.map) {
-      io::writeStepImage(step, path);
-      return;
-    }
+    if (step.map) return io::stepImage(step, path);
   }
   throw Error("--collision-map: problem '" + problem.name + "' has no collision map (fewer than two robots)");
+}
+
+/// The files the run reads: the scene and its robots' URDFs.
+std::vector<std::string> inputFiles(const scene::Scene& scene) {
+  std::vector<std::string> inputs{scene.source()};
+  for (const auto& robot : scene.robots()) inputs.push_back(robot.urdf_path);
+  return inputs;
+}
+
+bool sameFile(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  return fs::equivalent(io::outputTarget(a), b, ec) && !ec;
+}
+
+/// Before planning: every output can be written, none is an input, no two are the same file, and
+/// the collision map has a known format and a map to show. A bad output is found here, before
+/// anything is planned or written (exit 2, nothing touched).
+void checkOutputs(const PlanArgs& a, const scene::Scene& scene) {
+  const std::vector<std::pair<std::string, std::optional<std::string>>> outputs{
+      {"--out", a.out}, {"--csv", a.csv}, {"--collision-map", a.collision_map}};
+  const std::vector<std::string> inputs = inputFiles(scene);
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const auto& [what, path] = outputs[i];
+    if (!path.has_value() || *path == kStandardOutput) continue;
+    io::checkOutputPath(*path, what);
+    for (const auto& input : inputs) {
+      if (sameFile(*path, input)) {
+        throw Error(what + " " + *path + ": is an input of this run (" + input + "); refusing to overwrite it");
+      }
+    }
+    for (std::size_t k = 0; k < i; ++k) {
+      const auto& other = outputs[k];
+      if (other.second && *other.second != kStandardOutput &&
+          io::outputTarget(*other.second) == io::outputTarget(*path)) {
+        throw Error(what + " " + *path + ": is also " + other.first + "'s file");
+      }
+    }
+  }
+  if (a.collision_map) {
+    const std::string& m = *a.collision_map;
+    const std::string ext = fs::path(m).extension().string();
+    if (ext != ".png" && ext != ".ppm" && ext != ".pgm") {
+      throw Error("--collision-map " + m + ": the file name must end in .png, .ppm or .pgm");
+    }
+    if (scene.robotCount() < 2) {
+      throw Error("--collision-map: scene '" + scene.name() + "' has " + std::to_string(scene.robotCount()) +
+                  " robot; a collision map needs two");
+    }
+  }
+}
+
+/// Whether the file at @p path holds a solved plan (JSON: "status": "solved"; CSV: any row
+/// after the header): an unsolved run does not replace it without --force.
+bool holdsSolvedPlan(const std::string& path, bool csv) {
+  std::error_code ec;
+  if (path == kStandardOutput || !fs::is_regular_file(io::outputTarget(path), ec)) return false;
+  if (csv) {
+    std::ifstream in(path);
+    std::string header, row;
+    return std::getline(in, header) && std::getline(in, row) && !row.empty();
+  }
+  try {
+    const nlohmann::json j = io::readAndParseJson(path);
+    return j.is_object() && j.value("status", std::string()) == "solved";
+  } catch (const Error&) {
+    return false;  // not a plan file
+  }
 }
 
 planning::PlanOptions planOptions(const PlanArgs& a) {
@@ -102,17 +179,49 @@ int runPlan(const PlanArgs& a) {
   if (scene.problems().empty()) throw Error(scene.source() + ": problems: the scene has no problem to plan");
   const planning::PlanOptions options = planOptions(a);
   if (!(a.dt > 0.0) || !std::isfinite(a.dt)) throw Error("--dt: must be positive, got " + formatValue(a.dt));
+  checkOutputs(a, scene);
 
   const std::string problem_name = a.problem.empty() ? scene.problems().front().name : a.problem;
   const planning::PlanResult result = planning::plan(scene, problem_name, options);
-
-  if (!a.out.empty()) writeOutput(a.out, io::planToJson(result, scene, a.dt).dump(1) + "\n");
-  if (!a.csv.empty()) writeOutput(a.csv, io::planToCsv(result, io::sceneJointNames(scene), a.dt));
-  if (!a.collision_map.empty()) {
-    writeCollisionMap(scene, scene.problem(problem_name), options, a.collision_map);
-  }
   const bool to_stdout = a.out == kStandardOutput || a.csv == kStandardOutput;
-  printSummary(result, to_stdout ? std::cerr : std::cout);
+  std::ostream& log = to_stdout ? std::cerr : std::cout;
+
+  // Every output's contents first, then the writes: a failure while building one (a sample cap,
+  // a missing map) leaves every file as it was. An unsolved plan is written only when asked,
+  // and never over a solved one without --force; the collision map is written either way.
+  std::vector<std::pair<std::string, std::string>> writes;  // path, contents
+  const bool write_plan = result.solved() || a.write_unsolved;
+  std::vector<std::string> kept;
+  if (a.out && write_plan) {
+    if (!result.solved() && !a.force && holdsSolvedPlan(*a.out, false)) {
+      kept.push_back(*a.out);
+    } else {
+      writes.emplace_back(*a.out, io::planToJson(result, scene, a.dt).dump(1) + "\n");
+    }
+  }
+  if (a.csv && write_plan) {
+    if (!result.solved() && !a.force && holdsSolvedPlan(*a.csv, true)) {
+      kept.push_back(*a.csv);
+    } else {
+      writes.emplace_back(*a.csv, io::planToCsv(result, io::sceneJointNames(scene), a.dt));
+    }
+  }
+  if (a.collision_map) {
+    writes.emplace_back(*a.collision_map,
+                        collisionMapBytes(scene, scene.problem(problem_name), options, *a.collision_map));
+  }
+  for (const auto& [path, contents] : writes) writeOutput(path, contents);
+
+  printSummary(result, log);
+  if (!result.solved() && (a.out || a.csv)) {
+    if (!write_plan) {
+      log << "  not written:    " << (a.out ? *a.out + " " : "") << (a.csv ? *a.csv + " " : "")
+          << "(the plan is not solved; --write-unsolved writes it)\n";
+    }
+    for (const auto& path : kept) {
+      log << "  not written:    " << path << " (it holds a solved plan; --force replaces it)\n";
+    }
+  }
   return result.solved() ? 0 : 1;
 }
 
@@ -150,7 +259,11 @@ Run addPlanCommand(CLI::App& app) {
   cmd->add_option("--dt", a->dt, "sample period of the written trajectory [s]")->capture_default_str();
   cmd->add_option("--out", a->out, "trajectory JSON (`-`: standard output)");
   cmd->add_option("--csv", a->csv, "one row per sample: t, then every robot's joints (`-`: standard output)");
-  cmd->add_option("--collision-map", a->collision_map, "PNG of the time-adjustment collision map");
+  cmd->add_option("--collision-map", a->collision_map,
+                  "PNG (or .ppm, .pgm) of the time-adjustment collision map, written also when no plan is found");
+  cmd->add_flag("--write-unsolved", a->write_unsolved,
+                "write --out/--csv also when the plan is not solved (exit 1); by default they are left as they are");
+  cmd->add_flag("--force", a->force, "with --write-unsolved: replace a file that holds a solved plan");
   return [a] { return runPlan(*a); };
 }
 

@@ -135,6 +135,16 @@ nlohmann::json planToJson(const planning::PlanResult& result, const scene::Scene
   return j;
 }
 
+std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) {
+    if (c == '"') quoted += '"';  // RFC 4180: a quote inside a quoted field is doubled
+    quoted += c;
+  }
+  return quoted + '"';
+}
+
 std::string planToCsv(const planning::PlanResult& result, const std::vector<std::vector<std::string>>& joint_names,
                       double dt) {
   checkNames(result, joint_names);
@@ -143,7 +153,7 @@ std::string planToCsv(const planning::PlanResult& result, const std::vector<std:
   out << "t";
   for (size_t r = 0; r < joint_names.size(); ++r) {
     const std::string name = r < result.robot_names.size() ? result.robot_names[r] : "robot" + std::to_string(r);
-    for (const auto& j : joint_names[r]) out << "," << name << "/" << j;
+    for (const auto& j : joint_names[r]) out << "," << csvField(name + "/" + j);
   }
   out << "\n";
   trajectory::JointState state;

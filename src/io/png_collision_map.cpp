@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "multiarm/core/error.hpp"
+#include "multiarm/io/atomic_file.hpp"
 
 namespace multiarm::io {
 
@@ -54,8 +55,8 @@ std::string encodePng(int width, int height, const std::vector<std::uint8_t>& rg
 
 }  // namespace
 
-void writeCollisionMapImage(const planning::CollisionMap& map, const std::string& path, const std::vector<planning::MapCurve>& curves,
-                            int pixels_per_cell) {
+std::string collisionMapImage(const planning::CollisionMap& map, const std::string& path,
+                              const std::vector<planning::MapCurve>& curves, int pixels_per_cell) {
   auto endsWith = [&](const char* ext) {
     const std::string e(ext);
     return path.size() >= e.size() && path.compare(path.size() - e.size(), e.size(), e) == 0;
@@ -123,17 +124,23 @@ void writeCollisionMapImage(const planning::CollisionMap& map, const std::string
       bytes.push_back(static_cast<char>(curve ? 128 : rgb[p + 1]));
     }
   }
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw Error("collision map image " + path + ": cannot open for writing");
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (!out) throw Error("collision map image " + path + ": write failed");
+  return bytes;
 }
 
-void writeStepImage(const planning::CoordinationStep& step, const std::string& path, int pixels_per_cell) {
+void writeCollisionMapImage(const planning::CollisionMap& map, const std::string& path,
+                            const std::vector<planning::MapCurve>& curves, int pixels_per_cell) {
+  writeFileAtomically(path, collisionMapImage(map, path, curves, pixels_per_cell));
+}
+
+std::string stepImage(const planning::CoordinationStep& step, const std::string& path, int pixels_per_cell) {
   if (!step.map) throw Error("collision map image " + path + ": the step has no map");
   std::vector<planning::MapCurve> curves;
   if (step.chosen.found) curves.push_back(step.chosen.curve(step.axis1, step.axis2));
-  writeCollisionMapImage(*step.map, path, curves, pixels_per_cell);
+  return collisionMapImage(*step.map, path, curves, pixels_per_cell);
+}
+
+void writeStepImage(const planning::CoordinationStep& step, const std::string& path, int pixels_per_cell) {
+  writeFileAtomically(path, stepImage(step, path, pixels_per_cell));
 }
 
 }  // namespace multiarm::io

@@ -14,3 +14,6 @@ add_test(NAME cli.bench_logs_load_into_planner_arena
     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_tiny
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_bench.cmake)
 set_tests_properties(cli.bench_logs_load_into_planner_arena PROPERTIES TIMEOUT 300)
+multiarm_add_test(output_files_test
+  SOURCES output_files_test.cpp
+  DEPENDS nlohmann_json::nlohmann_json)

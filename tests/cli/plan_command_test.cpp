@@ -72,7 +72,7 @@ TEST(PlanCommand, EveryOptionIsAcceptedAndShapesTheOutput) {
 
 TEST(PlanCommand, HeadOnWithTimeAdjustmentAloneIsNoSolutionExitOne) {
   const std::string out = tempPath("head_on.json");
-  const auto r = runCli("plan " + kScene + " --problem head_on --strategy time-adjust --out " + out);
+  const auto r = runCli("plan " + kScene + " --problem head_on --strategy time-adjust --write-unsolved --out " + out);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.out.find("no_solution"), std::string::npos) << r.out;
   const auto j = readJson(out);

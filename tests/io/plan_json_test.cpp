@@ -155,3 +155,20 @@ TEST(AtomicFile, UnwritablePathIsAnErrorNamingIt) {
 }
 
 }  // namespace
+
+// Defect 14 of #19: a robot or joint name with a comma, quote or newline is one RFC 4180 field.
+TEST(PlanJson, CsvHeaderFieldsAreQuotedPerRfc4180) {
+  EXPECT_EQ(multiarm::io::csvField("robot/x_axis"), "robot/x_axis");
+  EXPECT_EQ(multiarm::io::csvField("a,b/x"), "\"a,b/x\"");
+  EXPECT_EQ(multiarm::io::csvField("say \"hi\"/x"), "\"say \"\"hi\"\"/x\"");
+  EXPECT_EQ(multiarm::io::csvField("two\nlines/x"), "\"two\nlines/x\"");
+  EXPECT_EQ(multiarm::io::csvField("cr\r/x"), "\"cr\r/x\"");
+}
+
+TEST(PlanJson, CsvHeaderWithACommaInAJointNameStaysOneColumn) {
+  const std::string csv = multiarm::io::planToCsv(twoRobotPlan(), {{"a,1", "b"}, {"c", "d\""}}, 0.5);
+  std::istringstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "t,\"left/a,1\",left/b,right/c,\"right/d\"\"\"");
+}

@@ -37,7 +37,12 @@ std::vector<std::vector<std::string>> sceneJointNames(const scene::Scene& scene)
 /// The report part alone (planning_time_s, makespan_s, min_clearance_m, collision_checks, ...).
 nlohmann::json reportToJson(const planning::PlanReport& report);
 
-/// CSV text: header `t,<robot>/<joint>,...` then one row per sample time.
+/// @p text as one RFC 4180 CSV field: quoted (and its quotes doubled) when it holds a comma, a
+/// quote, CR or LF; as is otherwise.
+std::string csvField(const std::string& text);
+
+/// CSV text: header `t,<robot>/<joint>,...` (each name an RFC 4180 field, csvField) then one row
+/// per sample time.
 std::string planToCsv(const planning::PlanResult& result, const std::vector<std::vector<std::string>>& joint_names,
                       double dt);
 

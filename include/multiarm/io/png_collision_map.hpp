@@ -15,9 +15,17 @@ namespace multiarm::io {
 /// scaled by @p pixels_per_cell: free white, obstacle dark, leaf borders light grey, curves in
 /// red (grey in PGM). The format follows the file extension: .png (zlib), .ppm (colour) or
 /// .pgm (grey). @throws multiarm::Error naming the file when it cannot be written or the
-/// extension is none of these.
+/// extension is none of these. Written whole (writeFileAtomically).
 void writeCollisionMapImage(const planning::CollisionMap& map, const std::string& path,
                             const std::vector<planning::MapCurve>& curves = {}, int pixels_per_cell = 4);
+
+/// The image bytes writeCollisionMapImage() writes (the format from @p path's extension).
+std::string collisionMapImage(const planning::CollisionMap& map, const std::string& path,
+                              const std::vector<planning::MapCurve>& curves = {}, int pixels_per_cell = 4);
+
+/// The image bytes of the collision map of @p step with its chosen schedule drawn.
+/// @throws multiarm::Error naming @p path when the step has no map.
+std::string stepImage(const planning::CoordinationStep& step, const std::string& path, int pixels_per_cell = 4);
 
 /// Writes the collision map of @p step with its chosen schedule drawn (writeCollisionMapImage).
 void writeStepImage(const planning::CoordinationStep& step, const std::string& path, int pixels_per_cell = 4);
