@@ -44,6 +44,7 @@
 #include "multiarm/planning/plan.hpp"
 #include "multiarm/planning/repair/conflict_window.hpp"
 #include "multiarm/scene/scene.hpp"
+#include "multiarm/scene/yaml_guard.hpp"
 #include "values.hpp"
 
 namespace multiarm::cli {
@@ -86,10 +87,11 @@ void checkTimeLimit(double t, const std::string& what) {
 // {count, seed}`. Unknown keys are errors, as in scene files.
 Suite loadSuite(const std::string& path) {
   YAML::Node root;
+  // The scene files' guard: size cap, directories and empty names named, duplicate keys, depth.
+  const std::string text = scene::readYamlFile(path);
+  scene::checkYaml(text, path);
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw Error(path + ": cannot open suite file");
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw Error(path + ": malformed YAML: " + e.what());
   }

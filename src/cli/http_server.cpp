@@ -6,6 +6,7 @@
 #include <sys/time.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -33,8 +34,8 @@ void sendAll(int fd, const std::string& bytes) {
   }
 }
 
-void respond(int fd, int status, const std::string& reason, const std::string& type, const std::string& body,
-             bool head) {
+std::string response(int status, const std::string& reason, const std::string& type, const std::string& body,
+                     bool head) {
   std::ostringstream h;
   h << "HTTP/1.1 " << status << ' ' << reason << "\r\n"
     << "Content-Type: " << type << "\r\n"
@@ -42,44 +43,80 @@ void respond(int fd, int status, const std::string& reason, const std::string& t
     << "Cache-Control: no-store\r\n"
     << "X-Content-Type-Options: nosniff\r\n"
     << "Connection: close\r\n\r\n";
-  sendAll(fd, head ? h.str() : h.str() + body);
+  return head ? h.str() : h.str() + body;
 }
 
-void serveConnection(int fd, const std::map<std::string, HttpFile>* files) {
-  timeval timeout{kReceiveTimeoutSeconds, 0};
-  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
-  std::string request;
-  char buffer[4096];
-  while (request.find("\r\n\r\n") == std::string::npos && request.size() < kMaxRequestBytes) {
-    const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    request.append(buffer, static_cast<std::size_t>(n));
-  }
-  std::istringstream line(request.substr(0, request.find("\r\n")));
-  std::string method, target, version;
-  line >> method >> target >> version;
-  if (method.empty()) {
-    ::close(fd);
-    return;
-  }
-  const bool head = method == "HEAD";
-  if (method != "GET" && !head) {
-    respond(fd, 405, "Method Not Allowed", "text/plain", "only GET and HEAD\n", false);
-  } else {
-    std::string path = target.substr(0, target.find_first_of("?#"));
-    if (path == "/") path = "/index.html";
-    const auto it = files->find(path.substr(1));
-    if (path.empty() || path[0] != '/' || it == files->end()) {
-      respond(fd, 404, "Not Found", "text/plain", "not found: " + path + "\n", head);
-    } else {
-      respond(fd, 200, "OK", it->second.content_type, it->second.body, head);
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+/// The value of the (first) Host header of @p request, trimmed; empty when there is none.
+std::string hostHeader(const std::string& request) {
+  std::size_t at = request.find("\r\n");
+  while (at != std::string::npos && at + 2 < request.size()) {
+    const std::size_t begin = at + 2;
+    const std::size_t end = request.find("\r\n", begin);
+    const std::string line = request.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+    if (line.empty()) break;  // end of the headers
+    const std::size_t colon = line.find(':');
+    if (colon != std::string::npos && lower(line.substr(0, colon)) == "host") {
+      std::string value = line.substr(colon + 1);
+      const std::size_t first = value.find_first_not_of(" \t");
+      const std::size_t last = value.find_last_not_of(" \t");
+      return first == std::string::npos ? std::string() : value.substr(first, last - first + 1);
     }
+    at = end;
+  }
+  return {};
+}
+
+void serveConnection(int fd, const std::map<std::string, HttpFile>* files, int port) {
+  try {
+    timeval timeout{kReceiveTimeoutSeconds, 0};
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+    std::string request;
+    char buffer[4096];
+    while (request.find("\r\n\r\n") == std::string::npos && request.size() < kMaxRequestBytes) {
+      const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) break;
+      request.append(buffer, static_cast<std::size_t>(n));
+    }
+    if (!request.empty()) sendAll(fd, httpResponse(request, *files, port));
+  } catch (...) {
+    // A connection's failure (out of memory building a reply) ends that connection only.
   }
   ::close(fd);
 }
 
 }  // namespace
+
+std::string httpResponse(const std::string& request, const std::map<std::string, HttpFile>& files, int port) {
+  try {
+    std::istringstream line(request.substr(0, request.find("\r\n")));
+    std::string method, target, version;
+    line >> method >> target >> version;
+    if (method.empty()) return response(400, "Bad Request", "text/plain", "no request line\n", false);
+    const bool head = method == "HEAD";
+    if (method != "GET" && !head) return response(405, "Method Not Allowed", "text/plain", "only GET and HEAD\n", false);
+    const std::string host = lower(hostHeader(request)), p = std::to_string(port);
+    if (host != "127.0.0.1:" + p && host != "localhost:" + p) {
+      return response(421, "Misdirected Request", "text/plain",
+                      "this viewer answers only to Host 127.0.0.1:" + p + " or localhost:" + p + "\n", head);
+    }
+    std::string path = target.substr(0, target.find_first_of("?#"));
+    if (path == "/") path = "/index.html";
+    if (path.size() < 2 || path[0] != '/') {
+      return response(404, "Not Found", "text/plain", "not found\n", head);
+    }
+    const auto it = files.find(path.substr(1));
+    if (it == files.end()) return response(404, "Not Found", "text/plain", "not found: " + path + "\n", head);
+    return response(200, "OK", it->second.content_type, it->second.body, head);
+  } catch (const std::exception&) {
+    return response(400, "Bad Request", "text/plain", "bad request\n", false);
+  }
+}
 
 std::string contentType(const std::string& name) {
   const std::string ext = std::filesystem::path(name).extension().string();
@@ -107,17 +144,26 @@ std::string contentType(const std::string& name) {
   if (::listen(listener, 64) != 0) throw Error(std::string("cannot listen: ") + std::strerror(errno));
   socklen_t length = sizeof address;
   ::getsockname(listener, reinterpret_cast<sockaddr*>(&address), &length);
-  std::cout << "multiarm view: serving http://127.0.0.1:" << ntohs(address.sin_port) << "/ (Ctrl-C to stop)"
+  const int bound_port = ntohs(address.sin_port);
+  std::cout << "multiarm view: serving http://127.0.0.1:" << bound_port << "/ (Ctrl-C to stop)"
             << std::endl;
   for (;;) {
     const int fd = ::accept(listener, nullptr, nullptr);
     if (fd < 0) {
-      if (errno == EINTR || errno == ECONNABORTED) continue;
-      throw Error(std::string("accept failed: ") + std::strerror(errno));
+      // Out of descriptors or memory: wait for connections to close; never end the server.
+      if (errno == EMFILE || errno == ENFILE || errno == ENOBUFS || errno == ENOMEM) ::usleep(10000);
+      if (errno == EBADF || errno == EINVAL || errno == ENOTSOCK) {
+        throw Error(std::string("accept failed: ") + std::strerror(errno));
+      }
+      continue;
     }
     // One short-lived thread per connection, so a browser's idle pre-connection cannot stall the
     // others; the files are immutable, so the threads share them read-only.
-    std::thread(serveConnection, fd, &files).detach();
+    try {
+      std::thread(serveConnection, fd, &files, bound_port).detach();
+    } catch (const std::exception&) {
+      ::close(fd);  // no thread to be had: drop this connection, keep serving
+    }
   }
 }
 

@@ -16,6 +16,13 @@ struct HttpFile {
 /// The Content-Type of a file by its extension (.html, .js, .css, .json; text otherwise).
 std::string contentType(const std::string& name);
 
+/// The response to one raw request (request line and headers, as received): 200 with the file,
+/// 404 for an unknown or malformed target (empty, `?a`, `#x`, not starting with '/'), 405 for a
+/// method other than GET/HEAD, 400 without a request line, 421 when the `Host` header is not
+/// 127.0.0.1:@p port or localhost:@p port (DNS rebinding: another site's page cannot read the
+/// viewer). Never throws for any input: no request can end the server.
+std::string httpResponse(const std::string& request, const std::map<std::string, HttpFile>& files, int port);
+
 /// Serves @p files (by name, "/" is "index.html") on 127.0.0.1:@p port (0: any free port) and
 /// prints the URL on stdout; never returns. @throws multiarm::Error when it cannot listen.
 [[noreturn]] void serveHttp(int port, const std::map<std::string, HttpFile>& files);

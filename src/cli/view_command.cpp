@@ -28,6 +28,7 @@
 #include "http_server.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/io/atomic_file.hpp"
+#include "multiarm/io/json_guard.hpp"
 #include "multiarm/scene/scene.hpp"
 
 #ifndef MULTIARM_VIEWER_BUILD_DIR
@@ -206,17 +207,14 @@ PageData loadPageData(const std::string& scene_file, const std::optional<std::st
   PageData data;
   data.scene = sceneJson(sc);
   if (!plan_file) return data;
+  // A plan that cannot be read (missing, a directory, too large) is bad input: exit 2 naming it.
+  const std::string text = io::readJsonFile(*plan_file);
   try {
-    std::ifstream in(*plan_file);
-    if (!in) throw Error(*plan_file + ": cannot open plan file");
-    ordered_json plan;
-    try {
-      plan = ordered_json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw Error(*plan_file + ": not valid JSON: " + e.what());
-    }
+    // The JSON guard (depth, duplicate keys), then the ordered document the page shows.
+    io::checkJson(text, *plan_file);
+    const ordered_json plan = ordered_json::parse(text);
     checkPlan(plan, *plan_file, sc);
-    data.plan = std::move(plan);
+    data.plan = plan;
   } catch (const Error& e) {
     data.error = e.what();
   }

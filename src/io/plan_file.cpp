@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
 
 #include "multiarm/core/error.hpp"
 #include "multiarm/io/json_guard.hpp"
+#include "multiarm/scene/motion_horizon.hpp"
 
 namespace multiarm::io {
 namespace {
@@ -88,6 +90,16 @@ PlanFile readPlanJson(const std::string& file, const scene::Scene& scene) {
   const JsonReader r(file);
   if (!root.is_object()) r.fail("(root)", "expected an object, got " + JsonReader::shown(root));
   PlanFile out;
+  // A plan made for another scene cannot be checked against this one (its problem names, robots
+  // and obstacles may match by accident). The scene's name or its file's stem is accepted.
+  if (auto it = root.find("scene"); it != root.end() && !it->is_null()) {
+    const std::string& name = r.string(*it, "scene");
+    const std::string stem = std::filesystem::path(scene.source()).stem().string();
+    if (name != scene.name() && name != stem) {
+      r.fail("scene", "the plan was made for scene '" + name + "', not for scene '" + scene.name() + "' (" +
+                          scene.source() + ")");
+    }
+  }
   if (auto it = root.find("problem"); it != root.end() && !it->is_null()) {
     const std::string& problem = r.string(*it, "problem");
     if (!problem.empty()) out.problem = problem;
@@ -121,7 +133,14 @@ PlanFile readPlanJson(const std::string& file, const scene::Scene& scene) {
     planning::SampledTrajectory& s = out.trajectories[static_cast<std::size_t>(index)];
     for (std::size_t k = 0; k < points.size(); ++k) {
       const std::string pp = rp + ".points[" + std::to_string(k) + "]";
-      s.t.push_back(r.number(r.member(points[k], "t", pp), pp + ".t"));
+      const double t = r.number(r.member(points[k], "t", pp), pp + ".t");
+      // A plan lasts at most the scene's motion horizon (scene/motion_horizon.hpp): 1e308 would
+      // overflow the certification's bounds.
+      if (std::abs(t) > scene::kDefaultMotionHorizon_s) {
+        r.fail(pp + ".t", formatValue(t) + " s is beyond the motion horizon of " +
+                              formatValue(scene::kDefaultMotionHorizon_s) + " s");
+      }
+      s.t.push_back(t);
       s.positions.push_back(r.vector(r.member(points[k], "positions", pp), pp + ".positions", to_robot));
       s.velocities.push_back(r.vector(r.member(points[k], "velocities", pp), pp + ".velocities", to_robot));
       s.accelerations.push_back(r.vector(r.member(points[k], "accelerations", pp), pp + ".accelerations", to_robot));

@@ -36,6 +36,13 @@ void checkMotionHorizon(const Scene& scene, double horizon_s) {
       const ArmTask& task = problem.arms[r];
       const std::string where = scene.source() + ": problem '" + problem.name + "': robot '" + robot.name + "'";
       if (task.durations) {
+        for (int k = 0; k < 3; ++k) {
+          const double d = (*task.durations)[static_cast<std::size_t>(k)];
+          if (d < kMinSegmentDuration_s) {
+            throw Error(where + ": durations[" + std::to_string(k) + "]: " + formatValue(d) + " s is shorter than " +
+                        formatValue(kMinSegmentDuration_s) + " s (the profiles cannot be solved)");
+          }
+        }
         const double total = (*task.durations)[0] + (*task.durations)[1] + (*task.durations)[2];
         if (!(total <= horizon_s)) {
           throw Error(where + ": durations add up to " + formatValue(total) + " s, beyond the motion horizon of " +

@@ -17,3 +17,11 @@ set_tests_properties(cli.bench_logs_load_into_planner_arena PROPERTIES TIMEOUT 3
 multiarm_add_test(output_files_test
   SOURCES output_files_test.cpp
   DEPENDS nlohmann_json::nlohmann_json)
+# The viewer's HTTP server is part of the command; its source is compiled into the test.
+multiarm_add_test(http_server_test
+  SOURCES http_server_test.cpp ${PROJECT_SOURCE_DIR}/src/cli/http_server.cpp
+  DEPENDS multiarm_core)
+target_include_directories(http_server_test PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
+multiarm_add_test(hostile_inputs_test
+  SOURCES hostile_inputs_test.cpp
+  DEPENDS nlohmann_json::nlohmann_json)

@@ -13,6 +13,9 @@ class Scene;
 /// The default horizon [s]: one hour, the length of a whole survey. A single problem whose
 /// motion cannot be done within it at the robots' limits is taken as a units mistake.
 inline constexpr double kDefaultMotionHorizon_s = 3600.0;
+/// The shortest segment duration a problem may give [s]: below it the profiles' boundary-condition
+/// systems are numerically singular (1e-12 s was; 1e-8 s still plans, the durations being stretched).
+inline constexpr double kMinSegmentDuration_s = 1e-6;
 
 /// The shortest duration [s] any trajectory through the task's knots can have within the robot's
 /// limits: per joint, the path length over the knots at the velocity limit, and the net
