@@ -25,3 +25,6 @@ target_include_directories(http_server_test PRIVATE ${PROJECT_SOURCE_DIR}/src/cl
 multiarm_add_test(hostile_inputs_test
   SOURCES hostile_inputs_test.cpp
   DEPENDS nlohmann_json::nlohmann_json)
+multiarm_add_test(determinism_test
+  SOURCES determinism_test.cpp
+  DEPENDS nlohmann_json::nlohmann_json)
