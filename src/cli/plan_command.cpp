@@ -1,9 +1,12 @@
 // multiarm plan SCENE [--problem NAME] [--strategy auto|time-adjust|path-modify|reactive]
 //   [--profile 434|353|five-cubic|spline|time-optimal] [--planner NAME] [--time-limit S] [--seed N] [--dt S]
-//   [--out FILE.json] [--csv FILE.csv] [--collision-map FILE.png]
+//   [--out FILE.json] [--csv FILE.csv] [--collision-map FILE.png] [--write-unsolved [--force]]
 // Plans one problem of a scene (default: its first), prints a short human summary, and writes
 // the trajectory in the DESIGN.md JSON format and/or CSV (each file written whole: temporary
 // file, then rename; `-` writes to standard output, and the summary then goes to stderr).
+// Outputs are checked before planning (writable, regular, not an input) and written only when
+// all of them can be; an unsolved plan only with --write-unsolved, over a solved one only with
+// --force; the collision map also when no plan is found.
 // Exit 0 when solved, 1 when not (no_solution / failed), 2 on bad input.
 #include <cmath>
 #include <iomanip>
@@ -11,13 +14,20 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <filesystem>
+#include <fstream>
+#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <ompl/util/Console.h>
 
 #include "commands.hpp"
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
+#include "multiarm/io/atomic_file.hpp"
+#include "multiarm/io/json_guard.hpp"
 #include "multiarm/io/plan_json.hpp"
 #include "multiarm/io/png_collision_map.hpp"
 #include "multiarm/planning/ompl/planner_factory.hpp"
@@ -29,6 +39,8 @@
 namespace multiarm::cli {
 namespace {
 
+namespace fs = std::filesystem;
+
 /// Sample period of the written trajectory [s].
 constexpr double kDefaultSamplePeriod = 0.01;
 
@@ -36,7 +48,8 @@ struct PlanArgs {
   std::string scene, problem, strategy, profile, planner;
   double time_limit_s = 0.0, dt = kDefaultSamplePeriod;
   long long seed = 0;
-  std::string out, csv, collision_map;
+  std::optional<std::string> out, csv, collision_map;  // given (even as '') or not
+  bool write_unsolved = false, force = false;
 };
 
 std::string fixed(double x, int digits) {
@@ -47,16 +60,15 @@ std::string fixed(double x, int digits) {
 }
 
 // The map of the plan that was made (time adjustment's, kept in the result), else the fixed
-// paths' map computed once (path modification makes none). Returns which map was written.
-std::string writeCollisionMap(const scene::Scene& scene, const scene::Problem& problem,
-                              const planning::PlanOptions& options, const planning::PlanResult& result,
-                              const std::string& path) {
+// paths' map computed once (path modification makes none): the image's bytes and which map it is.
+std::pair<std::string, std::string> collisionMapBytes(const scene::Scene& scene, const scene::Problem& problem,
+                                                      const planning::PlanOptions& options,
+                                                      const planning::PlanResult& result, const std::string& path) {
   if (result.coordination) {
     for (const auto& step : *result.coordination) {
       if (step.map) {
-        io::writeStepImage(step, path);
-        return "the time-adjustment map of this plan (" + scene.robots()[step.robot].name + " against " +
-               scene.robots()[step.fixed.front()].name + ")";
+        return {io::stepImage(step, path), "the time-adjustment map of this plan (" + scene.robots()[step.robot].name +
+                                               " against " + scene.robots()[step.fixed.front()].name + ")"};
       }
     }
   }
@@ -64,9 +76,75 @@ std::string writeCollisionMap(const scene::Scene& scene, const scene::Problem& p
   if (!step) {
     throw Error("--collision-map: problem '" + problem.name + "' has no collision map (fewer than two robots)");
   }
-  io::writeStepImage(*step, path);
-  return "the fixed paths' map (" + scene.robots()[step->robot].name + " against " +
-         scene.robots()[step->fixed.front()].name + "; this plan made none)";
+  return {io::stepImage(*step, path), "the fixed paths' map (" + scene.robots()[step->robot].name + " against " +
+                                         scene.robots()[step->fixed.front()].name + "; this plan made none)"};
+}
+
+/// The files the run reads: the scene and its robots' URDFs.
+std::vector<std::string> inputFiles(const scene::Scene& scene) {
+  std::vector<std::string> inputs{scene.source()};
+  for (const auto& robot : scene.robots()) inputs.push_back(robot.urdf_path);
+  return inputs;
+}
+
+bool sameFile(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  return fs::equivalent(io::outputTarget(a), b, ec) && !ec;
+}
+
+/// Before planning: every output can be written, none is an input, no two are the same file, and
+/// the collision map has a known format and a map to show. A bad output is found here, before
+/// anything is planned or written (exit 2, nothing touched).
+void checkOutputs(const PlanArgs& a, const scene::Scene& scene) {
+  const std::vector<std::pair<std::string, std::optional<std::string>>> outputs{
+      {"--out", a.out}, {"--csv", a.csv}, {"--collision-map", a.collision_map}};
+  const std::vector<std::string> inputs = inputFiles(scene);
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const auto& [what, path] = outputs[i];
+    if (!path.has_value() || *path == kStandardOutput) continue;
+    io::checkOutputPath(*path, what);
+    for (const auto& input : inputs) {
+      if (sameFile(*path, input)) {
+        throw Error(what + " " + *path + ": is an input of this run (" + input + "); refusing to overwrite it");
+      }
+    }
+    for (std::size_t k = 0; k < i; ++k) {
+      const auto& other = outputs[k];
+      if (other.second && *other.second != kStandardOutput &&
+          io::outputTarget(*other.second) == io::outputTarget(*path)) {
+        throw Error(what + " " + *path + ": is also " + other.first + "'s file");
+      }
+    }
+  }
+  if (a.collision_map) {
+    const std::string& m = *a.collision_map;
+    const std::string ext = fs::path(m).extension().string();
+    if (ext != ".png" && ext != ".ppm" && ext != ".pgm") {
+      throw Error("--collision-map " + m + ": the file name must end in .png, .ppm or .pgm");
+    }
+    if (scene.robotCount() < 2) {
+      throw Error("--collision-map: scene '" + scene.name() + "' has " + std::to_string(scene.robotCount()) +
+                  " robot; a collision map needs two");
+    }
+  }
+}
+
+/// Whether the file at @p path holds a solved plan (JSON: "status": "solved"; CSV: any row
+/// after the header): an unsolved run does not replace it without --force.
+bool holdsSolvedPlan(const std::string& path, bool csv) {
+  std::error_code ec;
+  if (path == kStandardOutput || !fs::is_regular_file(io::outputTarget(path), ec)) return false;
+  if (csv) {
+    std::ifstream in(path);
+    std::string header, row;
+    return std::getline(in, header) && std::getline(in, row) && !row.empty();
+  }
+  try {
+    const nlohmann::json j = io::readAndParseJson(path);
+    return j.is_object() && j.value("status", std::string()) == "solved";
+  } catch (const Error&) {
+    return false;  // not a plan file
+  }
 }
 
 planning::PlanOptions planOptions(const PlanArgs& a) {
@@ -75,8 +153,8 @@ planning::PlanOptions planOptions(const PlanArgs& a) {
   options.profile = trajectory::parseProfileType(a.profile, "--profile");
   options.planner = a.planner;
   planning::checkPlannerName(options.planner, "--planner");
-  options.keep_collision_map = !a.collision_map.empty();
-  if (!a.out.empty()) options.distance_series_dt_s = a.dt;
+  options.keep_collision_map = a.collision_map.has_value();
+  if (a.out) options.distance_series_dt_s = a.dt;
   options.time_limit_s = a.time_limit_s;
   if (!(options.time_limit_s > 0.0) || !std::isfinite(options.time_limit_s)) {
     throw Error("--time-limit: must be positive, got " + formatValue(options.time_limit_s));
@@ -118,27 +196,59 @@ int runPlan(const PlanArgs& a) {
   if (scene.problems().empty()) throw Error(scene.source() + ": problems: the scene has no problem to plan");
   if (!(a.dt > 0.0) || !std::isfinite(a.dt)) throw Error("--dt: must be positive, got " + formatValue(a.dt));
   const planning::PlanOptions options = planOptions(a);
+  checkOutputs(a, scene);
 
   const std::string problem_name = a.problem.empty() ? scene.problems().front().name : a.problem;
   const planning::PlanResult result = planning::plan(scene, problem_name, options);
+  const bool to_stdout = a.out == kStandardOutput || a.csv == kStandardOutput;
+  std::ostream& log = to_stdout ? std::cerr : std::cout;
 
-  // The output files reuse what planning recorded: these counters show what they cost.
+  // Every output's contents first, then the writes: a failure while building one (a sample cap,
+  // a missing map) leaves every file as it was. An unsolved plan is written only when asked,
+  // and never over a solved one without --force; the collision map is written either way.
+  // The outputs reuse what planning recorded: the counters show what they cost.
   const long runs_before = planning::timeAdjustmentRuns(), models_before = collision::collisionModelsBuilt();
-  if (!a.out.empty()) writeOutput(a.out, io::planToJson(result, scene, a.dt).dump(1) + "\n");
-  if (!a.csv.empty()) writeOutput(a.csv, io::planToCsv(result, io::sceneJointNames(scene), a.dt));
-  std::string map_note;
-  if (!a.collision_map.empty()) {
-    map_note = writeCollisionMap(scene, scene.problem(problem_name), options, result, a.collision_map);
+  std::vector<std::pair<std::string, std::string>> writes;  // path, contents
+  const bool write_plan = result.solved() || a.write_unsolved;
+  std::vector<std::string> kept;
+  if (a.out && write_plan) {
+    if (!result.solved() && !a.force && holdsSolvedPlan(*a.out, false)) {
+      kept.push_back(*a.out);
+    } else {
+      writes.emplace_back(*a.out, io::planToJson(result, scene, a.dt).dump(1) + "\n");
+    }
   }
+  if (a.csv && write_plan) {
+    if (!result.solved() && !a.force && holdsSolvedPlan(*a.csv, true)) {
+      kept.push_back(*a.csv);
+    } else {
+      writes.emplace_back(*a.csv, io::planToCsv(result, io::sceneJointNames(scene), a.dt));
+    }
+  }
+  std::string map_note;
+  if (a.collision_map) {
+    auto [bytes, note] = collisionMapBytes(scene, scene.problem(problem_name), options, result, *a.collision_map);
+    writes.emplace_back(*a.collision_map, std::move(bytes));
+    map_note = std::move(note);
+  }
+  for (const auto& [path, contents] : writes) writeOutput(path, contents);
   const long output_runs = planning::timeAdjustmentRuns() - runs_before;
   const long output_models = collision::collisionModelsBuilt() - models_before;
-  const bool to_stdout = a.out == kStandardOutput || a.csv == kStandardOutput;
-  std::ostream& summary = to_stdout ? std::cerr : std::cout;
-  printSummary(result, summary);
-  if (!map_note.empty()) summary << "  collision map:  " << a.collision_map << ": " << map_note << "\n";
-  if (!a.out.empty() || !a.csv.empty() || !a.collision_map.empty()) {
-    summary << "  output files:   " << output_runs << " more time-adjustment run(s), " << output_models
-            << " more collision model(s)\n";
+
+  printSummary(result, log);
+  if (!map_note.empty()) log << "  collision map:  " << *a.collision_map << ": " << map_note << "\n";
+  if (a.out || a.csv || a.collision_map) {
+    log << "  output files:   " << output_runs << " more time-adjustment run(s), " << output_models
+        << " more collision model(s)\n";
+  }
+  if (!result.solved() && (a.out || a.csv)) {
+    if (!write_plan) {
+      log << "  not written:    " << (a.out ? *a.out + " " : "") << (a.csv ? *a.csv + " " : "")
+          << "(the plan is not solved; --write-unsolved writes it)\n";
+    }
+    for (const auto& path : kept) {
+      log << "  not written:    " << path << " (it holds a solved plan; --force replaces it)\n";
+    }
   }
   return result.solved() ? 0 : 1;
 }
@@ -178,7 +288,11 @@ Run addPlanCommand(CLI::App& app) {
   cmd->add_option("--dt", a->dt, "sample period of the written trajectory [s]")->capture_default_str();
   cmd->add_option("--out", a->out, "trajectory JSON (`-`: standard output)");
   cmd->add_option("--csv", a->csv, "one row per sample: t, then every robot's joints (`-`: standard output)");
-  cmd->add_option("--collision-map", a->collision_map, "PNG of the time-adjustment collision map");
+  cmd->add_option("--collision-map", a->collision_map,
+                  "PNG (or .ppm, .pgm) of the time-adjustment collision map, written also when no plan is found");
+  cmd->add_flag("--write-unsolved", a->write_unsolved,
+                "write --out/--csv also when the plan is not solved (exit 1); by default they are left as they are");
+  cmd->add_flag("--force", a->force, "with --write-unsolved: replace a file that holds a solved plan");
   return [a] { return runPlan(*a); };
 }
 

@@ -14,3 +14,17 @@ add_test(NAME cli.bench_logs_load_into_planner_arena
     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_tiny
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_bench.cmake)
 set_tests_properties(cli.bench_logs_load_into_planner_arena PROPERTIES TIMEOUT 300)
+multiarm_add_test(output_files_test
+  SOURCES output_files_test.cpp
+  DEPENDS nlohmann_json::nlohmann_json)
+# The viewer's HTTP server is part of the command; its source is compiled into the test.
+multiarm_add_test(http_server_test
+  SOURCES http_server_test.cpp ${PROJECT_SOURCE_DIR}/src/cli/http_server.cpp
+  DEPENDS multiarm_core)
+target_include_directories(http_server_test PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
+multiarm_add_test(hostile_inputs_test
+  SOURCES hostile_inputs_test.cpp
+  DEPENDS nlohmann_json::nlohmann_json)
+multiarm_add_test(determinism_test
+  SOURCES determinism_test.cpp
+  DEPENDS nlohmann_json::nlohmann_json)
