@@ -23,6 +23,7 @@
 #include <ompl/util/Console.h>
 
 #include "commands.hpp"
+#include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/io/atomic_file.hpp"
 #include "multiarm/io/json_guard.hpp"
@@ -57,15 +58,26 @@ std::string fixed(double x, int digits) {
   return s.str();
 }
 
-// The collision map belongs to time adjustment; it is recomputed here (deterministic, a few
-// ms) rather than carried in every PlanResult.
-std::string collisionMapBytes(const scene::Scene& scene, const scene::Problem& problem,
-                              const planning::PlanOptions& options, const std::string& path) {
-  const planning::TimeAdjustmentResult ta = planning::timeAdjust(scene, problem, options);
-  for (const auto& step : ta.steps) {
-    if (step.map) return io::stepImage(step, path);
+// The map of the plan that was made (time adjustment's, kept in the result), else the fixed
+// paths' map computed once (path modification makes none). Returns the image bytes and which map.
+std::pair<std::string, std::string> collisionMap(const scene::Scene& scene, const scene::Problem& problem,
+                                                 const planning::PlanOptions& options,
+                                                 const planning::PlanResult& result, const std::string& path) {
+  if (result.coordination) {
+    for (const auto& step : *result.coordination) {
+      if (step.map) {
+        return {io::stepImage(step, path), "the time-adjustment map of this plan (" +
+                                               scene.robots()[step.robot].name + " against " +
+                                               scene.robots()[step.fixed.front()].name + ")"};
+      }
+    }
   }
-  throw Error("--collision-map: problem '" + problem.name + "' has no collision map (fewer than two robots)");
+  const std::optional<planning::CoordinationStep> step = planning::fixedPathCollisionMap(scene, problem, options);
+  if (!step) {
+    throw Error("--collision-map: problem '" + problem.name + "' has no collision map (fewer than two robots)");
+  }
+  return {io::stepImage(*step, path), "the fixed paths' map (" + scene.robots()[step->robot].name + " against " +
+                                         scene.robots()[step->fixed.front()].name + "; this plan made none)"};
 }
 
 /// The files the run reads: the scene and its robots' URDFs.
@@ -141,6 +153,8 @@ planning::PlanOptions planOptions(const PlanArgs& a) {
   options.profile = trajectory::parseProfileType(a.profile, "--profile");
   options.planner = a.planner;
   planning::checkPlannerName(options.planner, "--planner");
+  options.keep_collision_map = a.collision_map.has_value();
+  if (a.out) options.distance_series_dt_s = a.dt;
   options.time_limit_s = a.time_limit_s;
   if (!(options.time_limit_s > 0.0) || !std::isfinite(options.time_limit_s)) {
     throw Error("--time-limit: must be positive, got " + formatValue(options.time_limit_s));
@@ -165,6 +179,9 @@ void printSummary(const planning::PlanResult& result, std::ostream& out) {
   }
   out << "  planning time:  " << fixed(r.planning_time_s * 1e3, 2) << " ms, " << r.collision_checks
       << " collision checks\n";
+  const planning::PlanStatistics& st = r.statistics;
+  out << "  built:          " << st.fixed_path_builds << " fixed-path build(s), " << st.collision_models_built
+      << " collision model(s), " << st.time_adjustment_runs << " time-adjustment run(s)\n";
 }
 
 int runPlan(const PlanArgs& a) {
@@ -177,8 +194,8 @@ int runPlan(const PlanArgs& a) {
   if (a.collision_map == kStandardOutput) throw Error("--collision-map: needs a file name, got '-'");
   const scene::Scene scene = scene::Scene::fromFile(a.scene);
   if (scene.problems().empty()) throw Error(scene.source() + ": problems: the scene has no problem to plan");
-  const planning::PlanOptions options = planOptions(a);
   if (!(a.dt > 0.0) || !std::isfinite(a.dt)) throw Error("--dt: must be positive, got " + formatValue(a.dt));
+  const planning::PlanOptions options = planOptions(a);
   checkOutputs(a, scene);
 
   const std::string problem_name = a.problem.empty() ? scene.problems().front().name : a.problem;
@@ -189,6 +206,8 @@ int runPlan(const PlanArgs& a) {
   // Every output's contents first, then the writes: a failure while building one (a sample cap,
   // a missing map) leaves every file as it was. An unsolved plan is written only when asked,
   // and never over a solved one without --force; the collision map is written either way.
+  // The output files reuse what planning recorded: these counters show what they cost.
+  const long runs_before = planning::timeAdjustmentRuns(), models_before = collision::collisionModelsBuilt();
   std::vector<std::pair<std::string, std::string>> writes;  // path, contents
   const bool write_plan = result.solved() || a.write_unsolved;
   std::vector<std::string> kept;
@@ -206,13 +225,22 @@ int runPlan(const PlanArgs& a) {
       writes.emplace_back(*a.csv, io::planToCsv(result, io::sceneJointNames(scene), a.dt));
     }
   }
+  std::string map_note;
   if (a.collision_map) {
-    writes.emplace_back(*a.collision_map,
-                        collisionMapBytes(scene, scene.problem(problem_name), options, *a.collision_map));
+    auto [bytes, note] = collisionMap(scene, scene.problem(problem_name), options, result, *a.collision_map);
+    writes.emplace_back(*a.collision_map, std::move(bytes));
+    map_note = std::move(note);
   }
   for (const auto& [path, contents] : writes) writeOutput(path, contents);
+  const long output_runs = planning::timeAdjustmentRuns() - runs_before;
+  const long output_models = collision::collisionModelsBuilt() - models_before;
 
   printSummary(result, log);
+  if (!map_note.empty()) log << "  collision map:  " << *a.collision_map << ": " << map_note << "\n";
+  if (a.out || a.csv || a.collision_map) {
+    log << "  output files:   " << output_runs << " more time-adjustment run(s), " << output_models
+        << " more collision model(s)\n";
+  }
   if (!result.solved() && (a.out || a.csv)) {
     if (!write_plan) {
       log << "  not written:    " << (a.out ? *a.out + " " : "") << (a.csv ? *a.csv + " " : "")

@@ -16,6 +16,7 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/core/read_file.hpp"
 #include "multiarm/kinematics/urdf_pose.hpp"
+#include "urdf_model.hpp"
 
 namespace multiarm::kinematics {
 
@@ -39,12 +40,15 @@ std::mutex& parseMutex() {
   return m;
 }
 
+thread_local long parse_count = 0;  // URDF documents parsed by this thread (urdfParseCount)
+
 urdf::ModelInterfaceSharedPtr parseCapturing(const std::string& xml, std::string& message) {
   std::lock_guard<std::mutex> lock(parseMutex());
   CapturingOutputHandler handler;
   console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
   console_bridge::useOutputHandler(&handler);
   urdf::ModelInterfaceSharedPtr model;
+  ++parse_count;
   try {
     model = urdf::parseURDF(xml);
   } catch (...) {
@@ -372,6 +376,14 @@ Chain Chain::fromUrdfFile(const std::string& path, const std::string& root_link,
 
 Chain Chain::fromUrdfString(const std::string& xml, const std::string& source_name, const std::string& root_link,
                             const std::string& tip_link) {
+  return ChainBuilder::build(*detail::parseUrdf(xml, source_name), source_name, root_link, tip_link);
+}
+
+long urdfParseCount() { return parse_count; }
+
+namespace detail {
+
+urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& xml, const std::string& source_name) {
   if (xml.size() > kMaxUrdfBytes) {
     throw Error(source_name + ": URDF is larger than the limit of " + formatByteLimit(kMaxUrdfBytes));
   }
@@ -386,12 +398,22 @@ Chain Chain::fromUrdfString(const std::string& xml, const std::string& source_na
   }
   checkXml(xml, source_name);
   std::string message;
-  ModelReleaser parsed{parseCapturing(xml, message)};
-  if (!parsed.model) {
+  auto parsed = std::make_shared<ModelReleaser>();  // filled in place: a copy's destructor would release
+  parsed->model = parseCapturing(xml, message);
+  if (!parsed->model) {
     throw Error(source_name + ": malformed URDF" + (message.empty() ? std::string() : ": " + message));
   }
-  return ChainBuilder::build(*parsed.model, source_name, root_link, tip_link);
+  // The model shared with the caller (a scene caches it per file) keeps the releaser alive, so the
+  // tree's shared_ptr cycles are broken whenever the last user lets go.
+  return urdf::ModelInterfaceSharedPtr(parsed, parsed->model.get());
 }
+
+Chain chainFromModel(const urdf::ModelInterface& model, const std::string& source_name, const std::string& root_link,
+                     const std::string& tip_link) {
+  return ChainBuilder::build(model, source_name, root_link, tip_link);
+}
+
+}  // namespace detail
 
 int Chain::linkIndex(const std::string& link_name) const {
   for (size_t i = 0; i < links_.size(); ++i) {
