@@ -1,5 +1,5 @@
 // multiarm plan SCENE [--problem NAME] [--strategy auto|time-adjust|path-modify|reactive]
-//   [--profile 434|353|five-cubic|spline|time-optimal] [--planner NAME] [--time-limit S] [--seed N] [--dt S]
+//   [--profile 434|353|five-cubic|spline] [--planner NAME] [--time-limit S] [--seed N] [--dt S]
 //   [--out FILE.json] [--csv FILE.csv] [--collision-map FILE.png] [--write-unsolved [--force]]
 // Plans one problem of a scene (default: its first), prints a short human summary, and writes
 // the trajectory in the DESIGN.md JSON format and/or CSV (each file written whole: temporary
@@ -12,7 +12,6 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
-#include <optional>
 #include <sstream>
 #include <filesystem>
 #include <fstream>
@@ -60,15 +59,16 @@ std::string fixed(double x, int digits) {
 }
 
 // The map of the plan that was made (time adjustment's, kept in the result), else the fixed
-// paths' map computed once (path modification makes none): the image's bytes and which map it is.
-std::pair<std::string, std::string> collisionMapBytes(const scene::Scene& scene, const scene::Problem& problem,
-                                                      const planning::PlanOptions& options,
-                                                      const planning::PlanResult& result, const std::string& path) {
+// paths' map computed once (path modification makes none). Returns the image bytes and which map.
+std::pair<std::string, std::string> collisionMap(const scene::Scene& scene, const scene::Problem& problem,
+                                                 const planning::PlanOptions& options,
+                                                 const planning::PlanResult& result, const std::string& path) {
   if (result.coordination) {
     for (const auto& step : *result.coordination) {
       if (step.map) {
-        return {io::stepImage(step, path), "the time-adjustment map of this plan (" + scene.robots()[step.robot].name +
-                                               " against " + scene.robots()[step.fixed.front()].name + ")"};
+        return {io::stepImage(step, path), "the time-adjustment map of this plan (" +
+                                               scene.robots()[step.robot].name + " against " +
+                                               scene.robots()[step.fixed.front()].name + ")"};
       }
     }
   }
@@ -206,7 +206,7 @@ int runPlan(const PlanArgs& a) {
   // Every output's contents first, then the writes: a failure while building one (a sample cap,
   // a missing map) leaves every file as it was. An unsolved plan is written only when asked,
   // and never over a solved one without --force; the collision map is written either way.
-  // The outputs reuse what planning recorded: the counters show what they cost.
+  // The output files reuse what planning recorded: these counters show what they cost.
   const long runs_before = planning::timeAdjustmentRuns(), models_before = collision::collisionModelsBuilt();
   std::vector<std::pair<std::string, std::string>> writes;  // path, contents
   const bool write_plan = result.solved() || a.write_unsolved;
@@ -227,7 +227,7 @@ int runPlan(const PlanArgs& a) {
   }
   std::string map_note;
   if (a.collision_map) {
-    auto [bytes, note] = collisionMapBytes(scene, scene.problem(problem_name), options, result, *a.collision_map);
+    auto [bytes, note] = collisionMap(scene, scene.problem(problem_name), options, result, *a.collision_map);
     writes.emplace_back(*a.collision_map, std::move(bytes));
     map_note = std::move(note);
   }
@@ -277,8 +277,7 @@ Run addPlanCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--profile", a->profile,
                   "joint profile that joins the knots and smooths plans: 434, 353, "
-                  "five-cubic, spline or time-optimal (jerk-limited; path modification always times its "
-                  "repaired path time-optimally)")
+                  "five-cubic or spline")
       ->capture_default_str();
   cmd->add_option("--planner", a->planner, "OMPL geometric planner (class name) for path modification")
       ->capture_default_str();

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <regex>
 
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
 #include "support/test_support.hpp"
@@ -21,7 +23,8 @@ using multiarm::test::sourcePath;
 class HostileInputs : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::path(::testing::TempDir()) / "multiarm_hostile_inputs";
+    // One folder per process: ctest runs the tests of this suite in parallel processes.
+    dir_ = fs::path(::testing::TempDir()) / ("multiarm_hostile_inputs_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     fs::copy(sourcePath("environments/sand_pool.yaml"), dir_ / "sand_pool.yaml");
@@ -96,9 +99,9 @@ TEST_F(HostileInputs, SceneMessagesNameFileKeyAndValue) {
   }
   expectBadInput("plan " + variant("negative.yaml", "urdf: robots/gantry.urdf", "urdf: robots/negative.urdf"),
                  {"negative.yaml", "negative.urdf", "velocity=-1"});
-  expectBadInput("plan " + variant("long.yaml", "transmitter: \\[4.0, 16.0, 4.0\\]", "transmitter: [4.0, 1e300, 4.0]"),
+  expectBadInput("plan " + variant("long.yaml", "transmitter: \\[[0-9.]+, [0-9.]+, [0-9.]+\\]", "transmitter: [4.0, 1e300, 4.0]"),
                  {"long.yaml", "crossing", "transmitter", "1e+300"});
-  expectBadInput("plan " + variant("short.yaml", "transmitter: \\[4.0, 16.0, 4.0\\]", "transmitter: [4.0, 1e-300, 4.0]"),
+  expectBadInput("plan " + variant("short.yaml", "transmitter: \\[[0-9.]+, [0-9.]+, [0-9.]+\\]", "transmitter: [4.0, 1e-300, 4.0]"),
                  {"short.yaml", "crossing", "transmitter", "durations[1]", "1e-300"});
 }
 
