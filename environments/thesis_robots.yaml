@@ -3,8 +3,8 @@
 #
 # Robot frames are exactly the thesis's (eqs. 2.14-2.17, see the URDFs); the bases place
 # both tips in one region:
-#   robot1: base (0, 0, 1.5); tip at wrist zero = (q3, 2 + q1, 0.5 + q2)
-#   robot2: base (0, 0, -1);  tip at wrist zero = (q2, 2.5 + q3, 0.5 + q1)
+#   robot1: base (0, 0, 2.5); tip at wrist zero = (q3, 2 + q1, 0.5 + q2)
+#   robot2: base (0, 0, 0);   tip at wrist zero = (q2, 2.5 + q3, 0.5 + q1)
 # Joint vectors: [joint1, joint2, joint3, wrist_roll, wrist_pitch, wrist_yaw].
 # Only link 3 and the tool carry collision geometry (sec. 4.3.2).
 name: thesis_robots
@@ -15,11 +15,11 @@ safety_distance: 0.05
 robots:
   - name: robot1
     urdf: robots/thesis_robot1.urdf
-    base: {xyz: [0.0, 0.0, 1.5], rpy: [0.0, 0.0, 0.0]}
+    base: {xyz: [0.0, 0.0, 2.5], rpy: [0.0, 0.0, 0.0]}
     acceleration_limits: [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]
   - name: robot2
     urdf: robots/thesis_robot2.urdf
-    base: {xyz: [0.0, 0.0, -1.0], rpy: [0.0, 0.0, 0.0]}
+    base: {xyz: [0.0, 0.0, 0.0], rpy: [0.0, 0.0, 0.0]}
     acceleration_limits: [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]
 
 obstacles:

@@ -2,7 +2,8 @@
 <!--
   Cartesian robot 2 of the thesis (ch. 2.3), with exactly its frame assignment at the initial
   configuration q = 0 (all vectors in the base frame):
-  h1 = z, h2 = x, h3 = y (eq. 2.16); l12 = 1z, l23 = 2y, l34 = 0.5y, l4t = 0.5z (eq. 2.17).
+  h1 = z, h2 = x, h3 = y (eq. 2.16); l12 = 1z, l23 = 2y, l34 = 0.5y, l4t = -0.5z (eq. 2.17, the tool
+  pointing down: z2 read as the downward tool axis; this reading reproduces eq. 5.2 exactly).
   Bodies 1-3 are prismatic; body 4 is the spherical wrist, three revolute joints about
   x, y, z with one origin (H_4 = [I; 0] at zero wrist angles, eq. 2.13); the tool frame
   is the tip point t. Units: SI (m, rad, m/s, rad/s). Strokes are symmetric about the
@@ -68,14 +69,14 @@
   </joint>
   <link name="wrist">
     <collision>
-      <origin xyz="0 0 0.25" rpy="0 0 0"/>
+      <origin xyz="0 0 -0.25" rpy="0 0 0"/>
       <geometry><box size="0.08 0.08 0.5"/></geometry>
     </collision>
   </link>
   <joint name="tool_mount" type="fixed">
     <parent link="wrist"/>
     <child link="tool"/>
-    <origin xyz="0 0 0.5" rpy="0 0 0"/>
+    <origin xyz="0 0 -0.5" rpy="0 0 0"/>
   </joint>
   <link name="tool"/>
 </robot>

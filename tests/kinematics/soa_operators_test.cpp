@@ -25,8 +25,9 @@ TEST(ThesisRobots, FrameAssignmentMatchesEquations) {
     Eigen::Vector3d h[3];
     Eigen::Vector3d l[4];  // l12, l23, l34, l4t
   };
-  const Expected expected[2] = {{{y, z, x}, {2 * y, -z, -0.5 * z, 0.5 * z}},   // robot 1, eqs. 2.14-2.15
-                                {{z, x, y}, {1 * z, 2 * y, 0.5 * y, 0.5 * z}}};  // robot 2, eqs. 2.16-2.17
+  // l_{4,t} = 0.5 z_2 (z_3 for robot 1) with the tool axis pointing down: -0.5 z in the base frame.
+  const Expected expected[2] = {{{y, z, x}, {2 * y, -z, -0.5 * z, -0.5 * z}},   // robot 1, eqs. 2.14-2.15
+                                {{z, x, y}, {1 * z, 2 * y, 0.5 * y, -0.5 * z}}};  // robot 2, eqs. 2.16-2.17
   for (int r = 1; r <= 2; ++r) {
     const Chain chain = robot(r);
     ASSERT_EQ(chain.dof(), 6);
@@ -43,24 +44,27 @@ TEST(ThesisRobots, FrameAssignmentMatchesEquations) {
   }
 }
 
-// Eq. (5.2): robot 2's Jacobian at zero wrist angles (prismatic coordinates do not change it).
-// Pinned here are the physically correct values: the tip point's linear velocity from a wrist
-// rate ω is ω × l_{4,t}, so with l_{4,t} = 0.5 z the ωx column has vy = -0.5 and the ωy column
-// vx = +0.5. The thesis's (5.2) prints +0.5 at (vy, ωx) = row 5 col 4 and -0.5 at (vx, ωy) =
-// row 4 col 5: its σ_t = [0 0 0 φ_{t,4}] is built with l_{t,4} = -l_{4,t}, the tip-to-wrist
-// vector, which flips exactly the wrist block of the linear rows. All other entries agree.
+// Eq. (5.2) as printed: robot 2's Jacobian at zero wrist angles (prismatic coordinates do not
+// change it). The tip point's linear velocity from a wrist rate ω is ω × l_{4,t}; with the tool
+// pointing down (l_{4,t} = -0.5 z) the ωx column has vy = +0.5 and the ωy column vx = -0.5,
+// exactly the thesis's print. Every one of the 36 entries is compared.
 TEST(ThesisRobots, Robot2JacobianEquation5_2) {
   const Chain chain = robot(2);
   Jacobian expected(6, 6);
   expected << 0, 0, 0, 1, 0, 0,     //
       0, 0, 0, 0, 1, 0,             //
       0, 0, 0, 0, 0, 1,             //
-      0, 1, 0, 0, 0.5, 0,           // thesis: -0.5 at column 5
-      0, 0, 1, -0.5, 0, 0,          // thesis: +0.5 at column 4
+      0, 1, 0, 0, -0.5, 0,          //
+      0, 0, 1, 0.5, 0, 0,           //
       1, 0, 0, 0, 0, 0;
   Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
-  EXPECT_TRUE(matrixNear(jacobian(chain, q), expected, 1e-15));
-  EXPECT_TRUE(matrixNear(jacobianFromOperators(soaOperators(chain, q)), expected, 1e-15));
+  for (const Jacobian& j : {Jacobian(jacobian(chain, q)), Jacobian(jacobianFromOperators(soaOperators(chain, q)))}) {
+    for (int r = 0; r < 6; ++r) {
+      for (int c = 0; c < 6; ++c) {
+        EXPECT_EQ(j(r, c), expected(r, c)) << "eq. 5.2 entry (" << r + 1 << ", " << c + 1 << ")";
+      }
+    }
+  }
   q.head<3>() << 0.3, -1.2, 0.7;
   EXPECT_TRUE(matrixNear(jacobian(chain, q), expected, 1e-14));
   EXPECT_GT(std::abs(expected.determinant()), 0.5);  // full rank, as the thesis notes
