@@ -66,4 +66,5 @@
 
 #include "multiarm/io/atomic_file.hpp"
 #include "multiarm/io/plan_json.hpp"
+#include "multiarm/io/collision_map_json.hpp"
 #include "multiarm/io/png_collision_map.hpp"

@@ -9,12 +9,14 @@ add_executable(multiarm_cli
   view_command.cpp
   profile_command.cpp
   plan_command.cpp
+  collision_map_output.cpp
   bench_command.cpp
 )
 set_target_properties(multiarm_cli PROPERTIES OUTPUT_NAME multiarm RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(multiarm_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(multiarm_cli PRIVATE ${MULTIARM_WARNINGS})
-target_compile_definitions(multiarm_cli PRIVATE MULTIARM_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(multiarm_cli PRIVATE MULTIARM_VERSION="${PROJECT_VERSION}"
+                                                MULTIARM_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 target_link_libraries(multiarm_cli PRIVATE multiarm CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The viewer page that `multiarm view` serves (bundled from tools/viewer).
 include(${PROJECT_SOURCE_DIR}/tools/viewer/viewer.cmake)

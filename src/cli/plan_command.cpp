@@ -1,6 +1,6 @@
 // multiarm plan SCENE [--problem NAME] [--strategy auto|time-adjust|path-modify|reactive]
-//   [--profile 434|353|five-cubic|spline] [--planner NAME] [--time-limit S] [--seed N] [--dt S]
-//   [--out FILE.json] [--csv FILE.csv] [--collision-map FILE.png]
+//   [--profile 434|353|five-cubic|spline] [--schedule best|delay|space-time] [--planner NAME]
+//   [--time-limit S] [--seed N] [--dt S] [--out FILE.json] [--csv FILE.csv] [--collision-map FILE.json|.png]
 // Plans one problem of a scene (default: its first), prints a short human summary, and writes
 // the trajectory in the DESIGN.md JSON format and/or CSV (each file written whole: temporary
 // file, then rename; `-` writes to standard output, and the summary then goes to stderr).
@@ -14,10 +14,10 @@
 
 #include <ompl/util/Console.h>
 
+#include "collision_map_output.hpp"
 #include "commands.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/io/plan_json.hpp"
-#include "multiarm/io/png_collision_map.hpp"
 #include "multiarm/planning/ompl/planner_factory.hpp"
 #include "multiarm/planning/plan.hpp"
 #include "multiarm/planning/time_adjustment/time_adjustment.hpp"
@@ -31,7 +31,7 @@ namespace {
 constexpr double kDefaultSamplePeriod = 0.01;
 
 struct PlanArgs {
-  std::string scene, problem, strategy, profile, planner;
+  std::string scene, problem, strategy, profile, planner, schedule;
   double time_limit_s = 0.0, dt = kDefaultSamplePeriod;
   long long seed = 0;
   std::string out, csv, collision_map;
@@ -44,25 +44,12 @@ std::string fixed(double x, int digits) {
   return s.str();
 }
 
-// The collision map belongs to time adjustment; it is recomputed here (deterministic, a few
-// ms) rather than carried in every PlanResult.
-void writeCollisionMap(const scene::Scene& scene, const scene::Problem& problem, const planning::PlanOptions& options,
-                       const std::string& path) {
-  const planning::TimeAdjustmentResult ta = planning::timeAdjust(scene, problem, options);
-  for (const auto& step : ta.steps) {
-    if (step.map) {
-      io::writeStepImage(step, path);
-      return;
-    }
-  }
-  throw Error("--collision-map: problem '" + problem.name + "' has no collision map (fewer than two robots)");
-}
-
 planning::PlanOptions planOptions(const PlanArgs& a) {
   planning::PlanOptions options;
   options.strategy = planning::parseStrategy(a.strategy, "--strategy");
   options.profile = trajectory::parseProfileType(a.profile, "--profile");
   options.planner = a.planner;
+  options.time_adjustment.schedule = planning::parseScheduleMethod(a.schedule, "--schedule");
   planning::checkPlannerName(options.planner, "--planner");
   options.time_limit_s = a.time_limit_s;
   if (!(options.time_limit_s > 0.0) || !std::isfinite(options.time_limit_s)) {
@@ -125,6 +112,7 @@ Run addPlanCommand(CLI::App& app) {
   a->strategy = planning::strategyName(defaults.strategy);
   a->profile = trajectory::profileTypeName(defaults.profile);
   a->planner = defaults.planner;
+  a->schedule = planning::scheduleMethodName(defaults.time_adjustment.schedule);
   a->time_limit_s = defaults.time_limit_s;
   a->seed = defaults.seed;
 
@@ -142,6 +130,10 @@ Run addPlanCommand(CLI::App& app) {
                   "joint profile that joins the knots and smooths plans: 434, 353, "
                   "five-cubic or spline")
       ->capture_default_str();
+  cmd->add_option("--schedule", a->schedule,
+                  "time adjustment's schedule on the collision map: best (the shorter of the two), delay (one "
+                  "robot starts later) or space-time (robots may wait or slow down along the way)")
+      ->capture_default_str();
   cmd->add_option("--planner", a->planner, "OMPL geometric planner (class name) for path modification")
       ->capture_default_str();
   cmd->add_option("--time-limit", a->time_limit_s, "planning budget [s]")->capture_default_str();
@@ -150,7 +142,9 @@ Run addPlanCommand(CLI::App& app) {
   cmd->add_option("--dt", a->dt, "sample period of the written trajectory [s]")->capture_default_str();
   cmd->add_option("--out", a->out, "trajectory JSON (`-`: standard output)");
   cmd->add_option("--csv", a->csv, "one row per sample: t, then every robot's joints (`-`: standard output)");
-  cmd->add_option("--collision-map", a->collision_map, "PNG of the time-adjustment collision map");
+  cmd->add_option("--collision-map", a->collision_map,
+                  "the time-adjustment collision map: .json its data, .png a labelled picture "
+                  "(tools/plot_collision_map.py, matplotlib), .ppm/.pgm the bare image");
   return [a] { return runPlan(*a); };
 }
 

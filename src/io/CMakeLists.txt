@@ -4,6 +4,7 @@ multiarm_add_module(io
     atomic_file.cpp
     plan_json.cpp
     png_collision_map.cpp
+    collision_map_json.cpp
     json_guard.cpp
     plan_file.cpp
     comparison_table.cpp

@@ -70,6 +70,31 @@ TEST(PlanCommand, EveryOptionIsAcceptedAndShapesTheOutput) {
   EXPECT_EQ(std::string(magic + 1, 3), "PNG");
 }
 
+// --schedule picks the time-adjustment schedule; --collision-map map.json writes the map's data
+// with the chosen schedule (a delay schedule names its delay, a space-time one has none).
+TEST(PlanCommand, ScheduleChoiceAndCollisionMapData) {
+  for (const std::string schedule : {"delay", "space-time"}) {
+    const std::string map = tempPath("map_" + schedule + ".json");
+    const auto r = runCli("plan " + kScene + " --problem acute --strategy time-adjust --schedule " + schedule +
+                          " --collision-map " + map);
+    ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+    const auto j = readJson(map);
+    EXPECT_EQ(j["schedule"]["method"], schedule);
+    EXPECT_TRUE(j["schedule"]["found"].get<bool>());
+    EXPECT_EQ(j["schedule"]["s1"].size(), j["schedule"]["s2"].size());
+    EXPECT_GT(j["obstacle"].size() + j["uncertain"].size(), 0u);
+    EXPECT_EQ(j["axis1"]["robots"][0], "transmitter");
+    EXPECT_EQ(j["axis2"]["robots"][0], "receiver");
+    if (schedule == "delay") {
+      EXPECT_GT(j["schedule"]["delay_s"].get<double>(), 0.0);
+      EXPECT_FALSE(j["space_time"]["found"].get<bool>());
+    } else {
+      EXPECT_FALSE(j["delay"]["found"].get<bool>());
+    }
+    EXPECT_NE(r.out.find("strategy:       time-adjust (" + schedule), std::string::npos) << r.out;
+  }
+}
+
 TEST(PlanCommand, HeadOnWithTimeAdjustmentAloneIsNoSolutionExitOne) {
   const std::string out = tempPath("head_on.json");
   const auto r = runCli("plan " + kScene + " --problem head_on --strategy time-adjust --out " + out);
@@ -110,6 +135,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"plan " + kScene + " --strategy sideways", "sideways"},
                       BadInput{"plan " + kScene + " --planner NoSuchPlanner", "NoSuchPlanner"},
                       BadInput{"plan " + kScene + " --profile 747", "747"},
+                      BadInput{"plan " + kScene + " --schedule soon", "soon"},
+                      BadInput{"plan " + kScene + " --collision-map map.bmp", "--collision-map"},
                       BadInput{"plan " + kScene + " --time-limit -1", "--time-limit"},
                       BadInput{"plan " + kScene + " --dt 0", "--dt"},
                       BadInput{"plan " + kScene + " --seed x", "--seed"},

@@ -1,0 +1,92 @@
+#include "collision_map_output.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <vector>
+
+#include "multiarm/core/error.hpp"
+#include "multiarm/io/collision_map_json.hpp"
+#include "multiarm/io/png_collision_map.hpp"
+#include "multiarm/planning/time_adjustment/time_adjustment.hpp"
+#include "values.hpp"
+
+extern char** environ;
+
+namespace multiarm::cli {
+namespace {
+
+/// Debian's interpreter, the one tools/setup.sh gives python3-matplotlib.
+constexpr const char* kPython = "/usr/bin/python3";
+
+bool endsWith(const std::string& s, const std::string& e) {
+  return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
+}
+
+/// tools/plot_collision_map.py: $MULTIARM_TOOLS_DIR, else the source tree the binary was built from.
+std::string plotScript() {
+  const char* env = std::getenv("MULTIARM_TOOLS_DIR");
+  const std::string dir = env && *env ? env : MULTIARM_TOOLS_DIR;
+  return (std::filesystem::path(dir) / "plot_collision_map.py").string();
+}
+
+void runPlot(const std::string& json_path, const std::string& png_path) {
+  const std::string script = plotScript();
+  if (!std::filesystem::exists(script)) {
+    throw Error("--collision-map " + png_path + ": cannot draw it, " + script +
+                " is missing (set MULTIARM_TOOLS_DIR, or write .json)");
+  }
+  std::vector<std::string> args{kPython, script, json_path, "--out", png_path};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, kPython, nullptr, nullptr, argv.data(), environ) != 0) {
+    throw Error("--collision-map " + png_path + ": cannot run " + kPython);
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw Error("--collision-map " + png_path + ": " + script + " failed (is python3-matplotlib installed?)");
+  }
+}
+
+}  // namespace
+
+void writeCollisionMap(const scene::Scene& scene, const scene::Problem& problem, const planning::PlanOptions& options,
+                       const std::string& path) {
+  const bool json = endsWith(path, ".json"), png = endsWith(path, ".png");
+  if (!json && !png && !endsWith(path, ".ppm") && !endsWith(path, ".pgm")) {
+    throw Error("--collision-map: the file name must end in .json, .png, .ppm or .pgm, got '" + path + "'");
+  }
+  // The collision map belongs to time adjustment; it is recomputed here (deterministic, a few
+  // ms) rather than carried in every PlanResult.
+  const planning::TimeAdjustmentResult ta = planning::timeAdjust(scene, problem, options);
+  for (const auto& step : ta.steps) {
+    if (!step.map) continue;
+    if (!json && !png) {
+      io::writeStepImage(step, path);
+      return;
+    }
+    const std::string data = io::collisionMapToJson(step, scene).dump(1) + "\n";
+    if (json) {
+      writeOutput(path, data);
+      return;
+    }
+    const std::string tmp = path + ".json.tmp";
+    writeOutput(tmp, data);
+    try {
+      runPlot(tmp, path);
+    } catch (...) {
+      std::filesystem::remove(tmp);
+      throw;
+    }
+    std::filesystem::remove(tmp);
+    return;
+  }
+  throw Error("--collision-map: problem '" + problem.name + "' has no collision map (fewer than two robots)");
+}
+
+}  // namespace multiarm::cli
