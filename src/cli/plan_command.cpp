@@ -32,7 +32,7 @@ constexpr double kDefaultSamplePeriod = 0.01;
 
 struct PlanArgs {
   std::string scene, problem, strategy, profile, planner, schedule;
-  double time_limit_s = 0.0, dt = kDefaultSamplePeriod;
+  double time_limit_s = 0.0, dt = kDefaultSamplePeriod, trigger_distance = 0.0;
   long long seed = 0;
   std::string out, csv, collision_map;
 };
@@ -50,6 +50,10 @@ planning::PlanOptions planOptions(const PlanArgs& a) {
   options.profile = trajectory::parseProfileType(a.profile, "--profile");
   options.planner = a.planner;
   options.time_adjustment.schedule = planning::parseScheduleMethod(a.schedule, "--schedule");
+  if (!(a.trigger_distance >= 0.0) || !std::isfinite(a.trigger_distance)) {
+    throw Error("--trigger-distance: must be a distance >= 0 [m], got " + formatValue(a.trigger_distance));
+  }
+  options.reactive_trigger_distance_m = a.trigger_distance;
   planning::checkPlannerName(options.planner, "--planner");
   options.time_limit_s = a.time_limit_s;
   if (!(options.time_limit_s > 0.0) || !std::isfinite(options.time_limit_s)) {
@@ -133,6 +137,10 @@ Run addPlanCommand(CLI::App& app) {
   cmd->add_option("--schedule", a->schedule,
                   "time adjustment's schedule on the collision map: best (the shorter of the two), delay (one "
                   "robot starts later) or space-time (robots may wait or slow down along the way)")
+      ->capture_default_str();
+  cmd->add_option("--trigger-distance", a->trigger_distance,
+                  "reactive strategy: the minimum distance of thesis sec. 4.3 below which robot 2 deviates [m]; "
+                  "0: the scene's reactive.trigger_distance, else safety distance + the robots' stopping distance")
       ->capture_default_str();
   cmd->add_option("--planner", a->planner, "OMPL geometric planner (class name) for path modification")
       ->capture_default_str();

@@ -33,8 +33,11 @@ PlanResult plan(const scene::Scene& scene, const scene::Problem& problem, const 
       return planTimeAdjustment(scene, problem, options);
     case Strategy::PathModification:
       return planPathModification(scene, problem, options);
-    case Strategy::Reactive:
-      return planReactive(scene, problem, options);
+    case Strategy::Reactive: {
+      ReactiveOptions reactive;
+      reactive.trigger_distance_m = options.reactive_trigger_distance_m;
+      return planReactive(scene, problem, options, reactive);
+    }
     case Strategy::Auto: {
       PlanResult r = planTimeAdjustment(scene, problem, options);
       // Path modification also when time adjustment failed for another reason (e.g. its

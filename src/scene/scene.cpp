@@ -41,7 +41,7 @@ class SceneLoader {
       throw Error(source_ + ": malformed YAML: " + e.what());
     }
     if (!root.IsMap()) throw Error(source_ + ": the scene must be a YAML map at the top level");
-    checkKeys(root, "", {"name", "description", "units", "safety_distance", "robots", "obstacles",
+    checkKeys(root, "", {"name", "description", "units", "safety_distance", "reactive", "robots", "obstacles",
                          "allowed_collisions", "problems"});
     Scene scene;
     scene.source_ = source_;
@@ -50,6 +50,14 @@ class SceneLoader {
     const std::string units = str(require(root, "", "units"), "units");
     if (units != "SI") fail("units", "must be SI (metres, radians, seconds)", quote(units), root["units"]);
     scene.safety_distance_ = root["safety_distance"] ? nonNegative(root["safety_distance"], "safety_distance") : 0.0;
+    if (const YAML::Node reactive = root["reactive"]) {
+      checkKeys(reactive, "reactive", {"trigger_distance"});
+      const YAML::Node trigger = require(reactive, "reactive", "trigger_distance");
+      scene.reactive_trigger_distance_ = nonNegative(trigger, "reactive.trigger_distance");
+      if (scene.reactive_trigger_distance_ < scene.safety_distance_)
+        fail("reactive.trigger_distance", "must be at least the safety distance " + formatValue(scene.safety_distance_),
+             formatValue(scene.reactive_trigger_distance_), trigger);
+    }
 
     const YAML::Node robots = require(root, "", "robots");
     if (!robots.IsSequence() || robots.size() == 0) fail("robots", "must be a non-empty list of robots", "", robots);
@@ -607,6 +615,7 @@ Scene Scene::withRobots(const std::vector<int>& robots) const {
   out.source_ = source_;
   out.obstacles_ = obstacles_;
   out.safety_distance_ = safety_distance_;
+  out.reactive_trigger_distance_ = reactive_trigger_distance_;
   for (int r : robots) {
     out.robots_.push_back(robots_[static_cast<size_t>(r)]);
     out.robots_.back().offset = out.total_dof_;

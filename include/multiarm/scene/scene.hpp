@@ -68,6 +68,9 @@ class Scene {
   const std::vector<AllowedPair>& allowedPairs() const { return allowed_; }
   /// Minimum distance robots of different arms must keep from each other [m], >= 0.
   double safetyDistance() const { return safety_distance_; }
+  /// `reactive: {trigger_distance: D}`: the reactive rule's minimum distance (thesis sec. 4.3) [m],
+  /// at least the safety distance; 0 when the scene does not set it (reactive.hpp's default applies).
+  double reactiveTriggerDistance() const { return reactive_trigger_distance_; }
 
   int robotCount() const { return static_cast<int>(robots_.size()); }
   /// Sum of all robots' dof(): the size of a composite joint vector.
@@ -115,6 +118,7 @@ class Scene {
   std::vector<Problem> problems_;
   std::vector<AllowedPair> allowed_;
   double safety_distance_ = 0.0;
+  double reactive_trigger_distance_ = 0.0;
   int total_dof_ = 0;
 };
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
@@ -86,6 +87,36 @@ void check(bool ok, const std::string& what, double value) {
 
 }  // namespace
 
+double defaultTriggerDistance(const scene::Scene& scene, const ReactiveOptions& ro) {
+  const int r2 = ro.reacting_robot;
+  if (r2 < 0 || r2 >= scene.robotCount()) {
+    throw Error("reactive option reacting_robot: " + std::to_string(r2) + " is not a robot of '" + scene.source() + "'");
+  }
+  // Largest prismatic velocity and smallest prismatic acceleration limit of a robot.
+  auto limits = [&](const scene::Robot& robot, double& v, double& a) {
+    v = 0.0;
+    a = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < robot.dof(); ++j) {
+      if (!robot.chain.dofJoints()[static_cast<size_t>(j)].prismatic) continue;
+      v = std::max(v, robot.velocity[j]);
+      a = std::min(a, robot.acceleration[j]);
+    }
+  };
+  double v2 = 0.0, a2 = 0.0;
+  limits(scene.robots()[static_cast<size_t>(r2)], v2, a2);
+  double v1 = 0.0;
+  for (int k = 0; k < scene.robotCount(); ++k) {
+    if (k == r2) continue;
+    double v = 0.0, a = 0.0;
+    limits(scene.robots()[static_cast<size_t>(k)], v, a);
+    v1 = std::max(v1, v);
+  }
+  const double closing = v1 + v2;
+  double d = scene.safetyDistance() + closing * (ro.control_period_s + ro.response_time_s);
+  if (std::isfinite(a2) && a2 > 0.0) d += closing * closing / (2.0 * a2);
+  return d;
+}
+
 ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options,
                                  const ReactiveOptions& ro) {
   // Any problem shaped for this scene is accepted (benchmarks make random ones); a mismatch
@@ -105,7 +136,18 @@ ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem
   check(ro.damping > 0.0, "damping", ro.damping);
   check(ro.max_settle_time_s >= 0.0, "max_settle_time_s", ro.max_settle_time_s);
 
+  check(ro.trigger_distance_m >= 0.0 && std::isfinite(ro.trigger_distance_m), "trigger_distance_m",
+        ro.trigger_distance_m);
+
   ReactiveResult result;
+  const double trigger = ro.trigger_distance_m > 0.0            ? ro.trigger_distance_m
+                         : scene.reactiveTriggerDistance() > 0.0 ? scene.reactiveTriggerDistance()
+                                                                 : defaultTriggerDistance(scene, ro);
+  if (trigger < scene.safetyDistance()) {
+    throw Error("reactive trigger distance " + formatValue(trigger) + " m is below the safety distance " +
+                formatValue(scene.safetyDistance()) + " m of '" + scene.source() + "'");
+  }
+  result.trigger_distance_m = trigger;
   const std::vector<tr::JointTrajectory> reference = profiledTrajectories(scene, problem, options.profile);
   const int r = ro.reacting_robot;
   const scene::Robot& robot = scene.robots()[static_cast<size_t>(r)];
@@ -118,7 +160,6 @@ ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem
   collision::DistanceRequest request;
   request.self = false;
   request.obstacles = false;
-  const double safety = scene.safetyDistance();
   const double h = ro.control_period_s;
   kinematics::ForwardKinematicsResult fk = kinematics::makeForwardKinematicsResult(robot.chain);
 
@@ -147,8 +188,8 @@ ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem
     const collision::PairDistance& pair = dist.robot_robot;
     result.min_distance_m = std::min(result.min_distance_m, pair.distance);
     const bool was = deviating;
-    if (pair.distance < safety) deviating = true;
-    else if (pair.distance > safety + ro.clear_hysteresis_m) deviating = false;
+    if (pair.distance < trigger) deviating = true;
+    else if (pair.distance > trigger + ro.clear_hysteresis_m) deviating = false;
     if (deviating && !was) result.deviations.emplace_back(t, t);
     if (deviating) result.deviations.back().second = t + h;
 
@@ -265,7 +306,8 @@ PlanResult planReactive(const scene::Scene& scene, const scene::Problem& problem
   plan.report.certified = c.certified;
   plan.report.min_clearance_m = c.min_clearance_m;
   plan.report.collision_checks = r.distance_queries + c.distance_queries;
-  plan.report.method += ", " + std::to_string(r.deviations.size()) + " deviations";
+  plan.report.method += " (trigger distance " + formatValue(r.trigger_distance_m) + " m), " +
+                        std::to_string(r.deviations.size()) + " deviations";
   if (c.certified) {
     plan.status = PlanStatus::Solved;
     plan.trajectories = std::move(r.trajectories);

@@ -105,3 +105,51 @@ TEST(Reactive, BadOptionsAreErrors) {
   bad.control_period_s = 0.0;
   EXPECT_THROW(mp::reactiveDeviation(scene, scene.problem("crossing"), reactiveOptions(), bad), multiarm::Error);
 }
+
+// Sec. 4.3's minimum distance: the trigger. Default from the stopping distance, above the safety
+// distance; an option overrides the scene key, which overrides the default; below the safety
+// distance is bad input.
+TEST(Reactive, TriggerDistanceDefaultSceneKeyAndOption) {
+  const ms::Scene& scene = sandPool();
+  const mp::ReactiveOptions defaults;
+  // Sand pool: 0.1 + (0.5 + 0.5)(0.01 + 0.05) + 1² / (2 · 0.5) = 1.16 m.
+  EXPECT_NEAR(mp::defaultTriggerDistance(scene, defaults), 1.16, 1e-12);
+  const mp::ReactiveResult by_default = mp::reactiveDeviation(scene, scene.problem("crossing"), reactiveOptions());
+  EXPECT_NEAR(by_default.trigger_distance_m, 1.16, 1e-12);
+  // It reacts earlier than a rule triggered at the safety distance.
+  mp::ReactiveOptions late;
+  late.trigger_distance_m = scene.safetyDistance();
+  const mp::ReactiveResult at_safety = mp::reactiveDeviation(scene, scene.problem("crossing"), reactiveOptions(), late);
+  ASSERT_FALSE(by_default.deviations.empty());
+  ASSERT_FALSE(at_safety.deviations.empty());
+  EXPECT_LT(by_default.deviations.front().first, at_safety.deviations.front().first);
+
+  std::string yaml = multiarm::test::readFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
+  const std::string key = "safety_distance: 0.1\n";
+  const auto at = yaml.find(key);
+  ASSERT_NE(at, std::string::npos);
+  std::string with_key = yaml;
+  with_key.insert(at + key.size(), "reactive: {trigger_distance: 0.4}\n");
+  const ms::Scene keyed = ms::Scene::fromString(with_key, "keyed.yaml", multiarm::test::sourcePath("environments"));
+  EXPECT_EQ(keyed.reactiveTriggerDistance(), 0.4);
+  EXPECT_EQ(mp::reactiveDeviation(keyed, keyed.problem("crossing"), reactiveOptions()).trigger_distance_m, 0.4);
+  mp::PlanOptions option = reactiveOptions();
+  option.reactive_trigger_distance_m = 0.6;
+  EXPECT_NE(mp::plan(keyed, "crossing", option).report.method.find("trigger distance 0.6 m"), std::string::npos);
+
+  mp::ReactiveOptions below;
+  below.trigger_distance_m = 0.05;
+  EXPECT_THROW(mp::reactiveDeviation(scene, scene.problem("crossing"), reactiveOptions(), below), multiarm::Error);
+  std::string bad = yaml;
+  bad.insert(at + key.size(), "reactive: {trigger_distance: 0.05}\n");
+  try {
+    (void)ms::Scene::fromString(bad, "bad.yaml", multiarm::test::sourcePath("environments"));
+    ADD_FAILURE() << "a trigger distance below the safety distance was accepted";
+  } catch (const multiarm::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("reactive.trigger_distance"), std::string::npos) << e.what();
+  }
+  std::string unknown = yaml;
+  unknown.insert(at + key.size(), "reactive: {trigger: 0.4}\n");
+  EXPECT_THROW((void)ms::Scene::fromString(unknown, "unknown.yaml", multiarm::test::sourcePath("environments")),
+               multiarm::Error);
+}

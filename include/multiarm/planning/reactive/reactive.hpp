@@ -2,14 +2,16 @@
 /// @file
 /// The thesis's reactive collision-avoidance rule (sec. 5.4), as a baseline: both robots follow
 /// their profiled trajectories; the minimum distance between them (eq. 4.3, the nearest points
-/// of the CollisionWorld) is measured every control period; while it is below the safety
-/// distance, robot 2 moves away from robot 1 along the separating direction (from robot 1's
+/// of the CollisionWorld) is measured every control period; once it drops below the *minimum
+/// distance* of sec. 4.3 — the trigger distance, larger than the safety distance so that robot 2
+/// has room to get away before the safety distance is broken — robot 2 moves away from robot 1 along the separating direction (from robot 1's
 /// nearest point to its own), mapped to joint rates by damped resolved-rate inverse kinematics
 /// of its nearest point; once clear again (with a small hysteresis) it returns to its original
 /// trajectory. "Robot 2 changes its position and then continues to its old trajectory."
 ///
-/// Implemented faithfully, weakness included: the rule only reacts once the safety distance is
-/// already broken, it only moves robot 2, and it ignores obstacles and limits beyond the joint
+/// The trigger distance defaults to defaultTriggerDistance(): the safety distance plus what the
+/// two robots close while robot 2 reverses its approach at its acceleration limit. Implemented
+/// faithfully otherwise, weaknesses included: it only moves robot 2, and it ignores obstacles and limits beyond the joint
 /// velocity/acceleration headroom left by the reference motion. Its result goes through the
 /// same certification as every strategy (certification.hpp), and a failure is reported as such:
 /// status Failed, the first violation and its time.
@@ -36,6 +38,10 @@ namespace multiarm::planning {
 /// Settings of the reactive rule.
 struct ReactiveOptions {
   int reacting_robot = 1;           ///< scene index of "robot 2", the one that deviates
+  /// Sec. 4.3's minimum distance: robot 2 starts deviating when the robots come closer [m].
+  /// 0: the scene's `reactive.trigger_distance`, else defaultTriggerDistance(). Must not be
+  /// below the safety distance.
+  double trigger_distance_m = 0.0;
   double control_period_s = 0.01;   ///< distance measurement and jerk update period [s]
   /// Velocity tracking time constant of the deviation [s] (a few control periods).
   double response_time_s = 0.05;
@@ -49,6 +55,13 @@ struct ReactiveOptions {
   double max_settle_time_s = 20.0;
 };
 
+/// Default trigger distance [m]: safety distance + (v₁ + v₂)(control period + response time) +
+/// (v₁ + v₂)² / (2 a₂) — while robot 2 turns its approach speed v₂ into an escape at robot 1's
+/// speed v₁ with its acceleration a₂, the gap closes by at most that. v_i and a_i are robot i's
+/// largest prismatic joint velocity and smallest prismatic acceleration limit (tip speed along one
+/// axis of a Cartesian robot); revolute joints are not counted.
+double defaultTriggerDistance(const scene::Scene& scene, const ReactiveOptions& reactive);
+
 /// What the rule did and what certification says about it.
 struct ReactiveResult {
   /// One trajectory per robot (scene order): the references, robot 2's with the deviation.
@@ -57,6 +70,7 @@ struct ReactiveResult {
   /// Intervals [start, end] during which robot 2 was deviating (moving away) [s].
   std::vector<std::pair<double, double>> deviations;
   double min_distance_m = 0.0;  ///< smallest robot–robot distance measured at the control steps [m]
+  double trigger_distance_m = 0.0;  ///< the trigger distance used [m]
   long distance_queries = 0;    ///< CollisionWorld::distance calls of the simulation
 };
 

@@ -68,6 +68,9 @@ struct PlanOptions {
   /// strategies; empty: the strategy tries the obvious orders (scene order, reversed, ...).
   std::vector<int> priority;
   TimeAdjustmentOptions time_adjustment;
+  /// The reactive rule's trigger (minimum) distance [m]; 0: the scene's, else the default from
+  /// the robots' stopping distance (reactive.hpp).
+  double reactive_trigger_distance_m = 0.0;
 };
 
 }  // namespace multiarm::planning
