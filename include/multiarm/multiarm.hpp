@@ -54,6 +54,7 @@
 #include "multiarm/planning/time_adjustment/collision_map.hpp"
 #include "multiarm/planning/time_adjustment/schedule.hpp"
 #include "multiarm/planning/time_adjustment/time_adjustment.hpp"
+#include "multiarm/planning/time_adjustment/adjustability.hpp"
 
 #include "multiarm/planning/path_modification/path_modification.hpp"
 

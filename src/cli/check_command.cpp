@@ -1,7 +1,9 @@
 // multiarm check SCENE [--problem NAME]
-//   Prints, for each problem (or the named one), whether its start and goal states are valid
-//   and the sec. 4.1 collision type of the synchronous straight-line execution of its paths,
-//   and which robots' own straight paths touch the static scene (path_obstacle_hits).
+//   Prints, for each problem (or the named one), whether its start and goal states are valid,
+//   the sec. 4.1 collision type of the motion the planner executes (time adjustment's profiled
+//   fixed paths, --profile), whether time adjustment can avoid it — decided by that motion's
+//   collision map, with the angle rule's verdict and whether the two agree beside it — and which
+//   robots' own straight paths touch the static scene (path_obstacle_hits).
 //   Exit 0 when every start and goal is valid, 1 otherwise.
 // multiarm check SCENE --trajectory FILE.json
 //   Re-checks a trajectory (DESIGN.md JSON): joint position, velocity and acceleration limits,
@@ -17,6 +19,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <ompl/util/Console.h>
 
 #include "commands.hpp"
 #include "multiarm/collision/collision_world.hpp"
@@ -24,6 +27,7 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/io/plan_file.hpp"
 #include "multiarm/planning/certification/verify_trajectories.hpp"
+#include "multiarm/planning/time_adjustment/adjustability.hpp"
 #include "multiarm/scene/scene.hpp"
 
 namespace multiarm::cli {
@@ -77,7 +81,11 @@ ordered_json staticHits(collision::CollisionWorld& world, const std::vector<Eige
   return hits;
 }
 
-int checkProblems(const scene::Scene& scene, const std::optional<std::string>& only) {
+int checkProblems(const scene::Scene& scene, const std::optional<std::string>& only,
+                  const planning::PlanOptions& options) {
+  // Time adjustment may plan a single-arm detour with OMPL, whose messages would corrupt the JSON
+  // on standard output; warnings and errors still show.
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   collision::CollisionWorld world(scene);
   std::vector<const scene::Problem*> problems;
   if (only) {
@@ -96,11 +104,24 @@ int checkProblems(const scene::Scene& scene, const std::optional<std::string>& o
     j["start"] = stateJson(world, p->start, start_ok);
     j["goal"] = stateJson(world, p->goal, goal_ok);
     all_valid = all_valid && start_ok && goal_ok;
-    const std::vector<Eigen::VectorXd> samples = collision::synchronousSamples(scene, *p);
-    const collision::MotionCheckResult m = collision::checkMotion(world, samples);
-    j["collision_type"] = collision::toString(m.type.type);
-    j["time_adjustable"] = m.type.time_adjustable;
-    j["path_obstacle_hits"] = staticHits(world, samples);
+    // The classification of plan(): the same profiled motion, the same maps.
+    const planning::TimeAdjustability ta =
+        start_ok && goal_ok ? planning::timeAdjustability(scene, *p, options) : planning::TimeAdjustability{};
+    j["collision_type"] = collision::toString(ta.collision_type);
+    j["time_adjustable"] = ta.time_adjustable;
+    j["rule_time_adjustable"] = ta.rule_time_adjustable;
+    j["rule_agrees_with_map"] = ta.rule_agrees;
+    ordered_json adjust;
+    adjust["solved"] = ta.solved;
+    if (ta.solved) {
+      adjust["method"] = ta.method;
+      adjust["delay_s"] = ta.delay_s;
+      adjust["makespan_s"] = ta.makespan_s;
+    } else {
+      adjust["reason"] = start_ok && goal_ok ? ta.reason : "start or goal invalid";
+    }
+    j["time_adjustment"] = adjust;
+    j["path_obstacle_hits"] = staticHits(world, collision::synchronousSamples(scene, *p));
     out["problems"].push_back(j);
   }
   std::cout << out.dump(2) << "\n";
@@ -166,7 +187,7 @@ int checkTrajectory(const scene::Scene& scene, const std::string& file) {
 }
 
 struct CheckArgs {
-  std::string scene, problem, trajectory;
+  std::string scene, problem, trajectory, profile;
 };
 
 int runCheck(const CheckArgs& a, const CLI::App& cmd) {
@@ -179,23 +200,29 @@ int runCheck(const CheckArgs& a, const CLI::App& cmd) {
   }
   const scene::Scene scene = scene::Scene::fromFile(a.scene);
   if (trajectory) return checkTrajectory(scene, a.trajectory);
-  return checkProblems(scene, problem ? std::optional<std::string>(a.problem) : std::nullopt);
+  planning::PlanOptions options;
+  options.profile = trajectory::parseProfileType(a.profile, "--profile");
+  return checkProblems(scene, problem ? std::optional<std::string>(a.problem) : std::nullopt, options);
 }
 
 }  // namespace
 
 Run addCheckCommand(CLI::App& app) {
   auto a = std::make_shared<CheckArgs>();
+  a->profile = trajectory::profileTypeName(planning::PlanOptions{}.profile);
   CLI::App* cmd = app.add_subcommand(
       "check",
       "validity of a scene's problems, or re-check of a trajectory file (limits, continuity, certified collisions)");
   cmd->footer(
-      "Problems: start/goal validity, the sec. 4.1 collision type of the synchronous straight-line motion and "
-      "the robots whose own paths hit the static scene; exit 0 when every start and goal is valid, 1 otherwise. "
+      "Problems: start/goal validity, the sec. 4.1 collision type of the profiled motion plan executes, "
+      "time_adjustable from its collision map (rule_time_adjustable: the angle rule; rule_agrees_with_map), "
+      "time adjustment's result and the robots whose own straight paths hit the static scene; exit 0 when every start and goal is valid, 1 otherwise. "
       "Trajectory: joint limits, continuity, the problem's start and goal, collisions certified between the "
       "samples; exit 0 when all holds, 1 when anything fails. Bad input: one line on stderr, exit 2.");
   cmd->add_option("SCENE", a->scene, "scene file (YAML)");
   cmd->add_option("--problem", a->problem, "check only this problem (default: every problem)");
+  cmd->add_option("--profile", a->profile, "joint profile of the classified motion: 434, 353, five-cubic or spline")
+      ->capture_default_str();
   cmd->add_option("--trajectory", a->trajectory,
                   "re-check this trajectory JSON instead (it names its problem; excludes --problem)");
   return [a, cmd] { return runCheck(*a, *cmd); };

@@ -118,7 +118,10 @@ TEST(CheckCommand, ProblemsOfTheSandPool) {
     SCOPED_TRACE(p["name"].get<std::string>());
     const auto& e = expected.at(p["name"]);
     EXPECT_EQ(p["collision_type"], e.first);
-    EXPECT_EQ(p["time_adjustable"], e.second);
+    EXPECT_EQ(p["time_adjustable"], e.second);  // from the collision map of the profiled motion
+    EXPECT_EQ(p["rule_time_adjustable"], e.second);  // the sec. 4.1 angle rule agrees on the sand pool
+    EXPECT_EQ(p["rule_agrees_with_map"], true);
+    EXPECT_EQ(p["time_adjustment"]["solved"], e.second);
     EXPECT_TRUE(p["path_obstacle_hits"].empty()) << p["path_obstacle_hits"].dump();  // antennas stay above the sand
     for (const char* state : {"start", "goal"}) {
       EXPECT_EQ(p[state]["valid"], true);
