@@ -11,7 +11,6 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/io/collision_map_json.hpp"
 #include "multiarm/io/png_collision_map.hpp"
-#include "multiarm/planning/time_adjustment/time_adjustment.hpp"
 #include "values.hpp"
 
 extern char** environ;
@@ -55,38 +54,34 @@ void runPlot(const std::string& json_path, const std::string& png_path) {
 
 }  // namespace
 
-void writeCollisionMap(const scene::Scene& scene, const scene::Problem& problem, const planning::PlanOptions& options,
-                       const std::string& path) {
-  const bool json = endsWith(path, ".json"), png = endsWith(path, ".png");
-  if (!json && !png && !endsWith(path, ".ppm") && !endsWith(path, ".pgm")) {
+void checkCollisionMapPath(const std::string& path) {
+  if (!endsWith(path, ".json") && !endsWith(path, ".png") && !endsWith(path, ".ppm") && !endsWith(path, ".pgm")) {
     throw Error("--collision-map: the file name must end in .json, .png, .ppm or .pgm, got '" + path + "'");
   }
-  // The collision map belongs to time adjustment; it is recomputed here (deterministic, a few
-  // ms) rather than carried in every PlanResult.
-  const planning::TimeAdjustmentResult ta = planning::timeAdjust(scene, problem, options);
-  for (const auto& step : ta.steps) {
-    if (!step.map) continue;
-    if (!json && !png) {
-      io::writeStepImage(step, path);
-      return;
-    }
-    const std::string data = io::collisionMapToJson(step, scene).dump(1) + "\n";
-    if (json) {
-      writeOutput(path, data);
-      return;
-    }
-    const std::string tmp = path + ".json.tmp";
-    writeOutput(tmp, data);
-    try {
-      runPlot(tmp, path);
-    } catch (...) {
-      std::filesystem::remove(tmp);
-      throw;
-    }
-    std::filesystem::remove(tmp);
+}
+
+void writeCollisionMapFile(const scene::Scene& scene, const planning::CoordinationStep& step, const std::string& path) {
+  checkCollisionMapPath(path);
+  if (!step.map) throw Error("--collision-map " + path + ": the coordination step has no map");
+  const bool json = endsWith(path, ".json"), png = endsWith(path, ".png");
+  if (!json && !png) {
+    io::writeStepImage(step, path);
     return;
   }
-  throw Error("--collision-map: problem '" + problem.name + "' has no collision map (fewer than two robots)");
+  const std::string data = io::collisionMapToJson(step, scene).dump(1) + "\n";
+  if (json) {
+    writeOutput(path, data);
+    return;
+  }
+  const std::string tmp = path + ".json.tmp";
+  writeOutput(tmp, data);
+  try {
+    runPlot(tmp, path);
+  } catch (...) {
+    std::filesystem::remove(tmp);
+    throw;
+  }
+  std::filesystem::remove(tmp);
 }
 
 }  // namespace multiarm::cli

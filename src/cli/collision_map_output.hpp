@@ -6,15 +6,17 @@
 
 #include <string>
 
-#include "multiarm/planning/types/plan_options.hpp"
+#include "multiarm/planning/time_adjustment/time_adjustment.hpp"
 #include "multiarm/scene/scene.hpp"
 
 namespace multiarm::cli {
 
-/// Recomputes time adjustment for @p problem with @p options (deterministic) and writes its first
-/// map. @throws multiarm::Error naming --collision-map on a bad extension, a problem without a map
+/// Checks the file name's extension. @throws multiarm::Error naming --collision-map otherwise.
+void checkCollisionMapPath(const std::string& path);
+
+/// Writes the map of @p step (with its chosen schedule) to @p path in the format its extension
+/// names. @throws multiarm::Error naming --collision-map on a bad extension, a step without a map
 /// or a failed plot.
-void writeCollisionMap(const scene::Scene& scene, const scene::Problem& problem, const planning::PlanOptions& options,
-                       const std::string& path);
+void writeCollisionMapFile(const scene::Scene& scene, const planning::CoordinationStep& step, const std::string& path);
 
 }  // namespace multiarm::cli

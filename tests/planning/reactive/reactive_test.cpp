@@ -11,6 +11,7 @@
 #include "multiarm/planning/repair/conflict_window.hpp"
 #include "multiarm/scene/scene.hpp"
 #include "planning/dense_check.hpp"
+#include "support/scenes.hpp"
 #include "support/test_support.hpp"
 
 namespace mp = multiarm::planning;
@@ -19,10 +20,7 @@ namespace mt = multiarm::trajectory;
 
 namespace {
 
-const ms::Scene& sandPool() {
-  static const ms::Scene scene = ms::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
-  return scene;
-}
+using multiarm::test::sandPool;
 
 mp::PlanOptions reactiveOptions() {
   mp::PlanOptions o;
@@ -35,7 +33,10 @@ mp::PlanOptions reactiveOptions() {
 TEST(Reactive, CrossingReportMatchesDenseCheck) {
   const ms::Scene& scene = sandPool();
   const ms::Problem& problem = scene.problem("crossing");
-  const mp::ReactiveResult r = mp::reactiveDeviation(scene, problem, reactiveOptions());
+  // Triggered at the safety distance itself (the rule as it was before its trigger distance).
+  mp::ReactiveOptions at_safety;
+  at_safety.trigger_distance_m = scene.safetyDistance();
+  const mp::ReactiveResult r = mp::reactiveDeviation(scene, problem, reactiveOptions(), at_safety);
   // The rule fired: the undisturbed crossing breaks the safety distance.
   ASSERT_FALSE(r.deviations.empty());
   EXPECT_LT(r.min_distance_m, scene.safetyDistance());

@@ -17,6 +17,7 @@
 #include <ompl/base/ScopedState.h>
 #include <ompl/geometric/PathGeometric.h>
 #include "multiarm/scene/scene.hpp"
+#include "support/scenes.hpp"
 #include "support/test_support.hpp"
 
 namespace mp = multiarm::planning;
@@ -27,10 +28,7 @@ using multiarm::test::sourcePath;
 
 namespace {
 
-const ms::Scene& sandPool() {
-  static const ms::Scene scene = ms::Scene::fromFile(sourcePath("environments/sand_pool.yaml"));
-  return scene;
-}
+using multiarm::test::sandPool;
 
 mp::PlanOptions timeAdjustOptions() {
   mp::PlanOptions o;
@@ -328,4 +326,19 @@ TEST(TimeAdjustPlanner, SolvesCrossingAsAnOmplPlanner) {
   planner->setProblemDefinition(pdef2);
   EXPECT_EQ(planner->solve(1.0), ompl::base::PlannerStatus::ABORT);
   EXPECT_EQ(planner->lastResult().plan.status, mp::PlanStatus::NoSolution);
+
+  // The termination condition is honoured: already true, nothing runs; true from its second
+  // question on (after the fixed paths, before the first priority order), the run stops.
+  planner->clear();
+  planner->setProblemDefinition(pdef);
+  EXPECT_EQ(planner->solve(ompl::base::PlannerTerminationCondition([] { return true; })),
+            ompl::base::PlannerStatus::TIMEOUT);
+  int asked = 0;
+  planner->clear();
+  planner->setProblemDefinition(pdef);
+  EXPECT_EQ(planner->solve(ompl::base::PlannerTerminationCondition([&asked] { return ++asked > 1; })),
+            ompl::base::PlannerStatus::TIMEOUT);
+  EXPECT_EQ(planner->lastResult().plan.status, mp::PlanStatus::Failed);
+  EXPECT_NE(planner->lastResult().plan.reason.find("stopped by the termination condition"), std::string::npos)
+      << planner->lastResult().plan.reason;
 }
