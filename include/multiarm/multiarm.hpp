@@ -58,6 +58,7 @@
 #include "multiarm/planning/time_adjustment/collision_map.hpp"
 #include "multiarm/planning/time_adjustment/schedule.hpp"
 #include "multiarm/planning/time_adjustment/time_adjustment.hpp"
+#include "multiarm/planning/time_adjustment/adjustability.hpp"
 
 #include "multiarm/planning/path_modification/path_modification.hpp"
 
@@ -70,4 +71,5 @@
 
 #include "multiarm/io/atomic_file.hpp"
 #include "multiarm/io/plan_json.hpp"
+#include "multiarm/io/collision_map_json.hpp"
 #include "multiarm/io/png_collision_map.hpp"

@@ -1,6 +1,7 @@
 // multiarm plan SCENE [--problem NAME] [--strategy auto|time-adjust|path-modify|reactive]
-//   [--profile 434|353|five-cubic|spline] [--planner NAME] [--time-limit S] [--seed N] [--dt S]
-//   [--out FILE.json] [--csv FILE.csv] [--collision-map FILE.png] [--write-unsolved [--force]]
+//   [--profile 434|353|five-cubic|spline|time-optimal] [--schedule best|delay|space-time] [--planner NAME]
+//   [--time-limit S] [--seed N] [--dt S] [--out FILE.json] [--csv FILE.csv] [--collision-map FILE.json|.png]
+//   [--write-unsolved [--force]]
 // Plans one problem of a scene (default: its first), prints a short human summary, and writes
 // the trajectory in the DESIGN.md JSON format and/or CSV (each file written whole: temporary
 // file, then rename; `-` writes to standard output, and the summary then goes to stderr).
@@ -22,13 +23,13 @@
 
 #include <ompl/util/Console.h>
 
+#include "collision_map_output.hpp"
 #include "commands.hpp"
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/io/atomic_file.hpp"
 #include "multiarm/io/json_guard.hpp"
 #include "multiarm/io/plan_json.hpp"
-#include "multiarm/io/png_collision_map.hpp"
 #include "multiarm/planning/ompl/planner_factory.hpp"
 #include "multiarm/planning/plan.hpp"
 #include "multiarm/planning/time_adjustment/time_adjustment.hpp"
@@ -44,8 +45,8 @@ namespace fs = std::filesystem;
 constexpr double kDefaultSamplePeriod = 0.01;
 
 struct PlanArgs {
-  std::string scene, problem, strategy, profile, planner;
-  double time_limit_s = 0.0, dt = kDefaultSamplePeriod;
+  std::string scene, problem, strategy, profile, planner, schedule;
+  double time_limit_s = 0.0, dt = kDefaultSamplePeriod, trigger_distance = 0.0;
   long long seed = 0;
   std::optional<std::string> out, csv, collision_map;  // given (even as '') or not
   bool write_unsolved = false, force = false;
@@ -66,7 +67,7 @@ std::pair<std::string, std::string> collisionMap(const scene::Scene& scene, cons
   if (result.coordination) {
     for (const auto& step : *result.coordination) {
       if (step.map) {
-        return {io::stepImage(step, path), "the time-adjustment map of this plan (" +
+        return {collisionMapBytes(scene, step, path), "the time-adjustment map of this plan (" +
                                                scene.robots()[step.robot].name + " against " +
                                                scene.robots()[step.fixed.front()].name + ")"};
       }
@@ -76,7 +77,7 @@ std::pair<std::string, std::string> collisionMap(const scene::Scene& scene, cons
   if (!step) {
     throw Error("--collision-map: problem '" + problem.name + "' has no collision map (fewer than two robots)");
   }
-  return {io::stepImage(*step, path), "the fixed paths' map (" + scene.robots()[step->robot].name + " against " +
+  return {collisionMapBytes(scene, *step, path), "the fixed paths' map (" + scene.robots()[step->robot].name + " against " +
                                          scene.robots()[step->fixed.front()].name + "; this plan made none)"};
 }
 
@@ -118,10 +119,7 @@ void checkOutputs(const PlanArgs& a, const scene::Scene& scene) {
   }
   if (a.collision_map) {
     const std::string& m = *a.collision_map;
-    const std::string ext = fs::path(m).extension().string();
-    if (ext != ".png" && ext != ".ppm" && ext != ".pgm") {
-      throw Error("--collision-map " + m + ": the file name must end in .png, .ppm or .pgm");
-    }
+    checkCollisionMapPath(m);
     if (scene.robotCount() < 2) {
       throw Error("--collision-map: scene '" + scene.name() + "' has " + std::to_string(scene.robotCount()) +
                   " robot; a collision map needs two");
@@ -152,6 +150,11 @@ planning::PlanOptions planOptions(const PlanArgs& a) {
   options.strategy = planning::parseStrategy(a.strategy, "--strategy");
   options.profile = trajectory::parseProfileType(a.profile, "--profile");
   options.planner = a.planner;
+  options.time_adjustment.schedule = planning::parseScheduleMethod(a.schedule, "--schedule");
+  if (!(a.trigger_distance >= 0.0) || !std::isfinite(a.trigger_distance)) {
+    throw Error("--trigger-distance: must be a distance >= 0 [m], got " + formatValue(a.trigger_distance));
+  }
+  options.reactive_trigger_distance_m = a.trigger_distance;
   planning::checkPlannerName(options.planner, "--planner");
   options.keep_collision_map = a.collision_map.has_value();
   if (a.out) options.distance_series_dt_s = a.dt;
@@ -192,6 +195,7 @@ int runPlan(const PlanArgs& a) {
     throw Error("--out - and --csv -: only one of them can go to standard output");
   }
   if (a.collision_map == kStandardOutput) throw Error("--collision-map: needs a file name, got '-'");
+  if (!a.collision_map.empty()) checkCollisionMapPath(a.collision_map);
   const scene::Scene scene = scene::Scene::fromFile(a.scene);
   if (scene.problems().empty()) throw Error(scene.source() + ": problems: the scene has no problem to plan");
   if (!(a.dt > 0.0) || !std::isfinite(a.dt)) throw Error("--dt: must be positive, got " + formatValue(a.dt));
@@ -262,6 +266,7 @@ Run addPlanCommand(CLI::App& app) {
   a->strategy = planning::strategyName(defaults.strategy);
   a->profile = trajectory::profileTypeName(defaults.profile);
   a->planner = defaults.planner;
+  a->schedule = planning::scheduleMethodName(defaults.time_adjustment.schedule);
   a->time_limit_s = defaults.time_limit_s;
   a->seed = defaults.seed;
 
@@ -279,6 +284,14 @@ Run addPlanCommand(CLI::App& app) {
                   "joint profile that joins the knots and smooths plans: 434, 353, "
                   "five-cubic or spline")
       ->capture_default_str();
+  cmd->add_option("--schedule", a->schedule,
+                  "time adjustment's schedule on the collision map: best (the shorter of the two), delay (one "
+                  "robot starts later) or space-time (robots may wait or slow down along the way)")
+      ->capture_default_str();
+  cmd->add_option("--trigger-distance", a->trigger_distance,
+                  "reactive strategy: the minimum distance of thesis sec. 4.3 below which robot 2 deviates [m]; "
+                  "0: the scene's reactive.trigger_distance, else safety distance + the robots' stopping distance")
+      ->capture_default_str();
   cmd->add_option("--planner", a->planner, "OMPL geometric planner (class name) for path modification")
       ->capture_default_str();
   cmd->add_option("--time-limit", a->time_limit_s, "planning budget [s]")->capture_default_str();
@@ -288,7 +301,9 @@ Run addPlanCommand(CLI::App& app) {
   cmd->add_option("--out", a->out, "trajectory JSON (`-`: standard output)");
   cmd->add_option("--csv", a->csv, "one row per sample: t, then every robot's joints (`-`: standard output)");
   cmd->add_option("--collision-map", a->collision_map,
-                  "PNG (or .ppm, .pgm) of the time-adjustment collision map, written also when no plan is found");
+                  "the time-adjustment collision map: .json its data, .png a labelled picture "
+                  "(tools/plot_collision_map.py, matplotlib), .ppm/.pgm the bare image; written also when no plan "
+                  "is found");
   cmd->add_flag("--write-unsolved", a->write_unsolved,
                 "write --out/--csv also when the plan is not solved (exit 1); by default they are left as they are");
   cmd->add_flag("--force", a->force, "with --write-unsolved: replace a file that holds a solved plan");

@@ -20,7 +20,9 @@ PlanResult runStrategy(PlanContext& context, Strategy strategy) {
     case Strategy::PathModification:
       return planPathModification(context);
     case Strategy::Reactive: {
-      PlanResult r = planReactive(context.scene(), context.problem(), context.options());
+      ReactiveOptions reactive;
+      reactive.trigger_distance_m = context.options().reactive_trigger_distance_m;
+      PlanResult r = planReactive(context.scene(), context.problem(), context.options(), reactive);
       // The baseline keeps its own report (its own clock and queries); the call's counters.
       context.statistics().addQueries("reactive", r.report.collision_checks);
       return r;
