@@ -30,7 +30,8 @@ constexpr int kSegments = 256;
 constexpr unsigned kSeed = 12345;
 
 const scene::Scene& sandPool() {
-  static const scene::Scene s = scene::Scene::fromFile(std::string(MULTIARM_SOURCE_DIR) + "/environments/sand_pool.yaml");
+  static const scene::Scene s =
+      scene::Scene::fromFile(std::string(MULTIARM_SOURCE_DIR) + "/environments/sand_pool.yaml");
   return s;
 }
 
@@ -192,8 +193,7 @@ void BM_DiscreteSegment1Percent(benchmark::State& state) {
   o.motion_validation = planning::MotionValidation::Discrete;
   o.discrete_resolution = 0.01;
   auto si = planning::makeSpaceInformation(sandPool(), o);
-  const auto checker =
-      std::dynamic_pointer_cast<planning::CompositeValidityChecker>(si->getStateValidityChecker());
+  const auto checker = std::dynamic_pointer_cast<planning::CompositeValidityChecker>(si->getStateValidityChecker());
   const Segments s = makeSegments(si);
   const std::uint64_t before = checker->checkCount();
   runSegments(state, s);

@@ -17,8 +17,7 @@ namespace {
 using namespace multiarm::kinematics;
 
 const Chain& gantry() {
-  static const Chain chain =
-      Chain::fromUrdfFile(std::string(MULTIARM_SOURCE_DIR) + "/environments/robots/gantry.urdf");
+  static const Chain chain = Chain::fromUrdfFile(std::string(MULTIARM_SOURCE_DIR) + "/environments/robots/gantry.urdf");
   return chain;
 }
 

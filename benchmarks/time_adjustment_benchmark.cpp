@@ -33,8 +33,8 @@ const ms::Scene& portalCell() {
   return scene;
 }
 
-void runStrategy(benchmark::State& state, mp::ScheduleMethod method, int refinement, const ms::Scene& scene = sandPool(),
-                 const char* problem_name = "crossing") {
+void runStrategy(benchmark::State& state, mp::ScheduleMethod method, int refinement,
+                 const ms::Scene& scene = sandPool(), const char* problem_name = "crossing") {
   const ms::Problem& problem = scene.problem(problem_name);
   mp::PlanOptions options;
   options.strategy = mp::Strategy::TimeAdjustment;
@@ -60,8 +60,12 @@ void BM_TimeAdjustment_Crossing(benchmark::State& state) { runStrategy(state, mp
 void BM_TimeAdjustment_Crossing_DelayUnrefined(benchmark::State& state) {
   runStrategy(state, mp::ScheduleMethod::MinimumDelay, 0);
 }
-void BM_TimeAdjustment_Crossing_Delay(benchmark::State& state) { runStrategy(state, mp::ScheduleMethod::MinimumDelay, 6); }
-void BM_TimeAdjustment_Crossing_SpaceTime(benchmark::State& state) { runStrategy(state, mp::ScheduleMethod::SpaceTime, 0); }
+void BM_TimeAdjustment_Crossing_Delay(benchmark::State& state) {
+  runStrategy(state, mp::ScheduleMethod::MinimumDelay, 6);
+}
+void BM_TimeAdjustment_Crossing_SpaceTime(benchmark::State& state) {
+  runStrategy(state, mp::ScheduleMethod::SpaceTime, 0);
+}
 // The portal cell: a static detour for the loader (RRTConnect, certified), then the coordination.
 void BM_TimeAdjustment_PortalCell(benchmark::State& state) {
   runStrategy(state, mp::ScheduleMethod::Best, 6, portalCell(), "transfer");
@@ -100,7 +104,8 @@ struct Fixture {
   double clearance(double s1, double s2, double needed) {
     for (int r = 0; r < 2; ++r) {
       const double t = (r == 0 ? s1 : s2) * nominal[r].endTime();
-      for (int j = 0; j < scene.robots()[r].dof(); ++j) q[scene.robots()[r].offset + j] = nominal[r].joint(j).position(t);
+      for (int j = 0; j < scene.robots()[r].dof(); ++j)
+        q[scene.robots()[r].offset + j] = nominal[r].joint(j).position(t);
     }
     multiarm::collision::DistanceRequest req;
     req.self = false;

@@ -29,8 +29,8 @@
 #include "multiarm/collision/synchronous_motion.hpp"
 
 #include "multiarm/planning/types/certification_settings.hpp"
-#include "multiarm/planning/types/plan_options.hpp"
 #include "multiarm/planning/types/phase_clock.hpp"
+#include "multiarm/planning/types/plan_options.hpp"
 #include "multiarm/planning/types/plan_result.hpp"
 #include "multiarm/planning/types/plan_statistics.hpp"
 
@@ -55,10 +55,10 @@
 #include "multiarm/planning/fixed_paths/plan_context.hpp"
 #include "multiarm/planning/fixed_paths/profiled_paths.hpp"
 
+#include "multiarm/planning/time_adjustment/adjustability.hpp"
 #include "multiarm/planning/time_adjustment/collision_map.hpp"
 #include "multiarm/planning/time_adjustment/schedule.hpp"
 #include "multiarm/planning/time_adjustment/time_adjustment.hpp"
-#include "multiarm/planning/time_adjustment/adjustability.hpp"
 
 #include "multiarm/planning/path_modification/path_modification.hpp"
 
@@ -70,6 +70,6 @@
 #include "multiarm/planning/ompl_planners/time_adjust_planner.hpp"
 
 #include "multiarm/io/atomic_file.hpp"
-#include "multiarm/io/plan_json.hpp"
 #include "multiarm/io/collision_map_json.hpp"
+#include "multiarm/io/plan_json.hpp"
 #include "multiarm/io/png_collision_map.hpp"

@@ -237,8 +237,9 @@ void runOmplBenchmark(const scene::Scene& scene, const scene::Problem& problem, 
       options.time_limit_s = suite.time_limit_s;
       const planning::FixedPathsResult fixed =
           planning::fixedPaths(scene, problem, planning::fixedPathsRequest(options, scene.robotCount()));
-      const auto paths = fixed.ok() ? fixed.trajectories()
-                                  : planning::profiledTrajectories(scene, problem, trajectory::ProfileType::CubicSpline);
+      const auto paths = fixed.ok()
+                             ? fixed.trajectories()
+                             : planning::profiledTrajectories(scene, problem, trajectory::ProfileType::CubicSpline);
       planning::PathModificationOptions pm;
       pm.hold_joints = planning::revoluteJointIndices(scene);  // as planPathModification holds the wrists
       bench.addPlanner(std::make_shared<planning::PathModificationPlanner>(

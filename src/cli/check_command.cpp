@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 #include <ompl/util/Console.h>
+#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "multiarm/collision/collision_world.hpp"

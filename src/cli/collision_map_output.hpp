@@ -21,5 +21,4 @@ void checkCollisionMapPath(const std::string& path);
 std::string collisionMapBytes(const scene::Scene& scene, const planning::CoordinationStep& step,
                               const std::string& path);
 
-
 }  // namespace multiarm::cli

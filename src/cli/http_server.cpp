@@ -99,7 +99,8 @@ std::string httpResponse(const std::string& request, const std::map<std::string,
     line >> method >> target >> version;
     if (method.empty()) return response(400, "Bad Request", "text/plain", "no request line\n", false);
     const bool head = method == "HEAD";
-    if (method != "GET" && !head) return response(405, "Method Not Allowed", "text/plain", "only GET and HEAD\n", false);
+    if (method != "GET" && !head)
+      return response(405, "Method Not Allowed", "text/plain", "only GET and HEAD\n", false);
     const std::string host = lower(hostHeader(request)), p = std::to_string(port);
     if (host != "127.0.0.1:" + p && host != "localhost:" + p) {
       return response(421, "Misdirected Request", "text/plain",
@@ -145,8 +146,7 @@ std::string contentType(const std::string& name) {
   socklen_t length = sizeof address;
   ::getsockname(listener, reinterpret_cast<sockaddr*>(&address), &length);
   const int bound_port = ntohs(address.sin_port);
-  std::cout << "multiarm view: serving http://127.0.0.1:" << bound_port << "/ (Ctrl-C to stop)"
-            << std::endl;
+  std::cout << "multiarm view: serving http://127.0.0.1:" << bound_port << "/ (Ctrl-C to stop)" << std::endl;
   for (;;) {
     const int fd = ::accept(listener, nullptr, nullptr);
     if (fd < 0) {

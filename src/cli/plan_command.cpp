@@ -10,13 +10,13 @@
 // --force; the collision map also when no plan is found.
 // Exit 0 when solved, 1 when not (no_solution / failed), 2 on bad input.
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
-#include <sstream>
-#include <filesystem>
-#include <fstream>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -68,8 +68,8 @@ std::pair<std::string, std::string> collisionMap(const scene::Scene& scene, cons
     for (const auto& step : *result.coordination) {
       if (step.map) {
         return {collisionMapBytes(scene, step, path), "the time-adjustment map of this plan (" +
-                                               scene.robots()[step.robot].name + " against " +
-                                               scene.robots()[step.fixed.front()].name + ")"};
+                                                          scene.robots()[step.robot].name + " against " +
+                                                          scene.robots()[step.fixed.front()].name + ")"};
       }
     }
   }
@@ -77,8 +77,9 @@ std::pair<std::string, std::string> collisionMap(const scene::Scene& scene, cons
   if (!step) {
     throw Error("--collision-map: problem '" + problem.name + "' has no collision map (fewer than two robots)");
   }
-  return {collisionMapBytes(scene, *step, path), "the fixed paths' map (" + scene.robots()[step->robot].name + " against " +
-                                         scene.robots()[step->fixed.front()].name + "; this plan made none)"};
+  return {collisionMapBytes(scene, *step, path), "the fixed paths' map (" + scene.robots()[step->robot].name +
+                                                     " against " + scene.robots()[step->fixed.front()].name +
+                                                     "; this plan made none)"};
 }
 
 /// The files the run reads: the scene and its robots' URDFs.

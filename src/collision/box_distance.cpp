@@ -40,7 +40,7 @@ bool boxesIntersect(const BoxRef& a, const BoxRef& b) noexcept {
   const Eigen::Vector3d& A = a.h;
   const Eigen::Vector3d& B = b.h;
   const Eigen::Vector3d p = b.c - a.c;
-  const Eigen::Vector3d pp = a.r.transpose() * p;  // b's centre in a's frame
+  const Eigen::Vector3d pp = a.r.transpose() * p;   // b's centre in a's frame
   const Eigen::Matrix3d R = a.r.transpose() * b.r;  // b's axes in a's frame
   Eigen::Matrix3d Q = R.cwiseAbs();
   for (int i = 0; i < 3; ++i) {  // a's face normals
@@ -148,7 +148,7 @@ double boxDistance(const BoxRef& a, const BoxRef& b, Eigen::Vector3d& pa, Eigen:
   // Upper bound: the nearest vertex of either box to the other box (exact point-box distances).
   double best2 = std::numeric_limits<double>::infinity();
   Eigen::Vector3d xa = Eigen::Vector3d::Zero(), xb = Eigen::Vector3d::Zero();  // nearest points, a's frame
-  const Eigen::Matrix3d RB = R * B.asDiagonal();  // b's half axes in a's frame
+  const Eigen::Matrix3d RB = R * B.asDiagonal();                               // b's half axes in a's frame
   for (int s = 0; s < 8; ++s) {
     const Eigen::Vector3d v = t + RB * corner(s, Eigen::Vector3d::Ones());
     const Eigen::Vector3d x = clampToBox(v, A);
@@ -183,7 +183,7 @@ double boxDistance(const BoxRef& a, const BoxRef& b, Eigen::Vector3d& pa, Eigen:
   auto gapAlong = [&](const Eigen::Vector3d& n) {
     const double len = n.norm();
     if (len <= 0.0) return 0.0;
-    const double max_a = A.dot(n.cwiseAbs());                              // a centred at the origin
+    const double max_a = A.dot(n.cwiseAbs());                               // a centred at the origin
     const double min_b = n.dot(t) - B.dot((R.transpose() * n).cwiseAbs());  // b about t
     return (min_b - max_a) / len;
   };

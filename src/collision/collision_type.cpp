@@ -45,8 +45,9 @@ Eigen::Vector3d directionAt(const std::vector<Eigen::Vector3d>& path, int k, dou
 
 }  // namespace
 
-CollisionTypeResult classifyCollision(const std::vector<Eigen::Vector3d>& tip_a, const std::vector<Eigen::Vector3d>& tip_b,
-                                      int first_collision_sample, const CollisionTypeRequest& request) {
+CollisionTypeResult classifyCollision(const std::vector<Eigen::Vector3d>& tip_a,
+                                      const std::vector<Eigen::Vector3d>& tip_b, int first_collision_sample,
+                                      const CollisionTypeRequest& request) {
   if (tip_a.size() != tip_b.size() || tip_a.size() < 2) {
     throw Error("classifyCollision: the two tip paths need the same number (>= 2) of samples, got " +
                 std::to_string(tip_a.size()) + " and " + std::to_string(tip_b.size()));

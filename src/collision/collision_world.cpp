@@ -29,7 +29,7 @@ struct Body {
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // shape in link frame (robot) / in world (obstacle)
   std::shared_ptr<fcl::CollisionGeometryd> geometry;
   scene::ShapeKind kind = scene::ShapeKind::Box;
-  double radius = 0.0;                  // bounding sphere about the shape centre [m]
+  double radius = 0.0;                             // bounding sphere about the shape centre [m]
   Eigen::Vector3d half = Eigen::Vector3d::Zero();  // half extents in the shape frame [m]
   // A box whose world orientation never changes and is axis-aligned (a gantry's carriage and
   // mast, the pool's walls): its world AABB is the box itself, so AABB tests are exact for a
@@ -52,7 +52,7 @@ struct Body {
 /// (kinematics::forwardKinematics's recursion, eq. 2.24, with the base folded in).
 struct KinStep {
   bool prismatic = true;
-  int axis_index = -1;  // 0/1/2: the local axis is ±x/±y/±z (axis_sign), -1: general
+  int axis_index = -1;       // 0/1/2: the local axis is ±x/±y/±z (axis_sign), -1: general
   int mix_a = 1, mix_b = 2;  // axis_index >= 0: the two columns a rotation about it mixes
   double axis_sign = 1.0;
   Eigen::Vector3d local_axis = Eigen::Vector3d::UnitZ();
@@ -76,8 +76,8 @@ struct Pair {
 /// against the robot's AABB first.
 struct Group {
   int robot = -1;
-  int other_robot = -1;     // robot-robot groups
-  int other_body = -1;      // robot-obstacle groups: the obstacle's body index
+  int other_robot = -1;  // robot-robot groups
+  int other_body = -1;   // robot-obstacle groups: the obstacle's body index
   std::vector<Pair> pairs;
 };
 
@@ -127,22 +127,22 @@ double originRadius(const scene::CollisionShape& cs) {
 
 struct CollisionWorld::Geometry {
   std::vector<Body> bodies;
-  std::vector<Pair> robot_pairs, self_pairs, obstacle_pairs;  // flat lists (distance queries)
+  std::vector<Pair> robot_pairs, self_pairs, obstacle_pairs;      // flat lists (distance queries)
   std::vector<Group> robot_groups, obstacle_groups, self_groups;  // the same pairs grouped by robot (and other)
-  std::vector<std::vector<double>> link_origin_radius;  // [robot][link]
-  std::vector<std::vector<int>> link_first_body;        // [robot][link]: index into bodies of its first shape
-  std::vector<int> first_body;                          // per robot: first index into bodies
-  std::vector<int> body_count;                          // per robot
-  std::vector<std::vector<KinStep>> kin;                // per robot: its actuated joints
+  std::vector<std::vector<double>> link_origin_radius;            // [robot][link]
+  std::vector<std::vector<int>> link_first_body;                  // [robot][link]: index into bodies of its first shape
+  std::vector<int> first_body;                                    // per robot: first index into bodies
+  std::vector<int> body_count;                                    // per robot
+  std::vector<std::vector<KinStep>> kin;                          // per robot: its actuated joints
   size_t max_pairs = 0;
   size_t max_groups = 0;
 };
 
 struct CollisionWorld::Workspace {
-  std::vector<kinematics::ForwardKinematicsResult> fk;     // per robot, for linkPose/tipPose (lazy)
-  std::vector<Eigen::VectorXd> last_q;                     // per robot: the joint values last posed
-  std::vector<char> fk_valid;                              // per robot: fk matches last_q
-  std::vector<Eigen::Matrix3d> frame_r;                    // per actuated joint of the robot being posed
+  std::vector<kinematics::ForwardKinematicsResult> fk;  // per robot, for linkPose/tipPose (lazy)
+  std::vector<Eigen::VectorXd> last_q;                  // per robot: the joint values last posed
+  std::vector<char> fk_valid;                           // per robot: fk matches last_q
+  std::vector<Eigen::Matrix3d> frame_r;                 // per actuated joint of the robot being posed
   std::vector<Eigen::Vector3d> frame_t;
   std::vector<std::vector<Eigen::Isometry3d>> link_world;  // [robot][link]
   std::vector<Eigen::Isometry3d> tip_world;                // per robot
@@ -554,7 +554,7 @@ inline bool slabDistance(const Eigen::Vector3d& c, const Eigen::Matrix3d& r, con
   int axis = -1;
   for (int k = 0; k < 3; ++k) {
     if (c[k] - ah[k] >= cb[k] - hb[k] && c[k] + ah[k] <= cb[k] + hb[k]) continue;  // inside b's extent
-    if (axis >= 0) return false;                                                  // a second such axis
+    if (axis >= 0) return false;                                                   // a second such axis
     axis = k;
   }
   if (axis < 0 || (c[axis] + ah[axis] >= cb[axis] - hb[axis] && c[axis] - ah[axis] <= cb[axis] + hb[axis])) {
@@ -598,10 +598,12 @@ bool CollisionWorld::intersects(int i, int j) const {
   if (a.kind == scene::ShapeKind::Box && b.kind == scene::ShapeKind::Box) {
     // An aligned box and a box whose AABB (overlapping the aligned one's) lies within its extent
     // on two axes touch (see slabDistance).
-    if (b.aligned_box && withinOnTwoAxes(w.pose[i].translation(), w.aabb_half[i], w.pose[j].translation(), w.aabb_half[j])) {
+    if (b.aligned_box &&
+        withinOnTwoAxes(w.pose[i].translation(), w.aabb_half[i], w.pose[j].translation(), w.aabb_half[j])) {
       return true;
     }
-    if (a.aligned_box && withinOnTwoAxes(w.pose[j].translation(), w.aabb_half[j], w.pose[i].translation(), w.aabb_half[i])) {
+    if (a.aligned_box &&
+        withinOnTwoAxes(w.pose[j].translation(), w.aabb_half[j], w.pose[i].translation(), w.aabb_half[i])) {
       return true;
     }
     return detail::boxesIntersect(boxRef(a, w.pose[i]), boxRef(b, w.pose[j]));
@@ -798,9 +800,9 @@ DistanceResult CollisionWorld::distance(const Eigen::Ref<const Eigen::VectorXd>&
       w.bound.clear();
       w.refined.assign(pairs.size(), 0);
       for (const Pair& p : pairs) {
-        w.bound.push_back(std::max(group_bound, lowerBound(w.pose[p.i].translation(), w.pose[p.j].translation(),
-                                                           g.bodies[p.i].radius, g.bodies[p.j].radius,
-                                                           w.aabb_half[p.i], w.aabb_half[p.j])));
+        w.bound.push_back(
+            std::max(group_bound, lowerBound(w.pose[p.i].translation(), w.pose[p.j].translation(), g.bodies[p.i].radius,
+                                             g.bodies[p.j].radius, w.aabb_half[p.i], w.aabb_half[p.j])));
       }
       while (true) {
         int k = -1;
@@ -863,9 +865,7 @@ DistanceResult CollisionWorld::distance(const Eigen::Ref<const Eigen::VectorXd>&
   return result;
 }
 
-double DistanceResult::minimum() const {
-  return std::min({robot_robot.distance, self.distance, obstacle.distance});
-}
+double DistanceResult::minimum() const { return std::min({robot_robot.distance, self.distance, obstacle.distance}); }
 
 const Eigen::Isometry3d& CollisionWorld::linkPose(int robot, int link) const {
   if (robot < 0 || robot >= scene_->robotCount() || link < 0 ||

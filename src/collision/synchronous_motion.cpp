@@ -28,7 +28,8 @@ std::vector<Eigen::VectorXd> synchronousSamples(const scene::Scene& scene, const
   for (int r = 0; r < n_robots; ++r) {
     const auto& arm = problem.arms[r];
     if (arm.start.size() != scene.robots()[r].dof() || arm.goal.size() != scene.robots()[r].dof()) {
-      throw Error(scene.source() + ": problem '" + problem.name + "' does not fit robot '" + scene.robots()[r].name + "'");
+      throw Error(scene.source() + ": problem '" + problem.name + "' does not fit robot '" + scene.robots()[r].name +
+                  "'");
     }
     knots[r] = arm.knots();
     const int segments = static_cast<int>(knots[r].size()) - 1;

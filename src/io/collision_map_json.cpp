@@ -41,8 +41,12 @@ ordered_json collisionMapToJson(const planning::CoordinationStep& step, const sc
   j["obstacle"] = obstacle;
   j["uncertain"] = uncertain;
   const planning::Schedule& s = step.chosen;
-  ordered_json schedule{{"found", s.found},        {"method", s.method},         {"makespan_s", s.makespan_s},
-                        {"delay_s", s.delay_s},    {"delayed_axis", s.delayed_axis}, {"reason", s.reason}};
+  ordered_json schedule{{"found", s.found},
+                        {"method", s.method},
+                        {"makespan_s", s.makespan_s},
+                        {"delay_s", s.delay_s},
+                        {"delayed_axis", s.delayed_axis},
+                        {"reason", s.reason}};
   if (s.found) {
     const planning::MapCurve curve = s.curve(step.axis1, step.axis2);
     schedule["t"] = s.t;

@@ -12,8 +12,8 @@ namespace {
 
 using json = nlohmann::json;
 
-constexpr std::size_t kMaxKeyShown = 40;      // longer keys are cut in messages
-constexpr std::size_t kMaxPathShown = 8;      // key path elements shown (the first ones)
+constexpr std::size_t kMaxKeyShown = 40;        // longer keys are cut in messages
+constexpr std::size_t kMaxPathShown = 8;        // key path elements shown (the first ones)
 constexpr std::size_t kMaxParserMessage = 160;  // nlohmann's message quotes the last token read
 
 std::string cut(const std::string& s, std::size_t max_chars) {
@@ -150,7 +150,9 @@ std::string shownJson(const json& value, std::size_t max_chars) {
     case json::value_t::string: {
       const std::string& s = value.get_ref<const std::string&>();
       // replace: a cut may split a UTF-8 sequence, and the value may not be UTF-8 at all
-      const auto quoted = [](const std::string& t) { return json(t).dump(-1, ' ', false, json::error_handler_t::replace); };
+      const auto quoted = [](const std::string& t) {
+        return json(t).dump(-1, ' ', false, json::error_handler_t::replace);
+      };
       return s.size() <= max_chars ? quoted(s) : quoted(s.substr(0, max_chars)) + "...";
     }
     case json::value_t::binary:

@@ -123,7 +123,8 @@ void checkTree(const std::vector<JointEdge>& joints, const std::string& where) {
 
 std::vector<JointEdge> jointEdges(const urdf::ModelInterface& model) {
   std::vector<JointEdge> edges;
-  for (const auto& [name, joint] : model.joints_) edges.push_back({name, joint->parent_link_name, joint->child_link_name});
+  for (const auto& [name, joint] : model.joints_)
+    edges.push_back({name, joint->parent_link_name, joint->child_link_name});
   return edges;
 }
 
@@ -193,7 +194,7 @@ std::vector<std::string> collectLeaves(const urdf::LinkConstSharedPtr& root) {
   return leaves;
 }
 
-constexpr double kCoincidentTolerance = 1e-9;  // [m] wrist joint origins that count as one point
+constexpr double kCoincidentTolerance = 1e-9;       // [m] wrist joint origins that count as one point
 constexpr double kIndependentAxesTolerance = 1e-6;  // |det| of the wrist's three axes
 
 }  // namespace

@@ -87,8 +87,8 @@ void forwardKinematics(const Chain& chain, const Eigen::Ref<const Eigen::VectorX
 
 ForwardKinematicsResult forwardKinematics(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q) {
   if (q.size() != chain.dof()) {
-    throw Error(chain.source() + ": forward kinematics needs " + std::to_string(chain.dof()) +
-                " joint values, got " + std::to_string(q.size()));
+    throw Error(chain.source() + ": forward kinematics needs " + std::to_string(chain.dof()) + " joint values, got " +
+                std::to_string(q.size()));
   }
   ForwardKinematicsResult r = makeForwardKinematicsResult(chain);
   forwardKinematics(chain, q, r);

@@ -88,8 +88,7 @@ TipPathResult followTipPath(const Chain& chain, const TipPathRequest& request) {
     }
     for (int i = 0; i < n; ++i) {
       if (!(a[i] > 0.0)) {
-        throw Error("tip path: acceleration_limits[" + std::to_string(i) + "] = " + formatValue(a[i]) +
-                    " must be > 0");
+        throw Error("tip path: acceleration_limits[" + std::to_string(i) + "] = " + formatValue(a[i]) + " must be > 0");
       }
     }
   }

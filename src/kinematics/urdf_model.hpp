@@ -7,8 +7,8 @@
 
 #include <string>
 
-#include <urdf_world/types.h>
 #include <urdf_model/model.h>
+#include <urdf_world/types.h>
 
 #include "multiarm/kinematics/chain.hpp"
 

@@ -4,8 +4,8 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/certification/distance_series.hpp"
 #include "multiarm/planning/fixed_paths/plan_context.hpp"
-#include "multiarm/planning/reactive/reactive.hpp"
 #include "multiarm/planning/path_modification/path_modification.hpp"
+#include "multiarm/planning/reactive/reactive.hpp"
 #include "multiarm/planning/time_adjustment/time_adjustment.hpp"
 
 namespace multiarm::planning {

@@ -11,11 +11,11 @@
 #include <set>
 #include <sstream>
 
+#include "kinematics/urdf_model.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/kinematics/urdf_pose.hpp"
 #include "multiarm/scene/motion_horizon.hpp"
 #include "multiarm/scene/yaml_guard.hpp"
-#include "kinematics/urdf_model.hpp"
 #include "multiarm/trajectory/time_optimal.hpp"
 
 namespace multiarm::scene {
@@ -42,8 +42,9 @@ class SceneLoader {
       throw Error(source_ + ": malformed YAML: " + e.what());
     }
     if (!root.IsMap()) throw Error(source_ + ": the scene must be a YAML map at the top level");
-    checkKeys(root, "", {"name", "description", "units", "safety_distance", "reactive", "robots", "obstacles",
-                         "allowed_collisions", "problems"});
+    checkKeys(root, "",
+              {"name", "description", "units", "safety_distance", "reactive", "robots", "obstacles",
+               "allowed_collisions", "problems"});
     Scene scene;
     scene.source_ = source_;
     scene.name_ = root["name"] ? str(root["name"], "name") : std::filesystem::path(source_).stem().string();
@@ -66,7 +67,8 @@ class SceneLoader {
       scene.robots_.push_back(loadRobot(robots[i], "robots[" + std::to_string(i) + "]"));
       Robot& r = scene.robots_.back();
       for (size_t j = 0; j + 1 < scene.robots_.size(); ++j) {
-        if (scene.robots_[j].name == r.name) fail("robots[" + std::to_string(i) + "].name", "duplicate robot name", quote(r.name), robots[i]["name"]);
+        if (scene.robots_[j].name == r.name)
+          fail("robots[" + std::to_string(i) + "].name", "duplicate robot name", quote(r.name), robots[i]["name"]);
       }
       r.offset = scene.total_dof_;
       scene.total_dof_ += r.dof();
@@ -79,7 +81,8 @@ class SceneLoader {
         const std::string& n = scene.obstacles_.back().name;
         if (scene.robotIndex(n) >= 0 || std::count_if(scene.obstacles_.begin(), scene.obstacles_.end(),
                                                       [&](const Obstacle& o) { return o.name == n; }) > 1) {
-          fail(path + ".name", "duplicate name (obstacle and robot names must all differ)", quote(n), obstacles[i]["name"]);
+          fail(path + ".name", "duplicate name (obstacle and robot names must all differ)", quote(n),
+               obstacles[i]["name"]);
         }
       }
     }
@@ -95,7 +98,8 @@ class SceneLoader {
       for (size_t i = 0; i < allowed.size(); ++i) {
         const std::string path = "allowed_collisions[" + std::to_string(i) + "]";
         const YAML::Node pair = allowed[i];
-        if (!pair.IsSequence() || pair.size() != 2) fail(path, "must be a pair [body, body] of \"robot/link\" or obstacle names", "", pair);
+        if (!pair.IsSequence() || pair.size() != 2)
+          fail(path, "must be a pair [body, body] of \"robot/link\" or obstacle names", "", pair);
         const BodyRef a = body(scene, pair[0], path + "[0]");
         const BodyRef b = body(scene, pair[1], path + "[1]");
         if (!a.isRobot() && !b.isRobot()) fail(path, "two obstacles are never checked against each other", "", pair);
@@ -226,10 +230,10 @@ class SceneLoader {
     if (n["rpy"]) {
       // URDF convention: fixed-axis roll about x, then pitch about y, then yaw about z.
       const Eigen::Vector3d rpy = vector(n["rpy"], path + ".rpy", 3);
-      t.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                    Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                    Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                       .toRotationMatrix();
+      t.linear() =
+          (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+           Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+              .toRotationMatrix();
     }
     return t;
   }
@@ -258,8 +262,8 @@ class SceneLoader {
         s.radius = c.radius;
         s.length = c.length;
         if (!(s.radius > 0.0) || !(s.length > 0.0) || !std::isfinite(s.radius) || !std::isfinite(s.length)) {
-          throw Error(where + ": cylinder radius and length must be positive (value: " + formatValue(s.radius) +
-                      ", " + formatValue(s.length) + ")");
+          throw Error(where + ": cylinder radius and length must be positive (value: " + formatValue(s.radius) + ", " +
+                      formatValue(s.length) + ")");
         }
         break;
       }
@@ -278,9 +282,10 @@ class SceneLoader {
   }
 
   Robot loadRobot(const YAML::Node& n, const std::string& path) {
-    checkKeys(n, path, {"name", "urdf", "root_link", "tip_link", "base", "position_limits", "velocity_limits",
-                        "acceleration_limits", "jerk_limits", "tool_orientation_tolerance_deg",
-                        "tool_yaw_tolerance_deg", "allow_adjacent_links", "visual_only"});
+    checkKeys(n, path,
+              {"name", "urdf", "root_link", "tip_link", "base", "position_limits", "velocity_limits",
+               "acceleration_limits", "jerk_limits", "tool_orientation_tolerance_deg", "tool_yaw_tolerance_deg",
+               "allow_adjacent_links", "visual_only"});
     const std::string name = str(require(n, path, "name"), path + ".name");
     if (name.empty() || name.find('/') != std::string::npos) {
       fail(path + ".name", "must be non-empty and contain no '/'", quote(name), n["name"]);
@@ -324,12 +329,14 @@ class SceneLoader {
       for (int j = 0; j < dof; ++j) {
         const std::string jn = robot.jointNames()[j];
         if (robot.lower[j] < robot.chain.lowerLimits()[j] - kLimitTolerance) {
-          fail(lp + ".lower[" + std::to_string(j) + "]", "may only narrow the URDF limit " +
-               formatValue(robot.chain.lowerLimits()[j]) + " of joint " + quote(jn), formatValue(robot.lower[j]), lim["lower"]);
+          fail(lp + ".lower[" + std::to_string(j) + "]",
+               "may only narrow the URDF limit " + formatValue(robot.chain.lowerLimits()[j]) + " of joint " + quote(jn),
+               formatValue(robot.lower[j]), lim["lower"]);
         }
         if (robot.upper[j] > robot.chain.upperLimits()[j] + kLimitTolerance) {
-          fail(lp + ".upper[" + std::to_string(j) + "]", "may only narrow the URDF limit " +
-               formatValue(robot.chain.upperLimits()[j]) + " of joint " + quote(jn), formatValue(robot.upper[j]), lim["upper"]);
+          fail(lp + ".upper[" + std::to_string(j) + "]",
+               "may only narrow the URDF limit " + formatValue(robot.chain.upperLimits()[j]) + " of joint " + quote(jn),
+               formatValue(robot.upper[j]), lim["upper"]);
         }
         if (!(robot.lower[j] <= robot.upper[j])) {
           fail(lp, "lower limit above upper limit for joint " + quote(jn),
@@ -339,16 +346,16 @@ class SceneLoader {
     }
     for (int j = 0; j < dof; ++j) {
       if (!std::isfinite(robot.lower[j]) || !std::isfinite(robot.upper[j])) {
-        fail(path + ".position_limits", "joint " + quote(robot.jointNames()[j]) +
-             " has no finite URDF position limits; give them here", "", n);
+        fail(path + ".position_limits",
+             "joint " + quote(robot.jointNames()[j]) + " has no finite URDF position limits; give them here", "", n);
       }
     }
     robot.velocity = robot.chain.velocityLimits();
     if (n["velocity_limits"]) robot.velocity = perJoint(n["velocity_limits"], path + ".velocity_limits", dof);
     for (int j = 0; j < dof; ++j) {
       if (!std::isfinite(robot.velocity[j])) {
-        fail(path + ".velocity_limits", "joint " + quote(robot.jointNames()[j]) +
-             " has no URDF velocity limit; give one here", "", n);
+        fail(path + ".velocity_limits",
+             "joint " + quote(robot.jointNames()[j]) + " has no URDF velocity limit; give one here", "", n);
       }
     }
     // URDF has no acceleration limits, so the scene must give them (like MoveIt's joint_limits.yaml).
@@ -364,8 +371,8 @@ class SceneLoader {
       (std::string(key) == "tool_yaw_tolerance_deg" ? robot.tool_yaw_tolerance : robot.tool_tilt_tolerance) =
           deg * M_PI / 180.0;
     }
-    allow_adjacent_.push_back(n["allow_adjacent_links"] ? boolean(n["allow_adjacent_links"], path + ".allow_adjacent_links")
-                                                        : true);
+    allow_adjacent_.push_back(
+        n["allow_adjacent_links"] ? boolean(n["allow_adjacent_links"], path + ".allow_adjacent_links") : true);
 
     // Collision geometry of the chain's links, from the URDF's <collision> elements.
     std::set<std::string> on_chain;
@@ -393,9 +400,11 @@ class SceneLoader {
     model->getLinks(all_links);
     for (const auto& link : all_links) {
       if ((link->collision || !link->collision_array.empty()) && !on_chain.count(link->name)) {
-        fail(path + ".urdf", "link " + quote(link->name) + " of " + quote(urdf_path) +
-             " has collision geometry but is not on the chain " + quote(robot.chain.rootLink()) + " -> " +
-             quote(robot.chain.tipLink()), "");
+        fail(path + ".urdf",
+             "link " + quote(link->name) + " of " + quote(urdf_path) +
+                 " has collision geometry but is not on the chain " + quote(robot.chain.rootLink()) + " -> " +
+                 quote(robot.chain.tipLink()),
+             "");
       }
     }
     if (robot.links.empty()) fail(path + ".urdf", "the chain has no link with <collision> geometry", quote(urdf_path));
@@ -408,9 +417,10 @@ class SceneLoader {
 
   /// The robot's `visual_only` list, checked against the URDF: every link drawn without collision
   /// geometry must be listed with a reason, and only such links may be listed.
-  std::vector<VisualOnlyLink> visualOnly(const YAML::Node& n, const std::string& path, const urdf::ModelInterface& model,
-                                         const std::vector<urdf::LinkSharedPtr>& all_links, const std::string& urdf_path,
-                                         const std::string& robot_name) const {
+  std::vector<VisualOnlyLink> visualOnly(const YAML::Node& n, const std::string& path,
+                                         const urdf::ModelInterface& model,
+                                         const std::vector<urdf::LinkSharedPtr>& all_links,
+                                         const std::string& urdf_path, const std::string& robot_name) const {
     const std::string vp = path + ".visual_only";
     std::map<std::string, std::string> listed;
     if (const YAML::Node list = n["visual_only"]) {
@@ -427,18 +437,22 @@ class SceneLoader {
         }
         const urdf::LinkConstSharedPtr l = model.getLink(link);
         if (!l) {
-          fail(ep + ".link", "robot " + quote(robot_name) + ": not a link of " + quote(urdf_path), quote(link), list[i]["link"]);
+          fail(ep + ".link", "robot " + quote(robot_name) + ": not a link of " + quote(urdf_path), quote(link),
+               list[i]["link"]);
         }
         if (hasCollision(*l)) {
-          fail(ep + ".link", "robot " + quote(robot_name) + ": the link has collision geometry, so it is checked; remove the entry",
+          fail(ep + ".link",
+               "robot " + quote(robot_name) + ": the link has collision geometry, so it is checked; remove the entry",
                quote(link), list[i]["link"]);
         }
         if (!hasVisual(*l)) {
-          fail(ep + ".link", "robot " + quote(robot_name) + ": the link has no visual geometry either; nothing to declare",
+          fail(ep + ".link",
+               "robot " + quote(robot_name) + ": the link has no visual geometry either; nothing to declare",
                quote(link), list[i]["link"]);
         }
         if (reason.find_first_not_of(" \t") == std::string::npos) {
-          fail(ep + ".reason", "robot " + quote(robot_name) + ": must say why link " + quote(link) + " cannot touch anything",
+          fail(ep + ".reason",
+               "robot " + quote(robot_name) + ": must say why link " + quote(link) + " cannot touch anything",
                quote(reason), list[i]["reason"]);
         }
         if (!listed.emplace(link, reason).second) {
@@ -451,8 +465,10 @@ class SceneLoader {
       if (!hasVisual(*link) || hasCollision(*link)) continue;
       const auto it = listed.find(link->name);
       if (it == listed.end()) {
-        fail(path + ".urdf", "robot " + quote(robot_name) + ": link " + quote(link->name) + " of " + quote(urdf_path) +
-             " has visual but no collision geometry; give it <collision> or list it under " + vp + " with a reason", "");
+        fail(path + ".urdf",
+             "robot " + quote(robot_name) + ": link " + quote(link->name) + " of " + quote(urdf_path) +
+                 " has visual but no collision geometry; give it <collision> or list it under " + vp + " with a reason",
+             "");
       }
       out.push_back(VisualOnlyLink{link->name, it->second});
     }
@@ -475,7 +491,8 @@ class SceneLoader {
       o.shape.size = vector(require(n, path, "size"), path + ".size", 3);
       for (int i = 0; i < 3; ++i) {
         if (!(o.shape.size[i] > 0.0)) {
-          fail(path + ".size[" + std::to_string(i) + "]", "must be positive", formatValue(o.shape.size[i]), n["size"][i]);
+          fail(path + ".size[" + std::to_string(i) + "]", "must be positive", formatValue(o.shape.size[i]),
+               n["size"][i]);
         }
       }
       forbid("radius");
@@ -527,8 +544,9 @@ class SceneLoader {
       if (check_limits) {
         for (int j = 0; j < robot.dof(); ++j) {
           if (v[j] < robot.lower[j] - kLimitTolerance || v[j] > robot.upper[j] + kLimitTolerance) {
-            fail(rp + "[" + std::to_string(j) + "]", "outside the limits [" + formatValue(robot.lower[j]) + ", " +
-                 formatValue(robot.upper[j]) + "] of joint " + quote(robot.name + "/" + robot.jointNames()[j]),
+            fail(rp + "[" + std::to_string(j) + "]",
+                 "outside the limits [" + formatValue(robot.lower[j]) + ", " + formatValue(robot.upper[j]) +
+                     "] of joint " + quote(robot.name + "/" + robot.jointNames()[j]),
                  formatValue(v[j]), kv.second[j]);
           }
         }
@@ -564,7 +582,8 @@ class SceneLoader {
         if (r < 0) fail(join(dp, rn), "unknown key: not a robot of this scene", quote(rn), kv.first);
         const Eigen::VectorXd v = vector(kv.second, join(dp, rn), 3);
         for (int i = 0; i < 3; ++i) {
-          if (!(v[i] > 0.0)) fail(join(dp, rn) + "[" + std::to_string(i) + "]", "must be positive", formatValue(v[i]), kv.second[i]);
+          if (!(v[i] > 0.0))
+            fail(join(dp, rn) + "[" + std::to_string(i) + "]", "must be positive", formatValue(v[i]), kv.second[i]);
         }
         durations[r] = std::array<double, 3>{v[0], v[1], v[2]};
       }
@@ -636,7 +655,8 @@ const Problem& Scene::problem(const std::string& problem_name) const {
   if (i < 0) {
     std::string list;
     for (const auto& p : problems_) list += (list.empty() ? "" : ", ") + p.name;
-    throw Error(source_ + ": no problem named '" + problem_name + "' (problems: " + (list.empty() ? "none" : list) + ")");
+    throw Error(source_ + ": no problem named '" + problem_name + "' (problems: " + (list.empty() ? "none" : list) +
+                ")");
   }
   return problems_[i];
 }
@@ -666,8 +686,12 @@ Eigen::VectorXd gather(const std::vector<Robot>& robots, int total, Get get) {
 }
 }  // namespace
 
-Eigen::VectorXd Scene::compositeLower() const { return gather(robots_, total_dof_, [](const Robot& r) { return r.lower; }); }
-Eigen::VectorXd Scene::compositeUpper() const { return gather(robots_, total_dof_, [](const Robot& r) { return r.upper; }); }
+Eigen::VectorXd Scene::compositeLower() const {
+  return gather(robots_, total_dof_, [](const Robot& r) { return r.lower; });
+}
+Eigen::VectorXd Scene::compositeUpper() const {
+  return gather(robots_, total_dof_, [](const Robot& r) { return r.upper; });
+}
 Eigen::VectorXd Scene::compositeVelocity() const {
   return gather(robots_, total_dof_, [](const Robot& r) { return r.velocity; });
 }

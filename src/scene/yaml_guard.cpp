@@ -57,7 +57,8 @@ class Guard : public YAML::EventHandler {
     open(mark, anchor, false);
   }
   void OnSequenceEnd() override { close(); }
-  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value) override {
     open(mark, anchor, true);
   }
   void OnMapEnd() override { close(); }
@@ -67,9 +68,9 @@ class Guard : public YAML::EventHandler {
  private:
   struct Frame {
     bool map = false;
-    bool expect_key = true;  // map: the next node is a key
-    std::size_t index = 0;   // sequence: the next element's index
-    std::string key;         // map: the key of the value being read ("" while reading a key)
+    bool expect_key = true;                          // map: the next node is a key
+    std::size_t index = 0;                           // sequence: the next element's index
+    std::string key;                                 // map: the key of the value being read ("" while reading a key)
     std::unordered_map<std::string, int> key_lines;  // map: key -> line (1-based)
     YAML::anchor_t anchor = 0;
     std::size_t nodes_at_start = 0;
@@ -188,8 +189,8 @@ void checkYaml(const std::string& text, const std::string& source, const YamlLim
         line_start = i + 1;
       }
     }
-    throw Error(source + ": NUL byte at line " + std::to_string(line) + ", column " + std::to_string(at - line_start + 1) +
-                " (a YAML file is text)");
+    throw Error(source + ": NUL byte at line " + std::to_string(line) + ", column " +
+                std::to_string(at - line_start + 1) + " (a YAML file is text)");
   }
   std::istringstream in(text);
   Guard guard(limits);

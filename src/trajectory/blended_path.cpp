@@ -10,12 +10,14 @@ namespace multiarm::trajectory {
 
 namespace {
 
-constexpr double kDuplicateDistance = 1e-12;  // merged waypoints [joint units]
-constexpr double kCollinearAngle = 1e-9;      // below this turn a corner is straight [rad]
+constexpr double kDuplicateDistance = 1e-12;    // merged waypoints [joint units]
+constexpr double kCollinearAngle = 1e-9;        // below this turn a corner is straight [rad]
 constexpr double kReversalAngle = M_PI - 1e-6;  // above this a blend would stop anyway: a break
-constexpr double kMidDeviation = 3.0 / 16.0;  // deviation / (ℓ sin θ) at λ = 1/2
+constexpr double kMidDeviation = 3.0 / 16.0;    // deviation / (ℓ sin θ) at λ = 1/2
 
-std::string field(const char* name, Eigen::Index i) { return std::string("blended path: ") + name + "[" + std::to_string(i) + "]"; }
+std::string field(const char* name, Eigen::Index i) {
+  return std::string("blended path: ") + name + "[" + std::to_string(i) + "]";
+}
 
 }  // namespace
 
@@ -57,7 +59,8 @@ BlendedPath::BlendedPath(const BlendedPathRequest& r) {
   // The request waypoint that stands for each distinct point (its first occurrence) sets the scale.
   std::vector<double> scale(static_cast<size_t>(P), 1.0);
   if (r.blend_scale.size() == K) {
-    for (Eigen::Index k = K - 1; k >= 0; --k) scale[static_cast<size_t>(distinct_of[static_cast<size_t>(k)])] = r.blend_scale[k];
+    for (Eigen::Index k = K - 1; k >= 0; --k)
+      scale[static_cast<size_t>(distinct_of[static_cast<size_t>(k)])] = r.blend_scale[k];
   }
 
   std::vector<double> seg_len(static_cast<size_t>(P - 1)), cum(static_cast<size_t>(P), 0.0);
@@ -73,7 +76,8 @@ BlendedPath::BlendedPath(const BlendedPathRequest& r) {
   length_ = cum.back();
 
   // Blend half-lengths, deviations and angles of the distinct corners.
-  std::vector<double> half(static_cast<size_t>(P), 0.0), dev(static_cast<size_t>(P), 0.0), ang(static_cast<size_t>(P), 0.0);
+  std::vector<double> half(static_cast<size_t>(P), 0.0), dev(static_cast<size_t>(P), 0.0),
+      ang(static_cast<size_t>(P), 0.0);
   for (int i = 1; i + 1 < P; ++i) {
     const auto& u1 = dir[static_cast<size_t>(i - 1)];
     const auto& u2 = dir[static_cast<size_t>(i)];

@@ -39,8 +39,8 @@ CartesianPath::CartesianPath(std::vector<Eigen::Isometry3d> poses, std::vector<d
     const Eigen::Matrix3d R = poses_[i].linear();
     const double err = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
     if (err > kRotationTolerance || R.determinant() < 0.0) {
-      throw Error("cartesian path: poses[" + std::to_string(i) + "] rotation is not orthonormal (|RᵀR − I| = " +
-                  formatValue(err) + ")");
+      throw Error("cartesian path: poses[" + std::to_string(i) +
+                  "] rotation is not orthonormal (|RᵀR − I| = " + formatValue(err) + ")");
     }
   }
   for (size_t i = 0; i < durations_.size(); ++i) {
@@ -80,12 +80,14 @@ CartesianPath::CartesianPath(std::vector<Eigen::Isometry3d> poses, std::vector<d
 }
 
 const Eigen::Vector3d& CartesianPath::lineAxis(int line) const {
-  if (line < 0 || line >= lineCount()) throw Error("cartesian path: line index " + std::to_string(line) + " out of range");
+  if (line < 0 || line >= lineCount())
+    throw Error("cartesian path: line index " + std::to_string(line) + " out of range");
   return axes_[static_cast<size_t>(line)];
 }
 
 double CartesianPath::lineAngle(int line) const {
-  if (line < 0 || line >= lineCount()) throw Error("cartesian path: line index " + std::to_string(line) + " out of range");
+  if (line < 0 || line >= lineCount())
+    throw Error("cartesian path: line index " + std::to_string(line) + " out of range");
   return angles_[static_cast<size_t>(line)];
 }
 

@@ -18,8 +18,8 @@ CartesianToJointResult follow(const kinematics::Chain& chain, double t0, double 
     throw Error("cartesian to joint: dt must be positive and finite, got " + formatValue(request.dt));
   }
   if (request.q0.size() != chain.dof()) {
-    throw Error("cartesian to joint: q0 has " + std::to_string(request.q0.size()) + " values, chain " +
-                chain.source() + " has " + std::to_string(chain.dof()) + " joints");
+    throw Error("cartesian to joint: q0 has " + std::to_string(request.q0.size()) + " values, chain " + chain.source() +
+                " has " + std::to_string(chain.dof()) + " joints");
   }
   const CartesianState start = tip_at(t0);
   const Eigen::Isometry3d F0 = kinematics::forwardKinematics(chain, request.q0).tip_pose;
@@ -60,7 +60,8 @@ CartesianToJointResult follow(const kinematics::Chain& chain, double t0, double 
 
 CartesianToJointResult cartesianToJoint(const kinematics::Chain& chain, const CartesianPath& path,
                                         const CartesianToJointRequest& request) {
-  return follow(chain, 0.0, path.duration(), [&](double t) { return path.evaluate(t); }, true, request);
+  return follow(
+      chain, 0.0, path.duration(), [&](double t) { return path.evaluate(t); }, true, request);
 }
 
 CartesianToJointResult cartesianToJoint(const kinematics::Chain& chain, const JointTrajectory& tip_xyz,
@@ -70,7 +71,8 @@ CartesianToJointResult cartesianToJoint(const kinematics::Chain& chain, const Jo
                 std::to_string(tip_xyz.dof()));
   }
   Eigen::Quaterniond q0 = Eigen::Quaterniond::Identity();
-  if (request.q0.size() == chain.dof()) q0 = Eigen::Quaterniond(kinematics::forwardKinematics(chain, request.q0).tip_pose.linear());
+  if (request.q0.size() == chain.dof())
+    q0 = Eigen::Quaterniond(kinematics::forwardKinematics(chain, request.q0).tip_pose.linear());
   return follow(
       chain, tip_xyz.startTime(), tip_xyz.endTime(),
       [&](double t) {

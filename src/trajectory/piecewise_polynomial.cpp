@@ -114,7 +114,8 @@ PiecewisePolynomial PiecewisePolynomial::constant(double value, double t0, doubl
 }
 
 double PiecewisePolynomial::segmentStart(int s) const {
-  if (s < 0 || s >= segmentCount()) throw Error("piecewise polynomial: segment index " + std::to_string(s) + " out of range");
+  if (s < 0 || s >= segmentCount())
+    throw Error("piecewise polynomial: segment index " + std::to_string(s) + " out of range");
   return knots_[static_cast<size_t>(s)];
 }
 
@@ -123,7 +124,8 @@ double PiecewisePolynomial::segmentDuration(int s) const {
 }
 
 const Eigen::VectorXd& PiecewisePolynomial::coefficients(int s) const {
-  if (s < 0 || s >= segmentCount()) throw Error("piecewise polynomial: segment index " + std::to_string(s) + " out of range");
+  if (s < 0 || s >= segmentCount())
+    throw Error("piecewise polynomial: segment index " + std::to_string(s) + " out of range");
   return coefficients_[static_cast<size_t>(s)];
 }
 
@@ -191,7 +193,8 @@ double PiecewisePolynomial::maxAbsDerivative(int order, int segment) const {
   if (d.size() == 0) return 0.0;
   const double T = segmentDuration(segment);
   double peak = std::max(std::abs(d[0]), std::abs(poly::evaluate(d, T)));
-  for (double x : poly::realRootsIn(poly::derivative(d, 1), 0.0, T)) peak = std::max(peak, std::abs(poly::evaluate(d, x)));
+  for (double x : poly::realRootsIn(poly::derivative(d, 1), 0.0, T))
+    peak = std::max(peak, std::abs(poly::evaluate(d, x)));
   return peak;
 }
 
@@ -233,7 +236,8 @@ PiecewisePolynomial PiecewisePolynomial::timeScaled(double factor) const {
 }
 
 std::vector<double> sampleTimes(const std::vector<double>& knots, double dt) {
-  if (!(dt > 0.0) || !std::isfinite(dt)) throw Error("sample times: dt must be positive and finite, got " + formatValue(dt));
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw Error("sample times: dt must be positive and finite, got " + formatValue(dt));
   if (knots.empty()) return {};
   const double t0 = knots.front(), t1 = knots.back();
   std::vector<double> times;

@@ -44,9 +44,9 @@ struct Layout {
 
 /// Where a row's right-hand side comes from.
 struct RowSource {
-  int knot = -1;      // knots(j, knot)
-  int boundary = -1;  // 0 v0, 1 a0, 2 vf, 3 af
-  double scale = 0.0; // boundary value × scale
+  int knot = -1;       // knots(j, knot)
+  int boundary = -1;   // 0 v0, 1 a0, 2 vf, 3 af
+  double scale = 0.0;  // boundary value × scale
 };
 
 Layout layoutFor(ProfileType type, int knot_count) {
@@ -70,7 +70,8 @@ Layout layoutFor(ProfileType type, int knot_count) {
       L.uniform_cubic = true;
       L.impose_end_accelerations = false;
       break;
-    case ProfileType::TimeOptimal: break;  // rejected by validate(): no polynomial system
+    case ProfileType::TimeOptimal:
+      break;  // rejected by validate(): no polynomial system
   }
   return L;
 }
@@ -154,18 +155,22 @@ int assemble(const Layout& L, const Eigen::Ref<const Eigen::VectorXd>& T, Add&& 
   }
   if (row != off[S]) {
     // The layouts above are square by construction; this guards future edits.
-    throw Error("profile: internal error, " + std::to_string(row) + " conditions for " +
-                std::to_string(off[S]) + " unknowns");
+    throw Error("profile: internal error, " + std::to_string(row) + " conditions for " + std::to_string(off[S]) +
+                " unknowns");
   }
   return off[S];
 }
 
 double boundaryValue(const BoundaryConditions& bc, int which) {
   switch (which) {
-    case 0: return bc.v0;
-    case 1: return bc.a0;
-    case 2: return bc.vf;
-    default: return bc.af;
+    case 0:
+      return bc.v0;
+    case 1:
+      return bc.a0;
+    case 2:
+      return bc.vf;
+    default:
+      return bc.af;
   }
 }
 
@@ -179,8 +184,9 @@ const BoundaryConditions& boundaryOf(const ProfileRequest& r, int joint) {
 void validate(const ProfileRequest& r) {
   const std::string name = profileTypeName(r.type);
   if (r.type == ProfileType::TimeOptimal) {
-    throw Error("profile time-optimal: not a fixed-duration polynomial profile; time a BlendedPath with "
-                "timeOptimalTrajectory() (time_optimal.hpp)");
+    throw Error(
+        "profile time-optimal: not a fixed-duration polynomial profile; time a BlendedPath with "
+        "timeOptimalTrajectory() (time_optimal.hpp)");
   }
   const int dof = static_cast<int>(r.knots.rows());
   const int K = static_cast<int>(r.knots.cols());
@@ -190,7 +196,8 @@ void validate(const ProfileRequest& r) {
     throw Error("profile " + name + ": knots: expected " + std::to_string(need_knots) + " (θ0, θ1, θ2, θf), got " +
                 std::to_string(K));
   }
-  if (need_knots < 0 && K < 2) throw Error("profile " + name + ": knots: expected at least 2, got " + std::to_string(K));
+  if (need_knots < 0 && K < 2)
+    throw Error("profile " + name + ": knots: expected at least 2, got " + std::to_string(K));
   const int S = segmentCountFor(r.type, K);
   if (r.durations.size() != S) {
     throw Error("profile " + name + ": durations: expected " + std::to_string(S) + " for " + std::to_string(K) +
@@ -211,7 +218,8 @@ void validate(const ProfileRequest& r) {
       }
     }
   }
-  if (!std::isfinite(r.start_time)) throw Error("profile " + name + ": start_time is not finite: " + formatValue(r.start_time));
+  if (!std::isfinite(r.start_time))
+    throw Error("profile " + name + ": start_time is not finite: " + formatValue(r.start_time));
   if (r.boundary.size() > 1 && static_cast<int>(r.boundary.size()) != dof) {
     throw Error("profile " + name + ": boundary: expected 0, 1 or " + std::to_string(dof) + " entries, got " +
                 std::to_string(r.boundary.size()));
@@ -265,7 +273,9 @@ void fillRhs(const ProfileRequest& r, const RowSource* sources, int n, Rhs& B) {
     const BoundaryConditions& bc = boundaryOf(r, static_cast<int>(j));
     for (int i = 0; i < n; ++i) {
       const RowSource& src = sources[i];
-      B(i, j) = src.knot >= 0 ? r.knots(j, src.knot) : src.boundary >= 0 ? boundaryValue(bc, src.boundary) * src.scale : 0.0;
+      B(i, j) = src.knot >= 0       ? r.knots(j, src.knot)
+                : src.boundary >= 0 ? boundaryValue(bc, src.boundary) * src.scale
+                                    : 0.0;
     }
   }
 }
@@ -289,11 +299,16 @@ ProfileType parseProfileType(const std::string& text, const std::string& what) {
 
 std::string profileTypeName(ProfileType type) {
   switch (type) {
-    case ProfileType::FourThreeFour: return "434";
-    case ProfileType::ThreeFiveThree: return "353";
-    case ProfileType::FiveCubic: return "five-cubic";
-    case ProfileType::CubicSpline: return "spline";
-    case ProfileType::TimeOptimal: return "time-optimal";
+    case ProfileType::FourThreeFour:
+      return "434";
+    case ProfileType::ThreeFiveThree:
+      return "353";
+    case ProfileType::FiveCubic:
+      return "five-cubic";
+    case ProfileType::CubicSpline:
+      return "spline";
+    case ProfileType::TimeOptimal:
+      return "time-optimal";
   }
   return "?";
 }
@@ -305,10 +320,13 @@ int requiredKnotCount(ProfileType type) {
 int segmentCountFor(ProfileType type, int knot_count) {
   switch (type) {
     case ProfileType::FourThreeFour:
-    case ProfileType::ThreeFiveThree: return 3;
-    case ProfileType::FiveCubic: return 5;
+    case ProfileType::ThreeFiveThree:
+      return 3;
+    case ProfileType::FiveCubic:
+      return 5;
     case ProfileType::CubicSpline:
-    case ProfileType::TimeOptimal: return knot_count - 1;
+    case ProfileType::TimeOptimal:
+      return knot_count - 1;
   }
   return 0;
 }
@@ -325,7 +343,8 @@ JointTrajectory solveProfile(const ProfileRequest& request) {
     using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDenseUnknowns, kMaxDenseUnknowns>;
     Mat A = Mat::Zero(unknowns, unknowns);
     RowSource sources[kMaxDenseUnknowns];
-    assemble(L, request.durations, [&](int r, int c, double v) { A(r, c) += v; }, sources);
+    assemble(
+        L, request.durations, [&](int r, int c, double v) { A(r, c) += v; }, sources);
     Eigen::PartialPivLU<Mat> lu(A);
     // Singular (or numerically so) when a pivot of U vanishes relative to the largest one:
     // cheaper than rcond() and enough here, since the rows are scaled to O(1).
@@ -341,7 +360,8 @@ JointTrajectory solveProfile(const ProfileRequest& request) {
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(static_cast<size_t>(unknowns) * 6);
   std::vector<RowSource> sources(static_cast<size_t>(unknowns));
-  assemble(L, request.durations, [&](int r, int c, double v) { entries.emplace_back(r, c, v); }, sources.data());
+  assemble(
+      L, request.durations, [&](int r, int c, double v) { entries.emplace_back(r, c, v); }, sources.data());
   Eigen::SparseMatrix<double> A(unknowns, unknowns);
   A.setFromTriplets(entries.begin(), entries.end());
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
@@ -355,8 +375,8 @@ JointTrajectory solveProfile(const ProfileRequest& request) {
 }
 
 PiecewisePolynomial solveProfile(ProfileType type, const Eigen::Ref<const Eigen::VectorXd>& knots,
-                                 const Eigen::Ref<const Eigen::VectorXd>& durations,
-                                 const BoundaryConditions& boundary, double start_time) {
+                                 const Eigen::Ref<const Eigen::VectorXd>& durations, const BoundaryConditions& boundary,
+                                 double start_time) {
   ProfileRequest r;
   r.type = type;
   r.knots = knots.transpose();

@@ -13,12 +13,12 @@ namespace multiarm::trajectory {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kTinyTangent = 1e-12;   // |q'_j| below this: the joint does not move with s
-constexpr double kMinSegment = 1e-3;     // output knots closer than this are merged [s]
-constexpr double kUniformSlack = 0.01;   // worst limit ratio left to the final uniform slow-down
-constexpr double kCapFloor = 0.3;        // a stage-2 round lowers ṡ² by at most this factor ...
-constexpr double kCapCeiling = 0.95;     // ... and at least by this one
-constexpr double kPathJerkShare = 0.5;   // share of the jerk limit a blended path's q''' ṡ³ may use
+constexpr double kTinyTangent = 1e-12;  // |q'_j| below this: the joint does not move with s
+constexpr double kMinSegment = 1e-3;    // output knots closer than this are merged [s]
+constexpr double kUniformSlack = 0.01;  // worst limit ratio left to the final uniform slow-down
+constexpr double kCapFloor = 0.3;       // a stage-2 round lowers ṡ² by at most this factor ...
+constexpr double kCapCeiling = 0.95;    // ... and at least by this one
+constexpr double kPathJerkShare = 0.5;  // share of the jerk limit a blended path's q''' ṡ³ may use
 
 struct Limits {
   Eigen::VectorXd v, a, j;
@@ -31,8 +31,8 @@ Eigen::VectorXd expandLimit(const Eigen::VectorXd& given, int dof, const char* n
   }
   for (Eigen::Index i = 0; i < given.size(); ++i) {
     if (!std::isfinite(given[i]) || given[i] <= 0.0) {
-      throw Error(std::string("time-optimal profile: ") + name + "[" + std::to_string(i) + "] = " +
-                  formatValue(given[i]) + ": must be finite and > 0");
+      throw Error(std::string("time-optimal profile: ") + name + "[" + std::to_string(i) +
+                  "] = " + formatValue(given[i]) + ": must be finite and > 0");
     }
   }
   return given.size() == dof ? given : Eigen::VectorXd::Constant(dof, given[0]);
@@ -42,7 +42,8 @@ Limits validate(const BlendedPath& path, const TimeOptimalRequest& r) {
   Limits L;
   L.v = expandLimit(r.max_velocity, path.dof(), "max_velocity");
   L.a = expandLimit(r.max_acceleration, path.dof(), "max_acceleration");
-  L.j = r.max_jerk.size() == 0 ? Eigen::VectorXd(L.a / kDefaultJerkTime) : expandLimit(r.max_jerk, path.dof(), "max_jerk");
+  L.j = r.max_jerk.size() == 0 ? Eigen::VectorXd(L.a / kDefaultJerkTime)
+                               : expandLimit(r.max_jerk, path.dof(), "max_jerk");
   if (r.grid_intervals < 2) {
     throw Error("time-optimal profile: grid_intervals = " + std::to_string(r.grid_intervals) + ": must be >= 2");
   }
@@ -76,7 +77,7 @@ std::vector<double> makeGrid(const BlendedPath& path, int intervals, std::vector
 struct GridData {
   std::vector<double> s;
   std::vector<char> is_break;
-  Eigen::MatrixXd dq, ddq;   // dof × (N+1)
+  Eigen::MatrixXd dq, ddq;      // dof × (N+1)
   std::vector<double> x_bound;  // velocity limits, x-only acceleration limits, 0 at breaks
 };
 
@@ -96,8 +97,10 @@ GridData gridData(const BlendedPath& path, const Limits& L, int intervals, doubl
     double& xb = g.x_bound[static_cast<size_t>(i)];
     for (int j = 0; j < path.dof(); ++j) {
       const double p = std::abs(pt.dq[j]), c = std::abs(pt.ddq[j]);
-      if (p > kTinyTangent) xb = std::min(xb, (L.v[j] / p) * (L.v[j] / p));
-      else if (c > 0.0) xb = std::min(xb, L.a[j] / c);
+      if (p > kTinyTangent)
+        xb = std::min(xb, (L.v[j] / p) * (L.v[j] / p));
+      else if (c > 0.0)
+        xb = std::min(xb, L.a[j] / c);
     }
     // The jerk term q''' ṡ³ depends on the speed alone: |q'''_j| ṡ³ ≤ share · j_j bounds x a
     // priori. q''' jumps where a blend begins or ends: take the largest over the neighbouring intervals.
@@ -162,7 +165,7 @@ PhaseProfile topp(const GridData& g, const Limits& L, const std::vector<double>&
   for (size_t i = N; i-- > 0;) {
     const double two_d = 2.0 * (g.s[i + 1] - g.s[i]);
     accelerationBounds(g, L, static_cast<Eigen::Index>(i), lower, upper);
-    lower.push_back({-1.0 / two_d, 0.0});              // x + 2Δu ≥ 0
+    lower.push_back({-1.0 / two_d, 0.0});                     // x + 2Δu ≥ 0
     upper.push_back({-1.0 / two_d, P.x_max[i + 1] / two_d});  // x + 2Δu ≤ x_max_{i+1}
     P.x_max[i] = projectedUpper(lower, upper, cap.empty() ? g.x_bound[i] : std::min(g.x_bound[i], cap[i]));
   }
@@ -247,7 +250,8 @@ class FilteredMotion {
   State raw(double t) const {
     if (t <= 0.0) return {0.0, 0.0, 0.0};
     if (t >= raw_end_) return {length_, 0.0, S_end_ + length_ * (t - raw_end_)};
-    const auto it = std::upper_bound(pieces_.begin(), pieces_.end(), t, [](double x, const Piece& p) { return x < p.t0; });
+    const auto it =
+        std::upper_bound(pieces_.begin(), pieces_.end(), t, [](double x, const Piece& p) { return x < p.t0; });
     const Piece& p = *(it - 1);
     const double x = t - p.t0;
     return {p.s0 + p.v0 * x + p.u * x * x / 2.0, p.v0 + p.u * x,
@@ -392,7 +396,15 @@ TimeOptimalResult timeOptimalTrajectory(const BlendedPath& path, const TimeOptim
   }
   const double k = best->factor;
   TimeOptimalResult result{k > 1.0 ? best->trajectory.timeScaled(k) : std::move(best->trajectory),
-                           std::move(best->phase), topp_duration, 0.0, T, best->iterations, k, {}, {}, {}};
+                           std::move(best->phase),
+                           topp_duration,
+                           0.0,
+                           T,
+                           best->iterations,
+                           k,
+                           {},
+                           {},
+                           {}};
   result.duration = result.trajectory.duration();
   // Exact peaks of the checked round, through the uniform slow-down.
   result.peak_velocity = best->check.pv / k;

@@ -63,9 +63,9 @@ TimeScalingResult finish(TimeScalingStatus status, std::string reason, JointTraj
   const Eigen::VectorXd durations = traj.segmentDurations();
   Eigen::VectorXd peak_v = traj.peakVelocities();
   Eigen::VectorXd peak_a = traj.peakAccelerations();
-  return TimeScalingResult{status,   std::move(reason), std::move(traj),   factor,
-                           durations.cwiseQuotient(original_durations), durations, std::move(peak_v),
-                           std::move(peak_a)};
+  return TimeScalingResult{
+      status,    std::move(reason), std::move(traj),  factor, durations.cwiseQuotient(original_durations),
+      durations, std::move(peak_v), std::move(peak_a)};
 }
 
 }  // namespace
@@ -160,9 +160,10 @@ TimeScalingResult scalePerSegment(const ProfileRequest& request, const TimeScali
   Eigen::VectorXd d = request.durations * k;
   std::optional<JointTrajectory> traj;
   if (!makeFeasible(d, traj)) {
-    return finish(TimeScalingStatus::Infeasible, "no uniform stretch up to " + formatValue(kMaxStretch) +
-                      " makes the profile respect the limits (the boundary velocities/accelerations dominate)", std::move(base), 1.0,
-                  request.durations);
+    return finish(TimeScalingStatus::Infeasible,
+                  "no uniform stretch up to " + formatValue(kMaxStretch) +
+                      " makes the profile respect the limits (the boundary velocities/accelerations dominate)",
+                  std::move(base), 1.0, request.durations);
   }
   Eigen::VectorXd best_d = d;
   JointTrajectory best = *traj;

@@ -59,7 +59,8 @@ TEST(CliOptions, EqualsFormMatchesTheSpacedForm) {
   const auto negative = runCli("profile --type 434 --knots=-1,0,1,2 --durations 1,1,1 --dt=0.5");
   ASSERT_EQ(negative.exit_code, 0) << negative.err;
   EXPECT_EQ(nlohmann::json::parse(negative.out)["samples"][0]["position"].get<double>(), -1.0);
-  const auto plan = runCli("plan " + kScene + " --problem=head_on --strategy=time-adjust --seed=3 --write-unsolved --out=-");
+  const auto plan =
+      runCli("plan " + kScene + " --problem=head_on --strategy=time-adjust --seed=3 --write-unsolved --out=-");
   EXPECT_EQ(plan.exit_code, 1) << plan.err;  // no_solution: head-on cannot be solved by timing alone
   EXPECT_EQ(nlohmann::json::parse(plan.out)["problem"], "head_on");
 }

@@ -15,7 +15,8 @@ class SameSeedSamePlan : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(SameSeedSamePlan, OnHeadOnWithPathModification) {
   const std::string args = "plan " + sourcePath("environments/sand_pool.yaml") +
-                           " --problem head_on --strategy path-modify --seed 7 --dt 0.1 --out - --planner " + GetParam();
+                           " --problem head_on --strategy path-modify --seed 7 --dt 0.1 --out - --planner " +
+                           GetParam();
   nlohmann::json first;
   for (int run = 0; run < 3; ++run) {
     const auto r = runCli(args);
@@ -30,6 +31,7 @@ TEST_P(SameSeedSamePlan, OnHeadOnWithPathModification) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(FirstSolutionPlanners, SameSeedSamePlan, ::testing::Values("RRTConnect", "LazyPRM", "KPIECE1"));
+INSTANTIATE_TEST_SUITE_P(FirstSolutionPlanners, SameSeedSamePlan,
+                         ::testing::Values("RRTConnect", "LazyPRM", "KPIECE1"));
 
 }  // namespace

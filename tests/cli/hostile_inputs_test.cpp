@@ -37,8 +37,8 @@ class HostileInputs : public ::testing::Test {
   static std::string scene() { return path("sand_pool.yaml"); }
   /// Writes a variant of the scene (first match of @p pattern replaced) and returns its path.
   static std::string variant(const std::string& name, const std::string& pattern, const std::string& replacement) {
-    const std::string text = std::regex_replace(scene_text_, std::regex(pattern), replacement,
-                                                std::regex_constants::format_first_only);
+    const std::string text =
+        std::regex_replace(scene_text_, std::regex(pattern), replacement, std::regex_constants::format_first_only);
     EXPECT_NE(text, scene_text_) << pattern;
     std::ofstream(path(name), std::ios::binary) << text;
     return path(name);
@@ -82,8 +82,8 @@ TEST_F(HostileInputs, CheckRefusesATrajectoryOfAnotherScene) {
 
 // Defect 21: vague messages now name the file, the key and the value.
 TEST_F(HostileInputs, SceneMessagesNameFileKeyAndValue) {
-  expectBadInput("plan " + variant("deep.yaml", "name: sand_pool", "name: sand_pool\ndescription: " +
-                                                                       std::string(200, '[') + std::string(200, ']')),
+  expectBadInput("plan " + variant("deep.yaml", "name: sand_pool",
+                                   "name: sand_pool\ndescription: " + std::string(200, '[') + std::string(200, ']')),
                  {"deep.yaml", "description", "64"});
   expectBadInput("plan " + variant("nul.yaml", "name: sand_pool", std::string("name: sand\0pool", 15)),
                  {"nul.yaml", "NUL byte", "line"});
@@ -93,15 +93,16 @@ TEST_F(HostileInputs, SceneMessagesNameFileKeyAndValue) {
                  {"urdf_empty.yaml", "robots[0].urdf"});
   {
     const std::string urdf = multiarm::test::readFile(path("robots/gantry.urdf"));
-    std::ofstream(path("robots/negative.urdf")) << std::regex_replace(urdf, std::regex("velocity=\"[0-9.]+\""),
-                                                                      "velocity=\"-1\"",
-                                                                      std::regex_constants::format_first_only);
+    std::ofstream(path("robots/negative.urdf")) << std::regex_replace(
+        urdf, std::regex("velocity=\"[0-9.]+\""), "velocity=\"-1\"", std::regex_constants::format_first_only);
   }
   expectBadInput("plan " + variant("negative.yaml", "urdf: robots/gantry.urdf", "urdf: robots/negative.urdf"),
                  {"negative.yaml", "negative.urdf", "velocity=-1"});
-  expectBadInput("plan " + variant("long.yaml", "transmitter: \\[[0-9.]+, [0-9.]+, [0-9.]+\\]", "transmitter: [4.0, 1e300, 4.0]"),
-                 {"long.yaml", "crossing", "transmitter", "1e+300"});
-  expectBadInput("plan " + variant("short.yaml", "transmitter: \\[[0-9.]+, [0-9.]+, [0-9.]+\\]", "transmitter: [4.0, 1e-300, 4.0]"),
+  expectBadInput(
+      "plan " + variant("long.yaml", "transmitter: \\[[0-9.]+, [0-9.]+, [0-9.]+\\]", "transmitter: [4.0, 1e300, 4.0]"),
+      {"long.yaml", "crossing", "transmitter", "1e+300"});
+  expectBadInput("plan " + variant("short.yaml", "transmitter: \\[[0-9.]+, [0-9.]+, [0-9.]+\\]",
+                                   "transmitter: [4.0, 1e-300, 4.0]"),
                  {"short.yaml", "crossing", "transmitter", "durations[1]", "1e-300"});
 }
 

@@ -27,11 +27,11 @@ const std::map<std::string, HttpFile> kFiles{{"index.html", {"text/html", "<p>hi
 int status(const std::string& reply) { return std::stoi(reply.substr(9, 3)); }
 
 TEST(HttpServer, MalformedTargetsAreAnsweredNotFatal) {
-  for (const std::string& request : std::vector<std::string>{"GET\r\n\r\n", "GET ?a HTTP/1.1\r\nHost: 127.0.0.1:8000\r\n\r\n",
-                                     "GET #x HTTP/1.1\r\nHost: 127.0.0.1:8000\r\n\r\n", "GET ?a\r\n\r\n",
-                                     std::string("\0\0\r\n", 4),
-                                     "\r\n\r\n", "GET x HTTP/1.1\r\nHost: 127.0.0.1:8000\r\n\r\n",
-                                     "GET /" + std::string(100000, 'a') + " HTTP/1.1\r\nHost: localhost:8000\r\n\r\n"}) {
+  for (const std::string& request : std::vector<std::string>{
+           "GET\r\n\r\n", "GET ?a HTTP/1.1\r\nHost: 127.0.0.1:8000\r\n\r\n",
+           "GET #x HTTP/1.1\r\nHost: 127.0.0.1:8000\r\n\r\n", "GET ?a\r\n\r\n", std::string("\0\0\r\n", 4), "\r\n\r\n",
+           "GET x HTTP/1.1\r\nHost: 127.0.0.1:8000\r\n\r\n",
+           "GET /" + std::string(100000, 'a') + " HTTP/1.1\r\nHost: localhost:8000\r\n\r\n"}) {
     std::string reply;
     ASSERT_NO_THROW(reply = httpResponse(request, kFiles, 8000)) << request;
     EXPECT_EQ(reply.rfind("HTTP/1.1 ", 0), 0u) << reply;
@@ -89,8 +89,9 @@ TEST(HttpServer, TheViewServerSurvivesRawMalformedRequests) {
   ASSERT_NE(colon, std::string::npos) << banner;
   const int port = std::stoi(banner.substr(colon + 10));
   const std::string host = "Host: 127.0.0.1:" + std::to_string(port) + "\r\n";
-  for (const std::string& raw : std::vector<std::string>{std::string("GET\r\n\r\n"), std::string("GET ?a\r\n\r\n"), std::string("GET #x\r\n\r\n"),
-                                 "GET ?a HTTP/1.1\r\n" + host + "\r\n", std::string("\r\n\r\n"), std::string("")}) {
+  for (const std::string& raw : std::vector<std::string>{
+           std::string("GET\r\n\r\n"), std::string("GET ?a\r\n\r\n"), std::string("GET #x\r\n\r\n"),
+           "GET ?a HTTP/1.1\r\n" + host + "\r\n", std::string("\r\n\r\n"), std::string("")}) {
     sendRequest(port, raw);
   }
   const std::string ok = sendRequest(port, "GET / HTTP/1.1\r\n" + host + "\r\n");

@@ -23,9 +23,8 @@ using multiarm::test::sourcePath;
 class OutputFiles : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("multiarm_outputs_" + std::string(::testing::UnitTest::GetInstance()
-                                                                                    ->current_test_info()
-                                                                                    ->name()));
+    dir_ = fs::path(::testing::TempDir()) /
+           ("multiarm_outputs_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     fs::copy(sourcePath("environments/sand_pool.yaml"), dir_ / "sand_pool.yaml");
@@ -79,8 +78,8 @@ TEST_F(OutputFiles, UnsolvedPlanIsWrittenOnlyWhenAskedAndNeverOverASolvedOneWith
   ASSERT_EQ(runCli("plan " + scene() + " --problem head_on --out " + out + " --csv " + csv).exit_code, 0);
   ASSERT_EQ(status(out), "solved");
   const std::string solved_csv = multiarm::test::readFile(csv);
-  const std::string unsolved = "plan " + scene() + " --problem head_on --strategy time-adjust --out " + out +
-                               " --csv " + csv;
+  const std::string unsolved =
+      "plan " + scene() + " --problem head_on --strategy time-adjust --out " + out + " --csv " + csv;
   // Not asked: nothing replaced, and the collision map (why there is no plan) is written.
   auto r = runCli(unsolved + " --collision-map " + map);
   EXPECT_EQ(r.exit_code, 1) << r.err;
@@ -99,9 +98,9 @@ TEST_F(OutputFiles, UnsolvedPlanIsWrittenOnlyWhenAskedAndNeverOverASolvedOneWith
   EXPECT_EQ(status(out), "no_solution");
   EXPECT_EQ(lineCount(multiarm::test::readFile(csv)), 1);
   const std::string fresh = path("fresh.json");
-  EXPECT_EQ(runCli("plan " + scene() + " --problem head_on --strategy time-adjust --write-unsolved --out " + fresh)
-                .exit_code,
-            1);
+  EXPECT_EQ(
+      runCli("plan " + scene() + " --problem head_on --strategy time-adjust --write-unsolved --out " + fresh).exit_code,
+      1);
   EXPECT_EQ(status(fresh), "no_solution");
   EXPECT_TRUE(noTemporaryLeft());
 }

@@ -52,7 +52,8 @@ TEST(PlanCommand, EveryOptionIsAcceptedAndShapesTheOutput) {
   const std::string out = tempPath("all.json"), csv = tempPath("all.csv"), map = tempPath("all.png");
   const auto r = runCli("plan " + kScene +
                         " --problem acute --strategy time-adjust --profile 434 --planner PRM --time-limit 3 --seed 7"
-                        " --dt 0.05 --out " + out + " --csv " + csv + " --collision-map " + map);
+                        " --dt 0.05 --out " +
+                        out + " --csv " + csv + " --collision-map " + map);
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   const auto j = readJson(out);
   EXPECT_EQ(j["problem"], "acute");
@@ -101,8 +102,8 @@ TEST(PlanCommand, ScheduleChoiceAndCollisionMapData) {
 // fixed paths' map and says so.
 TEST(PlanCommand, OutputFilesAfterATimeAdjustmentPlanAddNoTimeAdjustmentRun) {
   const std::string out = tempPath("reuse.json"), map = tempPath("reuse.png");
-  const auto r = runCli("plan " + kScene + " --problem crossing --strategy time-adjust --out " + out +
-                        " --collision-map " + map);
+  const auto r =
+      runCli("plan " + kScene + " --problem crossing --strategy time-adjust --out " + out + " --collision-map " + map);
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   EXPECT_NE(r.out.find("1 time-adjustment run(s)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("output files:   0 more time-adjustment run(s), 0 more collision model(s)"), std::string::npos)
@@ -154,25 +155,23 @@ TEST_P(PlanCommandBadInput, OneLineExitTwo) {
   EXPECT_NE(r.err.find(GetParam().mentions), std::string::npos) << r.err;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Cases, PlanCommandBadInput,
-    ::testing::Values(BadInput{"plan " + kScene + " --problem nope", "nope"},
-                      BadInput{"plan " + kScene + " --strategy sideways", "sideways"},
-                      BadInput{"plan " + kScene + " --planner NoSuchPlanner", "NoSuchPlanner"},
-                      BadInput{"plan " + kScene + " --profile 747", "747"},
-                      BadInput{"plan " + kScene + " --schedule soon", "soon"},
-                      BadInput{"plan " + kScene + " --collision-map map.bmp", "--collision-map"},
-                      BadInput{"plan " + kScene + " --time-limit -1", "--time-limit"},
-                      BadInput{"plan " + kScene + " --dt 0", "--dt"},
-                      BadInput{"plan " + kScene + " --seed x", "--seed"},
-                      BadInput{"plan " + kScene + " --bogus 1", "--bogus"},
-                      BadInput{"plan /nonexistent/scene.yaml", "/nonexistent/scene.yaml"},
-                      BadInput{"plan", "SCENE"},
-                      BadInput{"bench --out /tmp/x", "SCENE"},
-                      BadInput{"bench " + kScene + " --runs 0 --out /tmp/x", "--runs"},
-                      BadInput{"bench " + kScene + " --planners Nope --out /tmp/x", "Nope"},
-                      BadInput{"bench " + kScene + " --problems nope --out /tmp/x", "nope"},
-                      BadInput{"bench " + kScene, "--out"}),
-    badInputName);
+INSTANTIATE_TEST_SUITE_P(Cases, PlanCommandBadInput,
+                         ::testing::Values(BadInput{"plan " + kScene + " --problem nope", "nope"},
+                                           BadInput{"plan " + kScene + " --strategy sideways", "sideways"},
+                                           BadInput{"plan " + kScene + " --planner NoSuchPlanner", "NoSuchPlanner"},
+                                           BadInput{"plan " + kScene + " --profile 747", "747"},
+                                           BadInput{"plan " + kScene + " --schedule soon", "soon"},
+                                           BadInput{"plan " + kScene + " --collision-map map.bmp", "--collision-map"},
+                                           BadInput{"plan " + kScene + " --time-limit -1", "--time-limit"},
+                                           BadInput{"plan " + kScene + " --dt 0", "--dt"},
+                                           BadInput{"plan " + kScene + " --seed x", "--seed"},
+                                           BadInput{"plan " + kScene + " --bogus 1", "--bogus"},
+                                           BadInput{"plan /nonexistent/scene.yaml", "/nonexistent/scene.yaml"},
+                                           BadInput{"plan", "SCENE"}, BadInput{"bench --out /tmp/x", "SCENE"},
+                                           BadInput{"bench " + kScene + " --runs 0 --out /tmp/x", "--runs"},
+                                           BadInput{"bench " + kScene + " --planners Nope --out /tmp/x", "Nope"},
+                                           BadInput{"bench " + kScene + " --problems nope --out /tmp/x", "nope"},
+                                           BadInput{"bench " + kScene, "--out"}),
+                         badInputName);
 
 }  // namespace

@@ -30,7 +30,8 @@ TEST(CollisionType, EachTypeByAngle) {
   for (const Case& c : {Case{45, CollisionType::Acute, true}, Case{135, CollisionType::Obtuse, true},
                         Case{90, CollisionType::Perpendicular, true}, Case{93, CollisionType::Perpendicular, true},
                         Case{0, CollisionType::SanDiego, false}, Case{180, CollisionType::HeadOn, false},
-                        Case{20, CollisionType::Acute, true}, Case{172, CollisionType::HeadOn, false}, Case{8, CollisionType::SanDiego, false}}) {
+                        Case{20, CollisionType::Acute, true}, Case{172, CollisionType::HeadOn, false},
+                        Case{8, CollisionType::SanDiego, false}}) {
     SCOPED_TRACE(c.degrees);
     const auto b = line(-dir(c.degrees), dir(c.degrees));
     const CollisionTypeResult r = classifyCollision(a, b, 50);

@@ -25,11 +25,12 @@ using test::sourcePath;
 /// One gantry at the origin and a 0.2 m cube; gantry tool = (x, y, 1.65 - z) at wrist zero,
 /// antenna box centre (x, y, 1.825 - z), half extents (0.15, 0.15, 0.175).
 Scene oneGantryAndCube(const Eigen::Vector3d& cube_centre) {
-  const std::string yaml = "units: SI\nrobots:\n  - name: g\n    urdf: robots/gantry.urdf\n"
-                           "    acceleration_limits: 1\nobstacles:\n  - name: cube\n    type: box\n"
-                           "    size: [0.2, 0.2, 0.2]\n    pose: {xyz: [" +
-                           std::to_string(cube_centre.x()) + ", " + std::to_string(cube_centre.y()) + ", " +
-                           std::to_string(cube_centre.z()) + "]}\n";
+  const std::string yaml =
+      "units: SI\nrobots:\n  - name: g\n    urdf: robots/gantry.urdf\n"
+      "    acceleration_limits: 1\nobstacles:\n  - name: cube\n    type: box\n"
+      "    size: [0.2, 0.2, 0.2]\n    pose: {xyz: [" +
+      std::to_string(cube_centre.x()) + ", " + std::to_string(cube_centre.y()) + ", " +
+      std::to_string(cube_centre.z()) + "]}\n";
   return Scene::fromString(yaml, "cube.yaml", sourcePath("environments"));
 }
 
@@ -116,8 +117,9 @@ TEST(CollisionWorld, SelfCollisionMastAntenna) {
 TEST(CollisionWorld, AdjacentLinksCheckedWhenAsked) {
   // With allow_adjacent_links: false the carriage, which rides on its girder, always collides
   // (and the mast, which slides through the carriage).
-  const std::string yaml = "units: SI\nrobots:\n  - name: g\n    urdf: robots/gantry.urdf\n"
-                           "    acceleration_limits: 1\n    allow_adjacent_links: false\n";
+  const std::string yaml =
+      "units: SI\nrobots:\n  - name: g\n    urdf: robots/gantry.urdf\n"
+      "    acceleration_limits: 1\n    allow_adjacent_links: false\n";
   const Scene s = Scene::fromString(yaml, "adjacent.yaml", sourcePath("environments"));
   EXPECT_TRUE(s.allowedPairs().empty());
   CollisionWorld w(s);
@@ -181,7 +183,7 @@ TEST_F(SandPoolWorld, ObviousCollisions) {
   EXPECT_FALSE(c.in_collision);
   const DistanceResult d = world_.distance(q(2, 2, 1.0, 8, 5, 0.5));
   EXPECT_NEAR(d.obstacle.distance, 0.1, 1e-9);  // the receiver's girder over the walls
-  EXPECT_GT(d.robot_robot.distance, 1.0);        // the receiver's girder spans the pool
+  EXPECT_GT(d.robot_robot.distance, 1.0);       // the receiver's girder spans the pool
 }
 
 TEST_F(SandPoolWorld, SafetyDistanceViolation) {
@@ -229,7 +231,7 @@ TEST_F(SandPoolWorld, DistanceAgreesWithCollideOnRandomStates) {
       EXPECT_LE(dc.obstacle.distance, d.obstacle.distance + 1e-9);
     }
   }
-  EXPECT_GT(colliding, 20);   // the sample covers both outcomes
+  EXPECT_GT(colliding, 20);  // the sample covers both outcomes
   EXPECT_LT(colliding, 380);
 }
 
@@ -257,7 +259,7 @@ TEST_F(SandPoolWorld, PairCounts) {
   // Transmitter: carriage-wrist, carriage-antenna, mast-antenna; receiver: the same with two
   // carriage shapes, and bridge-antenna.
   EXPECT_EQ(world_.selfPairCount(), 9);
-  EXPECT_EQ(world_.obstaclePairCount(), 55);    // 11 shapes x 5 obstacles
+  EXPECT_EQ(world_.obstaclePairCount(), 55);  // 11 shapes x 5 obstacles
 }
 
 TEST_F(SandPoolWorld, WrongSizeThrows) {
@@ -383,7 +385,8 @@ TEST(CollisionWorldBruteForce, ShippedScenesMatchPlainFcl) {
       const BruteForce b = bruteForce(s, w, q);
       EXPECT_TRUE(sameDistance(d.robot_robot.distance, b.robot_robot))
           << "state " << k << ": " << d.robot_robot.distance << " vs " << b.robot_robot;
-      EXPECT_TRUE(sameDistance(d.self.distance, b.self)) << "state " << k << ": " << d.self.distance << " vs " << b.self;
+      EXPECT_TRUE(sameDistance(d.self.distance, b.self))
+          << "state " << k << ": " << d.self.distance << " vs " << b.self;
       EXPECT_TRUE(sameDistance(d.obstacle.distance, b.obstacle))
           << "state " << k << ": " << d.obstacle.distance << " vs " << b.obstacle;
       EXPECT_EQ(w.collide(q, contact_only).in_collision, b.contact) << "state " << k;
@@ -463,7 +466,8 @@ TEST(CollisionWorldRobotMask, EveryMaskMatchesPlainFclOverTheMaskedPairs) {
       DistanceRequest dr;
       dr.robots = mask;
       const DistanceResult d = w.distance(q, dr);
-      EXPECT_TRUE(sameDistance(d.robot_robot.distance, b.robot_robot)) << d.robot_robot.distance << " " << b.robot_robot;
+      EXPECT_TRUE(sameDistance(d.robot_robot.distance, b.robot_robot))
+          << d.robot_robot.distance << " " << b.robot_robot;
       EXPECT_TRUE(sameDistance(d.self.distance, b.self)) << d.self.distance << " " << b.self;
       EXPECT_TRUE(sameDistance(d.obstacle.distance, b.obstacle)) << d.obstacle.distance << " " << b.obstacle;
       for (const PairDistance* p : {&d.robot_robot, &d.self, &d.obstacle}) {
@@ -584,9 +588,8 @@ TEST_F(SandPoolWorld, RobotOutsideTheMaskIsNotPosed) {
 /// The shapes' poses the queries use (the world's own posing) against kinematics::forwardKinematics
 /// (through linkPose) times the shape's origin, on random configurations of every shipped scene.
 TEST(CollisionWorldPosing, ShapePosesAgreeWithForwardKinematics) {
-  for (const char* file :
-       {"environments/sand_pool.yaml", "environments/three_gantries.yaml", "environments/thesis_robots.yaml",
-        "environments/portal_cell.yaml"}) {
+  for (const char* file : {"environments/sand_pool.yaml", "environments/three_gantries.yaml",
+                           "environments/thesis_robots.yaml", "environments/portal_cell.yaml"}) {
     SCOPED_TRACE(file);
     const Scene s = Scene::fromFile(sourcePath(file));
     CollisionWorld w(s);

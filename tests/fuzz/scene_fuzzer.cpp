@@ -11,7 +11,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     // URDF paths in the input resolve against the shipped environments (robots/gantry.urdf, ...).
-    const multiarm::scene::Scene scene = multiarm::scene::Scene::fromString(text, "fuzz.yaml", MULTIARM_ENVIRONMENTS_DIR);
+    const multiarm::scene::Scene scene =
+        multiarm::scene::Scene::fromString(text, "fuzz.yaml", MULTIARM_ENVIRONMENTS_DIR);
     (void)scene.robotCount();
   } catch (const multiarm::Error&) {
   }

@@ -4,9 +4,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/io/atomic_file.hpp"
-#include "multiarm/collision/collision_world.hpp"
 #include "multiarm/io/plan_json.hpp"
 #include "multiarm/planning/certification/distance_series.hpp"
 #include "support/test_support.hpp"

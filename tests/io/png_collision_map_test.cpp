@@ -16,9 +16,8 @@ namespace {
 mp::CollisionMap discMap() {
   mp::CollisionMapRequest req;
   req.max_depth = 5;
-  return mp::CollisionMap::compute(
-      [](double s1, double s2, double) { return std::hypot(s1 - 0.5, s2 - 0.5) - 0.2; },
-      mp::DisplacementBound::linear(1.0), mp::DisplacementBound::linear(1.0), req);
+  return mp::CollisionMap::compute([](double s1, double s2, double) { return std::hypot(s1 - 0.5, s2 - 0.5) - 0.2; },
+                                   mp::DisplacementBound::linear(1.0), mp::DisplacementBound::linear(1.0), req);
 }
 
 TEST(CollisionMapImage, WritesPngPpmPgm) {

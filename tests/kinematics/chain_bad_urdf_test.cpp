@@ -34,8 +34,7 @@ std::string prismatic(const std::string& name, const std::string& parent, const 
 }
 
 std::string fixed(const std::string& name, const std::string& parent, const std::string& child) {
-  return "<joint name='" + name + "' type='fixed'><parent link='" + parent + "'/><child link='" + child +
-         "'/></joint>";
+  return "<joint name='" + name + "' type='fixed'><parent link='" + parent + "'/><child link='" + child + "'/></joint>";
 }
 
 std::string robot(const std::string& body) {
@@ -93,11 +92,12 @@ TEST(ChainBadUrdf, KinematicsCommandExitsTwoOnACycle) {
 }
 
 TEST(ChainBadUrdf, MimicJointOnTheChainIsRejected) {
-  const std::string xml = robot(prismatic("x_axis", "base", "bridge") +
-                                "<joint name='follower' type='prismatic'><parent link='bridge'/><child link='carriage'/>"
-                                "<axis xyz='0 1 0'/><limit lower='0' upper='1' velocity='1' effort='1'/>"
-                                "<mimic joint='x_axis' multiplier='2' offset='0'/></joint>" +
-                                fixed("tool_mount", "carriage", "tool"));
+  const std::string xml =
+      robot(prismatic("x_axis", "base", "bridge") +
+            "<joint name='follower' type='prismatic'><parent link='bridge'/><child link='carriage'/>"
+            "<axis xyz='0 1 0'/><limit lower='0' upper='1' velocity='1' effort='1'/>"
+            "<mimic joint='x_axis' multiplier='2' offset='0'/></joint>" +
+            fixed("tool_mount", "carriage", "tool"));
   const std::string m = errorOf([&] { Chain::fromUrdfString(xml, "mimic.urdf"); });
   EXPECT_NE(m.find("mimic.urdf"), std::string::npos) << m;
   EXPECT_NE(m.find("joint 'follower' mimics joint 'x_axis'"), std::string::npos) << m;
@@ -133,7 +133,9 @@ TEST(ChainBadUrdf, DirectoryOrEmptyPathIsNamed) {
 }
 
 TEST(ChainBadUrdf, SizeIsCapped) {
-  EXPECT_NE(errorOf([&] { Chain::fromUrdfFile("/dev/zero"); }).find("/dev/zero: URDF file is larger than the limit of 16 MiB"),
+  EXPECT_NE(errorOf([&] {
+              Chain::fromUrdfFile("/dev/zero");
+            }).find("/dev/zero: URDF file is larger than the limit of 16 MiB"),
             std::string::npos);
   const std::string huge(kMaxUrdfBytes + 1, ' ');
   EXPECT_NE(errorOf([&] { Chain::fromUrdfString(huge, "huge.urdf"); }).find("huge.urdf: URDF is larger than the limit"),
@@ -164,17 +166,19 @@ TEST(ChainBadUrdf, SelfLoopBesideAnotherErrorDoesNotLeak) {
 // Found by the fuzzer: TinyXML (urdfdom's parser) reads "<)))box .../>" that tinyxml2 refuses, so
 // the joint graph is read with TinyXML, as urdfdom reads it; a cycle there used to leak.
 TEST(ChainBadUrdf, CycleInXmlOnlyTinyXmlReadsIsRejected) {
-  const std::string xml = "<robot name='r'><link name='base'/><link name='bridge'><visual><geometry><)))box "
-                          "size='1 1 1'/></geometry></visual></link><link name='carriage'/><link name='tool'/>" +
-                          prismatic("x_axis", "base", "bridge") + prismatic("y_axis", "bridge", "carriage") +
-                          fixed("tool_mount", "carriage", "tool") + fixed("loop", "tool", "carriage") + "</robot>";
+  const std::string xml =
+      "<robot name='r'><link name='base'/><link name='bridge'><visual><geometry><)))box "
+      "size='1 1 1'/></geometry></visual></link><link name='carriage'/><link name='tool'/>" +
+      prismatic("x_axis", "base", "bridge") + prismatic("y_axis", "bridge", "carriage") +
+      fixed("tool_mount", "carriage", "tool") + fixed("loop", "tool", "carriage") + "</robot>";
   const std::string m = errorOf([&] { Chain::fromUrdfString(xml, "lenient.urdf"); });
   EXPECT_NE(m.find("link 'carriage' is the child of two joints, 'loop' and 'y_axis'"), std::string::npos) << m;
   // The same junk in a document too big to rule out deep nesting is refused outright.
   std::string big = xml;
   for (std::size_t i = 0; i < 6000; ++i) big.insert(big.size() - 8, "<link name='l" + std::to_string(i) + "'/>");
-  EXPECT_NE(errorOf([&] { Chain::fromUrdfString(big, "big.urdf"); }).find("big.urdf: malformed URDF: XML error at line 1"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf([&] { Chain::fromUrdfString(big, "big.urdf"); }).find("big.urdf: malformed URDF: XML error at line 1"),
+      std::string::npos);
 }
 
 // The walks are iterative: a chain of 20 000 links (far deeper than any robot) builds.
@@ -184,7 +188,8 @@ TEST(ChainBadUrdf, DeepChainBuildsWithoutRecursion) {
   for (int i = 1; i <= kLinks; ++i) {
     xml += "<link name='l" + std::to_string(i) + "'/>";
     const std::string parent = "l" + std::to_string(i - 1), child = "l" + std::to_string(i);
-    xml += i == kLinks ? prismatic("j" + std::to_string(i), parent, child) : fixed("j" + std::to_string(i), parent, child);
+    xml +=
+        i == kLinks ? prismatic("j" + std::to_string(i), parent, child) : fixed("j" + std::to_string(i), parent, child);
   }
   xml += "</robot>";
   const Chain chain = Chain::fromUrdfString(xml, "deep.urdf");

@@ -19,8 +19,8 @@ TEST(Chain, GantryHasThreePrismaticAndOneSphericalBody) {
   ASSERT_EQ(chain.bodyCount(), 4);
   EXPECT_EQ(chain.rootLink(), "base_link");
   EXPECT_EQ(chain.tipLink(), "tool");
-  EXPECT_EQ(chain.jointNames(), (std::vector<std::string>{"x_axis", "y_axis", "z_axis", "wrist_roll",
-                                                          "wrist_pitch", "wrist_yaw"}));
+  EXPECT_EQ(chain.jointNames(),
+            (std::vector<std::string>{"x_axis", "y_axis", "z_axis", "wrist_roll", "wrist_pitch", "wrist_yaw"}));
   EXPECT_EQ(chain.joints()[0].type, JointType::Prismatic);
   EXPECT_EQ(chain.joints()[2].type, JointType::Prismatic);
   EXPECT_TRUE(matrixNear(chain.joints()[2].axis, Eigen::Vector3d(0, 0, -1), 1e-15));
@@ -87,8 +87,7 @@ TEST(Chain, RevolutesWithDistinctOriginsAreNotSpherical) {
 }
 
 TEST(Chain, RootAndTipCanBeChosen) {
-  const Chain chain =
-      Chain::fromUrdfFile(sourcePath("environments/robots/gantry.urdf"), "carriage", "wrist");
+  const Chain chain = Chain::fromUrdfFile(sourcePath("environments/robots/gantry.urdf"), "carriage", "wrist");
   EXPECT_EQ(chain.dof(), 4);
   EXPECT_EQ(chain.bodyCount(), 2);
   EXPECT_TRUE(matrixNear(chain.tipOffset().matrix(), Eigen::Matrix4d::Identity(), 0.0));
@@ -109,11 +108,13 @@ TEST(Chain, BadInputThrowsNamingTheProblem) {
   EXPECT_NE(message([&] { Chain::fromUrdfFile(gantry, "mast", "carriage"); }).find("not below"), std::string::npos);
   EXPECT_NE(message([&] { Chain::fromUrdfFile("/nonexistent/robot.urdf"); }).find("/nonexistent/robot.urdf"),
             std::string::npos);
-  EXPECT_NE(message([&] { Chain::fromUrdfString("<robot name='x'><link name='a'/>", "bad.urdf"); })
-                .find("bad.urdf: malformed URDF"),
+  EXPECT_NE(message([&] {
+              Chain::fromUrdfString("<robot name='x'><link name='a'/>", "bad.urdf");
+            }).find("bad.urdf: malformed URDF"),
             std::string::npos);
-  EXPECT_NE(message([&] { Chain::fromUrdfString("<robot name='x'><link name='a'/></robot>", "one.urdf"); })
-                .find("no movable joint"),
+  EXPECT_NE(message([&] {
+              Chain::fromUrdfString("<robot name='x'><link name='a'/></robot>", "one.urdf");
+            }).find("no movable joint"),
             std::string::npos);
   const std::string forked = R"(<robot name="fork"><link name="r"/><link name="a"/><link name="b"/>
     <joint name="ja" type="prismatic"><parent link="r"/><child link="a"/><axis xyz="1 0 0"/>

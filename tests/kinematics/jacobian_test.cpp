@@ -29,8 +29,7 @@ TEST_P(JacobianFiniteDifference, MatchesFiniteDifferencesAndOperators) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, JacobianFiniteDifference,
-                         ::testing::Values("environments/robots/gantry.urdf",
-                                           "environments/robots/thesis_robot1.urdf",
+                         ::testing::Values("environments/robots/gantry.urdf", "environments/robots/thesis_robot1.urdf",
                                            "environments/robots/thesis_robot2.urdf"));
 
 }  // namespace

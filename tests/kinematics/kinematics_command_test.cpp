@@ -65,16 +65,16 @@ TEST_P(KinematicsCommandErrors, OneLineOnStderrAndExitCode2) {
   EXPECT_NE(r.err.find(GetParam().expected), std::string::npos) << r.err;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Cases, KinematicsCommandErrors,
-    ::testing::Values(BadCase{"--urdf GANTRY --q 1,2,3", "expected 6 values"},
-                      BadCase{"--urdf GANTRY --q 1,2,0.5,0,0,0 --qd 1,2", "--qd: expected 6 values"},
-                      BadCase{"--urdf GANTRY --tip nowhere --q 0,0,0,0,0,0", "tip link 'nowhere'"},
-                      BadCase{"--urdf GANTRY --q 1,2,1.5,0,0,0", "outside the limits"},
-                      BadCase{"--urdf GANTRY --q 1,2,nan,0,0,0", "--q[2]"},
-                      BadCase{"--urdf GANTRY --q 1,2,0.5,0,0,0 --qd 0,0,0,0,0,inf", "--qd[5]"},
-                      BadCase{"--urdf /nonexistent/robot.urdf --q 0", "/nonexistent/robot.urdf"},
-                      BadCase{"--urdf " MULTIARM_SOURCE_DIR "/README.md --q 0", "malformed URDF"},
-                      BadCase{"--q 0,0,0,0,0,0", "--urdf"}));
+INSTANTIATE_TEST_SUITE_P(Cases, KinematicsCommandErrors,
+                         ::testing::Values(BadCase{"--urdf GANTRY --q 1,2,3", "expected 6 values"},
+                                           BadCase{"--urdf GANTRY --q 1,2,0.5,0,0,0 --qd 1,2",
+                                                   "--qd: expected 6 values"},
+                                           BadCase{"--urdf GANTRY --tip nowhere --q 0,0,0,0,0,0", "tip link 'nowhere'"},
+                                           BadCase{"--urdf GANTRY --q 1,2,1.5,0,0,0", "outside the limits"},
+                                           BadCase{"--urdf GANTRY --q 1,2,nan,0,0,0", "--q[2]"},
+                                           BadCase{"--urdf GANTRY --q 1,2,0.5,0,0,0 --qd 0,0,0,0,0,inf", "--qd[5]"},
+                                           BadCase{"--urdf /nonexistent/robot.urdf --q 0", "/nonexistent/robot.urdf"},
+                                           BadCase{"--urdf " MULTIARM_SOURCE_DIR "/README.md --q 0", "malformed URDF"},
+                                           BadCase{"--q 0,0,0,0,0,0", "--urdf"}));
 
 }  // namespace

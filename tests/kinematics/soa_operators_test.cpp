@@ -26,7 +26,7 @@ TEST(ThesisRobots, FrameAssignmentMatchesEquations) {
     Eigen::Vector3d l[4];  // l12, l23, l34, l4t
   };
   // l_{4,t} = 0.5 z_2 (z_3 for robot 1) with the tool axis pointing down: -0.5 z in the base frame.
-  const Expected expected[2] = {{{y, z, x}, {2 * y, -z, -0.5 * z, -0.5 * z}},   // robot 1, eqs. 2.14-2.15
+  const Expected expected[2] = {{{y, z, x}, {2 * y, -z, -0.5 * z, -0.5 * z}},     // robot 1, eqs. 2.14-2.15
                                 {{z, x, y}, {1 * z, 2 * y, 0.5 * y, -0.5 * z}}};  // robot 2, eqs. 2.16-2.17
   for (int r = 1; r <= 2; ++r) {
     const Chain chain = robot(r);
@@ -39,7 +39,8 @@ TEST(ThesisRobots, FrameAssignmentMatchesEquations) {
     EXPECT_EQ(chain.joints()[3].type, JointType::Spherical);
     EXPECT_TRUE(matrixNear(chain.joints()[3].spherical_axes, Eigen::Matrix3d::Identity(), 1e-15));  // eq. 2.13
     for (int k = 0; k < 4; ++k) {
-      EXPECT_TRUE(matrixNear(chain.joints()[k].link_to_next, expected[r - 1].l[k], 1e-15)) << "robot " << r << " l" << k;
+      EXPECT_TRUE(matrixNear(chain.joints()[k].link_to_next, expected[r - 1].l[k], 1e-15))
+          << "robot " << r << " l" << k;
     }
   }
 }
@@ -51,11 +52,11 @@ TEST(ThesisRobots, FrameAssignmentMatchesEquations) {
 TEST(ThesisRobots, Robot2JacobianEquation5_2) {
   const Chain chain = robot(2);
   Jacobian expected(6, 6);
-  expected << 0, 0, 0, 1, 0, 0,     //
-      0, 0, 0, 0, 1, 0,             //
-      0, 0, 0, 0, 0, 1,             //
-      0, 1, 0, 0, -0.5, 0,          //
-      0, 0, 1, 0.5, 0, 0,           //
+  expected << 0, 0, 0, 1, 0, 0,  //
+      0, 0, 0, 0, 1, 0,          //
+      0, 0, 0, 0, 0, 1,          //
+      0, 1, 0, 0, -0.5, 0,       //
+      0, 0, 1, 0.5, 0, 0,        //
       1, 0, 0, 0, 0, 0;
   Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
   for (const Jacobian& j : {Jacobian(jacobian(chain, q)), Jacobian(jacobianFromOperators(soaOperators(chain, q)))}) {
@@ -133,7 +134,8 @@ TEST(SoaOperators, StructureAndRecursion) {
       ASSERT_EQ(ops.sigma.cols(), 6 * n);
       for (int k = 0; k < n; ++k) {
         EXPECT_TRUE(matrixNear(ops.phi.block<6, 6>(6 * k, 6 * k), SpatialMatrix::Identity(), 0.0));
-        for (int j = k + 1; j < n; ++j) EXPECT_TRUE(matrixNear(ops.phi.block<6, 6>(6 * k, 6 * j), SpatialMatrix::Zero(), 0.0));
+        for (int j = k + 1; j < n; ++j)
+          EXPECT_TRUE(matrixNear(ops.phi.block<6, 6>(6 * k, 6 * j), SpatialMatrix::Zero(), 0.0));
         for (int j = 0; j < k; ++j) {
           for (int m = j; m <= k; ++m) {
             EXPECT_TRUE(matrixNear(ops.phi.block<6, 6>(6 * k, 6 * j),

@@ -117,14 +117,16 @@ TEST(CheckCommand, ProblemsOfTheSandPool) {
   const json out = json::parse(r.out);
   EXPECT_EQ(out["scene"], "sand_pool");
   ASSERT_EQ(out["problems"].size(), 5u);
-  const std::map<std::string, std::pair<std::string, bool>> expected = {
-      {"crossing", {"perpendicular", true}}, {"acute", {"acute", true}},       {"obtuse", {"obtuse", true}},
-      {"head_on", {"head-on", false}},       {"san_diego", {"san-diego", false}}};
+  const std::map<std::string, std::pair<std::string, bool>> expected = {{"crossing", {"perpendicular", true}},
+                                                                        {"acute", {"acute", true}},
+                                                                        {"obtuse", {"obtuse", true}},
+                                                                        {"head_on", {"head-on", false}},
+                                                                        {"san_diego", {"san-diego", false}}};
   for (const json& p : out["problems"]) {
     SCOPED_TRACE(p["name"].get<std::string>());
     const auto& e = expected.at(p["name"]);
     EXPECT_EQ(p["collision_type"], e.first);
-    EXPECT_EQ(p["time_adjustable"], e.second);  // from the collision map of the profiled motion
+    EXPECT_EQ(p["time_adjustable"], e.second);       // from the collision map of the profiled motion
     EXPECT_EQ(p["rule_time_adjustable"], e.second);  // the sec. 4.1 angle rule agrees on the sand pool
     EXPECT_EQ(p["rule_agrees_with_map"], true);
     EXPECT_EQ(p["time_adjustment"]["solved"], e.second);
@@ -148,13 +150,15 @@ TEST(CheckCommand, GoodTrajectoryPasses) {
   const json out = json::parse(r.out);
   EXPECT_EQ(out["ok"], true);
   EXPECT_EQ(out["problem"], "crossing");
-  for (const char* c : {"position_limits", "velocity_limits", "acceleration_limits", "continuity", "endpoints", "collision"}) {
+  for (const char* c :
+       {"position_limits", "velocity_limits", "acceleration_limits", "continuity", "endpoints", "collision"}) {
     EXPECT_EQ(out["checks"][c]["ok"], true) << c;
   }
   EXPECT_EQ(out["checks"]["collision"]["samples"], 641);
   EXPECT_EQ(out["checks"]["collision"]["segments_certified"], 640);
   EXPECT_GT(out["checks"]["collision"]["min_robot_distance_m"].get<double>(), 0.1);
-  EXPECT_NEAR(out["checks"]["collision"]["min_obstacle_distance_m"].get<double>(), 0.1, 1e-6);  // the receiver's girder over the walls
+  EXPECT_NEAR(out["checks"]["collision"]["min_obstacle_distance_m"].get<double>(), 0.1,
+              1e-6);  // the receiver's girder over the walls
 }
 
 TEST(CheckCommand, CollidingTrajectoryFails) {
@@ -208,7 +212,7 @@ TEST(CheckCommand, BadInputIsOneLineAndExitTwo) {
       {"check", "missing the scene file"},
       {"check " + kScene + " --problem nowhere", "nowhere"},
       {"check " + kScene + " --trajectory /nonexistent/plan.json", "/nonexistent/plan.json"},
-      {"check " + kScene + " --trajectory " + writeFile("bad.json", "{\"robots\": [") , "not valid JSON"},
+      {"check " + kScene + " --trajectory " + writeFile("bad.json", "{\"robots\": ["), "not valid JSON"},
       {"check " + kScene + " --trajectory " + writeFile("len.json", wrong_length.dump()),
        "robots[1].points[3].positions: expected 6 numbers"},
       {"check " + kScene + " --trajectory " + writeFile("who.json", unknown_robot.dump()), "robots[0].name"},

@@ -34,7 +34,8 @@ struct DenseCheck {
 /// safety distance; checks positions / velocities / accelerations against the robots' limits and
 /// that positions and velocities change no faster than the velocity / acceleration limits allow
 /// from one step to the next (continuity).
-inline DenseCheck denseCheck(const ms::Scene& scene, const std::vector<mt::JointTrajectory>& trajectories, double dt = 1e-3) {
+inline DenseCheck denseCheck(const ms::Scene& scene, const std::vector<mt::JointTrajectory>& trajectories,
+                             double dt = 1e-3) {
   DenseCheck out;
   mc::CollisionWorld world(scene);
   double end = 0.0;
@@ -61,7 +62,8 @@ inline DenseCheck denseCheck(const ms::Scene& scene, const std::vector<mt::Joint
         if (s.positions[j] < robot.lower[j] - 1e-9 || s.positions[j] > robot.upper[j] + 1e-9) {
           flag(out.limits, t, "position limit " + robot.name);
         }
-        if (std::abs(s.velocities[j]) > robot.velocity[j] * (1 + tol)) flag(out.limits, t, "velocity limit " + robot.name);
+        if (std::abs(s.velocities[j]) > robot.velocity[j] * (1 + tol))
+          flag(out.limits, t, "velocity limit " + robot.name);
         if (std::abs(s.accelerations[j]) > robot.acceleration[j] * (1 + tol)) {
           flag(out.limits, t, "acceleration limit " + robot.name);
         }
@@ -78,11 +80,12 @@ inline DenseCheck denseCheck(const ms::Scene& scene, const std::vector<mt::Joint
       previous[r] = s;
     }
     const mc::CollisionResult c = world.collide(q);
-    if (c.in_collision) flag(out.collision, t, "collision " + world.bodyName(c.first_a) + " / " + world.bodyName(c.first_b));
-    if (c.safety_violation) flag(out.safety, t, "safety distance " + world.bodyName(c.first_a) + " / " + world.bodyName(c.first_b));
+    if (c.in_collision)
+      flag(out.collision, t, "collision " + world.bodyName(c.first_a) + " / " + world.bodyName(c.first_b));
+    if (c.safety_violation)
+      flag(out.safety, t, "safety distance " + world.bodyName(c.first_a) + " / " + world.bodyName(c.first_b));
   }
   return out;
 }
-
 
 }  // namespace multiarm::test

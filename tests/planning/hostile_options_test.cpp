@@ -7,8 +7,8 @@
 #include <string>
 
 #include "multiarm/core/error.hpp"
-#include "multiarm/planning/plan.hpp"
 #include "multiarm/planning/ompl/time_limit.hpp"
+#include "multiarm/planning/plan.hpp"
 #include "multiarm/scene/scene.hpp"
 #include "planning/dense_check.hpp"
 #include "support/test_support.hpp"

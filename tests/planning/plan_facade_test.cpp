@@ -22,8 +22,8 @@ struct ShippedProblem {
 
 std::vector<ShippedProblem> shippedProblems() {
   std::vector<ShippedProblem> all;
-  for (const char* file : {"environments/sand_pool.yaml", "environments/thesis_robots.yaml",
-                           "environments/three_gantries.yaml"}) {
+  for (const char* file :
+       {"environments/sand_pool.yaml", "environments/thesis_robots.yaml", "environments/three_gantries.yaml"}) {
     const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath(file));
     for (const auto& p : scene.problems()) all.push_back({file, p.name});
   }

@@ -30,8 +30,8 @@ namespace mp = multiarm::planning;
 
 /// A box (centre frame, half extents) attached to one chain link of one robot, or to the world.
 struct Box {
-  int robot = -1;       ///< -1: a static obstacle
-  int chain_link = -1;  ///< index into Chain::links()
+  int robot = -1;           ///< -1: a static obstacle
+  int chain_link = -1;      ///< index into Chain::links()
   int collision_link = -1;  ///< index into Robot::links (-1: visual only) — for the allowed pairs
   Eigen::Isometry3d local = Eigen::Isometry3d::Identity();
   Eigen::Vector3d half = Eigen::Vector3d::Zero();
@@ -82,7 +82,8 @@ std::vector<Box> allBoxes(const ms::Scene& scene) {
       if (!link) continue;
       auto add = [&](const urdf::GeometrySharedPtr& g, const urdf::Pose& origin, const char* kind) {
         if (!g) return;
-        ASSERT_EQ(g->type, urdf::Geometry::BOX) << robot.name << "/" << name << " " << kind << ": the shipped robots are boxes";
+        ASSERT_EQ(g->type, urdf::Geometry::BOX)
+            << robot.name << "/" << name << " " << kind << ": the shipped robots are boxes";
         const auto& b = static_cast<const urdf::Box&>(*g);
         boxes.push_back(Box{r, static_cast<int>(l), robot.linkIndex(name), kinematics::toIsometry(origin),
                             0.5 * Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z), robot.name + "/" + name + " " + kind});

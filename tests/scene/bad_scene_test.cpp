@@ -112,17 +112,13 @@ TEST(BadScene, NaN) {
   expectError(variant("size: [10.0, 6.0, 0.5]", "size: [10.0, .nan, 0.5]"), {"obstacles[0].size[1]", "nan"});
 }
 
-TEST(BadScene, NotANumber) {
-  expectError(variant("radius: 0.1", "radius: thin"), {"obstacles[1].radius", "'thin'"});
-}
+TEST(BadScene, NotANumber) { expectError(variant("radius: 0.1", "radius: thin"), {"obstacles[1].radius", "'thin'"}); }
 
 TEST(BadScene, NegativeSize) {
   expectError(variant("size: [10.0, 6.0, 0.5]", "size: [10.0, 6.0, -0.5]"), {"obstacles[0].size[2]", "-0.5"});
 }
 
-TEST(BadScene, NegativeRadius) {
-  expectError(variant("radius: 0.1", "radius: -0.1"), {"obstacles[1].radius", "-0.1"});
-}
+TEST(BadScene, NegativeRadius) { expectError(variant("radius: 0.1", "radius: -0.1"), {"obstacles[1].radius", "-0.1"}); }
 
 TEST(BadScene, NegativeSafetyDistance) {
   expectError(variant("safety_distance: 0.1", "safety_distance: -0.1"), {"safety_distance", "-0.1"});
@@ -149,7 +145,8 @@ TEST(BadScene, AccelerationLimitsRequired) {
 }
 
 TEST(BadScene, NonPositiveAccelerationLimit) {
-  expectError(variant("acceleration_limits: [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]", "acceleration_limits: [0.5, 0.5, 0.5, 2.0, 0.0, 2.0]"),
+  expectError(variant("acceleration_limits: [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]",
+                      "acceleration_limits: [0.5, 0.5, 0.5, 2.0, 0.0, 2.0]"),
               {"robots[1].acceleration_limits[4]", "positive", "0"});
 }
 

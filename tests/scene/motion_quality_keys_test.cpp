@@ -54,8 +54,9 @@ TEST(MotionQualityKeys, JerkLimitsDefaultToAccelerationOverQuarterSecond) {
 }
 
 TEST(MotionQualityKeys, JerkLimitsAndTolerancesRead) {
-  const Scene s = withReceiverKeys("    jerk_limits: [1, 2, 3, 4, 5, 6]\n    tool_orientation_tolerance_deg: 2\n"
-                                   "    tool_yaw_tolerance_deg: 180\n");
+  const Scene s = withReceiverKeys(
+      "    jerk_limits: [1, 2, 3, 4, 5, 6]\n    tool_orientation_tolerance_deg: 2\n"
+      "    tool_yaw_tolerance_deg: 180\n");
   EXPECT_DOUBLE_EQ(s.robots()[1].jerk[2], 3.0);
   EXPECT_NEAR(s.robots()[1].tool_tilt_tolerance, 2.0 * M_PI / 180.0, 1e-15);
   EXPECT_NEAR(s.robots()[1].tool_yaw_tolerance, M_PI, 1e-15);

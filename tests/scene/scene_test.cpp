@@ -127,8 +127,8 @@ TEST_F(SandPool, Problems) {
 }
 
 TEST(Scenes, AllShippedScenesLoad) {
-  for (const char* file : {"environments/sand_pool.yaml", "environments/three_gantries.yaml", "environments/thesis_robots.yaml",
-                           "environments/portal_cell.yaml"}) {
+  for (const char* file : {"environments/sand_pool.yaml", "environments/three_gantries.yaml",
+                           "environments/thesis_robots.yaml", "environments/portal_cell.yaml"}) {
     SCOPED_TRACE(file);
     const Scene s = Scene::fromFile(sourcePath(file));
     EXPECT_GE(s.robotCount(), 2);

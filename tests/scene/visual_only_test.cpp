@@ -32,8 +32,8 @@ std::string writeArm() {
 }
 
 Scene load(const std::string& visual_only) {
-  const std::string yaml = "units: SI\nrobots:\n  - name: arm\n    urdf: " + writeArm() +
-                           "\n    acceleration_limits: 1\n" + visual_only;
+  const std::string yaml =
+      "units: SI\nrobots:\n  - name: arm\n    urdf: " + writeArm() + "\n    acceleration_limits: 1\n" + visual_only;
   return Scene::fromString(yaml, "vis.yaml", ::testing::TempDir());
 }
 
@@ -65,13 +65,17 @@ TEST(VisualOnly, DeclaredLinkLoadsAndIsReported) {
   EXPECT_EQ(c[0].visual_only[0].link, "beam");
 }
 
-TEST(VisualOnly, MissingReason) { expectError("    visual_only: [{link: beam}]\n", {"visual_only[0]", "reason", "missing"}); }
+TEST(VisualOnly, MissingReason) {
+  expectError("    visual_only: [{link: beam}]\n", {"visual_only[0]", "reason", "missing"});
+}
 
 TEST(VisualOnly, EmptyReason) {
   expectError("    visual_only: [{link: beam, reason: \"  \"}]\n", {"visual_only[0].reason", "'beam'"});
 }
 
-TEST(VisualOnly, MissingLink) { expectError("    visual_only: [{reason: x}]\n", {"visual_only[0]", "link", "missing"}); }
+TEST(VisualOnly, MissingLink) {
+  expectError("    visual_only: [{reason: x}]\n", {"visual_only[0]", "link", "missing"});
+}
 
 TEST(VisualOnly, UnknownLink) {
   expectError("    visual_only: [{link: boom, reason: x}, {link: beam, reason: x}]\n",
@@ -108,7 +112,8 @@ TEST(VisualOnly, NoShippedRobotHasAnUndeclaredVisualOnlyLink) {
   for (const char* f : {"sand_pool.yaml", "thesis_robots.yaml", "three_gantries.yaml", "portal_cell.yaml"}) {
     const Scene s = Scene::fromFile(test::sourcePath(std::string("environments/") + f));
     for (const Robot& r : s.robots()) {
-      for (const VisualOnlyLink& v : r.visual_only) EXPECT_FALSE(v.reason.empty()) << f << " " << r.name << "/" << v.link;
+      for (const VisualOnlyLink& v : r.visual_only)
+        EXPECT_FALSE(v.reason.empty()) << f << " " << r.name << "/" << v.link;
     }
   }
 }

@@ -88,7 +88,8 @@ TEST(YamlGuard, SizeNulAndSyntax) {
   limits.max_bytes = 100;
   EXPECT_EQ(guardError(std::string(101, ' '), limits), "g.yaml: YAML file is larger than the limit of 100 bytes");
   EXPECT_EQ(guardError(std::string(100, ' '), limits), "no error");
-  EXPECT_EQ(guardError(std::string("a: 1\nb: x\0y\n", 12)), "g.yaml: NUL byte at line 2, column 5 (a YAML file is text)");
+  EXPECT_EQ(guardError(std::string("a: 1\nb: x\0y\n", 12)),
+            "g.yaml: NUL byte at line 2, column 5 (a YAML file is text)");
   EXPECT_NE(guardError("robots: [\n").find("g.yaml: malformed YAML: "), std::string::npos);
   EXPECT_NE(guardError("a: 1\n---\nb: 2\n").find("more than one YAML document"), std::string::npos);
 }
@@ -108,7 +109,8 @@ TEST(YamlGuard, ReadsAtMostTheCap) {
   const std::string dir = sourcePath("environments");
   EXPECT_EQ(readError(dir), dir + ": is a directory, not a YAML file");
   EXPECT_EQ(readError(""), "the YAML file path is empty");
-  EXPECT_EQ(readYamlFile(sourcePath("environments/sand_pool.yaml")), readFile(sourcePath("environments/sand_pool.yaml")));
+  EXPECT_EQ(readYamlFile(sourcePath("environments/sand_pool.yaml")),
+            readFile(sourcePath("environments/sand_pool.yaml")));
 }
 
 // The scene loader runs the guard: on a file and on text.

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <Eigen/Core>
 #include <array>
 #include <cstdio>
@@ -10,15 +12,11 @@
 #include <memory>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace multiarm::test {
 
 /// Absolute path of a file in the source tree, e.g. sourcePath("environments/sand_pool.yaml").
-inline std::string sourcePath(const std::string& relative) {
-  return std::string(MULTIARM_SOURCE_DIR) + "/" + relative;
-}
+inline std::string sourcePath(const std::string& relative) { return std::string(MULTIARM_SOURCE_DIR) + "/" + relative; }
 
 /// The whole text of a file ("" when it cannot be read; the test then fails on its content).
 inline std::string readFile(const std::string& path) {

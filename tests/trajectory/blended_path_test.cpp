@@ -66,7 +66,8 @@ TEST(BlendedPath, BlendsStayInsideTheToleranceTubeAndReachIt) {
     const double tol = 0.02 + 0.01 * (trial % 7);
     const tr::BlendedPath path = makePath(w, tol);
     double worst = 0.0;
-    for (int i = 0; i <= 20000; ++i) worst = std::max(worst, distanceToPolyline(path.evaluate(path.length() * i / 20000.0).q, w));
+    for (int i = 0; i <= 20000; ++i)
+      worst = std::max(worst, distanceToPolyline(path.evaluate(path.length() * i / 20000.0).q, w));
     EXPECT_LE(worst, tol + 1e-9) << trial;
     for (int k = 1; k + 1 < w.cols(); ++k) {
       EXPECT_LE(path.blendDeviation(k), tol + 1e-12);

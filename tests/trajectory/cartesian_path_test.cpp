@@ -74,8 +74,9 @@ TEST(CartesianPath, OutsideBlendsTheTipStaysOnTheSegmentAndTurnsAboutOneAxis) {
     // The ends are the given poses.
     EXPECT_LT((path.evaluate(0).position - path.poses().front().translation()).norm(), 1e-12);
     EXPECT_LT((path.evaluate(path.duration()).position - path.poses().back().translation()).norm(), 1e-12);
-    EXPECT_LT(path.evaluate(path.duration()).orientation.angularDistance(Eigen::Quaterniond(path.poses().back().linear())),
-              1e-9);
+    EXPECT_LT(
+        path.evaluate(path.duration()).orientation.angularDistance(Eigen::Quaterniond(path.poses().back().linear())),
+        1e-9);
   }
 }
 
@@ -124,9 +125,11 @@ TEST(CartesianPath, VelocitiesAndAccelerationsMatchFiniteDifferences) {
       return false;
     }();
     if (near_edge) continue;  // the acceleration jumps at the blend's edges
-    const Eigen::Vector3d fd_a = (path.evaluate(t + h).linear_velocity - path.evaluate(t - h).linear_velocity) / (2 * h);
+    const Eigen::Vector3d fd_a =
+        (path.evaluate(t + h).linear_velocity - path.evaluate(t - h).linear_velocity) / (2 * h);
     EXPECT_LT((fd_a - s.linear_acceleration).norm(), 1e-5) << t;
-    const Eigen::Vector3d fd_w = (path.evaluate(t + h).angular_velocity - path.evaluate(t - h).angular_velocity) / (2 * h);
+    const Eigen::Vector3d fd_w =
+        (path.evaluate(t + h).angular_velocity - path.evaluate(t - h).angular_velocity) / (2 * h);
     EXPECT_LT((fd_w - s.angular_acceleration).norm(), 1e-5) << t;
   }
 }

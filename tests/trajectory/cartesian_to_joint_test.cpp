@@ -84,7 +84,8 @@ TEST(CartesianToJoint, RejectsAStartOffThePathAndBadSizes) {
   req.q0 = q0;
   req.dt = 0.0;
   EXPECT_THROW(tr::cartesianToJoint(chain, tr::CartesianPath({F0, F1}, {1.0}), req), multiarm::Error);
-  const tr::JointTrajectory two({tr::PiecewisePolynomial::constant(0, 0, 1), tr::PiecewisePolynomial::constant(0, 0, 1)});
+  const tr::JointTrajectory two(
+      {tr::PiecewisePolynomial::constant(0, 0, 1), tr::PiecewisePolynomial::constant(0, 0, 1)});
   req.dt = 0.01;
   EXPECT_THROW(tr::cartesianToJoint(chain, two, req), multiarm::Error);
 }

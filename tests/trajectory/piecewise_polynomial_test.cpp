@@ -183,8 +183,9 @@ TEST(JointTrajectory, SharedKnotsAndVectorEvaluation) {
   EXPECT_DOUBLE_EQ(samples.back().t, traj.endTime());
   auto shifted = a.knots();
   shifted[1] += 0.01;
-  EXPECT_THROW(tr::JointTrajectory({a, tr::PiecewisePolynomial(shifted, {Eigen::Vector2d(1, 2), Eigen::Vector2d(1, 2)})}),
-               multiarm::Error);
+  EXPECT_THROW(
+      tr::JointTrajectory({a, tr::PiecewisePolynomial(shifted, {Eigen::Vector2d(1, 2), Eigen::Vector2d(1, 2)})}),
+      multiarm::Error);
   EXPECT_THROW(tr::JointTrajectory(std::vector<tr::PiecewisePolynomial>{}), multiarm::Error);
 }
 

@@ -72,8 +72,9 @@ TEST(ProfileCommand, FiveCubicAndPerSegmentScaling) {
 }
 
 TEST(ProfileCommand, TipModeFollowsTheProfileThroughTheInverseJacobian) {
-  const auto r = runCli("profile --type 353 --tip-knots '0,1,9,10;0,0.4,3.6,4;0,0.6,5.4,6' --durations 1,3,1 --dt 0.01 --urdf " +
-                        sourcePath("environments/robots/thesis_robot2.urdf"));
+  const auto r =
+      runCli("profile --type 353 --tip-knots '0,1,9,10;0,0.4,3.6,4;0,0.6,5.4,6' --durations 1,3,1 --dt 0.01 --urdf " +
+             sourcePath("environments/robots/thesis_robot2.urdf"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["segments"].size(), 3u);  // x, y, z
@@ -89,13 +90,13 @@ TEST(ProfileCommand, TipModeFollowsTheProfileThroughTheInverseJacobian) {
 
 TEST(ProfileCommand, BadInputIsOneLineAndExitCode2) {
   const std::string cases[] = {
-      "profile --type 434 --knots 0,1,2 --durations 1,1,1",            // 3 knots
-      "profile --type 434 --knots 0,1,2,3 --durations 1,1",            // 2 durations
-      "profile --type five-cubic --knots 0,1,2,3 --durations 1,1,1",   // five-cubic takes five
-      "profile --type spline --knots 0,1,2 --durations 1,1,1",         // N-1 durations
-      "profile --type 353 --knots 0,1,2,3 --durations 1,0,1",          // zero duration
-      "profile --type 353 --knots 0,1,2,3 --durations 1,-1,1",         // negative duration
-      "profile --type 434 --knots 0,nan,2,3 --durations 1,1,1",        // NaN
+      "profile --type 434 --knots 0,1,2 --durations 1,1,1",           // 3 knots
+      "profile --type 434 --knots 0,1,2,3 --durations 1,1",           // 2 durations
+      "profile --type five-cubic --knots 0,1,2,3 --durations 1,1,1",  // five-cubic takes five
+      "profile --type spline --knots 0,1,2 --durations 1,1,1",        // N-1 durations
+      "profile --type 353 --knots 0,1,2,3 --durations 1,0,1",         // zero duration
+      "profile --type 353 --knots 0,1,2,3 --durations 1,-1,1",        // negative duration
+      "profile --type 434 --knots 0,nan,2,3 --durations 1,1,1",       // NaN
       "profile --type 434 --knots 0,1,2,3 --durations 1,1,1 --boundary 0,0,0",
       "profile --type 434 --knots 0,1,2,3 --durations 1,1,1 --vmax 1",
       "profile --type 434 --knots 0,1,2,3 --durations 1,1,1 --vmax 0 --amax 1",
@@ -103,7 +104,7 @@ TEST(ProfileCommand, BadInputIsOneLineAndExitCode2) {
       "profile --type 7 --knots 0,1,2,3 --durations 1,1,1",
       "profile --knots 0,1,2,3 --durations 1,1,1",
       "profile --type spline --knots 0,1,2 --durations 1,1 --boundary 0,1,0,0",
-      "profile --type 434 --knots 0,1,2,3 --durations 1,1,1 --dt 1e-9",       // too many samples
+      "profile --type 434 --knots 0,1,2,3 --durations 1,1,1 --dt 1e-9",            // too many samples
       "profile --type 434 --knots 0,1,2,3 --durations 1,1,1 --tip-knots 0,1,2,3",  // needs --urdf, excludes --knots
   };
   for (const auto& c : cases) {

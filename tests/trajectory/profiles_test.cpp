@@ -17,9 +17,9 @@ namespace {
 // motion), every condition written as a row of explicit derivative values, solved by
 // Householder QR with full pivoting.
 struct Reference {
-  std::vector<double> times;       // point times τ_0..τ_S
-  std::vector<int> degrees;        // per segment
-  Eigen::VectorXd x;               // all coefficients
+  std::vector<double> times;  // point times τ_0..τ_S
+  std::vector<int> degrees;   // per segment
+  Eigen::VectorXd x;          // all coefficients
   std::vector<int> offset;
   double c = 0.0;
 
@@ -67,17 +67,31 @@ Reference solveReference(const std::vector<int>& degrees, const std::vector<doub
   for (int i = 0; i <= S; ++i) {
     const double t = r.times[i];
     const bool free = std::isnan(positions[i]);
-    if (i > 0 && !free) { put(i - 1, t, 0, 1); b[row++] = positions[i]; }
-    if (i < S && !free) { put(i, t, 0, 1); b[row++] = positions[i]; }
+    if (i > 0 && !free) {
+      put(i - 1, t, 0, 1);
+      b[row++] = positions[i];
+    }
+    if (i < S && !free) {
+      put(i, t, 0, 1);
+      b[row++] = positions[i];
+    }
     if (i > 0 && i < S) {
-      for (int o = free ? 0 : 1; o <= 2; ++o) { put(i - 1, t, o, 1); put(i, t, o, -1); b[row++] = 0.0; }
+      for (int o = free ? 0 : 1; o <= 2; ++o) {
+        put(i - 1, t, o, 1);
+        put(i, t, o, -1);
+        b[row++] = 0.0;
+      }
     }
   }
-  put(0, 0.0, 1, 1); b[row++] = bc.v0;
-  put(S - 1, r.times.back(), 1, 1); b[row++] = bc.vf;
+  put(0, 0.0, 1, 1);
+  b[row++] = bc.v0;
+  put(S - 1, r.times.back(), 1, 1);
+  b[row++] = bc.vf;
   if (end_acc) {
-    put(0, 0.0, 2, 1); b[row++] = bc.a0;
-    put(S - 1, r.times.back(), 2, 1); b[row++] = bc.af;
+    put(0, 0.0, 2, 1);
+    b[row++] = bc.a0;
+    put(S - 1, r.times.back(), 2, 1);
+    b[row++] = bc.af;
   }
   EXPECT_EQ(row, n);
   r.x = A.fullPivHouseholderQr().solve(b);
@@ -99,14 +113,22 @@ Case randomCase(std::mt19937& rng, tr::ProfileType type) {
   c.type = type;
   int knots = 4;
   switch (type) {
-    case tr::ProfileType::FourThreeFour: c.degrees = {4, 3, 4}; break;
-    case tr::ProfileType::ThreeFiveThree: c.degrees = {3, 5, 3}; break;
-    case tr::ProfileType::FiveCubic: c.degrees = {3, 3, 3, 3, 3}; break;
+    case tr::ProfileType::FourThreeFour:
+      c.degrees = {4, 3, 4};
+      break;
+    case tr::ProfileType::ThreeFiveThree:
+      c.degrees = {3, 5, 3};
+      break;
+    case tr::ProfileType::FiveCubic:
+      c.degrees = {3, 3, 3, 3, 3};
+      break;
     case tr::ProfileType::CubicSpline:
       knots = std::uniform_int_distribution<int>(2, 9)(rng);
       c.degrees.assign(knots - 1, 3);
       break;
-    case tr::ProfileType::TimeOptimal: ADD_FAILURE() << "time-optimal has no polynomial system"; break;
+    case tr::ProfileType::TimeOptimal:
+      ADD_FAILURE() << "time-optimal has no polynomial system";
+      break;
   }
   for (int k = 0; k < knots; ++k) c.knots.push_back(pos(rng));
   for (size_t s = 0; s < c.degrees.size(); ++s) c.durations.push_back(dur(rng));
@@ -164,7 +186,8 @@ TEST_P(ProfileSweep, BoundaryConditionsAndC2ContinuityAtEveryKnot) {
     // velocity and acceleration; prescribed knots are hit.
     for (int i = 1; i < S; ++i) {
       for (int o = 0; o <= 2; ++o) {
-        const double left = tr::poly::evaluate(tr::poly::derivative(p.coefficients(i - 1), o), p.segmentDuration(i - 1));
+        const double left =
+            tr::poly::evaluate(tr::poly::derivative(p.coefficients(i - 1), o), p.segmentDuration(i - 1));
         const double right = tr::poly::derivative(p.coefficients(i), o)[0];
         EXPECT_NEAR(left, right, tol[o]) << "knot " << i << " order " << o;
       }
@@ -180,8 +203,8 @@ TEST_P(ProfileSweep, AgreesWithAnIndependentGlobalTimeSolve) {
   for (int trial = 0; trial < 100; ++trial) {
     const Case c = randomCase(rng, GetParam());
     const auto p = solve(c);
-    const Reference ref = solveReference(c.degrees, c.durations, c.positions, c.bc,
-                                         c.type != tr::ProfileType::CubicSpline);
+    const Reference ref =
+        solveReference(c.degrees, c.durations, c.positions, c.bc, c.type != tr::ProfileType::CubicSpline);
     const double scale = 3.0 + p.maxAbsDerivative(0) + p.maxAbsDerivative(1) + p.maxAbsDerivative(2);
     for (int i = 0; i <= 200; ++i) {
       const double t = i == 200 ? p.endTime() : p.duration() * i / 200.0;
@@ -198,8 +221,10 @@ INSTANTIATE_TEST_SUITE_P(AllProfiles, ProfileSweep,
                                            tr::ProfileType::FiveCubic, tr::ProfileType::CubicSpline),
                          [](const auto& info) {
                            std::string n = tr::profileTypeName(info.param);
-                           return n == "434" ? std::string("P434") : n == "353" ? std::string("P353")
-                                  : n == "five-cubic" ? std::string("FiveCubic") : std::string("Spline");
+                           return n == "434"          ? std::string("P434")
+                                  : n == "353"        ? std::string("P353")
+                                  : n == "five-cubic" ? std::string("FiveCubic")
+                                                      : std::string("Spline");
                          });
 
 TEST(Profiles, RestToRestIsSymmetricForSymmetricKnots) {
@@ -248,7 +273,8 @@ TEST(Profiles, MultiJointEqualsPerJointSolves) {
   EXPECT_DOUBLE_EQ(traj.startTime(), 2.0);
   for (int j = 0; j < 3; ++j) {
     const auto p = tr::solveProfile(r.type, r.knots.row(j).transpose(), r.durations, r.boundary[j], 2.0);
-    for (double t = 2.0; t <= traj.endTime(); t += 0.1) EXPECT_NEAR(traj.evaluate(t).positions[j], p.position(t), 1e-12);
+    for (double t = 2.0; t <= traj.endTime(); t += 0.1)
+      EXPECT_NEAR(traj.evaluate(t).positions[j], p.position(t), 1e-12);
   }
 }
 
@@ -263,8 +289,10 @@ TEST(Profiles, BadInputThrowsNamingTheField) {
   };
   using T = tr::ProfileType;
   expectError([] { tr::solveProfile(T::FourThreeFour, Eigen::Vector3d(0, 1, 2), Eigen::Vector3d(1, 1, 1)); }, "knots");
-  expectError([] { tr::solveProfile(T::ThreeFiveThree, Eigen::Vector4d(0, 1, 2, 3), Eigen::Vector2d(1, 1)); }, "durations");
-  expectError([] { tr::solveProfile(T::FiveCubic, Eigen::Vector4d(0, 1, 2, 3), Eigen::Vector3d(1, 1, 1)); }, "durations");
+  expectError([] { tr::solveProfile(T::ThreeFiveThree, Eigen::Vector4d(0, 1, 2, 3), Eigen::Vector2d(1, 1)); },
+              "durations");
+  expectError([] { tr::solveProfile(T::FiveCubic, Eigen::Vector4d(0, 1, 2, 3), Eigen::Vector3d(1, 1, 1)); },
+              "durations");
   expectError([] { tr::solveProfile(T::FourThreeFour, Eigen::Vector4d(0, 1, 2, 3), Eigen::Vector3d(1, 0, 1)); },
               "durations[1]");
   expectError([] { tr::solveProfile(T::FourThreeFour, Eigen::Vector4d(0, 1, 2, 3), Eigen::Vector3d(1, -2, 1)); },
@@ -272,10 +300,17 @@ TEST(Profiles, BadInputThrowsNamingTheField) {
   expectError([] { tr::solveProfile(T::FourThreeFour, Eigen::Vector4d(0, NAN, 2, 3), Eigen::Vector3d(1, 1, 1)); },
               "knots[0][1]");
   expectError([] { tr::solveProfile(T::CubicSpline, Eigen::VectorXd::Constant(1, 0.0), Eigen::VectorXd()); }, "knots");
-  expectError([] { tr::solveProfile(T::CubicSpline, Eigen::Vector3d(0, 1, 2), Eigen::Vector3d(1, 1, 1)); }, "durations");
-  expectError([] { tr::solveProfile(T::CubicSpline, Eigen::Vector3d(0, 1, 2), Eigen::Vector2d(1, 1), {0, 1.0, 0, 0}); },
-              "a0");
-  expectError([] { tr::solveProfile(T::FourThreeFour, Eigen::Vector4d(0, 1, 2, 3), Eigen::Vector3d(1, 1, 1), {NAN, 0, 0, 0}); },
-              "v0");
+  expectError([] { tr::solveProfile(T::CubicSpline, Eigen::Vector3d(0, 1, 2), Eigen::Vector3d(1, 1, 1)); },
+              "durations");
+  expectError(
+      [] {
+        tr::solveProfile(T::CubicSpline, Eigen::Vector3d(0, 1, 2), Eigen::Vector2d(1, 1), {0, 1.0, 0, 0});
+      },
+      "a0");
+  expectError(
+      [] {
+        tr::solveProfile(T::FourThreeFour, Eigen::Vector4d(0, 1, 2, 3), Eigen::Vector3d(1, 1, 1), {NAN, 0, 0, 0});
+      },
+      "v0");
   expectError([] { tr::parseProfileType("4-3-4"); }, "4-3-4");
 }

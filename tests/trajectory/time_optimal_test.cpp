@@ -174,7 +174,8 @@ TEST(TimeOptimal, JerkLimitedTrajectoryHoldsEveryLimitOnDenseSamples) {
     if (trial % 2) r.max_jerk = Eigen::VectorXd::Constant(1, 1.0 + 3 * unit(rng));
     r.start_time = trial * 0.5;
     const tr::TimeOptimalResult res = tr::timeOptimalTrajectory(path, r);
-    const Eigen::VectorXd jmax = r.max_jerk.size() ? Eigen::VectorXd::Constant(dof, r.max_jerk[0]) : Eigen::VectorXd(a / 0.25);
+    const Eigen::VectorXd jmax =
+        r.max_jerk.size() ? Eigen::VectorXd::Constant(dof, r.max_jerk[0]) : Eigen::VectorXd(a / 0.25);
     const tr::JointTrajectory& traj = res.trajectory;
     EXPECT_DOUBLE_EQ(traj.startTime(), r.start_time);
     const DenseCheck c = denseCheck(traj, v, a, jmax, w);
@@ -192,7 +193,8 @@ TEST(TimeOptimal, JerkLimitedTrajectoryHoldsEveryLimitOnDenseSamples) {
       for (int j = 0; j < dof; ++j) {
         const auto& p = traj.joint(j);
         const int seg = static_cast<int>(k);
-        const double before = tr::poly::evaluate(tr::poly::derivative(p.coefficients(seg - 1), 2), p.segmentDuration(seg - 1));
+        const double before =
+            tr::poly::evaluate(tr::poly::derivative(p.coefficients(seg - 1), 2), p.segmentDuration(seg - 1));
         const double after = p.acceleration(t);
         EXPECT_NEAR(before, after, 1e-6 * (1 + a[j])) << trial << " knot " << k;
       }
@@ -218,7 +220,8 @@ TEST(TimeOptimal, ComesToRestAtEveryUnblendedCorner) {
   pr.tolerance = 0.05;
   pr.blend_scale = scale;
   const tr::BlendedPath path(pr);
-  const tr::TimeOptimalResult res = tr::timeOptimalTrajectory(path, limits(Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(0.5, 0.5)));
+  const tr::TimeOptimalResult res =
+      tr::timeOptimalTrajectory(path, limits(Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(0.5, 0.5)));
   const auto restsAt = [&](const Eigen::VectorXd& q) {
     for (double t : res.trajectory.knots()) {
       const tr::JointState s = res.trajectory.evaluate(t);
@@ -228,11 +231,12 @@ TEST(TimeOptimal, ComesToRestAtEveryUnblendedCorner) {
   };
   EXPECT_TRUE(restsAt(w.col(2)));
   EXPECT_FALSE(restsAt(w.col(1)));  // blended: flows through
-  const DenseCheck c = denseCheck(res.trajectory, Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(0.5, 0.5),
-                                  Eigen::Vector2d(2, 2), w);
+  const DenseCheck c =
+      denseCheck(res.trajectory, Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(2, 2), w);
   EXPECT_LE(std::max({c.rv, c.ra, c.rj}), 1 + 1e-9);
   // The blended corner is cheaper than the stop: a path stopping at both takes longer.
-  const tr::TimeOptimalResult stops = tr::timeOptimalTrajectory(makePath(w, 0.0), limits(Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(0.5, 0.5)));
+  const tr::TimeOptimalResult stops =
+      tr::timeOptimalTrajectory(makePath(w, 0.0), limits(Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(0.5, 0.5)));
   EXPECT_GT(stops.duration, res.duration);
   EXPECT_GT(stops.topp_duration, res.topp_duration);
 }
@@ -241,7 +245,8 @@ TEST(TimeOptimal, DefaultJerkLimitIsTheAccelerationLimitOverAQuarterSecond) {
   EXPECT_DOUBLE_EQ(tr::kDefaultJerkTime, 0.25);
   Eigen::MatrixXd w(1, 2);
   w << 0, 3;
-  const tr::TimeOptimalResult res = tr::timeOptimalTrajectory(makePath(w, 0.0), limits(Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Constant(1, 0.5)));
+  const tr::TimeOptimalResult res = tr::timeOptimalTrajectory(
+      makePath(w, 0.0), limits(Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Constant(1, 0.5)));
   EXPECT_DOUBLE_EQ(res.filter_time, 0.25);
   EXPECT_LE(res.peak_jerk[0], 2.0 * (1 + 1e-9));
   EXPECT_GT(res.peak_jerk[0], 1.0);  // the limit is used, not far undercut
@@ -260,7 +265,8 @@ TEST(TimeOptimal, BadInputThrowsNamingTheField) {
     return std::string("no error");
   };
   const Eigen::Vector2d ok(1, 1);
-  EXPECT_NE(message(limits(Eigen::Vector3d(1, 1, 1), ok)).find("max_velocity has 3 entries, expected 1 or 2"), std::string::npos);
+  EXPECT_NE(message(limits(Eigen::Vector3d(1, 1, 1), ok)).find("max_velocity has 3 entries, expected 1 or 2"),
+            std::string::npos);
   EXPECT_NE(message(limits(ok, Eigen::Vector2d(1, 0))).find("max_acceleration[1] = 0"), std::string::npos);
   EXPECT_NE(message(limits(Eigen::Vector2d(-1, 1), ok)).find("max_velocity[0] = -1"), std::string::npos);
   EXPECT_NE(message(limits(Eigen::Vector2d(1, NAN), ok)).find("max_velocity[1] = nan"), std::string::npos);

@@ -82,8 +82,8 @@ TEST(TimeScaling, UniformRespectsEveryLimitAndOnePercentLessBreaksOne) {
 }
 
 TEST(TimeScaling, SpeedsUpOnlyWhenAllowed) {
-  const auto traj = tr::solveProfile(tr::ProfileType::FourThreeFour, Eigen::Vector4d(0, 0.1, 0.9, 1.0),
-                                     Eigen::Vector3d(2, 10, 2));
+  const auto traj =
+      tr::solveProfile(tr::ProfileType::FourThreeFour, Eigen::Vector4d(0, 0.1, 0.9, 1.0), Eigen::Vector3d(2, 10, 2));
   tr::TimeScalingRequest limits;
   limits.max_velocity = Eigen::VectorXd::Constant(1, 1.0);
   limits.max_acceleration = Eigen::VectorXd::Constant(1, 1.0);
@@ -117,7 +117,8 @@ TEST(TimeScaling, PerSegmentRespectsLimitsAndIsNoLongerThanUniform) {
       // Knots are still hit after re-solving.
       for (int j = 0; j < 2; ++j) {
         EXPECT_NEAR(per.trajectory.joint(j).position(per.trajectory.startTime()), req.knots(j, 0), 1e-9);
-        EXPECT_NEAR(per.trajectory.joint(j).position(per.trajectory.endTime()), req.knots(j, req.knots.cols() - 1), 1e-9);
+        EXPECT_NEAR(per.trajectory.joint(j).position(per.trajectory.endTime()), req.knots(j, req.knots.cols() - 1),
+                    1e-9);
       }
     }
   }

@@ -45,7 +45,7 @@ struct CollisionTypeResult {
   double angle = 0.0;
   Eigen::Vector3d direction_a = Eigen::Vector3d::Zero();  ///< unit direction of motion of a (0 if standing)
   Eigen::Vector3d direction_b = Eigen::Vector3d::Zero();  ///< unit direction of motion of b (0 if standing)
-  int sample = -1;   ///< the collision sample index classified, -1 for None
+  int sample = -1;                                        ///< the collision sample index classified, -1 for None
 };
 
 /// Classifies a collision between two robots from their tip paths.

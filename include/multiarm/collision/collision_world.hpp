@@ -52,14 +52,14 @@ struct CollisionRequest {
 
 /// Result of a collision query. Pairs are (robot link, robot link) or (robot link, obstacle).
 struct CollisionResult {
-  bool in_collision = false;      ///< some non-allowed pair touches or penetrates
+  bool in_collision = false;  ///< some non-allowed pair touches or penetrates
   /// Some pair of links of different robots is closer than the safety distance (or touches).
   /// Only set when CollisionRequest::enforce_safety_distance.
   bool safety_violation = false;
   /// The first offending pair found (contact if in_collision, else the safety violation);
   /// both refs are invalid (robot == obstacle == -1) when the state is free.
   BodyRef first_a, first_b;
-  int narrow_phase_checks = 0;    ///< exact shape-pair tests made (FCL or the box-box routines; statistics)
+  int narrow_phase_checks = 0;  ///< exact shape-pair tests made (FCL or the box-box routines; statistics)
 
   /// True when nothing the request asked for was violated.
   bool valid() const { return !in_collision && !safety_violation; }
@@ -84,7 +84,7 @@ struct PairDistance {
   /// Minimum distance [m]; 0 when the pair is in contact or penetrating; +inf when there was
   /// no pair to measure (e.g. robot_robot with one robot).
   double distance = std::numeric_limits<double>::infinity();
-  BodyRef a, b;                                     ///< the closest pair (invalid when none)
+  BodyRef a, b;  ///< the closest pair (invalid when none)
   /// Nearest point on a, world frame [m]. In contact (distance 0) point_a == point_b, a point
   /// near the contact (for two boxes: b's point nearest to a's centre).
   Eigen::Vector3d point_a = Eigen::Vector3d::Zero();

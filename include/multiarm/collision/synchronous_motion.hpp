@@ -35,14 +35,14 @@ struct MotionCheckRequest {
 
 /// The first robot–robot collision along a sampled composite motion, and its type.
 struct MotionCheckResult {
-  bool robots_collide = false;   ///< some sample has two robots' links in contact
-  int sample = -1;               ///< first such sample, -1 if none
+  bool robots_collide = false;     ///< some sample has two robots' links in contact
+  int sample = -1;                 ///< first such sample, -1 if none
   int robot_a = -1, robot_b = -1;  ///< the colliding robots (lowest index pair at that sample)
-  BodyRef link_a, link_b;        ///< the colliding links
-  bool other_collision = false;  ///< some sample collides with an obstacle or itself
-  int other_sample = -1;         ///< first such sample
+  BodyRef link_a, link_b;          ///< the colliding links
+  bool other_collision = false;    ///< some sample collides with an obstacle or itself
+  int other_sample = -1;           ///< first such sample
   BodyRef other_a, other_b;
-  CollisionTypeResult type;      ///< sec. 4.1 type of the robot–robot collision (None if none)
+  CollisionTypeResult type;                             ///< sec. 4.1 type of the robot–robot collision (None if none)
   std::vector<std::vector<Eigen::Vector3d>> tip_paths;  ///< per robot, world tip position per sample [m]
 };
 

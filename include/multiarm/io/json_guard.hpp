@@ -15,7 +15,7 @@ namespace multiarm::io {
 /// document (a trajectory is 5 levels deep) and far below what a recursive walk could not take.
 struct JsonLimits {
   std::size_t max_bytes = std::size_t{1} << 30;  ///< file size [bytes]
-  int max_depth = 64;                             ///< nested arrays and objects
+  int max_depth = 64;                            ///< nested arrays and objects
 };
 
 /// Reads a JSON file whole, at most limits.max_bytes (nothing past the cap is read).

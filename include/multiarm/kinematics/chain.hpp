@@ -17,12 +17,13 @@ enum class JointType { Prismatic, Revolute, Spherical };
 /// One SOA body k (a joint plus the link it moves). Vectors are in the chain's root
 /// frame at the home configuration q = 0, as the thesis writes them (eqs. 2.14-2.17).
 struct Joint {
-  std::string name;             ///< URDF joint name (spherical: the first of its three revolutes)
+  std::string name;  ///< URDF joint name (spherical: the first of its three revolutes)
   JointType type = JointType::Prismatic;
-  int first_dof = 0;            ///< index of this body's first coordinate in q
-  int dof_count = 1;            ///< 1, or 3 for a spherical body
+  int first_dof = 0;                                ///< index of this body's first coordinate in q
+  int dof_count = 1;                                ///< 1, or 3 for a spherical body
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< h_k (unit); spherical: unused
-  Eigen::Matrix3d spherical_axes = Eigen::Matrix3d::Identity();  ///< spherical: the three revolute axes as columns, in order
+  Eigen::Matrix3d spherical_axes =
+      Eigen::Matrix3d::Identity();                         ///< spherical: the three revolute axes as columns, in order
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();        ///< O_k [m]
   Eigen::Vector3d link_to_next = Eigen::Vector3d::Zero();  ///< l_{k,k+1}, or l_{n,t} for the last body [m]
 };
@@ -34,7 +35,7 @@ struct Joint {
 struct DofJoint {
   std::string name;  ///< URDF joint name
   bool prismatic = false;
-  int body = 0;      ///< index into Chain::joints() of the SOA body it belongs to
+  int body = 0;  ///< index into Chain::joints() of the SOA body it belongs to
   Eigen::Isometry3d parent_offset = Eigen::Isometry3d::Identity();  ///< joint frame in the previous joint's child frame
   Eigen::Vector3d local_axis = Eigen::Vector3d::UnitZ();            ///< unit axis in the joint frame
   /// Precomputed for the hot path: 0/1/2 when local_axis is ±x/±y/±z (then axis_sign is ±1),
@@ -47,7 +48,7 @@ struct DofJoint {
 /// A URDF link on the chain, posed rigidly by the nearest body at or above it.
 struct ChainLink {
   std::string name;
-  int body = -1;                    ///< index into joints() of the body that moves it; -1: fixed to the root
+  int body = -1;  ///< index into joints() of the body that moves it; -1: fixed to the root
   Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();  ///< link frame in that body's frame at q = 0
   /// Exact attachment: index (into q / Chain::dofJoints()) of the actuated joint whose child
   /// frame carries the link rigidly, -1: the root. Differs from the body's last coordinate only
@@ -76,8 +77,8 @@ class Chain {
   static Chain fromUrdfFile(const std::string& path, const std::string& root_link = "",
                             const std::string& tip_link = "");
   /// Same, from URDF text; source_name is used in error messages.
-  static Chain fromUrdfString(const std::string& xml, const std::string& source_name,
-                              const std::string& root_link = "", const std::string& tip_link = "");
+  static Chain fromUrdfString(const std::string& xml, const std::string& source_name, const std::string& root_link = "",
+                              const std::string& tip_link = "");
 
   int dof() const { return static_cast<int>(joint_names_.size()); }
   int bodyCount() const { return static_cast<int>(joints_.size()); }

@@ -22,11 +22,11 @@ struct ResolvedRateRequest {
 };
 
 struct ResolvedRateResult {
-  Eigen::VectorXd joint_velocity;  ///< θ̇ [m/s or rad/s], dof()
-  double min_singular_value = 0.0; ///< of J at q
-  bool damped = false;             ///< DLS was used
-  double residual = 0.0;           ///< |J θ̇ - V| / max(|V|, 1e-12)
-  bool reachable = true;           ///< residual <= residual_tolerance
+  Eigen::VectorXd joint_velocity;   ///< θ̇ [m/s or rad/s], dof()
+  double min_singular_value = 0.0;  ///< of J at q
+  bool damped = false;              ///< DLS was used
+  double residual = 0.0;            ///< |J θ̇ - V| / max(|V|, 1e-12)
+  bool reachable = true;            ///< residual <= residual_tolerance
 };
 
 /// θ̇ for a requested tip twist V (angular; linear) at q. Never throws for singular q:
@@ -35,9 +35,9 @@ ResolvedRateResult resolvedRate(const Chain& chain, const Eigen::Ref<const Eigen
                                 const SpatialVector& tip_twist, const ResolvedRateRequest& request = {});
 
 struct TipPathRequest {
-  Eigen::VectorXd q0;                    ///< start configuration
-  std::vector<SpatialVector> tip_twists; ///< V_tip at t = k dt, k = 0..N-1
-  double dt = 0.01;                      ///< [s]
+  Eigen::VectorXd q0;                                  ///< start configuration
+  std::vector<SpatialVector> tip_twists;               ///< V_tip at t = k dt, k = 0..N-1
+  double dt = 0.01;                                    ///< [s]
   std::optional<Eigen::VectorXd> acceleration_limits;  ///< [m/s² or rad/s²], dof(); checked when set
   ResolvedRateRequest rate;
 };
@@ -46,7 +46,7 @@ struct TipPathResult {
   std::vector<Eigen::VectorXd> positions;      ///< θ(k), N+1 samples
   std::vector<Eigen::VectorXd> velocities;     ///< θ̇(k), N samples
   std::vector<Eigen::VectorXd> accelerations;  ///< θ̈(k) by eq. 5.5, N-1 samples
-  bool reachable = true;              ///< every step's twist was reachable
+  bool reachable = true;                       ///< every step's twist was reachable
   bool within_acceleration_limits = true;
   int first_acceleration_violation = -1;  ///< sample index, -1 if none
   bool damped = false;                    ///< some step was damped
@@ -55,8 +55,8 @@ struct TipPathResult {
   /// Every θ(k) is inside the URDF position limits and every θ̇(k) inside its velocity limits.
   bool within_joint_limits = true;
   bool within_velocity_limits = true;
-  int first_joint_limit_violation = -1;   ///< position sample index, -1 if none
-  int first_velocity_violation = -1;      ///< velocity sample index, -1 if none
+  int first_joint_limit_violation = -1;  ///< position sample index, -1 if none
+  int first_velocity_violation = -1;     ///< velocity sample index, -1 if none
 };
 
 /// Follows a tip twist sequence from q0 (eqs. 5.3-5.5): θ̇(k) = J⁻¹(θ(k)) V_tip(k),

@@ -22,10 +22,10 @@ SpatialMatrix rigidTransformOperator(const Eigen::Vector3d& link_vector);
 
 /// The three operators at one configuration.
 struct SoaOperators {
-  Eigen::MatrixXd phi;    ///< φ, 6n×6n: block (k, j) = φ_{k,j} for j <= k (φ_{k,k} = I), else 0
-  Eigen::MatrixXd H;      ///< H, 6n×dof: block-diagonal H_k (prismatic [0; h], revolute [h; 0],
-                          ///< spherical [a1 a2 a3; 0] with the current world axes of its revolutes)
-  Eigen::MatrixXd sigma;  ///< σ_t, 6×6n: [0 ... 0 φ_{t,n}] (eq. 2.22)
+  Eigen::MatrixXd phi;                        ///< φ, 6n×6n: block (k, j) = φ_{k,j} for j <= k (φ_{k,k} = I), else 0
+  Eigen::MatrixXd H;                          ///< H, 6n×dof: block-diagonal H_k (prismatic [0; h], revolute [h; 0],
+                                              ///< spherical [a1 a2 a3; 0] with the current world axes of its revolutes)
+  Eigen::MatrixXd sigma;                      ///< σ_t, 6×6n: [0 ... 0 φ_{t,n}] (eq. 2.22)
   std::vector<Eigen::Vector3d> body_origins;  ///< O_k(q) in the root frame [m], n entries
   Eigen::Vector3d tip_point = Eigen::Vector3d::Zero();  ///< p_t(q) [m]
 };

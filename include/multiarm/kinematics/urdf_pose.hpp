@@ -4,8 +4,8 @@
 /// Chain, scene's collision geometry) share. Kept out of chain.hpp so that users of the
 /// kinematics API do not see urdfdom types.
 
-#include <Eigen/Geometry>
 #include <urdf_model/pose.h>
+#include <Eigen/Geometry>
 
 namespace multiarm::kinematics {
 

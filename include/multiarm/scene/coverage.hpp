@@ -21,8 +21,8 @@ struct UncheckedPair {
 /// What certificates leave out for one robot.
 struct RobotCoverage {
   std::string robot;
-  std::vector<VisualOnlyLink> visual_only;    ///< links with no collision geometry, with the scene's reason
-  std::vector<UncheckedPair> allowed_pairs;   ///< allowed pairs whose first robot body is this robot's
+  std::vector<VisualOnlyLink> visual_only;   ///< links with no collision geometry, with the scene's reason
+  std::vector<UncheckedPair> allowed_pairs;  ///< allowed pairs whose first robot body is this robot's
 };
 
 /// One entry per robot, in scene order.

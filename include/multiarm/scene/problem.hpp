@@ -28,10 +28,10 @@ struct ArmTask {
 /// A named problem: one ArmTask per robot, in the scene's robot order.
 struct Problem {
   std::string name;
-  std::string description;     ///< free text from the scene file, may be empty
-  std::vector<ArmTask> arms;   ///< arms[r] belongs to Scene::robots()[r]
-  Eigen::VectorXd start;       ///< composite start (all robots' starts, concatenated)
-  Eigen::VectorXd goal;        ///< composite goal
+  std::string description;    ///< free text from the scene file, may be empty
+  std::vector<ArmTask> arms;  ///< arms[r] belongs to Scene::robots()[r]
+  Eigen::VectorXd start;      ///< composite start (all robots' starts, concatenated)
+  Eigen::VectorXd goal;       ///< composite goal
 };
 
 }  // namespace multiarm::scene

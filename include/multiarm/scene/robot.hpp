@@ -20,9 +20,9 @@ struct CollisionShape {
 
 /// A chain link that carries collision geometry.
 struct RobotLink {
-  std::string name;                   ///< URDF link name
-  int chain_link = -1;                ///< index into Chain::links() (and ForwardKinematicsResult::link_poses)
-  std::vector<CollisionShape> shapes; ///< one per URDF `<collision>` element, at least one
+  std::string name;                    ///< URDF link name
+  int chain_link = -1;                 ///< index into Chain::links() (and ForwardKinematicsResult::link_poses)
+  std::vector<CollisionShape> shapes;  ///< one per URDF `<collision>` element, at least one
 };
 
 /// A link drawn (URDF `<visual>`) but deliberately left out of the collision model, as the

@@ -30,10 +30,10 @@ struct BlendedPathRequest {
 
 /// Path point: q(s) and its derivatives with respect to the path parameter s. Sizes: dof().
 struct PathPoint {
-  Eigen::VectorXd q;    ///< position [m or rad]
-  Eigen::VectorXd dq;   ///< dq/ds
-  Eigen::VectorXd ddq;  ///< d²q/ds²
-  Eigen::VectorXd dddq; ///< d³q/ds³ (linear in s on a blend, 0 on lines)
+  Eigen::VectorXd q;     ///< position [m or rad]
+  Eigen::VectorXd dq;    ///< dq/ds
+  Eigen::VectorXd ddq;   ///< d²q/ds²
+  Eigen::VectorXd dddq;  ///< d³q/ds³ (linear in s on a blend, 0 on lines)
 };
 
 /// Straight segments between waypoints with blended corners, parameterised by s ∈ [0, length()].
@@ -87,9 +87,9 @@ class BlendedPath {
   struct Piece {
     double s0 = 0.0, s1 = 0.0;  // parameter range
     bool blend = false;
-    Eigen::VectorXd a;          // line: start point; blend: w − ℓ u₁
-    Eigen::VectorXd u1, u2;     // line: u1 the direction; blend: incoming and outgoing
-    double half = 0.0;          // blend: ℓ
+    Eigen::VectorXd a;       // line: start point; blend: w − ℓ u₁
+    Eigen::VectorXd u1, u2;  // line: u1 the direction; blend: incoming and outgoing
+    double half = 0.0;       // blend: ℓ
   };
   int pieceIndex(double s) const;
 

@@ -13,13 +13,13 @@ namespace multiarm::trajectory {
 
 /// Tool state at one time, everything in the base frame.
 struct CartesianState {
-  double t = 0.0;                                              ///< [s]
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();          ///< p(t) [m]
+  double t = 0.0;                                                   ///< [s]
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();               ///< p(t) [m]
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< R(t), unit
-  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();   ///< ṗ [m/s]
-  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  ///< ω [rad/s]
-  Eigen::Vector3d linear_acceleration = Eigen::Vector3d::Zero();   ///< p̈ [m/s²]
-  Eigen::Vector3d angular_acceleration = Eigen::Vector3d::Zero();  ///< ω̇ [rad/s²]
+  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();        ///< ṗ [m/s]
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();       ///< ω [rad/s]
+  Eigen::Vector3d linear_acceleration = Eigen::Vector3d::Zero();    ///< p̈ [m/s²]
+  Eigen::Vector3d angular_acceleration = Eigen::Vector3d::Zero();   ///< ω̇ [rad/s²]
   /// The twist (ω; v) in the thesis's spatial-vector order.
   Eigen::Matrix<double, 6, 1> twist() const;
 };
@@ -32,8 +32,7 @@ class CartesianPath {
   /// @param durations m segment times T_i > 0 [s].
   /// @param blend_half_width τ ≥ 0 [s]; needs τ ≤ T_1, τ ≤ T_m and 2τ ≤ T_i for interior lines.
   /// @throws multiarm::Error naming the index and value of a bad input.
-  CartesianPath(std::vector<Eigen::Isometry3d> poses, std::vector<double> durations,
-                double blend_half_width = 0.0);
+  CartesianPath(std::vector<Eigen::Isometry3d> poses, std::vector<double> durations, double blend_half_width = 0.0);
 
   double duration() const { return knot_times_.back(); }  ///< Σ T_i [s]
   int lineCount() const { return static_cast<int>(durations_.size()); }

@@ -25,11 +25,11 @@ struct CartesianToJointRequest {
 };
 
 struct CartesianToJointResult {
-  std::vector<double> times;              ///< t_k = t_0 + k dt, N+1 entries (the last is the end time) [s]
-  std::vector<CartesianState> tip;        ///< commanded tip state at each time (N+1)
-  kinematics::TipPathResult joints;       ///< θ (N+1), θ̇ (N), θ̈ (N−1) and the limit flags
-  std::vector<Eigen::Vector3d> tip_error; ///< |FK(θ_k) − p(t_k)| per axis (integration drift) [m]
-  double max_position_error = 0.0;        ///< max_k |FK(θ_k) − p(t_k)| [m]
+  std::vector<double> times;               ///< t_k = t_0 + k dt, N+1 entries (the last is the end time) [s]
+  std::vector<CartesianState> tip;         ///< commanded tip state at each time (N+1)
+  kinematics::TipPathResult joints;        ///< θ (N+1), θ̇ (N), θ̈ (N−1) and the limit flags
+  std::vector<Eigen::Vector3d> tip_error;  ///< |FK(θ_k) − p(t_k)| per axis (integration drift) [m]
+  double max_position_error = 0.0;         ///< max_k |FK(θ_k) − p(t_k)| [m]
 };
 
 /// Follows a CartesianPath (position and orientation). @throws multiarm::Error on bad sizes,

@@ -27,9 +27,9 @@ class JointTrajectory {
   int dof() const { return static_cast<int>(joints_.size()); }
   int segmentCount() const { return joints_.front().segmentCount(); }
   const std::vector<double>& knots() const { return joints_.front().knots(); }  ///< [s]
-  double startTime() const { return joints_.front().startTime(); }  ///< [s]
-  double endTime() const { return joints_.front().endTime(); }      ///< [s]
-  double duration() const { return joints_.front().duration(); }    ///< [s]
+  double startTime() const { return joints_.front().startTime(); }              ///< [s]
+  double endTime() const { return joints_.front().endTime(); }                  ///< [s]
+  double duration() const { return joints_.front().duration(); }                ///< [s]
   /// Segment durations τ_{s+1} − τ_s [s], segmentCount() entries.
   Eigen::VectorXd segmentDurations() const;
   const PiecewisePolynomial& joint(int i) const;

@@ -30,11 +30,11 @@ class PiecewisePolynomial {
   int segmentCount() const { return static_cast<int>(coefficients_.size()); }
   /// Knot times τ_0..τ_S [s] (S+1 entries).
   const std::vector<double>& knots() const { return knots_; }
-  double startTime() const { return knots_.front(); }  ///< τ_0 [s]
-  double endTime() const { return knots_.back(); }     ///< τ_S [s]
+  double startTime() const { return knots_.front(); }                 ///< τ_0 [s]
+  double endTime() const { return knots_.back(); }                    ///< τ_S [s]
   double duration() const { return knots_.back() - knots_.front(); }  ///< [s]
-  double segmentStart(int s) const;     ///< τ_s [s]
-  double segmentDuration(int s) const;  ///< τ_{s+1} − τ_s [s]
+  double segmentStart(int s) const;                                   ///< τ_s [s]
+  double segmentDuration(int s) const;                                ///< τ_{s+1} − τ_s [s]
   /// Coefficients c_{s,0..deg} of segment s (ascending powers of τ − τ_s, real time).
   const Eigen::VectorXd& coefficients(int s) const;
   /// Index of the segment used at time t (clamped to [0, S−1]).

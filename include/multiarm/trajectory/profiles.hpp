@@ -91,12 +91,10 @@ PiecewisePolynomial profile434(const Eigen::Vector4d& knots, const Eigen::Vector
 PiecewisePolynomial profile353(const Eigen::Vector4d& knots, const Eigen::Vector3d& durations,
                                const BoundaryConditions& boundary = {});
 /// Five cubics for one joint (section 3.2.3), five durations (see ProfileRequest).
-PiecewisePolynomial profileFiveCubic(const Eigen::Vector4d& knots,
-                                     const Eigen::Matrix<double, 5, 1>& durations,
+PiecewisePolynomial profileFiveCubic(const Eigen::Vector4d& knots, const Eigen::Matrix<double, 5, 1>& durations,
                                      const BoundaryConditions& boundary = {});
 /// Clamped cubic spline through `waypoints` (N ≥ 2) with N−1 durations, end velocities v0, vf.
 PiecewisePolynomial cubicSpline(const Eigen::Ref<const Eigen::VectorXd>& waypoints,
-                                const Eigen::Ref<const Eigen::VectorXd>& durations, double v0 = 0.0,
-                                double vf = 0.0);
+                                const Eigen::Ref<const Eigen::VectorXd>& durations, double v0 = 0.0, double vf = 0.0);
 
 }  // namespace multiarm::trajectory

@@ -53,12 +53,12 @@ struct TimeOptimalRequest {
 
 /// Stage 1: the phase-plane profile ṡ(s) on the TOPP-RA grid.
 struct PhaseProfile {
-  std::vector<double> s;           ///< grid s_0 = 0 < … < s_N = length() [path units]
-  std::vector<double> x;           ///< ṡ² at each grid point (0 at both ends and at break points)
-  std::vector<double> u;           ///< s̈ on each interval (N entries)
-  std::vector<double> x_max;       ///< upper end of the controllable set K_i
-  std::vector<double> t;           ///< time at each grid point, t_0 = 0 [s]
-  double duration = 0.0;           ///< t_N [s]
+  std::vector<double> s;      ///< grid s_0 = 0 < … < s_N = length() [path units]
+  std::vector<double> x;      ///< ṡ² at each grid point (0 at both ends and at break points)
+  std::vector<double> u;      ///< s̈ on each interval (N entries)
+  std::vector<double> x_max;  ///< upper end of the controllable set K_i
+  std::vector<double> t;      ///< time at each grid point, t_0 = 0 [s]
+  double duration = 0.0;      ///< t_N [s]
 };
 
 /// The result of timeOptimalTrajectory().
@@ -66,15 +66,15 @@ struct TimeOptimalResult {
   /// dof() joints, piecewise quintic (C2), from start_time at rest to the goal at rest;
   /// positions, velocities and accelerations of q(s(t)) are matched exactly at every knot.
   JointTrajectory trajectory;
-  PhaseProfile phase;              ///< the stage-1 profile (with stage 2's caps) it was made from
-  double topp_duration = 0.0;      ///< stage 1 alone: the time-optimal duration under v, a only [s]
-  double duration = 0.0;           ///< trajectory.duration() [s]
-  double filter_time = 0.0;        ///< T_f [s]
-  int iterations = 0;              ///< the round it comes from (1: the first)
-  double uniform_factor = 1.0;     ///< the final uniform slow-down k ≥ 1 (1: none needed)
-  Eigen::VectorXd peak_velocity;     ///< exact per joint [unit/s]
-  Eigen::VectorXd peak_acceleration; ///< exact per joint [unit/s²]
-  Eigen::VectorXd peak_jerk;         ///< exact per joint [unit/s³]
+  PhaseProfile phase;                 ///< the stage-1 profile (with stage 2's caps) it was made from
+  double topp_duration = 0.0;         ///< stage 1 alone: the time-optimal duration under v, a only [s]
+  double duration = 0.0;              ///< trajectory.duration() [s]
+  double filter_time = 0.0;           ///< T_f [s]
+  int iterations = 0;                 ///< the round it comes from (1: the first)
+  double uniform_factor = 1.0;        ///< the final uniform slow-down k ≥ 1 (1: none needed)
+  Eigen::VectorXd peak_velocity;      ///< exact per joint [unit/s]
+  Eigen::VectorXd peak_acceleration;  ///< exact per joint [unit/s²]
+  Eigen::VectorXd peak_jerk;          ///< exact per joint [unit/s³]
 };
 
 /// Stage 1 alone (TOPP-RA, no jerk limit): the time-optimal ṡ(s) under velocity and

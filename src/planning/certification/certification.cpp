@@ -63,8 +63,8 @@ std::string continuityViolation(const tr::PiecewisePolynomial& p, double pos_tol
     for (int order = 0; order <= 2; ++order) {
       const double left = derivativeAt(prev, order, d);
       const double right = derivativeAt(next, order, 0.0);
-      const double tol = order == 0 ? pos_tol + 1e-12 * std::max(1.0, std::abs(left))
-                                    : rel_tol * std::max(1.0, std::abs(left)) + 1e-9;
+      const double tol =
+          order == 0 ? pos_tol + 1e-12 * std::max(1.0, std::abs(left)) : rel_tol * std::max(1.0, std::abs(left)) + 1e-9;
       if (std::abs(left - right) > tol) {
         at = p.segmentStart(s);
         static const char* names[] = {"position", "velocity", "acceleration"};
@@ -171,7 +171,8 @@ SpeedBounds speedBounds(const scene::Scene& sc, const std::vector<tr::JointTraje
                         const std::vector<RobotPeaks>& peaks, double t_end) {
   SpeedBounds out;
   out.grid = {0.0, t_end};
-  for (const tr::JointTrajectory& traj : trajectories) out.grid.insert(out.grid.end(), traj.knots().begin(), traj.knots().end());
+  for (const tr::JointTrajectory& traj : trajectories)
+    out.grid.insert(out.grid.end(), traj.knots().begin(), traj.knots().end());
   std::sort(out.grid.begin(), out.grid.end());
   out.grid.erase(std::unique(out.grid.begin(), out.grid.end()), out.grid.end());
   const int n = sc.robotCount();
@@ -420,7 +421,9 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
       if (velocity_continuous) {
         // |q̇_j(τ)| <= |q̇_j(t)| + (τ - t) max |q̈_j|: the velocity is continuous. Where the
         // interval's speed bound is 0 so is the motion bound of |q̇(t)| (it is monotone).
-        const IntervalBound* ib = intervals ? &bounds.interval[interval * static_cast<std::size_t>(n_robots) + static_cast<std::size_t>(r)] : nullptr;
+        const IntervalBound* ib =
+            intervals ? &bounds.interval[interval * static_cast<std::size_t>(n_robots) + static_cast<std::size_t>(r)]
+                      : nullptr;
         abs_velocity = state.velocities.cwiseAbs();
         A[r] = ib && ib->speed == 0.0 ? 0.0 : robotDisplacementBound(robot, abs_velocity, rp.extent);
         As[r] = ib && ib->self_speed == 0.0 ? 0.0 : robotSelfDisplacementBound(sc, r, abs_velocity, rp.extent);

@@ -48,7 +48,8 @@ LinkBoundParts linkBoundParts(const scene::Robot& robot, int link, const Ref<con
                               const Ref<const VectorXd>& extent, int revolute_only_to = -1) noexcept {
   LinkBoundParts out;
   const kinematics::Chain& chain = robot.chain;
-  const kinematics::ChainLink& cl = chain.links()[static_cast<std::size_t>(robot.links[static_cast<std::size_t>(link)].chain_link)];
+  const kinematics::ChainLink& cl =
+      chain.links()[static_cast<std::size_t>(robot.links[static_cast<std::size_t>(link)].chain_link)];
   if (cl.dof < 0) return out;  // fixed to the robot's base
   const auto& joints = chain.dofJoints();
   const int lead = leadingOrthogonalPrismatic(chain);
@@ -87,9 +88,7 @@ void checkRobotSize(const scene::Robot& robot, Eigen::Index size, const char* wh
   }
 }
 
-VectorXd limitExtent(const scene::Robot& robot) {
-  return robot.lower.cwiseAbs().cwiseMax(robot.upper.cwiseAbs());
-}
+VectorXd limitExtent(const scene::Robot& robot) { return robot.lower.cwiseAbs().cwiseMax(robot.upper.cwiseAbs()); }
 
 double selfBound(const scene::Scene& scene, int r, const Ref<const VectorXd>& abs_delta,
                  const Ref<const VectorXd>& extent) {
@@ -99,12 +98,14 @@ double selfBound(const scene::Scene& scene, int r, const Ref<const VectorXd>& ab
   for (int a = 0; a < n; ++a) {
     for (int b = a + 1; b < n; ++b) {
       if (scene.isAllowed(scene::BodyRef{r, a, -1}, scene::BodyRef{r, b, -1})) continue;
-      const int da = robot.chain.links()[static_cast<std::size_t>(robot.links[static_cast<std::size_t>(a)].chain_link)].dof;
-      const int db = robot.chain.links()[static_cast<std::size_t>(robot.links[static_cast<std::size_t>(b)].chain_link)].dof;
+      const int da =
+          robot.chain.links()[static_cast<std::size_t>(robot.links[static_cast<std::size_t>(a)].chain_link)].dof;
+      const int db =
+          robot.chain.links()[static_cast<std::size_t>(robot.links[static_cast<std::size_t>(b)].chain_link)].dof;
       // Joints above both links: prismatic ones translate both alike and do not count.
       const int common = std::min(da, db);
-      best = std::max(best, linkBound(robot, a, abs_delta, extent, common) +
-                                linkBound(robot, b, abs_delta, extent, common));
+      best = std::max(best,
+                      linkBound(robot, a, abs_delta, extent, common) + linkBound(robot, b, abs_delta, extent, common));
     }
   }
   return best;
@@ -133,8 +134,9 @@ MotionBoundResult assemble(const scene::Scene& scene, const VectorXd& abs_delta,
     const auto e = extent.segment(robot.offset, robot.dof());
     const auto& joints = robot.chain.dofJoints();
     // The leading block's axes in the world: the base's rotation, then the first joint's offset.
-    const Eigen::Matrix3d frame =
-        joints.empty() ? Eigen::Matrix3d(robot.base.linear()) : Eigen::Matrix3d(robot.base.linear() * joints.front().parent_offset.linear());
+    const Eigen::Matrix3d frame = joints.empty()
+                                      ? Eigen::Matrix3d(robot.base.linear())
+                                      : Eigen::Matrix3d(robot.base.linear() * joints.front().parent_offset.linear());
     double& bound = out.robot[static_cast<std::size_t>(r)];
     for (int l = 0; l < static_cast<int>(robot.links.size()); ++l) {
       const LinkBoundParts p = linkBoundParts(robot, l, d, e);
@@ -165,7 +167,8 @@ MotionBoundResult assemble(const scene::Scene& scene, const VectorXd& abs_delta,
       double pair = 0.0;
       for (std::size_t i = first[static_cast<std::size_t>(a)]; i < first[static_cast<std::size_t>(a) + 1]; ++i) {
         for (std::size_t k = first[static_cast<std::size_t>(b)]; k < first[static_cast<std::size_t>(b) + 1]; ++k) {
-          pair = std::max(pair, (motions[i].translation - motions[k].translation).norm() + motions[i].rest + motions[k].rest);
+          pair = std::max(pair,
+                          (motions[i].translation - motions[k].translation).norm() + motions[i].rest + motions[k].rest);
         }
       }
       out.robot_robot_relative = std::max(out.robot_robot_relative, std::min(pair, sum));

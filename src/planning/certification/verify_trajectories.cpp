@@ -6,9 +6,9 @@
 
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
+#include "multiarm/kinematics/forward_kinematics.hpp"
 #include "multiarm/planning/certification/certified_segment.hpp"
 #include "multiarm/planning/certification/motion_bound.hpp"
-#include "multiarm/kinematics/forward_kinematics.hpp"
 #include "multiarm/planning/types/tool_orientation.hpp"
 
 namespace multiarm::planning {

@@ -10,13 +10,13 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/certification/certification.hpp"
 #include "multiarm/planning/fixed_paths/profiled_paths.hpp"
-#include "multiarm/planning/types/tool_orientation.hpp"
 #include "multiarm/planning/ompl/planner_factory.hpp"
 #include "multiarm/planning/ompl/space_information.hpp"
+#include "multiarm/planning/ompl/time_limit.hpp"
 #include "multiarm/planning/repair/conflict_window.hpp"
 #include "multiarm/planning/repair/path_repair.hpp"
 #include "multiarm/planning/smoothing/composite_smoothing.hpp"
-#include "multiarm/planning/ompl/time_limit.hpp"
+#include "multiarm/planning/types/tool_orientation.hpp"
 #include "multiarm/scene/scene.hpp"
 
 namespace multiarm::planning {
@@ -74,9 +74,12 @@ std::string closestAt(collision::CollisionWorld& alone, const tr::JointTrajector
 
 const char* toString(FixedPathKind kind) {
   switch (kind) {
-    case FixedPathKind::Profiled: return "profiled";
-    case FixedPathKind::RestAtKnots: return "rest-at-knots";
-    case FixedPathKind::StaticDetour: return "static-detour";
+    case FixedPathKind::Profiled:
+      return "profiled";
+    case FixedPathKind::RestAtKnots:
+      return "rest-at-knots";
+    case FixedPathKind::StaticDetour:
+      return "static-detour";
   }
   return "?";
 }
@@ -116,7 +119,8 @@ std::string FixedPathsResult::note(tr::ProfileType profile) const {
   return detours + (!detours.empty() && !rests.empty() ? "; " : "") + rests;
 }
 
-FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& problem, const FixedPathsRequest& request) {
+FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& problem,
+                            const FixedPathsRequest& request) {
   checkPlannerName(request.planner, "option planner");
   if (!(request.detour_time_limit_s > 0.0) || !std::isfinite(request.detour_time_limit_s)) {
     throw Error("fixed paths: detour_time_limit_s = " + formatValue(request.detour_time_limit_s) +
@@ -173,9 +177,8 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
       path.planner_calls += detour.planner_calls;
     }
     if (!detour.solved) {
-      out.reason = "robot " + path.robot + ": " + path.static_hit + " on its " +
-                   tr::profileTypeName(request.profile) + " path, and no single-arm plan around the obstacles: " +
-                   detour.reason;
+      out.reason = "robot " + path.robot + ": " + path.static_hit + " on its " + tr::profileTypeName(request.profile) +
+                   " path, and no single-arm plan around the obstacles: " + detour.reason;
       return out;
     }
     // The monotone quintic through the waypoints, resting at the detour's corners so that it
@@ -201,8 +204,8 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
       smooth = smoothAndCertify(alone, smoothing, certify, 0);
     }
     if (!smooth.ok) {
-      out.reason = "robot " + path.robot + ": the single-arm detour around the obstacles does not certify: " +
-                   smooth.reason;
+      out.reason =
+          "robot " + path.robot + ": the single-arm detour around the obstacles does not certify: " + smooth.reason;
       return out;
     }
     path.trajectory = smooth.smoothing.robots.front();

@@ -52,7 +52,9 @@ collision::CollisionType PlanContext::classification() {
         Eigen::VectorXd q(scene_.totalDof());
         for (int r = 0; r < scene_.robotCount(); ++r)
           q.segment(scene_.robots()[r].offset, scene_.robots()[r].dof()) =
-              fixed.paths[static_cast<std::size_t>(r)].trajectory.evaluate(T * k / (kClassificationSamples - 1)).positions;
+              fixed.paths[static_cast<std::size_t>(r)]
+                  .trajectory.evaluate(T * k / (kClassificationSamples - 1))
+                  .positions;
         qs.push_back(std::move(q));
       }
       type_ = collision::checkMotion(w, qs).type.type;

@@ -42,7 +42,8 @@ constexpr double kSmoothstepPeakAcceleration = 5.773502691896258;
 bool accelerationAtRestEnds(const tr::JointTrajectory& t) {
   constexpr double kTolerance = 1e-9;  // [m/s² or rad/s²]
   const tr::JointState first = t.evaluate(t.startTime()), last = t.evaluate(t.endTime());
-  return first.accelerations.cwiseAbs().maxCoeff() > kTolerance || last.accelerations.cwiseAbs().maxCoeff() > kTolerance;
+  return first.accelerations.cwiseAbs().maxCoeff() > kTolerance ||
+         last.accelerations.cwiseAbs().maxCoeff() > kTolerance;
 }
 
 /// True when some joint of @p t leaves the robot's position limits (exact extrema).
@@ -126,8 +127,8 @@ tr::JointTrajectory timeOptimalThroughKnots(const std::vector<Eigen::VectorXd>& 
 tr::JointTrajectory profiledTrajectory(const scene::Scene& scene, const scene::Problem& problem, int r,
                                        tr::ProfileType profile, bool* rest_at_knots) {
   if (static_cast<int>(problem.arms.size()) != scene.robotCount()) {
-    throw Error("problem '" + problem.name + "' has " + std::to_string(problem.arms.size()) +
-                " arms, the scene '" + scene.source() + "' has " + std::to_string(scene.robotCount()) + " robots");
+    throw Error("problem '" + problem.name + "' has " + std::to_string(problem.arms.size()) + " arms, the scene '" +
+                scene.source() + "' has " + std::to_string(scene.robotCount()) + " robots");
   }
   if (r < 0 || r >= scene.robotCount()) {
     throw Error("problem '" + problem.name + "': robot index " + std::to_string(r) + " out of range");

@@ -28,8 +28,8 @@ std::vector<ArmBlock> validated(std::vector<ArmBlock> arms) {
       const double lo = a.lower[j], hi = a.upper[j];
       if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo <= hi)) {
         throw Error(where + ": joint '" + a.joint_names[static_cast<std::size_t>(j)] +
-                    "' needs finite limits with lower <= upper to bound the planning space, got [" +
-                    formatValue(lo) + ", " + formatValue(hi) + "]");
+                    "' needs finite limits with lower <= upper to bound the planning space, got [" + formatValue(lo) +
+                    ", " + formatValue(hi) + "]");
       }
     }
     a.offset = offset;

@@ -16,8 +16,8 @@ const CompositeSpace* requireComposite(const ompl::base::SpaceInformationPtr& si
   const auto* space = si ? dynamic_cast<const CompositeSpace*>(si->getStateSpace().get()) : nullptr;
   if (space == nullptr) throw Error(std::string(who) + ": the state space is not a multiarm CompositeSpace");
   if (space->dof() != scene.totalDof() || space->armCount() != scene.robotCount()) {
-    throw Error(std::string(who) + ": the composite space has " + std::to_string(space->dof()) +
-                " joints, scene '" + scene.name() + "' has " + std::to_string(scene.totalDof()));
+    throw Error(std::string(who) + ": the composite space has " + std::to_string(space->dof()) + " joints, scene '" +
+                scene.name() + "' has " + std::to_string(scene.totalDof()));
   }
   return space;
 }
@@ -61,9 +61,7 @@ collision::CollisionResult CompositeValidityChecker::collide(const Eigen::Ref<co
   return result;
 }
 
-bool CompositeValidityChecker::isValid(const Eigen::Ref<const Eigen::VectorXd>& q) const {
-  return collide(q).valid();
-}
+bool CompositeValidityChecker::isValid(const Eigen::Ref<const Eigen::VectorXd>& q) const { return collide(q).valid(); }
 
 bool CompositeValidityChecker::isValid(const ompl::base::State* state) const {
   checks_.fetch_add(1, std::memory_order_relaxed);

@@ -29,26 +29,24 @@ bool same(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 }  // namespace
 
-PathModificationPlanner::PathModificationPlanner(const ob::SpaceInformationPtr& si, std::optional<SynchronousPath> fixed,
-                                                 PathModificationOptions options, std::string inner_planner)
+PathModificationPlanner::PathModificationPlanner(const ob::SpaceInformationPtr& si,
+                                                 std::optional<SynchronousPath> fixed, PathModificationOptions options,
+                                                 std::string inner_planner)
     : ob::Planner(si, "PathModification"), fixed_(std::move(fixed)), options_(options) {
   setInnerPlanner(inner_planner);
   specs_.approximateSolutions = false;
   specs_.optimizingPaths = false;
   specs_.multithreaded = false;
   params().declareParam<std::string>(
-      "planner", [this](const std::string& n) { setInnerPlanner(n); },
-      [this]() { return inner_planner_; });
+      "planner", [this](const std::string& n) { setInnerPlanner(n); }, [this]() { return inner_planner_; });
   params().declareParam<int>(
       "path_samples", [this](int v) { options_.path_samples = v; }, [this]() { return options_.path_samples; });
   params().declareParam<int>(
-      "max_widenings", [this](int v) { options_.max_widenings = v; },
-      [this]() { return options_.max_widenings; });
+      "max_widenings", [this](int v) { options_.max_widenings = v; }, [this]() { return options_.max_widenings; });
   params().declareParam<int>(
       "widen_step", [this](int v) { options_.widen_step = v; }, [this]() { return options_.widen_step; });
   params().declareParam<double>(
-      "attempt_time", [this](double v) { options_.attempt_time_s = v; },
-      [this]() { return options_.attempt_time_s; });
+      "attempt_time", [this](double v) { options_.attempt_time_s = v; }, [this]() { return options_.attempt_time_s; });
   params().declareParam<bool>(
       "simplify", [this](bool v) { options_.simplify = v; }, [this]() { return options_.simplify; });
   params().declareParam<unsigned int>(

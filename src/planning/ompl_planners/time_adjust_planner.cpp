@@ -26,7 +26,8 @@ TimeAdjustPlanner::TimeAdjustPlanner(const ob::SpaceInformationPtr& si, const sc
       [this] { return options_.time_adjustment.map_depth; });
   params()["map_depth"].setRangeSuggestion("2:10");
   params().declareParam<int>(
-      "schedule", [this](int s) { options_.time_adjustment.schedule = static_cast<ScheduleMethod>(std::clamp(s, 0, 2)); },
+      "schedule",
+      [this](int s) { options_.time_adjustment.schedule = static_cast<ScheduleMethod>(std::clamp(s, 0, 2)); },
       [this] { return static_cast<int>(options_.time_adjustment.schedule); });
   params()["schedule"].setRangeSuggestion("0:2");
   params().declareParam<int>(

@@ -14,9 +14,9 @@
 #include "multiarm/planning/ompl/planner_factory.hpp"
 #include "multiarm/planning/ompl/space_information.hpp"
 #include "multiarm/planning/ompl/state_validity.hpp"
+#include "multiarm/planning/ompl/time_limit.hpp"
 #include "multiarm/planning/smoothing/blended_timing.hpp"
 #include "multiarm/planning/smoothing/composite_smoothing.hpp"
-#include "multiarm/planning/ompl/time_limit.hpp"
 #include "multiarm/scene/scene.hpp"
 
 namespace multiarm::planning {
@@ -135,7 +135,8 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
     BlendedTimingRequest blend;
     blend.waypoints = modified.waypoints;
     blend.tolerance = pm.blend_tolerance;
-    blend.deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(options.time_limit_s));
+    blend.deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                            std::chrono::duration<double>(options.time_limit_s));
     const BlendedTimingResult blended =
         blendAndCertify(scene, blend, [&](const std::vector<trajectory::JointTrajectory>& trajectories) {
           if (!options.certification.enabled) {
@@ -173,8 +174,7 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
     }
     return verdictOf(certify(trajectories));
   };
-  const CertifiedSmoothingResult smooth =
-      smoothAndCertify(scene, request, certifier, pm.max_smoothing_refinements);
+  const CertifiedSmoothingResult smooth = smoothAndCertify(scene, request, certifier, pm.max_smoothing_refinements);
   clock.lap(result.report, "smoothing_and_certification");
   result.profile = smoothingProfileName(smooth.smoothing);
   if (!smooth.ok) {

@@ -10,8 +10,8 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/kinematics/forward_kinematics.hpp"
 #include "multiarm/planning/fixed_paths/profiled_paths.hpp"
-#include "multiarm/planning/types/tool_orientation.hpp"
 #include "multiarm/planning/repair/conflict_window.hpp"
+#include "multiarm/planning/types/tool_orientation.hpp"
 #include "multiarm/scene/scene.hpp"
 
 namespace multiarm::planning {
@@ -91,7 +91,8 @@ void check(bool ok, const std::string& what, double value) {
 double defaultTriggerDistance(const scene::Scene& scene, const ReactiveOptions& ro) {
   const int r2 = ro.reacting_robot;
   if (r2 < 0 || r2 >= scene.robotCount()) {
-    throw Error("reactive option reacting_robot: " + std::to_string(r2) + " is not a robot of '" + scene.source() + "'");
+    throw Error("reactive option reacting_robot: " + std::to_string(r2) + " is not a robot of '" + scene.source() +
+                "'");
   }
   // Largest prismatic velocity and smallest prismatic acceleration limit of a robot.
   auto limits = [&](const scene::Robot& robot, double& v, double& a) {
@@ -141,7 +142,7 @@ ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem
         ro.trigger_distance_m);
 
   ReactiveResult result;
-  const double trigger = ro.trigger_distance_m > 0.0            ? ro.trigger_distance_m
+  const double trigger = ro.trigger_distance_m > 0.0             ? ro.trigger_distance_m
                          : scene.reactiveTriggerDistance() > 0.0 ? scene.reactiveTriggerDistance()
                                                                  : defaultTriggerDistance(scene, ro);
   if (trigger < scene.safetyDistance()) {
@@ -189,8 +190,10 @@ ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem
     const collision::PairDistance& pair = dist.robot_robot;
     result.min_distance_m = std::min(result.min_distance_m, pair.distance);
     const bool was = deviating;
-    if (pair.distance < trigger) deviating = true;
-    else if (pair.distance > trigger + ro.clear_hysteresis_m) deviating = false;
+    if (pair.distance < trigger)
+      deviating = true;
+    else if (pair.distance > trigger + ro.clear_hysteresis_m)
+      deviating = false;
     if (deviating && !was) result.deviations.emplace_back(t, t);
     if (deviating) result.deviations.back().second = t + h;
 
@@ -198,10 +201,8 @@ ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem
     if (t >= t_end + ro.max_settle_time_s) break;
 
     // Headroom the reference leaves.
-    const Eigen::VectorXd vroom =
-        (kHeadroomShare * (robot.velocity - js.velocities.cwiseAbs())).cwiseMax(0.0);
-    const Eigen::VectorXd aroom =
-        (kHeadroomShare * (robot.acceleration - js.accelerations.cwiseAbs())).cwiseMax(0.0);
+    const Eigen::VectorXd vroom = (kHeadroomShare * (robot.velocity - js.velocities.cwiseAbs())).cwiseMax(0.0);
+    const Eigen::VectorXd aroom = (kHeadroomShare * (robot.acceleration - js.accelerations.cwiseAbs())).cwiseMax(0.0);
     Eigen::VectorXd v_des(n);
     if (deviating) {
       // Separating direction: from robot 1's nearest point to robot 2's (eq. 4.3's points).
@@ -307,7 +308,8 @@ PlanResult planReactive(const scene::Scene& scene, const scene::Problem& problem
     return plan;
   }
   ReactiveResult r = reactiveDeviation(scene, problem, options, reactive);  // checks reacting_robot first
-  plan.report.method = "minimum-distance deviation of " + scene.robots()[static_cast<size_t>(reactive.reacting_robot)].name;
+  plan.report.method =
+      "minimum-distance deviation of " + scene.robots()[static_cast<size_t>(reactive.reacting_robot)].name;
   const CertificationResult& c = r.certification;
   plan.report.certified = c.certified;
   plan.report.min_clearance_m = c.min_clearance_m;
@@ -320,8 +322,8 @@ PlanResult planReactive(const scene::Scene& scene, const scene::Problem& problem
     fillTrajectoryMetrics(scene, plan.trajectories, plan.report, 0.02);
   } else {
     plan.status = PlanStatus::Failed;
-    plan.reason = "reactive deviation fails certification at t = " + formatValue(c.first_violation_time_s) +
-                  " s: " + c.violation;
+    plan.reason =
+        "reactive deviation fails certification at t = " + formatValue(c.first_violation_time_s) + " s: " + c.violation;
   }
   plan.report.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return plan;

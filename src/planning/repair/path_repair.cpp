@@ -18,8 +18,8 @@
 #include "multiarm/planning/ompl/planner_factory.hpp"
 #include "multiarm/planning/ompl/space_information.hpp"
 #include "multiarm/planning/ompl/state_validity.hpp"
-#include "multiarm/planning/smoothing/composite_smoothing.hpp"
 #include "multiarm/planning/ompl/time_limit.hpp"
+#include "multiarm/planning/smoothing/composite_smoothing.hpp"
 #include "multiarm/scene/scene.hpp"
 
 namespace multiarm::planning {
@@ -76,7 +76,8 @@ void holdUnchangedJoints(const ob::SpaceInformation& si, const std::vector<int>&
   }
   if (!changed) return;
   bool all_valid = true;
-  for (std::size_t i = 0; i + 1 < n && all_valid; ++i) all_valid = si.checkMotion(candidate.getState(i), candidate.getState(i + 1));
+  for (std::size_t i = 0; i + 1 < n && all_valid; ++i)
+    all_valid = si.checkMotion(candidate.getState(i), candidate.getState(i + 1));
   if (all_valid) {
     path = candidate;
     return;
@@ -89,7 +90,8 @@ void holdUnchangedJoints(const ob::SpaceInformation& si, const std::vector<int>&
     for (const int j : hold) {
       if (a[j] == b[j]) q[j] = a[j];
     }
-    if (si.checkMotion(trial.getState(i - 1), trial.getState(i)) && si.checkMotion(trial.getState(i), trial.getState(i + 1))) {
+    if (si.checkMotion(trial.getState(i - 1), trial.getState(i)) &&
+        si.checkMotion(trial.getState(i), trial.getState(i + 1))) {
       path = trial;
     }
   }
@@ -98,8 +100,8 @@ void holdUnchangedJoints(const ob::SpaceInformation& si, const std::vector<int>&
 /// Plans a certified composite connection from @p a to @p b; the interior waypoints (without a
 /// and b) on success.
 bool connect(const ob::SpaceInformationPtr& si, const std::string& planner_name, const Eigen::VectorXd& a,
-             const Eigen::VectorXd& b, const ob::PlannerTerminationCondition& ptc, const PathModificationOptions& options,
-             std::vector<Eigen::VectorXd>& interior) {
+             const Eigen::VectorXd& b, const ob::PlannerTerminationCondition& ptc,
+             const PathModificationOptions& options, std::vector<Eigen::VectorXd>& interior) {
   ob::ScopedState<> start = toState(si, a);
   ob::ScopedState<> goal = toState(si, b);
   // The direct segment first: no planner needed when it is free.
@@ -140,7 +142,6 @@ bool connect(const ob::SpaceInformationPtr& si, const std::string& planner_name,
   for (std::size_t i = 1; i + 1 < path->getStateCount(); ++i) interior.push_back(toVector(*si, path->getState(i)));
   return true;
 }
-
 
 }  // namespace
 
@@ -192,8 +193,8 @@ PathModificationResult modifyPath(const ob::SpaceInformationPtr& si, const Synch
       // One attempt may use attempt_time_s; the rest is kept for widenings and the fallback.
       const ob::PlannerTerminationCondition attempt =
           ob::plannerOrTerminationCondition(ptc, timeLimitCondition(options.attempt_time_s));
-      if (connect(si, planner, original.states[static_cast<std::size_t>(a)], original.states[static_cast<std::size_t>(b)],
-                  attempt, options, interior)) {
+      if (connect(si, planner, original.states[static_cast<std::size_t>(a)],
+                  original.states[static_cast<std::size_t>(b)], attempt, options, interior)) {
         for (int k = last + 1; k <= a; ++k) out.push_back(original.states[static_cast<std::size_t>(k)]);
         PathRepair repair;
         repair.entry = a;
@@ -230,7 +231,8 @@ PathModificationResult modifyPath(const ob::SpaceInformationPtr& si, const Synch
     result.solved = true;
     return result;
   }
-  result.reason = "planner " + planner + " found no certified composite path (local repairs and start-to-goal) within the time limit";
+  result.reason = "planner " + planner +
+                  " found no certified composite path (local repairs and start-to-goal) within the time limit";
   return result;
 }
 

@@ -21,14 +21,16 @@ constexpr double kSmallestScale = 1.0 / 16.0;
 Eigen::VectorXd compositeJerk(const scene::Scene& scene) {
   Eigen::VectorXd j(scene.totalDof());
   for (const auto& r : scene.robots()) {
-    j.segment(r.offset, r.dof()) = r.jerk.size() == r.dof() ? r.jerk : Eigen::VectorXd(r.acceleration / tr::kDefaultJerkTime);
+    j.segment(r.offset, r.dof()) =
+        r.jerk.size() == r.dof() ? r.jerk : Eigen::VectorXd(r.acceleration / tr::kDefaultJerkTime);
   }
   return j;
 }
 
 }  // namespace
 
-void insetFromLimits(std::vector<Eigen::VectorXd>& waypoints, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+void insetFromLimits(std::vector<Eigen::VectorXd>& waypoints, const Eigen::VectorXd& lower,
+                     const Eigen::VectorXd& upper) {
   for (std::size_t k = 1; k + 1 < waypoints.size(); ++k) {
     Eigen::VectorXd& w = waypoints[k];
     for (Eigen::Index j = 0; j < w.size(); ++j) {
@@ -93,8 +95,9 @@ BlendedTimingResult blendAndCertify(const scene::Scene& scene, const BlendedTimi
     // The corner nearest (in the composite space) to where it failed, among those still blended.
     Eigen::VectorXd q(scene.totalDof());
     for (const auto& r : scene.robots()) {
-      q.segment(r.offset, r.dof()) =
-          out.robots[static_cast<size_t>(&r - scene.robots().data())].evaluate(out.verdict.first_violation_time).positions;
+      q.segment(r.offset, r.dof()) = out.robots[static_cast<size_t>(&r - scene.robots().data())]
+                                         .evaluate(out.verdict.first_violation_time)
+                                         .positions;
     }
     int corner = -1;
     double nearest = std::numeric_limits<double>::infinity();

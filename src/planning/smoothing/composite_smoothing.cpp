@@ -119,7 +119,8 @@ tr::JointTrajectory monotoneQuintic(const std::vector<Eigen::VectorXd>& pts, con
   const int n = static_cast<int>(pts.front().size());
   std::vector<double> knots(static_cast<size_t>(K));
   knots[0] = t0;
-  for (int k = 1; k < K; ++k) knots[static_cast<size_t>(k)] = knots[static_cast<size_t>(k) - 1] + durations[static_cast<size_t>(k) - 1];
+  for (int k = 1; k < K; ++k)
+    knots[static_cast<size_t>(k)] = knots[static_cast<size_t>(k) - 1] + durations[static_cast<size_t>(k) - 1];
   std::vector<tr::PiecewisePolynomial> joints;
   joints.reserve(static_cast<size_t>(n));
   std::vector<double> v;
@@ -218,7 +219,8 @@ CompositeSmoothingResult smoothCompositePath(const scene::Scene& scene, const Co
         }
         worst = std::max(worst, f);
         if (stretch_only) f = std::max(f, 1.0);
-        if (f > 0.0) durations[static_cast<size_t>(k)] = std::max(kMinSegmentDuration, durations[static_cast<size_t>(k)] * f);
+        if (f > 0.0)
+          durations[static_cast<size_t>(k)] = std::max(kMinSegmentDuration, durations[static_cast<size_t>(k)] * f);
       }
       if (stretch_only && worst <= kMonotoneSettled) break;
     }
@@ -316,8 +318,8 @@ CertifiedSmoothingResult smoothAndCertify(const scene::Scene& scene, CompositeSm
     }
     if (round >= max_refinements) {
       out.ok = false;
-      out.reason = "certification still fails after " + std::to_string(max_refinements) +
-                   " refinements: " + out.verdict.reason;
+      out.reason =
+          "certification still fails after " + std::to_string(max_refinements) + " refinements: " + out.verdict.reason;
       return out;
     }
     // Insert the midpoint of the waypoint segment holding the first violation.

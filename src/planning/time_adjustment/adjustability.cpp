@@ -18,11 +18,11 @@ TimeAdjustability timeAdjustability(const scene::Scene& scene, const scene::Prob
   // The map's verdict: a schedule on every map. A solved plan had one; an unsolved one kept the
   // steps of its first failing order, whose last step says whether a schedule existed.
   const bool fixed_paths_ok = !ta.nominal.empty();
-  out.time_adjustable = fixed_paths_ok && (out.solved || (!ta.steps.empty() &&
-                                                          std::all_of(ta.steps.begin(), ta.steps.end(),
-                                                                      [](const CoordinationStep& s) {
-                                                                        return s.delay.found || s.space_time.found;
-                                                                      })));
+  out.time_adjustable =
+      fixed_paths_ok &&
+      (out.solved || (!ta.steps.empty() && std::all_of(ta.steps.begin(), ta.steps.end(), [](const CoordinationStep& s) {
+         return s.delay.found || s.space_time.found;
+       })));
   out.rule_agrees = out.rule_time_adjustable == out.time_adjustable;
   if (out.solved) {
     out.method = ta.plan.report.method;

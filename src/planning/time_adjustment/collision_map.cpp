@@ -51,7 +51,7 @@ double DisplacementBound::maxRate() const {
 
 double DisplacementBound::radius(double a, double c, double b) const {
   const double ac = (*this)(c);
-  return std::max(ac - (*this)(a), (*this)(b) - ac);
+  return std::max(ac - (*this)(a), (*this)(b)-ac);
 }
 
 // ---------------------------------------------------------------- CollisionMap::compute
@@ -63,8 +63,8 @@ struct Builder {
   const DisplacementBound& bound1;
   const DisplacementBound& bound2;
   const CollisionMapRequest& request;
-  int n;        // finest cells per axis
-  double h;     // finest cell width
+  int n;     // finest cells per axis
+  double h;  // finest cell width
   std::vector<MapCell> leaves;
   long evaluations = 0;
   // Evaluations keyed by the point on the half-cell lattice; value and the `needed` it was
@@ -184,8 +184,7 @@ bool CollisionMap::segmentFree(double s1a, double s2a, double s1b, double s2b) c
   const int pieces = std::max(1, static_cast<int>(std::ceil(span * n_ * 2.0)));
   for (int k = 0; k < pieces; ++k) {
     const double f0 = static_cast<double>(k) / pieces, f1 = static_cast<double>(k + 1) / pieces;
-    if (!rectangleFree(s1a + f0 * (s1b - s1a), s1a + f1 * (s1b - s1a), s2a + f0 * (s2b - s2a),
-                       s2a + f1 * (s2b - s2a)))
+    if (!rectangleFree(s1a + f0 * (s1b - s1a), s1a + f1 * (s1b - s1a), s2a + f0 * (s2b - s2a), s2a + f1 * (s2b - s2a)))
       return false;
   }
   return true;

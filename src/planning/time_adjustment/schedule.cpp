@@ -35,7 +35,7 @@ double leastDelay(const std::vector<std::array<double, 4>>& rects, const std::ve
   std::vector<Interval> forbidden;
   forbidden.reserve(rects.size() * 2);
   for (std::size_t k = 0; k < rects.size(); ++k) {
-    const auto& r = rects[k];  // a1, b1, a2, b2: early axis [a1,b1], late axis [a2,b2]
+    const auto& r = rects[k];    // a1, b1, a2, b2: early axis [a1,b1], late axis [a2,b2]
     const auto& e = touches[k];  // bottom (late = 0), top (late = T_late), right (early = T_early)
     // The late robot waiting at its start while the early one moves.
     if (e[0]) forbidden.push_back({r[0], kInf});
@@ -200,8 +200,7 @@ Schedule spaceTimeSchedule(const CollisionMap& map, const AxisTiming& axis1, con
                 std::to_string(request.cells_per_short_axis));
   if (request.margin_cells < 0 || request.margin_cells > 64)
     throw Error("SpaceTimeRequest.margin_cells must be in 0..64, got " + std::to_string(request.margin_cells));
-  if (!axis1.adjustable && !axis2.adjustable)
-    throw Error("spaceTimeSchedule: at least one axis must be adjustable");
+  if (!axis1.adjustable && !axis2.adjustable) throw Error("spaceTimeSchedule: at least one axis must be adjustable");
   const double T1 = axis1.duration_s, T2 = axis2.duration_s;
   const int cells = request.cells_per_short_axis > 0 ? request.cells_per_short_axis : map.resolution();
   const double h = std::min(T1, T2) / cells;
@@ -259,7 +258,8 @@ Schedule spaceTimeSchedule(const CollisionMap& map, const AxisTiming& axis1, con
   const std::size_t W = static_cast<std::size_t>(N1) + 1;
   auto nidx = [&](int i, int j) { return static_cast<std::size_t>(j) * W + i; };
   std::vector<double> cost(W * (N2 + 1), kInf);
-  std::vector<std::uint8_t> move(cost.size(), 0);  // 1 diagonal, 2 from left (axis 2 waits), 3 from below (axis 1 waits)
+  std::vector<std::uint8_t> move(cost.size(),
+                                 0);  // 1 diagonal, 2 from left (axis 2 waits), 3 from below (axis 1 waits)
   cost[nidx(0, 0)] = 0.0;
   for (int j = 0; j <= N2; ++j) {
     for (int i = 0; i <= N1; ++i) {
@@ -272,8 +272,7 @@ Schedule spaceTimeSchedule(const CollisionMap& map, const AxisTiming& axis1, con
         const double c = cost[nidx(i - 1, j - 1)] + std::max(d1, d2);
         if (ok && c < best) best = c, how = 1;
       }
-      if (i > 0 && (axis2.adjustable || j == N2) &&
-          (cellFree(i - 1, j) || cellFree(i - 1, j - 1))) {
+      if (i > 0 && (axis2.adjustable || j == N2) && (cellFree(i - 1, j) || cellFree(i - 1, j - 1))) {
         const double c = cost[nidx(i - 1, j)] + (tau1(i) - tau1(i - 1));
         if (c < best - 1e-12) best = c, how = 2;
       }
@@ -286,7 +285,8 @@ Schedule spaceTimeSchedule(const CollisionMap& map, const AxisTiming& axis1, con
     }
   }
   if (!std::isfinite(cost[nidx(N1, N2)])) {
-    out.reason = "no monotone path through the free part of the collision map (timing alone cannot separate the robots)";
+    out.reason =
+        "no monotone path through the free part of the collision map (timing alone cannot separate the robots)";
     return out;
   }
   // Back-track, keeping only the vertices where the move type changes.
@@ -296,9 +296,12 @@ Schedule spaceTimeSchedule(const CollisionMap& map, const AxisTiming& axis1, con
     nodes.push_back({i, j});
     const std::uint8_t how = move[nidx(i, j)];
     kinds.push_back(how);
-    if (how == 1) --i, --j;
-    else if (how == 2) --i;
-    else --j;
+    if (how == 1)
+      --i, --j;
+    else if (how == 2)
+      --i;
+    else
+      --j;
   }
   nodes.push_back({0, 0});
   kinds.push_back(0);
@@ -333,7 +336,8 @@ tr::PiecewisePolynomial smoothTiming(const std::vector<double>& t, const std::ve
   if (t.size() < 2 || t.size() != tau.size())
     throw Error("smoothTiming: need >= 2 vertices with one tau each, got " + std::to_string(t.size()) + " times and " +
                 std::to_string(tau.size()) + " values");
-  if (!(window >= 0.0) || !std::isfinite(window)) throw Error("smoothTiming: window must be >= 0, got " + formatValue(window));
+  if (!(window >= 0.0) || !std::isfinite(window))
+    throw Error("smoothTiming: window must be >= 0, got " + formatValue(window));
   // Drop zero-length pieces; slopes of the rest.
   std::vector<double> tk{t[0]}, vk{tau[0]};
   for (std::size_t k = 1; k < t.size(); ++k) {
@@ -446,8 +450,10 @@ tr::PiecewisePolynomial composeTiming(const tr::PiecewisePolynomial& nominal, co
       for (int it = 0; it < 200 && x1 - x0 > 1e-15 * std::max(1.0, tb); ++it) {
         const double xm = 0.5 * (x0 + x1);
         const double v = tr::poly::evaluate(timing.coefficients(m), xm);
-        if ((v < kappa) == rising) x0 = xm;
-        else x1 = xm;
+        if ((v < kappa) == rising)
+          x0 = xm;
+        else
+          x1 = xm;
       }
       cuts.push_back(ta + 0.5 * (x0 + x1));
     }
@@ -457,8 +463,9 @@ tr::PiecewisePolynomial composeTiming(const tr::PiecewisePolynomial& nominal, co
       if (c - start > 1e-12 && tb - c > 1e-12 && emit(start, c, m)) start = c;
     if (!emit(start, tb, m) && !coeffs.empty()) knots.back() = tb;  // absorb a sliver into the previous piece
   }
-  if (coeffs.empty()) return tr::PiecewisePolynomial::constant(nominal.position(timing.position(timing.startTime())),
-                                                                timing.startTime(), 1e-9);
+  if (coeffs.empty())
+    return tr::PiecewisePolynomial::constant(nominal.position(timing.position(timing.startTime())), timing.startTime(),
+                                             1e-9);
   return tr::PiecewisePolynomial(knots, coeffs);
 }
 

@@ -1,9 +1,9 @@
 #include "multiarm/planning/time_adjustment/time_adjustment.hpp"
 
 #include <algorithm>
-#include <cstdint>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numeric>
 #include <sstream>
@@ -26,7 +26,8 @@ namespace {
 
 constexpr int kBoundSamples = 256;  // samples of a displacement bound along a path
 constexpr int kRefineCells = 8;
-constexpr int kAllOrdersUpTo = 4;   // default priority: every order up to this many robots     // delay refinement searches this many map cells below the map's delay
+constexpr int kAllOrdersUpTo = 4;  // default priority: every order up to this many robots     // delay refinement
+                                   // searches this many map cells below the map's delay
 
 // A(s), s = t / T: displacement bound of the robots in @p group following @p trajs over [0, T].
 // Between samples δ apart a joint moves at most |Δq| + â δ² (â its peak acceleration).
@@ -94,8 +95,7 @@ tr::TimeScalingRequest limitsOf(const scene::Robot& robot) {
 // Uniform slow-down of the scheduled robots when the retiming broke an acceleration limit.
 void scaleToLimits(const scene::Scene& scene, const std::vector<int>& scheduled, Candidate& c) {
   double k = 1.0;
-  for (int r : scheduled)
-    k = std::max(k, tr::requiredUniformFactor(c.trajs[r], limitsOf(scene.robots()[r])));
+  for (int r : scheduled) k = std::max(k, tr::requiredUniformFactor(c.trajs[r], limitsOf(scene.robots()[r])));
   if (k > 1.0 + 1e-12) {
     k *= 1.0 + 1e-9;  // land strictly inside the limits
     for (int r : scheduled) c.trajs[r] = c.trajs[r].timeScaled(k);
@@ -117,8 +117,8 @@ struct Pass {
   std::string reason;
   std::vector<CoordinationStep> steps;
   std::vector<Candidate> finals;  // candidates for the whole set, best first
-  long queries = 0;         // collision maps
-  long refine_queries = 0;  // delay refinement
+  long queries = 0;               // collision maps
+  long refine_queries = 0;        // delay refinement
 };
 
 Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const std::vector<int>& order,
@@ -233,8 +233,8 @@ Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const
     if (cands.empty()) {
       pass.reason = step.delay.found || !want_delay ? step.space_time.reason : step.delay.reason;
       if (pass.reason.empty()) pass.reason = step.delay.reason;
-      pass.reason = "no schedule of " + scene.robots()[robot].name + " against " + robotList(scene, scheduled) +
-                    ": " + pass.reason;
+      pass.reason = "no schedule of " + scene.robots()[robot].name + " against " + robotList(scene, scheduled) + ": " +
+                    pass.reason;
       pass.steps.push_back(std::move(step));
       return pass;
     }
@@ -406,8 +406,7 @@ TimeAdjustmentResult timeAdjust(PlanContext& context) {
     why << reason;
     plan.reason = why.str() + path_note;
   }
-  if (options.keep_collision_map)
-    plan.coordination = std::make_shared<const std::vector<CoordinationStep>>(out.steps);
+  if (options.keep_collision_map) plan.coordination = std::make_shared<const std::vector<CoordinationStep>>(out.steps);
   return out;
 }
 

@@ -64,8 +64,8 @@ void validatePlanOptions(const PlanOptions& options, int robot_count) {
   if (!options.priority.empty()) {
     std::vector<int> seen(static_cast<std::size_t>(robot_count), 0);
     if (static_cast<int>(options.priority.size()) != robot_count)
-      throw Error("option priority: expected a permutation of the " + std::to_string(robot_count) +
-                  " robots, got " + std::to_string(options.priority.size()) + " entries");
+      throw Error("option priority: expected a permutation of the " + std::to_string(robot_count) + " robots, got " +
+                  std::to_string(options.priority.size()) + " entries");
     for (int r : options.priority) {
       if (r < 0 || r >= robot_count || seen[static_cast<std::size_t>(r)]++)
         throw Error("option priority: entry " + std::to_string(r) + " is not a robot index or repeats (0.." +

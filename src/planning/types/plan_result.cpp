@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "multiarm/core/error.hpp"
-#include "multiarm/planning/types/phase_clock.hpp"
 #include "multiarm/kinematics/forward_kinematics.hpp"
+#include "multiarm/planning/types/phase_clock.hpp"
 #include "multiarm/planning/types/tool_orientation.hpp"
 #include "multiarm/scene/scene.hpp"
 #include "multiarm/trajectory/piecewise_polynomial.hpp"
@@ -54,8 +54,8 @@ PlanStatus planStatus(Outcome outcome) {
 }
 
 Eigen::VectorXd PlanResult::positionsAt(double t) const {
-  if (trajectories.empty()) throw Error("PlanResult::positionsAt: the plan has no trajectories (status " +
-                                        std::string(toString(status)) + ")");
+  if (trajectories.empty())
+    throw Error("PlanResult::positionsAt: the plan has no trajectories (status " + std::string(toString(status)) + ")");
   int total = 0;
   for (const auto& tr : trajectories) total += tr.dof();
   Eigen::VectorXd q(total);

@@ -45,13 +45,14 @@ double headingChange(double from, double to) {
 
 std::string toolOrientationViolation(const scene::Robot& robot, const ToolOrientation& at, double start_heading) {
   if (at.tilt > robot.tool_tilt_tolerance) {
-    return "robot '" + robot.name + "' tool tilted " + formatValue(at.tilt * kDegree) + " deg from the vertical (tool_orientation_tolerance_deg " +
+    return "robot '" + robot.name + "' tool tilted " + formatValue(at.tilt * kDegree) +
+           " deg from the vertical (tool_orientation_tolerance_deg " +
            formatValue(robot.tool_tilt_tolerance * kDegree) + ")";
   }
   const double yaw = std::abs(headingChange(start_heading, at.heading));
   if (yaw > robot.tool_yaw_tolerance) {
-    return "robot '" + robot.name + "' tool turned " + formatValue(yaw * kDegree) + " deg about the vertical (tool_yaw_tolerance_deg " +
-           formatValue(robot.tool_yaw_tolerance * kDegree) + ")";
+    return "robot '" + robot.name + "' tool turned " + formatValue(yaw * kDegree) +
+           " deg about the vertical (tool_yaw_tolerance_deg " + formatValue(robot.tool_yaw_tolerance * kDegree) + ")";
   }
   return {};
 }
@@ -81,13 +82,13 @@ std::string problemToolOrientationViolation(const scene::Scene& scene, const sce
 }
 
 ToolOrientationCheck checkToolOrientation(const scene::Scene& scene,
-                                          const std::vector<trajectory::JointTrajectory>& trajectories,
-                                          double step_s) {
+                                          const std::vector<trajectory::JointTrajectory>& trajectories, double step_s) {
   if (static_cast<int>(trajectories.size()) != scene.robotCount()) {
     throw Error("tool orientation check: " + std::to_string(trajectories.size()) + " trajectories for " +
                 std::to_string(scene.robotCount()) + " robots of scene '" + scene.source() + "'");
   }
-  if (!(step_s > 0.0) || !std::isfinite(step_s)) throw Error("tool orientation check: step " + formatValue(step_s) + " s (must be > 0)");
+  if (!(step_s > 0.0) || !std::isfinite(step_s))
+    throw Error("tool orientation check: step " + formatValue(step_s) + " s (must be > 0)");
   ToolOrientationCheck check;
   double end = 0.0;
   for (const auto& t : trajectories) end = std::max(end, t.endTime());
@@ -132,8 +133,10 @@ ToolOrientationCheck checkToolOrientation(const scene::Scene& scene,
         double reach = kMaxStep;
         if (omega > 0.0) {
           reach = std::min(reach, (robot.tool_tilt_tolerance - o.tilt) / omega);
-          if (slow_heading > 0.0) reach = std::min(reach, (robot.tool_yaw_tolerance - yaw) * slow_heading / omega);
-          else reach = 0.0;
+          if (slow_heading > 0.0)
+            reach = std::min(reach, (robot.tool_yaw_tolerance - yaw) * slow_heading / omega);
+          else
+            reach = 0.0;
         }
         h = std::max(h, reach);
       }

@@ -7,13 +7,13 @@
 
 #include <ompl/util/Console.h>
 
-#include "planning/dense_check.hpp"
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/certification/certification.hpp"
 #include "multiarm/planning/fixed_paths/profiled_paths.hpp"
 #include "multiarm/planning/repair/conflict_window.hpp"
 #include "multiarm/scene/scene.hpp"
+#include "planning/dense_check.hpp"
 #include "support/test_support.hpp"
 
 namespace {

@@ -77,7 +77,8 @@ double sampledWorstTilt(const ms::Scene& scene, const std::vector<mt::JointTraje
   for (int r = 0; r < scene.robotCount(); ++r) {
     const mt::JointTrajectory& t = trajectories[static_cast<std::size_t>(r)];
     for (double x = t.startTime(); x <= t.endTime(); x += 1e-3) {
-      worst = std::max(worst, mp::toolOrientation(scene.robots()[static_cast<std::size_t>(r)], t.evaluate(x).positions).tilt);
+      worst = std::max(worst,
+                       mp::toolOrientation(scene.robots()[static_cast<std::size_t>(r)], t.evaluate(x).positions).tilt);
     }
   }
   return worst * 180.0 / M_PI;
@@ -142,8 +143,9 @@ TEST(MotionQuality, CertificationChecksJerk) {
   options.profile = mt::ProfileType::TimeOptimal;
   const mp::PlanResult fast = mp::planTimeAdjustment(sandPool(), sandPool().problem("crossing"), options);
   ASSERT_TRUE(fast.solved()) << fast.reason;
-  const ms::Scene tight = sandPoolVariant("    acceleration_limits: [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]\n",
-                                          "    acceleration_limits: [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]\n    jerk_limits: 1.0\n");
+  const ms::Scene tight =
+      sandPoolVariant("    acceleration_limits: [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]\n",
+                      "    acceleration_limits: [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]\n    jerk_limits: 1.0\n");
   multiarm::collision::CollisionWorld world(tight);
   mp::CertificationSettings settings;
   settings.check_jerk = true;
@@ -182,7 +184,8 @@ TEST(MotionQuality, CertificationChecksToolTilt) {
 // A start that already breaks the tolerance: no_solution naming the robot and the angle, by
 // every strategy.
 TEST(MotionQuality, StartBreakingToleranceIsNoSolution) {
-  const ms::Scene scene = sandPoolVariant("transmitter: [4.5, 2.5, 1.0, 0.0, 0.0, 0.0]", "transmitter: [4.5, 2.5, 1.0, 0.1, 0.0, 0.0]");
+  const ms::Scene scene =
+      sandPoolVariant("transmitter: [4.5, 2.5, 1.0, 0.0, 0.0, 0.0]", "transmitter: [4.5, 2.5, 1.0, 0.1, 0.0, 0.0]");
   for (mp::Strategy s : {mp::Strategy::TimeAdjustment, mp::Strategy::PathModification, mp::Strategy::Reactive}) {
     SCOPED_TRACE(mp::strategyName(s));
     mp::PlanOptions options;
@@ -237,6 +240,7 @@ TEST(MotionQuality, FailingBlendShrinks) {
   EXPECT_FALSE(lim.ok);
   EXPECT_EQ(limit_calls, 1);
   request.stops = {0, 0};
-  EXPECT_THROW(mp::blendAndCertify(scene, request, [](const std::vector<mt::JointTrajectory>&) { return mp::SmoothingVerdict{}; }),
+  EXPECT_THROW(mp::blendAndCertify(scene, request,
+                                   [](const std::vector<mt::JointTrajectory>&) { return mp::SmoothingVerdict{}; }),
                multiarm::Error);
 }

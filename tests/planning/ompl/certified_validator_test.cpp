@@ -270,8 +270,8 @@ TEST(CertifiedMotionValidator, CatchesWhatTheDiscreteValidatorMisses) {
   // mast guide (half widths 0.15 along x, 0.2 along y, z 1.80-2.10) pass corner to corner, the
   // receiver south-east of the transmitter (its shoe and girder lie farther south).
   const Eigen::Vector2d half_sum(0.15 + 0.15, 0.15 + 0.2);  // [m]
-  const double travel = 4.0;                                 // along the diagonal [m]
-  auto segment = [&](double graze_s, double closest) {  // closest: corner-to-corner distance [m]
+  const double travel = 4.0;                                // along the diagonal [m]
+  auto segment = [&](double graze_s, double closest) {      // closest: corner-to-corner distance [m]
     // Receiver tool relative to the transmitter's: p = (2.5 - y_r, x_r - 2.5) (sand_pool.yaml frames).
     const Eigen::Vector2d corner(half_sum.x() + closest / std::sqrt(2.0), -(half_sum.y() + closest / std::sqrt(2.0)));
     const Eigen::Vector2d along = Eigen::Vector2d(1.0, 1.0) / std::sqrt(2.0);

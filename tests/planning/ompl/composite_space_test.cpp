@@ -148,8 +148,8 @@ TEST(StateValidity, StartStatesValidAndClearanceMatchesDistances) {
     space.fromVector(p.start, state.get());
     EXPECT_TRUE(si->isValid(state.get()));
     const collision::DistanceResult d = world.distance(p.start);
-    const double expected = std::min({d.robot_robot.distance - scene.safetyDistance(), d.self.distance,
-                                      d.obstacle.distance});
+    const double expected =
+        std::min({d.robot_robot.distance - scene.safetyDistance(), d.self.distance, d.obstacle.distance});
     EXPECT_NEAR(checker->clearance(state.get()), expected, 1e-12);
     EXPECT_GT(checker->clearance(state.get()), 0.0);
   }

@@ -16,8 +16,8 @@
 #include "multiarm/planning/ompl/planner_factory.hpp"
 #include "multiarm/planning/ompl/space_information.hpp"
 #include "multiarm/planning/ompl_planners/path_modification_planner.hpp"
-#include "multiarm/planning/repair/conflict_window.hpp"
 #include "multiarm/planning/path_modification/path_modification.hpp"
+#include "multiarm/planning/repair/conflict_window.hpp"
 #include "multiarm/planning/repair/path_repair.hpp"
 #include "multiarm/planning/repair/synchronous_path.hpp"
 #include "multiarm/planning/smoothing/composite_smoothing.hpp"
@@ -133,7 +133,8 @@ TEST(PathModification, LocalRepairTouchesOnlyTheConflictWindow) {
     for (const mp::PathRepair& repair : r.repairs) {
       for (; k <= repair.entry; ++k, ++w) {
         ASSERT_LT(w, static_cast<int>(r.waypoints.size()));
-        EXPECT_EQ(r.waypoints[static_cast<size_t>(w)], original.states[static_cast<size_t>(k)]) << name << " sample " << k;
+        EXPECT_EQ(r.waypoints[static_cast<size_t>(w)], original.states[static_cast<size_t>(k)])
+            << name << " sample " << k;
       }
       EXPECT_EQ(w - 1, repair.first_waypoint);
       w = repair.last_waypoint;
@@ -145,7 +146,8 @@ TEST(PathModification, LocalRepairTouchesOnlyTheConflictWindow) {
     }
     for (; k < static_cast<int>(original.states.size()); ++k, ++w) {
       ASSERT_LT(w, static_cast<int>(r.waypoints.size()));
-      EXPECT_EQ(r.waypoints[static_cast<size_t>(w)], original.states[static_cast<size_t>(k)]) << name << " sample " << k;
+      EXPECT_EQ(r.waypoints[static_cast<size_t>(w)], original.states[static_cast<size_t>(k)])
+          << name << " sample " << k;
     }
     EXPECT_EQ(w, static_cast<int>(r.waypoints.size())) << name;
     // Every segment of the result is accepted by the certified validator.

@@ -43,18 +43,20 @@ TEST(Reactive, CrossingReportMatchesDenseCheck) {
   // Robot 1 keeps its reference; robot 2 starts and ends where the problem says.
   const auto reference = mp::profiledTrajectories(scene, problem, mt::ProfileType::FourThreeFour);
   for (double t = 0.0; t <= reference[0].endTime(); t += 0.25) {
-    EXPECT_TRUE(multiarm::test::matrixNear(r.trajectories[0].evaluate(t).positions, reference[0].evaluate(t).positions, 0.0));
+    EXPECT_TRUE(
+        multiarm::test::matrixNear(r.trajectories[0].evaluate(t).positions, reference[0].evaluate(t).positions, 0.0));
   }
   EXPECT_TRUE(multiarm::test::matrixNear(r.trajectories[1].evaluate(0.0).positions, problem.arms[1].start, 1e-12));
   EXPECT_TRUE(multiarm::test::matrixNear(r.trajectories[1].evaluate(1e9).positions, problem.arms[1].goal, 1e-9));
   // Before the first deviation robot 2 is on its reference exactly.
   for (double t = 0.0; t < r.deviations.front().first; t += 0.1) {
-    EXPECT_TRUE(multiarm::test::matrixNear(r.trajectories[1].evaluate(t).positions, reference[1].evaluate(t).positions, 1e-12));
+    EXPECT_TRUE(
+        multiarm::test::matrixNear(r.trajectories[1].evaluate(t).positions, reference[1].evaluate(t).positions, 1e-12));
   }
 
   const multiarm::test::DenseCheck dense = multiarm::test::denseCheck(scene, r.trajectories);
-  EXPECT_EQ(r.certification.certified, dense.clean()) << dense.what << " at " << dense.first_violation << "; certifier: "
-                                                      << r.certification.violation;
+  EXPECT_EQ(r.certification.certified, dense.clean())
+      << dense.what << " at " << dense.first_violation << "; certifier: " << r.certification.violation;
   EXPECT_EQ(r.certification.collision_free, dense.first_geometric < 0.0)
       << dense.what << "; certifier: " << r.certification.violation;
   if (!r.certification.collision_free && r.certification.within_limits && dense.first_geometric >= 0.0) {

@@ -75,8 +75,7 @@ TEST(CollisionMap, SoundAgainstAnalyticRegion) {
     if (!c.free) continue;
     const double h = m.cellSize();
     for (double fx : {0.0, 0.5, 1.0})
-      for (double fy : {0.0, 0.5, 1.0})
-        EXPECT_GT(cx.clearance((c.i + fx * c.size) * h, (c.j + fy * c.size) * h), 0.0);
+      for (double fy : {0.0, 0.5, 1.0}) EXPECT_GT(cx.clearance((c.i + fx * c.size) * h, (c.j + fy * c.size) * h), 0.0);
   }
 }
 
@@ -114,9 +113,9 @@ TEST(CollisionMap, TightAgainstAnalyticRegion) {
 TEST(CollisionMap, EmptyWhenFarApart) {
   mp::CollisionMapRequest req;
   req.max_depth = 6;
-  const mp::CollisionMap m = mp::CollisionMap::compute([](double, double, double) { return 10.0; },
-                                                       mp::DisplacementBound::linear(1.0),
-                                                       mp::DisplacementBound::linear(1.0), req);
+  const mp::CollisionMap m =
+      mp::CollisionMap::compute([](double, double, double) { return 10.0; }, mp::DisplacementBound::linear(1.0),
+                                mp::DisplacementBound::linear(1.0), req);
   EXPECT_TRUE(m.empty());
   EXPECT_TRUE(m.segmentFree(0, 0, 1, 1));
   EXPECT_LE(m.evaluations(), 16 + 5);  // min_depth 2: 16 cells, all certified at once
@@ -206,9 +205,9 @@ TEST(Schedule, BlockedStartHasNoSchedule) {
   // robot 2 anywhere blocks robot 1 leaving: no timing helps.
   mp::CollisionMapRequest req;
   req.max_depth = 5;
-  const mp::CollisionMap m = mp::CollisionMap::compute(
-      [](double s1, double, double) { return s1 < 0.3 ? -1.0 : 1.0; }, mp::DisplacementBound::linear(1.0),
-      mp::DisplacementBound::linear(1.0), req);
+  const mp::CollisionMap m =
+      mp::CollisionMap::compute([](double s1, double, double) { return s1 < 0.3 ? -1.0 : 1.0; },
+                                mp::DisplacementBound::linear(1.0), mp::DisplacementBound::linear(1.0), req);
   const mp::AxisTiming a{1.0, true}, b{1.0, true};
   EXPECT_FALSE(mp::minimumDelaySchedule(m, a, b).found);
   const mp::Schedule st = mp::spaceTimeSchedule(m, a, b);
@@ -248,8 +247,7 @@ TEST(SmoothTiming, C2MonotoneAndClose) {
 }
 
 TEST(ComposeTiming, EqualsNominalAtSmoothedTime) {
-  const tr::PiecewisePolynomial p =
-      tr::profile434(Eigen::Vector4d(0.0, 0.2, 0.9, 1.0), Eigen::Vector3d(0.5, 1.0, 0.5));
+  const tr::PiecewisePolynomial p = tr::profile434(Eigen::Vector4d(0.0, 0.2, 0.9, 1.0), Eigen::Vector3d(0.5, 1.0, 0.5));
   const tr::PiecewisePolynomial timing = mp::smoothTiming({0.0, 0.8, 1.5, 2.9}, {0.0, 0.8, 0.8, 2.0}, 0.1);
   const tr::PiecewisePolynomial q = mp::composeTiming(p, timing);
   for (int k = 0; k <= 500; ++k) {

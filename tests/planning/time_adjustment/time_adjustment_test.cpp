@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/geometric/PathGeometric.h>
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/certification/certification.hpp"
@@ -13,9 +16,6 @@
 #include "multiarm/planning/ompl_planners/time_adjust_planner.hpp"
 #include "multiarm/planning/plan.hpp"
 #include "multiarm/planning/time_adjustment/time_adjustment.hpp"
-#include <ompl/base/PlannerData.h>
-#include <ompl/base/ScopedState.h>
-#include <ompl/geometric/PathGeometric.h>
 #include "multiarm/scene/scene.hpp"
 #include "support/scenes.hpp"
 #include "support/test_support.hpp"
@@ -48,8 +48,7 @@ double denseViolation(const ms::Scene& scene, const std::vector<tr::JointTraject
   for (int k = 0; k <= steps; ++k) {
     const double t = std::min(makespan, k * dt);
     for (int r = 0; r < scene.robotCount(); ++r)
-      for (int j = 0; j < scene.robots()[r].dof(); ++j)
-        q[scene.robots()[r].offset + j] = trajs[r].joint(j).position(t);
+      for (int j = 0; j < scene.robots()[r].dof(); ++j) q[scene.robots()[r].offset + j] = trajs[r].joint(j).position(t);
     if (!world.collide(q, req).valid()) return t;
   }
   return -1.0;

@@ -17,8 +17,8 @@
 /// violation), which proves the motion free in continuous time, not only at samples. Near a
 /// rest (q̇ ≈ 0) the acceleration bound allows far longer steps than the peak speed would.
 ///
-/// Limits: per joint and segment, q, q̇ and q̈ (and q⃛ with CertificationSettings::check_jerk) against the robot's position, velocity and
-/// acceleration limits, and C2 continuity at every knot. A segment is first enclosed without
+/// Limits: per joint and segment, q, q̇ and q̈ (and q⃛ with CertificationSettings::check_jerk) against the robot's
+/// position, velocity and acceleration limits, and C2 continuity at every knot. A segment is first enclosed without
 /// root finding (16 samples, widened by ½ max|d''| h² with h half the sample spacing and
 /// max|d''| bounded by Bernstein coefficients: an interior extremum has d' = 0, so the nearest
 /// sample is that close to it); only where the enclosure reaches a limit are the exact extrema
@@ -60,7 +60,7 @@ struct CertificationResult {
   double min_clearance_time_s = 0.0;  ///< where it was found [s]
   /// First time a check failed [s]; NaN when certified.
   double first_violation_time_s = std::numeric_limits<double>::quiet_NaN();
-  std::string violation;  ///< human-readable first failure, empty when certified
+  std::string violation;      ///< human-readable first failure, empty when certified
   long distance_queries = 0;  ///< CollisionWorld::distance calls made
   int time_steps = 0;         ///< evaluations of c(t)
 };

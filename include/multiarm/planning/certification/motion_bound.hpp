@@ -67,7 +67,8 @@ double robotDisplacementBound(const scene::Robot& robot, const Eigen::Ref<const 
 /// extents as robotDisplacementBound() (0 for a robot without such pairs): the entry
 /// MotionBoundResult::self holds, for any joint step. Like robotDisplacementBound() it is a
 /// maximum of functions linear in @p abs_delta, so b(x + y) <= b(x) + b(y) and b(k x) = k b(x), k >= 0.
-double robotSelfDisplacementBound(const scene::Scene& scene, int robot, const Eigen::Ref<const Eigen::VectorXd>& abs_delta,
+double robotSelfDisplacementBound(const scene::Scene& scene, int robot,
+                                  const Eigen::Ref<const Eigen::VectorXd>& abs_delta,
                                   const Eigen::Ref<const Eigen::VectorXd>& prismatic_extent);
 
 /// Same for the straight segment from @p qa to @p qb (robot vectors, robot.dof() entries).

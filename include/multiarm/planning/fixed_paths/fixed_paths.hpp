@@ -49,7 +49,7 @@ const char* toString(FixedPathKind kind);
 /// Options of fixedPaths().
 struct FixedPathsRequest {
   trajectory::ProfileType profile = kDefaultProfile;  ///< PlanOptions' default (one constant)
-  std::string planner = "RRTConnect";  ///< OMPL planner of the single-arm detours (plannerNames())
+  std::string planner = "RRTConnect";                 ///< OMPL planner of the single-arm detours (plannerNames())
   /// Wall-clock budget of one robot's detour [s].
   double detour_time_limit_s = 1.0;
   std::uint32_t seed = 1;  ///< OMPL seed of the detours (OmplSeedScope)
@@ -72,7 +72,7 @@ struct FixedPath {
   /// StaticDetour: what the profiled path hit and when ("loader/gripper runs into press at
   /// t = 4.33 s").
   std::string static_hit;
-  int planner_calls = 0;       ///< OMPL planner runs of the detour
+  int planner_calls = 0;          ///< OMPL planner runs of the detour
   int smoothing_refinements = 0;  ///< midpoints smoothAndCertify() inserted into the detour
 };
 

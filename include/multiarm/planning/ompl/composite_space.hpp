@@ -74,9 +74,7 @@ class CompositeSpace : public ompl::base::RealVectorStateSpace {
   Eigen::Map<const Eigen::VectorXd> view(const ompl::base::State* state) const {
     return {state->as<StateType>()->values, dof_};
   }
-  Eigen::Map<Eigen::VectorXd> view(ompl::base::State* state) const {
-    return {state->as<StateType>()->values, dof_};
-  }
+  Eigen::Map<Eigen::VectorXd> view(ompl::base::State* state) const { return {state->as<StateType>()->values, dof_}; }
   /// Arm @p arm's block of a state, as a view (no copy).
   Eigen::Map<const Eigen::VectorXd> armView(const ompl::base::State* state, int arm) const {
     const ArmBlock& b = arms_[static_cast<std::size_t>(arm)];

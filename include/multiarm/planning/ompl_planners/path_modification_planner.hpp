@@ -29,8 +29,9 @@ class PathModificationPlanner : public ompl::base::Planner {
  public:
   /// @param si      a set-up composite space information (makeSpaceInformation)
   /// @param fixed   the synchronous execution of the robots' fixed paths, if any
-  PathModificationPlanner(const ompl::base::SpaceInformationPtr& si, std::optional<SynchronousPath> fixed = std::nullopt,
-                          PathModificationOptions options = {}, std::string inner_planner = "RRTConnect");
+  PathModificationPlanner(const ompl::base::SpaceInformationPtr& si,
+                          std::optional<SynchronousPath> fixed = std::nullopt, PathModificationOptions options = {},
+                          std::string inner_planner = "RRTConnect");
 
   /// Runs path modification from the problem definition's start to its goal (a GoalState, or
   /// any GoalSampleableRegion: its first sample). EXACT_SOLUTION with the composite path added

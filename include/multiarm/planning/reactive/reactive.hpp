@@ -4,17 +4,17 @@
 /// their profiled trajectories; the minimum distance between them (eq. 4.3, the nearest points
 /// of the CollisionWorld) is measured every control period; once it drops below the *minimum
 /// distance* of sec. 4.3 — the trigger distance, larger than the safety distance so that robot 2
-/// has room to get away before the safety distance is broken — robot 2 moves away from robot 1 along the separating direction (from robot 1's
-/// nearest point to its own), mapped to joint rates by damped resolved-rate inverse kinematics
-/// of its nearest point; once clear again (with a small hysteresis) it returns to its original
-/// trajectory. "Robot 2 changes its position and then continues to its old trajectory."
+/// has room to get away before the safety distance is broken — robot 2 moves away from robot 1 along the separating
+/// direction (from robot 1's nearest point to its own), mapped to joint rates by damped resolved-rate inverse
+/// kinematics of its nearest point; once clear again (with a small hysteresis) it returns to its original trajectory.
+/// "Robot 2 changes its position and then continues to its old trajectory."
 ///
 /// The trigger distance defaults to defaultTriggerDistance(): the safety distance plus what the
 /// two robots close while robot 2 reverses its approach at its acceleration limit. Implemented
-/// faithfully otherwise, weaknesses included: it only moves robot 2, and it ignores obstacles and limits beyond the joint
-/// velocity/acceleration headroom left by the reference motion. Its result goes through the
-/// same certification as every strategy (certification.hpp), and a failure is reported as such:
-/// status Failed, the first violation and its time.
+/// faithfully otherwise, weaknesses included: it only moves robot 2, and it ignores obstacles and limits beyond the
+/// joint velocity/acceleration headroom left by the reference motion. Its result goes through the same certification as
+/// every strategy (certification.hpp), and a failure is reported as such: status Failed, the first violation and its
+/// time.
 ///
 /// The deviation is an offset δ(t) added to robot 2's reference trajectory. δ is driven by a
 /// piecewise-constant jerk held over each control period (a triple integrator), so δ — and the
@@ -37,12 +37,12 @@ namespace multiarm::planning {
 
 /// Settings of the reactive rule.
 struct ReactiveOptions {
-  int reacting_robot = 1;           ///< scene index of "robot 2", the one that deviates
+  int reacting_robot = 1;  ///< scene index of "robot 2", the one that deviates
   /// Sec. 4.3's minimum distance: robot 2 starts deviating when the robots come closer [m].
   /// 0: the scene's `reactive.trigger_distance`, else defaultTriggerDistance(). Must not be
   /// below the safety distance.
   double trigger_distance_m = 0.0;
-  double control_period_s = 0.01;   ///< distance measurement and jerk update period [s]
+  double control_period_s = 0.01;  ///< distance measurement and jerk update period [s]
   /// Velocity tracking time constant of the deviation [s] (a few control periods).
   double response_time_s = 0.05;
   /// The deviation ends when the distance exceeds safety distance + this [m].
@@ -69,9 +69,9 @@ struct ReactiveResult {
   CertificationResult certification;  ///< the shared certification of those trajectories
   /// Intervals [start, end] during which robot 2 was deviating (moving away) [s].
   std::vector<std::pair<double, double>> deviations;
-  double min_distance_m = 0.0;  ///< smallest robot–robot distance measured at the control steps [m]
+  double min_distance_m = 0.0;      ///< smallest robot–robot distance measured at the control steps [m]
   double trigger_distance_m = 0.0;  ///< the trigger distance used [m]
-  long distance_queries = 0;    ///< CollisionWorld::distance calls of the simulation
+  long distance_queries = 0;        ///< CollisionWorld::distance calls of the simulation
 };
 
 /// Simulates the rule on @p problem's profiled trajectories (profiledTrajectories with

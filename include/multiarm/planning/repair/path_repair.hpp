@@ -10,9 +10,9 @@
 /// motion is planned start to goal in the composite space. Used by the path-modification
 /// strategy and by the fixed paths' static detours (a single robot against the static scene).
 
-#include <Eigen/Core>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/SpaceInformation.h>
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 
@@ -26,13 +26,13 @@ namespace multiarm::planning {
 
 /// Settings of path repair and of the path-modification strategy (defaults used by plan()).
 struct PathModificationOptions {
-  int path_samples = 17;      ///< samples of the synchronous execution (conflict windows are unions of their segments)
-  int max_widenings = 3;      ///< widenings of a window before the start-to-goal fallback
-  int widen_step = 2;         ///< samples added on each side of a window per widening
+  int path_samples = 17;  ///< samples of the synchronous execution (conflict windows are unions of their segments)
+  int max_widenings = 3;  ///< widenings of a window before the start-to-goal fallback
+  int widen_step = 2;     ///< samples added on each side of a window per widening
   /// Wall-clock budget of one local attempt [s] (the caller's termination condition still
   /// ends it earlier); what a failed attempt leaves is kept for widenings and the fallback.
   double attempt_time_s = 0.5;
-  bool simplify = true;       ///< shorten each detour with OMPL's PathSimplifier (certified validator)
+  bool simplify = true;  ///< shorten each detour with OMPL's PathSimplifier (certified validator)
   /// Composite joint indices each detour tries to hold still where the window's entry and exit
   /// agree on them: after the planner and a vertex reduction, every interior vertex takes the
   /// entry value of those joints, kept when the motion validator accepts every segment of the
@@ -59,22 +59,22 @@ struct PathModificationOptions {
 
 /// One replanned piece of the path.
 struct PathRepair {
-  int entry = 0;            ///< index of its first original sample (kept)
-  int exit = 0;             ///< index of its last original sample (kept)
-  int widenings = 0;        ///< how often the window was widened before this succeeded
-  int first_waypoint = 0;   ///< index of the entry sample in PathModificationResult::waypoints
-  int last_waypoint = 0;    ///< index of the exit sample there
+  int entry = 0;           ///< index of its first original sample (kept)
+  int exit = 0;            ///< index of its last original sample (kept)
+  int widenings = 0;       ///< how often the window was widened before this succeeded
+  int first_waypoint = 0;  ///< index of the entry sample in PathModificationResult::waypoints
+  int last_waypoint = 0;   ///< index of the exit sample there
 };
 
 /// The geometric outcome of path modification.
 struct PathModificationResult {
   bool solved = false;
-  std::string reason;                       ///< why not, when !solved
-  std::vector<Eigen::VectorXd> waypoints;   ///< the composite path (start ... goal)
-  std::vector<ConflictWindow> windows;      ///< conflict windows of the original path
-  std::vector<PathRepair> repairs;          ///< the local repairs spliced in (empty after a fallback)
-  bool fallback = false;                    ///< the whole path was planned start to goal
-  int planner_calls = 0;                    ///< OMPL planner runs made
+  std::string reason;                      ///< why not, when !solved
+  std::vector<Eigen::VectorXd> waypoints;  ///< the composite path (start ... goal)
+  std::vector<ConflictWindow> windows;     ///< conflict windows of the original path
+  std::vector<PathRepair> repairs;         ///< the local repairs spliced in (empty after a fallback)
+  bool fallback = false;                   ///< the whole path was planned start to goal
+  int planner_calls = 0;                   ///< OMPL planner runs made
 };
 
 /// Rest flags for smoothing @p result's waypoints (CompositeSmoothingRequest::stops): 1 at the

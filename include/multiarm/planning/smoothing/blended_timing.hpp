@@ -39,12 +39,12 @@ struct BlendedTimingRequest {
 
 /// Outcome of blendAndCertify().
 struct BlendedTimingResult {
-  bool ok = false;        ///< the last timing was accepted by the certifier
-  std::string reason;     ///< why not
+  bool ok = false;                                  ///< the last timing was accepted by the certifier
+  std::string reason;                               ///< why not
   std::vector<trajectory::JointTrajectory> robots;  ///< one per robot (scene order), from t = 0, at rest at both ends
-  Eigen::VectorXd blend_scale;  ///< per waypoint: the blend scale used (0: stops there)
-  int shrinks = 0;              ///< blends halved or dropped before the end
-  SmoothingVerdict verdict;     ///< the certifier's verdict on the last timing
+  Eigen::VectorXd blend_scale;                      ///< per waypoint: the blend scale used (0: stops there)
+  int shrinks = 0;                                  ///< blends halved or dropped before the end
+  SmoothingVerdict verdict;                         ///< the certifier's verdict on the last timing
 };
 
 /// Distance interior waypoints keep from the joints' position limits in blendedTiming() [m or
@@ -55,15 +55,16 @@ inline constexpr double kBlendLimitInset = 1e-6;
 /// Moves every interior waypoint (not the first and last) of @p waypoints at least
 /// kBlendLimitInset inside [lower, upper], joint by joint (joints whose range is narrower
 /// than twice that are left alone).
-void insetFromLimits(std::vector<Eigen::VectorXd>& waypoints, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper);
+void insetFromLimits(std::vector<Eigen::VectorXd>& waypoints, const Eigen::VectorXd& lower,
+                     const Eigen::VectorXd& upper);
 
 /// Time-optimal, jerk-limited timing of the composite path through @p waypoints with blend
 /// scales @p scale (BlendedPathRequest::blend_scale) under the scene's limits (velocity,
 /// acceleration and Robot::jerk), split per robot; interior waypoints inset from the position
 /// limits (insetFromLimits). @throws multiarm::Error as BlendedPath.
-std::vector<trajectory::JointTrajectory> blendedTiming(const scene::Scene& scene, const std::vector<Eigen::VectorXd>& waypoints,
-                                                       double tolerance, const Eigen::VectorXd& scale,
-                                                       int grid_intervals = 400);
+std::vector<trajectory::JointTrajectory> blendedTiming(const scene::Scene& scene,
+                                                       const std::vector<Eigen::VectorXd>& waypoints, double tolerance,
+                                                       const Eigen::VectorXd& scale, int grid_intervals = 400);
 
 /// Blends, times, certifies and shrinks (see the file comment).
 /// @throws multiarm::Error on fewer than two waypoints, a waypoint of the wrong size, all

@@ -66,8 +66,8 @@ struct CompositeSmoothingRequest {
 
 /// Outcome of smoothing (no collision check yet).
 struct CompositeSmoothingResult {
-  bool ok = false;        ///< false: the limits cannot be met (e.g. an end velocity above a limit)
-  std::string reason;     ///< why not, when !ok
+  bool ok = false;     ///< false: the limits cannot be met (e.g. an end velocity above a limit)
+  std::string reason;  ///< why not, when !ok
   trajectory::ProfileType profile = trajectory::ProfileType::CubicSpline;  ///< the profile used
   bool monotone = false;  ///< the monotone quintic Hermite was used instead of `profile`
   /// One trajectory per robot (scene order), all with the same knot times.
@@ -80,7 +80,8 @@ struct CompositeSmoothingResult {
 };
 
 /// A composite trajectory (Scene::totalDof() joints) as one trajectory per robot (scene order).
-std::vector<trajectory::JointTrajectory> splitByRobot(const scene::Scene& scene, const trajectory::JointTrajectory& all);
+std::vector<trajectory::JointTrajectory> splitByRobot(const scene::Scene& scene,
+                                                      const trajectory::JointTrajectory& all);
 
 /// Smooths and time-scales a composite path (no certification).
 /// Initial segment durations are the time the slowest joint needs at its velocity limit
@@ -113,11 +114,11 @@ using TrajectoryCertifier = std::function<SmoothingVerdict(const std::vector<tra
 
 /// Result of smoothAndCertify().
 struct CertifiedSmoothingResult {
-  bool ok = false;                    ///< the last smoothing was accepted by the certifier
-  std::string reason;                 ///< why not
-  CompositeSmoothingResult smoothing; ///< the last smoothing tried
-  SmoothingVerdict verdict;           ///< the certifier's verdict on it
-  int refinements = 0;                ///< waypoints inserted before the end
+  bool ok = false;                     ///< the last smoothing was accepted by the certifier
+  std::string reason;                  ///< why not
+  CompositeSmoothingResult smoothing;  ///< the last smoothing tried
+  SmoothingVerdict verdict;            ///< the certifier's verdict on it
+  int refinements = 0;                 ///< waypoints inserted before the end
 };
 
 /// Name of the profile a smoothing used: profileTypeName(), or "monotone-quintic".

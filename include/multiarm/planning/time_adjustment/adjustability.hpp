@@ -28,12 +28,12 @@ struct TimeAdjustability {
   /// Every coordination step found a schedule on its certified collision map (a robot that never
   /// meets the others needs none). False as well when the fixed paths themselves fail.
   bool time_adjustable = false;
-  bool rule_agrees = false;          ///< rule_time_adjustable == time_adjustable
-  bool solved = false;               ///< time adjustment returned a certified plan
-  std::string method;                ///< the schedule(s) used, e.g. "delay" (empty when not solved)
-  double delay_s = 0.0;              ///< largest start delay of the solved plan [s]
-  double makespan_s = 0.0;           ///< of the solved plan [s]
-  std::string reason;                ///< why not solved (time adjustment's reason)
+  bool rule_agrees = false;  ///< rule_time_adjustable == time_adjustable
+  bool solved = false;       ///< time adjustment returned a certified plan
+  std::string method;        ///< the schedule(s) used, e.g. "delay" (empty when not solved)
+  double delay_s = 0.0;      ///< largest start delay of the solved plan [s]
+  double makespan_s = 0.0;   ///< of the solved plan [s]
+  std::string reason;        ///< why not solved (time adjustment's reason)
 };
 
 /// Runs time adjustment (timeAdjust, deterministic) on @p problem with @p options and reads the

@@ -38,9 +38,9 @@ struct AxisTiming {
 /// A schedule: the polyline of both axes' nominal times against real time.
 struct Schedule {
   bool found = false;
-  std::string reason;      ///< why not found
-  std::string method;      ///< "delay" or "space-time"
-  double makespan_s = 0.0; ///< real time when both axes reach their ends [s]
+  std::string reason;       ///< why not found
+  std::string method;       ///< "delay" or "space-time"
+  double makespan_s = 0.0;  ///< real time when both axes reach their ends [s]
   /// Polyline vertices: real time t_k [s] and nominal times τ1_k, τ2_k [s]; linear in between.
   std::vector<double> t, tau1, tau2;
   /// Minimum delay only: the delayed axis (0 or 1, -1 none) and its delay Δ [s].
@@ -75,8 +75,8 @@ bool scheduleFree(const Schedule& schedule, const AxisTiming& axis1, const AxisT
 
 /// Shrinks a minimum-delay schedule's delay below the map's cell resolution: bisection on Δ in
 /// [Δ_map − lower_cells cells, Δ_map] with scheduleFree() as the oracle (sound: every accepted Δ
-/// is checked in continuous time, keeping 1 mm of clearance). Returns the schedule with the least accepted Δ (the input when
-/// nothing smaller passes). @p iterations bisection steps.
+/// is checked in continuous time, keeping 1 mm of clearance). Returns the schedule with the least accepted Δ (the input
+/// when nothing smaller passes). @p iterations bisection steps.
 Schedule refineDelay(const Schedule& delay, const AxisTiming& axis1, const AxisTiming& axis2, int map_resolution,
                      const ClearanceFunction& clearance, const DisplacementBound& bound1,
                      const DisplacementBound& bound2, int iterations = 5, int lower_cells = 4);

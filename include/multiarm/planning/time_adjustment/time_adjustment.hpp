@@ -45,13 +45,13 @@ class PlanContext;
 
 /// One step of the prioritized coordination: @p robot scheduled against @p fixed.
 struct CoordinationStep {
-  int robot = -1;               ///< scene index of the robot scheduled in this step (map axis 2)
-  std::vector<int> fixed;       ///< scene indices of the robots on map axis 1 (one robot in the pair step)
-  AxisTiming axis1, axis2;      ///< durations; axis1.adjustable only in the pair step
+  int robot = -1;           ///< scene index of the robot scheduled in this step (map axis 2)
+  std::vector<int> fixed;   ///< scene indices of the robots on map axis 1 (one robot in the pair step)
+  AxisTiming axis1, axis2;  ///< durations; axis1.adjustable only in the pair step
   std::optional<CollisionMap> map;
-  Schedule delay;               ///< minimum-delay candidate (found == false when not tried or none)
-  Schedule space_time;          ///< space-time candidate (found == false when not tried or none)
-  Schedule chosen;              ///< the one used
+  Schedule delay;       ///< minimum-delay candidate (found == false when not tried or none)
+  Schedule space_time;  ///< space-time candidate (found == false when not tried or none)
+  Schedule chosen;      ///< the one used
 };
 
 /// Everything time adjustment computed, for plots, the CLI's --collision-map and tests.

@@ -40,36 +40,37 @@ PlanStatus planStatus(Outcome outcome);
 
 /// Wall-clock time of one phase of a planning call.
 struct PhaseTime {
-  std::string phase;    ///< e.g. "paths", "collision_map", "schedule", "smoothing", "certification"
-  double seconds = 0.0; ///< [s]
+  std::string phase;     ///< e.g. "paths", "collision_map", "schedule", "smoothing", "certification"
+  double seconds = 0.0;  ///< [s]
 };
 
 /// Figures of a plan. Per-robot vectors have one entry per robot, in scene order.
 struct PlanReport {
-  std::string strategy;               ///< strategyName() of the strategy that produced the plan
-  std::string method;                 ///< strategy detail, e.g. "delay" or "space-time", planner name
-  double planning_time_s = 0.0;       ///< total wall-clock time of the call [s]
-  std::vector<PhaseTime> phases;      ///< time split by phase [s]
-  long collision_checks = 0;          ///< collision and distance queries made (planning + certification)
-  double makespan_s = 0.0;            ///< time until the last robot stops [s]
+  std::string strategy;           ///< strategyName() of the strategy that produced the plan
+  std::string method;             ///< strategy detail, e.g. "delay" or "space-time", planner name
+  double planning_time_s = 0.0;   ///< total wall-clock time of the call [s]
+  std::vector<PhaseTime> phases;  ///< time split by phase [s]
+  long collision_checks = 0;      ///< collision and distance queries made (planning + certification)
+  double makespan_s = 0.0;        ///< time until the last robot stops [s]
   /// Minimum over the whole motion of the robot–robot distance minus the safety distance and
   /// of the robot–obstacle / self distances (certification.hpp) [m]; +inf if nothing to measure.
   double min_clearance_m = 0.0;
-  bool certified = false;             ///< the continuous-time certification passed
-  std::vector<double> start_delays_s;         ///< per robot: time it waits before moving [s]
-  std::vector<double> joint_path_length;      ///< per robot: ∫ ||q̇|| dt (mixed m and rad)
-  std::vector<double> tip_path_length_m;      ///< per robot: length of the tip's path in the world [m]
+  bool certified = false;                          ///< the continuous-time certification passed
+  std::vector<double> start_delays_s;              ///< per robot: time it waits before moving [s]
+  std::vector<double> joint_path_length;           ///< per robot: ∫ ||q̇|| dt (mixed m and rad)
+  std::vector<double> tip_path_length_m;           ///< per robot: length of the tip's path in the world [m]
   std::vector<double> peak_velocity_fraction;      ///< per robot: max_j max_t |q̇_j| / vmax_j
   std::vector<double> peak_acceleration_fraction;  ///< per robot: max_j max_t |q̈_j| / amax_j
   std::vector<double> integrated_squared_jerk;     ///< per robot: Σ_j ∫ (d³q_j/dt³)² dt
   /// Per robot: max_j max_t |d³q_j/dt³| / jerk limit_j (exact). Enforced (≤ 1) by the
   /// time-optimal profile only; for the thesis polynomials a figure.
   std::vector<double> peak_jerk_fraction;
-  std::vector<int> interior_stops;  ///< per robot: countInteriorStops() of its trajectory
+  std::vector<int> interior_stops;     ///< per robot: countInteriorStops() of its trajectory
   std::vector<double> worst_tilt_deg;  ///< per robot: largest tilt of the tool from the vertical [deg]
-  std::vector<double> worst_yaw_deg;   ///< per robot: largest turn of the tool about the vertical from its start heading [deg]
+  std::vector<double>
+      worst_yaw_deg;  ///< per robot: largest turn of the tool about the vertical from its start heading [deg]
 
-  PlanStatistics statistics;                       ///< what the call built and queried
+  PlanStatistics statistics;  ///< what the call built and queried
 };
 
 /// The robot–robot minimum distance along a plan (PlanOptions::distance_series_dt_s), measured
@@ -88,10 +89,10 @@ struct PlanResult {
   /// Sec. 4.1 type of the robot–robot collision of the unadjusted (synchronous) motion;
   /// None when the robots do not meet.
   collision::CollisionType collision_type = collision::CollisionType::None;
-  std::string scene;    ///< scene name
-  std::string problem;  ///< problem name
-  std::string profile;  ///< trajectory::profileTypeName() of the profile used
-  std::vector<std::string> robot_names;                 ///< scene order
+  std::string scene;                     ///< scene name
+  std::string problem;                   ///< problem name
+  std::string profile;                   ///< trajectory::profileTypeName() of the profile used
+  std::vector<std::string> robot_names;  ///< scene order
   /// One trajectory per robot (scene order), all starting at t = 0 and at rest after their end
   /// (PiecewisePolynomial clamps); empty unless status == Solved.
   std::vector<trajectory::JointTrajectory> trajectories;

@@ -17,12 +17,12 @@ struct PhaseQueries {
 
 /// Counters of one planning call.
 struct PlanStatistics {
-  int fixed_path_builds = 0;       ///< fixedPaths() runs (1 per call, Auto included)
+  int fixed_path_builds = 0;  ///< fixedPaths() runs (1 per call, Auto included)
   /// Collision models (collision::CollisionWorld built from a scene) built during the call, on
   /// the calling thread (collision::collisionModelsBuilt()): the plan's one world plus fixed
   /// paths' one-robot static worlds when certification is on.
   long collision_models_built = 0;
-  int time_adjustment_runs = 0;    ///< time-adjustment strategy runs
+  int time_adjustment_runs = 0;                ///< time-adjustment strategy runs
   std::vector<PhaseQueries> distance_queries;  ///< by phase, in first-use order
 
   /// Adds @p queries to @p phase (appended when new).
