@@ -196,7 +196,6 @@ int runPlan(const PlanArgs& a) {
     throw Error("--out - and --csv -: only one of them can go to standard output");
   }
   if (a.collision_map == kStandardOutput) throw Error("--collision-map: needs a file name, got '-'");
-  if (!a.collision_map.empty()) checkCollisionMapPath(a.collision_map);
   const scene::Scene scene = scene::Scene::fromFile(a.scene);
   if (scene.problems().empty()) throw Error(scene.source() + ": problems: the scene has no problem to plan");
   if (!(a.dt > 0.0) || !std::isfinite(a.dt)) throw Error("--dt: must be positive, got " + formatValue(a.dt));
