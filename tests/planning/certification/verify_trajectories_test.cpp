@@ -48,12 +48,16 @@ SampledTrajectory then(SampledTrajectory first, const SampledTrajectory& second)
 /// The crossing solved by taking turns: the receiver scans its line while the transmitter waits,
 /// then the transmitter scans (each move 4 m in 16 s, within the limits).
 std::vector<SampledTrajectory> takingTurns() {
+  // The receiver's girder sweeps the whole pool (issue 12's rig): the transmitter lifts its antenna
+  // to its lift-off knot over the girder, the receiver passes, then the transmitter goes on.
   const scene::Problem& p = sandPool().problem("crossing");
   const double T = 16.0, dt = 0.1;
   const auto& tx = p.arms[0];
   const auto& rx = p.arms[1];
-  return {then(quintic(tx.start, tx.start, T, dt), quintic(tx.start, tx.goal, T, dt)),
-          then(quintic(rx.start, rx.goal, T, dt), quintic(rx.goal, rx.goal, T, dt))};
+  const Eigen::VectorXd& lifted = *tx.lift_off;
+  return {then(then(quintic(tx.start, lifted, T, dt), quintic(lifted, lifted, T, dt)), quintic(lifted, tx.goal, T, dt)),
+          then(then(quintic(rx.start, rx.start, T, dt), quintic(rx.start, rx.goal, T, dt)),
+               quintic(rx.goal, rx.goal, T, dt))};
 }
 
 planning::VerificationSettings crossing() {
@@ -66,12 +70,14 @@ TEST(VerifyTrajectories, TakingTurnsOnTheCrossingHolds) {
   const auto v = planning::verifyTrajectories(sandPool(), takingTurns(), crossing());
   EXPECT_TRUE(v.ok);
   EXPECT_TRUE(v.endpoints_checked);
-  EXPECT_DOUBLE_EQ(v.duration_s, 32.0);
-  EXPECT_EQ(v.collision.samples, 321u);
-  EXPECT_EQ(v.collision.segments_certified, 320);
-  EXPECT_GT(v.collision.distance_queries, 320);
-  EXPECT_GT(v.collision.min_robot_distance_m, 1.0);
-  EXPECT_NEAR(v.collision.min_obstacle_distance_m, 0.15, 1e-6);  // antennas over the sand
+  EXPECT_DOUBLE_EQ(v.duration_s, 48.0);
+  EXPECT_EQ(v.collision.samples, 481u);
+  EXPECT_EQ(v.collision.segments_certified, 480);
+  EXPECT_GT(v.collision.distance_queries, 480);
+  EXPECT_GT(v.collision.min_robot_distance_m, sandPool().safetyDistance());
+  // The receiver's girder rides 0.1 m over the short walls (issue 12's rig), closer than the antennas' 0.15 m over the
+  // sand.
+  EXPECT_NEAR(v.collision.min_obstacle_distance_m, 0.10, 1e-6);
 }
 
 TEST(VerifyTrajectories, ARobotParkedOnTheOthersLineCollides) {
