@@ -1,6 +1,7 @@
 #include "multiarm/planning/path_modification/path_modification.hpp"
 
 #include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
 
 #include <chrono>
 #include <cmath>
@@ -24,6 +25,32 @@ namespace multiarm::planning {
 namespace ob = ompl::base;
 
 namespace {
+
+// Antennas held (issue #15): a robot with a tool tolerance keeps each wrist joint that the problem
+// holds still (start, knots and goal alike) pinned in the planner's sampling bounds, so that no
+// sampled state tilts its tool; holding the wrists after planning (repair's hold_joints) is only
+// best effort. Validity still uses the joint limits (CompositeSpace::satisfiesBounds).
+void pinHeldWrists(const scene::Scene& scene, const scene::Problem& problem, const ob::SpaceInformationPtr& si) {
+  auto* space = si->getStateSpace()->as<ob::RealVectorStateSpace>();
+  ob::RealVectorBounds bounds = space->getBounds();
+  bool pinned = false;
+  for (std::size_t r = 0; r < scene.robots().size(); ++r) {
+    const scene::Robot& robot = scene.robots()[r];
+    if (!std::isfinite(robot.tool_tilt_tolerance) && !std::isfinite(robot.tool_yaw_tolerance)) continue;
+    const scene::ArmTask& arm = problem.arms[r];
+    for (const int j : revoluteJointIndices(scene)) {
+      const int k = j - robot.offset;
+      if (k < 0 || k >= robot.dof()) continue;
+      const double v = arm.start[k];
+      const bool still =
+          arm.goal[k] == v && (!arm.lift_off || (*arm.lift_off)[k] == v) && (!arm.set_down || (*arm.set_down)[k] == v);
+      if (!still) continue;
+      bounds.low[static_cast<std::size_t>(j)] = bounds.high[static_cast<std::size_t>(j)] = v;
+      pinned = true;
+    }
+  }
+  if (pinned) space->setBounds(bounds);
+}
 
 /// Sampling step of the report's path lengths [s] (every knot is sampled too): the motions
 /// last tens of seconds, and the lengths are figures for comparison, not part of any
@@ -54,6 +81,7 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
   SpaceInformationOptions padded;
   padded.safety_distance = scene.safetyDistance() + pm.planning_margin_m;
   ob::SpaceInformationPtr si = makeSpaceInformation(world, padded);
+  pinHeldWrists(scene, context.problem(), si);
   clock.lap(result.report, "setup");
   const CertificationSettings certification = certificationFor(options);
   auto certify = [&](const std::vector<trajectory::JointTrajectory>& trajectories, bool check_jerk = false) {
@@ -106,6 +134,7 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
     // Without the margin (e.g. a start closer than safety distance + margin).
     planner_queries += plannerQueries();
     si = makeSpaceInformation(world);
+    pinHeldWrists(scene, context.problem(), si);
     modified = modifyPath(si, original, options.planner, ptc, repair_options);
   }
   clock.lap(result.report, "path_modification");
