@@ -25,10 +25,7 @@ class HostileInputs : public ::testing::Test {
   static void SetUpTestSuite() {
     // One folder per process: ctest runs the tests of this suite in parallel processes.
     dir_ = fs::path(::testing::TempDir()) / ("multiarm_hostile_inputs_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    fs::copy(sourcePath("environments/sand_pool.yaml"), dir_ / "sand_pool.yaml");
-    fs::copy(sourcePath("environments/robots"), dir_ / "robots", fs::copy_options::recursive);
+    multiarm::test::copySandPoolTo(dir_);
     scene_text_ = multiarm::test::readFile((dir_ / "sand_pool.yaml").string());
     const auto r = runCli("plan " + scene() + " --out " + path("plan.json"));
     ASSERT_EQ(r.exit_code, 0) << r.err;

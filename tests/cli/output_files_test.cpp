@@ -25,10 +25,7 @@ class OutputFiles : public ::testing::Test {
   void SetUp() override {
     dir_ = fs::path(::testing::TempDir()) /
            ("multiarm_outputs_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    fs::copy(sourcePath("environments/sand_pool.yaml"), dir_ / "sand_pool.yaml");
-    fs::copy(sourcePath("environments/robots"), dir_ / "robots", fs::copy_options::recursive);
+    multiarm::test::copySandPoolTo(dir_);
   }
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
   std::string scene() const { return path("sand_pool.yaml"); }

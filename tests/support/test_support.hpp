@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -17,6 +18,15 @@ namespace multiarm::test {
 
 /// Absolute path of a file in the source tree, e.g. sourcePath("environments/sand_pool.yaml").
 inline std::string sourcePath(const std::string& relative) { return std::string(MULTIARM_SOURCE_DIR) + "/" + relative; }
+
+/// A fresh folder @p dir (removed first) holding a copy of the sand-pool scene and its robots, for
+/// tests that write or derive files next to the scene.
+inline void copySandPoolTo(const std::filesystem::path& dir) {
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy(sourcePath("environments/sand_pool.yaml"), dir / "sand_pool.yaml");
+  std::filesystem::copy(sourcePath("environments/robots"), dir / "robots", std::filesystem::copy_options::recursive);
+}
 
 /// The whole text of a file ("" when it cannot be read; the test then fails on its content).
 inline std::string readFile(const std::string& path) {
