@@ -1,9 +1,12 @@
 // Path modification (strategy B), whole strategy: fixed paths, conflict windows, certified
-// RRTConnect repairs + PathSimplifier, smoothing with shared waypoint times, time scaling,
-// continuous-time certification. Counters: solved fraction, certified fraction, fraction of
+// RRTConnect repairs + PathSimplifier, then either blended corners timed time-optimal and
+// jerk-limited (the default, issue #15) or rest at the planner's corners (blend tolerance 0,
+// smoothing with shared waypoint times), continuous-time certification. The two timings run
+// back to back, so their ratio is a same-run figure. Counters: solved fraction, certified fraction, fraction of
 // results that collide on an independent 1 ms re-check (must be 0), phase times, and the
 // median of the per-run wall times (median_ms: Google Benchmark's own "_median" row is the
-// median of the repetitions' means, not of single runs).
+// median of the repetitions' means, not of single runs), mean interior stops and integrated
+// squared jerk per plan.
 #include <benchmark/benchmark.h>
 
 #include <ompl/util/Console.h>
@@ -43,12 +46,13 @@ bool collidesDense(const ms::Scene& scene, const mp::PlanResult& r) {
   return false;
 }
 
-void BM_PathModification(benchmark::State& state, const std::string& problem_name) {
+void BM_PathModification(benchmark::State& state, const std::string& problem_name, double blend_tolerance) {
   const ms::Scene& scene = sandPool();
   const ms::Problem& problem = scene.problem(problem_name);
   mp::PlanOptions options;
   options.strategy = mp::Strategy::PathModification;
   options.time_limit_s = 5.0;
+  options.blend_tolerance = blend_tolerance;
   std::uint32_t seed = 1;
   int runs = 0, solved = 0, certified = 0, colliding = 0;
   std::map<std::string, double> phases;
@@ -66,7 +70,14 @@ void BM_PathModification(benchmark::State& state, const std::string& problem_nam
     results.push_back(std::move(r));
   }
   // The dense re-check is outside the timed loop.
-  for (const auto& r : results) colliding += (r.solved() && collidesDense(scene, r)) ? 1 : 0;
+  double stops = 0.0, squared_jerk = 0.0;
+  for (const auto& r : results) {
+    colliding += (r.solved() && collidesDense(scene, r)) ? 1 : 0;
+    for (int n : r.report.interior_stops) stops += n;
+    for (double x : r.report.integrated_squared_jerk) squared_jerk += x;
+  }
+  state.counters["interior_stops"] = stops / runs;
+  state.counters["squared_jerk"] = squared_jerk / runs;
   state.counters["solved"] = static_cast<double>(solved) / runs;
   state.counters["certified"] = static_cast<double>(certified) / runs;
   state.counters["colliding"] = static_cast<double>(colliding) / runs;
@@ -79,15 +90,27 @@ void BM_PathModification(benchmark::State& state, const std::string& problem_nam
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_PathModification, crossing, std::string("crossing"))
+BENCHMARK_CAPTURE(BM_PathModification, crossing_blended, std::string("crossing"), mp::kDefaultBlendTolerance)
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
-BENCHMARK_CAPTURE(BM_PathModification, head_on, std::string("head_on"))
+BENCHMARK_CAPTURE(BM_PathModification, crossing_rest_at_corners, std::string("crossing"), 0.0)
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
-BENCHMARK_CAPTURE(BM_PathModification, san_diego, std::string("san_diego"))
+BENCHMARK_CAPTURE(BM_PathModification, head_on_blended, std::string("head_on"), mp::kDefaultBlendTolerance)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK_CAPTURE(BM_PathModification, head_on_rest_at_corners, std::string("head_on"), 0.0)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK_CAPTURE(BM_PathModification, san_diego_blended, std::string("san_diego"), mp::kDefaultBlendTolerance)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK_CAPTURE(BM_PathModification, san_diego_rest_at_corners, std::string("san_diego"), 0.0)
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);

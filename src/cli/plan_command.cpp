@@ -46,7 +46,9 @@ constexpr double kDefaultSamplePeriod = 0.01;
 
 struct PlanArgs {
   std::string scene, problem, strategy, profile, planner, schedule;
-  double time_limit_s = 0.0, dt = kDefaultSamplePeriod, trigger_distance = 0.0;
+  double time_limit_s = 0.0, dt = kDefaultSamplePeriod, trigger_distance = 0.0,
+         blend_tolerance = planning::kDefaultBlendTolerance;
+  planning::LimitScaling scaling;
   long long seed = 0;
   std::optional<std::string> out, csv, collision_map;  // given (even as '') or not
   bool write_unsolved = false, force = false;
@@ -156,6 +158,18 @@ planning::PlanOptions planOptions(const PlanArgs& a) {
     throw Error("--trigger-distance: must be a distance >= 0 [m], got " + formatValue(a.trigger_distance));
   }
   options.reactive_trigger_distance_m = a.trigger_distance;
+  if (!(a.blend_tolerance >= 0.0) || !std::isfinite(a.blend_tolerance)) {
+    throw Error("--blend-tolerance: must be 0 or a distance > 0 [joint units], got " + formatValue(a.blend_tolerance));
+  }
+  options.blend_tolerance = a.blend_tolerance;
+  for (const auto& [name, value] : {std::pair<const char*, double>{"--velocity-scaling", a.scaling.velocity},
+                                    {"--acceleration-scaling", a.scaling.acceleration},
+                                    {"--jerk-scaling", a.scaling.jerk}}) {
+    if (!(value > 0.0 && value <= 1.0)) {
+      throw Error(std::string(name) + ": must be a fraction of the limits in (0, 1], got " + formatValue(value));
+    }
+  }
+  options.path_modification_scaling = a.scaling;
   planning::checkPlannerName(options.planner, "--planner");
   options.keep_collision_map = a.collision_map.has_value();
   if (a.out) options.distance_series_dt_s = a.dt;
@@ -291,6 +305,19 @@ Run addPlanCommand(CLI::App& app) {
   cmd->add_option("--trigger-distance", a->trigger_distance,
                   "reactive strategy: the minimum distance of thesis sec. 4.3 below which robot 2 deviates [m]; "
                   "0: the scene's reactive.trigger_distance, else safety distance + the robots' stopping distance")
+      ->capture_default_str();
+  cmd->add_option("--blend-tolerance", a->blend_tolerance,
+                  "path modification: corners of the repaired path are blended within this distance of it [m or "
+                  "rad, composite space] and timed time-optimal, jerk-limited; 0: rest at every corner")
+      ->capture_default_str();
+  cmd->add_option("--velocity-scaling", a->scaling.velocity,
+                  "path modification: fraction of the velocity limits its timing uses, in (0, 1]")
+      ->capture_default_str();
+  cmd->add_option("--acceleration-scaling", a->scaling.acceleration,
+                  "path modification: fraction of the acceleration limits its timing uses, in (0, 1]")
+      ->capture_default_str();
+  cmd->add_option("--jerk-scaling", a->scaling.jerk,
+                  "path modification: fraction of the jerk limits its timing uses, in (0, 1]")
       ->capture_default_str();
   cmd->add_option("--planner", a->planner, "OMPL geometric planner (class name) for path modification")
       ->capture_default_str();

@@ -7,6 +7,7 @@ multiarm_add_module(planning
     types/plan_options.cpp
     types/plan_result.cpp
     types/tool_orientation.cpp
+    types/limit_scaling.cpp
     certification/motion_bound.cpp
     certification/certified_segment.cpp
     certification/certification.cpp

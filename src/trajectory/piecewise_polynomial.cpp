@@ -2,12 +2,94 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <unsupported/Eigen/Polynomials>
 
 #include "multiarm/core/error.hpp"
 
 namespace multiarm::trajectory {
+
+namespace {
+
+/// Degrees up to this are solved by bracketing (below); higher ones by Eigen's companion matrix.
+constexpr int kMaxBracketedDegree = 12;
+
+double horner(const double* c, int n, double x) {
+  double v = c[n];
+  for (int k = n - 1; k >= 0; --k) v = v * x + c[k];
+  return v;
+}
+
+/// The root of the polynomial in [a, b] where it changes sign once (fa·fb < 0): Newton steps
+/// kept inside the shrinking bracket, bisection when a step leaves it.
+double bracketedRoot(const double* c, const double* d, int n, double a, double b, double fa) {
+  double x = 0.5 * (a + b);
+  for (int it = 0; it < 100; ++it) {
+    const double fx = horner(c, n, x);
+    if (fx == 0.0) return x;
+    if ((fx < 0.0) == (fa < 0.0)) {
+      a = x;
+      fa = fx;
+    } else {
+      b = x;
+    }
+    const double dfx = horner(d, n - 1, x);
+    double next = dfx != 0.0 ? x - fx / dfx : 0.5 * (a + b);
+    if (!(next > a && next < b)) next = 0.5 * (a + b);
+    if (std::abs(next - x) <= 4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(x)) ||
+        b - a <= 4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(x))) {
+      return next;
+    }
+    x = next;
+  }
+  return x;
+}
+
+/// Real roots in [lo, hi] of c[0] + c[1] x + … + c[n] xⁿ (c[n] ≠ 0, 1 ≤ n ≤
+/// kMaxBracketedDegree), ascending, appended to @p out. Between consecutive roots of the
+/// derivative (found the same way, down to a line) the polynomial is monotone, so each sign
+/// change there brackets exactly one root; a critical point where the value vanishes to
+/// round-off is a double root. No allocation, no eigenvalue problem (the companion matrix costs
+/// ~30 times more on the quintic pieces the planners check).
+void bracketedRoots(const double* c, int n, double lo, double hi, std::vector<double>& out) {
+  if (n == 1) {
+    const double x = -c[0] / c[1];
+    if (x >= lo && x <= hi) out.push_back(x);
+    return;
+  }
+  double d[kMaxBracketedDegree];
+  for (int k = 1; k <= n; ++k) d[k - 1] = static_cast<double>(k) * c[k];
+  double breaks[kMaxBracketedDegree + 1];
+  int count = 0;
+  {
+    std::vector<double> critical;
+    critical.reserve(static_cast<std::size_t>(n));
+    bracketedRoots(d, n - 1, lo, hi, critical);
+    for (double x : critical) breaks[count++] = x;
+  }
+  breaks[count++] = hi;
+  const double span = std::max({std::abs(lo), std::abs(hi), 1.0});
+  double scale = 0.0;
+  for (int k = 0; k <= n; ++k) scale = std::max(scale, std::abs(c[k]) * std::pow(span, static_cast<double>(k)));
+  const double zero = 1e-14 * scale;
+  double a = lo, fa = horner(c, n, lo);
+  if (fa == 0.0) out.push_back(lo);
+  for (int i = 0; i < count; ++i) {
+    const double b = breaks[i], fb = horner(c, n, b);
+    if (fb == 0.0) {
+      if (out.empty() || out.back() != b) out.push_back(b);
+    } else if (fa != 0.0 && (fa < 0.0) != (fb < 0.0)) {
+      out.push_back(bracketedRoot(c, d, n, a, b, fa));
+    } else if (i + 1 < count && std::abs(fb) <= zero) {
+      out.push_back(b);  // touches zero at a critical point: a double root
+    }
+    a = b;
+    fa = fb;
+  }
+}
+
+}  // namespace
 
 namespace poly {
 
@@ -64,6 +146,10 @@ std::vector<double> realRootsIn(const Eigen::Ref<const Eigen::VectorXd>& c, doub
       const double x2 = cc / q;
       if (in_range(x2)) roots.push_back(std::clamp(x2, lo, hi));
     }
+    return roots;
+  }
+  if (n <= kMaxBracketedDegree) {
+    bracketedRoots(c.data(), static_cast<int>(n), lo, hi, roots);
     return roots;
   }
   Eigen::PolynomialSolver<double, Eigen::Dynamic> solver;

@@ -155,23 +155,24 @@ TEST_P(PlanCommandBadInput, OneLineExitTwo) {
   EXPECT_NE(r.err.find(GetParam().mentions), std::string::npos) << r.err;
 }
 
-INSTANTIATE_TEST_SUITE_P(Cases, PlanCommandBadInput,
-                         ::testing::Values(BadInput{"plan " + kScene + " --problem nope", "nope"},
-                                           BadInput{"plan " + kScene + " --strategy sideways", "sideways"},
-                                           BadInput{"plan " + kScene + " --planner NoSuchPlanner", "NoSuchPlanner"},
-                                           BadInput{"plan " + kScene + " --profile 747", "747"},
-                                           BadInput{"plan " + kScene + " --schedule soon", "soon"},
-                                           BadInput{"plan " + kScene + " --collision-map map.bmp", "--collision-map"},
-                                           BadInput{"plan " + kScene + " --time-limit -1", "--time-limit"},
-                                           BadInput{"plan " + kScene + " --dt 0", "--dt"},
-                                           BadInput{"plan " + kScene + " --seed x", "--seed"},
-                                           BadInput{"plan " + kScene + " --bogus 1", "--bogus"},
-                                           BadInput{"plan /nonexistent/scene.yaml", "/nonexistent/scene.yaml"},
-                                           BadInput{"plan", "SCENE"}, BadInput{"bench --out /tmp/x", "SCENE"},
-                                           BadInput{"bench " + kScene + " --runs 0 --out /tmp/x", "--runs"},
-                                           BadInput{"bench " + kScene + " --planners Nope --out /tmp/x", "Nope"},
-                                           BadInput{"bench " + kScene + " --problems nope --out /tmp/x", "nope"},
-                                           BadInput{"bench " + kScene, "--out"}),
-                         badInputName);
+INSTANTIATE_TEST_SUITE_P(
+    Cases, PlanCommandBadInput,
+    ::testing::Values(
+        BadInput{"plan " + kScene + " --problem nope", "nope"},
+        BadInput{"plan " + kScene + " --strategy sideways", "sideways"},
+        BadInput{"plan " + kScene + " --planner NoSuchPlanner", "NoSuchPlanner"},
+        BadInput{"plan " + kScene + " --profile 747", "747"}, BadInput{"plan " + kScene + " --schedule soon", "soon"},
+        BadInput{"plan " + kScene + " --collision-map map.bmp", "--collision-map"},
+        BadInput{"plan " + kScene + " --time-limit -1", "--time-limit"}, BadInput{"plan " + kScene + " --dt 0", "--dt"},
+        BadInput{"plan " + kScene + " --blend-tolerance -0.1", "--blend-tolerance"},
+        BadInput{"plan " + kScene + " --jerk-scaling 0", "--jerk-scaling"},
+        BadInput{"plan " + kScene + " --acceleration-scaling 1.5", "--acceleration-scaling"},
+        BadInput{"plan " + kScene + " --velocity-scaling nan", "--velocity-scaling"},
+        BadInput{"plan " + kScene + " --seed x", "--seed"}, BadInput{"plan " + kScene + " --bogus 1", "--bogus"},
+        BadInput{"plan /nonexistent/scene.yaml", "/nonexistent/scene.yaml"}, BadInput{"plan", "SCENE"},
+        BadInput{"bench --out /tmp/x", "SCENE"}, BadInput{"bench " + kScene + " --runs 0 --out /tmp/x", "--runs"},
+        BadInput{"bench " + kScene + " --planners Nope --out /tmp/x", "Nope"},
+        BadInput{"bench " + kScene + " --problems nope --out /tmp/x", "nope"}, BadInput{"bench " + kScene, "--out"}),
+    badInputName);
 
 }  // namespace

@@ -115,6 +115,48 @@ TEST(PiecewisePolynomial, RealRootsOfKnownPolynomials) {
   EXPECT_TRUE(tr::poly::realRootsIn(Eigen::Vector3d(1, 0, 1), -5, 5).empty());  // 1 + x²
 }
 
+// Roots by bracketing between the derivative's roots, checked against polynomials built from
+// known roots (degrees 3 to 9, clustered roots 1e-4 apart, a double root, roots on the ends).
+TEST(PiecewisePolynomial, RealRootsOfRandomPolynomialsWithKnownRoots) {
+  const auto fromRoots = [](const std::vector<double>& roots, double lead) {
+    Eigen::VectorXd c = Eigen::VectorXd::Constant(1, lead);
+    for (double r : roots) {
+      Eigen::VectorXd next = Eigen::VectorXd::Zero(c.size() + 1);
+      next.head(c.size()) -= r * c;
+      next.tail(c.size()) += c;
+      c = next;
+    }
+    return c;
+  };
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 3.0), lead(0.1, 10.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int degree = 3 + trial % 7;
+    std::vector<double> roots;
+    for (int k = 0; k < degree; ++k) roots.push_back(u(rng));
+    if (trial % 5 == 0) roots[1] = roots[0] + 1e-4;  // a close pair
+    const Eigen::VectorXd c = fromRoots(roots, (trial % 2 ? 1.0 : -1.0) * lead(rng));
+    std::vector<double> expected;
+    for (double r : roots) {
+      if (r >= 0.0 && r <= 2.0) expected.push_back(r);
+    }
+    std::sort(expected.begin(), expected.end());
+    std::vector<double> found = tr::poly::realRootsIn(c, 0.0, 2.0);
+    std::sort(found.begin(), found.end());
+    ASSERT_EQ(found.size(), expected.size()) << "trial " << trial;
+    for (std::size_t i = 0; i < found.size(); ++i) EXPECT_NEAR(found[i], expected[i], 1e-7) << "trial " << trial;
+  }
+  // A double root at 1 (touching zero) and roots exactly on the interval's ends.
+  const std::vector<double> twice = tr::poly::realRootsIn(fromRoots({1.0, 1.0, 4.0}, 1.0), 0.0, 2.0);
+  ASSERT_FALSE(twice.empty());
+  for (double x : twice) EXPECT_NEAR(x, 1.0, 1e-6);
+  std::vector<double> ends = tr::poly::realRootsIn(fromRoots({0.0, 2.0, 5.0}, 1.0), 0.0, 2.0);
+  std::sort(ends.begin(), ends.end());
+  ASSERT_EQ(ends.size(), 2u);
+  EXPECT_EQ(ends[0], 0.0);
+  EXPECT_NEAR(ends[1], 2.0, 1e-12);
+}
+
 TEST(PiecewisePolynomial, IntegratedSquaredJerkMatchesQuadrature) {
   std::mt19937 rng(3);
   for (int trial = 0; trial < 10; ++trial) {

@@ -137,12 +137,14 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
     pinHeldWrists(scene, context.problem(), si);
     modified = modifyPath(si, original, options.planner, ptc, repair_options);
   }
-  clock.lap(result.report, "path_modification");
   if (!modified.solved) {
+    clock.lap(result.report, "path_modification");
     result.status = PlanStatus::Failed;
     result.reason = modified.reason;
     return finish();
   }
+  const int rests_flowed = modified.windows.empty() ? 0 : flowThroughRests(*si, modified.waypoints);
+  clock.lap(result.report, "path_modification");
 
   // Nothing to change: the fixed trajectories themselves, when they certify.
   if (modified.windows.empty()) {
@@ -164,6 +166,7 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
     BlendedTimingRequest blend;
     blend.waypoints = modified.waypoints;
     blend.tolerance = pm.blend_tolerance;
+    blend.scaling = pm.scaling;
     blend.deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                             std::chrono::duration<double>(options.time_limit_s));
     const BlendedTimingResult blended =
@@ -183,6 +186,7 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
       result.report.certified = options.certification.enabled;
       result.report.method = options.planner + (modified.fallback ? " start-to-goal fallback" : " local repair") +
                              ", blended corners, " + std::to_string(blended.shrinks) + " blend shrinks" +
+                             (rests_flowed ? ", " + std::to_string(rests_flowed) + " rests flowed" : "") +
                              (path_note.empty() ? "" : "; " + path_note);
       return finish();
     }
@@ -226,6 +230,21 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
   PlanResult result = planPathModification(context, pm);
   context.finish(result);
   return result;
+}
+
+PathModificationOptions pathModificationOptions(const PlanOptions& options) {
+  PathModificationOptions pm;
+  pm.blend_tolerance = options.blend_tolerance;
+  pm.scaling = options.path_modification_scaling;
+  return pm;
+}
+
+PlanResult planPathModification(PlanContext& context) {
+  return planPathModification(context, pathModificationOptions(context.options()));
+}
+
+PlanResult planPathModification(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options) {
+  return planPathModification(scene, problem, options, pathModificationOptions(options));
 }
 
 }  // namespace multiarm::planning

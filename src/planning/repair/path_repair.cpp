@@ -236,6 +236,48 @@ PathModificationResult modifyPath(const ob::SpaceInformationPtr& si, const Synch
   return result;
 }
 
+int flowThroughRests(const ob::SpaceInformation& si, std::vector<Eigen::VectorXd>& waypoints) {
+  const CompositeSpace& space = compositeSpace(si);
+  const int K = static_cast<int>(waypoints.size());
+  int changed = 0;
+  for (int arm = 0; arm < space.armCount(); ++arm) {
+    const int offset = space.arm(arm).offset, dof = space.arm(arm).dof();
+    const auto part = [&](int k) { return waypoints[static_cast<std::size_t>(k)].segment(offset, dof); };
+    for (int a = 1; a + 1 < K; ++a) {
+      // Moves into waypoint a, stays there up to b > a, moves out of b.
+      if (part(a) == part(a - 1) || part(a + 1) != part(a)) continue;
+      int b = a + 1;
+      while (b + 1 < K && part(b + 1) == part(a)) ++b;
+      if (b + 1 >= K) break;  // rests until the end: not an interior rest
+      std::vector<double> along{0.0};
+      for (int k = a; k <= b + 1; ++k) {
+        along.push_back(along.back() +
+                        (waypoints[static_cast<std::size_t>(k)] - waypoints[static_cast<std::size_t>(k - 1)]).norm());
+      }
+      std::vector<Eigen::VectorXd> trial(waypoints.begin() + (a - 1), waypoints.begin() + (b + 2));
+      const Eigen::VectorXd from = part(a - 1), to = part(b + 1);
+      for (int k = a; k <= b; ++k) {
+        const double lambda = along[static_cast<std::size_t>(k - a + 1)] / along.back();
+        trial[static_cast<std::size_t>(k - a + 1)].segment(offset, dof) = from + lambda * (to - from);
+      }
+      bool valid = true;
+      ob::ScopedState<> s0(si.getStateSpace()), s1(si.getStateSpace());
+      space.view(s0.get()) = trial.front();
+      for (std::size_t k = 1; k < trial.size() && valid; ++k) {
+        space.view(s1.get()) = trial[k];
+        valid = si.checkMotion(s0.get(), s1.get());
+        std::swap(s0, s1);
+      }
+      if (valid) {
+        std::copy(trial.begin() + 1, trial.end() - 1, waypoints.begin() + a);
+        ++changed;
+      }
+      a = b;
+    }
+  }
+  return changed;
+}
+
 std::vector<char> restAtPlannerCorners(const PathModificationResult& result) {
   std::vector<char> stops(result.waypoints.size(), result.fallback ? 1 : 0);
   for (const PathRepair& repair : result.repairs) {

@@ -42,7 +42,8 @@ void insetFromLimits(std::vector<Eigen::VectorXd>& waypoints, const Eigen::Vecto
 }
 
 std::vector<tr::JointTrajectory> blendedTiming(const scene::Scene& scene, const std::vector<Eigen::VectorXd>& waypoints,
-                                               double tolerance, const Eigen::VectorXd& scale, int grid_intervals) {
+                                               double tolerance, const Eigen::VectorXd& scale, int grid_intervals,
+                                               const LimitScaling& scaling) {
   const int K = static_cast<int>(waypoints.size());
   tr::BlendedPathRequest path_request;
   path_request.waypoints.resize(scene.totalDof(), K);
@@ -60,9 +61,9 @@ std::vector<tr::JointTrajectory> blendedTiming(const scene::Scene& scene, const 
   path_request.blend_scale = scale;
   const tr::BlendedPath path(path_request);
   tr::TimeOptimalRequest limits;
-  limits.max_velocity = scene.compositeVelocity();
-  limits.max_acceleration = scene.compositeAcceleration();
-  limits.max_jerk = compositeJerk(scene);
+  limits.max_velocity = scaling.velocity * scene.compositeVelocity();
+  limits.max_acceleration = scaling.acceleration * scene.compositeAcceleration();
+  limits.max_jerk = scaling.jerk * compositeJerk(scene);
   limits.grid_intervals = grid_intervals;
   return splitByRobot(scene, tr::timeOptimalTrajectory(path, limits).trajectory);
 }
@@ -81,7 +82,8 @@ BlendedTimingResult blendAndCertify(const scene::Scene& scene, const BlendedTimi
     if (!request.stops.empty() && request.stops[static_cast<size_t>(k)]) out.blend_scale[k] = 0.0;
   }
   while (true) {
-    out.robots = blendedTiming(scene, request.waypoints, request.tolerance, out.blend_scale, request.grid_intervals);
+    out.robots = blendedTiming(scene, request.waypoints, request.tolerance, out.blend_scale, request.grid_intervals,
+                               request.scaling);
     out.verdict = certify(out.robots);
     if (out.verdict.ok) {
       out.ok = true;

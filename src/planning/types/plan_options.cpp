@@ -72,6 +72,11 @@ void validatePlanOptions(const PlanOptions& options, int robot_count) {
                     std::to_string(robot_count - 1) + ")");
     }
   }
+  if (!(options.blend_tolerance >= 0.0) || !std::isfinite(options.blend_tolerance)) {
+    throw Error("option blend_tolerance: " + formatValue(options.blend_tolerance) +
+                " (must be 0 or a positive distance in joint units)");
+  }
+  validateLimitScaling(options.path_modification_scaling, "option path_modification_scaling");
   if (!(options.distance_series_dt_s >= 0.0) || !std::isfinite(options.distance_series_dt_s)) {
     throw Error("option distance_series_dt_s: " + formatValue(options.distance_series_dt_s) +
                 " (must be 0 or a positive number of seconds)");

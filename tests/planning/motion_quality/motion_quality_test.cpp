@@ -95,12 +95,15 @@ void expectClean(const ms::Scene& scene, const mp::PlanResult& result) {
 
 // Path modification flows through the planner's corners: no interior stop on crossing and
 // head_on, jerk within the limits at 1 ms, antennas within 2 deg, certified and clean at 1 ms.
+// Seed 1 on crossing puts an interior waypoint on the transmitter's z end stop: the blend's quintic
+// pieces strayed 1.5e-6 m past it with a 1e-6 inset, and the plan fell back to resting at corners.
 TEST(MotionQuality, PathModificationBlendsCorners) {
-  for (const char* problem : {"crossing", "head_on"}) {
-    SCOPED_TRACE(problem);
+  for (const auto& [problem, seed] :
+       {std::pair<const char*, unsigned>{"crossing", 3}, {"crossing", 1}, {"head_on", 3}}) {
+    SCOPED_TRACE(std::string(problem) + " seed " + std::to_string(seed));
     mp::PlanOptions options;
     options.strategy = mp::Strategy::PathModification;
-    options.seed = 3;
+    options.seed = seed;
     options.time_limit_s = 10.0;
     const mp::PlanResult result = mp::planPathModification(sandPool(), sandPool().problem(problem), options);
     expectClean(sandPool(), result);
@@ -114,6 +117,78 @@ TEST(MotionQuality, PathModificationBlendsCorners) {
     EXPECT_LE(sampledWorstTilt(sandPool(), result.trajectories), 2.0);
     for (double f : result.report.peak_jerk_fraction) EXPECT_LE(f, 1.0 + 1e-6);
   }
+}
+
+// On san_diego the transmitter reaches its goal, waits, and then makes way in the detour: with
+// the wait spread over the detour's approach it never stops (seed 2; seed 1's spreading is not
+// valid and keeps its one stop).
+TEST(MotionQuality, PathModificationFlowsThroughAWait) {
+  mp::PlanOptions options;
+  options.strategy = mp::Strategy::PathModification;
+  options.seed = 2;
+  options.time_limit_s = 10.0;
+  const mp::PlanResult result = mp::planPathModification(sandPool(), sandPool().problem("san_diego"), options);
+  expectClean(sandPool(), result);
+  ASSERT_TRUE(result.solved());
+  EXPECT_NE(result.report.method.find("1 rests flowed"), std::string::npos) << result.report.method;
+  for (const auto& t : result.trajectories) EXPECT_EQ(mp::countInteriorStops(t), 0);
+}
+
+/// Largest |q̈_j| / acceleration limit over 1 ms samples.
+double sampledAccelerationRatio(const ms::Scene& scene, const std::vector<mt::JointTrajectory>& trajectories) {
+  double worst = 0.0;
+  for (int r = 0; r < scene.robotCount(); ++r) {
+    const ms::Robot& robot = scene.robots()[static_cast<std::size_t>(r)];
+    const mt::JointTrajectory& t = trajectories[static_cast<std::size_t>(r)];
+    for (double x = t.startTime(); x <= t.endTime(); x += 1e-3) {
+      const Eigen::VectorXd a = t.evaluate(x).accelerations;
+      for (int j = 0; j < robot.dof(); ++j) worst = std::max(worst, std::abs(a[j]) / robot.acceleration[j]);
+    }
+  }
+  return worst;
+}
+
+// Scaled limits (MoveIt's scaling factors, plus jerk): path modification's timing uses at most
+// the given fractions of the acceleration and jerk limits (1 ms samples), is smoother (squared
+// jerk) and slower than at full limits, and stays certified and clean.
+TEST(MotionQuality, PathModificationHonoursLimitScaling) {
+  mp::PlanOptions options;
+  options.strategy = mp::Strategy::PathModification;
+  options.seed = 3;
+  options.time_limit_s = 10.0;
+  const mp::PlanResult full = mp::planPathModification(sandPool(), sandPool().problem("crossing"), options);
+  options.path_modification_scaling.acceleration = 0.5;
+  options.path_modification_scaling.jerk = 0.25;
+  const mp::PlanResult gentle = mp::planPathModification(sandPool(), sandPool().problem("crossing"), options);
+  expectClean(sandPool(), full);
+  expectClean(sandPool(), gentle);
+  ASSERT_TRUE(full.solved() && gentle.solved());
+  EXPECT_EQ(gentle.profile, "time-optimal") << gentle.report.method;
+  EXPECT_LE(sampledAccelerationRatio(sandPool(), gentle.trajectories), 0.5 + 1e-3);
+  EXPECT_LE(sampledJerkRatio(sandPool(), gentle.trajectories), 0.25 + 1e-3);
+  EXPECT_GT(sampledJerkRatio(sandPool(), full.trajectories), 0.5);
+  EXPECT_GT(gentle.report.makespan_s, full.report.makespan_s);
+  double full_jerk = 0.0, gentle_jerk = 0.0;
+  for (double x : full.report.integrated_squared_jerk) full_jerk += x;
+  for (double x : gentle.report.integrated_squared_jerk) gentle_jerk += x;
+  EXPECT_LT(gentle_jerk, 0.5 * full_jerk);
+}
+
+// A scaling factor outside (0, 1] is bad input naming the option and the factor.
+TEST(MotionQuality, LimitScalingOutsideZeroOneIsRejected) {
+  for (double bad : {0.0, -0.5, 1.5, std::nan("")}) {
+    mp::PlanOptions options;
+    options.path_modification_scaling.jerk = bad;
+    try {
+      mp::validatePlanOptions(options, 2);
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const multiarm::Error& e) {
+      EXPECT_NE(std::string(e.what()).find("path_modification_scaling.jerk"), std::string::npos) << e.what();
+    }
+  }
+  mp::PlanOptions options;
+  options.blend_tolerance = -1.0;
+  EXPECT_THROW(mp::validatePlanOptions(options, 2), multiarm::Error);
 }
 
 // Time adjustment times its fixed paths time-optimally: certified (jerk included), clean at

@@ -369,3 +369,34 @@ TEST(CompositeSmoothing, SharedTimesThroughTheWaypointsWithinLimits) {
   request.profile = mt::ProfileType::ThreeFiveThree;
   EXPECT_EQ(mp::smoothCompositePath(scene, request).profile, mt::ProfileType::ThreeFiveThree);
 }
+
+// A robot that arrives, waits while the other moves, and moves on keeps moving after
+// flowThroughRests: its positions over the wait are spread between before and after (strictly
+// monotone here), the other robot's and the end waypoints are untouched, and every segment stays
+// valid under the certified motion validator.
+TEST(PathModification, FlowThroughRestsSpreadsAWaitingRobot) {
+  const ms::Scene& scene = sandPool();
+  const Eigen::VectorXd q0 = scene.problem("crossing").start;
+  std::vector<Eigen::VectorXd> w(5, q0);
+  w[1][0] += 0.2;               // the transmitter moves along x ...
+  w[2] = w[1], w[2][7] -= 0.1;  // ... waits while the receiver moves ...
+  w[3] = w[2], w[3][7] -= 0.1;
+  w[4] = w[3], w[4][0] += 0.2;  // ... and moves on
+  const std::vector<Eigen::VectorXd> before = w;
+  const auto si = mp::makeSpaceInformation(scene);
+  EXPECT_EQ(mp::flowThroughRests(*si, w), 1);
+  ASSERT_EQ(w.size(), before.size());
+  EXPECT_EQ(w.front(), before.front());
+  EXPECT_EQ(w.back(), before.back());
+  for (std::size_t k = 1; k < w.size(); ++k) {
+    EXPECT_GT(w[k][0], w[k - 1][0]) << k;  // never at rest
+    EXPECT_EQ(w[k].tail(6), before[k].tail(6)) << k;
+    ompl::base::ScopedState<> a(si), b(si);
+    for (int j = 0; j < 12; ++j) a[j] = w[k - 1][j], b[j] = w[k][j];
+    EXPECT_TRUE(si->checkMotion(a.get(), b.get())) << k;
+  }
+  // Waiting before the first motion or after the last is not an interior rest.
+  std::vector<Eigen::VectorXd> ends{q0, q0, q0, q0};
+  ends[1][7] -= 0.1, ends[2] = ends[1], ends[2][0] += 0.2, ends[3] = ends[2];
+  EXPECT_EQ(mp::flowThroughRests(*si, ends), 0);
+}

@@ -28,7 +28,14 @@ class PlanContext;
 
 /// The strategy on @p context's fixed paths, collision model and classification (what plan()
 /// calls; context.finish() completes the report).
-PlanResult planPathModification(PlanContext& context, const PathModificationOptions& pm = {});
+PlanResult planPathModification(PlanContext& context, const PathModificationOptions& pm);
+
+/// The strategy's options from a planning call's (blend tolerance, limit scaling); the rest at
+/// their defaults.
+PathModificationOptions pathModificationOptions(const PlanOptions& options);
+
+/// planPathModification(context, pathModificationOptions(context.options())).
+PlanResult planPathModification(PlanContext& context);
 
 /// The whole strategy for plan(): fixed paths (fixedPaths with options.profile: profiled, or a
 /// single-arm detour where a profiled path hits the static scene; a knot in collision with it
@@ -40,6 +47,9 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
 /// When the fixed paths already certify, they are returned unchanged.
 /// @throws multiarm::Error on bad input (problem not of this scene, unknown planner name).
 PlanResult planPathModification(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options,
-                                const PathModificationOptions& pm = {});
+                                const PathModificationOptions& pm);
+
+/// planPathModification(scene, problem, options, pathModificationOptions(options)).
+PlanResult planPathModification(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options);
 
 }  // namespace multiarm::planning

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "multiarm/planning/repair/conflict_window.hpp"
+#include "multiarm/planning/types/plan_options.hpp"
 
 namespace multiarm::scene {
 class Scene;
@@ -46,7 +47,9 @@ struct PathModificationOptions {
   /// planPathModification: the repaired path is blended at its corners within this distance of
   /// the polyline [joint units, composite space] and timed time-optimal and jerk-limited
   /// (smoothing/blended_timing.hpp); 0: stop at the planner's corners (smoothAndCertify).
-  double blend_tolerance = 0.05;
+  double blend_tolerance = kDefaultBlendTolerance;
+  /// planPathModification: fractions of the joint limits the blended timing uses.
+  LimitScaling scaling;
   /// planPathModification: conflict windows and detours are planned keeping the robots this much
   /// further apart than the safety distance [m] (not for obstacles), so that the result has
   /// clearance to spare for smoothing and certification steps longer than a hair's breadth.
@@ -76,6 +79,17 @@ struct PathModificationResult {
   bool fallback = false;                   ///< the whole path was planned start to goal
   int planner_calls = 0;                   ///< OMPL planner runs made
 };
+
+/// A robot that arrives at a waypoint, stays there while the others move on, and moves again
+/// later (one that reached its goal and then makes way in a detour) comes to rest in the timed
+/// motion however its corners are blended. Over each such stretch its positions are spread
+/// between where it was before and where it goes after (in proportion to the composite path
+/// length), when the motion validator of @p si accepts every segment of the stretch: it then
+/// keeps moving. Returns the number of stretches changed; first and last waypoints, the
+/// waypoint count and every other robot's positions stay as they were. planPathModification()
+/// applies it to modifyPath()'s waypoints before timing them (modifyPath itself keeps the
+/// original samples outside its repairs).
+int flowThroughRests(const ompl::base::SpaceInformation& si, std::vector<Eigen::VectorXd>& waypoints);
 
 /// Rest flags for smoothing @p result's waypoints (CompositeSmoothingRequest::stops): 1 at the
 /// planner's corners — every waypoint of a repair (entry, detour vertices, exit), or every

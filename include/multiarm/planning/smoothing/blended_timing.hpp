@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "multiarm/planning/smoothing/composite_smoothing.hpp"
+#include "multiarm/planning/types/limit_scaling.hpp"
 #include "multiarm/trajectory/joint_trajectory.hpp"
 
 namespace multiarm::scene {
@@ -33,6 +34,7 @@ struct BlendedTimingRequest {
   /// Empty, or one flag per waypoint: 1 = never blend that corner (the motion rests there).
   std::vector<char> stops;
   int grid_intervals = 400;  ///< TOPP-RA grid (TimeOptimalRequest::grid_intervals)
+  LimitScaling scaling;      ///< fractions of the velocity, acceleration and jerk limits the timing uses
   /// Wall clock after which no further shrink is tried (the last result is returned).
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
 };
@@ -49,8 +51,9 @@ struct BlendedTimingResult {
 
 /// Distance interior waypoints keep from the joints' position limits in blendedTiming() [m or
 /// rad]: the quintic pieces of the time-optimal timing match the blends only at their knots and
-/// stray from them by up to ~1e-7 in between, which must not cross a limit the path runs along.
-inline constexpr double kBlendLimitInset = 1e-6;
+/// stray from them in between (1.5e-6 m measured on the sand pool's crossing), which must not
+/// cross a limit the path runs along.
+inline constexpr double kBlendLimitInset = 1e-4;
 
 /// Moves every interior waypoint (not the first and last) of @p waypoints at least
 /// kBlendLimitInset inside [lower, upper], joint by joint (joints whose range is narrower
@@ -60,11 +63,12 @@ void insetFromLimits(std::vector<Eigen::VectorXd>& waypoints, const Eigen::Vecto
 
 /// Time-optimal, jerk-limited timing of the composite path through @p waypoints with blend
 /// scales @p scale (BlendedPathRequest::blend_scale) under the scene's limits (velocity,
-/// acceleration and Robot::jerk), split per robot; interior waypoints inset from the position
+/// acceleration and Robot::jerk) times @p scaling, split per robot; interior waypoints inset from the position
 /// limits (insetFromLimits). @throws multiarm::Error as BlendedPath.
 std::vector<trajectory::JointTrajectory> blendedTiming(const scene::Scene& scene,
                                                        const std::vector<Eigen::VectorXd>& waypoints, double tolerance,
-                                                       const Eigen::VectorXd& scale, int grid_intervals = 400);
+                                                       const Eigen::VectorXd& scale, int grid_intervals = 400,
+                                                       const LimitScaling& scaling = {});
 
 /// Blends, times, certifies and shrinks (see the file comment).
 /// @throws multiarm::Error on fewer than two waypoints, a waypoint of the wrong size, all

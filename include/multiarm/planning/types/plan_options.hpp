@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "multiarm/planning/types/certification_settings.hpp"
+#include "multiarm/planning/types/limit_scaling.hpp"
 #include "multiarm/trajectory/profiles.hpp"
 
 namespace multiarm::planning {
@@ -57,6 +58,10 @@ struct TimeAdjustmentOptions {
 /// for PlanOptions, FixedPathsRequest and the `multiarm plan` command).
 inline constexpr trajectory::ProfileType kDefaultProfile = trajectory::ProfileType::CubicSpline;
 
+/// Path modification blends the repaired path's corners within this distance of the polyline
+/// [joint units, composite space] (issue #15); PlanOptions and PathModificationOptions share it.
+inline constexpr double kDefaultBlendTolerance = 0.05;
+
 /// Everything a planning call needs besides the scene and the problem.
 struct PlanOptions {
   Strategy strategy = Strategy::Auto;
@@ -75,6 +80,12 @@ struct PlanOptions {
   /// The reactive rule's trigger (minimum) distance [m]; 0: the scene's, else the default from
   /// the robots' stopping distance (reactive.hpp).
   double reactive_trigger_distance_m = 0.0;
+  /// Path modification: corners of the repaired path blended within this distance of the
+  /// polyline [joint units, composite space], then timed time-optimal and jerk-limited;
+  /// 0: rest at the planner's corners.
+  double blend_tolerance = kDefaultBlendTolerance;
+  /// Path modification: the fractions of the joint limits its time-optimal timing uses.
+  LimitScaling path_modification_scaling;
   /// Keep the time-adjustment run's coordination steps (their collision maps) in
   /// PlanResult::coordination, so that the map of the plan that was made can be drawn.
   bool keep_collision_map = false;
