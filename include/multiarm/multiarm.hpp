@@ -29,6 +29,7 @@
 #include "multiarm/collision/synchronous_motion.hpp"
 
 #include "multiarm/planning/types/certification_settings.hpp"
+#include "multiarm/planning/types/deadline.hpp"
 #include "multiarm/planning/types/phase_clock.hpp"
 #include "multiarm/planning/types/plan_options.hpp"
 #include "multiarm/planning/types/plan_result.hpp"

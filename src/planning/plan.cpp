@@ -22,6 +22,7 @@ PlanResult runStrategy(PlanContext& context, Strategy strategy) {
     case Strategy::Reactive: {
       ReactiveOptions reactive;
       reactive.trigger_distance_m = context.options().reactive_trigger_distance_m;
+      reactive.deadline = context.deadline();
       PlanResult r = planReactive(context.scene(), context.problem(), context.options(), reactive);
       // The baseline keeps its own report (its own clock and queries); the call's counters.
       context.statistics().addQueries("reactive", r.report.collision_checks);

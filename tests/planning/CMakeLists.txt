@@ -11,6 +11,7 @@ multiarm_add_test(reactive_test SOURCES reactive/reactive_test.cpp DEPENDS multi
 multiarm_add_test(verify_trajectories_test SOURCES certification/verify_trajectories_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(plan_facade_test SOURCES plan_facade_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(hostile_options_test SOURCES hostile_options_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(time_limit_test SOURCES time_limit_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(check_command_test SOURCES check_command_test.cpp DEPENDS multiarm_scene nlohmann_json::nlohmann_json)
 multiarm_add_test(scene_sanity_test SOURCES scene_sanity_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(motion_quality_test SOURCES motion_quality/motion_quality_test.cpp DEPENDS multiarm_planning)

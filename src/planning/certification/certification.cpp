@@ -411,7 +411,16 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
   }
   out.collision_free = true;
   double t = 0.0;
+  // The deadline is asked every kDeadlineSteps steps (a step is one distance query).
+  constexpr int kDeadlineSteps = 8;
   while (true) {
+    if (out.time_steps % kDeadlineSteps == 0 && settings.deadline.passed()) {
+      out.collision_free = false;
+      out.timed_out = out.violation.empty();  // else a limit already failed: that is the verdict
+      violate(t, timeLimitReason(settings.deadline, "certification") + " (certified up to t = " + fmt(t) + " s of " +
+                     fmt(t_end) + " s)");
+      break;
+    }
     while (interval + 1 < intervals && bounds.grid[interval + 1] <= t) ++interval;
     for (int r = 0; r < n_robots; ++r) {
       const scene::Robot& robot = sc.robots()[r];

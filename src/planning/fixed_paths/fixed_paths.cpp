@@ -127,6 +127,13 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
                 " (must be a positive number of seconds)");
   }
   FixedPathsResult out;
+  CertificationSettings certification = request.certification;
+  certification.deadline = request.deadline;
+  auto timedOut = [&](const std::string& robot) {
+    out.outcome = Outcome::GaveUp;
+    out.reason = timeLimitReason(request.deadline, "the fixed path of robot " + robot);
+    return out;
+  };
   // A start, knot or goal that breaks a tool tolerance (issue #15) admits no motion either.
   if (const std::string broken = problemToolOrientationViolation(scene, problem); !broken.empty()) {
     out.outcome = Outcome::Impossible;
@@ -134,6 +141,7 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
     return out;
   }
   for (int r = 0; r < scene.robotCount(); ++r) {
+    if (request.deadline.passed()) return timedOut(scene.robots()[static_cast<std::size_t>(r)].name);
     bool rest = false;
     FixedPath path(scene.robots()[static_cast<std::size_t>(r)].name,
                    profiledTrajectory(scene, problem, r, request.profile, &rest));
@@ -145,8 +153,9 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
     // The robot alone with the obstacles: the other robots are the coordination's business.
     const scene::Scene alone = scene.withRobots({r});
     collision::CollisionWorld world(alone);
-    const CertificationResult profiled = certifyTrajectories(world, {path.trajectory}, request.certification);
+    const CertificationResult profiled = certifyTrajectories(world, {path.trajectory}, certification);
     out.distance_queries += profiled.distance_queries;
+    if (profiled.timed_out) return timedOut(path.robot);
     if (profiled.collision_free) {
       out.paths.push_back(std::move(path));
       continue;
@@ -164,7 +173,8 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
     path.static_hit = closestAt(world, path.trajectory, profiled.first_violation_time_s);
     const SynchronousPath original = sampleSynchronous(alone, {path.trajectory}, kDetourPathSamples);
     const OmplSeedScope seed(request.seed);
-    const ob::PlannerTerminationCondition ptc = timeLimitCondition(request.detour_time_limit_s);
+    const ob::PlannerTerminationCondition ptc =
+        timeLimitCondition(std::min(request.detour_time_limit_s, request.deadline.remaining_s()));
     // Plan keeping kDetourPadding from the obstacles (a shortcut detour otherwise grazes the
     // obstacle it goes round); without it when the path has to run closer (e.g. a pick from a
     // table a few millimetres below the gripper).
@@ -176,6 +186,7 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
       detour = modifyPath(makeSpaceInformation(world), original, request.planner, ptc);
       path.planner_calls += detour.planner_calls;
     }
+    if (!detour.solved && request.deadline.passed()) return timedOut(path.robot);
     if (!detour.solved) {
       out.reason = "robot " + path.robot + ": " + path.static_hit + " on its " + tr::profileTypeName(request.profile) +
                    " path, and no single-arm plan around the obstacles: " + detour.reason;
@@ -193,16 +204,18 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
     smoothing.per_segment_scaling = true;  // the detour's slow corners must not slow the whole path
     smoothing.stops = restAtPlannerCorners(detour);
     const TrajectoryCertifier certify = [&](const std::vector<tr::JointTrajectory>& trajectories) {
-      const CertificationResult c = certifyTrajectories(world, trajectories, request.certification);
+      const CertificationResult c = certifyTrajectories(world, trajectories, certification);
       out.distance_queries += c.distance_queries;
       return verdictOf(c);
     };
     CertifiedSmoothingResult smooth = smoothAndCertify(alone, smoothing, certify);
+    if (!smooth.ok && request.deadline.passed()) return timedOut(path.robot);
     if (!smooth.ok) {
       smoothing.stops.assign(detour.waypoints.size(), 1);
       smoothing.monotone = true;
       smooth = smoothAndCertify(alone, smoothing, certify, 0);
     }
+    if (!smooth.ok && request.deadline.passed()) return timedOut(path.robot);
     if (!smooth.ok) {
       out.reason =
           "robot " + path.robot + ": the single-arm detour around the obstacles does not certify: " + smooth.reason;

@@ -17,6 +17,13 @@ PlanContext::PlanContext(const scene::Scene& scene, const scene::Problem& proble
                 scene.source() + " has " + std::to_string(scene.robotCount()) + " robots");
   validatePlanOptions(options, scene.robotCount());
   if (options.strategy != Strategy::Reactive) checkPlannerName(options.planner, "option planner");
+  deadline_ = Deadline::after(options.time_limit_s);
+}
+
+CertificationSettings PlanContext::certification() const {
+  CertificationSettings settings = certificationFor(options_);
+  settings.deadline = deadline_;
+  return settings;
 }
 
 PlanContext::~PlanContext() = default;
@@ -29,7 +36,9 @@ collision::CollisionWorld& PlanContext::world() {
 const FixedPathsResult& PlanContext::fixedPaths() {
   if (!fixed_) {
     clock_.skip();
-    fixed_ = planning::fixedPaths(scene_, problem_, fixedPathsRequest(options_, scene_.robotCount()));
+    FixedPathsRequest request = fixedPathsRequest(options_, scene_.robotCount());
+    request.deadline = deadline_;
+    fixed_ = planning::fixedPaths(scene_, problem_, request);
     ++statistics_.fixed_path_builds;
     statistics_.addQueries("fixed_paths", fixed_->distance_queries);
     clock_.lap(shared_, "paths");
@@ -40,6 +49,9 @@ const FixedPathsResult& PlanContext::fixedPaths() {
 collision::CollisionType PlanContext::classification() {
   if (!type_) {
     const FixedPathsResult& fixed = fixedPaths();
+    // Past the deadline the plan's collision model is not built for it (the strategy that asked
+    // gives up on the deadline itself): not classified, None.
+    if (fixed.ok() && deadline_.passed()) return collision::CollisionType::None;
     type_ = collision::CollisionType::None;
     if (fixed.ok()) {
       clock_.skip();

@@ -64,6 +64,7 @@ constexpr double kMetricsStep = 0.2;
 PlanResult planPathModification(PlanContext& context, const PathModificationOptions& pm) {
   const scene::Scene& scene = context.scene();
   const PlanOptions& options = context.options();
+  const Deadline& deadline = context.deadline();
   PhaseClock& clock = context.clock();
   PlanStatistics& stats = context.statistics();
   if (!(pm.planning_margin_m >= 0.0) || !std::isfinite(pm.planning_margin_m)) {
@@ -76,6 +77,12 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
   PlanResult result = context.newResult(Strategy::PathModification);
   result.report.method = options.planner;
   clock.skip();
+  if (deadline.passed()) {  // before the collision model and the planner's setup are built
+    result.status = fixed_paths.ok() ? PlanStatus::Failed : planStatus(fixed_paths.outcome);
+    result.reason = fixed_paths.ok() ? timeLimitReason(deadline, "path modification (setup)")
+                                     : "fixed paths: " + fixed_paths.reason;
+    return result;
+  }
 
   collision::CollisionWorld& world = context.world();
   SpaceInformationOptions padded;
@@ -83,7 +90,7 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
   ob::SpaceInformationPtr si = makeSpaceInformation(world, padded);
   pinHeldWrists(scene, context.problem(), si);
   clock.lap(result.report, "setup");
-  const CertificationSettings certification = certificationFor(options);
+  const CertificationSettings certification = context.certification();
   auto certify = [&](const std::vector<trajectory::JointTrajectory>& trajectories, bool check_jerk = false) {
     CertificationSettings settings = certification;
     settings.check_jerk = settings.check_jerk || check_jerk;
@@ -111,6 +118,13 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
     }
     return result;
   };
+  // A phase begun (or a result found) past the deadline: failed, naming the phase.
+  auto timedOut = [&](const std::string& phase) {
+    result.status = PlanStatus::Failed;
+    result.reason = timeLimitReason(deadline, phase);
+    result.trajectories.clear();
+    return finish();
+  };
 
   if (!fixed_paths.ok()) {
     result.status = planStatus(fixed_paths.outcome);
@@ -121,6 +135,7 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
   const std::string path_note = fixed_paths.note(options.profile);
   const SynchronousPath original = sampleSynchronous(scene, fixed, pm.path_samples);
   clock.lap(result.report, "paths");
+  if (deadline.passed()) return timedOut("path modification (before the planner)");
 
   // Conflict windows, local repairs, fallback.
   PathModificationOptions repair_options = pm;
@@ -128,7 +143,7 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
     for (const int j : revoluteJointIndices(scene)) repair_options.hold_joints.push_back(j);
   }
   const OmplSeedScope seed(options.seed);
-  const ob::PlannerTerminationCondition ptc = timeLimitCondition(options.time_limit_s);
+  const ob::PlannerTerminationCondition ptc = timeLimitCondition(deadline);
   PathModificationResult modified = modifyPath(si, original, options.planner, ptc, repair_options);
   if (!modified.solved && pm.planning_margin_m > 0.0 && !ptc()) {
     // Without the margin (e.g. a start closer than safety distance + margin).
@@ -138,16 +153,21 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
     modified = modifyPath(si, original, options.planner, ptc, repair_options);
   }
   clock.lap(result.report, "path_modification");
+  if (!modified.solved && deadline.passed()) {
+    return timedOut("path modification (" + options.planner + "): " + modified.reason);
+  }
   if (!modified.solved) {
     result.status = PlanStatus::Failed;
     result.reason = modified.reason;
     return finish();
   }
+  if (deadline.passed()) return timedOut("path modification (a path was found, not yet smoothed and certified)");
 
   // Nothing to change: the fixed trajectories themselves, when they certify.
   if (modified.windows.empty()) {
     const CertificationResult c = certify(fixed);
     clock.lap(result.report, "certification");
+    if (c.timed_out) return timedOut("the certification of the fixed paths");
     if (c.certified || !options.certification.enabled) {
       result.status = PlanStatus::Solved;
       result.trajectories = fixed;
@@ -164,8 +184,7 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
     BlendedTimingRequest blend;
     blend.waypoints = modified.waypoints;
     blend.tolerance = pm.blend_tolerance;
-    blend.deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                            std::chrono::duration<double>(options.time_limit_s));
+    blend.deadline = deadline.time();
     const BlendedTimingResult blended =
         blendAndCertify(scene, blend, [&](const std::vector<trajectory::JointTrajectory>& trajectories) {
           if (!options.certification.enabled) {
@@ -187,6 +206,7 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
       return finish();
     }
     // Not certified within the time limit: the stop-at-corner smoothing below.
+    if (deadline.passed()) return timedOut("blending (last attempt: " + blended.reason + ")");
     blend_note = "; blended corners not certified (" + blended.reason + ")";
   }
 
@@ -206,6 +226,8 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
   const CertifiedSmoothingResult smooth = smoothAndCertify(scene, request, certifier, pm.max_smoothing_refinements);
   clock.lap(result.report, "smoothing_and_certification");
   result.profile = smoothingProfileName(smooth.smoothing);
+  if (!smooth.ok && deadline.passed())
+    return timedOut("smoothing and certification (last attempt: " + smooth.reason + ")");
   if (!smooth.ok) {
     result.status = PlanStatus::Failed;
     result.reason = "smoothing: " + smooth.reason;

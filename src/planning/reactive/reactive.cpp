@@ -176,6 +176,12 @@ ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem
   tr::JointState js;
   double t = 0.0;
   for (;;) {
+    if (ro.deadline.passed()) {
+      result.certification.timed_out = true;
+      result.certification.violation =
+          timeLimitReason(ro.deadline, "the reactive simulation (at t = " + formatValue(t) + " s)");
+      return result;
+    }
     // Pose everything at t: the references, robot 2 offset by δ.
     for (int k = 0; k < scene.robotCount(); ++k) {
       reference[static_cast<size_t>(k)].evaluate(t, js);
@@ -289,7 +295,9 @@ ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem
     }
     result.trajectories[static_cast<size_t>(r)] = tr::JointTrajectory(std::move(joints));
   }
-  result.certification = certifyTrajectories(world, result.trajectories, certificationFor(options));
+  CertificationSettings certification = certificationFor(options);
+  certification.deadline = ro.deadline;
+  result.certification = certifyTrajectories(world, result.trajectories, certification);
   return result;
 }
 
@@ -320,6 +328,9 @@ PlanResult planReactive(const scene::Scene& scene, const scene::Problem& problem
     plan.status = PlanStatus::Solved;
     plan.trajectories = std::move(r.trajectories);
     fillTrajectoryMetrics(scene, plan.trajectories, plan.report, 0.02);
+  } else if (c.timed_out) {
+    plan.status = PlanStatus::Failed;
+    plan.reason = c.violation;
   } else {
     plan.status = PlanStatus::Failed;
     plan.reason =

@@ -98,10 +98,12 @@ void holdUnchangedJoints(const ob::SpaceInformation& si, const std::vector<int>&
 }
 
 /// Plans a certified composite connection from @p a to @p b; the interior waypoints (without a
-/// and b) on success.
+/// and b) on success. @p stop is the whole call's condition (the time limit): once it holds the
+/// connection fails (the simplification is not cut short, so a result never depends on time).
 bool connect(const ob::SpaceInformationPtr& si, const std::string& planner_name, const Eigen::VectorXd& a,
              const Eigen::VectorXd& b, const ob::PlannerTerminationCondition& ptc,
-             const PathModificationOptions& options, std::vector<Eigen::VectorXd>& interior) {
+             const ob::PlannerTerminationCondition& stop, const PathModificationOptions& options,
+             std::vector<Eigen::VectorXd>& interior) {
   ob::ScopedState<> start = toState(si, a);
   ob::ScopedState<> goal = toState(si, b);
   // The direct segment first: no planner needed when it is free.
@@ -117,7 +119,7 @@ bool connect(const ob::SpaceInformationPtr& si, const std::string& planner_name,
   const ob::PlannerStatus status = planner->solve(ptc);
   if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) return false;
   auto path = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
-  if (!path || path->getStateCount() < 2) return false;
+  if (!path || path->getStateCount() < 2 || stop()) return false;
   // Make both ends exact (planners may stop within the goal threshold).
   if (si->distance(path->getState(path->getStateCount() - 1), goal.get()) > 0.0) {
     if (!si->checkMotion(path->getState(path->getStateCount() - 1), goal.get())) return false;
@@ -135,6 +137,7 @@ bool connect(const ob::SpaceInformationPtr& si, const std::string& planner_name,
     for (int pass = 0; pass < kSimplifyPasses; ++pass) {
       const bool shortened = simplifier.shortcutPath(*path, kShortcutSteps, kShortcutEmptySteps, 1.0, kShortcutSnap);
       const bool reduced = simplifier.reduceVertices(*path, 0, 0, 1.0);
+      if (stop()) return false;
       if (!shortened && !reduced) break;
     }
   }
@@ -167,6 +170,10 @@ PathModificationResult modifyPath(const ob::SpaceInformationPtr& si, const Synch
   PathModificationResult result;
   const ConflictWindowResult found = findConflictWindows(*si, original);
   result.windows = found.windows;
+  if (ptc()) {  // the windows' motion checks took the whole time limit
+    result.reason = "the time limit passed while finding the conflict windows";
+    return result;
+  }
   if (!found.start_valid || !found.goal_valid) {
     result.reason = std::string("the ") + (!found.start_valid ? "start" : "goal") +
                     " state is in collision or closer than the safety distance";
@@ -194,7 +201,7 @@ PathModificationResult modifyPath(const ob::SpaceInformationPtr& si, const Synch
       const ob::PlannerTerminationCondition attempt =
           ob::plannerOrTerminationCondition(ptc, timeLimitCondition(options.attempt_time_s));
       if (connect(si, planner, original.states[static_cast<std::size_t>(a)],
-                  original.states[static_cast<std::size_t>(b)], attempt, options, interior)) {
+                  original.states[static_cast<std::size_t>(b)], attempt, ptc, options, interior)) {
         for (int k = last + 1; k <= a; ++k) out.push_back(original.states[static_cast<std::size_t>(k)]);
         PathRepair repair;
         repair.entry = a;
@@ -224,7 +231,7 @@ PathModificationResult modifyPath(const ob::SpaceInformationPtr& si, const Synch
   out.clear();
   std::vector<Eigen::VectorXd> interior;
   ++result.planner_calls;
-  if (!ptc() && connect(si, planner, original.states.front(), original.states.back(), ptc, options, interior)) {
+  if (!ptc() && connect(si, planner, original.states.front(), original.states.back(), ptc, ptc, options, interior)) {
     out.push_back(original.states.front());
     for (auto& q : interior) out.push_back(std::move(q));
     out.push_back(original.states.back());

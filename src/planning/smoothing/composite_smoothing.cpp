@@ -355,7 +355,8 @@ SmoothingVerdict verdictOf(const CertificationResult& c) {
   SmoothingVerdict v;
   v.ok = c.certified;
   v.first_violation_time = std::isnan(c.first_violation_time_s) ? 0.0 : c.first_violation_time_s;
-  v.limit_violation = c.collision_free && !c.certified;
+  // A certification stopped by the deadline cannot be fixed by waypoints either.
+  v.limit_violation = (c.collision_free && !c.certified) || c.timed_out;
   v.reason = c.violation;
   return v;
 }

@@ -67,6 +67,7 @@ struct Builder {
   double h;  // finest cell width
   std::vector<MapCell> leaves;
   long evaluations = 0;
+  bool timed_out = false;
   // Evaluations keyed by the point on the half-cell lattice; value and the `needed` it was
   // asked with (a value >= needed is only a lower bound, see ClearanceFunction).
   struct Cached {
@@ -86,6 +87,11 @@ struct Builder {
   }
 
   void visit(int i, int j, int size, int depth) {
+    if (timed_out || request.deadline.passed()) {
+      timed_out = true;
+      leaves.push_back({i, j, size, false});  // unevaluated: obstacle
+      return;
+    }
     if (depth >= request.min_depth) {
       const double a1 = i * h, b1 = (i + size) * h, a2 = j * h, b2 = (j + size) * h;
       const double c1 = 0.5 * (a1 + b1), c2 = 0.5 * (a2 + b2);
@@ -135,11 +141,12 @@ CollisionMap CollisionMap::compute(const ClearanceFunction& clearance, const Dis
   CollisionMap map;
   map.depth_ = request.max_depth;
   map.n_ = 1 << request.max_depth;
-  Builder b{clearance, bound1, bound2, request, map.n_, 1.0 / map.n_, {}, 0, {}};
+  Builder b{clearance, bound1, bound2, request, map.n_, 1.0 / map.n_, {}, 0, false, {}};
   b.cache.reserve(4096);
   b.visit(0, 0, map.n_, 0);
   map.leaves_ = std::move(b.leaves);
   map.evaluations_ = b.evaluations;
+  map.timed_out_ = b.timed_out;
   map.blocked_.assign(static_cast<std::size_t>(map.n_) * map.n_, 0);
   for (const MapCell& c : map.leaves_) {
     if (c.free) continue;

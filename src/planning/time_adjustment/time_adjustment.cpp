@@ -119,12 +119,20 @@ struct Pass {
   std::vector<Candidate> finals;  // candidates for the whole set, best first
   long queries = 0;               // collision maps
   long refine_queries = 0;        // delay refinement
+  bool timed_out = false;         // the deadline passed: the pass proves nothing (reason says where)
 };
 
 Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const std::vector<int>& order,
               const std::vector<tr::JointTrajectory>& nominal, const std::vector<DisplacementBound>& nominal_bounds,
-              const PlanOptions& options, PhaseClock& clock, PlanReport& report) {
+              const PlanOptions& options, const Deadline& deadline, PhaseClock& clock, PlanReport& report) {
   Pass pass;
+  // Each phase of a step starts only within the time limit.
+  auto timedOut = [&](const std::string& phase) {
+    if (!deadline.passed()) return false;
+    pass.timed_out = true;
+    pass.reason = timeLimitReason(deadline, phase);
+    return true;
+  };
   const TimeAdjustmentOptions& ta = options.time_adjustment;
   const int n = scene.robotCount();
   Eigen::VectorXd q_base = Eigen::VectorXd::Zero(scene.totalDof());
@@ -174,10 +182,16 @@ Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const
     };
     CollisionMapRequest mreq;
     mreq.max_depth = ta.map_depth;
+    mreq.deadline = deadline;
+    if (timedOut("the collision map of " + scene.robots()[robot].name)) return pass;
     step.map.emplace(CollisionMap::compute(clearance, b1, b2, mreq));
     pass.queries += queries;
     queries = 0;
     clock.lap(report, "collision_map");
+    if (step.map->timed_out()) {
+      timedOut("the collision map of " + scene.robots()[robot].name);
+      return pass;
+    }
 
     // ---- schedules
     const bool want_delay = ta.schedule != ScheduleMethod::SpaceTime;
@@ -211,6 +225,7 @@ Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const
       step.space_time = spaceTimeSchedule(*step.map, step.axis1, step.axis2, sreq);
     }
     clock.lap(report, "schedule");
+    if (timedOut("the schedules of " + scene.robots()[robot].name)) return pass;
 
     // ---- candidates: retime, smooth, scale
     std::vector<int> now_scheduled = scheduled;
@@ -230,6 +245,7 @@ Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const
       cands.push_back(std::move(c));
     }
     clock.lap(report, "smoothing");
+    if (timedOut("the smoothing of " + scene.robots()[robot].name + "'s schedule")) return pass;
     if (cands.empty()) {
       pass.reason = step.delay.found || !want_delay ? step.space_time.reason : step.delay.reason;
       if (pass.reason.empty()) pass.reason = step.delay.reason;
@@ -335,7 +351,15 @@ TimeAdjustmentResult timeAdjust(PlanContext& context) {
   Candidate best;
   // Stopped before every order was tried: nothing is proved, the run gave up.
   bool stopped = false;
+  const Deadline& deadline = context.deadline();
+  const CertificationSettings certification = context.certification();
   auto stopNow = [&]() {
+    if (deadline.passed()) {
+      stopped = true;
+      failure = Outcome::GaveUp;
+      reason = timeLimitReason(deadline, "time adjustment") + (reason.empty() ? "" : " after: " + reason);
+      return true;
+    }
     if (!context.stopRequested()) return false;
     stopped = true;
     failure = Outcome::GaveUp;
@@ -345,9 +369,17 @@ TimeAdjustmentResult timeAdjust(PlanContext& context) {
   };
   for (const std::vector<int>& order : orders) {
     if (stopped || stopNow()) break;
-    Pass pass = runOrder(scene, world, order, out.nominal, bounds, options, clock, plan.report);
+    Pass pass = runOrder(scene, world, order, out.nominal, bounds, options, deadline, clock, plan.report);
     stats.addQueries("collision_map", pass.queries);
     stats.addQueries("delay_refinement", pass.refine_queries);
+    if (pass.timed_out) {
+      // Nothing is proved: the run gave up (never no_solution on a map cut short).
+      stopped = true;
+      failure = Outcome::GaveUp;
+      reason = pass.reason + (reason.empty() ? "" : " after: " + reason);
+      if (!any) out.steps = std::move(pass.steps), out.order = order;
+      break;
+    }
     if (!pass.ok) {
       if (reason.empty()) reason = pass.reason;
       if (!any) out.steps = std::move(pass.steps), out.order = order;
@@ -358,13 +390,19 @@ TimeAdjustmentResult timeAdjust(PlanContext& context) {
       if (stopNow()) break;
       CertificationResult cert;
       if (options.certification.enabled) {
-        cert = certifyTrajectories(world, c.trajs, certificationFor(options));
+        cert = certifyTrajectories(world, c.trajs, certification);
         stats.addQueries("certification", cert.distance_queries);
       } else {
         cert.certified = true;
         cert.min_clearance_m = std::numeric_limits<double>::quiet_NaN();
       }
       clock.lap(plan.report, "certification");
+      if (cert.timed_out) {
+        stopped = true;
+        failure = Outcome::GaveUp;
+        reason = "certification: " + cert.violation + (reason.empty() ? "" : " after: " + reason);
+        break;
+      }
       if (!cert.certified) {
         if (reason.empty()) {
           reason = "certification failed: " + cert.violation;
@@ -427,7 +465,8 @@ std::optional<CoordinationStep> fixedPathCollisionMap(const scene::Scene& scene,
   std::vector<DisplacementBound> bounds;
   for (int r = 0; r < scene.robotCount(); ++r) bounds.push_back(groupBound(scene, {r}, nominal, nominal[r].endTime()));
   PlanReport report;
-  Pass pass = runOrder(scene, context.world(), {0, 1}, nominal, bounds, options, context.clock(), report);
+  // The map of an analysis (check, the collision-map output), not of a planning call: no deadline.
+  Pass pass = runOrder(scene, context.world(), {0, 1}, nominal, bounds, options, Deadline{}, context.clock(), report);
   if (pass.steps.empty() || !pass.steps.front().map) return std::nullopt;
   return std::move(pass.steps.front());
 }

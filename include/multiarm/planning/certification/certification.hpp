@@ -63,6 +63,9 @@ struct CertificationResult {
   std::string violation;      ///< human-readable first failure, empty when certified
   long distance_queries = 0;  ///< CollisionWorld::distance calls made
   int time_steps = 0;         ///< evaluations of c(t)
+  /// CertificationSettings::deadline passed before the motion was certified to its end: not
+  /// certified (nothing was proved past first_violation_time_s), not a collision.
+  bool timed_out = false;
 };
 
 /// Exact minimum and maximum of a piecewise polynomial over its domain (segment ends and the

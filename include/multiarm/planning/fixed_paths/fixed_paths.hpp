@@ -24,6 +24,7 @@
 #include <utility>
 #include <vector>
 
+#include "multiarm/planning/types/deadline.hpp"
 #include "multiarm/planning/types/outcome.hpp"
 #include "multiarm/planning/types/plan_options.hpp"
 #include "multiarm/trajectory/joint_trajectory.hpp"
@@ -55,6 +56,9 @@ struct FixedPathsRequest {
   std::uint32_t seed = 1;  ///< OMPL seed of the detours (OmplSeedScope)
   /// Certification of the profiled paths and of the detours against the static scene.
   CertificationSettings certification;
+  /// The planning call's deadline (PlanContext::deadline()): past it the fixed paths give up
+  /// (GaveUp, the reason says so); it also bounds the detours and their certification.
+  Deadline deadline;
 };
 
 /// The request plan() strategies use: @p options' profile, planner, seed and certification,
@@ -82,7 +86,7 @@ struct FixedPathsResult {
   /// when the request's certification is disabled, profiled paths are taken as they are).
   /// Impossible: a knot itself is in collision with the static scene, or breaks the robot's
   /// tool orientation tolerances (tool_orientation.hpp) (no plan can exist).
-  /// GaveUp: the detour planner found nothing within its budget.
+  /// GaveUp: the detour planner found nothing within its budget, or the deadline passed.
   Outcome outcome = Outcome::GaveUp;
   bool ok() const { return outcome == Outcome::Done; }
   std::string reason;            ///< why not ok: robot, knot or stretch, bodies

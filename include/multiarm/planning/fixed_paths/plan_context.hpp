@@ -12,6 +12,7 @@
 
 #include "multiarm/collision/collision_type.hpp"
 #include "multiarm/planning/fixed_paths/fixed_paths.hpp"
+#include "multiarm/planning/types/deadline.hpp"
 #include "multiarm/planning/types/phase_clock.hpp"
 #include "multiarm/planning/types/plan_options.hpp"
 #include "multiarm/planning/types/plan_result.hpp"
@@ -45,7 +46,8 @@ class PlanContext {
   /// The fixed paths (fixedPaths(scene, problem, fixedPathsRequest(options)), built on first use).
   const FixedPathsResult& fixedPaths();
   /// Sec. 4.1 type of the synchronous motion of the fixed paths (kClassificationSamples
-  /// samples over [0, longest end]); None when the fixed paths failed. Classified once.
+  /// samples over [0, longest end]); None when the fixed paths failed or the deadline passed
+  /// before (not classified then). Classified once.
   collision::CollisionType classification();
 
   /// A result with the scene, problem, profile, robot names, @p strategy and the classification
@@ -54,6 +56,11 @@ class PlanContext {
   /// Laps go to the report given; the shared work laps into its own phases, merged by finish().
   PhaseClock& clock() { return clock_; }
   PlanStatistics& statistics() { return statistics_; }
+  /// options().time_limit_s from the context's construction (the start of plan()): every phase
+  /// asks it (fixed paths, maps, smoothing, OMPL, certification, the report).
+  const Deadline& deadline() const { return deadline_; }
+  /// certificationFor(options()) with the deadline.
+  CertificationSettings certification() const;
   /// Completes @p result: the shared work's phases first, the statistics (collision models
   /// built on this thread since the context was made), collision_checks = all queries counted,
   /// planning_time_s since the context was made.
@@ -69,6 +76,7 @@ class PlanContext {
   const scene::Problem& problem_;
   const PlanOptions& options_;
   PhaseClock clock_;
+  Deadline deadline_;
   PlanReport shared_;  // phases of the shared work
   PlanStatistics statistics_;
   long models_at_start_ = 0;

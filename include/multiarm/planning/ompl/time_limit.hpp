@@ -6,6 +6,8 @@
 
 #include <algorithm>
 
+#include "multiarm/planning/types/deadline.hpp"
+
 namespace multiarm::planning {
 
 /// The longest time limit handed to OMPL [s], about 31.7 years. OMPL adds the limit to
@@ -18,6 +20,11 @@ inline constexpr double kMaxOmplTimeLimit_s = 1e9;
 /// kMaxOmplTimeLimit_s. NaN and non-positive limits are the caller's to reject.
 inline ompl::base::PlannerTerminationCondition timeLimitCondition(double seconds) {
   return ompl::base::timedPlannerTerminationCondition(std::min(seconds, kMaxOmplTimeLimit_s));
+}
+
+/// The time left until @p deadline as a termination condition (true at once once it passed).
+inline ompl::base::PlannerTerminationCondition timeLimitCondition(const Deadline& deadline) {
+  return timeLimitCondition(deadline.remaining_s());
 }
 
 }  // namespace multiarm::planning

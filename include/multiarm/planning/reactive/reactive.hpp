@@ -53,6 +53,9 @@ struct ReactiveOptions {
   double damping = 0.05;
   /// Time after the reference ends during which the return may still settle [s].
   double max_settle_time_s = 20.0;
+  /// The planning call's deadline (plan() passes PlanContext::deadline()): the simulation and
+  /// the certification stop past it (certification.timed_out). Default: never.
+  Deadline deadline;
 };
 
 /// Default trigger distance [m]: safety distance + (v₁ + v₂)(control period + response time) +

@@ -106,7 +106,8 @@ struct SmoothingVerdict {
 struct CertificationResult;
 
 /// A certification result (certification.hpp) as a smoothing verdict: a failure with
-/// collision_free true is a limit or continuity violation.
+/// collision_free true is a limit or continuity violation; one that timed out ends the
+/// refinement too (limit_violation).
 SmoothingVerdict verdictOf(const CertificationResult& certification);
 
 /// Certifies one set of per-robot trajectories (the planning module's certification path).

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "multiarm/planning/types/deadline.hpp"
+
 namespace multiarm::planning {
 
 /// A non-decreasing bound A(s), s ∈ [0,1], on how far any point of a robot moves along its path:
@@ -64,6 +66,9 @@ struct CollisionMapRequest {
   /// convex at the cell's scale). Conservative either way: it can only remove free space.
   /// Set it to max_depth + 1 to split every unproved cell to the finest level.
   int interior_depth = 4;
+  /// Past it no cell is evaluated any more: the cells left are obstacle (conservative) and the
+  /// map is timed_out(), so it proves nothing about the free space. Default: never.
+  Deadline deadline;
 };
 
 /// One leaf of the quadtree. Coordinates are in finest cells: the cell covers
@@ -104,6 +109,9 @@ class CollisionMap {
   double obstacleFraction() const { return static_cast<double>(obstacle_cells_) / (static_cast<double>(n_) * n_); }
   /// Clearance evaluations made while building.
   long evaluations() const { return evaluations_; }
+  /// The request's deadline passed while building: unevaluated cells were kept as obstacle, so
+  /// a missing schedule on this map proves nothing.
+  bool timed_out() const { return timed_out_; }
 
  private:
   CollisionMap() = default;
@@ -112,6 +120,7 @@ class CollisionMap {
   std::vector<std::uint8_t> blocked_;
   long obstacle_cells_ = 0;
   long evaluations_ = 0;
+  bool timed_out_ = false;
 };
 
 /// A curve drawn on an exported map (io/png_collision_map.hpp), in map coordinates (s1, s2).

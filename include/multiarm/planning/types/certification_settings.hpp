@@ -3,6 +3,8 @@
 /// Settings of the continuous-time certification (certification/certification.hpp): a type of
 /// the planning vocabulary, held by PlanOptions and by the certifier's callers in every layer.
 
+#include "multiarm/planning/types/deadline.hpp"
+
 namespace multiarm::planning {
 
 /// Continuous-time certification of returned trajectories (see certification.hpp).
@@ -20,6 +22,9 @@ struct CertificationSettings {
   /// Sampling step of the tool orientation check against the robots' tool tolerances [s]
   /// (tool_orientation.hpp); only robots with a finite tolerance are constrained.
   double orientation_step_s = 1e-3;
+  /// The planning call's deadline (PlanContext::deadline()): past it the certification stops,
+  /// not certified (CertificationResult::timed_out). Default: never.
+  Deadline deadline;
 };
 
 }  // namespace multiarm::planning

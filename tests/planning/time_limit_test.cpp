@@ -1,0 +1,161 @@
+// --time-limit bounds every phase of a planning call (issue #19, defect 6): with 3,000 far-away
+// obstacles (collision models, certification and detours all cost more), the reported planning
+// time stays within a bounded overrun of the limit, an overrun ends as `failed` naming the time
+// limit (never a wrong `solved` or `no_solution`), and a plan that is solved is certified
+// (checked here by the independent dense check).
+#include <gtest/gtest.h>
+
+#include <ompl/util/Console.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "multiarm/collision/collision_world.hpp"
+#include "multiarm/planning/certification/certification.hpp"
+#include "multiarm/planning/plan.hpp"
+#include "multiarm/planning/time_adjustment/collision_map.hpp"
+#include "multiarm/planning/types/deadline.hpp"
+#include "multiarm/scene/scene.hpp"
+#include "planning/dense_check.hpp"
+#include "support/scenes.hpp"
+#include "support/test_support.hpp"
+
+namespace mp = multiarm::planning;
+namespace ms = multiarm::scene;
+
+namespace {
+
+#if defined(__SANITIZE_ADDRESS__)
+// Everything runs several times slower under ASan (the sanitizer suite): the property keeps its
+// shape with a wider overrun.
+constexpr double kAllowedOverrun_s = 2.0;
+#else
+constexpr double kAllowedOverrun_s = 0.5;
+#endif
+
+// environments/sand_pool.yaml with @p count small boxes 90 m and more away from the pool: they
+// change no answer, only what every collision model, query and certification costs.
+ms::Scene farObstacleScene(int count) {
+  std::ifstream in(multiarm::test::sourcePath("environments/sand_pool.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string key = "\nobstacles:\n";
+  const std::size_t at = yaml.find(key);
+  if (at == std::string::npos) throw std::runtime_error("sand_pool.yaml has no obstacles list");
+  std::ostringstream boxes;
+  for (int k = 0; k < count; ++k) {
+    boxes << "  - name: far_" << k << "\n    type: box\n    size: [0.1, 0.1, 0.1]\n    pose: {xyz: ["
+          << 100.0 + 0.5 * (k % 60) << ", " << 100.0 + 0.5 * (k / 60) << ", 0.05]}\n";
+  }
+  yaml.insert(at + key.size(), boxes.str());
+  return ms::Scene::fromString(yaml, "far_obstacles.yaml", multiarm::test::sourcePath("environments"));
+}
+
+const ms::Scene& farScene() {
+  static const ms::Scene s = farObstacleScene(3000);
+  return s;
+}
+
+class TimeLimit : public ::testing::TestWithParam<mp::Strategy> {
+ protected:
+  void SetUp() override { ompl::msg::setLogLevel(ompl::msg::LOG_NONE); }
+};
+
+TEST_P(TimeLimit, EveryPhaseStopsNearTheLimitAndAnOverrunIsAFailureNamingIt) {
+  const ms::Scene& scene = farScene();
+  ASSERT_EQ(scene.obstacles().size(), multiarm::test::sandPool().obstacles().size() + 3000);
+  bool dense_checked = false;
+  for (const double limit : {0.05, 0.1, 0.3, 1.0}) {
+    mp::PlanOptions options;
+    options.strategy = GetParam();
+    options.time_limit_s = limit;
+    const mp::PlanResult r = mp::plan(scene, "crossing", options);
+    SCOPED_TRACE(mp::strategyName(options.strategy) + " at --time-limit " + std::to_string(limit) + ": " +
+                 mp::toString(r.status) + " " + r.reason);
+    EXPECT_LT(r.report.planning_time_s, limit + kAllowedOverrun_s);
+    if (r.solved()) {
+      EXPECT_TRUE(r.report.certified);
+      if (!dense_checked) {  // once per strategy: the dense check of 3,000 obstacles is slow
+        const multiarm::test::DenseCheck d = multiarm::test::denseCheck(scene, r.trajectories, 2e-3);
+        EXPECT_TRUE(d.clean()) << d.what;
+        dense_checked = true;
+      }
+      continue;
+    }
+    // Running out of time proves nothing: failed, never no_solution.
+    EXPECT_EQ(r.status, mp::PlanStatus::Failed);
+    EXPECT_TRUE(r.trajectories.empty());
+    if (r.report.planning_time_s >= limit && GetParam() != mp::Strategy::Reactive) {
+      EXPECT_NE(r.reason.find("time limit of"), std::string::npos);
+    }
+  }
+  // The smallest limit cannot be met on this scene (each collision model of it takes longer).
+  mp::PlanOptions tight;
+  tight.strategy = GetParam();
+  tight.time_limit_s = 0.01;
+  const mp::PlanResult r = mp::plan(scene, "crossing", tight);
+  EXPECT_EQ(r.status, mp::PlanStatus::Failed);
+  EXPECT_NE(r.reason.find("time limit of 0.01 s reached during"), std::string::npos) << r.reason;
+}
+
+INSTANTIATE_TEST_SUITE_P(Strategies, TimeLimit,
+                         ::testing::Values(mp::Strategy::TimeAdjustment, mp::Strategy::PathModification,
+                                           mp::Strategy::Reactive, mp::Strategy::Auto),
+                         [](const auto& info) {
+                           std::string name = mp::strategyName(info.param);
+                           for (char& c : name)
+                             if (c == '-') c = '_';
+                           return name;
+                         });
+
+TEST(Deadline, NeverUnlessSetAndClampedWhenHuge) {
+  const mp::Deadline never;
+  EXPECT_TRUE(never.never());
+  EXPECT_FALSE(never.passed());
+  const mp::Deadline huge = mp::Deadline::after(1e300);  // defect 7: no overflow to "passed"
+  EXPECT_FALSE(huge.passed());
+  EXPECT_GT(huge.remaining_s(), 1e8);
+  const mp::Deadline zero = mp::Deadline::after(0.0);
+  EXPECT_TRUE(zero.passed());
+  EXPECT_EQ(zero.remaining_s(), 0.0);
+}
+
+TEST(Deadline, APassedDeadlineStopsTheCertificationUncertifiedAndTimedOut) {
+  const ms::Scene& scene = multiarm::test::sandPool();
+  mp::PlanOptions options;
+  options.strategy = mp::Strategy::TimeAdjustment;
+  const mp::PlanResult plan = mp::plan(scene, "crossing", options);
+  ASSERT_TRUE(plan.solved()) << plan.reason;
+  multiarm::collision::CollisionWorld world(scene);
+  mp::CertificationSettings settings;
+  EXPECT_TRUE(mp::certifyTrajectories(world, plan.trajectories, settings).certified);
+  settings.deadline = mp::Deadline::after(0.0);
+  const mp::CertificationResult late = mp::certifyTrajectories(world, plan.trajectories, settings);
+  EXPECT_FALSE(late.certified);
+  EXPECT_TRUE(late.timed_out);
+  EXPECT_NE(late.violation.find("time limit"), std::string::npos) << late.violation;
+}
+
+TEST(Deadline, APassedDeadlineLeavesTheCollisionMapAllObstacleAndTimedOut) {
+  int calls = 0;
+  const mp::ClearanceFunction free_everywhere = [&](double, double, double) {
+    ++calls;
+    return 1.0;
+  };
+  const mp::DisplacementBound b = mp::DisplacementBound::linear(0.1);
+  mp::CollisionMapRequest request;
+  const mp::CollisionMap in_time = mp::CollisionMap::compute(free_everywhere, b, b, request);
+  EXPECT_FALSE(in_time.timed_out());
+  EXPECT_TRUE(in_time.empty());
+  calls = 0;
+  request.deadline = mp::Deadline::after(0.0);
+  const mp::CollisionMap late = mp::CollisionMap::compute(free_everywhere, b, b, request);
+  EXPECT_TRUE(late.timed_out());
+  EXPECT_EQ(calls, 0);
+  EXPECT_DOUBLE_EQ(late.obstacleFraction(), 1.0);  // unevaluated cells are obstacle (conservative)
+}
+
+}  // namespace
