@@ -9,7 +9,8 @@ cd "$(dirname "$0")/.."
 build="${1:-build-asan}"
 # -DEIGEN_MALLOC_ALREADY_ALIGNED=1: Eigen's inline aligned malloc would differ from Debian's
 # uninstrumented libompl and ASan would report a false bad-free (TOOLCHAIN.md).
-flags="-O2 -g1 -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined"
+# -O1: what ASan recommends (fast enough to run, quicker to build than -O2 on 2 cores).
+flags="-O1 -g1 -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined"
 flags+=" -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi

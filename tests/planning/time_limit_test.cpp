@@ -7,8 +7,6 @@
 
 #include <ompl/util/Console.h>
 
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -19,6 +17,7 @@
 #include "multiarm/planning/types/deadline.hpp"
 #include "multiarm/scene/scene.hpp"
 #include "planning/dense_check.hpp"
+#include "support/far_obstacles.hpp"
 #include "support/scenes.hpp"
 #include "support/test_support.hpp"
 
@@ -35,27 +34,8 @@ constexpr double kAllowedOverrun_s = 2.0;
 constexpr double kAllowedOverrun_s = 0.5;
 #endif
 
-// environments/sand_pool.yaml with @p count small boxes 90 m and more away from the pool: they
-// change no answer, only what every collision model, query and certification costs.
-ms::Scene farObstacleScene(int count) {
-  std::ifstream in(multiarm::test::sourcePath("environments/sand_pool.yaml"));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml = text.str();
-  const std::string key = "\nobstacles:\n";
-  const std::size_t at = yaml.find(key);
-  if (at == std::string::npos) throw std::runtime_error("sand_pool.yaml has no obstacles list");
-  std::ostringstream boxes;
-  for (int k = 0; k < count; ++k) {
-    boxes << "  - name: far_" << k << "\n    type: box\n    size: [0.1, 0.1, 0.1]\n    pose: {xyz: ["
-          << 100.0 + 0.5 * (k % 60) << ", " << 100.0 + 0.5 * (k / 60) << ", 0.05]}\n";
-  }
-  yaml.insert(at + key.size(), boxes.str());
-  return ms::Scene::fromString(yaml, "far_obstacles.yaml", multiarm::test::sourcePath("environments"));
-}
-
 const ms::Scene& farScene() {
-  static const ms::Scene s = farObstacleScene(3000);
+  static const ms::Scene s = multiarm::test::sandPoolWithFarObstacles(3000);
   return s;
 }
 
