@@ -7,8 +7,11 @@
 //   Exit 0 when every start and goal is valid, 1 otherwise.
 // multiarm check SCENE --trajectory FILE.json
 //   Re-checks a trajectory (DESIGN.md JSON): joint position, velocity and acceleration limits,
-//   continuity, the problem's start and goal, and collisions — at every sample and, between
-//   samples, with the certified segment check. Exit 0 when all holds, 1 when anything fails.
+//   continuity, the problem's start and goal, and collisions. When the file carries the exact
+//   trajectory (robots[i].piecewise_polynomial) these are proved on the polynomials, collisions by
+//   the planner's own certification (verify_exact.hpp), and the samples must match them; files
+//   with samples only (written before) are checked at every sample and, between samples, with
+//   the certified segment check. `certified_from` says which. Exit 0 when all holds, 1 otherwise.
 // Bad input (unreadable files, malformed JSON, wrong vector lengths): one line, exit 2.
 #include <cmath>
 #include <cstdint>
@@ -27,6 +30,7 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/io/plan_file.hpp"
 #include "multiarm/io/plan_json.hpp"
+#include "multiarm/planning/certification/verify_exact.hpp"
 #include "multiarm/planning/certification/verify_trajectories.hpp"
 #include "multiarm/planning/time_adjustment/adjustability.hpp"
 #include "multiarm/scene/scene.hpp"
@@ -162,6 +166,7 @@ ordered_json collisionJson(const planning::CollisionVerification& c) {
   j["min_robot_distance_m"] = distanceJson(c.min_robot_distance_m);
   j["min_self_distance_m"] = distanceJson(c.min_self_distance_m);
   j["min_obstacle_distance_m"] = distanceJson(c.min_obstacle_distance_m);
+  if (std::isfinite(c.min_clearance_m)) j["min_clearance_m"] = c.min_clearance_m;
   return j;
 }
 
@@ -169,23 +174,31 @@ int checkTrajectory(const scene::Scene& scene, const std::string& file) {
   const io::PlanFile plan = io::readPlanJson(file, scene);
   planning::VerificationSettings settings;
   settings.problem = plan.problem;
-  const planning::TrajectoryVerification v = planning::verifyTrajectories(scene, plan.trajectories, settings);
+  // The exact trajectory when the file has it (what plan certified); the samples otherwise.
+  const bool exact = !plan.exact.empty();
+  const planning::TrajectoryVerification v =
+      exact ? planning::verifyExactTrajectories(scene, plan.exact, settings, plan.profile == "time-optimal",
+                                                &plan.trajectories)
+            : planning::verifyTrajectories(scene, plan.trajectories, settings);
   ordered_json out;
   out["scene"] = scene.name();
   out["trajectory"] = file;
   out["problem"] = plan.problem ? ordered_json(*plan.problem) : ordered_json(nullptr);
+  out["certified_from"] = exact ? "piecewise_polynomial" : "samples";
   out["ok"] = v.ok;
   out["duration_s"] = v.duration_s;
   ordered_json checks;
   checks["position_limits"] = checkJson(v.position_limits);
   checks["velocity_limits"] = checkJson(v.velocity_limits);
   checks["acceleration_limits"] = checkJson(v.acceleration_limits);
+  if (v.jerk_checked) checks["jerk_limits"] = checkJson(v.jerk_limits);
   checks["continuity"] = checkJson(v.continuity);
   if (v.endpoints_checked) checks["endpoints"] = checkJson(v.endpoints);
   checks["collision"] = collisionJson(v.collision);
   checks["tool_orientation"] = checkJson(v.tool_orientation);
   checks["tool_orientation"]["worst_tilt_deg"] = v.worst_tilt_deg;
   checks["tool_orientation"]["worst_yaw_deg"] = v.worst_yaw_deg;
+  if (v.samples_checked) checks["samples_match"] = checkJson(v.samples_match);
   out["checks"] = checks;
   out["not_checked"] = io::coverageToJson(scene);
   std::cout << out.dump(2) << "\n";

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -82,6 +83,63 @@ std::vector<int> jointOrder(const JsonReader& r, const json& names, const scene:
   return to_robot;
 }
 
+/// `piecewise_polynomial` of one robot: knots and per-joint segment coefficients (file joint order),
+/// returned with the joints in the robot's order.
+trajectory::JointTrajectory readPolynomial(const JsonReader& r, const json& pp, const std::vector<int>& to_robot,
+                                           const std::string& path) {
+  const json& knots_json = r.member(pp, "knots", path);
+  if (!knots_json.is_array() || knots_json.size() < 2) {
+    r.fail(path + ".knots", "expected an array of at least 2 times, got " + JsonReader::shown(knots_json));
+  }
+  std::vector<double> knots;
+  knots.reserve(knots_json.size());
+  for (std::size_t k = 0; k < knots_json.size(); ++k) {
+    const std::string kp = path + ".knots[" + std::to_string(k) + "]";
+    const double t = r.number(knots_json[k], kp);
+    if (std::abs(t) > scene::kDefaultMotionHorizon_s) {
+      r.fail(kp, formatValue(t) + " s is beyond the motion horizon of " + formatValue(scene::kDefaultMotionHorizon_s) +
+                     " s");
+    }
+    if (!knots.empty() && !(t > knots.back())) {
+      r.fail(kp, formatValue(t) + " s does not follow " + formatValue(knots.back()) + " s (knots must increase)");
+    }
+    knots.push_back(t);
+  }
+  const std::size_t segments = knots.size() - 1;
+  const json& joints = r.member(pp, "coefficients", path);
+  if (!joints.is_array() || joints.size() != to_robot.size()) {
+    r.fail(path + ".coefficients",
+           "expected " + std::to_string(to_robot.size()) + " arrays (one per joint), got " + JsonReader::shown(joints));
+  }
+  std::vector<std::optional<trajectory::PiecewisePolynomial>> by_joint(to_robot.size());
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    const std::string jp = path + ".coefficients[" + std::to_string(j) + "]";
+    if (!joints[j].is_array() || joints[j].size() != segments) {
+      r.fail(jp, "expected " + std::to_string(segments) + " segments (one per knot interval), got " +
+                     JsonReader::shown(joints[j]));
+    }
+    std::vector<Eigen::VectorXd> coefficients;
+    coefficients.reserve(segments);
+    for (std::size_t s = 0; s < segments; ++s) {
+      const std::string sp = jp + "[" + std::to_string(s) + "]";
+      const json& c = joints[j][s];
+      if (!c.is_array() || c.empty() || c.size() > kMaxPlanPolynomialCoefficients) {
+        r.fail(sp, "expected 1 to " + std::to_string(kMaxPlanPolynomialCoefficients) + " coefficients, got " +
+                       JsonReader::shown(c));
+      }
+      Eigen::VectorXd v(static_cast<Eigen::Index>(c.size()));
+      for (std::size_t k = 0; k < c.size(); ++k)
+        v[static_cast<Eigen::Index>(k)] = r.number(c[k], sp + "[" + std::to_string(k) + "]");
+      coefficients.push_back(std::move(v));
+    }
+    by_joint[static_cast<std::size_t>(to_robot[j])].emplace(knots, std::move(coefficients));
+  }
+  std::vector<trajectory::PiecewisePolynomial> ordered;
+  ordered.reserve(by_joint.size());
+  for (auto& p : by_joint) ordered.push_back(std::move(*p));
+  return trajectory::JointTrajectory(std::move(ordered));
+}
+
 }  // namespace
 
 PlanFile readPlanJson(const std::string& file, const scene::Scene& scene) {
@@ -109,10 +167,13 @@ PlanFile readPlanJson(const std::string& file, const scene::Scene& scene) {
     }
   }
   if (auto it = root.find("status"); it != root.end() && it->is_string()) out.status = it->get<std::string>();
+  if (auto it = root.find("profile"); it != root.end() && it->is_string()) out.profile = it->get<std::string>();
   const json& robots = r.member(root, "robots", "");
   if (!robots.is_array()) r.fail("robots", "expected an array, got " + JsonReader::shown(robots));
   out.trajectories.resize(static_cast<std::size_t>(scene.robotCount()));
   std::vector<bool> present(out.trajectories.size(), false);
+  std::vector<std::optional<trajectory::JointTrajectory>> exact(out.trajectories.size());
+  std::size_t with_polynomial = 0;
   for (std::size_t i = 0; i < robots.size(); ++i) {
     const std::string rp = "robots[" + std::to_string(i) + "]";
     const std::string& name = r.string(r.member(robots[i], "name", rp), rp + ".name");
@@ -145,11 +206,28 @@ PlanFile readPlanJson(const std::string& file, const scene::Scene& scene) {
       s.velocities.push_back(r.vector(r.member(points[k], "velocities", pp), pp + ".velocities", to_robot));
       s.accelerations.push_back(r.vector(r.member(points[k], "accelerations", pp), pp + ".accelerations", to_robot));
     }
+    if (auto it = robots[i].find("piecewise_polynomial"); it != robots[i].end()) {
+      exact[static_cast<std::size_t>(index)] = readPolynomial(r, *it, to_robot, rp + ".piecewise_polynomial");
+      ++with_polynomial;
+    }
   }
   for (std::size_t k = 0; k < present.size(); ++k) {
     if (!present[k]) {
       r.fail("robots", "robot '" + scene.robots()[k].name + "' of scene '" + scene.name() + "' has no trajectory");
     }
+  }
+  // All robots exact or none: a check of some robots' polynomials against others' samples would
+  // prove neither.
+  if (with_polynomial != 0 && with_polynomial != exact.size()) {
+    for (std::size_t k = 0; k < exact.size(); ++k) {
+      if (!exact[k]) {
+        r.fail("robots", "robot '" + scene.robots()[k].name +
+                             "' has no piecewise_polynomial while other robots have one (all or none)");
+      }
+    }
+  }
+  for (auto& e : exact) {
+    if (e) out.exact.push_back(std::move(*e));
   }
   return out;
 }

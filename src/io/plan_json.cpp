@@ -31,6 +31,21 @@ void checkNames(const planning::PlanResult& result, const std::vector<std::vecto
   }
 }
 
+// The exact trajectory (issue #19, defect 20): the shared knots and, per joint (joint_names
+// order), each segment's coefficients in ascending powers of the time since the segment's start
+// (PiecewisePolynomial). nlohmann writes doubles in their shortest round-trip form, so reading
+// them back gives the same polynomials bit for bit.
+nlohmann::json polynomialToJson(const trajectory::JointTrajectory& trajectory) {
+  nlohmann::json joints = nlohmann::json::array();
+  for (int j = 0; j < trajectory.dof(); ++j) {
+    const trajectory::PiecewisePolynomial& p = trajectory.joint(j);
+    nlohmann::json segments = nlohmann::json::array();
+    for (int s = 0; s < p.segmentCount(); ++s) segments.push_back(toStd(p.coefficients(s)));
+    joints.push_back(std::move(segments));
+  }
+  return {{"knots", trajectory.knots()}, {"coefficients", std::move(joints)}};
+}
+
 }  // namespace
 
 nlohmann::json reportToJson(const planning::PlanReport& report) {
@@ -81,7 +96,9 @@ nlohmann::json planToJson(const planning::PlanResult& result, const std::vector<
                         {"accelerations", toStd(state.accelerations)}});
     }
     const std::string name = r < result.robot_names.size() ? result.robot_names[r] : "robot" + std::to_string(r);
-    robots.push_back({{"name", name}, {"joint_names", joint_names[r]}, {"points", std::move(points)}});
+    nlohmann::json robot = {{"name", name}, {"joint_names", joint_names[r]}, {"points", std::move(points)}};
+    if (r < result.trajectories.size()) robot["piecewise_polynomial"] = polynomialToJson(result.trajectories[r]);
+    robots.push_back(std::move(robot));
   }
   return {{"scene", result.scene},
           {"problem", result.problem},

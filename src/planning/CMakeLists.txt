@@ -11,6 +11,7 @@ multiarm_add_module(planning
     certification/certified_segment.cpp
     certification/certification.cpp
     certification/verify_trajectories.cpp
+    certification/verify_exact.cpp
     certification/distance_series.cpp
     smoothing/composite_smoothing.cpp
     smoothing/blended_timing.cpp

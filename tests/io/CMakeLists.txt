@@ -5,3 +5,7 @@ multiarm_add_test(io_tests
 multiarm_add_test(json_guard_tests
   SOURCES json_guard_test.cpp
   DEPENDS multiarm_io)
+
+multiarm_add_test(exact_trajectory_tests
+  SOURCES exact_trajectory_test.cpp
+  DEPENDS multiarm_io)

@@ -161,6 +161,25 @@ TEST(CheckCommand, GoodTrajectoryPasses) {
               1e-6);  // the receiver's girder over the walls
 }
 
+// Issue #19, defect 20: a plan written at a coarse --dt checks, because check certifies the exact
+// trajectory the file carries; the same file without it falls back to the samples (and at 0.2 s
+// the chords between them cannot carry the certificate, as before).
+TEST(CheckCommand, CoarsePlanChecksOnItsExactTrajectoryAndSampleOnlyFilesFallBack) {
+  const std::string file = writeFile("check_coarse.json", "");
+  const auto planned = test::runCli("plan " + kScene + " --problem crossing --dt 0.2 --out " + file + " --force");
+  ASSERT_EQ(planned.exit_code, 0) << planned.err;
+  const auto r = test::runCli("check " + kScene + " --trajectory " + file);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  const json out = json::parse(r.out);
+  EXPECT_EQ(out["certified_from"], "piecewise_polynomial");
+  EXPECT_EQ(out["checks"]["samples_match"]["ok"], true);
+  json old = json::parse(test::readFile(file));
+  for (json& robot : old["robots"]) robot.erase("piecewise_polynomial");
+  const auto s = test::runCli("check " + kScene + " --trajectory " + writeFile("check_coarse_old.json", old.dump()));
+  ASSERT_NE(s.exit_code, 2) << s.err;
+  EXPECT_EQ(json::parse(s.out)["certified_from"], "samples");
+}
+
 TEST(CheckCommand, CollidingTrajectoryFails) {
   const std::string file = writeFile("check_collide.json", crossingTrajectory(true).dump());
   const auto r = test::runCli("check " + kScene + " --trajectory " + file);

@@ -14,8 +14,12 @@
 namespace multiarm::io {
 
 /// `{"scene","problem","strategy","profile","status","reason","collision_type",
-///   "robots":[{"name","joint_names","points":[{"t","positions","velocities","accelerations"}]}],
-///   "report":{...}}`; robots' points are sampled every @p dt seconds [s].
+///   "robots":[{"name","joint_names","points":[{"t","positions","velocities","accelerations"}],
+///              "piecewise_polynomial":{"knots":[...],"coefficients":[[[c0,c1,...],...],...]}}],
+///   "report":{...}}`; robots' points are sampled every @p dt seconds [s]. piecewise_polynomial
+/// is the exact trajectory (when there is one): the knots [s] and, per joint in joint_names
+/// order, per segment, the coefficients in ascending powers of the time since the segment's
+/// start (trajectory::PiecewisePolynomial), written so that they read back bit for bit.
 /// @param joint_names per robot (scene order), the names written in "joint_names".
 nlohmann::json planToJson(const planning::PlanResult& result, const std::vector<std::vector<std::string>>& joint_names,
                           double dt);

@@ -54,7 +54,8 @@ double derivativeAt(const Eigen::VectorXd& c, int order, double x) {
   return m ? horner(d, m, x) : 0.0;
 }
 
-// First discontinuity (value, velocity or acceleration) at an interior knot, or "".
+}  // namespace
+
 std::string continuityViolation(const tr::PiecewisePolynomial& p, double pos_tol, double rel_tol, double& at) {
   for (int s = 1; s < p.segmentCount(); ++s) {
     const Eigen::VectorXd& prev = p.coefficients(s - 1);
@@ -74,6 +75,8 @@ std::string continuityViolation(const tr::PiecewisePolynomial& p, double pos_tol
   }
   return {};
 }
+
+namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 

@@ -68,6 +68,12 @@ struct CertificationResult {
   bool timed_out = false;
 };
 
+/// The first discontinuity of @p p at an interior knot — position beyond @p position_tolerance,
+/// velocity or acceleration beyond @p relative_tolerance × max(1, |left value|) + 1e-9 — as
+/// "velocity jumps by X at t = T s" with @p at = T; "" when continuous.
+std::string continuityViolation(const trajectory::PiecewisePolynomial& p, double position_tolerance,
+                                double relative_tolerance, double& at);
+
 /// Exact minimum and maximum of a piecewise polynomial over its domain (segment ends and the
 /// real roots of its derivative) [its unit].
 std::pair<double, double> positionRange(const trajectory::PiecewisePolynomial& p);

@@ -67,6 +67,9 @@ struct CollisionVerification : CheckOutcome {
   double min_robot_distance_m = std::numeric_limits<double>::infinity();     ///< [m]
   double min_self_distance_m = std::numeric_limits<double>::infinity();      ///< [m]
   double min_obstacle_distance_m = std::numeric_limits<double>::infinity();  ///< [m]
+  /// verifyExactTrajectories(): the certification's minimum clearance (certification.hpp) [m];
+  /// the three distances above are then not measured (+inf).
+  double min_clearance_m = std::numeric_limits<double>::infinity();
   /// No violation, and the check ran.
   bool ok() const { return violations == 0 && skipped.empty(); }
 };
@@ -95,6 +98,13 @@ struct TrajectoryVerification {
   CheckOutcome tool_orientation;
   std::vector<double> worst_tilt_deg;  ///< per robot, over its samples [deg]
   std::vector<double> worst_yaw_deg;   ///< per robot, from its first sample's heading [deg]
+  /// verifyExactTrajectories() with check_jerk: every joint's exact peak jerk within its limit.
+  bool jerk_checked = false;
+  CheckOutcome jerk_limits;
+  /// verifyExactTrajectories() given the file's samples: each sample equals the polynomials at
+  /// its time (what a viewer shows is what was certified).
+  bool samples_checked = false;
+  CheckOutcome samples_match;
 };
 
 /// Verifies @p trajectories (one per robot of @p scene, scene order) against the scene's joint
