@@ -6,6 +6,7 @@ multiarm_add_module(scene
     coverage.cpp
     yaml_guard.cpp
     motion_horizon.cpp
+    survey.cpp
   DEPENDS multiarm_core multiarm_kinematics Eigen3::Eigen yaml-cpp urdfdom::urdfdom_model)
 # The URDF is parsed once through kinematics' library-internal header src/kinematics/urdf_model.hpp.
 target_include_directories(multiarm_scene PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -16,6 +16,7 @@
 #include "multiarm/kinematics/urdf_pose.hpp"
 #include "multiarm/scene/motion_horizon.hpp"
 #include "multiarm/scene/yaml_guard.hpp"
+#include "survey_loader.hpp"
 #include "multiarm/trajectory/time_optimal.hpp"
 
 namespace multiarm::scene {
@@ -44,7 +45,7 @@ class SceneLoader {
     if (!root.IsMap()) throw Error(source_ + ": the scene must be a YAML map at the top level");
     checkKeys(root, "",
               {"name", "description", "units", "safety_distance", "reactive", "robots", "obstacles",
-               "allowed_collisions", "problems"});
+               "allowed_collisions", "problems", "surveys"});
     Scene scene;
     scene.source_ = source_;
     scene.name_ = root["name"] ? str(root["name"], "name") : std::filesystem::path(source_).stem().string();
@@ -117,6 +118,7 @@ class SceneLoader {
         }
       }
     }
+    if (const YAML::Node surveys = root["surveys"]) scene.surveys_ = loadSurveys(scene, surveys, source_);
     checkMotionHorizon(scene);  // limits so small that a problem outlasts the horizon are bad input
     return scene;
   }

@@ -11,6 +11,7 @@
 #include "multiarm/scene/problem.hpp"
 #include "multiarm/scene/robot.hpp"
 #include "multiarm/scene/shape.hpp"
+#include "multiarm/scene/survey.hpp"
 
 namespace multiarm::scene {
 
@@ -64,6 +65,8 @@ class Scene {
   const std::vector<Robot>& robots() const { return robots_; }
   const std::vector<Obstacle>& obstacles() const { return obstacles_; }
   const std::vector<Problem>& problems() const { return problems_; }
+  /// The scene's `surveys:` (survey.hpp), in file order; empty when it has none.
+  const std::vector<Survey>& surveys() const { return surveys_; }
   /// Default pairs (adjacent links) first, then the scene's allowed_collisions.
   const std::vector<AllowedPair>& allowedPairs() const { return allowed_; }
   /// Minimum distance robots of different arms must keep from each other [m], >= 0.
@@ -81,6 +84,10 @@ class Scene {
   int problemIndex(const std::string& problem_name) const;
   /// Index of an obstacle by name, -1 if none.
   int obstacleIndex(const std::string& obstacle_name) const;
+  /// Index of a survey by name, -1 if none.
+  int surveyIndex(const std::string& survey_name) const;
+  /// The named survey. @throws multiarm::Error naming the scene file and the unknown name.
+  const Survey& survey(const std::string& survey_name) const;
   /// The named problem. @throws multiarm::Error naming the scene file and the unknown name.
   const Problem& problem(const std::string& problem_name) const;
   /// Robot r's coordinates in a composite vector (totalDof() entries): entries
@@ -116,6 +123,7 @@ class Scene {
   std::vector<Robot> robots_;
   std::vector<Obstacle> obstacles_;
   std::vector<Problem> problems_;
+  std::vector<Survey> surveys_;  ///< not kept by withRobots() (a survey needs its two robots)
   std::vector<AllowedPair> allowed_;
   double safety_distance_ = 0.0;
   double reactive_trigger_distance_ = 0.0;
