@@ -163,3 +163,46 @@ problems:
     goal:
       transmitter: [7.0, 2.5, 0.0, 0.0, 0.0, 0.0]   # tool (7.5, 3): 1.5 m
       receiver:    [2.5, 0.5, 0.02, 0.0, 0.0, 0.0]   # tool (9, 3): 4 m in the same time
+
+# GPR surveys (issue 16; `multiarm survey environments/sand_pool.yaml [--survey NAME]`). The
+# antennas fly 0.15 m over the sand (z = 0.65: the transmitter's mast at z = 1.0, the receiver's
+# at 0.5), level, with the heading they have at home. Both surveys separate the antennas along
+# world y with the transmitter on the + (north) side, because of the receiver's low girder: it
+# spans the whole pool along x at y = receiver antenna - 0.3 (z 1.30-1.45), and the
+# transmitter's mast reaches down through that level (z 1.2-2.8 at survey height). With the
+# transmitter north of the receiver the girder is always on the far side of the receiver; along
+# x (the same y for both antennas) the mast would pass 0.3 m from the girder's centre line,
+# inside its half width + the mast's + the 0.1 m safety distance. The binding pair is then the
+# transmitter's mast against the receiver's carriage (0.4 m along y, z 1.8-2.1): at offset D
+# they are D - 0.2 - 0.075 apart, and the antennas (0.3 m boxes) D - 0.3, so D >= 0.4 + margin;
+# both surveys keep D >= 0.6 (0.3 m between the antennas, 0.2 beyond the safety distance).
+# Stations stay where both antennas reach: the receiver's tool covers world x 4.5-9.5 and both
+# cover y 0.5-5.5 (plus the continuous run-in, 0.08 m at 0.2 m/s). Home is above each survey's
+# first run-in start with both antennas lifted 0.3 m, so the survey starts and ends by lowering
+# and lifting the masts; transitions between lines shift both antennas 0.25 m along x together.
+surveys:
+  - name: grid_common_offset
+    pattern: common_offset
+    transmitter: transmitter
+    receiver: receiver
+    surface: sand
+    height: 0.15
+    height_tolerance: 0.002
+    home: {transmitter: [5.0, 1.22, 0.7, 0.0, 0.0, 0.0], receiver: [0.62, 4.0, 0.2, 0.0, 0.0, 0.0]}
+    lines: {direction: y, from: [5.5, 1.5], length: 3.0, count: 12, spacing: 0.25}
+    trace_spacing: 0.05     # 61 stations a line, 732 in all
+    offset: 0.6
+    speed: 0.2
+    mode: continuous
+  - name: cmp_center
+    pattern: common_midpoint
+    transmitter: transmitter
+    receiver: receiver
+    surface: sand
+    height: 0.15
+    home: {transmitter: [6.5, 2.8, 0.7, 0.0, 0.0, 0.0], receiver: [2.2, 2.5, 0.2, 0.0, 0.0, 0.0]}
+    midpoint: [7.0, 3.0]
+    direction: y
+    offsets: {from: 0.6, to: 3.0, step: 0.1}   # 25 stations: Tx y 3.3-4.5, Rx y 2.7-1.5
+    mode: step
+    dwell: 0.2

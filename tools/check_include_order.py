@@ -8,7 +8,8 @@ A file of module M (include/multiarm/M/, src/M/, tests/M/) may include headers o
 modules below it. Inside planning (include/multiarm/planning/, src/planning/), layers, lowest
 first: types < certification < smoothing < ompl < repair < fixed_paths < strategies
 (time_adjustment, path_modification, reactive: one folder each, none includes another) <
-facade (the files at the planning root) < ompl_planners; a library file may include its own
+facade (the files at the planning root) < survey (a survey's transitions are problems for the facade)
+< ompl_planners; a library file may include its own
 layer and the layers below. types, certification and smoothing include no OMPL header. No
 header includes itself through a chain of headers (no include loop). Tests follow the module
 order only (a test may set up with the facade). Prints every violation; exit 1 if any.
@@ -19,7 +20,8 @@ import sys
 
 MODULES = ["core", "kinematics", "trajectory", "scene", "collision", "planning", "io", "cli"]
 LAYERS = {"types": 0, "certification": 1, "smoothing": 2, "ompl": 3, "repair": 4, "fixed_paths": 5,
-          "time_adjustment": 6, "path_modification": 6, "reactive": 6, "": 7, "ompl_planners": 8}
+          "time_adjustment": 6, "path_modification": 6, "reactive": 6, "": 7, "survey": 8,
+          "ompl_planners": 9}
 NO_OMPL_BELOW = LAYERS["ompl"]
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^">]+)[">]')
 

@@ -1,7 +1,7 @@
 # Planning in layers, lowest first (a layer includes only the layers before it; the
 # include_order test checks it): types < certification < smoothing < ompl < repair <
 # fixed_paths < strategies (time_adjustment, path_modification, reactive) < the facade plan()
-# < ompl_planners.
+# < survey (GPR surveys: their transitions are problems for plan()) < ompl_planners.
 multiarm_add_module(planning
   SOURCES
     types/plan_options.cpp
@@ -32,6 +32,10 @@ multiarm_add_module(planning
     path_modification/path_modification.cpp
     reactive/reactive.cpp
     plan.cpp
+    survey/survey_stations.cpp
+    survey/acquisition_line.cpp
+    survey/survey_traces.cpp
+    survey/survey_plan.cpp
     ompl_planners/time_adjust_planner.cpp
     ompl_planners/path_modification_planner.cpp
   DEPENDS multiarm_collision multiarm_scene multiarm_trajectory multiarm_kinematics ompl::ompl)

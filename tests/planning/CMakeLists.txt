@@ -14,3 +14,5 @@ multiarm_add_test(hostile_options_test SOURCES hostile_options_test.cpp DEPENDS 
 multiarm_add_test(check_command_test SOURCES check_command_test.cpp DEPENDS multiarm_scene nlohmann_json::nlohmann_json)
 multiarm_add_test(scene_sanity_test SOURCES scene_sanity_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(motion_quality_test SOURCES motion_quality/motion_quality_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(survey_plan_test SOURCES survey/survey_plan_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(survey_bad_input_test SOURCES survey/survey_bad_input_test.cpp DEPENDS multiarm_planning)
