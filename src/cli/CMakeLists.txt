@@ -9,6 +9,8 @@ add_executable(multiarm_cli
   view_command.cpp
   profile_command.cpp
   plan_command.cpp
+  survey_command.cpp
+  output_files.cpp
   collision_map_output.cpp
   bench_command.cpp
 )

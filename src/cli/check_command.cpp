@@ -8,7 +8,9 @@
 // multiarm check SCENE --trajectory FILE.json
 //   Re-checks a trajectory (DESIGN.md JSON): joint position, velocity and acceleration limits,
 //   continuity, the problem's start and goal, and collisions — at every sample and, between
-//   samples, with the certified segment check. Exit 0 when all holds, 1 when anything fails.
+//   samples, with the certified segment check; a survey plan (a `survey` section, `multiarm
+//   survey --out`) also its stations: positions, heights, tilt and speed at the trigger times.
+//   Exit 0 when all holds, 1 when anything fails.
 // Bad input (unreadable files, malformed JSON, wrong vector lengths): one line, exit 2.
 #include <cmath>
 #include <cstdint>
@@ -26,8 +28,11 @@
 #include "multiarm/collision/synchronous_motion.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/io/plan_file.hpp"
+#include "multiarm/io/json_guard.hpp"
 #include "multiarm/io/plan_json.hpp"
+#include "multiarm/io/survey_json.hpp"
 #include "multiarm/planning/certification/verify_trajectories.hpp"
+#include "multiarm/planning/survey/survey_check.hpp"
 #include "multiarm/planning/time_adjustment/adjustability.hpp"
 #include "multiarm/scene/scene.hpp"
 
@@ -167,6 +172,7 @@ ordered_json collisionJson(const planning::CollisionVerification& c) {
 
 int checkTrajectory(const scene::Scene& scene, const std::string& file) {
   const io::PlanFile plan = io::readPlanJson(file, scene);
+  const nlohmann::json root = io::readAndParseJson(file);
   planning::VerificationSettings settings;
   settings.problem = plan.problem;
   const planning::TrajectoryVerification v = planning::verifyTrajectories(scene, plan.trajectories, settings);
@@ -174,7 +180,7 @@ int checkTrajectory(const scene::Scene& scene, const std::string& file) {
   out["scene"] = scene.name();
   out["trajectory"] = file;
   out["problem"] = plan.problem ? ordered_json(*plan.problem) : ordered_json(nullptr);
-  out["ok"] = v.ok;
+  out["ok"] = true;  // set below, once every check ran
   out["duration_s"] = v.duration_s;
   ordered_json checks;
   checks["position_limits"] = checkJson(v.position_limits);
@@ -186,10 +192,29 @@ int checkTrajectory(const scene::Scene& scene, const std::string& file) {
   checks["tool_orientation"] = checkJson(v.tool_orientation);
   checks["tool_orientation"]["worst_tilt_deg"] = v.worst_tilt_deg;
   checks["tool_orientation"]["worst_yaw_deg"] = v.worst_yaw_deg;
+  bool ok = v.ok;
+  if (root.contains("survey")) {
+    // A survey plan: its stations too (positions, heights, tilt, speed at the triggers).
+    const io::SurveySection section = io::readSurveySection(root, file, scene);
+    const planning::SurveyCheck s = planning::checkSurveyStations(scene, section.name, section.from_line,
+                                                                  section.trigger_times, plan.trajectories);
+    ordered_json j;
+    j["ok"] = s.ok;
+    j["survey"] = section.name;
+    j["stations"] = s.stations;
+    j["worst_station_error_m"] = s.accuracy.station_error_m;
+    j["worst_height_error_m"] = s.accuracy.height_error_m;
+    j["worst_speed_deviation"] = s.accuracy.speed_deviation;
+    j["worst_tilt_deg"] = s.accuracy.tilt_deg;
+    j["violation"] = s.violation.empty() ? ordered_json(nullptr) : ordered_json(s.violation);
+    checks["survey_stations"] = j;
+    ok = ok && s.ok;
+  }
   out["checks"] = checks;
+  out["ok"] = ok;
   out["not_checked"] = io::coverageToJson(scene);
   std::cout << out.dump(2) << "\n";
-  return v.ok ? 0 : 1;
+  return ok ? 0 : 1;
 }
 
 struct CheckArgs {

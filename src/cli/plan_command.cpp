@@ -25,6 +25,7 @@
 
 #include "collision_map_output.hpp"
 #include "commands.hpp"
+#include "output_files.hpp"
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/io/atomic_file.hpp"
@@ -82,42 +83,11 @@ std::pair<std::string, std::string> collisionMap(const scene::Scene& scene, cons
                                                      "; this plan made none)"};
 }
 
-/// The files the run reads: the scene and its robots' URDFs.
-std::vector<std::string> inputFiles(const scene::Scene& scene) {
-  std::vector<std::string> inputs{scene.source()};
-  for (const auto& robot : scene.robots()) inputs.push_back(robot.urdf_path);
-  return inputs;
-}
-
-bool sameFile(const std::string& a, const std::string& b) {
-  std::error_code ec;
-  return fs::equivalent(io::outputTarget(a), b, ec) && !ec;
-}
-
 /// Before planning: every output can be written, none is an input, no two are the same file, and
 /// the collision map has a known format and a map to show. A bad output is found here, before
 /// anything is planned or written (exit 2, nothing touched).
 void checkOutputs(const PlanArgs& a, const scene::Scene& scene) {
-  const std::vector<std::pair<std::string, std::optional<std::string>>> outputs{
-      {"--out", a.out}, {"--csv", a.csv}, {"--collision-map", a.collision_map}};
-  const std::vector<std::string> inputs = inputFiles(scene);
-  for (std::size_t i = 0; i < outputs.size(); ++i) {
-    const auto& [what, path] = outputs[i];
-    if (!path.has_value() || *path == kStandardOutput) continue;
-    io::checkOutputPath(*path, what);
-    for (const auto& input : inputs) {
-      if (sameFile(*path, input)) {
-        throw Error(what + " " + *path + ": is an input of this run (" + input + "); refusing to overwrite it");
-      }
-    }
-    for (std::size_t k = 0; k < i; ++k) {
-      const auto& other = outputs[k];
-      if (other.second && *other.second != kStandardOutput &&
-          io::outputTarget(*other.second) == io::outputTarget(*path)) {
-        throw Error(what + " " + *path + ": is also " + other.first + "'s file");
-      }
-    }
-  }
+  checkOutputFiles({{"--out", a.out}, {"--csv", a.csv}, {"--collision-map", a.collision_map}}, scene);
   if (a.collision_map) {
     const std::string& m = *a.collision_map;
     checkCollisionMapPath(m);

@@ -8,4 +8,5 @@ multiarm_add_module(io
     json_guard.cpp
     plan_file.cpp
     comparison_table.cpp
+    survey_json.cpp
   DEPENDS multiarm_planning multiarm_scene nlohmann_json::nlohmann_json ZLIB::ZLIB)

@@ -36,6 +36,7 @@ multiarm_add_module(planning
     survey/acquisition_line.cpp
     survey/survey_traces.cpp
     survey/survey_plan.cpp
+    survey/survey_check.cpp
     ompl_planners/time_adjust_planner.cpp
     ompl_planners/path_modification_planner.cpp
   DEPENDS multiarm_collision multiarm_scene multiarm_trajectory multiarm_kinematics ompl::ompl)

@@ -80,6 +80,15 @@ std::vector<double> realRootsIn(const Eigen::Ref<const Eigen::VectorXd>& c, doub
   return roots;
 }
 
+Eigen::VectorXd quinticHermite(double p0, double v0, double a0, double p1, double v1, double a1, double h) {
+  Eigen::VectorXd c(6);
+  const double dp = p1 - p0, h2 = h * h, h3 = h2 * h;
+  c << p0, v0, a0 / 2.0, (20.0 * dp - (8.0 * v1 + 12.0 * v0) * h - (3.0 * a0 - a1) * h2) / (2.0 * h3),
+      (-30.0 * dp + (14.0 * v1 + 16.0 * v0) * h + (3.0 * a0 - 2.0 * a1) * h2) / (2.0 * h3 * h),
+      (12.0 * dp - 6.0 * (v1 + v0) * h + (a1 - a0) * h2) / (2.0 * h3 * h2);
+  return c;
+}
+
 }  // namespace poly
 
 PiecewisePolynomial::PiecewisePolynomial(std::vector<double> knots, std::vector<Eigen::VectorXd> coefficients)

@@ -262,17 +262,6 @@ class FilteredMotion {
   double T_, length_, raw_end_ = 0.0, S_end_ = 0.0;
 };
 
-/// Quintic Hermite coefficients (ascending powers of τ ∈ [0, h]) matching position, velocity
-/// and acceleration at both ends.
-Eigen::VectorXd hermite5(double p0, double v0, double a0, double p1, double v1, double a1, double h) {
-  Eigen::VectorXd c(6);
-  const double dp = p1 - p0, h2 = h * h, h3 = h2 * h;
-  c << p0, v0, a0 / 2.0, (20.0 * dp - (8.0 * v1 + 12.0 * v0) * h - (3.0 * a0 - a1) * h2) / (2.0 * h3),
-      (-30.0 * dp + (14.0 * v1 + 16.0 * v0) * h + (3.0 * a0 - 2.0 * a1) * h2) / (2.0 * h3 * h),
-      (12.0 * dp - 6.0 * (v1 + v0) * h + (a1 - a0) * h2) / (2.0 * h3 * h2);
-  return c;
-}
-
 /// q(s(t)) as piecewise quintics on the filtered motion's knots.
 JointTrajectory jointTrajectory(const BlendedPath& path, const FilteredMotion& motion, double start_time,
                                 std::vector<double>& knots) {
@@ -298,7 +287,8 @@ JointTrajectory jointTrajectory(const BlendedPath& path, const FilteredMotion& m
     coeffs.reserve(K - 1);
     for (size_t k = 0; k + 1 < K; ++k) {
       const auto a = static_cast<Eigen::Index>(k), b = a + 1;
-      coeffs.push_back(hermite5(q(j, a), qd(j, a), qdd(j, a), q(j, b), qd(j, b), qdd(j, b), knots[k + 1] - knots[k]));
+      coeffs.push_back(
+          poly::quinticHermite(q(j, a), qd(j, a), qdd(j, a), q(j, b), qd(j, b), qdd(j, b), knots[k + 1] - knots[k]));
     }
     joints.emplace_back(times, std::move(coeffs));
   }

@@ -28,3 +28,6 @@ multiarm_add_test(hostile_inputs_test
 multiarm_add_test(determinism_test
   SOURCES determinism_test.cpp
   DEPENDS nlohmann_json::nlohmann_json)
+multiarm_add_test(survey_command_test
+  SOURCES survey_command_test.cpp
+  DEPENDS nlohmann_json::nlohmann_json Eigen3::Eigen)

@@ -77,6 +77,9 @@ namespace poly {
 double evaluate(const Eigen::Ref<const Eigen::VectorXd>& c, double x);
 /// Coefficients of the `order`-th derivative (empty vector → zero polynomial).
 Eigen::VectorXd derivative(const Eigen::Ref<const Eigen::VectorXd>& c, int order);
+/// Quintic Hermite coefficients (ascending powers of τ ∈ [0, h]) matching position p, velocity v
+/// and acceleration a at both ends of a segment of duration h > 0.
+Eigen::VectorXd quinticHermite(double p0, double v0, double a0, double p1, double v1, double a1, double h);
 /// Real roots of Σ c_k x^k inside [lo, hi] (tiny leading coefficients are dropped).
 std::vector<double> realRootsIn(const Eigen::Ref<const Eigen::VectorXd>& c, double lo, double hi);
 }  // namespace poly
