@@ -110,16 +110,19 @@ Eigen::VectorXd derivative(const Eigen::Ref<const Eigen::VectorXd>& c, int order
   return d;
 }
 
-std::vector<double> realRootsIn(const Eigen::Ref<const Eigen::VectorXd>& c, double lo, double hi) {
-  std::vector<double> roots;
-  const double scale = c.size() ? c.cwiseAbs().maxCoeff() : 0.0;
-  if (scale == 0.0) return roots;
+namespace {
+
+/// realRootsIn() on c[0 .. size-1], appending to @p roots (which it does not clear).
+void realRootsInto(const double* c, Eigen::Index size, double lo, double hi, std::vector<double>& roots) {
+  double scale = 0.0;
+  for (Eigen::Index k = 0; k < size; ++k) scale = std::max(scale, std::abs(c[k]));
+  if (scale == 0.0) return;
   // Drop leading coefficients that are negligible on [lo, hi]: their term never exceeds
   // round-off of the others, and a tiny leading coefficient makes the companion matrix blow up.
   const double span = std::max({std::abs(lo), std::abs(hi), 1.0});
-  Eigen::Index n = c.size() - 1;
+  Eigen::Index n = size - 1;
   while (n > 0 && std::abs(c[n]) * std::pow(span, static_cast<double>(n)) <= 1e-14 * scale) --n;
-  if (n == 0) return roots;
+  if (n == 0) return;
   const auto in_range = [&](double x) {
     const double eps = 1e-12 * std::max(1.0, hi - lo);
     return x >= lo - eps && x <= hi + eps;
@@ -127,7 +130,7 @@ std::vector<double> realRootsIn(const Eigen::Ref<const Eigen::VectorXd>& c, doub
   if (n == 1) {
     const double x = -c[0] / c[1];
     if (in_range(x)) roots.push_back(std::clamp(x, lo, hi));
-    return roots;
+    return;
   }
   if (n == 2) {
     const double a = c[2], b = c[1], cc = c[0];
@@ -136,7 +139,7 @@ std::vector<double> realRootsIn(const Eigen::Ref<const Eigen::VectorXd>& c, doub
       // A (near-)double root: the vertex. Harmless to include: it is inside the segment.
       const double x = -b / (2.0 * a);
       if (disc > -1e-12 * b * b && in_range(x)) roots.push_back(std::clamp(x, lo, hi));
-      return roots;
+      return;
     }
     // Numerically stable quadratic formula.
     const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
@@ -146,14 +149,14 @@ std::vector<double> realRootsIn(const Eigen::Ref<const Eigen::VectorXd>& c, doub
       const double x2 = cc / q;
       if (in_range(x2)) roots.push_back(std::clamp(x2, lo, hi));
     }
-    return roots;
+    return;
   }
   if (n <= kMaxBracketedDegree) {
-    bracketedRoots(c.data(), static_cast<int>(n), lo, hi, roots);
-    return roots;
+    bracketedRoots(c, static_cast<int>(n), lo, hi, roots);
+    return;
   }
   Eigen::PolynomialSolver<double, Eigen::Dynamic> solver;
-  solver.compute(c.head(n + 1));
+  solver.compute(Eigen::Map<const Eigen::VectorXd>(c, n + 1));
   for (Eigen::Index i = 0; i < solver.roots().size(); ++i) {
     const std::complex<double> r = solver.roots()[i];
     // Nearly real roots are kept: evaluating at a point inside the segment can only
@@ -163,6 +166,13 @@ std::vector<double> realRootsIn(const Eigen::Ref<const Eigen::VectorXd>& c, doub
       roots.push_back(std::clamp(r.real(), lo, hi));
     }
   }
+}
+
+}  // namespace
+
+std::vector<double> realRootsIn(const Eigen::Ref<const Eigen::VectorXd>& c, double lo, double hi) {
+  std::vector<double> roots;
+  if (c.size() > 0) realRootsInto(c.data(), c.size(), lo, hi, roots);
   return roots;
 }
 
@@ -284,12 +294,33 @@ void PiecewisePolynomial::evaluate(double t, double& position, double& velocity,
 }
 
 double PiecewisePolynomial::maxAbsDerivative(int order, int segment) const {
-  const Eigen::VectorXd d = poly::derivative(coefficients(segment), order);
-  if (d.size() == 0) return 0.0;
+  const Eigen::VectorXd& c = coefficients(segment);
+  const Eigen::Index size = c.size() - order;  // coefficients of the order-th derivative
+  if (size <= 0) return 0.0;
   const double T = segmentDuration(segment);
-  double peak = std::max(std::abs(d[0]), std::abs(poly::evaluate(d, T)));
-  for (double x : poly::realRootsIn(poly::derivative(d, 1), 0.0, T))
-    peak = std::max(peak, std::abs(poly::evaluate(d, x)));
+  if (c.size() > kMaxBracketedDegree + 1) {
+    const Eigen::VectorXd d = poly::derivative(c, order);
+    double peak = std::max(std::abs(d[0]), std::abs(poly::evaluate(d, T)));
+    for (double x : poly::realRootsIn(poly::derivative(d, 1), 0.0, T))
+      peak = std::max(peak, std::abs(poly::evaluate(d, x)));
+    return peak;
+  }
+  // Without allocating: this runs for every joint and piece of every timing the planners check.
+  double d[kMaxBracketedDegree + 1], dd[kMaxBracketedDegree + 1];
+  for (Eigen::Index k = 0; k < size; ++k) {
+    double f = 1.0;
+    for (int j = 0; j < order; ++j) f *= static_cast<double>(k + order - j);
+    d[k] = f * c[k + order];
+  }
+  for (Eigen::Index k = 1; k < size; ++k) dd[k - 1] = static_cast<double>(k) * d[k];
+  const int n = static_cast<int>(size) - 1;
+  double peak = std::max(std::abs(d[0]), std::abs(horner(d, n, T)));
+  if (n >= 1) {
+    thread_local std::vector<double> roots;
+    roots.clear();
+    poly::realRootsInto(dd, n, 0.0, T, roots);
+    for (double x : roots) peak = std::max(peak, std::abs(horner(d, n, x)));
+  }
   return peak;
 }
 
