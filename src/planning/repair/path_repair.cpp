@@ -154,7 +154,7 @@ PathModificationResult modifyPath(const ob::SpaceInformationPtr& si, const Synch
   if (!si) throw Error("path modification: the space information is null");
   const int M = static_cast<int>(original.states.size());
   if (M < 2) throw Error("path modification: the original path has " + std::to_string(M) + " samples, need >= 2");
-  (void)makePlanner(si, planner);  // validates the name before any work (throws multiarm::Error)
+  checkPlannerName(planner, "path modification planner");  // before any work (throws multiarm::Error)
   if (options.widen_step < 1 || options.max_widenings < 0) {
     throw Error("path modification: widen_step = " + std::to_string(options.widen_step) +
                 ", max_widenings = " + std::to_string(options.max_widenings) + " (need >= 1 and >= 0)");

@@ -220,6 +220,15 @@ TEST(PathModification, HeldJointsStayPutWhereTheValidatorAllows) {
   EXPECT_THROW(mp::modifyPath(si, mp::sampleSynchronous(scene, fixed, 17), "RRTConnect",
                               ompl::base::timedPlannerTerminationCondition(10.0), options),
                multiarm::Error);
+  // An unknown planner name is refused before any work, naming it and the known ones.
+  try {
+    mp::modifyPath(si, mp::sampleSynchronous(scene, fixed, 17), "NoSuchPlanner",
+                   ompl::base::timedPlannerTerminationCondition(10.0));
+    ADD_FAILURE() << "accepted";
+  } catch (const multiarm::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'NoSuchPlanner'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("RRTConnect"), std::string::npos) << e.what();
+  }
 }
 
 TEST(PathModification, CertificationLimitsAreExactAtTheEdge) {
