@@ -63,12 +63,12 @@ problems:
       unloader: [1.3, 0.7, 0.85, 0.0, 0.0, 0.0]    # tool (3.2, 2.3, 0.88)
     lift_off:
       loader:   [0.5, 1.25, 0.45, 0.0, 0.0, 0.0]   # tool z 1.28: under the press top
-      unloader: [1.3, 0.7, 0.2, 0.0, 0.0, 0.0]     # tool z 1.53
+      unloader: [1.3, 0.7, 0.65, 0.0, 0.0, 0.0]    # tool z 1.08; it keeps rising (to 1.25 with 434, 1.63 with five-cubic)
     set_down:
-      unloader: [0.1, 2.4, 0.2, 0.0, 0.0, 0.0]
+      unloader: [0.1, 2.4, 0.65, 0.0, 0.0, 0.0]
       loader:   [3.5, 1.25, 0.45, 0.0, 0.0, 0.0]
     goal:
       loader:   [3.5, 1.25, 0.85, 0.0, 0.0, 0.0]   # tool (4.0, 1.25, 0.88)
       unloader: [0.1, 2.4, 0.85, 0.0, 0.0, 0.0]    # tool (4.4, 0.6, 0.88)
     durations:
-      unloader: [2.0, 20.0, 2.0]
+      unloader: [6.0, 12.0, 6.0]

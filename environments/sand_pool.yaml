@@ -85,10 +85,20 @@ allowed_collisions:
   - [receiver/bridge, receiver/wrist]
 
 # Lift-off/set-down problems: the antennas start and end 0.15 m above the sand (the
-# transmitter's mast at its lower end stop, z = 1.0), rise (the
-# transmitter 1.0 m to 1.65 m, over the receiver's girder; the receiver 0.48 m), travel level,
-# and come down again; segments of 6 s, 16 s and 6 s (the transmitter's longer lift fits in 6 s
-# at its limits, so both robots reach the crossing point together). All problems cross at the point (7, 3) of the pool.
+# transmitter's mast at its lower end stop, z = 1.0), rise (the transmitter 1.0 m to 1.65 m,
+# over the receiver's girder), travel, and come down again; segments of 6 s, 16 s and 6 s (the
+# transmitter's longer lift fits in 6 s at its limits, so both robots reach the crossing point
+# together). All problems cross at the point (7, 3) of the pool.
+# The receiver's profile passes through its lift-off and set-down knots without stopping (all
+# four thesis profiles: 434, 353, five-cubic, spline): its knots sit 0.08 m above the start
+# (z 0.42), and the profile keeps rising through them to its highest point mid-travel (z 0.33
+# with 434 and the spline, 0.11 with 353, 0.10 with five-cubic; 0.8-1.05 m above the floor).
+# The transmitter cannot: it must hold its antenna within 0.1 m of its upper end stop (z <= 0.1)
+# while the receiver's girder passes under it, and a profile through knots of equal height
+# swings past them in the middle segment (the 4-3-4 by v T/4, 3-5-3 and five-cubic ~3x
+# further), so no knot height keeps all four profiles between the end stop and z = 0.1 for
+# the girder's passage; its knots are at the end stop and it rests at them (the plan report's
+# profile_fallback_reason says so).
 # head_on and san_diego run at cruise height: the transmitter's antenna at 1.65 m (over the
 # receiver's girder), the receiver's at 1.13 m — so they meet the receiver's carriage and mast.
 problems:
@@ -99,10 +109,10 @@ problems:
       receiver:    [0.5, 2.5, 0.5, 0.0, 0.0, 0.0]   # tool (7, 1)
     lift_off:
       transmitter: [4.5, 2.5, 0.0, 0.0, 0.0, 0.0]
-      receiver:    [0.5, 2.5, 0.02, 0.0, 0.0, 0.0]
+      receiver:    [0.5, 2.5, 0.42, 0.0, 0.0, 0.0]
     set_down:
       transmitter: [8.5, 2.5, 0.0, 0.0, 0.0, 0.0]
-      receiver:    [4.5, 2.5, 0.02, 0.0, 0.0, 0.0]
+      receiver:    [4.5, 2.5, 0.42, 0.0, 0.0, 0.0]
     goal:
       transmitter: [8.5, 2.5, 1.0, 0.0, 0.0, 0.0]  # tool (9, 3, 0.65)
       receiver:    [4.5, 2.5, 0.5, 0.0, 0.0, 0.0]   # tool (7, 5)
@@ -120,10 +130,10 @@ problems:
       receiver:    [1.5, 3.5, 0.5, 0.0, 0.0, 0.0]   # tool (6, 2)
     lift_off:
       transmitter: [4.5, 2.5, 0.0, 0.0, 0.0, 0.0]
-      receiver:    [1.5, 3.5, 0.02, 0.0, 0.0, 0.0]
+      receiver:    [1.5, 3.5, 0.42, 0.0, 0.0, 0.0]
     set_down:
       transmitter: [8.5, 2.5, 0.0, 0.0, 0.0, 0.0]
-      receiver:    [3.5, 1.5, 0.02, 0.0, 0.0, 0.0]
+      receiver:    [3.5, 1.5, 0.42, 0.0, 0.0, 0.0]
     goal:
       transmitter: [8.5, 2.5, 1.0, 0.0, 0.0, 0.0]  # tool (9, 3, 0.65)
       receiver:    [3.5, 1.5, 0.5, 0.0, 0.0, 0.0]   # tool (8, 4)
@@ -137,10 +147,10 @@ problems:
       receiver:    [1.0, 1.0, 0.5, 0.0, 0.0, 0.0]   # tool (8.5, 1.5)
     lift_off:
       transmitter: [4.5, 2.5, 0.0, 0.0, 0.0, 0.0]
-      receiver:    [1.0, 1.0, 0.02, 0.0, 0.0, 0.0]
+      receiver:    [1.0, 1.0, 0.42, 0.0, 0.0, 0.0]
     set_down:
       transmitter: [8.5, 2.5, 0.0, 0.0, 0.0, 0.0]
-      receiver:    [4.0, 4.0, 0.02, 0.0, 0.0, 0.0]
+      receiver:    [4.0, 4.0, 0.42, 0.0, 0.0, 0.0]
     goal:
       transmitter: [8.5, 2.5, 1.0, 0.0, 0.0, 0.0]  # tool (9, 3, 0.65)
       receiver:    [4.0, 4.0, 0.5, 0.0, 0.0, 0.0]   # tool (5.5, 4.5)

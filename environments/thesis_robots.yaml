@@ -37,3 +37,21 @@ problems:
     goal:
       robot1: [0.5, 0.0, 1.5, 0.0, 0.0, 0.0]    # tip (1.5, 2.5, 0.5)
       robot2: [0.0, 0.0, 1.5, 0.0, 0.0, 0.0]    # tip (0, 4.0, 0.5)
+  - name: tool_lines
+    description: Robot 1's tool follows Cartesian straight lines (thesis sec. 3.3.1) from (-1.5, 2.5, 0.5)
+      through (0, 2.5, 0.5) to (1, 3.5, 0.5), turning 0.5 rad about the vertical on the second line,
+      blended 0.2 m at the corner; robot 2's tip crosses the first line at (0, 2.5, 0.5), where both
+      would arrive together.
+    # Tool poses in the world frame; robot 1's joints come from resolved rate (eqs. 5.3-5.5).
+    tip_path:
+      robot1:
+        speed: 0.2   # m/s along the lines
+        blend: 0.2   # m before and after the corner
+        waypoints:
+          - {xyz: [-1.5, 2.5, 0.5], rpy: [0.0, 0.0, 0.0]}
+          - {xyz: [0.0, 2.5, 0.5], rpy: [0.0, 0.0, 0.0]}
+          - {xyz: [1.0, 3.5, 0.5], rpy: [0.0, 0.0, 0.5]}
+    start:
+      robot2: [0.0, 0.0, -2.0, 0.0, 0.0, 0.0]   # tip (0, 0.5, 0.5)
+    goal:
+      robot2: [0.0, 0.0, 2.0, 0.0, 0.0, 0.0]    # tip (0, 4.5, 0.5)

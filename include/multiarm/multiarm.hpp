@@ -18,11 +18,13 @@
 #include "multiarm/trajectory/piecewise_polynomial.hpp"
 #include "multiarm/trajectory/profiles.hpp"
 #include "multiarm/trajectory/time_scaling.hpp"
+#include "multiarm/trajectory/tool_path.hpp"
 
 #include "multiarm/scene/problem.hpp"
 #include "multiarm/scene/robot.hpp"
 #include "multiarm/scene/scene.hpp"
 #include "multiarm/scene/shape.hpp"
+#include "multiarm/scene/tip_path.hpp"
 
 #include "multiarm/collision/collision_type.hpp"
 #include "multiarm/collision/collision_world.hpp"

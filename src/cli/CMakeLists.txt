@@ -8,6 +8,7 @@ add_executable(multiarm_cli
   check_command.cpp
   view_command.cpp
   profile_command.cpp
+  profile_cartesian.cpp
   plan_command.cpp
   collision_map_output.cpp
   bench_command.cpp

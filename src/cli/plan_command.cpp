@@ -176,7 +176,9 @@ void printSummary(const planning::PlanResult& result, std::ostream& out) {
       << "\n";
   if (!result.reason.empty()) out << "  reason: " << result.reason << "\n";
   out << "  strategy:       " << r.strategy << (r.method.empty() ? "" : " (" + r.method + ")") << "\n"
-      << "  collision type: " << collision::toString(result.collision_type) << "\n";
+      << "  collision type: " << collision::toString(result.collision_type) << "\n"
+      << "  profile used:   " << r.profile_used << "\n";
+  if (!r.profile_fallback_reason.empty()) out << "  profile fallback: " << r.profile_fallback_reason << "\n";
   if (result.solved()) {
     out << "  makespan:       " << fixed(r.makespan_s, 3) << " s\n"
         << "  min clearance:  " << fixed(r.min_clearance_m, 4) << " m beyond the safety distance\n";

@@ -23,6 +23,7 @@
 #include "multiarm/trajectory/cartesian_to_joint.hpp"
 #include "multiarm/trajectory/profiles.hpp"
 #include "multiarm/trajectory/time_scaling.hpp"
+#include "profile_cartesian.hpp"
 #include "values.hpp"
 
 namespace multiarm::cli {
@@ -46,6 +47,9 @@ constexpr double kDefaultSamplePeriod = 0.01;
 struct ProfileArgs {
   std::string type, knots, durations, boundary, scaling = "uniform", tip_knots, urdf, q0;
   double vmax = 0.0, amax = 0.0, dt = kDefaultSamplePeriod;
+  bool rest_ends = false;
+  bool cartesian = false;
+  CartesianProfileArgs tool;  // --cartesian
 };
 
 tr::BoundaryConditions parseBoundary(const ProfileArgs& a, const CLI::App& cmd) {
@@ -73,6 +77,23 @@ void checkPositive(double x, const std::string& what) {
 
 int runProfile(const ProfileArgs& a, const CLI::App& cmd) {
   auto given = [&cmd](const char* name) { return cmd.count(name) > 0; };
+  if (a.cartesian) {
+    for (const char* joint_only :
+         {"--type", "--knots", "--durations", "--boundary", "--tip-knots", "--vmax", "--scaling", "--rest-ends"}) {
+      if (given(joint_only)) throw Error(std::string(joint_only) + " does not apply to --cartesian");
+    }
+    CartesianProfileArgs tool = a.tool;
+    tool.urdf = a.urdf;
+    tool.q0 = a.q0;
+    tool.dt = a.dt;
+    if (given("--amax")) tool.acceleration = formatValue(a.amax);
+    return runCartesianProfile(tool);
+  }
+  for (const char* cartesian_only : {"--waypoints", "--speed", "--blend", "--angular-speed"}) {
+    if (given(cartesian_only)) throw Error(std::string(cartesian_only) + " needs --cartesian");
+  }
+  if (!given("--type")) throw Error("--type is required (434, 353, five-cubic or spline), or --cartesian");
+  if (!given("--durations")) throw Error("--durations is required (or --cartesian)");
   tr::ProfileRequest request;
   request.type = tr::parseProfileType(a.type, "--type");
   const bool tip_mode = given("--tip-knots");
@@ -89,6 +110,8 @@ int runProfile(const ProfileArgs& a, const CLI::App& cmd) {
   }
   request.durations = parseVector(a.durations, "--durations");
   request.boundary = {parseBoundary(a, cmd)};
+  if (a.rest_ends && request.type != tr::ProfileType::CubicSpline) throw Error("--rest-ends: only for --type spline");
+  request.spline_end_accelerations = a.rest_ends;
   const double dt = a.dt;
   checkPositive(dt, "--dt");
 
@@ -212,18 +235,33 @@ Run addProfileCommand(CLI::App& app) {
       "the time since the segment's start) and samples (t, position, velocity, acceleration). Tip mode "
       "(--tip-knots with --urdf): the profile is planned on the tip's x, y, z displacements [m] and the output "
       "adds the resolved-rate joint motion (joints).");
-  cmd->add_option("--type", a->type, "434, 353, five-cubic or spline")->required();
+  cmd->add_option("--type", a->type, "434, 353, five-cubic or spline");
   cmd->add_option("--knots", a->knots, "knot positions, comma-separated [m or rad]");
-  cmd->add_option("--durations", a->durations, "segment durations, comma-separated [s]")->required();
+  cmd->add_option("--durations", a->durations, "segment durations, comma-separated [s]");
   cmd->add_option("--boundary", a->boundary, "v0,a0,vf,af at the ends (default: zeros) [unit/s, unit/s²]");
   cmd->add_option("--vmax", a->vmax, "velocity limit for time scaling (with --amax) [unit/s]");
   cmd->add_option("--amax", a->amax, "acceleration limit for time scaling (with --vmax) [unit/s²]");
   cmd->add_option("--scaling", a->scaling, "uniform or per-segment (with --vmax and --amax)")->capture_default_str();
   cmd->add_option("--dt", a->dt, "sample period [s]")->capture_default_str();
+  cmd->add_flag("--rest-ends", a->rest_ends,
+                "spline: also impose the end accelerations (a0, af of --boundary, default 0) with two free points "
+                "in the first and last intervals, as the fixed paths through lift-off and set-down do");
   cmd->add_option("--tip-knots", a->tip_knots,
                   "tip knots \"x0,x1,..;y0,..;z0,..\": displacements from the start pose [m]");
   cmd->add_option("--urdf", a->urdf, "robot description for --tip-knots (URDF)");
-  cmd->add_option("--q0", a->q0, "start joint positions for --tip-knots (default: zeros) [m or rad]");
+  cmd->add_option("--q0", a->q0,
+                  "start joint positions for --tip-knots (default: zeros), or the inverse-kinematics seed of "
+                  "--cartesian (default: the middle of the limits) [m or rad]");
+  cmd->add_flag("--cartesian", a->cartesian,
+                "tool path mode (thesis sec. 3.3.1): straight lines through --waypoints with blends at --speed, "
+                "followed through resolved rate with --urdf (eqs. 5.3-5.5); prints the sampled tip path and joints");
+  cmd->add_option("--waypoints", a->tool.waypoints,
+                  "--cartesian: tool poses \"x,y,z,roll,pitch,yaw;...\" in the URDF root frame [m, rad]");
+  cmd->add_option("--speed", a->tool.speed, "--cartesian: tool speed along the lines (default 0.1) [m/s]");
+  cmd->add_option("--angular-speed", a->tool.angular_speed,
+                  "--cartesian: tool rotation rate along the lines (default 0.5) [rad/s]");
+  cmd->add_option("--blend", a->tool.blend,
+                  "--cartesian: blend length at the interior waypoints (default: a quarter of the shortest line) [m]");
   return [a, cmd] { return runProfile(*a, *cmd); };
 }
 

@@ -42,9 +42,10 @@ nlohmann::json reportToJson(const planning::PlanReport& report) {
                                      {"collision_models_built", report.statistics.collision_models_built},
                                      {"time_adjustment_runs", report.statistics.time_adjustment_runs},
                                      {"distance_queries", queries}};
-  return {
+  nlohmann::json out = {
       {"strategy", report.strategy},
       {"method", report.method},
+      {"profile_used", report.profile_used},
       {"planning_time_s", report.planning_time_s},
       {"phases_s", phases},
       {"collision_checks", report.collision_checks},
@@ -63,6 +64,8 @@ nlohmann::json reportToJson(const planning::PlanReport& report) {
       {"worst_yaw_deg", report.worst_yaw_deg},
       {"statistics", statistics},
   };
+  if (!report.profile_fallback_reason.empty()) out["profile_fallback_reason"] = report.profile_fallback_reason;
+  return out;
 }
 
 nlohmann::json planToJson(const planning::PlanResult& result, const std::vector<std::vector<std::string>>& joint_names,

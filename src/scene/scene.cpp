@@ -17,6 +17,8 @@
 #include "multiarm/scene/motion_horizon.hpp"
 #include "multiarm/scene/yaml_guard.hpp"
 #include "multiarm/trajectory/time_optimal.hpp"
+#include "problem_loader.hpp"
+#include "yaml_reader.hpp"
 
 namespace multiarm::scene {
 
@@ -24,14 +26,13 @@ namespace {
 
 constexpr double kLimitTolerance = 1e-9;  // joint values this far outside a limit still count as inside
 
-std::string quote(const std::string& s) { return "'" + s + "'"; }
-
 }  // namespace
 
 /// Strict YAML → Scene conversion. Every message is "<file>: <key path>: <what> (line N)".
-class SceneLoader {
+class SceneLoader : public YamlReader {
  public:
-  SceneLoader(std::string source, std::string base_dir) : source_(std::move(source)), base_dir_(std::move(base_dir)) {}
+  SceneLoader(std::string source, std::string base_dir)
+      : YamlReader(std::move(source)), base_dir_(std::move(base_dir)) {}
 
   Scene load(const std::string& text) {
     checkYaml(text, source_);  // size, duplicate keys, depth, node count: before the tree is built
@@ -111,7 +112,7 @@ class SceneLoader {
       if (!problems.IsSequence()) fail("problems", "must be a list", "", problems);
       for (size_t i = 0; i < problems.size(); ++i) {
         const std::string path = "problems[" + std::to_string(i) + "]";
-        scene.problems_.push_back(loadProblem(scene, problems[i], path));
+        scene.problems_.push_back(loadProblem(*this, scene, problems[i], path));
         if (scene.problemIndex(scene.problems_.back().name) != static_cast<int>(i)) {
           fail(path + ".name", "duplicate problem name", quote(scene.problems_.back().name), problems[i]["name"]);
         }
@@ -122,121 +123,11 @@ class SceneLoader {
   }
 
  private:
-  std::string source_, base_dir_;
+  std::string base_dir_;
   std::vector<bool> allow_adjacent_;
   /// Each URDF file is read and parsed once per scene load, however many robots use it; the
   /// chain and the link geometry are both built from that one model.
   std::map<std::string, urdf::ModelInterfaceSharedPtr> urdf_models_;
-
-  [[noreturn]] void fail(const std::string& path, const std::string& what, const std::string& value,
-                         const YAML::Node& node = YAML::Node()) const {
-    std::string msg = source_ + ": " + (path.empty() ? std::string("(top level)") : path) + ": " + what;
-    if (!value.empty()) msg += " (value: " + value + ")";
-    if (node.IsDefined() && node.Mark().line >= 0) msg += " [line " + std::to_string(node.Mark().line + 1) + "]";
-    throw Error(msg);
-  }
-
-  static std::string join(const std::string& parent, const std::string& key) {
-    return parent.empty() ? key : parent + "." + key;
-  }
-
-  void checkKeys(const YAML::Node& map, const std::string& path, std::initializer_list<const char*> allowed) const {
-    if (!map.IsMap()) fail(path, "must be a map", "", map);
-    for (const auto& kv : map) {
-      const std::string key = kv.first.as<std::string>();
-      bool ok = false;
-      for (const char* a : allowed) ok = ok || key == a;
-      if (!ok) {
-        std::string list;
-        for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        fail(join(path, key), "unknown key (allowed here: " + list + ")", quote(key), kv.first);
-      }
-    }
-  }
-
-  YAML::Node require(const YAML::Node& map, const std::string& path, const std::string& key) const {
-    const YAML::Node n = map[key];
-    if (!n) fail(join(path, key), "missing required key", "", map);
-    return n;
-  }
-
-  std::string str(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar()) fail(path, "must be a string", "", n);
-    return n.Scalar();
-  }
-
-  bool boolean(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar()) fail(path, "must be true or false", "", n);
-    try {
-      return n.as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(path, "must be true or false", quote(n.Scalar()), n);
-    }
-  }
-
-  double number(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar()) fail(path, "must be a number", "", n);
-    double v = 0.0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(path, "must be a number", quote(n.Scalar()), n);
-    }
-    if (!std::isfinite(v)) fail(path, "must be a finite number", formatValue(v), n);
-    return v;
-  }
-
-  double positive(const YAML::Node& n, const std::string& path) const {
-    const double v = number(n, path);
-    if (!(v > 0.0)) fail(path, "must be positive", formatValue(v), n);
-    return v;
-  }
-
-  double nonNegative(const YAML::Node& n, const std::string& path) const {
-    const double v = number(n, path);
-    if (v < 0.0) fail(path, "must not be negative", formatValue(v), n);
-    return v;
-  }
-
-  Eigen::VectorXd vector(const YAML::Node& n, const std::string& path, int size) const {
-    if (!n.IsSequence()) fail(path, "must be a list of " + std::to_string(size) + " numbers", "", n);
-    if (static_cast<int>(n.size()) != size) {
-      fail(path, "must have " + std::to_string(size) + " entries, has " + std::to_string(n.size()), "", n);
-    }
-    Eigen::VectorXd v(size);
-    for (int i = 0; i < size; ++i) v[i] = number(n[i], path + "[" + std::to_string(i) + "]");
-    return v;
-  }
-
-  /// A scalar applying to every joint, or one value per joint; all > 0.
-  Eigen::VectorXd perJoint(const YAML::Node& n, const std::string& path, int size) const {
-    Eigen::VectorXd v;
-    if (n.IsScalar()) {
-      v = Eigen::VectorXd::Constant(size, number(n, path));
-      if (!(v[0] > 0.0)) fail(path, "must be positive", formatValue(v[0]), n);
-      return v;
-    }
-    v = vector(n, path, size);
-    for (int i = 0; i < size; ++i) {
-      if (!(v[i] > 0.0)) fail(path + "[" + std::to_string(i) + "]", "must be positive", formatValue(v[i]), n[i]);
-    }
-    return v;
-  }
-
-  Eigen::Isometry3d pose(const YAML::Node& n, const std::string& path) const {
-    checkKeys(n, path, {"xyz", "rpy"});
-    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-    if (n["xyz"]) t.translation() = vector(n["xyz"], path + ".xyz", 3);
-    if (n["rpy"]) {
-      // URDF convention: fixed-axis roll about x, then pitch about y, then yaw about z.
-      const Eigen::Vector3d rpy = vector(n["rpy"], path + ".rpy", 3);
-      t.linear() =
-          (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-           Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-              .toRotationMatrix();
-    }
-    return t;
-  }
 
   std::string resolve(const std::string& relative) const {
     const std::filesystem::path p(relative);
@@ -527,92 +418,6 @@ class SceneLoader {
     const int l = scene.robots_[r].linkIndex(s.substr(slash + 1));
     if (l < 0) fail(path, "not a link with collision geometry of robot " + quote(scene.robots_[r].name), quote(s), n);
     return BodyRef{r, l, -1};
-  }
-
-  /// A map robot name -> joint vector; every robot present unless `partial`.
-  std::vector<std::optional<Eigen::VectorXd>> perRobot(const Scene& scene, const YAML::Node& n, const std::string& path,
-                                                       bool partial, bool check_limits) const {
-    if (!n.IsMap()) fail(path, "must be a map from robot name to joint vector", "", n);
-    std::vector<std::optional<Eigen::VectorXd>> out(scene.robots_.size());
-    for (const auto& kv : n) {
-      const std::string rn = kv.first.as<std::string>();
-      const int r = scene.robotIndex(rn);
-      if (r < 0) fail(join(path, rn), "unknown key: not a robot of this scene", quote(rn), kv.first);
-      const Robot& robot = scene.robots_[r];
-      const std::string rp = join(path, rn);
-      Eigen::VectorXd v = vector(kv.second, rp, robot.dof());
-      if (check_limits) {
-        for (int j = 0; j < robot.dof(); ++j) {
-          if (v[j] < robot.lower[j] - kLimitTolerance || v[j] > robot.upper[j] + kLimitTolerance) {
-            fail(rp + "[" + std::to_string(j) + "]",
-                 "outside the limits [" + formatValue(robot.lower[j]) + ", " + formatValue(robot.upper[j]) +
-                     "] of joint " + quote(robot.name + "/" + robot.jointNames()[j]),
-                 formatValue(v[j]), kv.second[j]);
-          }
-        }
-      }
-      out[r] = std::move(v);
-    }
-    if (!partial) {
-      for (size_t r = 0; r < out.size(); ++r) {
-        if (!out[r]) fail(join(path, scene.robots_[r].name), "missing: every robot needs one", "", n);
-      }
-    }
-    return out;
-  }
-
-  Problem loadProblem(const Scene& scene, const YAML::Node& n, const std::string& path) const {
-    checkKeys(n, path, {"name", "description", "start", "goal", "lift_off", "set_down", "durations"});
-    Problem p;
-    p.name = str(require(n, path, "name"), path + ".name");
-    if (n["description"]) p.description = str(n["description"], path + ".description");
-    const auto start = perRobot(scene, require(n, path, "start"), path + ".start", false, true);
-    const auto goal = perRobot(scene, require(n, path, "goal"), path + ".goal", false, true);
-    const size_t count = scene.robots_.size();
-    std::vector<std::optional<Eigen::VectorXd>> lift(count), set(count);
-    if (n["lift_off"]) lift = perRobot(scene, n["lift_off"], path + ".lift_off", true, true);
-    if (n["set_down"]) set = perRobot(scene, n["set_down"], path + ".set_down", true, true);
-    std::vector<std::optional<std::array<double, 3>>> durations(count);
-    if (const YAML::Node d = n["durations"]) {
-      const std::string dp = path + ".durations";
-      if (!d.IsMap()) fail(dp, "must be a map from robot name to three segment durations [s]", "", d);
-      for (const auto& kv : d) {
-        const std::string rn = kv.first.as<std::string>();
-        const int r = scene.robotIndex(rn);
-        if (r < 0) fail(join(dp, rn), "unknown key: not a robot of this scene", quote(rn), kv.first);
-        const Eigen::VectorXd v = vector(kv.second, join(dp, rn), 3);
-        for (int i = 0; i < 3; ++i) {
-          if (!(v[i] > 0.0))
-            fail(join(dp, rn) + "[" + std::to_string(i) + "]", "must be positive", formatValue(v[i]), kv.second[i]);
-        }
-        durations[r] = std::array<double, 3>{v[0], v[1], v[2]};
-      }
-    }
-    for (size_t r = 0; r < count; ++r) {
-      const std::string& rn = scene.robots_[r].name;
-      if (lift[r].has_value() != set[r].has_value()) {
-        fail(path + (lift[r] ? ".set_down." : ".lift_off.") + rn,
-             "missing: lift_off and set_down are given together (the four knots of sec. 3.2)", "", n);
-      }
-      if (durations[r] && !lift[r]) {
-        fail(path + ".durations." + rn, "three segment durations need both lift_off and set_down", "", n["durations"]);
-      }
-      ArmTask task;
-      task.start = *start[r];
-      task.goal = *goal[r];
-      task.lift_off = lift[r];
-      task.set_down = set[r];
-      task.durations = durations[r];
-      p.arms.push_back(std::move(task));
-    }
-    std::vector<Eigen::VectorXd> s, g;
-    for (const auto& a : p.arms) {
-      s.push_back(a.start);
-      g.push_back(a.goal);
-    }
-    p.start = scene.compose(s);
-    p.goal = scene.compose(g);
-    return p;
   }
 };
 

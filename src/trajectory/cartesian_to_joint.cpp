@@ -64,6 +64,15 @@ CartesianToJointResult cartesianToJoint(const kinematics::Chain& chain, const Ca
       chain, 0.0, path.duration(), [&](double t) { return path.evaluate(t); }, true, request);
 }
 
+CartesianToJointResult cartesianToJoint(const kinematics::Chain& chain,
+                                        const std::function<CartesianState(double)>& tip_at, double t0, double t1,
+                                        const CartesianToJointRequest& request) {
+  if (!std::isfinite(t0) || !std::isfinite(t1) || !(t1 > t0)) {
+    throw Error("cartesian to joint: the time span [" + formatValue(t0) + ", " + formatValue(t1) + "] is empty");
+  }
+  return follow(chain, t0, t1, tip_at, true, request);
+}
+
 CartesianToJointResult cartesianToJoint(const kinematics::Chain& chain, const JointTrajectory& tip_xyz,
                                         const CartesianToJointRequest& request) {
   if (tip_xyz.dof() != 3) {

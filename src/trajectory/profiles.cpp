@@ -33,11 +33,19 @@ struct Layout {
   bool uniform_cubic = false;          // spline: every segment is a cubic
   /// For point i (0..S): index of its prescribed knot, or −1 for a free point.
   int knot_of_point(int i) const {
-    if (!five_cubic) return i;
-    static constexpr int map[6] = {0, 1, -1, -1, 2, 3};
-    return map[i];
+    if (five_cubic) {
+      static constexpr int map[6] = {0, 1, -1, -1, 2, 3};
+      return map[i];
+    }
+    if (!free_end_points) return i;
+    // Spline with two free points, the midpoints of the first and last knot intervals.
+    if (i == 0) return 0;
+    if (i == 1 || i == segments - 1) return -1;
+    return i == segments ? segments - 2 : i - 1;
   }
   bool five_cubic = false;
+  /// Spline imposing a0 and af: a free point splits the first and the last interval.
+  bool free_end_points = false;
   bool impose_end_accelerations = true;
   int deg(int s) const { return uniform_cubic ? 3 : degree[s]; }
 };
@@ -49,7 +57,7 @@ struct RowSource {
   double scale = 0.0;  // boundary value × scale
 };
 
-Layout layoutFor(ProfileType type, int knot_count) {
+Layout layoutFor(ProfileType type, int knot_count, bool spline_end_accelerations) {
   Layout L;
   switch (type) {
     case ProfileType::FourThreeFour:
@@ -72,6 +80,11 @@ Layout layoutFor(ProfileType type, int knot_count) {
       break;
     case ProfileType::TimeOptimal:
       break;  // rejected by validate(): no polynomial system
+  }
+  if (type == ProfileType::CubicSpline && spline_end_accelerations) {
+    L.segments = knot_count + 1;
+    L.free_end_points = true;
+    L.impose_end_accelerations = true;
   }
   return L;
 }
@@ -232,21 +245,39 @@ void validate(const ProfileRequest& r) {
         throw Error("profile " + name + ": boundary[" + std::to_string(j) + "]." + names[w] +
                     " is not finite: " + formatValue(v));
       }
-      if (r.type == ProfileType::CubicSpline && (w == 1 || w == 3) && v != 0.0) {
-        throw Error("profile spline: boundary[" + std::to_string(j) + "]." + names[w] + " = " + formatValue(v) +
-                    ": a clamped cubic spline cannot impose end accelerations (use five-cubic)");
+      if (r.type == ProfileType::CubicSpline && !r.spline_end_accelerations && (w == 1 || w == 3) && v != 0.0) {
+        throw Error(
+            "profile spline: boundary[" + std::to_string(j) + "]." + names[w] + " = " + formatValue(v) +
+            ": a clamped cubic spline cannot impose end accelerations (set spline_end_accelerations, or use five-cubic)");
       }
     }
   }
 }
 
-/// Builds the trajectory from the normalized solution X (unknowns × dof).
+/// The layout's segment durations: the request's, except for a spline with free end points,
+/// whose first and last intervals are halved (one interval alone: in thirds).
+Eigen::VectorXd segmentDurations(const ProfileRequest& r, const Layout& L) {
+  if (!L.free_end_points) return r.durations;
+  const Eigen::Index n = r.durations.size();
+  Eigen::VectorXd T(n + 2);
+  if (n == 1) {
+    T.setConstant(r.durations[0] / 3.0);
+    return T;
+  }
+  T[0] = T[1] = 0.5 * r.durations[0];
+  T.segment(2, n - 2) = r.durations.segment(1, n - 2);
+  T[n] = T[n + 1] = 0.5 * r.durations[n - 1];
+  return T;
+}
+
+/// Builds the trajectory from the normalized solution X (unknowns × dof) on segments of
+/// durations @p T.
 template <typename Solution>
-JointTrajectory toTrajectory(const ProfileRequest& r, const Layout& L, const Solution& X) {
+JointTrajectory toTrajectory(const ProfileRequest& r, const Layout& L, const Eigen::VectorXd& T, const Solution& X) {
   const int S = L.segments;
   std::vector<double> knots(static_cast<size_t>(S) + 1);
   knots[0] = r.start_time;
-  for (int s = 0; s < S; ++s) knots[static_cast<size_t>(s) + 1] = knots[static_cast<size_t>(s)] + r.durations[s];
+  for (int s = 0; s < S; ++s) knots[static_cast<size_t>(s) + 1] = knots[static_cast<size_t>(s)] + T[s];
   std::vector<PiecewisePolynomial> joints;
   joints.reserve(static_cast<size_t>(X.cols()));
   for (Eigen::Index j = 0; j < X.cols(); ++j) {
@@ -256,7 +287,7 @@ JointTrajectory toTrajectory(const ProfileRequest& r, const Layout& L, const Sol
       const int d = L.deg(s);
       Eigen::VectorXd c(d + 1);
       // Real-time coefficients: c_k = a_k / T^k.
-      const double inv_T = 1.0 / r.durations[s];
+      const double inv_T = 1.0 / T[s];
       double f = 1.0;
       for (int k = 0; k <= d; ++k, f *= inv_T) c[k] = X(offset + k, j) * f;
       coefficients[static_cast<size_t>(s)] = std::move(c);
@@ -333,7 +364,8 @@ int segmentCountFor(ProfileType type, int knot_count) {
 
 JointTrajectory solveProfile(const ProfileRequest& request) {
   validate(request);
-  const Layout L = layoutFor(request.type, static_cast<int>(request.knots.cols()));
+  const Layout L = layoutFor(request.type, static_cast<int>(request.knots.cols()), request.spline_end_accelerations);
+  const Eigen::VectorXd T = segmentDurations(request, L);
   const Eigen::Index dof = request.knots.rows();
   int unknowns = 0;
   for (int s = 0; s < L.segments; ++s) unknowns += L.deg(s) + 1;
@@ -344,7 +376,7 @@ JointTrajectory solveProfile(const ProfileRequest& request) {
     Mat A = Mat::Zero(unknowns, unknowns);
     RowSource sources[kMaxDenseUnknowns];
     assemble(
-        L, request.durations, [&](int r, int c, double v) { A(r, c) += v; }, sources);
+        L, T, [&](int r, int c, double v) { A(r, c) += v; }, sources);
     Eigen::PartialPivLU<Mat> lu(A);
     // Singular (or numerically so) when a pivot of U vanishes relative to the largest one:
     // cheaper than rcond() and enough here, since the rows are scaled to O(1).
@@ -353,7 +385,7 @@ JointTrajectory solveProfile(const ProfileRequest& request) {
     Eigen::MatrixXd B(unknowns, dof);
     fillRhs(request, sources, unknowns, B);
     const Eigen::MatrixXd X = lu.solve(B);
-    return toTrajectory(request, L, X);
+    return toTrajectory(request, L, T, X);
   }
 
   // Long splines: the same system, banded, solved sparse.
@@ -361,7 +393,7 @@ JointTrajectory solveProfile(const ProfileRequest& request) {
   entries.reserve(static_cast<size_t>(unknowns) * 6);
   std::vector<RowSource> sources(static_cast<size_t>(unknowns));
   assemble(
-      L, request.durations, [&](int r, int c, double v) { entries.emplace_back(r, c, v); }, sources.data());
+      L, T, [&](int r, int c, double v) { entries.emplace_back(r, c, v); }, sources.data());
   Eigen::SparseMatrix<double> A(unknowns, unknowns);
   A.setFromTriplets(entries.begin(), entries.end());
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
@@ -371,7 +403,7 @@ JointTrajectory solveProfile(const ProfileRequest& request) {
   fillRhs(request, sources.data(), unknowns, B);
   const Eigen::MatrixXd X = lu.solve(B);
   if (lu.info() != Eigen::Success || !X.allFinite()) throw Error(singularMessage(request));
-  return toTrajectory(request, L, X);
+  return toTrajectory(request, L, T, X);
 }
 
 PiecewisePolynomial solveProfile(ProfileType type, const Eigen::Ref<const Eigen::VectorXd>& knots,

@@ -14,3 +14,5 @@ multiarm_add_test(hostile_options_test SOURCES hostile_options_test.cpp DEPENDS 
 multiarm_add_test(check_command_test SOURCES check_command_test.cpp DEPENDS multiarm_scene nlohmann_json::nlohmann_json)
 multiarm_add_test(scene_sanity_test SOURCES scene_sanity_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(motion_quality_test SOURCES motion_quality/motion_quality_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(lift_off_profiles_test SOURCES fixed_paths/lift_off_profiles_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(tip_path_plan_test SOURCES fixed_paths/tip_path_plan_test.cpp DEPENDS multiarm_planning)

@@ -6,4 +6,5 @@ multiarm_add_test(scene_tests
     yaml_guard_test.cpp
     motion_horizon_test.cpp
     motion_quality_keys_test.cpp
+    tip_path_test.cpp
   DEPENDS multiarm_scene)

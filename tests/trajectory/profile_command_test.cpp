@@ -114,3 +114,49 @@ TEST(ProfileCommand, BadInputIsOneLineAndExitCode2) {
     EXPECT_TRUE(r.out.empty()) << c;
   }
 }
+
+TEST(ProfileCommand, CartesianPrintsTheSampledToolPathAndTheJoints) {
+  const std::string urdf = multiarm::test::sourcePath("environments/robots/thesis_robot1.urdf");
+  const auto r = runCli("profile --cartesian --urdf " + urdf +
+                        " --waypoints '-1.5,2.5,-2,0,0,0;0,2.5,-2,0,0,0;1,3.5,-2,0,0,0.5' --speed 0.2 --blend 0.2"
+                        " --amax 0.5 --dt 0.01");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["type"], "cartesian");
+  EXPECT_DOUBLE_EQ(j["blend"].get<double>(), 0.2);
+  const auto& samples = j["samples"];
+  const auto& points = j["joints"]["points"];
+  ASSERT_EQ(samples.size(), points.size());
+  ASSERT_GT(samples.size(), 1000u);
+  // From rest at the first waypoint to rest at the last; joints 1-3 are the tip's y, z, x (eq. 2.15).
+  EXPECT_NEAR(samples.front()["position"][0].get<double>(), -1.5, 1e-12);
+  EXPECT_NEAR(samples.back()["position"][0].get<double>(), 1.0, 1e-9);
+  EXPECT_NEAR(samples.back()["position"][1].get<double>(), 3.5, 1e-9);
+  EXPECT_NEAR(points.back()["positions"][2].get<double>(), 1.0, 1e-4);
+  EXPECT_NEAR(points.back()["positions"][0].get<double>(), 1.5, 1e-4);
+  EXPECT_NEAR(points.back()["positions"][5].get<double>(), 0.5, 1e-4);  // the turn about the vertical
+  for (double v : points.back()["velocities"]) EXPECT_NEAR(v, 0.0, 1e-9);
+  EXPECT_LT(j["joints"]["max_tip_position_error"].get<double>(), 1e-4);
+}
+
+TEST(ProfileCommand, CartesianBadInputIsOneLineNamingTheWaypoint) {
+  const std::string urdf = multiarm::test::sourcePath("environments/robots/thesis_robot1.urdf");
+  const std::pair<std::string, std::string> cases[] = {
+      {"--waypoints '-1.5,2.5,-2,0,0,0;9,2.5,-2,0,0,0'", "waypoint 1 (9, 2.5, -2) is unreachable"},
+      {"--waypoints '-1.5,2.5,-2,0,0,0;0,2.5,-2,0,0'", "row 1 has 5 values"},
+      {"--waypoints '-1.5,2.5,-2,0,0,0'", "at least 2 waypoints"},
+      {"--waypoints '-1.5,2.5,-2,0,0,0;0,2.5,-2,0,0,0' --speed 0.9", "velocity limit"},
+      {"--waypoints '-1.5,2.5,-2,0,0,0;0,2.5,-2,0,0,0' --type 434", "--type does not apply to --cartesian"},
+      {"", "--waypoints"},
+  };
+  for (const auto& [args, needle] : cases) {
+    const auto r = runCli("profile --cartesian --urdf " + urdf + " " + args);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_EQ(lineCount(r.err), 1) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\n" << r.err;
+    EXPECT_TRUE(r.out.empty()) << args;
+  }
+  const auto no_cartesian = runCli("profile --type 434 --knots 0,1,2,3 --durations 1,1,1 --speed 0.2");
+  EXPECT_EQ(no_cartesian.exit_code, 2);
+  EXPECT_NE(no_cartesian.err.find("--speed needs --cartesian"), std::string::npos) << no_cartesian.err;
+}

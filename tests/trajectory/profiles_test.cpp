@@ -260,6 +260,50 @@ TEST(Profiles, LongSplineUsesTheSameConditions) {
   }
 }
 
+TEST(Profiles, SplineWithFreeEndPointsImposesEndAccelerations) {
+  // Two free points (first and last interval halved; one interval in thirds) make room for
+  // a0 and af: the spline passes through every knot, is C2 everywhere, and starts and ends with
+  // the accelerations asked for.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> pos(-1, 1), dur(0.3, 2.0), bnd(-0.5, 0.5);
+  for (int K : {2, 3, 4, 7}) {
+    tr::ProfileRequest r;
+    r.type = tr::ProfileType::CubicSpline;
+    r.spline_end_accelerations = true;
+    r.knots.resize(1, K);
+    for (int k = 0; k < K; ++k) r.knots(0, k) = pos(rng);
+    r.durations.resize(K - 1);
+    for (int k = 0; k + 1 < K; ++k) r.durations[k] = dur(rng);
+    const tr::BoundaryConditions bc{bnd(rng), bnd(rng), bnd(rng), bnd(rng)};
+    r.boundary = {bc};
+    const tr::PiecewisePolynomial p = tr::solveProfile(r).joint(0);
+    ASSERT_EQ(p.segmentCount(), K + 1) << K;
+    const double t0 = p.startTime(), tf = p.endTime();
+    EXPECT_NEAR(tf - t0, r.durations.sum(), 1e-12) << K;
+    EXPECT_NEAR(p.velocity(t0), bc.v0, 1e-9) << K;
+    EXPECT_NEAR(p.acceleration(t0), bc.a0, 1e-9) << K;
+    EXPECT_NEAR(p.velocity(tf), bc.vf, 1e-9) << K;
+    EXPECT_NEAR(p.acceleration(tf), bc.af, 1e-9) << K;
+    // Every knot at its time (the sums of the given durations).
+    double t = t0;
+    for (int k = 0; k < K; ++k) {
+      EXPECT_NEAR(p.position(t), r.knots(0, k), 1e-9) << K << " knot " << k;
+      if (k + 1 < K) t += r.durations[k];
+    }
+    // C2 at every segment joint, free points included.
+    for (int s = 0; s + 1 < p.segmentCount(); ++s) {
+      const auto& c = p.coefficients(s);
+      const double T = p.segmentDuration(s);
+      EXPECT_NEAR(tr::poly::evaluate(c, T), p.coefficients(s + 1)[0], 1e-9);
+      EXPECT_NEAR(tr::poly::evaluate(tr::poly::derivative(c, 1), T), p.coefficients(s + 1)[1], 1e-8);
+      EXPECT_NEAR(tr::poly::evaluate(tr::poly::derivative(c, 2), T), 2 * p.coefficients(s + 1)[2], 1e-7);
+    }
+  }
+  // Without the flag the clamped spline from rest has an end acceleration in general.
+  const auto clamped = tr::cubicSpline(Eigen::Vector3d(0, 1, 0.5), Eigen::Vector2d(1, 1));
+  EXPECT_GT(std::abs(clamped.acceleration(0.0)), 0.1);
+}
+
 TEST(Profiles, MultiJointEqualsPerJointSolves) {
   tr::ProfileRequest r;
   r.type = tr::ProfileType::FourThreeFour;

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "multiarm/scene/tip_path.hpp"
+
 namespace multiarm::scene {
 
 /// What one robot must do in a problem. Vectors have Robot::dof() entries [m or rad].
@@ -20,6 +22,9 @@ struct ArmTask {
   /// Durations of start→lift-off, lift-off→set-down, set-down→goal [s], all > 0.
   /// Only given together with both knots.
   std::optional<std::array<double, 3>> durations;
+  /// Scene key `tip_path`: the motion given as tool waypoints (start and goal are then its ends;
+  /// no lift-off, set-down or durations).
+  std::optional<TipPath> tip_path;
 
   /// The knots in order: start, [lift_off, set_down,] goal.
   std::vector<Eigen::VectorXd> knots() const;

@@ -5,6 +5,7 @@
 /// dt θ̇(k) (5.4), θ̈ by differences (5.5), as in the thesis's section 5.3 example.
 
 #include <Eigen/Core>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -35,6 +36,12 @@ struct CartesianToJointResult {
 /// Follows a CartesianPath (position and orientation). @throws multiarm::Error on bad sizes,
 /// dt, or when q0 does not put the tip at the path's first pose.
 CartesianToJointResult cartesianToJoint(const kinematics::Chain& chain, const CartesianPath& path,
+                                        const CartesianToJointRequest& request);
+
+/// Follows any tip motion @p tip_at (the tip state at a time, base frame) over [t0, t1], position
+/// and orientation, e.g. a CartesianPath under a time warp (tool_path.hpp). Same rules as above.
+CartesianToJointResult cartesianToJoint(const kinematics::Chain& chain,
+                                        const std::function<CartesianState(double)>& tip_at, double t0, double t1,
                                         const CartesianToJointRequest& request);
 
 /// Follows a tip POSITION trajectory (a 3-dof JointTrajectory over x, y, z, e.g. a 4-3-4

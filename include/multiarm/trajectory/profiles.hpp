@@ -71,6 +71,13 @@ struct ProfileRequest {
   /// Empty: all zero; one entry: the same for every joint; else dof() entries.
   std::vector<BoundaryConditions> boundary;
   double start_time = 0.0;  ///< τ_0 [s]
+  /// Spline only: also impose a0 and af, by adding two free points whose positions are unknowns
+  /// of the system (only C2 continuity is imposed there) at the midpoints of the first and last
+  /// knot intervals (Biagiotti & Melchiorri, Trajectory Planning for Automatic Machines and
+  /// Robots, sec. 4.4.4); with two knots the one interval is split in thirds. The trajectory then
+  /// has N+1 cubics, passes through every knot, and starts and ends with the accelerations given
+  /// (zero by default: from rest to rest without an acceleration step).
+  bool spline_end_accelerations = false;
 };
 
 /// Solves the profile for every joint (one factorization, dof right-hand sides).

@@ -80,6 +80,8 @@ const char* toString(FixedPathKind kind) {
       return "rest-at-knots";
     case FixedPathKind::StaticDetour:
       return "static-detour";
+    case FixedPathKind::TipPath:
+      return "tip-path";
   }
   return "?";
 }
@@ -112,11 +114,34 @@ std::string FixedPathsResult::note(tr::ProfileType profile) const {
       rests += (rests.empty() ? "" : ", ") + p.robot;
     }
   }
-  if (!rests.empty()) {
-    rests = "rest-at-knots paths for " + rests + " (the " + name +
-            " profile through the knots leaves the joint limits or does not start and end at rest)";
-  }
+  if (!rests.empty()) rests = "rest-at-knots paths for " + rests + " (" + profileFallbackReason() + ")";
   return detours + (!detours.empty() && !rests.empty() ? "; " : "") + rests;
+}
+
+std::string FixedPathsResult::profileUsed(tr::ProfileType profile) const {
+  std::string rests, detours, tips;
+  int count = 0;
+  for (const FixedPath& p : paths) {
+    if (p.kind == FixedPathKind::StaticDetour) detours += (detours.empty() ? "" : ", ") + p.robot;
+    if (p.kind == FixedPathKind::TipPath) tips += (tips.empty() ? "" : ", ") + p.robot;
+    if (p.kind != FixedPathKind::RestAtKnots) continue;
+    rests += (rests.empty() ? "" : ", ") + p.robot;
+    ++count;
+  }
+  if (count > 0 && count == static_cast<int>(paths.size())) return toString(FixedPathKind::RestAtKnots);
+  std::string out;
+  if (!tips.empty()) out = "tip-path for " + tips;
+  if (!detours.empty()) out += (out.empty() ? "" : "; ") + std::string("static detour for ") + detours;
+  if (!rests.empty()) out += (out.empty() ? "" : "; ") + std::string("rest-at-knots for ") + rests;
+  return tr::profileTypeName(profile) + (out.empty() ? "" : " (" + out + ")");
+}
+
+std::string FixedPathsResult::profileFallbackReason() const {
+  std::string out;
+  for (const FixedPath& p : paths) {
+    if (p.kind == FixedPathKind::RestAtKnots) out += (out.empty() ? "" : "; ") + p.robot + ": " + p.fallback_reason;
+  }
+  return out;
 }
 
 FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& problem,
@@ -134,10 +159,13 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
     return out;
   }
   for (int r = 0; r < scene.robotCount(); ++r) {
-    bool rest = false;
+    std::string fallback;
     FixedPath path(scene.robots()[static_cast<std::size_t>(r)].name,
-                   profiledTrajectory(scene, problem, r, request.profile, &rest));
-    path.kind = rest ? FixedPathKind::RestAtKnots : FixedPathKind::Profiled;
+                   profiledTrajectory(scene, problem, r, request.profile, &fallback));
+    path.kind = fallback.empty() ? FixedPathKind::Profiled : FixedPathKind::RestAtKnots;
+    path.fallback_reason = std::move(fallback);
+    const bool tip_path = problem.arms[static_cast<std::size_t>(r)].tip_path.has_value();
+    if (tip_path) path.kind = FixedPathKind::TipPath;
     if (!request.certification.enabled) {
       out.paths.push_back(std::move(path));
       continue;
@@ -150,6 +178,13 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
     if (profiled.collision_free) {
       out.paths.push_back(std::move(path));
       continue;
+    }
+    if (tip_path) {  // a tool path is the motion asked for: it is not replanned around obstacles
+      out.outcome = Outcome::Impossible;
+      out.reason = "robot " + path.robot + ": its tip_path " +
+                   closestAt(world, path.trajectory, profiled.first_violation_time_s) +
+                   " (a tool path is followed as given, never replanned)";
+      return out;
     }
     const scene::ArmTask& task = problem.arms[static_cast<std::size_t>(r)];
     const std::string knot = knotCollision(world, task);

@@ -5,6 +5,7 @@
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/collision/synchronous_motion.hpp"
 #include "multiarm/core/error.hpp"
+#include "multiarm/planning/fixed_paths/profiled_paths.hpp"
 #include "multiarm/planning/ompl/planner_factory.hpp"
 #include "multiarm/scene/scene.hpp"
 
@@ -77,6 +78,24 @@ PlanResult PlanContext::newResult(Strategy strategy) const {
 }
 
 void PlanContext::finish(PlanResult& result) {
+  // The profile of the fixed paths; the reactive baseline (and a failed fixed-path build) did
+  // not build them all, so its profiled paths are made here (a small linear solve per robot).
+  const bool built = fixed_ && static_cast<int>(fixed_->paths.size()) == scene_.robotCount();
+  FixedPathsResult profiled_only;
+  if (!built) {
+    for (int r = 0; r < scene_.robotCount(); ++r) {
+      std::string why;
+      FixedPath path(scene_.robots()[static_cast<std::size_t>(r)].name,
+                     profiledTrajectory(scene_, problem_, r, options_.profile, &why));
+      path.kind = why.empty() ? FixedPathKind::Profiled : FixedPathKind::RestAtKnots;
+      if (problem_.arms[static_cast<std::size_t>(r)].tip_path) path.kind = FixedPathKind::TipPath;
+      path.fallback_reason = std::move(why);
+      profiled_only.paths.push_back(std::move(path));
+    }
+  }
+  const FixedPathsResult& paths = built ? *fixed_ : profiled_only;
+  result.report.profile_used = paths.profileUsed(options_.profile);
+  result.report.profile_fallback_reason = paths.profileFallbackReason();
   std::vector<PhaseTime> phases = shared_.phases;
   for (const PhaseTime& p : result.report.phases) {
     auto it = std::find_if(phases.begin(), phases.end(), [&](const PhaseTime& q) { return q.phase == p.phase; });

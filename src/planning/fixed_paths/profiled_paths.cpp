@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/smoothing/blended_timing.hpp"
@@ -36,20 +37,17 @@ double limitDuration(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const E
 constexpr double kSmoothstepPeakVelocity = 15.0 / 8.0;
 constexpr double kSmoothstepPeakAcceleration = 5.773502691896258;
 
-/// True when @p t starts or ends with a non-zero acceleration. Robots are at rest before and
-/// after their motion (and time adjustment may hold one at its start), so C2 continuity across
-/// those rests needs zero end accelerations, which a clamped cubic spline does not impose.
-bool accelerationAtRestEnds(const tr::JointTrajectory& t) {
-  constexpr double kTolerance = 1e-9;  // [m/s² or rad/s²]
-  const tr::JointState first = t.evaluate(t.startTime()), last = t.evaluate(t.endTime());
-  return first.accelerations.cwiseAbs().maxCoeff() > kTolerance ||
-         last.accelerations.cwiseAbs().maxCoeff() > kTolerance;
-}
-
-/// True when some joint of @p t leaves the robot's position limits (exact extrema).
-bool leavesPositionLimits(const tr::JointTrajectory& t, const scene::Robot& robot) {
+/// Why @p t cannot be a fixed path of @p robot, or "" when it can: it leaves the robot's position
+/// limits (exact extrema), or it starts or ends with a non-zero acceleration. Robots are at rest
+/// before and after their motion (and time adjustment may hold one at its start), so C2
+/// continuity across those rests needs zero end accelerations, which a clamped cubic spline
+/// without free end points does not impose.
+std::string unusableBecause(const tr::JointTrajectory& t, const scene::Robot& robot) {
+  constexpr double kLimitTolerance = 1e-9;         // [m or rad]
+  constexpr double kAccelerationTolerance = 1e-9;  // [m/s² or rad/s²]
   for (int j = 0; j < t.dof(); ++j) {
     const tr::PiecewisePolynomial& p = t.joint(j);
+    double worst = 0.0, value = 0.0, at_time = 0.0;
     for (int s = 0; s < p.segmentCount(); ++s) {
       const Eigen::VectorXd& c = p.coefficients(s);
       std::vector<double> at = tr::poly::realRootsIn(tr::poly::derivative(c, 1), 0.0, p.segmentDuration(s));
@@ -57,11 +55,27 @@ bool leavesPositionLimits(const tr::JointTrajectory& t, const scene::Robot& robo
       at.push_back(p.segmentDuration(s));
       for (double x : at) {
         const double v = tr::poly::evaluate(c, x);
-        if (v < robot.lower[j] - 1e-9 || v > robot.upper[j] + 1e-9) return true;
+        const double beyond = std::max(robot.lower[j] - v, v - robot.upper[j]);
+        if (beyond > kLimitTolerance && beyond > worst) worst = beyond, value = v, at_time = p.knots()[s] + x;
+      }
+    }
+    if (worst > 0.0) {
+      return robot.jointNames()[static_cast<size_t>(j)] + " reaches " + formatValue(value) +
+             " at t = " + formatValue(at_time) + " s, outside its limits [" + formatValue(robot.lower[j]) + ", " +
+             formatValue(robot.upper[j]) + "]";
+    }
+  }
+  const tr::JointState first = t.evaluate(t.startTime()), last = t.evaluate(t.endTime());
+  for (int j = 0; j < t.dof(); ++j) {
+    for (const tr::JointState* end : {&first, &last}) {
+      const double a = end->accelerations[j];
+      if (std::abs(a) > kAccelerationTolerance) {
+        return robot.jointNames()[static_cast<size_t>(j)] + (end == &first ? " starts" : " ends") +
+               " with an acceleration of " + formatValue(a) + " (it must start and end at rest)";
       }
     }
   }
-  return false;
+  return "";
 }
 
 /// Rest at every knot: each knot-to-knot segment a quintic smoothstep, straight in joint space
@@ -125,7 +139,7 @@ tr::JointTrajectory timeOptimalThroughKnots(const std::vector<Eigen::VectorXd>& 
 }  // namespace
 
 tr::JointTrajectory profiledTrajectory(const scene::Scene& scene, const scene::Problem& problem, int r,
-                                       tr::ProfileType profile, bool* rest_at_knots) {
+                                       tr::ProfileType profile, std::string* fallback_reason) {
   if (static_cast<int>(problem.arms.size()) != scene.robotCount()) {
     throw Error("problem '" + problem.name + "' has " + std::to_string(problem.arms.size()) + " arms, the scene '" +
                 scene.source() + "' has " + std::to_string(scene.robotCount()) + " robots");
@@ -143,12 +157,19 @@ tr::JointTrajectory profiledTrajectory(const scene::Scene& scene, const scene::P
                   " entries, expected " + std::to_string(robot.dof()));
     }
   }
+  if (task.tip_path) {  // the motion is given as tool waypoints, followed when the scene was loaded
+    if (fallback_reason) fallback_reason->clear();
+    return task.tip_path->joints;
+  }
   if (profile == tr::ProfileType::TimeOptimal) {  // the fastest motion: given durations are not kept
-    if (rest_at_knots) *rest_at_knots = false;
+    if (fallback_reason) fallback_reason->clear();
     return timeOptimalThroughKnots(knots, robot);
   }
   tr::ProfileRequest req;
   req.type = (K == 4) ? profile : tr::ProfileType::CubicSpline;
+  // Through interior knots the spline starts and ends at rest (two free points); with two knots
+  // there is nothing to pass through and the rest-to-rest quintic below is the motion.
+  req.spline_end_accelerations = req.type == tr::ProfileType::CubicSpline && K > 2;
   req.knots.resize(robot.dof(), K);
   for (int k = 0; k < K; ++k) req.knots.col(k) = knots[static_cast<size_t>(k)];
   std::vector<double> d;
@@ -171,9 +192,12 @@ tr::JointTrajectory profiledTrajectory(const scene::Scene& scene, const scene::P
   limits.max_acceleration = robot.acceleration;
   limits.allow_speed_up = !task.durations.has_value();
   tr::JointTrajectory profiled = tr::scaleUniformly(tr::solveProfile(req), limits).trajectory;
-  const bool rest = leavesPositionLimits(profiled, robot) || accelerationAtRestEnds(profiled);
-  if (rest_at_knots) *rest_at_knots = rest;
-  if (rest) profiled = restAtKnots(knots, d, robot);
+  std::string why = unusableBecause(profiled, robot);
+  if (!why.empty()) {
+    why = "the " + tr::profileTypeName(req.type) + " profile through " + std::to_string(K) + " knots: " + why;
+    profiled = restAtKnots(knots, d, robot);
+  }
+  if (fallback_reason) *fallback_reason = why;
   return profiled;
 }
 

@@ -86,9 +86,12 @@ TEST(FixedPaths, ProfiledPathThroughThePressIsReplacedByACertifiedDetour) {
 TEST(FixedPaths, FreeProfiledPathsAreKeptAsTheyAre) {
   const ms::Scene scene = ms::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
   const ms::Problem& problem = scene.problem("crossing");
-  const mp::FixedPathsResult fixed = mp::fixedPaths(scene, problem, {});
+  const mp::FixedPathsRequest request;
+  const mp::FixedPathsResult fixed = mp::fixedPaths(scene, problem, request);
   ASSERT_TRUE(fixed.ok()) << fixed.reason;
-  const auto profiled = mp::profiledTrajectories(scene, problem, mt::ProfileType::FourThreeFour);
+  // The same profile as the request's (the receiver's spline passes through its knots, so it
+  // differs from the 434; they used to coincide only because both fell back to resting).
+  const auto profiled = mp::profiledTrajectories(scene, problem, request.profile);
   for (int r = 0; r < 2; ++r) {
     EXPECT_NE(fixed.paths[r].kind, mp::FixedPathKind::StaticDetour);
     const auto& a = fixed.paths[r].trajectory;

@@ -223,19 +223,29 @@ TEST(PathModification, HeldJointsStayPutWhereTheValidatorAllows) {
 }
 
 TEST(PathModification, CertificationLimitsAreExactAtTheEdge) {
-  // Smoothing scales the motion onto its tightest velocity or acceleration limit. The certifier
-  // encloses each segment without root finding and computes exact peaks only near a limit: the
-  // result passes, 0.1 % faster it fails, naming the exact peak, and 0.1 % slower it passes.
+  // The plan retimed exactly onto its tightest velocity or acceleration limit (the jerk-limited
+  // timing stays a little below it). The certifier encloses each segment without root finding and
+  // computes exact peaks only near a limit: at the edge it passes, 0.1 % faster it fails, naming
+  // the exact peak, and 0.1 % slower it passes.
   const ms::Scene& scene = sandPool();
   const mp::PlanResult plan = mp::planPathModification(scene, scene.problem("crossing"), pathModifyOptions());
   ASSERT_TRUE(plan.solved()) << plan.reason;
   mc::CollisionWorld world(scene);
   EXPECT_TRUE(mp::certifyTrajectories(world, plan.trajectories).certified);
+  double edge = 0.0;  // timeScaled(edge) puts the tightest peak exactly on its limit
+  for (size_t r = 0; r < plan.trajectories.size(); ++r) {
+    const ms::Robot& robot = scene.robots()[r];
+    const Eigen::VectorXd v = plan.trajectories[r].peakVelocities(), a = plan.trajectories[r].peakAccelerations();
+    for (int j = 0; j < robot.dof(); ++j)
+      edge = std::max({edge, v[j] / robot.velocity[j], std::sqrt(a[j] / robot.acceleration[j])});
+  }
+  ASSERT_GT(edge, 0.5);
   auto scaled = [&](double factor) {
     std::vector<mt::JointTrajectory> out;
-    for (const auto& t : plan.trajectories) out.push_back(t.timeScaled(factor));
+    for (const auto& t : plan.trajectories) out.push_back(t.timeScaled(factor * edge));
     return out;
   };
+  EXPECT_TRUE(mp::certifyTrajectories(world, scaled(1.0)).certified);
   const auto slower = scaled(1.001);
   const mp::CertificationResult ok = mp::certifyTrajectories(world, slower);
   EXPECT_TRUE(ok.certified) << ok.violation;

@@ -41,7 +41,7 @@ TEST(Reactive, CrossingReportMatchesDenseCheck) {
   ASSERT_FALSE(r.deviations.empty());
   EXPECT_LT(r.min_distance_m, scene.safetyDistance());
   // Robot 1 keeps its reference; robot 2 starts and ends where the problem says.
-  const auto reference = mp::profiledTrajectories(scene, problem, mt::ProfileType::FourThreeFour);
+  const auto reference = mp::profiledTrajectories(scene, problem, reactiveOptions().profile);
   for (double t = 0.0; t <= reference[0].endTime(); t += 0.25) {
     EXPECT_TRUE(
         multiarm::test::matrixNear(r.trajectories[0].evaluate(t).positions, reference[0].evaluate(t).positions, 0.0));

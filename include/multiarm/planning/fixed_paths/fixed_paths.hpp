@@ -41,9 +41,10 @@ enum class FixedPathKind {
   Profiled,      ///< the knots joined by the requested profile
   RestAtKnots,   ///< the profile left the joint limits or the rest: quintic rest-to-rest legs (profiledTrajectories)
   StaticDetour,  ///< the profiled path hit the static scene: a single-arm OMPL plan replaced the colliding stretch
+  TipPath,       ///< the problem's tip_path, followed through resolved rate (scene/tip_path.hpp); never replanned
 };
 
-/// "profiled", "rest-at-knots", "static-detour".
+/// "profiled", "rest-at-knots", "static-detour", "tip-path".
 const char* toString(FixedPathKind kind);
 
 /// Options of fixedPaths().
@@ -69,6 +70,8 @@ struct FixedPath {
   std::string robot;                       ///< the robot's name
   trajectory::JointTrajectory trajectory;  ///< starts at t = 0, at rest at both ends
   FixedPathKind kind = FixedPathKind::Profiled;
+  /// RestAtKnots: why the requested profile could not be used (profiledTrajectory()).
+  std::string fallback_reason;
   /// StaticDetour: what the profiled path hit and when ("loader/gripper runs into press at
   /// t = 4.33 s").
   std::string static_hit;
@@ -94,6 +97,12 @@ struct FixedPathsResult {
   /// "" when every path is the profiled one, else e.g. "static detour for loader (loader/gripper
   /// runs into press at t = 4.33 s on the 434 path); rest-at-knots paths for unloader (...)".
   std::string note(trajectory::ProfileType profile) const;
+  /// The requested profile's name when every robot's path is that profile; "rest-at-knots" when
+  /// every robot rests at its knots; else e.g. "434 (rest-at-knots for receiver)" or "434 (static
+  /// detour for loader)" (the profiled path hit the static scene and was replanned there).
+  std::string profileUsed(trajectory::ProfileType profile) const;
+  /// "" when no robot rests at its knots, else "robot: reason" per such robot, "; "-separated.
+  std::string profileFallbackReason() const;
 };
 
 /// Fixed paths of @p problem's robots (see the file comment).

@@ -46,8 +46,15 @@ struct PhaseTime {
 
 /// Figures of a plan. Per-robot vectors have one entry per robot, in scene order.
 struct PlanReport {
-  std::string strategy;           ///< strategyName() of the strategy that produced the plan
-  std::string method;             ///< strategy detail, e.g. "delay" or "space-time", planner name
+  std::string strategy;  ///< strategyName() of the strategy that produced the plan
+  std::string method;    ///< strategy detail, e.g. "delay" or "space-time", planner name
+  /// The profile of the robots' fixed paths, the motion through the problem's knots that every
+  /// strategy starts from (FixedPathsResult::profileUsed): the requested one, or
+  /// "rest-at-knots" (every robot, or "434 (rest-at-knots for receiver)") when it could not
+  /// be used. Path modification then smooths its repaired path with PlanResult::profile.
+  std::string profile_used;
+  /// Why the requested profile was not used, per robot ("" when it was; profileFallbackReason()).
+  std::string profile_fallback_reason;
   double planning_time_s = 0.0;   ///< total wall-clock time of the call [s]
   std::vector<PhaseTime> phases;  ///< time split by phase [s]
   long collision_checks = 0;      ///< collision and distance queries made (planning + certification)
