@@ -7,10 +7,12 @@ multiarm_add_module(planning
     types/plan_options.cpp
     types/plan_result.cpp
     types/tool_orientation.cpp
+    types/limit_scaling.cpp
     certification/motion_bound.cpp
     certification/certified_segment.cpp
     certification/certification.cpp
     certification/verify_trajectories.cpp
+    certification/verify_exact.cpp
     certification/distance_series.cpp
     smoothing/composite_smoothing.cpp
     smoothing/blended_timing.cpp
