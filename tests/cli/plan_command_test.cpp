@@ -59,6 +59,14 @@ TEST(PlanCommand, EveryOptionIsAcceptedAndShapesTheOutput) {
   EXPECT_EQ(j["problem"], "acute");
   EXPECT_EQ(j["strategy"], "time-adjust");
   EXPECT_EQ(j["profile"], "434");
+  // Never a silent fallback: the profile the fixed paths used, and why the transmitter's is not 434.
+  EXPECT_EQ(j["report"]["profile_used"], "434 (rest-at-knots for transmitter)");
+  EXPECT_NE(j["report"]["profile_fallback_reason"].get<std::string>().find("transmitter: the 434 profile"),
+            std::string::npos);
+  EXPECT_NE(r.out.find("profile used:   434 (rest-at-knots for transmitter)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("profile fallback: transmitter: the 434 profile through 4 knots: z_axis reaches"),
+            std::string::npos)
+      << r.out;
   const auto& pts = j["robots"][0]["points"];
   EXPECT_NEAR(pts[1]["t"].get<double>(), 0.05, 1e-12);
   std::ifstream in(csv);
