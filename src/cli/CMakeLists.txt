@@ -8,6 +8,7 @@ add_executable(multiarm_cli
   check_command.cpp
   view_command.cpp
   profile_command.cpp
+  profile_cartesian.cpp
   plan_command.cpp
   survey_command.cpp
   output_files.cpp

@@ -17,3 +17,5 @@ multiarm_add_test(scene_sanity_test SOURCES scene_sanity_test.cpp DEPENDS multia
 multiarm_add_test(motion_quality_test SOURCES motion_quality/motion_quality_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(survey_plan_test SOURCES survey/survey_plan_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(survey_bad_input_test SOURCES survey/survey_bad_input_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(lift_off_profiles_test SOURCES fixed_paths/lift_off_profiles_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(tip_path_plan_test SOURCES fixed_paths/tip_path_plan_test.cpp DEPENDS multiarm_planning)

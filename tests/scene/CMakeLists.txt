@@ -7,4 +7,5 @@ multiarm_add_test(scene_tests
     motion_horizon_test.cpp
     motion_quality_keys_test.cpp
     survey_loader_test.cpp
+    tip_path_test.cpp
   DEPENDS multiarm_scene)
