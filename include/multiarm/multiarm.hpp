@@ -23,6 +23,7 @@
 #include "multiarm/scene/robot.hpp"
 #include "multiarm/scene/scene.hpp"
 #include "multiarm/scene/shape.hpp"
+#include "multiarm/scene/survey.hpp"
 
 #include "multiarm/collision/collision_type.hpp"
 #include "multiarm/collision/collision_world.hpp"
@@ -66,6 +67,12 @@
 
 #include "multiarm/planning/plan.hpp"
 
+#include "multiarm/planning/survey/acquisition_line.hpp"
+#include "multiarm/planning/survey/survey_check.hpp"
+#include "multiarm/planning/survey/survey_plan.hpp"
+#include "multiarm/planning/survey/survey_stations.hpp"
+#include "multiarm/planning/survey/survey_traces.hpp"
+
 #include "multiarm/planning/ompl_planners/path_modification_planner.hpp"
 #include "multiarm/planning/ompl_planners/time_adjust_planner.hpp"
 
@@ -73,3 +80,4 @@
 #include "multiarm/io/collision_map_json.hpp"
 #include "multiarm/io/plan_json.hpp"
 #include "multiarm/io/png_collision_map.hpp"
+#include "multiarm/io/survey_json.hpp"

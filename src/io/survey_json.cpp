@@ -17,6 +17,14 @@ nlohmann::json surveyToJson(const planning::SurveyResult& r) {
   j["lines"] = r.figures.lines;
   j["station_count"] = r.stations.size();
   j["trigger_times"] = r.trigger_times;
+  // The requested stations (what the viewer draws on the sand); the measured ones are traces.csv.
+  j["stations"] = nlohmann::json::array();
+  for (const auto& s : r.stations) {
+    j["stations"].push_back({{"trace", s.trace},
+                             {"line", s.line},
+                             {"transmitter", {s.transmitter.x(), s.transmitter.y(), s.transmitter.z()}},
+                             {"receiver", {s.receiver.x(), s.receiver.y(), s.receiver.z()}}});
+  }
   j["survey_time_s"] = r.figures.survey_time_s;
   j["acquisition_time_s"] = r.figures.acquisition_time_s;
   const planning::TraceAccuracy& a = r.figures.accuracy;

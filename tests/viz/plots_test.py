@@ -69,6 +69,17 @@ def planned(tools, out, cli, scene):
     for robot in data["robots"]:
         check_png(out / "plots" / f"{robot['name']}_joints.png", (1600, 900))
     check_png(out / "plots" / "distance.png", (1000, 500))
+    # A survey's trace table (issue 16): the station map and height / speed over time.
+    traces = out / "traces.csv"
+    r = subprocess.run([cli, "survey", scene, "--survey", "cmp_center", "--traces", str(traces)],
+                       capture_output=True, text=True, timeout=300)
+    check(r.returncode == 0 and traces.is_file(), f"multiarm survey {scene} writes traces.csv ({r.stderr.strip()})")
+    r = run(tools / "plot_survey.py", traces, "--out", out / "survey.png", "--height", 0.65)
+    check(r.returncode == 0, f"plot_survey on the planned traces exits 0 ({r.stderr.strip()})")
+    check_png(out / "survey.png", (1300, 600))
+    r = run(tools / "plot_survey.py", plan, "--out", out / "not_traces.png")
+    check(r.returncode == 2 and "not a traces.csv" in r.stderr and len(r.stderr.strip().splitlines()) == 1,
+          f"plot_survey on a plan JSON: exit 2, one line ({r.stderr.strip()})")
     print("plots_test (planned): " + ("all checks passed" if failures == 0 else f"{failures} check(s) failed"))
     return 1 if failures else 0
 

@@ -225,6 +225,26 @@ try {
   check(ex.status === 0 && fs.existsSync(path.join(exportDir, 'index.html')), `export: exit ${ex.status}, index.html written ${ex.stderr}`);
   const v4 = await openViewer(context, 'file://' + path.resolve(exportDir, 'index.html'));
   await animatedChecks(v4.page, v4.console_errors, 'exported');
+
+  // 5. a survey plan (issue 16): its stations on the sand, acquired as the slider passes them
+  const surveyPlan = path.join(args.artifacts, 'survey.json');
+  const sv = spawnSync(args.cli, ['survey', args.scene, '--survey', 'cmp_center', '--dt', '0.05', '--out', surveyPlan],
+    { encoding: 'utf8' });
+  check(sv.status === 0, `survey: multiarm survey exits 0 (${sv.stderr.trim()})`);
+  const s5 = await startServer(surveyPlan);
+  servers.push(s5.child);
+  const v5 = await openViewer(context, s5.url);
+  const acquired = await v5.page.evaluate(() => {
+    const v = window.multiarmViewer;
+    const out = [];
+    for (const t of [0, 10.0, v.makespan]) { v.setTime(t); out.push(v.acquired_stations); }
+    return out;
+  });
+  const triggers = JSON.parse(fs.readFileSync(surveyPlan, 'utf8')).survey.trigger_times;
+  const by10 = triggers.filter((t) => t <= 10.0).length;
+  check(acquired[0] === 0 && acquired[1] === by10 && acquired[2] === 25,
+    `survey: 0, ${by10} and 25 stations acquired at t = 0, 10 s and the end (${acquired})`);
+  await v5.page.screenshot({ path: path.join(args.artifacts, 'survey_stations.png') });
 } finally {
   for (const c of servers) c.kill();
   await context.close();

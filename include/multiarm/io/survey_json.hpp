@@ -2,6 +2,7 @@
 /// @file
 /// The `survey` section of a survey's plan JSON (issue #16), beside the DESIGN.md trajectory:
 /// `{"name", "pattern", "mode", "from_line", "lines", "station_count", "trigger_times": [...],
+///   "stations": [{"trace", "line", "transmitter": [x, y, z], "receiver": [x, y, z]}] (requested),
 ///   "survey_time_s", "acquisition_time_s", "accuracy": {"station_error_m", "height_error_m",
 ///   "speed_deviation", "tilt_deg"}, "transitions": [{"name", "strategy", "duration_s"}]}`;
 /// the plan's own `problem` is null (a survey is not a problem of the scene).

@@ -4,6 +4,8 @@
 //   { scene: {name, file, safety_distance_m, robots: [{name, urdf, xyz, quaternion}],
 //             obstacles: [{name, shape: box|cylinder|sphere, size | radius, length, xyz, quaternion}]},
 //     plan: {... DESIGN.md trajectory JSON ...} | null, error: "message" | null }
+// A survey plan (`multiarm survey --out`) also has `plan.survey.stations`: drawn as dots on the sand, grey
+// until the slider passes their trigger time (then red for the transmitter, blue for the receiver).
 // Tests drive it through `window.multiarmViewer` (see the end of this file).
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
@@ -17,7 +19,7 @@ const TRAIL_SAMPLES = 240;
 
 const $ = (id) => document.getElementById(id);
 
-const api = { ready: false, errors: [], robots: [], makespan: 0, time: 0, distance: null, highlighted: [] };
+const api = { ready: false, errors: [], robots: [], makespan: 0, time: 0, distance: null, highlighted: [], acquired_stations: 0 };
 window.multiarmViewer = api;
 
 function showError(message) {
@@ -193,6 +195,34 @@ function main() {
     if (plan.report && typeof plan.report.makespan_s === 'number') makespan = Math.max(makespan, plan.report.makespan_s);
   }
   api.makespan = makespan;
+
+  // ---- a survey plan (`multiarm survey --out`): its stations on the sand, grey until acquired
+  const stations = [];
+  const survey = plan && plan.survey && Array.isArray(plan.survey.stations) ? plan.survey : null;
+  if (survey) {
+    const dot = new THREE.SphereGeometry(0.04, 10, 8);
+    const pending = new THREE.MeshBasicMaterial({ color: 0x8c8c8c });
+    const acquired = [new THREE.MeshBasicMaterial({ color: 0xd62728 }), new THREE.MeshBasicMaterial({ color: 0x1f77b4 })];
+    survey.stations.forEach((s, k) => {
+      const t = Array.isArray(survey.trigger_times) ? survey.trigger_times[k] : undefined;
+      ['transmitter', 'receiver'].forEach((role, i) => {
+        if (!Array.isArray(s[role]) || s[role].length !== 3) return;
+        const mesh = new THREE.Mesh(dot, pending);
+        mesh.position.set(s[role][0], s[role][1], s[role][2]);
+        scene.add(mesh);
+        stations.push({ mesh, t: typeof t === 'number' ? t : Infinity, acquired: acquired[i], pending });
+      });
+    });
+  }
+  const markStations = (t) => {
+    let count = 0;
+    for (const s of stations) {
+      const done = s.t <= t;
+      s.mesh.material = done ? s.acquired : s.pending;
+      count += done ? 1 : 0;
+    }
+    api.acquired_stations = count / 2;
+  };
   const series = plan && plan.report && validSeries(plan.report.min_distance_series) ? plan.report.min_distance_series : null;
 
   const setTime = (t) => {
@@ -309,6 +339,7 @@ function main() {
     time = Math.min(Math.max(t, 0), makespan);
     setTime(time);
     updateDistance(time);
+    markStations(time);
     slider.value = String(time);
     $('time-label').textContent = `t = ${time.toFixed(2)} / ${makespan.toFixed(2)} s`;
     api.time = time;
@@ -328,7 +359,7 @@ function main() {
   slider.addEventListener('input', () => { setPlaying(false); show(parseFloat(slider.value)); });
 
   const title = plan
-    ? `${sceneData.name} · ${plan.problem ?? '?'} · ${plan.strategy ?? '?'} · ${plan.profile ?? '?'} · ${plan.status ?? '?'}`
+    ? `${sceneData.name} · ${plan.problem ?? (survey ? `survey ${survey.name}` : '?')} · ${plan.strategy ?? '?'} · ${plan.profile ?? '?'} · ${plan.status ?? '?'}`
     : `${sceneData.name} (no plan)`;
   $('title').textContent = title;
   const report = plan && plan.report ? plan.report : null;
