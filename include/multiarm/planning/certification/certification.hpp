@@ -63,7 +63,16 @@ struct CertificationResult {
   std::string violation;      ///< human-readable first failure, empty when certified
   long distance_queries = 0;  ///< CollisionWorld::distance calls made
   int time_steps = 0;         ///< evaluations of c(t)
+  /// CertificationSettings::deadline passed before the motion was certified to its end: not
+  /// certified (nothing was proved past first_violation_time_s), not a collision.
+  bool timed_out = false;
 };
+
+/// The first discontinuity of @p p at an interior knot — position beyond @p position_tolerance,
+/// velocity or acceleration beyond @p relative_tolerance × max(1, |left value|) + 1e-9 — as
+/// "velocity jumps by X at t = T s" with @p at = T; "" when continuous.
+std::string continuityViolation(const trajectory::PiecewisePolynomial& p, double position_tolerance,
+                                double relative_tolerance, double& at);
 
 /// Exact minimum and maximum of a piecewise polynomial over its domain (segment ends and the
 /// real roots of its derivative) [its unit].
