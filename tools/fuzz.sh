@@ -1,20 +1,23 @@
 #!/usr/bin/env bash
-# tools/fuzz.sh [--seconds N] [--target NAME]...
-# Builds the libFuzzer targets of tests/fuzz/ with clang-14 (-fsanitize=fuzzer,address,undefined)
-# in build-fuzz/ and runs each for N seconds (default 60), one after the other, starting from its
-# seed corpus tests/fuzz/corpus/<target>/ (new inputs go to build-fuzz/corpus/<target>/, the seeds
-# stay as they are). Prints the executions per target; exits 1 on any crash, leak, timeout or
-# out-of-memory, naming the reproducer (rerun it with build-fuzz/tests/fuzz/<target>_fuzzer FILE).
+# tools/fuzz.sh [--seconds N] [--runs N] [--target NAME]...
+# Builds the libFuzzer targets of tests/fuzz/ (scene, urdf, plan_json, http_request,
+# profile_args) with clang-14 (-fsanitize=fuzzer,address,undefined) in build-fuzz/ and runs each
+# for N seconds (default 60) or N executions (--runs; with both, whichever comes first), one
+# after the other, from its seed corpus tests/fuzz/corpus/<target>/ (new inputs go to
+# build-fuzz/corpus/<target>/). Prints the executions per target; exits 1 on any crash, leak,
+# timeout or out-of-memory, naming the reproducer (rerun: build-fuzz/tests/fuzz/<target>_fuzzer FILE).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-usage() { sed -n '2,8s/^# \{0,1\}//p' "$0"; }
-all_targets=(scene urdf plan_json)
+usage() { sed -n '2,9s/^# \{0,1\}//p' "$0"; }
+all_targets=(scene urdf plan_json http_request profile_args)
 seconds=60
+runs=-1
 targets=()
 while (($#)); do
   case "$1" in
     --seconds) seconds="${2:?--seconds needs a number}"; shift 2 ;;
+    --runs) runs="${2:?--runs needs a number}"; shift 2 ;;
     --target) targets+=("${2:?--target needs a name}"); shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "fuzz.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
@@ -22,6 +25,10 @@ while (($#)); do
 done
 if ! [[ $seconds =~ ^[0-9]+$ ]] || ((seconds == 0)); then
   echo "fuzz.sh: --seconds must be a positive whole number, got '$seconds'" >&2
+  exit 2
+fi
+if ! [[ $runs =~ ^(-1|[0-9]+)$ ]]; then
+  echo "fuzz.sh: --runs must be a whole number, got '$runs'" >&2
   exit 2
 fi
 ((${#targets[@]})) || targets=("${all_targets[@]}")
@@ -58,7 +65,7 @@ for t in "${targets[@]}"; do
   if [[ -f tests/fuzz/$t.dict ]]; then dict=(-dict="tests/fuzz/$t.dict"); fi
   echo "fuzz: $t for $seconds s (log: $log)" >&2
   set +e
-  "$build/tests/fuzz/${t}_fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+  "$build/tests/fuzz/${t}_fuzzer" -max_total_time="$seconds" -runs="$runs" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
     -print_final_stats=1 -artifact_prefix="$artifacts" "${dict[@]}" "$work" "tests/fuzz/corpus/$t" >"$log" 2>&1
   rc=$?
   set -e
@@ -69,7 +76,7 @@ for t in "${targets[@]}"; do
     summary+=("$t: FAILED (exit $rc) after ${execs:-?} executions; reproducer: ${reproducer:-none written, see $log}")
     status=1
   else
-    summary+=("$t: ${execs:-?} executions in $seconds s, no crash")
+    summary+=("$t: ${execs:-?} executions ($(grep -o 'Done [0-9]* runs in [0-9]* second' "$log" | tail -n 1 || echo "at most $seconds s")), no crash")
   fi
 done
 printf 'fuzz: %s\n' "${summary[@]}"
