@@ -32,7 +32,9 @@ namespace {
 using nlohmann::ordered_json;
 namespace tr = multiarm::trajectory;
 
-constexpr double kMaxSamples = 1e7;  // a guard against a --dt that would print gigabytes
+/// Most samples printed (about 240 MB of JSON): a guard against a --dt or durations that would
+/// print gigabytes. The fuzzer found 1e7 allowed: 1.4 GB printed, 4.5 GB of memory, 86 s (issue #19).
+constexpr double kMaxSamples = 1e6;
 
 ordered_json vectorJson(const Eigen::Ref<const Eigen::VectorXd>& v) {
   ordered_json out = ordered_json::array();
@@ -134,13 +136,19 @@ int runProfile(const ProfileArgs& a, const CLI::App& cmd) {
   if (!tip_mode) {
     const tr::PiecewisePolynomial& p = traj->joint(0);
     out["segments"] = segmentsJson(p);
-    ordered_json samples = ordered_json::array();
+    // The samples are streamed one object a line, after the rest (dump(1) ends with "\n}"): a
+    // JSON tree of them took about 450 bytes of memory per sample.
+    std::string head = out.dump(1);
+    head.erase(head.size() - 2);
+    std::cout << head << ",\n \"samples\": [";
+    bool first = true;
     for (double t : tr::sampleTimes(p.knots(), dt)) {
-      samples.push_back(
-          {{"t", t}, {"position", p.position(t)}, {"velocity", p.velocity(t)}, {"acceleration", p.acceleration(t)}});
+      const ordered_json sample = {
+          {"t", t}, {"position", p.position(t)}, {"velocity", p.velocity(t)}, {"acceleration", p.acceleration(t)}};
+      std::cout << (first ? "\n  " : ",\n  ") << sample.dump();
+      first = false;
     }
-    out["samples"] = std::move(samples);
-    std::cout << out.dump(1) << "\n";
+    std::cout << "\n ]\n}\n";
     return out["status"] == "ok" ? 0 : 1;
   }
 
