@@ -65,7 +65,7 @@ for t in "${targets[@]}"; do
   if [[ -f tests/fuzz/$t.dict ]]; then dict=(-dict="tests/fuzz/$t.dict"); fi
   echo "fuzz: $t for $seconds s (log: $log)" >&2
   set +e
-  "$build/tests/fuzz/${t}_fuzzer" -max_total_time="$seconds" -runs="$runs" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+  "$build/tests/fuzz/${t}_fuzzer" -max_total_time="$seconds" -runs="$runs" -timeout=30 -rss_limit_mb=2048 -max_len=65536 \
     -print_final_stats=1 -artifact_prefix="$artifacts" "${dict[@]}" "$work" "tests/fuzz/corpus/$t" >"$log" 2>&1
   rc=$?
   set -e

@@ -32,9 +32,10 @@ namespace {
 using nlohmann::ordered_json;
 namespace tr = multiarm::trajectory;
 
-/// Most samples printed (about 240 MB of JSON): a guard against a --dt or durations that would
-/// print gigabytes. The fuzzer found 1e7 allowed: 1.4 GB printed, 4.5 GB of memory, 86 s (issue #19).
-constexpr double kMaxSamples = 1e6;
+/// Most samples printed (a one-hour profile at the default --dt; about 95 MB of JSON): a guard
+/// against a --dt or durations that would print gigabytes. The fuzzer found 1e7 allowed: 1.4 GB
+/// printed, 4.5 GB of memory, 86 s (issue #19).
+constexpr double kMaxSamples = 4e5;
 
 ordered_json vectorJson(const Eigen::Ref<const Eigen::VectorXd>& v) {
   ordered_json out = ordered_json::array();

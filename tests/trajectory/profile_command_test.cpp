@@ -105,7 +105,7 @@ TEST(ProfileCommand, BadInputIsOneLineAndExitCode2) {
       "profile --type spline --knots 0,1,2 --durations 1,1 --boundary 0,1,0,0",
       "profile --type 434 --knots 0,1,2,3 --durations 1,1,1 --dt 1e-9",  // too many samples
       // Found by the profile_args fuzzer (issue #19): 3.3 million samples at the default --dt were
-      // allowed (789 MB printed, 2.4 GB of memory); the cap is now 1e6 samples.
+      // allowed (789 MB printed, 2.4 GB of memory); the cap is now 4e5 samples.
       "profile --type spline --knots 3,0,0.5,2,3 --durations 33331,1,1,1 --vmax 1 --amax 2",
       "profile --type 434 --knots 0,1,2,3 --durations 1,1,1 --tip-knots 0,1,2,3",  // needs --urdf, excludes --knots
   };
