@@ -152,15 +152,18 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
     pinHeldWrists(scene, context.problem(), si);
     modified = modifyPath(si, original, options.planner, ptc, repair_options);
   }
-  clock.lap(result.report, "path_modification");
   if (!modified.solved && deadline.passed()) {
+    clock.lap(result.report, "path_modification");
     return timedOut("path modification (" + options.planner + "): " + modified.reason);
   }
   if (!modified.solved) {
+    clock.lap(result.report, "path_modification");
     result.status = PlanStatus::Failed;
     result.reason = modified.reason;
     return finish();
   }
+  const int rests_flowed = modified.windows.empty() ? 0 : flowThroughRests(*si, modified.waypoints);
+  clock.lap(result.report, "path_modification");
   if (deadline.passed()) return timedOut("path modification (a path was found, not yet smoothed and certified)");
 
   // Nothing to change: the fixed trajectories themselves, when they certify.
@@ -184,6 +187,7 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
     BlendedTimingRequest blend;
     blend.waypoints = modified.waypoints;
     blend.tolerance = pm.blend_tolerance;
+    blend.scaling = pm.scaling;
     blend.deadline = deadline.time();
     const BlendedTimingResult blended =
         blendAndCertify(scene, blend, [&](const std::vector<trajectory::JointTrajectory>& trajectories) {
@@ -202,6 +206,7 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
       result.report.certified = options.certification.enabled;
       result.report.method = options.planner + (modified.fallback ? " start-to-goal fallback" : " local repair") +
                              ", blended corners, " + std::to_string(blended.shrinks) + " blend shrinks" +
+                             (rests_flowed ? ", " + std::to_string(rests_flowed) + " rests flowed" : "") +
                              (path_note.empty() ? "" : "; " + path_note);
       return finish();
     }
@@ -248,6 +253,21 @@ PlanResult planPathModification(const scene::Scene& scene, const scene::Problem&
   PlanResult result = planPathModification(context, pm);
   context.finish(result);
   return result;
+}
+
+PathModificationOptions pathModificationOptions(const PlanOptions& options) {
+  PathModificationOptions pm;
+  pm.blend_tolerance = options.blend_tolerance;
+  pm.scaling = options.path_modification_scaling;
+  return pm;
+}
+
+PlanResult planPathModification(PlanContext& context) {
+  return planPathModification(context, pathModificationOptions(context.options()));
+}
+
+PlanResult planPathModification(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options) {
+  return planPathModification(scene, problem, options, pathModificationOptions(options));
 }
 
 }  // namespace multiarm::planning
