@@ -128,6 +128,32 @@ std::vector<JointEdge> jointEdges(const urdf::ModelInterface& model) {
   return edges;
 }
 
+/// urdfdom passes some attribute values into its log messages as the printf format (found by the
+/// urdf fuzzer, issue #19: `<box size="0.12%n...">` made liburdfdom_model's console_bridge::log
+/// print with `%n`: a crash, "%n in writable segment detected", or a write through a bad pointer).
+/// No URDF value needs '%', so a '%' in any attribute or text is refused before urdfdom sees it.
+void checkNoPercent(const TiXmlDocument& doc, const std::string& source) {
+  std::vector<const TiXmlNode*> stack{&doc};
+  while (!stack.empty()) {
+    const TiXmlNode* node = stack.back();
+    stack.pop_back();
+    if (const TiXmlElement* e = node->ToElement()) {
+      for (const TiXmlAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+        if (std::string(a->Value()).find('%') != std::string::npos) {
+          throw Error(source + ": line " + std::to_string(a->Row()) + ": attribute '" + a->Name() + "' of <" +
+                      e->Value() + "> contains '%' (not accepted: urdfdom would use it as a printf format)");
+        }
+      }
+    } else if (const TiXmlText* t = node->ToText()) {
+      if (std::string(t->Value()).find('%') != std::string::npos) {
+        throw Error(source + ": line " + std::to_string(t->Row()) +
+                    ": text contains '%' (not accepted: urdfdom would use it as a printf format)");
+      }
+    }
+    for (const TiXmlNode* c = node->FirstChild(); c; c = c->NextSibling()) stack.push_back(c);
+  }
+}
+
 /// A document with fewer elements than this cannot nest deep enough to overflow TinyXML's
 /// recursion (measured: 20 000 levels pass, 50 000 overflow an 8 MB stack).
 constexpr std::size_t kUncheckedElementCount = 5000;
@@ -153,6 +179,7 @@ void checkXml(const std::string& xml, const std::string& source) {
   TiXmlDocument doc;
   doc.Parse(xml.c_str());
   if (doc.Error()) return;  // urdfdom reports it, with the messages users know
+  checkNoPercent(doc, source);
   const TiXmlElement* robot = doc.FirstChildElement("robot");
   if (!robot) return;
   std::vector<JointEdge> edges;

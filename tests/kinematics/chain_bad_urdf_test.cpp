@@ -198,5 +198,16 @@ TEST(ChainBadUrdf, DeepChainBuildsWithoutRecursion) {
   EXPECT_EQ(chain.links().size(), static_cast<size_t>(kLinks) + 1);
 }
 
+// Found by the urdf fuzzer (issue #19): a '%' in an attribute reached urdfdom's log call as the
+// printf format ("%n in writable segment detected", abort; a SEGV under ASan). Refused first.
+TEST(ChainBadUrdf, PercentInAnAttributeIsRefusedBeforeUrdfdomFormatsIt) {
+  const std::string xml = robot(R"(<link name="a"><collision><geometry><box size="0.12%n%n%s 0.1 0.1"/></geometry>
+    </collision></link><link name="b"/>)" +
+                                prismatic("x", "a", "b"));
+  const std::string m = errorOf([&] { Chain::fromUrdfString(xml, "percent.urdf", "", ""); });
+  EXPECT_NE(m.find("percent.urdf: line"), std::string::npos) << m;
+  EXPECT_NE(m.find("attribute 'size' of <box> contains '%'"), std::string::npos) << m;
+}
+
 }  // namespace
 }  // namespace multiarm::kinematics
