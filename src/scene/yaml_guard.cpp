@@ -51,6 +51,7 @@ class Guard : public YAML::EventHandler {
     const std::size_t nodes = size == anchor_nodes_.end() ? 1 : size->second;
     beforeNode();
     count(mark, nodes);
+    afterNode();  // an alias is a whole node: a map's next node is a key again after one as value
   }
   void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
                        YAML::EmitterStyle::value) override {
@@ -72,6 +73,7 @@ class Guard : public YAML::EventHandler {
     std::size_t index = 0;                           // sequence: the next element's index
     std::string key;                                 // map: the key of the value being read ("" while reading a key)
     std::unordered_map<std::string, int> key_lines;  // map: key -> line (1-based)
+    std::string key_error;                           // this collection is a key: the refusal
     YAML::anchor_t anchor = 0;
     std::size_t nodes_at_start = 0;
   };
@@ -143,7 +145,15 @@ class Guard : public YAML::EventHandler {
 
   void open(const YAML::Mark& mark, YAML::anchor_t anchor, bool map) {
     const bool is_key = beforeNode();
-    if (is_key) stack_.back().key = "<complex key>";
+    std::string key_error;
+    if (is_key) {
+      // A map or list as a key (`? {a: 1}: v`): no multiarm file has one, and the loaders read
+      // keys as names (yaml-cpp's conversion threw out of them: the scene fuzzer, issue #19).
+      // Refused when it closes, so an unterminated deep document still gets the depth message.
+      key_error = std::string("a ") + (map ? "map" : "list") + " used as a key in " + path() + " at line " +
+                  lineOf(mark) + " (keys must be plain names)";
+      stack_.back().key = "<complex key>";
+    }
     count(mark, 1);
     if (static_cast<int>(stack_.size()) >= limits_.max_depth) {
       fail("nested deeper than " + std::to_string(limits_.max_depth) + " levels (the limit) under " + path() +
@@ -153,11 +163,13 @@ class Guard : public YAML::EventHandler {
     f.map = map;
     f.anchor = anchor;
     f.nodes_at_start = nodes_;
+    f.key_error = std::move(key_error);
     stack_.push_back(std::move(f));
   }
 
   void close() {
     const Frame& f = stack_.back();
+    if (!f.key_error.empty()) fail(f.key_error);
     if (f.anchor != 0) anchor_nodes_[f.anchor] = nodes_ - f.nodes_at_start + 1;
     stack_.pop_back();
     afterNode();

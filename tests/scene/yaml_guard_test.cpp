@@ -30,8 +30,18 @@ TEST(YamlGuard, ShippedScenesPass) {
     const std::string path = sourcePath(std::string("environments/") + scene);
     EXPECT_EQ(guardError(readYamlFile(path)), "no error") << scene;
   }
-  // Anchors and aliases, flow and block style, complex keys: valid YAML stays valid.
-  EXPECT_EQ(guardError("a: &x [1, 2]\nb: *x\nc: {d: 1, e: [1, {f: 2}]}\n? [1, 2]\n: g\n"), "no error");
+  // Anchors and aliases, flow and block style: valid YAML stays valid.
+  EXPECT_EQ(guardError("a: &x [1, 2]\nb: *x\nc: {d: 1, e: [1, {f: 2}]}\n? g\n: h\n"), "no error");
+}
+
+// Found by the scene fuzzer (issue #19): a map as a key (`? set_down: {...}`) made yaml-cpp's
+// conversion of the key to a name throw out of the scene loader (exit 3, "internal error").
+// The guard refuses map and list keys, naming where.
+TEST(YamlGuard, MapOrListKeysAreRefused) {
+  const std::string map_key = guardError("problems:\n  - name: move\n    ? set_down: {only: [2, 2]}\n");
+  EXPECT_NE(map_key.find("a map used as a key in 'problems[0]' at line 3"), std::string::npos) << map_key;
+  const std::string list_key = guardError("a: 1\n? [1, 2]\n: g\n");
+  EXPECT_NE(list_key.find("a list used as a key"), std::string::npos) << list_key;
 }
 
 // Defect 16: yaml-cpp keeps one of two equal keys silently; the guard names both lines.
