@@ -37,8 +37,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer("See `multiarm <command> --help` for each command's options.");
   std::vector<std::pair<CLI::App*, cli::Run>> commands;
-  for (auto add : {cli::addPlanCommand, cli::addSurveyCommand, cli::addBenchCommand, cli::addKinematicsCommand, cli::addCheckCommand,
-                   cli::addViewCommand, cli::addProfileCommand}) {
+  for (auto add : {cli::addPlanCommand, cli::addSurveyCommand, cli::addBenchCommand, cli::addKinematicsCommand,
+                   cli::addCheckCommand, cli::addViewCommand, cli::addProfileCommand}) {
     cli::Run run = add(app);
     commands.emplace_back(app.get_subcommands({}).back(), std::move(run));
   }

@@ -25,7 +25,6 @@
 
 #include "collision_map_output.hpp"
 #include "commands.hpp"
-#include "output_files.hpp"
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/io/atomic_file.hpp"
@@ -35,6 +34,7 @@
 #include "multiarm/planning/plan.hpp"
 #include "multiarm/planning/time_adjustment/time_adjustment.hpp"
 #include "multiarm/scene/scene.hpp"
+#include "output_files.hpp"
 #include "values.hpp"
 
 namespace multiarm::cli {

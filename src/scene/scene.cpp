@@ -16,9 +16,9 @@
 #include "multiarm/kinematics/urdf_pose.hpp"
 #include "multiarm/scene/motion_horizon.hpp"
 #include "multiarm/scene/yaml_guard.hpp"
-#include "survey_loader.hpp"
 #include "multiarm/trajectory/time_optimal.hpp"
 #include "problem_loader.hpp"
+#include "survey_loader.hpp"
 #include "yaml_reader.hpp"
 
 namespace multiarm::scene {

@@ -41,9 +41,12 @@ void insetFromLimits(std::vector<Eigen::VectorXd>& waypoints, const Eigen::Vecto
   }
 }
 
-std::vector<tr::JointTrajectory> blendedTiming(const scene::Scene& scene, const std::vector<Eigen::VectorXd>& waypoints,
-                                               double tolerance, const Eigen::VectorXd& scale, int grid_intervals,
-                                               const LimitScaling& scaling) {
+namespace {
+
+/// The composite BlendedPath through @p waypoints (interior ones inset from the limits).
+/// @throws multiarm::Error as BlendedPath, or on a waypoint of the wrong size.
+tr::BlendedPath compositePath(const scene::Scene& scene, const std::vector<Eigen::VectorXd>& waypoints,
+                              double tolerance, const Eigen::VectorXd& scale) {
   const int K = static_cast<int>(waypoints.size());
   tr::BlendedPathRequest path_request;
   path_request.waypoints.resize(scene.totalDof(), K);
@@ -59,7 +62,15 @@ std::vector<tr::JointTrajectory> blendedTiming(const scene::Scene& scene, const 
   for (int k = 0; k < K; ++k) path_request.waypoints.col(k) = inset[static_cast<size_t>(k)];
   path_request.tolerance = tolerance;
   path_request.blend_scale = scale;
-  const tr::BlendedPath path(path_request);
+  return tr::BlendedPath(path_request);
+}
+
+}  // namespace
+
+std::vector<tr::JointTrajectory> blendedTiming(const scene::Scene& scene, const std::vector<Eigen::VectorXd>& waypoints,
+                                               double tolerance, const Eigen::VectorXd& scale, int grid_intervals,
+                                               const LimitScaling& scaling) {
+  const tr::BlendedPath path = compositePath(scene, waypoints, tolerance, scale);
   tr::TimeOptimalRequest limits;
   limits.max_velocity = scaling.velocity * scene.compositeVelocity();
   limits.max_acceleration = scaling.acceleration * scene.compositeAcceleration();
@@ -81,9 +92,18 @@ BlendedTimingResult blendAndCertify(const scene::Scene& scene, const BlendedTimi
   for (int k = 0; k < K; ++k) {
     if (!request.stops.empty() && request.stops[static_cast<size_t>(k)]) out.blend_scale[k] = 0.0;
   }
+  (void)compositePath(scene, request.waypoints, request.tolerance, out.blend_scale);  // bad input throws here
   while (true) {
-    out.robots = blendedTiming(scene, request.waypoints, request.tolerance, out.blend_scale, request.grid_intervals,
-                               request.scaling);
+    try {
+      out.robots = blendedTiming(scene, request.waypoints, request.tolerance, out.blend_scale, request.grid_intervals,
+                                 request.scaling);
+    } catch (const Error& e) {
+      // The timing cannot be built on this path (e.g. the phase plane closes at an interior
+      // point): not a bad input of the plan — the caller falls back to resting at the corners.
+      out.robots.clear();
+      out.reason = std::string("timing: ") + e.what();
+      return out;
+    }
     out.verdict = certify(out.robots);
     if (out.verdict.ok) {
       out.ok = true;

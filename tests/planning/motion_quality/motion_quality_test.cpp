@@ -134,6 +134,21 @@ TEST(MotionQuality, PathModificationFlowsThroughAWait) {
   for (const auto& t : result.trajectories) EXPECT_EQ(mp::countInteriorStops(t), 0);
 }
 
+// On three_way seed 1 the time-optimal timing of the blended 18-joint path cannot be built (its
+// phase plane closes one grid point before the end): path modification falls back to resting at
+// the corners, says why, and still plans — the error used to escape plan() and end `multiarm bench`.
+TEST(MotionQuality, UntimeableBlendFallsBackToRestingAtCorners) {
+  const ms::Scene scene = ms::Scene::fromFile(multiarm::test::sourcePath("environments/three_gantries.yaml"));
+  mp::PlanOptions options;
+  options.strategy = mp::Strategy::PathModification;
+  options.seed = 1;
+  options.time_limit_s = 10.0;
+  const mp::PlanResult result = mp::plan(scene, scene.problem("three_way"), options);
+  expectClean(scene, result);
+  EXPECT_NE(result.report.method.find("blended corners not certified (timing:"), std::string::npos)
+      << result.report.method;
+}
+
 /// Largest |q̈_j| / acceleration limit over 1 ms samples.
 double sampledAccelerationRatio(const ms::Scene& scene, const std::vector<mt::JointTrajectory>& trajectories) {
   double worst = 0.0;
