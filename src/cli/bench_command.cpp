@@ -43,6 +43,7 @@
 #include "multiarm/planning/ompl_planners/time_adjust_planner.hpp"
 #include "multiarm/planning/plan.hpp"
 #include "multiarm/planning/repair/conflict_window.hpp"
+#include "multiarm/planning/types/tool_orientation.hpp"
 #include "multiarm/scene/scene.hpp"
 #include "multiarm/scene/yaml_guard.hpp"
 #include "values.hpp"
@@ -157,13 +158,31 @@ Suite loadSuite(const std::string& path) {
 }
 
 // Seeded random problems: uniformly random prismatic positions, wrists within ±0.3 rad of
-// their home (antennas roughly pointing down, as in scanning), both start and goal valid.
+// their home (antennas roughly pointing down, as in scanning), both start and goal valid. A
+// robot with a tool orientation tolerance (issue 15) has its wrist angles halved until its tool
+// is within the tilt tolerance and, at the goal, within the yaw tolerance of the start's heading
+// (a pair that breaks it has no solution by definition, and would say nothing about planning).
 std::vector<scene::Problem> randomProblems(const scene::Scene& scene, int count, std::uint32_t seed) {
   std::vector<scene::Problem> problems;
   if (count == 0) return problems;
   collision::CollisionWorld world(scene);
   std::mt19937 rng(seed);
-  auto sample = [&]() {
+  const auto holdTool = [&](const scene::Robot& robot, Eigen::Ref<Eigen::VectorXd> q, const Eigen::VectorXd* start) {
+    if (!std::isfinite(robot.tool_tilt_tolerance) && !std::isfinite(robot.tool_yaw_tolerance)) return;
+    const auto within = [&] {
+      const planning::ToolOrientation o = planning::toolOrientation(robot, q);
+      if (o.tilt > robot.tool_tilt_tolerance) return false;
+      if (!start) return true;
+      const double from = planning::toolOrientation(robot, *start).heading;
+      return std::abs(planning::headingChange(from, o.heading)) <= robot.tool_yaw_tolerance;
+    };
+    for (int halving = 0; halving < 40 && !within(); ++halving) {
+      for (int j = 0; j < robot.dof(); ++j) {
+        if (!robot.chain.dofJoints()[static_cast<size_t>(j)].prismatic) q[j] *= 0.5;
+      }
+    }
+  };
+  auto sample = [&](const Eigen::VectorXd* start) {
     Eigen::VectorXd q(scene.totalDof());
     int offset = 0;
     for (const auto& robot : scene.robots()) {
@@ -176,6 +195,9 @@ std::vector<scene::Problem> randomProblems(const scene::Scene& scene, int count,
         }
         q[offset + j] = std::uniform_real_distribution<double>(lo, hi)(rng);
       }
+      const Eigen::VectorXd robot_start =
+          start ? Eigen::VectorXd(start->segment(offset, robot.dof())) : Eigen::VectorXd();
+      holdTool(robot, q.segment(offset, robot.dof()), start ? &robot_start : nullptr);
       offset += robot.dof();
     }
     return q;
@@ -190,12 +212,12 @@ std::vector<scene::Problem> randomProblems(const scene::Scene& scene, int count,
     p.description = "seeded random start/goal pair";
     for (int attempt = 0;; ++attempt) {
       if (attempt > 10000) throw Error(scene.source() + ": could not sample a valid random start/goal pair");
-      p.start = sample();
+      p.start = sample(nullptr);
       if (valid(p.start)) break;
     }
     for (int attempt = 0;; ++attempt) {
       if (attempt > 10000) throw Error(scene.source() + ": could not sample a valid random start/goal pair");
-      p.goal = sample();
+      p.goal = sample(&p.start);
       if (valid(p.goal)) break;
     }
     int offset = 0;

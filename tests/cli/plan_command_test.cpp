@@ -184,3 +184,29 @@ INSTANTIATE_TEST_SUITE_P(
     badInputName);
 
 }  // namespace
+
+namespace {
+
+// Random pairs keep the sand pool's antennas within their 2° tilt tolerance: before, ±0.3 rad
+// wrists made every random pair `no_solution` by definition (the start already tilted).
+TEST(BenchCommand, RandomPairsHoldTheAntennasLevel) {
+  const std::string out = tempPath("bench_random");
+  std::filesystem::remove_all(out);
+  const auto r = runCli("bench " + kScene +
+                        " --problems crossing --random-problems 4 --seed 7 --runs 1 --strategies time-adjust "
+                        "--planners RRTConnect --time-limit 1 --out " +
+                        out);
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  std::ifstream runs(out + "/runs.csv");
+  std::string line;
+  int random = 0, impossible = 0;
+  while (std::getline(runs, line)) {
+    if (line.find("random_") == std::string::npos) continue;
+    ++random;
+    if (line.find(",no_solution,") != std::string::npos) ++impossible;
+  }
+  EXPECT_EQ(random, 4);
+  EXPECT_LT(impossible, random) << "every random pair is impossible";
+}
+
+}  // namespace
