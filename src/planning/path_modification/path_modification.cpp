@@ -26,10 +26,11 @@ namespace ob = ompl::base;
 
 namespace {
 
-// Antennas held (issue #15): a robot with a tool tolerance keeps each wrist joint that the problem
-// holds still (start, knots and goal alike) pinned in the planner's sampling bounds, so that no
-// sampled state tilts its tool; holding the wrists after planning (repair's hold_joints) is only
-// best effort. Validity still uses the joint limits (CompositeSpace::satisfiesBounds).
+// Antennas held (issue #15): a robot with a tool tolerance keeps each wrist joint in the planner's
+// sampling bounds between the values the problem gives it (start, knots, goal; pinned where they
+// agree), so that no sampled state tilts its tool further than the problem does; holding the
+// wrists after planning (repair's hold_joints) is only best effort. Validity still uses the joint limits
+// (CompositeSpace::satisfiesBounds).
 void pinHeldWrists(const scene::Scene& scene, const scene::Problem& problem, const ob::SpaceInformationPtr& si) {
   auto* space = si->getStateSpace()->as<ob::RealVectorStateSpace>();
   ob::RealVectorBounds bounds = space->getBounds();
@@ -41,11 +42,17 @@ void pinHeldWrists(const scene::Scene& scene, const scene::Problem& problem, con
     for (const int j : revoluteJointIndices(scene)) {
       const int k = j - robot.offset;
       if (k < 0 || k >= robot.dof()) continue;
-      const double v = arm.start[k];
-      const bool still =
-          arm.goal[k] == v && (!arm.lift_off || (*arm.lift_off)[k] == v) && (!arm.set_down || (*arm.set_down)[k] == v);
-      if (!still) continue;
-      bounds.low[static_cast<std::size_t>(j)] = bounds.high[static_cast<std::size_t>(j)] = v;
+      // Pinned where start, knots and goal agree; else kept between the values they take (a
+      // wrist sampled over its whole range tilts the antenna past the tolerance: random pairs
+      // whose goal wrist differed by 0.01 rad failed 6 times in 8 that way).
+      double lo = std::min(arm.start[k], arm.goal[k]), hi = std::max(arm.start[k], arm.goal[k]);
+      for (const auto* knot : {&arm.lift_off, &arm.set_down}) {
+        if (*knot) lo = std::min(lo, (**knot)[k]), hi = std::max(hi, (**knot)[k]);
+      }
+      auto& low = bounds.low[static_cast<std::size_t>(j)];
+      auto& high = bounds.high[static_cast<std::size_t>(j)];
+      low = std::max(low, lo);
+      high = std::min(high, hi);
       pinned = true;
     }
   }

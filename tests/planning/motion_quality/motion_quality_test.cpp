@@ -149,6 +149,33 @@ TEST(MotionQuality, UntimeableBlendFallsBackToRestingAtCorners) {
       << result.report.method;
 }
 
+// A goal whose wrist differs a little from the start's (within the tolerances, no knots, so the
+// wrist turns all along): the wrist is sampled only between the two, not over its range, so the
+// detours keep the antenna level. Sampled over its range, 6 of 8 such pairs failed with the
+// transmitter tilted 2.0009-2.004 deg; this one (seeds 1-3) too.
+TEST(MotionQuality, PathModificationKeepsAChangingWristWithinTheTolerance) {
+  const ms::Scene scene = sandPoolVariant("\nproblems:\n", R"(
+problems:
+  - name: wrist_turn
+    start:
+      transmitter: [2.711, 0.155, 0.866, 0.0, 0.0, 0.0]
+      receiver: [2.364, 3.594, 0.527, 0.0, 0.0, 0.0]
+    goal:
+      transmitter: [6.427, 4.605, 0.395, 0.01, -0.01, 0.02]
+      receiver: [4.005, 2.223, 0.561, 0.0, 0.0, 0.0]
+)");
+  for (unsigned seed : {1u, 2u, 3u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    mp::PlanOptions options;
+    options.strategy = mp::Strategy::PathModification;
+    options.seed = seed;
+    options.time_limit_s = 10.0;
+    const mp::PlanResult result = mp::planPathModification(scene, scene.problem("wrist_turn"), options);
+    expectClean(scene, result);
+    if (result.solved()) EXPECT_LE(sampledWorstTilt(scene, result.trajectories), 2.0);
+  }
+}
+
 /// Largest |q̈_j| / acceleration limit over 1 ms samples.
 double sampledAccelerationRatio(const ms::Scene& scene, const std::vector<mt::JointTrajectory>& trajectories) {
   double worst = 0.0;
