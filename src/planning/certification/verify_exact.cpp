@@ -20,18 +20,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Step of the tool orientation check [s] (CertificationSettings' default).
 constexpr double kOrientationStep_s = 1e-3;
 
-Violation jointViolation(const scene::Robot& robot, int joint, double t, const std::string& what, double value,
-                         double limit) {
-  Violation v;
-  v.robot = robot.name;
-  v.joint = robot.jointNames()[static_cast<std::size_t>(joint)];
-  v.t = t;
-  v.what = what;
-  v.value = value;
-  v.limit = limit;
-  return v;
-}
-
 /// Exact extremum of the order-th derivative of segment @p c over [0, T]: (value, time since the
 /// segment's start) of its minimum (@p want_max false) or maximum.
 std::pair<double, double> extremum(const Eigen::VectorXd& c, double T, int order, bool want_max) {

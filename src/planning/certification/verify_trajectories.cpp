@@ -13,15 +13,6 @@
 
 namespace multiarm::planning {
 
-void CheckOutcome::fail(Violation v) {
-  if (violations == 0) first = std::move(v);
-  ++violations;
-}
-
-namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 Violation jointViolation(const scene::Robot& robot, int joint, double t, const std::string& what, double value,
                          double limit) {
   Violation v;
@@ -33,6 +24,15 @@ Violation jointViolation(const scene::Robot& robot, int joint, double t, const s
   v.limit = limit;
   return v;
 }
+
+void CheckOutcome::fail(Violation v) {
+  if (violations == 0) first = std::move(v);
+  ++violations;
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 void checkShape(const scene::Scene& scene, const std::vector<SampledTrajectory>& trajectories) {
   if (trajectories.size() != static_cast<std::size_t>(scene.robotCount())) {

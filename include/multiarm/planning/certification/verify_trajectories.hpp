@@ -48,6 +48,11 @@ struct Violation {
   std::optional<std::array<double, 2>> segment_t;  ///< the sample interval not certified free [s]
 };
 
+/// The violation of @p robot's joint @p joint at time @p t: @p what, the value found and the
+/// limit it breaks (the sampled and the exact verifier name them alike).
+Violation jointViolation(const scene::Robot& robot, int joint, double t, const std::string& what, double value,
+                         double limit);
+
 /// The outcome of one check: how many failures, and the first one.
 struct CheckOutcome {
   long violations = 0;
