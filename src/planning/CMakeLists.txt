@@ -21,6 +21,7 @@ multiarm_add_module(planning
     ompl/certified_motion_validator.cpp
     ompl/space_information.cpp
     ompl/planner_factory.cpp
+    ompl/state_conversion.cpp
     repair/synchronous_path.cpp
     repair/conflict_window.cpp
     repair/path_repair.cpp

@@ -1,6 +1,7 @@
 #include "multiarm/planning/ompl/planner_factory.hpp"
 
 #include "multiarm/core/error.hpp"
+#include "multiarm/planning/ompl/state_conversion.hpp"
 
 #include <ompl/base/ProjectionEvaluator.h>
 #include <ompl/geometric/planners/est/BiEST.h>
@@ -108,9 +109,8 @@ class RealCoordinatesProjection : public ob::ProjectionEvaluator {
   }
 
   void project(const ob::State* state, Eigen::Ref<Eigen::VectorXd> projection) const override {
-    std::vector<double> reals;
-    space_->copyToReals(reals, state);
-    projection_.project(reals.data(), projection);
+    const Eigen::VectorXd q = stateVector(*space_, state);
+    projection_.project(q.data(), projection);
   }
 
  private:

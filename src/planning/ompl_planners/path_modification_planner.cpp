@@ -9,18 +9,13 @@
 
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/ompl/planner_factory.hpp"
+#include "multiarm/planning/ompl/state_conversion.hpp"
 
 namespace multiarm::planning {
 namespace {
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
-
-Eigen::VectorXd toVector(const ob::SpaceInformation& si, const ob::State* s) {
-  std::vector<double> reals;
-  si.getStateSpace()->copyToReals(reals, s);
-  return Eigen::Map<const Eigen::VectorXd>(reals.data(), static_cast<Eigen::Index>(reals.size()));
-}
 
 /// Two composite vectors equal to round-off.
 bool same(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
@@ -74,15 +69,15 @@ ob::PlannerStatus PathModificationPlanner::solve(const ob::PlannerTerminationCon
   const ob::GoalPtr& goal = pdef_->getGoal();
   Eigen::VectorXd goal_q;
   if (auto gs = std::dynamic_pointer_cast<ob::GoalState>(goal)) {
-    goal_q = toVector(*si_, gs->getState());
+    goal_q = stateVector(*si_->getStateSpace(), gs->getState());
   } else if (auto region = std::dynamic_pointer_cast<ob::GoalSampleableRegion>(goal)) {
     const ob::State* g = pis_.nextGoal(ptc);
     if (!g) return ob::PlannerStatus::INVALID_GOAL;
-    goal_q = toVector(*si_, g);
+    goal_q = stateVector(*si_->getStateSpace(), g);
   } else {
     return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
   }
-  const Eigen::VectorXd start_q = toVector(*si_, start_state);
+  const Eigen::VectorXd start_q = stateVector(*si_->getStateSpace(), start_state);
 
   std::optional<OmplSeedScope> seed;
   if (seed_ != 0) seed.emplace(seed_);
@@ -103,10 +98,8 @@ ob::PlannerStatus PathModificationPlanner::solve(const ob::PlannerTerminationCon
 
   auto solution = std::make_shared<og::PathGeometric>(si_);
   ob::State* s = si_->allocState();
-  std::vector<double> reals;
   for (const Eigen::VectorXd& q : last_.waypoints) {
-    reals.assign(q.data(), q.data() + q.size());
-    si_->getStateSpace()->copyFromReals(s, reals);
+    setStateVector(*si_->getStateSpace(), s, q);
     solution->append(s);
   }
   si_->freeState(s);

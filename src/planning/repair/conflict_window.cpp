@@ -1,6 +1,7 @@
 #include "multiarm/planning/repair/conflict_window.hpp"
 
 #include "multiarm/core/error.hpp"
+#include "multiarm/planning/ompl/state_conversion.hpp"
 
 namespace multiarm::planning {
 namespace {
@@ -22,11 +23,7 @@ ConflictWindowResult findConflictWindows(const ompl::base::SpaceInformation& si,
   if (M < 2) throw Error("conflict windows: the path has fewer than two samples");
   const ompl::base::StateSpacePtr& space = si.getStateSpace();
   StateHolder a(si), b(si);
-  std::vector<double> reals;
-  auto load = [&](ompl::base::State* s, const Eigen::VectorXd& q) {
-    reals.assign(q.data(), q.data() + q.size());
-    space->copyFromReals(s, reals);
-  };
+  auto load = [&](ompl::base::State* s, const Eigen::VectorXd& q) { setStateVector(*space, s, q); };
   std::vector<char> valid(static_cast<size_t>(M));
   for (int k = 0; k < M; ++k) {
     load(a.state, path.states[static_cast<size_t>(k)]);

@@ -17,6 +17,7 @@
 #include "multiarm/planning/ompl/composite_space.hpp"
 #include "multiarm/planning/ompl/planner_factory.hpp"
 #include "multiarm/planning/ompl/space_information.hpp"
+#include "multiarm/planning/ompl/state_conversion.hpp"
 #include "multiarm/planning/ompl/state_validity.hpp"
 #include "multiarm/planning/ompl/time_limit.hpp"
 #include "multiarm/planning/smoothing/composite_smoothing.hpp"
@@ -40,19 +41,6 @@ constexpr unsigned int kShortcutEmptySteps = 10;
 /// it (OMPL's default is 0.005). Fewer near-duplicate vertices: each is a rest of the smoothed
 /// motion and one more segment to certify (measured: shorter makespans and half the checks).
 constexpr double kShortcutSnap = 0.05;
-
-Eigen::VectorXd toVector(const ob::SpaceInformation& si, const ob::State* s) {
-  std::vector<double> reals;
-  si.getStateSpace()->copyToReals(reals, s);
-  return Eigen::Map<const Eigen::VectorXd>(reals.data(), static_cast<Eigen::Index>(reals.size()));
-}
-
-ob::ScopedState<> toState(const ob::SpaceInformationPtr& si, const Eigen::VectorXd& q) {
-  ob::ScopedState<> s(si);
-  std::vector<double> reals(q.data(), q.data() + q.size());
-  si->getStateSpace()->copyFromReals(s.get(), reals);
-  return s;
-}
 
 /// Holds the joints @p hold that have the same value at @p a and @p b (a wrist the fixed paths
 /// do not turn in this window) at that value on every interior vertex of @p path, when the
@@ -104,8 +92,8 @@ bool connect(const ob::SpaceInformationPtr& si, const std::string& planner_name,
              const Eigen::VectorXd& b, const ob::PlannerTerminationCondition& ptc,
              const ob::PlannerTerminationCondition& stop, const PathModificationOptions& options,
              std::vector<Eigen::VectorXd>& interior) {
-  ob::ScopedState<> start = toState(si, a);
-  ob::ScopedState<> goal = toState(si, b);
+  ob::ScopedState<> start = makeState(si, a);
+  ob::ScopedState<> goal = makeState(si, b);
   // The direct segment first: no planner needed when it is free.
   if (si->checkMotion(start.get(), goal.get())) {
     interior.clear();
@@ -142,7 +130,8 @@ bool connect(const ob::SpaceInformationPtr& si, const std::string& planner_name,
     }
   }
   interior.clear();
-  for (std::size_t i = 1; i + 1 < path->getStateCount(); ++i) interior.push_back(toVector(*si, path->getState(i)));
+  for (std::size_t i = 1; i + 1 < path->getStateCount(); ++i)
+    interior.push_back(stateVector(*si->getStateSpace(), path->getState(i)));
   return true;
 }
 

@@ -11,6 +11,7 @@
 #include "multiarm/planning/ompl/certified_motion_validator.hpp"
 #include "multiarm/planning/ompl/composite_space.hpp"
 #include "multiarm/planning/ompl/space_information.hpp"
+#include "multiarm/planning/ompl/state_conversion.hpp"
 #include "multiarm/planning/ompl/state_validity.hpp"
 #include "multiarm/scene/scene.hpp"
 #include "support/scenes.hpp"
@@ -191,6 +192,33 @@ TEST(StateValidity, SafetyDistanceOverride) {
   EXPECT_NEAR(loose->clearance(q), std::min({d.robot_robot.distance - 0.1, d.self.distance, d.obstacle.distance}),
               1e-12);
   EXPECT_DOUBLE_EQ(tight->safetyDistance(), 0.6);
+}
+
+// The one state conversion (state_conversion.hpp) agrees with the composite space's own view and
+// works on a space that is not ours (a compound space, values in OMPL's order).
+TEST(StateConversion, RoundTripsOnTheCompositeAndOnACompoundSpace) {
+  auto si = makeSpaceInformation(sandPool());
+  const auto& space = static_cast<const CompositeSpace&>(*si->getStateSpace());
+  std::mt19937 rng(5);
+  const Eigen::VectorXd q = randomWithin(space, rng);
+  ompl::base::ScopedState<> s = makeState(si, q);
+  EXPECT_TRUE(test::matrixNear(space.view(s.get()), q, 0.0));
+  EXPECT_TRUE(test::matrixNear(stateVector(space, s.get()), q, 0.0));
+  EXPECT_THROW(setStateVector(space, s.get(), Eigen::VectorXd::Zero(3)), Error);
+
+  auto compound = std::make_shared<ompl::base::CompoundStateSpace>();
+  auto a = std::make_shared<ompl::base::RealVectorStateSpace>(2);
+  auto b = std::make_shared<ompl::base::RealVectorStateSpace>(1);
+  a->setBounds(-1, 1);
+  b->setBounds(-1, 1);
+  compound->addSubspace(a, 1.0);
+  compound->addSubspace(b, 1.0);
+  auto csi = std::make_shared<ompl::base::SpaceInformation>(compound);
+  csi->setup();
+  const Eigen::Vector3d v(0.25, -0.5, 0.75);
+  ompl::base::ScopedState<> cs = makeState(csi, v);
+  EXPECT_EQ(cs->as<ompl::base::CompoundState>()->as<ompl::base::RealVectorStateSpace::StateType>(1)->values[0], 0.75);
+  EXPECT_TRUE(test::matrixNear(stateVector(*compound, cs.get()), v, 0.0));
 }
 
 }  // namespace
