@@ -99,6 +99,29 @@ double evaluate(const Eigen::Ref<const Eigen::VectorXd>& c, double x) {
   return v;
 }
 
+double evaluate(const double* c, int n, double x) { return n > 0 ? horner(c, n - 1, x) : 0.0; }
+
+int derivativeInto(const double* c, int n, int order, double* out) {
+  if (order >= n) return 0;
+  for (int k = order; k < n; ++k) {
+    double f = 1.0;
+    for (int i = 0; i < order; ++i) f *= static_cast<double>(k - i);
+    out[k - order] = f * c[k];
+  }
+  return n - order;
+}
+
+double derivativeAt(const Eigen::Ref<const Eigen::VectorXd>& c, int order, double x) {
+  constexpr int kShort = 16;
+  const int n = static_cast<int>(c.size());
+  if (n > kShort) {
+    const Eigen::VectorXd d = derivative(c, order);
+    return evaluate(d, x);
+  }
+  double d[kShort];
+  return evaluate(d, derivativeInto(c.data(), n, order, d), x);
+}
+
 Eigen::VectorXd derivative(const Eigen::Ref<const Eigen::VectorXd>& c, int order) {
   Eigen::VectorXd d = c;
   for (int o = 0; o < order; ++o) {
@@ -322,6 +345,33 @@ double PiecewisePolynomial::maxAbsDerivative(int order, int segment) const {
     for (double x : roots) peak = std::max(peak, std::abs(horner(d, n, x)));
   }
   return peak;
+}
+
+ValueRange PiecewisePolynomial::range(int segment) const {
+  const Eigen::VectorXd& c = coefficients(segment);
+  const double t0 = segmentStart(segment), T = segmentDuration(segment);
+  ValueRange r;
+  r.min = r.max = poly::evaluate(c, 0.0);
+  r.min_time = r.max_time = t0;
+  auto consider = [&](double x) {
+    const double v = poly::evaluate(c, x);
+    if (v < r.min) r.min = v, r.min_time = t0 + x;
+    if (v > r.max) r.max = v, r.max_time = t0 + x;
+  };
+  consider(T);
+  if (c.size() > 2)
+    for (double x : poly::realRootsIn(poly::derivative(c, 1), 0.0, T)) consider(x);
+  return r;
+}
+
+ValueRange PiecewisePolynomial::range() const {
+  ValueRange r = range(0);
+  for (int s = 1; s < segmentCount(); ++s) {
+    const ValueRange q = range(s);
+    if (q.min < r.min) r.min = q.min, r.min_time = q.min_time;
+    if (q.max > r.max) r.max = q.max, r.max_time = q.max_time;
+  }
+  return r;
 }
 
 double PiecewisePolynomial::maxAbsDerivative(int order) const {

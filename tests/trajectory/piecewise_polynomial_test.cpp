@@ -245,3 +245,61 @@ TEST(PiecewisePolynomial, FusedEvaluationEqualsSeparateDerivatives) {
   p.evaluate(p.endTime(), x, v, a);
   EXPECT_DOUBLE_EQ(v, p.velocity(p.endTime()));
 }
+
+// range(): exact extremes bound dense sampling of each segment (over its closed interval: the
+// random profiles jump at knots), are attained where it says, and the whole range is the segments'.
+TEST(PiecewisePolynomial, ExactRangeBoundsDenseSamplingAndIsAttained) {
+  std::mt19937 rng(17);
+  for (int trial = 0; trial < 50; ++trial) {
+    const auto p = randomPolynomial(rng, 3, 1 + trial % 6);
+    const tr::ValueRange r = p.range();
+    double seg_lo = INFINITY, seg_hi = -INFINITY;
+    for (int s = 0; s < p.segmentCount(); ++s) {
+      const Eigen::VectorXd& c = p.coefficients(s);
+      const double t0 = p.segmentStart(s), T = p.segmentDuration(s);
+      double lo = INFINITY, hi = -INFINITY;
+      const int n = 12000;
+      for (int i = 0; i <= n; ++i) {
+        const double v = tr::poly::evaluate(c, T * i / n);
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+      const tr::ValueRange q = p.range(s);
+      EXPECT_LE(q.min, lo + 1e-12);
+      EXPECT_GE(q.max, hi - 1e-12);
+      EXPECT_GE(q.min, lo - 1e-4 * (hi - lo) - 1e-12);
+      EXPECT_LE(q.max, hi + 1e-4 * (hi - lo) + 1e-12);
+      ASSERT_GE(q.min_time, t0);
+      ASSERT_LE(q.max_time, t0 + T);
+      EXPECT_NEAR(tr::poly::evaluate(c, q.min_time - t0), q.min, 1e-12);
+      EXPECT_NEAR(tr::poly::evaluate(c, q.max_time - t0), q.max, 1e-12);
+      seg_lo = std::min(seg_lo, q.min);
+      seg_hi = std::max(seg_hi, q.max);
+    }
+    EXPECT_EQ(seg_lo, r.min);
+    EXPECT_EQ(seg_hi, r.max);
+  }
+}
+
+// The allocation-free helpers agree with the allocating ones.
+TEST(PiecewisePolynomial, PointerHelpersMatchTheVectorHelpers) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int n = 0; n <= 20; ++n) {
+    Eigen::VectorXd c(n);
+    for (int k = 0; k < n; ++k) c[k] = u(rng);
+    const double x = u(rng);
+    for (int order = 0; order <= 4; ++order) {
+      const Eigen::VectorXd d = tr::poly::derivative(c, order);
+      const double expected = d.size() ? tr::poly::evaluate(d, x) : 0.0;
+      EXPECT_NEAR(tr::poly::derivativeAt(c, order, x), expected, 1e-9 * (1.0 + std::abs(expected)))
+          << n << " " << order;
+      if (n > 0) {
+        std::vector<double> out(static_cast<size_t>(n));
+        const int m = tr::poly::derivativeInto(c.data(), n, order, out.data());
+        EXPECT_EQ(m, static_cast<int>(d.size()));
+        EXPECT_NEAR(tr::poly::evaluate(out.data(), m, x), expected, 1e-9 * (1.0 + std::abs(expected)));
+      }
+    }
+  }
+}

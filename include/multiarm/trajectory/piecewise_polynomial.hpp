@@ -8,6 +8,14 @@
 
 namespace multiarm::trajectory {
 
+/// Exact extremes of a piecewise polynomial (or one of its segments) and where they are.
+struct ValueRange {
+  double min = 0.0;       ///< smallest value [its unit]
+  double max = 0.0;       ///< largest value [its unit]
+  double min_time = 0.0;  ///< a time where min is taken [s]
+  double max_time = 0.0;  ///< a time where max is taken [s]
+};
+
 /// h(τ) on [τ_0, τ_S] made of S segments. Segment s covers [τ_s, τ_{s+1}] and is
 ///   h_s(τ) = Σ_k c_{s,k} (τ − τ_s)^k,
 /// i.e. coefficients in ascending powers of the time since the segment's start, in
@@ -54,6 +62,10 @@ class PiecewisePolynomial {
   double maxAbsDerivative(int order, int segment) const;
   /// Exact max over the whole profile of |d^order h/dτ^order|.
   double maxAbsDerivative(int order) const;
+  /// Exact range of h over segment s: its ends and the real roots of dh/dτ inside.
+  ValueRange range(int segment) const;
+  /// Exact range of h over the whole profile.
+  ValueRange range() const;
   /// ∫ (d³h/dτ³)² dτ over the whole profile, exactly [unit²/s⁵].
   double integratedSquaredJerk() const;
 
@@ -80,6 +92,13 @@ Eigen::VectorXd derivative(const Eigen::Ref<const Eigen::VectorXd>& c, int order
 /// Quintic Hermite coefficients (ascending powers of τ ∈ [0, h]) matching position p, velocity v
 /// and acceleration a at both ends of a segment of duration h > 0.
 Eigen::VectorXd quinticHermite(double p0, double v0, double a0, double p1, double v1, double a1, double h);
+/// Σ c_k x^k for c[0..n) (n = 0: the zero polynomial), without allocating.
+double evaluate(const double* c, int n, double x);
+/// Coefficients of the `order`-th derivative of c[0..n) written to out (room for n values);
+/// returns their count (0: the zero polynomial). Allocates nothing.
+int derivativeInto(const double* c, int n, int order, double* out);
+/// The `order`-th derivative of Σ c_k x^k at x (allocates nothing up to 16 coefficients).
+double derivativeAt(const Eigen::Ref<const Eigen::VectorXd>& c, int order, double x);
 /// Real roots of Σ c_k x^k inside [lo, hi] (tiny leading coefficients are dropped).
 std::vector<double> realRootsIn(const Eigen::Ref<const Eigen::VectorXd>& c, double lo, double hi);
 }  // namespace poly

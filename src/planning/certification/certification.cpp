@@ -24,36 +24,6 @@ std::string fmt(double v) { return formatValue(v); }
 /// Longest polynomial (coefficient count) the allocation-free helpers below handle.
 constexpr int kMaxCoefficients = 16;
 
-/// Σ c_k x^k for c[0..n) (Horner).
-double horner(const double* c, int n, double x) {
-  double v = 0.0;
-  for (int k = n - 1; k >= 0; --k) v = v * x + c[k];
-  return v;
-}
-
-/// Coefficients of the order-th derivative of c[0..n) into out; returns their count (0: zero).
-int derivativeOf(const double* c, int n, int order, double* out) {
-  if (order >= n) return 0;
-  for (int k = order; k < n; ++k) {
-    double f = 1.0;
-    for (int i = 0; i < order; ++i) f *= static_cast<double>(k - i);
-    out[k - order] = f * c[k];
-  }
-  return n - order;
-}
-
-// The order-th derivative of segment polynomial c at x (without allocating when it is short).
-double derivativeAt(const Eigen::VectorXd& c, int order, double x) {
-  const int n = static_cast<int>(c.size());
-  if (n > kMaxCoefficients) {
-    const Eigen::VectorXd d = tr::poly::derivative(c, order);
-    return d.size() ? tr::poly::evaluate(d, x) : 0.0;
-  }
-  double d[kMaxCoefficients];
-  const int m = derivativeOf(c.data(), n, order, d);
-  return m ? horner(d, m, x) : 0.0;
-}
-
 }  // namespace
 
 std::string continuityViolation(const tr::PiecewisePolynomial& p, double pos_tol, double rel_tol, double& at) {
@@ -62,8 +32,8 @@ std::string continuityViolation(const tr::PiecewisePolynomial& p, double pos_tol
     const Eigen::VectorXd& next = p.coefficients(s);
     const double d = p.segmentDuration(s - 1);
     for (int order = 0; order <= 2; ++order) {
-      const double left = derivativeAt(prev, order, d);
-      const double right = derivativeAt(next, order, 0.0);
+      const double left = tr::poly::derivativeAt(prev, order, d);
+      const double right = tr::poly::derivativeAt(next, order, 0.0);
       const double tol =
           order == 0 ? pos_tol + 1e-12 * std::max(1.0, std::abs(left)) : rel_tol * std::max(1.0, std::abs(left)) + 1e-9;
       if (std::abs(left - right) > tol) {
@@ -115,37 +85,20 @@ std::pair<double, double> sampledRange(const Eigen::VectorXd& c, double T, int o
   const int n = static_cast<int>(c.size());
   if (n > kMaxCoefficients) return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
   double d[kMaxCoefficients], dd[kMaxCoefficients];
-  const int m = derivativeOf(c.data(), n, order, d);
+  const int m = tr::poly::derivativeInto(c.data(), n, order, d);
   if (m == 0) return {0.0, 0.0};
-  const double first = d[0], last = horner(d, m, T);
+  const double first = d[0], last = tr::poly::evaluate(d, m, T);
   if (m <= 2) return {std::min(first, last), std::max(first, last)};  // linear: extrema at the ends
   double lo = std::min(first, last), hi = std::max(first, last);
   for (int i = 1; i < kRangeSamples; ++i) {
-    const double v = horner(d, m, T * i / kRangeSamples);
+    const double v = tr::poly::evaluate(d, m, T * i / kRangeSamples);
     lo = std::min(lo, v);
     hi = std::max(hi, v);
   }
-  const int m2 = derivativeOf(d, m, 2, dd);
+  const int m2 = tr::poly::derivativeInto(d, m, 2, dd);
   const double h = T / (2.0 * kRangeSamples);
   const double slack = 0.5 * bernsteinBound(dd, m2, T) * h * h;
   return {lo - slack, hi + slack};
-}
-
-/// Exact range of segment s of p (ends and the real roots of the velocity inside).
-std::pair<double, double> segmentRange(const tr::PiecewisePolynomial& p, int s) {
-  const Eigen::VectorXd& c = p.coefficients(s);
-  const double d = p.segmentDuration(s);
-  double lo = tr::poly::evaluate(c, 0.0), hi = lo;
-  auto consider = [&](double x) {
-    const double v = tr::poly::evaluate(c, x);
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  };
-  consider(d);
-  const Eigen::VectorXd dc = tr::poly::derivative(c, 1);
-  if (dc.size() > 0)
-    for (double x : tr::poly::realRootsIn(dc, 0.0, d)) consider(x);
-  return {lo, hi};
 }
 
 /// Per-segment upper bounds on one robot's joint speeds and accelerations (sampledRange, or
@@ -215,18 +168,6 @@ double allowedStep(double m, double a, double b, double c) {
 }
 
 }  // namespace
-
-// Min and max of a piecewise polynomial over its whole domain (segment ends and the real
-// roots of the velocity inside each segment).
-std::pair<double, double> positionRange(const tr::PiecewisePolynomial& p) {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (int s = 0; s < p.segmentCount(); ++s) {
-    const auto [a, b] = segmentRange(p, s);
-    lo = std::min(lo, a);
-    hi = std::max(hi, b);
-  }
-  return {lo, hi};
-}
 
 CertificationResult certifyTrajectories(collision::CollisionWorld& world,
                                         const std::vector<tr::JointTrajectory>& trajectories,
@@ -299,7 +240,8 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
         }
         std::pair<double, double> range = sampledRange(c, T, 0);
         if (!(range.first >= lower && range.second <= upper)) {
-          range = segmentRange(p, sg);
+          const tr::ValueRange exact = p.range(sg);
+          range = {exact.min, exact.max};
           leaves |= range.first < lower || range.second > upper;
         }
         rp.velocity[static_cast<std::size_t>(sg)][j] = v;
@@ -322,10 +264,10 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
         }
       }
       if (leaves) {
-        const auto [lo, hi] = positionRange(p);
+        const tr::ValueRange range = p.range();
         out.within_limits = false;
-        violate(0.0, joint + " position range [" + fmt(lo) + ", " + fmt(hi) + "] leaves [" + fmt(robot.lower[j]) +
-                         ", " + fmt(robot.upper[j]) + "]");
+        violate(0.0, joint + " position range [" + fmt(range.min) + ", " + fmt(range.max) + "] leaves [" +
+                         fmt(robot.lower[j]) + ", " + fmt(robot.upper[j]) + "]");
       }
       double at = 0.0;
       const std::string jump = continuityViolation(traj.joint(j), settings.position_tolerance, tol, at);

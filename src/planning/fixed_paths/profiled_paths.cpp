@@ -46,20 +46,11 @@ std::string unusableBecause(const tr::JointTrajectory& t, const scene::Robot& ro
   constexpr double kLimitTolerance = 1e-9;         // [m or rad]
   constexpr double kAccelerationTolerance = 1e-9;  // [m/s² or rad/s²]
   for (int j = 0; j < t.dof(); ++j) {
-    const tr::PiecewisePolynomial& p = t.joint(j);
-    double worst = 0.0, value = 0.0, at_time = 0.0;
-    for (int s = 0; s < p.segmentCount(); ++s) {
-      const Eigen::VectorXd& c = p.coefficients(s);
-      std::vector<double> at = tr::poly::realRootsIn(tr::poly::derivative(c, 1), 0.0, p.segmentDuration(s));
-      at.push_back(0.0);
-      at.push_back(p.segmentDuration(s));
-      for (double x : at) {
-        const double v = tr::poly::evaluate(c, x);
-        const double beyond = std::max(robot.lower[j] - v, v - robot.upper[j]);
-        if (beyond > kLimitTolerance && beyond > worst) worst = beyond, value = v, at_time = p.knots()[s] + x;
-      }
-    }
-    if (worst > 0.0) {
+    const tr::ValueRange range = t.joint(j).range();
+    const double below = robot.lower[j] - range.min, above = range.max - robot.upper[j];
+    if (std::max(below, above) > kLimitTolerance) {
+      const double value = below >= above ? range.min : range.max;
+      const double at_time = below >= above ? range.min_time : range.max_time;
       return robot.jointNames()[static_cast<size_t>(j)] + " reaches " + formatValue(value) +
              " at t = " + formatValue(at_time) + " s, outside its limits [" + formatValue(robot.lower[j]) + ", " +
              formatValue(robot.upper[j]) + "]";

@@ -74,10 +74,6 @@ struct CertificationResult {
 std::string continuityViolation(const trajectory::PiecewisePolynomial& p, double position_tolerance,
                                 double relative_tolerance, double& at);
 
-/// Exact minimum and maximum of a piecewise polynomial over its domain (segment ends and the
-/// real roots of its derivative) [its unit].
-std::pair<double, double> positionRange(const trajectory::PiecewisePolynomial& p);
-
 /// Certifies @p trajectories (one per robot of world.scene(), scene order, all on [0, T]) on
 /// [0, max end time]. Only the world's internal workspace is modified.
 /// @throws multiarm::Error when the count or a trajectory's dof does not match the scene.
