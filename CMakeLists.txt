@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(MULTIARM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MULTIARM_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+option(MULTIARM_BUILD_PYTHON "Build the Python module multiarm (pybind11, build/python/)" ON)
 option(MULTIARM_BUILD_FUZZERS "Build the libFuzzer targets (clang; see tools/fuzz.sh)" OFF)
 
 include(GNUInstallDirs)
@@ -60,6 +61,10 @@ target_link_libraries(multiarm INTERFACE ${_modules})
 add_library(multiarm::multiarm ALIAS multiarm)
 
 add_subdirectory(src/cli)
+
+if(MULTIARM_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(MULTIARM_BUILD_TESTS)
   enable_testing()

@@ -15,7 +15,7 @@ function(multiarm_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-foreach(module core kinematics trajectory scene collision planning io cli viz cmake_consumer include_order)
+foreach(module core kinematics trajectory scene collision planning io cli viz cmake_consumer include_order python slurm)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

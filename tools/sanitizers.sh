@@ -2,7 +2,8 @@
 # tools/sanitizers.sh [BUILD_DIR]
 # Builds the C++ tests with AddressSanitizer + UndefinedBehaviorSanitizer (LeakSanitizer on) in
 # BUILD_DIR (default build-asan) and runs them, all but the tests labelled no_sanitizer (Python,
-# the browser and the find_package consumer: processes that are not instrumented). Any report
+# the browser, Slurm's daemons and the find_package consumer: processes that are not instrumented;
+# the Python module is not built here). Any report
 # fails the test that triggered it. Used by .ci/run after the plain suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,7 +16,8 @@ flags+=" -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 cmake -S . -B "$build" "${launcher[@]}" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="$flags" \
-  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DMULTIARM_BUILD_BENCHMARKS=OFF
+  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DMULTIARM_BUILD_BENCHMARKS=OFF \
+  -DMULTIARM_BUILD_PYTHON=OFF  # an uninstrumented interpreter cannot load an ASan module
 cmake --build "$build" -j2
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1:${ASAN_OPTIONS:-}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:${UBSAN_OPTIONS:-}"

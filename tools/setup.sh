@@ -21,6 +21,9 @@ packages=(
   libasan8 libubsan1           # tools/sanitizers.sh (gcc's runtimes; build-essential brings them too)
   libcli11-dev
   clang-format-14
+  pybind11-dev python3-pytest  # the Python module (python/) and its tests (tests/python/)
+  slurm-wlm munge              # tests/slurm: a single-node Slurm runs the bench job array
+  parallel                     # tests/cli: the GNU parallel recipe of docs/benchmarks.md
 )
 
 # Node.js and npm build and test the browser viewer; install Debian's only when there is no `node`.

@@ -11,7 +11,11 @@
 //                          median makespan, tip path length, minimum clearance, peak acceleration
 //                          over the limit, integrated squared jerk;
 //   runs.csv               one row per plan() run.
-// Progress goes to stderr. Exit 0 when the suite ran (whatever the plans' outcomes), 2 on bad input.
+// --shard i/n runs every n-th (problem × planner-or-strategy × run) cell from cell i with the
+// unsharded run's seeds and writes shard.json too (bench_cells.cpp); `multiarm bench --merge
+// DIR... --out DIR` merges shards 1..n (bench_merge.cpp). Progress goes to stderr: a bar with an
+// ETA on a terminal, plain lines otherwise (bench_progress.cpp). Exit 0 when the suite ran (whatever the plans'
+// outcomes), 2 on bad input.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -24,25 +28,15 @@
 #include <string>
 #include <vector>
 
-#include <ompl/geometric/SimpleSetup.h>
-#include <ompl/tools/benchmark/Benchmark.h>
 #include <ompl/util/Console.h>
 #include <yaml-cpp/yaml.h>
 
+#include "bench_suite.hpp"
 #include "commands.hpp"
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
-#include "multiarm/io/atomic_file.hpp"
-#include "multiarm/io/comparison_table.hpp"
-#include "multiarm/planning/fixed_paths/fixed_paths.hpp"
-#include "multiarm/planning/fixed_paths/profiled_paths.hpp"
-#include "multiarm/planning/ompl/composite_space.hpp"
 #include "multiarm/planning/ompl/planner_factory.hpp"
-#include "multiarm/planning/ompl/space_information.hpp"
-#include "multiarm/planning/ompl_planners/path_modification_planner.hpp"
-#include "multiarm/planning/ompl_planners/time_adjust_planner.hpp"
 #include "multiarm/planning/plan.hpp"
-#include "multiarm/planning/repair/conflict_window.hpp"
 #include "multiarm/planning/types/tool_orientation.hpp"
 #include "multiarm/scene/scene.hpp"
 #include "multiarm/scene/yaml_guard.hpp"
@@ -52,24 +46,6 @@ namespace multiarm::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// What to run on one scene.
-struct SuiteEntry {
-  std::string scene_path;
-  std::vector<std::string> problems;  ///< empty: all problems of the scene (none when random_problems > 0)
-  int random_problems = 0;            ///< extra seeded random start/goal pairs
-  std::uint32_t random_seed = 1;
-};
-
-struct Suite {
-  std::vector<SuiteEntry> entries;
-  std::vector<planning::Strategy> strategies{planning::Strategy::TimeAdjustment, planning::Strategy::PathModification,
-                                             planning::Strategy::Reactive};
-  // Not BITstar: OMPL 1.5's Benchmark polls its progress from another thread, which races.
-  std::vector<std::string> planners{"RRTConnect", "PRM", "RRTstar", "KPIECE1"};
-  int runs = 5;
-  double time_limit_s = 5.0;
-};
 
 void checkPlanners(const std::vector<std::string>& names, const std::string& what) {
   for (const auto& n : names) planning::checkPlannerName(n, what);
@@ -233,77 +209,9 @@ std::vector<scene::Problem> randomProblems(const scene::Scene& scene, int count,
   return problems;
 }
 
-// One OMPL benchmark log for a problem: the strategies as OMPL planners beside the stock ones.
-void runOmplBenchmark(const scene::Scene& scene, const scene::Problem& problem, const Suite& suite,
-                      const std::string& experiment, const std::string& log_path) {
-  auto si = planning::makeSpaceInformation(scene);
-  const auto& space = planning::compositeSpace(*si);
-  ompl::geometric::SimpleSetup ss(si);
-  ompl::base::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
-  space.fromVector(problem.start, start.get());
-  space.fromVector(problem.goal, goal.get());
-  ss.setStartAndGoalStates(start, goal);
-
-  ompl::tools::Benchmark bench(ss, experiment);
-  for (auto strategy : suite.strategies) {
-    if (strategy == planning::Strategy::TimeAdjustment) {
-      planning::PlanOptions options;
-      options.profile = trajectory::ProfileType::CubicSpline;
-      bench.addPlanner(std::make_shared<planning::TimeAdjustPlanner>(si, scene, options));
-    } else if (strategy == planning::Strategy::PathModification) {
-      // The fixed paths every strategy starts from (single-arm detours where a profiled path hits
-      // the static scene); the profiled paths when those cannot be made (the planner's own
-      // repairs then face the obstacles too).
-      planning::PlanOptions options;
-      options.profile = trajectory::ProfileType::CubicSpline;
-      options.time_limit_s = suite.time_limit_s;
-      const planning::FixedPathsResult fixed =
-          planning::fixedPaths(scene, problem, planning::fixedPathsRequest(options, scene.robotCount()));
-      const auto paths = fixed.ok()
-                             ? fixed.trajectories()
-                             : planning::profiledTrajectories(scene, problem, trajectory::ProfileType::CubicSpline);
-      planning::PathModificationOptions pm;
-      pm.hold_joints = planning::revoluteJointIndices(scene);  // as planPathModification holds the wrists
-      bench.addPlanner(std::make_shared<planning::PathModificationPlanner>(
-          si, planning::sampleSynchronous(scene, paths, pm.path_samples), pm));
-    }
-  }
-  for (const auto& name : suite.planners) bench.addPlanner(planning::makePlanner(si, name));
-
-  int run_index = 0;
-  // Each run gets its own seed (1, 2, ...), so the logs are reproducible.
-  bench.setPreRunEvent(
-      [&run_index](const ompl::base::PlannerPtr&) { ompl::RNG::setSeed(static_cast<std::uint32_t>(++run_index)); });
-  ompl::tools::Benchmark::Request request;
-  request.maxTime = suite.time_limit_s;
-  request.maxMem = 4096.0;
-  request.runCount = static_cast<unsigned>(suite.runs);
-  request.displayProgress = false;
-  request.saveConsoleOutput = false;  // OMPL's console capture garbles the log (TOOLCHAIN.md)
-  request.simplify = true;
-  bench.benchmark(request);
-  if (!bench.saveResultsToFile(log_path.c_str())) throw Error(log_path + ": cannot write the OMPL benchmark log");
-}
-
-io::ComparisonRow compare(const scene::Scene& scene, const scene::Problem& problem, planning::Strategy strategy,
-                          const Suite& suite, const std::string& label, std::vector<io::BenchmarkRun>& all_runs) {
-  std::vector<io::BenchmarkRun> runs;
-  for (int run = 1; run <= suite.runs; ++run) {
-    planning::PlanOptions options;
-    options.strategy = strategy;
-    options.profile = trajectory::ProfileType::CubicSpline;
-    options.time_limit_s = suite.time_limit_s;
-    options.seed = static_cast<std::uint32_t>(run);
-    runs.push_back(
-        io::benchmarkRun(label, planning::strategyName(strategy), run, planning::plan(scene, problem, options)));
-  }
-  all_runs.insert(all_runs.end(), runs.begin(), runs.end());
-  return io::summarizeRuns(runs);
-}
-
 struct BenchArgs {
-  std::vector<std::string> scenes;
-  std::string suite, problems, strategies, planners, out;
+  std::vector<std::string> scenes, merge;
+  std::string suite, problems, strategies, planners, out, shard;
   int runs = 0;
   double time_limit_s = 0.0;
   long random_problems = 0;
@@ -313,6 +221,17 @@ struct BenchArgs {
 int runBench(const BenchArgs& a, const CLI::App& cmd) {
   // OMPL's informational messages would drown the summary; warnings and errors still show.
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  if (a.out == kStandardOutput) throw Error("--out: needs a directory, got '-' (the comparison goes to stdout anyway)");
+  if (cmd.count("--merge")) {
+    for (const char* other : {"SCENE", "--suite", "--problems", "--strategies", "--planners", "--runs", "--time-limit",
+                              "--random-problems", "--seed", "--shard"}) {
+      if (cmd.count(other))
+        throw Error(std::string("--merge: merges finished shards, ") + other +
+                    " does not apply (the shards name their campaign)");
+    }
+    return runBenchMerge(a.merge, a.out);
+  }
+  const io::Shard shard = cmd.count("--shard") ? io::parseShard(a.shard, "--shard") : io::Shard{};
   Suite suite;
   if (cmd.count("--suite")) suite = loadSuite(a.suite);
   const std::vector<std::string> problems = splitList(a.problems);
@@ -342,18 +261,13 @@ int runBench(const BenchArgs& a, const CLI::App& cmd) {
     checkTimeLimit(a.time_limit_s, "--time-limit");
     suite.time_limit_s = a.time_limit_s;
   }
-  if (a.out == kStandardOutput) throw Error("--out: needs a directory, got '-' (the comparison goes to stdout anyway)");
   const std::string& out_dir = a.out;
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) throw Error("--out: cannot create directory '" + out_dir + "': " + ec.message());
 
   // Load every scene first, so that bad input fails before hours of benchmarking.
-  struct Job {
-    std::shared_ptr<scene::Scene> scene;
-    scene::Problem problem;
-  };
-  std::vector<Job> jobs;
+  std::vector<BenchJob> jobs;
   for (const auto& entry : suite.entries) {
     auto scene = std::make_shared<scene::Scene>(scene::Scene::fromFile(entry.scene_path));
     // No `problems`: all of the scene's, unless the entry asks for random problems only.
@@ -369,27 +283,7 @@ int runBench(const BenchArgs& a, const CLI::App& cmd) {
     for (auto& p : randomProblems(*scene, entry.random_problems, entry.random_seed))
       jobs.push_back({scene, std::move(p)});
   }
-
-  std::vector<io::ComparisonRow> rows;
-  std::vector<io::BenchmarkRun> runs;
-  int done = 0;
-  for (const auto& job : jobs) {
-    const std::string label = job.scene->name() + "/" + job.problem.name;
-    const std::string experiment = job.scene->name() + "_" + job.problem.name;
-    std::cerr << "bench: [" << ++done << "/" << jobs.size() << "] " << label << ": OMPL benchmark\n";
-    runOmplBenchmark(*job.scene, job.problem, suite, experiment, (fs::path(out_dir) / (experiment + ".log")).string());
-    for (auto strategy : suite.strategies) {
-      std::cerr << "bench: [" << done << "/" << jobs.size() << "] " << label << ": " << planning::strategyName(strategy)
-                << " x" << suite.runs << "\n";
-      rows.push_back(compare(*job.scene, job.problem, strategy, suite, label, runs));
-    }
-  }
-  const std::string markdown = io::comparisonMarkdown(rows, suite.runs, suite.time_limit_s);
-  io::writeFileAtomically((fs::path(out_dir) / "comparison.csv").string(), io::comparisonCsv(rows));
-  io::writeFileAtomically((fs::path(out_dir) / "comparison.md").string(), markdown);
-  io::writeFileAtomically((fs::path(out_dir) / "runs.csv").string(), io::runsCsv(runs));
-  std::cout << markdown;
-  return 0;
+  return runBenchCells(jobs, suite, shard, out_dir, cmd.count("--shard") > 0);
 }
 
 }  // namespace
@@ -405,7 +299,8 @@ Run addBenchCommand(CLI::App& app) {
       "Writes into DIR one OMPL benchmark log per scene/problem (<scene>_<problem>.log: the strategies as OMPL "
       "planners beside the stock ones; ompl_benchmark_statistics DIR/*.log -d DIR/results.db makes a Planner Arena "
       "database), comparison.csv / comparison.md (per problem and strategy over plan() runs with seeds 1..N) and "
-      "runs.csv (one row per run). Options override the suite file. Progress goes to stderr.");
+      "runs.csv (one row per run). Options override the suite file. Progress goes to stderr (a bar with an ETA on "
+      "a terminal). --shard i/n runs 1/n of the cells; --merge DIR... --out DIR merges the shards.");
   cmd->add_option("SCENE", a->scenes, "scene files (YAML), added to the suite's entries");
   cmd->add_option("--suite", a->suite, "suite file (YAML: runs, time_limit, strategies, planners, entries)");
   cmd->add_option("--problems", a->problems, "problems of the SCENEs, comma-separated (default: all)");
@@ -417,6 +312,13 @@ Run addBenchCommand(CLI::App& app) {
   cmd->add_option("--random-problems", a->random_problems, "extra seeded random start/goal pairs per SCENE")
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "seed of the random problems")->capture_default_str();
+  cmd->add_option("--shard", a->shard,
+                  "run shard i of n (i/n, 1-based): every n-th (problem x planner-or-strategy x run) cell from cell "
+                  "i, with the unsharded run's seeds; writes shard.json for --merge");
+  cmd->add_option("--merge", a->merge,
+                  "merge the --out directories of shards 1..n of one campaign into --out: comparison.csv/.md, "
+                  "runs.csv, one OMPL log per problem and results.db (ompl_benchmark_statistics)")
+      ->expected(1, -1);
   cmd->add_option("--out", a->out, "output directory (created)")->required();
   return [a, cmd] { return runBench(*a, *cmd); };
 }

@@ -31,12 +31,8 @@
 #include "multiarm/collision/synchronous_motion.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/io/json_guard.hpp"
-#include "multiarm/io/plan_file.hpp"
 #include "multiarm/io/plan_json.hpp"
-#include "multiarm/io/survey_json.hpp"
-#include "multiarm/planning/certification/verify_exact.hpp"
-#include "multiarm/planning/certification/verify_trajectories.hpp"
-#include "multiarm/planning/survey/survey_check.hpp"
+#include "multiarm/io/trajectory_check.hpp"
 #include "multiarm/planning/time_adjustment/adjustability.hpp"
 #include "multiarm/scene/scene.hpp"
 
@@ -141,93 +137,10 @@ int checkProblems(const scene::Scene& scene, const std::optional<std::string>& o
 
 // ---------------------------------------------------------------- trajectories
 
-ordered_json violationJson(const planning::Violation& v) {
-  ordered_json j;
-  if (!v.robot.empty()) j["robot"] = v.robot;
-  if (!v.joint.empty()) j["joint"] = v.joint;
-  j["t"] = v.t;
-  j["what"] = v.what;
-  if (v.value) j["value"] = *v.value;
-  if (v.limit) j["limit"] = *v.limit;
-  if (v.pair) j["pair"] = *v.pair;
-  if (v.segment_t) j["segment_t"] = *v.segment_t;
-  return j;
-}
-
-ordered_json checkJson(const planning::CheckOutcome& c) {
-  ordered_json j;
-  j["ok"] = c.ok();
-  j["violations"] = c.violations;
-  if (c.first) j["first"] = violationJson(*c.first);
-  return j;
-}
-
-ordered_json collisionJson(const planning::CollisionVerification& c) {
-  if (!c.skipped.empty()) return {{"ok", false}, {"skipped", c.skipped}};
-  ordered_json j = checkJson(c);
-  j["samples"] = c.samples;
-  j["segments_certified"] = c.segments_certified;
-  j["distance_queries"] = c.distance_queries;
-  j["min_robot_distance_m"] = distanceJson(c.min_robot_distance_m);
-  j["min_self_distance_m"] = distanceJson(c.min_self_distance_m);
-  j["min_obstacle_distance_m"] = distanceJson(c.min_obstacle_distance_m);
-  if (std::isfinite(c.min_clearance_m)) j["min_clearance_m"] = c.min_clearance_m;
-  return j;
-}
-
 int checkTrajectory(const scene::Scene& scene, const std::string& file) {
-  const io::PlanFile plan = io::readPlanJson(file, scene);
-  const nlohmann::json root = io::readAndParseJson(file);
-  planning::VerificationSettings settings;
-  settings.problem = plan.problem;
-  // The exact trajectory when the file has it (what plan certified); the samples otherwise.
-  const bool exact = !plan.exact.empty();
-  const planning::TrajectoryVerification v =
-      exact ? planning::verifyExactTrajectories(scene, plan.exact, settings, plan.profile == "time-optimal",
-                                                &plan.trajectories)
-            : planning::verifyTrajectories(scene, plan.trajectories, settings);
-  ordered_json out;
-  out["scene"] = scene.name();
-  out["trajectory"] = file;
-  out["problem"] = plan.problem ? ordered_json(*plan.problem) : ordered_json(nullptr);
-  out["certified_from"] = exact ? "piecewise_polynomial" : "samples";
-  out["ok"] = true;  // set below, once every check ran
-  out["duration_s"] = v.duration_s;
-  ordered_json checks;
-  checks["position_limits"] = checkJson(v.position_limits);
-  checks["velocity_limits"] = checkJson(v.velocity_limits);
-  checks["acceleration_limits"] = checkJson(v.acceleration_limits);
-  if (v.jerk_checked) checks["jerk_limits"] = checkJson(v.jerk_limits);
-  checks["continuity"] = checkJson(v.continuity);
-  if (v.endpoints_checked) checks["endpoints"] = checkJson(v.endpoints);
-  checks["collision"] = collisionJson(v.collision);
-  checks["tool_orientation"] = checkJson(v.tool_orientation);
-  checks["tool_orientation"]["worst_tilt_deg"] = v.worst_tilt_deg;
-  checks["tool_orientation"]["worst_yaw_deg"] = v.worst_yaw_deg;
-  if (v.samples_checked) checks["samples_match"] = checkJson(v.samples_match);
-  bool ok = v.ok;
-  if (root.contains("survey")) {
-    // A survey plan: its stations too (positions, heights, tilt, speed at the triggers).
-    const io::SurveySection section = io::readSurveySection(root, file, scene);
-    const planning::SurveyCheck s =
-        planning::checkSurveyStations(scene, section.name, section.from_line, section.trigger_times, plan.trajectories);
-    ordered_json j;
-    j["ok"] = s.ok;
-    j["survey"] = section.name;
-    j["stations"] = s.stations;
-    j["worst_station_error_m"] = s.accuracy.station_error_m;
-    j["worst_height_error_m"] = s.accuracy.height_error_m;
-    j["worst_speed_deviation"] = s.accuracy.speed_deviation;
-    j["worst_tilt_deg"] = s.accuracy.tilt_deg;
-    j["violation"] = s.violation.empty() ? ordered_json(nullptr) : ordered_json(s.violation);
-    checks["survey_stations"] = j;
-    ok = ok && s.ok;
-  }
-  out["checks"] = checks;
-  out["ok"] = ok;
-  out["not_checked"] = io::coverageToJson(scene);
+  const ordered_json out = io::trajectoryCheckJson(scene, io::readAndParseJson(file), file);
   std::cout << out.dump(2) << "\n";
-  return ok ? 0 : 1;
+  return out["ok"].get<bool>() ? 0 : 1;
 }
 
 struct CheckArgs {

@@ -9,4 +9,7 @@ multiarm_add_module(io
     plan_file.cpp
     comparison_table.cpp
     survey_json.cpp
+    trajectory_check.cpp
+    bench_shard.cpp
+    ompl_log.cpp
   DEPENDS multiarm_planning multiarm_scene nlohmann_json::nlohmann_json ZLIB::ZLIB)

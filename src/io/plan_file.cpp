@@ -144,7 +144,10 @@ trajectory::JointTrajectory readPolynomial(const JsonReader& r, const json& pp, 
 
 PlanFile readPlanJson(const std::string& file, const scene::Scene& scene) {
   // Size, depth and duplicate keys are checked before the document is built (json_guard.hpp).
-  const json root = readAndParseJson(file);
+  return readPlanJson(readAndParseJson(file), file, scene);
+}
+
+PlanFile readPlanJson(const json& root, const std::string& file, const scene::Scene& scene) {
   const JsonReader r(file);
   if (!root.is_object()) r.fail("(root)", "expected an object, got " + JsonReader::shown(root));
   PlanFile out;

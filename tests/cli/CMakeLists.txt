@@ -31,3 +31,10 @@ multiarm_add_test(determinism_test
 multiarm_add_test(survey_command_test
   SOURCES survey_command_test.cpp
   DEPENDS nlohmann_json::nlohmann_json Eigen3::Eigen)
+
+# Sharded campaigns (issue #18): the GNU parallel recipe of docs/benchmarks.md, 3 shards merged
+# into the unsharded run's tables; the merge's refusals.
+add_test(NAME cli.bench_shards_merge_to_the_unsharded_run
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_shards_test.sh $<TARGET_FILE:multiarm_cli> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/bench_shards)
+set_tests_properties(cli.bench_shards_merge_to_the_unsharded_run PROPERTIES TIMEOUT 600)

@@ -7,7 +7,11 @@
 
 #include <ompl/util/Console.h>
 
+#include <atomic>
+#include <chrono>
+#include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "multiarm/collision/collision_world.hpp"
@@ -139,3 +143,38 @@ TEST(Deadline, APassedDeadlineLeavesTheCollisionMapAllObstacleAndTimedOut) {
 }
 
 }  // namespace
+
+TEST(Deadline, ACancelFlagPassesTheDeadlineWhateverTheTime) {
+  auto flag = std::make_shared<std::atomic<bool>>(false);
+  const mp::Deadline d = mp::Deadline::after(1e6, flag);
+  EXPECT_FALSE(d.passed());
+  EXPECT_FALSE(d.cancelled());
+  flag->store(true);
+  EXPECT_TRUE(d.passed());
+  EXPECT_TRUE(d.cancelled());
+  EXPECT_EQ(d.remaining_s(), 0.0);
+  EXPECT_EQ(mp::timeLimitReason(d, "certification"), "cancelled during certification");
+}
+
+// An anytime planner runs until its budget: set from another thread, the flag ends the call at
+// its next check, long before the budget (the Python module's KeyboardInterrupt relies on it).
+TEST(Deadline, ACancelledPlanStopsAtTheNextCheckAsFailed) {
+  const ms::Scene& scene = multiarm::test::sandPool();
+  mp::PlanOptions options;
+  options.strategy = mp::Strategy::PathModification;
+  options.planner = "RRTstar";
+  options.time_limit_s = 600.0;
+  auto flag = std::make_shared<std::atomic<bool>>(false);
+  options.cancel = flag;
+  std::thread canceller([flag] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    flag->store(true);
+  });
+  const auto start = std::chrono::steady_clock::now();
+  const mp::PlanResult result = mp::plan(scene, "head_on", options);
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  canceller.join();
+  EXPECT_EQ(result.status, mp::PlanStatus::Failed);
+  EXPECT_NE(result.reason.find("cancelled during"), std::string::npos) << result.reason;
+  EXPECT_LT(elapsed, options.time_limit_s / 2);  // stopped, not run to its budget
+}

@@ -3,6 +3,7 @@
 /// Reading a trajectory JSON file (DESIGN.md: MoveIt's JointTrajectory shape, `t` in seconds)
 /// back into samples, checked against the scene it claims to belong to.
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,5 +42,9 @@ inline constexpr std::size_t kMaxPlanPolynomialCoefficients = 64;
 /// within the motion horizon, with a segment count or coefficient count that does not match, or
 /// more than kMaxPlanPolynomialCoefficients coefficients in a segment.
 PlanFile readPlanJson(const std::string& file, const scene::Scene& scene);
+
+/// The same checks on a document already parsed (e.g. io::planToJson of a plan in memory, as
+/// the Python module's check() does); @p file names it in the messages.
+PlanFile readPlanJson(const nlohmann::json& root, const std::string& file, const scene::Scene& scene);
 
 }  // namespace multiarm::io

@@ -208,8 +208,9 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
     path.static_hit = closestAt(world, path.trajectory, profiled.first_violation_time_s);
     const SynchronousPath original = sampleSynchronous(alone, {path.trajectory}, kDetourPathSamples);
     const OmplSeedScope seed(request.seed);
-    const ob::PlannerTerminationCondition ptc =
-        timeLimitCondition(std::min(request.detour_time_limit_s, request.deadline.remaining_s()));
+    const ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
+        timeLimitCondition(std::min(request.detour_time_limit_s, request.deadline.remaining_s())),
+        timeLimitCondition(request.deadline));
     // Plan keeping kDetourPadding from the obstacles (a shortcut detour otherwise grazes the
     // obstacle it goes round); without it when the path has to run closer (e.g. a pick from a
     // table a few millimetres below the gripper).

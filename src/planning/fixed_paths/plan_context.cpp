@@ -18,7 +18,7 @@ PlanContext::PlanContext(const scene::Scene& scene, const scene::Problem& proble
                 scene.source() + " has " + std::to_string(scene.robotCount()) + " robots");
   validatePlanOptions(options, scene.robotCount());
   if (options.strategy != Strategy::Reactive) checkPlannerName(options.planner, "option planner");
-  deadline_ = Deadline::after(options.time_limit_s);
+  deadline_ = Deadline::after(options.time_limit_s, options.cancel);
 }
 
 CertificationSettings PlanContext::certification() const {

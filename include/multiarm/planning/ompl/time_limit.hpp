@@ -22,9 +22,10 @@ inline ompl::base::PlannerTerminationCondition timeLimitCondition(double seconds
   return ompl::base::timedPlannerTerminationCondition(std::min(seconds, kMaxOmplTimeLimit_s));
 }
 
-/// The time left until @p deadline as a termination condition (true at once once it passed).
+/// @p deadline as a termination condition: true once it passed or was cancelled (asked at each
+/// of the planner's checks, so a cancel stops OMPL too).
 inline ompl::base::PlannerTerminationCondition timeLimitCondition(const Deadline& deadline) {
-  return timeLimitCondition(deadline.remaining_s());
+  return ompl::base::PlannerTerminationCondition([deadline] { return deadline.passed(); });
 }
 
 }  // namespace multiarm::planning

@@ -4,7 +4,9 @@
 /// profile, which OMPL planner, limits on time, the seed, certification settings and the
 /// priority order of the robots. Shared by every strategy.
 
+#include <atomic>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -92,6 +94,10 @@ struct PlanOptions {
   /// > 0: record PlanResult::distance_series (the robot–robot minimum distance at
   /// planSampleTimes(result, dt)) with the plan's own collision model [s]; 0: none.
   double distance_series_dt_s = 0.0;
+  /// Optional cancel flag: once another thread sets it, every check of the call's deadline
+  /// (Deadline::passed) is true, so the call ends at its next check as Failed with the reason
+  /// "cancelled during <phase>". Null: not cancellable.
+  std::shared_ptr<const std::atomic<bool>> cancel;
 };
 
 /// The certification settings of a plan: options.certification, with the jerk check on for the
