@@ -5,6 +5,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -55,6 +56,22 @@ void buildDatabase(const std::vector<std::string>& logs, const std::string& db) 
     throw Error("--merge: " + std::string(kStatistics) + " failed on the merged logs (" + db + ")");
 }
 
+// The campaign's planner order (OMPL names a planner "geometric_<name>"), so that the merged log
+// lists its planners as the unsharded run's does whichever shard ran which first.
+void orderPlanners(io::OmplLog& log, const std::vector<std::string>& labels) {
+  const auto rank = [&](const io::OmplLogPlanner& p) {
+    for (std::size_t k = 0; k < labels.size(); ++k) {
+      const std::string& l = labels[k];
+      if (p.name == l || (p.name.size() > l.size() && p.name.compare(p.name.size() - l.size(), l.size(), l) == 0 &&
+                          p.name[p.name.size() - l.size() - 1] == '_'))
+        return k;
+    }
+    return labels.size();
+  };
+  std::stable_sort(log.planners.begin(), log.planners.end(),
+                   [&](const io::OmplLogPlanner& a, const io::OmplLogPlanner& b) { return rank(a) < rank(b); });
+}
+
 }  // namespace
 
 int runBenchMerge(const std::vector<std::string>& dirs, const std::string& out_dir) {
@@ -83,7 +100,9 @@ int runBenchMerge(const std::vector<std::string>& dirs, const std::string& out_d
     }
     if (parts.empty()) continue;  // a campaign without OMPL planners
     const std::string log = (fs::path(out_dir) / (experiment + ".log")).string();
-    io::writeFileAtomically(log, io::formatOmplLog(io::mergeOmplLogs(parts, merged.runs_per_cell)));
+    io::OmplLog joined = io::mergeOmplLogs(parts, merged.runs_per_cell);
+    orderPlanners(joined, shards.front().shape.ompl_planners);
+    io::writeFileAtomically(log, io::formatOmplLog(joined));
     logs.push_back(log);
   }
   const std::string markdown = io::comparisonMarkdown(merged.rows, merged.runs_per_cell, merged.time_limit_s);

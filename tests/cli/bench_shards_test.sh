@@ -36,4 +36,18 @@ expect_refusal "shard 2/3 is missing" --merge "$out"/shard-1 "$out"/shard-3 --ou
 expect_refusal "is also in" --merge "$out"/shard-1 "$out"/shard-1 "$out"/shard-2 --out "$out/bad"
 expect_refusal "holds no shard.json" --merge "$out"/whole --out "$out/bad"
 expect_refusal "--shard: expected i/n" --suite "$suite" --shard 4/3 --out "$out/bad"
-echo "bench shards: merged 3 shards equal the unsharded run"
+
+# Progress: plain lines when stderr is not a terminal; a bar redrawn in place, with an ETA, on a
+# terminal (script(1) gives the command a pseudo-terminal).
+"$multiarm" bench --suite "$suite" --shard 1/3 --out "$out/plain" 2>"$out/plain.err" >/dev/null
+if grep -q $'\r' "$out/plain.err" || ! grep -q '^bench: \[[0-9]*/[0-9]* cells\] done$' "$out/plain.err"; then
+  echo "plain progress expected on a pipe, got: $(cat -v "$out/plain.err")" >&2
+  exit 1
+fi
+script -qec "'$multiarm' bench --suite '$suite' --shard 3/3 --out '$out/tty' >/dev/null" /dev/null >"$out/tty.txt"
+if ! grep -q $'\r' "$out/tty.txt" || ! grep -q 'ETA [0-9]*:[0-9][0-9]:[0-9][0-9]' "$out/tty.txt" ||
+  ! grep -q '\] 3/3 ETA 0:00:00' "$out/tty.txt"; then
+  echo "a progress bar with an ETA expected on a terminal, got: $(cat -v "$out/tty.txt")" >&2
+  exit 1
+fi
+echo "bench shards: merged 3 shards equal the unsharded run; progress plain on a pipe, a bar on a terminal"

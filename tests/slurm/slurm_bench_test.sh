@@ -1,15 +1,17 @@
 #!/usr/bin/env bash
-# slurm_bench_test.sh MULTIARM SOURCE_DIR
+# slurm_bench_test.sh MULTIARM SOURCE_DIR [KEEP_DIR]
 # A real single-node Slurm on this machine (issue #18): a private munged, slurmctld and slurmd
 # with a generated slurm.conf in a temporary folder, localhost only; submits
 # tools/slurm/bench_array.sbatch on benchmarks/suites/tiny.yaml as a 2-task array plus the
 # dependent merge job, waits, and compares the merged result with the unsharded run
 # (tools/compare_bench.py). Every daemon it started is stopped by its PID on exit. A daemon that
-# cannot start fails the test with the daemon's own log lines (never skipped).
+# cannot start fails the test with the daemon's own log lines (never skipped). KEEP_DIR, when
+# given, receives the merged and the unsharded outputs and the jobs' logs.
 set -euo pipefail
 multiarm="$(realpath "$1")"
 src="$(realpath "$2")"
 suite="$src/benchmarks/suites/tiny.yaml"
+keep="${3:-}"
 
 tmp="$(mktemp -d /tmp/multiarm-slurm.XXXXXX)"
 chmod 755 "$tmp"  # munged (user munge) must reach its socket folder
@@ -142,4 +144,9 @@ done
 "$multiarm" bench --suite "$suite" --out "$tmp/whole" >/dev/null 2>"$tmp/log/whole.err" ||
   fail "the unsharded run failed" "$tmp/log/whole.err"
 ompl_benchmark_statistics "$tmp"/whole/*.log -d "$tmp/whole/results.db" >/dev/null
+if [[ -n "$keep" ]]; then
+  rm -rf "$keep"
+  mkdir -p "$keep"
+  cp -r "$out/merged" "$tmp/whole" "$tmp/log" "$keep/"
+fi
 /usr/bin/python3 "$src/tools/compare_bench.py" "$out/merged" "$tmp/whole"
