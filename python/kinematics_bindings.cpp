@@ -1,6 +1,9 @@
 // multiarm.Chain, forward_kinematics(), jacobian(): the kinematics module (docs/kinematics.md).
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <filesystem>
 
 #include "bindings.hpp"
 #include "multiarm/core/error.hpp"
@@ -23,9 +26,13 @@ void checkSize(const kinematics::Chain& chain, const Eigen::VectorXd& q) {
 
 void bindKinematics(py::module_& m) {
   py::class_<kinematics::Chain>(m, "Chain", "A serial chain from a URDF (root to tip), immutable.")
-      .def_static("from_urdf", &kinematics::Chain::fromUrdfFile, py::arg("path"), py::arg("root_link") = "",
-                  py::arg("tip_link") = "",
-                  "Loads a URDF file; root/tip default to the tree's root and its single leaf. Raises ValueError.")
+      .def_static(
+          "from_urdf",
+          [](const std::filesystem::path& path, const std::string& root, const std::string& tip) {
+            return kinematics::Chain::fromUrdfFile(path.string(), root, tip);
+          },
+          py::arg("path"), py::arg("root_link") = "", py::arg("tip_link") = "",
+          "Loads a URDF file; root/tip default to the tree's root and its single leaf. Raises ValueError.")
       .def_property_readonly("dof", &kinematics::Chain::dof)
       .def_property_readonly("joint_names", &kinematics::Chain::jointNames)
       .def_property_readonly("lower", &kinematics::Chain::lowerLimits, "[m or rad]")

@@ -2,6 +2,9 @@
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <filesystem>
 
 #include <optional>
 #include <vector>
@@ -119,8 +122,8 @@ void bindPlanResult(py::module_& m) {
           py::arg("dt") = kDefaultSamplePeriod, "the trajectory JSON document (docs/io.md) as a dict")
       .def(
           "save",
-          [](const PlanHandle& h, const std::string& path, double dt) {
-            io::writeFileAtomically(path, io::planToJson(h.result, *h.scene, dt).dump(1) + "\n");
+          [](const PlanHandle& h, const std::filesystem::path& path, double dt) {
+            io::writeFileAtomically(path.string(), io::planToJson(h.result, *h.scene, dt).dump(1) + "\n");
           },
           py::arg("path"), py::arg("dt") = kDefaultSamplePeriod,
           "writes the trajectory JSON as `multiarm plan --out` does (whole: temporary file, then rename)")

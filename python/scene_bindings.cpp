@@ -1,6 +1,9 @@
 // multiarm.Scene, Robot, Problem, Survey: read-only views of a loaded scene.
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <filesystem>
 
 #include "bindings.hpp"
 
@@ -48,8 +51,8 @@ void bindScene(py::module_& m) {
   py::class_<SceneHandle>(m, "Scene", "A scene (YAML): robots, obstacles, problems and surveys; immutable.")
       .def_static(
           "from_file",
-          [](const std::string& path) {
-            return SceneHandle{std::make_shared<const scene::Scene>(scene::Scene::fromFile(path))};
+          [](const std::filesystem::path& path) {
+            return SceneHandle{std::make_shared<const scene::Scene>(scene::Scene::fromFile(path.string()))};
           },
           py::arg("path"), "Loads a scene file. Raises ValueError naming the file, field and value on bad input.")
       .def_property_readonly("name", [](const SceneHandle& s) { return s.scene->name(); })

@@ -11,7 +11,7 @@ from conftest import SAND_POOL, load_json, run_cli
 def test_check_of_a_file_is_the_clis_verdict(multiarm, sand_pool, tmp_path):
     out = tmp_path / "plan.json"
     r = multiarm.plan(sand_pool, "crossing")
-    r.save(str(out))
+    r.save(out)  # a pathlib.Path
     verdict = multiarm.check(sand_pool, str(out))
     _, text, _ = run_cli("check", SAND_POOL, "--trajectory", str(out))
     assert verdict == json.loads(text)

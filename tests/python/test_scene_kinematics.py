@@ -25,6 +25,9 @@ def test_scene_lists_robots_problems_and_surveys(sand_pool):
     assert p.start.shape == (sand_pool.total_dof,) and p.goal.shape == (sand_pool.total_dof,)
     assert [s.name for s in sand_pool.surveys] == ["grid_common_offset", "cmp_center"]
     assert sand_pool.surveys[0].pattern == "common_offset"
+    import multiarm
+    import pathlib
+    assert multiarm.Scene.from_file(pathlib.Path(SAND_POOL)).name == "sand_pool"  # os.PathLike too
 
 
 def test_a_bad_scene_is_a_value_error_with_the_cli_message(tmp_path):
