@@ -195,7 +195,7 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
     blend.waypoints = modified.waypoints;
     blend.tolerance = pm.blend_tolerance;
     blend.scaling = pm.scaling;
-    blend.deadline = deadline.time();
+    blend.deadline = deadline;
     const BlendedTimingResult blended =
         blendAndCertify(scene, blend, [&](const std::vector<trajectory::JointTrajectory>& trajectories) {
           if (!options.certification.enabled) {

@@ -132,7 +132,7 @@ BlendedTimingResult blendAndCertify(const scene::Scene& scene, const BlendedTimi
       out.reason = "certification fails with every corner unblended: " + out.verdict.reason;
       return out;
     }
-    if (std::chrono::steady_clock::now() >= request.deadline) {
+    if (request.deadline.passed()) {
       out.reason = "time limit while shrinking blends: " + out.verdict.reason;
       return out;
     }

@@ -11,11 +11,11 @@
 /// corner is left to shrink, or the deadline passes.
 
 #include <Eigen/Core>
-#include <chrono>
 #include <string>
 #include <vector>
 
 #include "multiarm/planning/smoothing/composite_smoothing.hpp"
+#include "multiarm/planning/types/deadline.hpp"
 #include "multiarm/planning/types/limit_scaling.hpp"
 #include "multiarm/trajectory/joint_trajectory.hpp"
 
@@ -35,8 +35,9 @@ struct BlendedTimingRequest {
   std::vector<char> stops;
   int grid_intervals = 400;  ///< TOPP-RA grid (TimeOptimalRequest::grid_intervals)
   LimitScaling scaling;      ///< fractions of the velocity, acceleration and jerk limits the timing uses
-  /// Wall clock after which no further shrink is tried (the last result is returned).
-  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  /// After it has passed (or the call was cancelled) no further shrink is tried (the last result
+  /// is returned).
+  Deadline deadline;
 };
 
 /// Outcome of blendAndCertify().
