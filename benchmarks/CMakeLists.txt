@@ -7,7 +7,7 @@ function(multiarm_add_benchmark name)
   target_link_libraries(${name} PRIVATE benchmark::benchmark ${B_DEPENDS})
 endfunction()
 
-foreach(bench kinematics trajectory collision time_adjustment path_modification time_limit survey)
+foreach(bench kinematics trajectory collision time_adjustment path_modification time_limit survey scaling)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${bench}_benchmark.cpp)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${bench}_benchmark.cmake OPTIONAL RESULT_VARIABLE _has_cmake)
     if(NOT _has_cmake)

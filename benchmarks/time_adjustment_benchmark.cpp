@@ -34,9 +34,10 @@ const ms::Scene& portalCell() {
 }
 
 void runStrategy(benchmark::State& state, mp::ScheduleMethod method, int refinement,
-                 const ms::Scene& scene = sandPool(), const char* problem_name = "crossing") {
+                 const ms::Scene& scene = sandPool(), const char* problem_name = "crossing", int threads = 0) {
   const ms::Problem& problem = scene.problem(problem_name);
   mp::PlanOptions options;
+  options.threads = threads;  // 0: every core (the default)
   options.strategy = mp::Strategy::TimeAdjustment;
   options.time_adjustment.schedule = method;
   options.time_adjustment.delay_refinement_steps = refinement;
@@ -54,8 +55,12 @@ void runStrategy(benchmark::State& state, mp::ScheduleMethod method, int refinem
   for (const mp::PhaseTime& p : r.plan.report.phases) state.counters[p.phase + "_us"] = 1e6 * p.seconds;
 }
 
-// Default options: minimum delay (refined) and space-time, the shorter kept, certified.
+// Default options: minimum delay (refined) and space-time, the shorter kept, certified; every core.
 void BM_TimeAdjustment_Crossing(benchmark::State& state) { runStrategy(state, mp::ScheduleMethod::Best, 6); }
+// The same on one thread (PlanOptions::threads = 1).
+void BM_TimeAdjustment_Crossing_OneThread(benchmark::State& state) {
+  runStrategy(state, mp::ScheduleMethod::Best, 6, sandPool(), "crossing", 1);
+}
 // Minimum delay only, at the map's resolution (no refinement).
 void BM_TimeAdjustment_Crossing_DelayUnrefined(benchmark::State& state) {
   runStrategy(state, mp::ScheduleMethod::MinimumDelay, 0);
@@ -131,6 +136,7 @@ void BM_BruteForceGrid100(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_TimeAdjustment_Crossing)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TimeAdjustment_Crossing_OneThread)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TimeAdjustment_Crossing_Delay)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TimeAdjustment_Crossing_DelayUnrefined)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TimeAdjustment_Crossing_SpaceTime)->Unit(benchmark::kMillisecond);

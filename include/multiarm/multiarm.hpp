@@ -4,6 +4,7 @@
 /// planning layer first. urdfdom types stay out (kinematics/urdf_pose.hpp is for the URDF readers).
 
 #include "multiarm/core/error.hpp"
+#include "multiarm/core/parallel.hpp"
 
 #include "multiarm/kinematics/chain.hpp"
 #include "multiarm/kinematics/forward_kinematics.hpp"
@@ -20,6 +21,7 @@
 #include "multiarm/trajectory/time_scaling.hpp"
 #include "multiarm/trajectory/tool_path.hpp"
 
+#include "multiarm/scene/gantry_row.hpp"
 #include "multiarm/scene/problem.hpp"
 #include "multiarm/scene/robot.hpp"
 #include "multiarm/scene/scene.hpp"

@@ -14,6 +14,7 @@ add_executable(multiarm_cli
   output_files.cpp
   collision_map_output.cpp
   bench_command.cpp
+  generate_command.cpp
 )
 set_target_properties(multiarm_cli PROPERTIES OUTPUT_NAME multiarm RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(multiarm_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

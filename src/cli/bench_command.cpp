@@ -32,6 +32,7 @@
 #include "commands.hpp"
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
+#include "multiarm/core/parallel.hpp"
 #include "multiarm/io/atomic_file.hpp"
 #include "multiarm/io/comparison_table.hpp"
 #include "multiarm/planning/fixed_paths/fixed_paths.hpp"
@@ -69,6 +70,7 @@ struct Suite {
   std::vector<std::string> planners{"RRTConnect", "PRM", "RRTstar", "KPIECE1"};
   int runs = 5;
   double time_limit_s = 5.0;
+  int threads = 0;  ///< `--threads`: plan() runs of one row at once (each on one thread); 0: every core
 };
 
 void checkPlanners(const std::vector<std::string>& names, const std::string& what) {
@@ -287,16 +289,20 @@ void runOmplBenchmark(const scene::Scene& scene, const scene::Problem& problem, 
 
 io::ComparisonRow compare(const scene::Scene& scene, const scene::Problem& problem, planning::Strategy strategy,
                           const Suite& suite, const std::string& label, std::vector<io::BenchmarkRun>& all_runs) {
-  std::vector<io::BenchmarkRun> runs;
-  for (int run = 1; run <= suite.runs; ++run) {
+  // The runs are independent plan() calls (each its own collision model; the OMPL seed is held
+  // per call): they run side by side, one thread each, every run in its own slot.
+  std::vector<io::BenchmarkRun> runs(static_cast<std::size_t>(suite.runs));
+  parallelFor(suite.runs, resolveThreads(suite.threads), [&](int index, int) {
+    const int run = index + 1;
     planning::PlanOptions options;
     options.strategy = strategy;
     options.profile = trajectory::ProfileType::CubicSpline;
     options.time_limit_s = suite.time_limit_s;
     options.seed = static_cast<std::uint32_t>(run);
-    runs.push_back(
-        io::benchmarkRun(label, planning::strategyName(strategy), run, planning::plan(scene, problem, options)));
-  }
+    options.threads = 1;
+    runs[static_cast<std::size_t>(index)] =
+        io::benchmarkRun(label, planning::strategyName(strategy), run, planning::plan(scene, problem, options));
+  });
   all_runs.insert(all_runs.end(), runs.begin(), runs.end());
   return io::summarizeRuns(runs);
 }
@@ -308,6 +314,7 @@ struct BenchArgs {
   double time_limit_s = 0.0;
   long random_problems = 0;
   long long seed = 1;
+  int threads = 0;
 };
 
 int runBench(const BenchArgs& a, const CLI::App& cmd) {
@@ -338,6 +345,7 @@ int runBench(const BenchArgs& a, const CLI::App& cmd) {
     checkRuns(a.runs, "--runs");
     suite.runs = a.runs;
   }
+  suite.threads = threadsOption(a.threads);
   if (cmd.count("--time-limit")) {
     checkTimeLimit(a.time_limit_s, "--time-limit");
     suite.time_limit_s = a.time_limit_s;
@@ -417,6 +425,10 @@ Run addBenchCommand(CLI::App& app) {
   cmd->add_option("--random-problems", a->random_problems, "extra seeded random start/goal pairs per SCENE")
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "seed of the random problems")->capture_default_str();
+  cmd->add_option("--threads", a->threads,
+                  "plan() runs at once (each on one thread; timings are then measured side by side: use 1 for "
+                  "timings on a busy machine); 0: every core. The outcomes do not depend on it")
+      ->capture_default_str();
   cmd->add_option("--out", a->out, "output directory (created)")->required();
   return [a, cmd] { return runBench(*a, *cmd); };
 }

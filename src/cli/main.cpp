@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   app.footer("See `multiarm <command> --help` for each command's options.");
   std::vector<std::pair<CLI::App*, cli::Run>> commands;
   for (auto add : {cli::addPlanCommand, cli::addSurveyCommand, cli::addBenchCommand, cli::addKinematicsCommand,
-                   cli::addCheckCommand, cli::addViewCommand, cli::addProfileCommand}) {
+                   cli::addCheckCommand, cli::addViewCommand, cli::addProfileCommand, cli::addGenerateCommand}) {
     cli::Run run = add(app);
     commands.emplace_back(app.get_subcommands({}).back(), std::move(run));
   }

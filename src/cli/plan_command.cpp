@@ -51,6 +51,7 @@ struct PlanArgs {
          blend_tolerance = planning::kDefaultBlendTolerance;
   planning::LimitScaling scaling;
   long long seed = 0;
+  int threads = 0;
   std::optional<std::string> out, csv, collision_map;  // given (even as '') or not
   bool write_unsolved = false, force = false;
 };
@@ -151,6 +152,7 @@ planning::PlanOptions planOptions(const PlanArgs& a) {
     throw Error("--seed: must be in [0, 4294967295], got " + std::to_string(a.seed));
   }
   options.seed = static_cast<std::uint32_t>(a.seed);
+  options.threads = threadsOption(a.threads);
   return options;
 }
 
@@ -297,6 +299,7 @@ Run addPlanCommand(CLI::App& app) {
   cmd->add_option("--seed", a->seed, "every random choice derives from it: same seed, same plan")
       ->capture_default_str();
   cmd->add_option("--dt", a->dt, "sample period of the written trajectory [s]")->capture_default_str();
+  cmd->add_option("--threads", a->threads, kThreadsHelp)->capture_default_str();
   cmd->add_option("--out", a->out, "trajectory JSON (`-`: standard output)");
   cmd->add_option("--csv", a->csv, "one row per sample: t, then every robot's joints (`-`: standard output)");
   cmd->add_option("--collision-map", a->collision_map,

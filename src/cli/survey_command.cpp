@@ -38,6 +38,7 @@ struct SurveyArgs {
   std::string scene, survey, strategy, profile, planner;
   double time_limit_s = 0.0, dt = kDefaultSamplePeriod;
   long long seed = 0, from_line = 0;
+  int threads = 0;
   std::optional<std::string> out, csv, traces;
 };
 
@@ -67,6 +68,7 @@ planning::SurveyOptions surveyOptions(const SurveyArgs& a) {
   if (a.seed < 0 || a.seed > 0xffffffffLL)
     throw Error("--seed: must be in [0, 4294967295], got " + std::to_string(a.seed));
   p.seed = static_cast<std::uint32_t>(a.seed);
+  p.threads = threadsOption(a.threads);
   if (a.from_line < 0 || a.from_line > 1'000'000) {
     throw Error("--from-line: must be a line number >= 0, got " + std::to_string(a.from_line));
   }
@@ -163,6 +165,7 @@ Run addSurveyCommand(CLI::App& app) {
   cmd->add_option("--seed", a->seed, "every random choice derives from it: same seed, same plan")
       ->capture_default_str();
   cmd->add_option("--dt", a->dt, "sample period of the written trajectory [s]")->capture_default_str();
+  cmd->add_option("--threads", a->threads, kThreadsHelp)->capture_default_str();
   cmd->add_option(
          "--from-line", a->from_line,
          "plan the rest of the survey from this line (0-based), starting at home: resumes an interrupted survey")

@@ -4,9 +4,11 @@
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
+#include <string>
 
 #include "multiarm/core/error.hpp"
 #include "multiarm/io/atomic_file.hpp"
+#include "multiarm/planning/types/plan_options.hpp"
 
 namespace multiarm::cli {
 
@@ -62,6 +64,13 @@ void writeOutput(const std::string& path, const std::string& contents) {
   } else {
     io::writeFileAtomically(path, contents);
   }
+}
+
+int threadsOption(long long threads) {
+  if (threads < 0 || threads > planning::kMaxThreads)
+    throw Error("--threads: must be 0 (every core) or 1.." + std::to_string(planning::kMaxThreads) + ", got " +
+                std::to_string(threads));
+  return static_cast<int>(threads);
 }
 
 }  // namespace multiarm::cli

@@ -19,6 +19,13 @@ Eigen::MatrixXd parseRows(const std::string& text, const std::string& what);
 /// "a,b,,c" -> {"a", "b", "c"} (empty items dropped).
 std::vector<std::string> splitList(const std::string& text);
 
+/// Help text of `--threads` (plan, survey, bench).
+inline constexpr const char* kThreadsHelp =
+    "threads [count]: collision-map cells, certification and benchmark runs in parallel, each thread on its own "
+    "collision-world copy; 0: every core. The plans do not depend on it";
+/// `--threads N`: N itself when in 0..planning's kMaxThreads (0: every core); throws naming the option.
+int threadsOption(long long threads);
+
 /// The file name that means standard output (`--out -`).
 inline const std::string kStandardOutput = "-";
 /// Writes @p contents to standard output when @p path is "-", else whole to the file

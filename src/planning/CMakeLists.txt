@@ -14,6 +14,7 @@ multiarm_add_module(planning
     certification/verify_trajectories.cpp
     certification/verify_exact.cpp
     certification/distance_series.cpp
+    certification/swept_bounds.cpp
     smoothing/composite_smoothing.cpp
     smoothing/blended_timing.cpp
     ompl/composite_space.cpp

@@ -31,3 +31,6 @@ multiarm_add_test(determinism_test
 multiarm_add_test(survey_command_test
   SOURCES survey_command_test.cpp
   DEPENDS nlohmann_json::nlohmann_json Eigen3::Eigen)
+multiarm_add_test(generate_command_test
+  SOURCES generate_command_test.cpp
+  DEPENDS nlohmann_json::nlohmann_json)

@@ -1,5 +1,6 @@
 # Planning tests, one binary per concept (explicit source lists), in the folders of their layers.
 multiarm_add_test(motion_bound_test SOURCES certification/motion_bound_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(swept_bounds_test SOURCES certification/swept_bounds_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(composite_space_test SOURCES ompl/composite_space_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(certified_validator_test SOURCES ompl/certified_validator_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(fixed_paths_test SOURCES fixed_paths/fixed_paths_test.cpp DEPENDS multiarm_planning)
@@ -19,3 +20,5 @@ multiarm_add_test(survey_plan_test SOURCES survey/survey_plan_test.cpp DEPENDS m
 multiarm_add_test(survey_bad_input_test SOURCES survey/survey_bad_input_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(lift_off_profiles_test SOURCES fixed_paths/lift_off_profiles_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(tip_path_plan_test SOURCES fixed_paths/tip_path_plan_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(gantry_row_test SOURCES gantry_row_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(threads_test SOURCES threads_test.cpp DEPENDS multiarm_planning)

@@ -8,4 +8,5 @@ multiarm_add_test(scene_tests
     motion_quality_keys_test.cpp
     survey_loader_test.cpp
     tip_path_test.cpp
+    gantry_row_test.cpp
   DEPENDS multiarm_scene)

@@ -2,13 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <vector>
 
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
+#include "multiarm/core/parallel.hpp"
 #include "multiarm/planning/certification/motion_bound.hpp"
+#include "multiarm/planning/certification/swept_bounds.hpp"
 #include "multiarm/planning/types/tool_orientation.hpp"
 #include "multiarm/scene/scene.hpp"
 #include "multiarm/trajectory/piecewise_polynomial.hpp"
@@ -214,6 +218,157 @@ double allowedStep(double m, double a, double b, double c) {
   return std::max(linear, quadratic);
 }
 
+// Distance stepping (see the header) of the robots @p group (scene indices) with the kinds of
+// pairs @p request asks for; the robots outside the group are not posed. The group's verdict
+// (collision_free, the first violation, timed_out), counts and minimum clearance go to @p out.
+void certifyGroup(collision::CollisionWorld& world, const std::vector<tr::JointTrajectory>& trajectories,
+                  const std::vector<RobotPeaks>& peaks, const SpeedBounds& bounds,
+                  const CertificationSettings& settings, double t_end, bool velocity_continuous,
+                  const std::vector<int>& group, collision::DistanceRequest request, CertificationResult& out) {
+  auto violate = [&](double t, const std::string& what) {
+    out.first_violation_time_s = t;
+    out.violation = what;
+  };
+  out.collision_free = true;
+  const scene::Scene& sc = world.scene();
+  const int n_robots = sc.robotCount();
+  request.robots = 0;
+  for (int r : group) request.robots |= std::uint64_t{1} << r;
+  const double safety = sc.safetyDistance();
+  const double h_max = settings.max_time_step_s;
+  Eigen::VectorXd q(sc.totalDof());
+  tr::JointState state;
+  // Per robot at the current time: point speed A_r and same-robot pair speed As_r from the
+  // joint speeds |q̇(t)|, and the window maxima C (speed), B (acceleration) of the intervals.
+  std::vector<double> A(static_cast<std::size_t>(n_robots)), As(A), C(A), B(A), Cs(A), Bs(A);
+  Eigen::VectorXd abs_velocity;
+  std::size_t interval = 0;  // grid interval holding t
+  const std::size_t intervals = bounds.grid.size() >= 2 ? bounds.grid.size() - 1 : 0;
+  // Window maxima over the grid intervals from `interval` up to and including `last`.
+  auto windowUpTo = [&](std::size_t last) {
+    std::fill(C.begin(), C.end(), 0.0);
+    std::fill(B.begin(), B.end(), 0.0);
+    std::fill(Cs.begin(), Cs.end(), 0.0);
+    std::fill(Bs.begin(), Bs.end(), 0.0);
+    for (std::size_t m = interval; m <= last && m < intervals; ++m) {
+      for (int r : group) {
+        const IntervalBound& ib = bounds.interval[m * static_cast<std::size_t>(n_robots) + static_cast<std::size_t>(r)];
+        C[r] = std::max(C[r], ib.speed);
+        B[r] = std::max(B[r], ib.acceleration);
+        Cs[r] = std::max(Cs[r], ib.self_speed);
+        Bs[r] = std::max(Bs[r], ib.self_acceleration);
+      }
+    }
+  };
+  // Largest step the margins allow under the current window maxima (min over kinds).
+  auto allowed = [&](double m_rr, double m_self, double m_obs) {
+    double h = kInfinity;
+    for (std::size_t ia = 0; ia < group.size(); ++ia) {
+      const int a = group[ia];
+      if (std::isfinite(m_obs)) h = std::min(h, allowedStep(m_obs, A[a], B[a], C[a]));
+      if (std::isfinite(m_self)) h = std::min(h, allowedStep(m_self, As[a], Bs[a], Cs[a]));
+      if (!std::isfinite(m_rr)) continue;
+      for (std::size_t ib = ia + 1; ib < group.size(); ++ib) {
+        const int b = group[ib];
+        h = std::min(h, allowedStep(m_rr, A[a] + A[b], B[a] + B[b], C[a] + C[b]));
+      }
+    }
+    return h;
+  };
+  // The margin each kind needs for the largest step under the current window maxima.
+  auto needed = [&](double h) {
+    double rr = 0.0, self = 0.0, obs = 0.0;
+    for (std::size_t ia = 0; ia < group.size(); ++ia) {
+      const int a = group[ia];
+      if (request.obstacles) obs = std::max(obs, std::min(C[a] * h, A[a] * h + 0.5 * B[a] * h * h));
+      if (request.self) self = std::max(self, std::min(Cs[a] * h, As[a] * h + 0.5 * Bs[a] * h * h));
+      if (!request.robot_robot) continue;
+      for (std::size_t ib = ia + 1; ib < group.size(); ++ib) {
+        const int b = group[ib];
+        rr = std::max(rr, std::min((C[a] + C[b]) * h, (A[a] + A[b]) * h + 0.5 * (B[a] + B[b]) * h * h));
+      }
+    }
+    return std::max({request.robot_robot ? safety + rr : 0.0, self, obs});
+  };
+  double t = 0.0;
+  // The deadline is asked every kDeadlineSteps steps (a step is one distance query).
+  constexpr int kDeadlineSteps = 8;
+  while (true) {
+    if (out.time_steps % kDeadlineSteps == 0 && settings.deadline.passed()) {
+      out.collision_free = false;
+      out.timed_out = out.violation.empty();  // else a limit already failed: that is the verdict
+      violate(t, timeLimitReason(settings.deadline, "certification") + " (certified up to t = " + fmt(t) + " s of " +
+                     fmt(t_end) + " s)");
+      break;
+    }
+    while (interval + 1 < intervals && bounds.grid[interval + 1] <= t) ++interval;
+    for (int r : group) {
+      const scene::Robot& robot = sc.robots()[r];
+      trajectories[r].evaluate(t, state);
+      q.segment(robot.offset, robot.dof()) = state.positions;
+      const RobotPeaks& rp = peaks[static_cast<std::size_t>(r)];
+      if (velocity_continuous) {
+        // |q̇_j(τ)| <= |q̇_j(t)| + (τ - t) max |q̈_j|: the velocity is continuous. Where the
+        // interval's speed bound is 0 so is the motion bound of |q̇(t)| (it is monotone).
+        const IntervalBound* ib =
+            intervals ? &bounds.interval[interval * static_cast<std::size_t>(n_robots) + static_cast<std::size_t>(r)]
+                      : nullptr;
+        abs_velocity = state.velocities.cwiseAbs();
+        A[r] = ib && ib->speed == 0.0 ? 0.0 : robotDisplacementBound(robot, abs_velocity, rp.extent);
+        As[r] = ib && ib->self_speed == 0.0 ? 0.0 : robotSelfDisplacementBound(sc, r, abs_velocity, rp.extent);
+      } else {
+        A[r] = As[r] = kInfinity;  // only the peak-speed bound holds across a jump
+      }
+    }
+    // Distances that allow the largest step anyway need not be exact.
+    std::size_t last = interval;
+    while (last + 1 < intervals && bounds.grid[last + 1] < t + h_max) ++last;
+    windowUpTo(last);
+    request.cap = needed(h_max) + 1e-9;
+    const collision::DistanceResult d = world.distance(q, request);
+    ++out.distance_queries;
+    ++out.time_steps;
+    const double m_rr = d.robot_robot.distance - safety;
+    const double m_self = d.self.distance;
+    const double m_obs = d.obstacle.distance;
+    const double clearance = std::min({m_rr, m_self, m_obs});
+    if (clearance < out.min_clearance_m) {
+      out.min_clearance_m = clearance;
+      out.min_clearance_time_s = t;
+    }
+    if (clearance <= 0.0) {
+      out.collision_free = false;
+      std::ostringstream why;
+      if (m_rr <= 0.0)
+        why << "robots " << world.bodyName(d.robot_robot.a) << " and " << world.bodyName(d.robot_robot.b)
+            << " at distance " << fmt(d.robot_robot.distance) << " m (safety " << fmt(safety) << " m)";
+      else if (m_obs <= 0.0)
+        why << world.bodyName(d.obstacle.a) << " touches " << world.bodyName(d.obstacle.b);
+      else
+        why << "self collision " << world.bodyName(d.self.a) << " / " << world.bodyName(d.self.b);
+      violate(t, why.str() + " at t = " + fmt(t) + " s");
+      break;
+    }
+    if (t >= t_end) break;
+    // Grow the window interval by interval until the step it allows ends inside it: the
+    // maxima then bound the speeds on the whole step (see the header).
+    double step = 0.0;
+    for (last = interval;; ++last) {
+      windowUpTo(last);
+      step = std::min(allowed(m_rr, m_self, m_obs), h_max);
+      const double reach = last + 1 < intervals ? bounds.grid[last + 1] - t : kInfinity;
+      if (step <= reach) break;
+    }
+    if (step < settings.min_time_step_s) {
+      out.collision_free = false;
+      violate(t, "clearance " + fmt(clearance) + " m at t = " + fmt(t) +
+                     " s is too small to certify with min_time_step_s = " + fmt(settings.min_time_step_s));
+      break;
+    }
+    t = std::min(t + step, t_end);
+  }
+}
+
 }  // namespace
 
 // Min and max of a piecewise polynomial over its whole domain (segment ends and the real
@@ -350,146 +505,76 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
     }
   }
 
-  // ---- collision: distance stepping (see header).
+  // ---- collision: distance stepping (see header), per group of robots.
   const SpeedBounds bounds = speedBounds(sc, trajectories, peaks, t_end);
-  const double safety = sc.safetyDistance();
-  const double h_max = settings.max_time_step_s;
-  Eigen::VectorXd q(sc.totalDof());
-  tr::JointState state;
-  collision::DistanceRequest request;
-  // Per robot at the current time: point speed A_r and same-robot pair speed As_r from the
-  // joint speeds |q̇(t)|, and the window maxima C (speed), B (acceleration) of the intervals.
-  std::vector<double> A(static_cast<std::size_t>(n_robots)), As(A), C(A), B(A), Cs(A), Bs(A);
-  Eigen::VectorXd abs_velocity;
-  std::size_t interval = 0;  // grid interval holding t
-  const std::size_t intervals = bounds.grid.size() >= 2 ? bounds.grid.size() - 1 : 0;
-  // Window maxima over the grid intervals from `interval` up to and including `last`.
-  auto windowUpTo = [&](std::size_t last) {
-    std::fill(C.begin(), C.end(), 0.0);
-    std::fill(B.begin(), B.end(), 0.0);
-    std::fill(Cs.begin(), Cs.end(), 0.0);
-    std::fill(Bs.begin(), Bs.end(), 0.0);
-    for (std::size_t m = interval; m <= last && m < intervals; ++m) {
-      for (int r = 0; r < n_robots; ++r) {
-        const IntervalBound& ib = bounds.interval[m * static_cast<std::size_t>(n_robots) + static_cast<std::size_t>(r)];
-        C[r] = std::max(C[r], ib.speed);
-        B[r] = std::max(B[r], ib.acceleration);
-        Cs[r] = std::max(Cs[r], ib.self_speed);
-        Bs[r] = std::max(Bs[r], ib.self_acceleration);
-      }
-    }
-  };
-  // Largest step the margins allow under the current window maxima (min over kinds).
-  auto allowed = [&](double m_rr, double m_self, double m_obs) {
-    double h = kInfinity;
-    for (int a = 0; a < n_robots; ++a) {
-      if (std::isfinite(m_obs)) h = std::min(h, allowedStep(m_obs, A[a], B[a], C[a]));
-      if (std::isfinite(m_self)) h = std::min(h, allowedStep(m_self, As[a], Bs[a], Cs[a]));
-      if (!std::isfinite(m_rr)) continue;
-      for (int b = a + 1; b < n_robots; ++b) h = std::min(h, allowedStep(m_rr, A[a] + A[b], B[a] + B[b], C[a] + C[b]));
-    }
-    return h;
-  };
-  // The margin each kind needs for the largest step under the current window maxima.
-  auto needed = [&](double h) {
-    double rr = 0.0, self = 0.0, obs = 0.0;
-    for (int a = 0; a < n_robots; ++a) {
-      obs = std::max(obs, std::min(C[a] * h, A[a] * h + 0.5 * B[a] * h * h));
-      self = std::max(self, std::min(Cs[a] * h, As[a] * h + 0.5 * Bs[a] * h * h));
-      for (int b = a + 1; b < n_robots; ++b) {
-        rr = std::max(rr, std::min((C[a] + C[b]) * h, (A[a] + A[b]) * h + 0.5 * (B[a] + B[b]) * h * h));
-      }
-    }
-    return std::max({safety + rr, self, obs});
-  };
   // The acceleration bound needs velocities without jumps: inside each trajectory (checked
   // above) and where a robot starts later than t = 0 from rest (it rests before its start).
   bool velocity_continuous = out.continuous;
-  for (int r = 0; r < n_robots && velocity_continuous; ++r) {
-    const tr::JointTrajectory& traj = trajectories[r];
-    if (traj.startTime() > 0.0) {
-      traj.evaluate(traj.startTime(), state);
-      velocity_continuous = state.velocities.cwiseAbs().maxCoeff() == 0.0;
-    }
-  }
-  out.collision_free = true;
-  double t = 0.0;
-  // The deadline is asked every kDeadlineSteps steps (a step is one distance query).
-  constexpr int kDeadlineSteps = 8;
-  while (true) {
-    if (out.time_steps % kDeadlineSteps == 0 && settings.deadline.passed()) {
-      out.collision_free = false;
-      out.timed_out = out.violation.empty();  // else a limit already failed: that is the verdict
-      violate(t, timeLimitReason(settings.deadline, "certification") + " (certified up to t = " + fmt(t) + " s of " +
-                     fmt(t_end) + " s)");
-      break;
-    }
-    while (interval + 1 < intervals && bounds.grid[interval + 1] <= t) ++interval;
-    for (int r = 0; r < n_robots; ++r) {
-      const scene::Robot& robot = sc.robots()[r];
-      trajectories[r].evaluate(t, state);
-      q.segment(robot.offset, robot.dof()) = state.positions;
-      const RobotPeaks& rp = peaks[static_cast<std::size_t>(r)];
-      if (velocity_continuous) {
-        // |q̇_j(τ)| <= |q̇_j(t)| + (τ - t) max |q̈_j|: the velocity is continuous. Where the
-        // interval's speed bound is 0 so is the motion bound of |q̇(t)| (it is monotone).
-        const IntervalBound* ib =
-            intervals ? &bounds.interval[interval * static_cast<std::size_t>(n_robots) + static_cast<std::size_t>(r)]
-                      : nullptr;
-        abs_velocity = state.velocities.cwiseAbs();
-        A[r] = ib && ib->speed == 0.0 ? 0.0 : robotDisplacementBound(robot, abs_velocity, rp.extent);
-        As[r] = ib && ib->self_speed == 0.0 ? 0.0 : robotSelfDisplacementBound(sc, r, abs_velocity, rp.extent);
-      } else {
-        A[r] = As[r] = kInfinity;  // only the peak-speed bound holds across a jump
+  {
+    tr::JointState state;
+    for (int r = 0; r < n_robots && velocity_continuous; ++r) {
+      const tr::JointTrajectory& traj = trajectories[r];
+      if (traj.startTime() > 0.0) {
+        traj.evaluate(traj.startTime(), state);
+        velocity_continuous = state.velocities.cwiseAbs().maxCoeff() == 0.0;
       }
     }
-    // Distances that allow the largest step anyway need not be exact.
-    std::size_t last = interval;
-    while (last + 1 < intervals && bounds.grid[last + 1] < t + h_max) ++last;
-    windowUpTo(last);
-    request.cap = needed(h_max) + 1e-9;
-    const collision::DistanceResult d = world.distance(q, request);
-    ++out.distance_queries;
-    ++out.time_steps;
-    const double m_rr = d.robot_robot.distance - safety;
-    const double m_self = d.self.distance;
-    const double m_obs = d.obstacle.distance;
-    const double clearance = std::min({m_rr, m_self, m_obs});
-    if (clearance < out.min_clearance_m) {
-      out.min_clearance_m = clearance;
-      out.min_clearance_time_s = t;
-    }
-    if (clearance <= 0.0) {
-      out.collision_free = false;
-      std::ostringstream why;
-      if (m_rr <= 0.0)
-        why << "robots " << world.bodyName(d.robot_robot.a) << " and " << world.bodyName(d.robot_robot.b)
-            << " at distance " << fmt(d.robot_robot.distance) << " m (safety " << fmt(safety) << " m)";
-      else if (m_obs <= 0.0)
-        why << world.bodyName(d.obstacle.a) << " touches " << world.bodyName(d.obstacle.b);
-      else
-        why << "self collision " << world.bodyName(d.self.a) << " / " << world.bodyName(d.self.b);
-      violate(t, why.str() + " at t = " + fmt(t) + " s");
-      break;
-    }
-    if (t >= t_end) break;
-    // Grow the window interval by interval until the step it allows ends inside it: the
-    // maxima then bound the speeds on the whole step (see the header).
-    double step = 0.0;
-    for (last = interval;; ++last) {
-      windowUpTo(last);
-      step = std::min(allowed(m_rr, m_self, m_obs), h_max);
-      const double reach = last + 1 < intervals ? bounds.grid[last + 1] - t : kInfinity;
-      if (step <= reach) break;
-    }
-    if (step < settings.min_time_step_s) {
-      out.collision_free = false;
-      violate(t, "clearance " + fmt(clearance) + " m at t = " + fmt(t) +
-                     " s is too small to certify with min_time_step_s = " + fmt(settings.min_time_step_s));
-      break;
-    }
-    t = std::min(t + step, t_end);
   }
+  // Groups: with one or two robots, all of them at once; with three or more, each robot alone
+  // against itself and the obstacles, then only the pairs whose swept boxes (swept_bounds.hpp)
+  // come within the safety distance — a pair farther apart can never violate it — each group
+  // stepping at its own clearance instead of everyone's minimum: work linear in the robots of a
+  // row, not cubic. The groups run on settings.threads threads (world copies); every group runs
+  // and their verdicts merge in group order, so the result is the same for any thread count.
+  struct Group {
+    std::vector<int> robots;
+    collision::DistanceRequest request;
+  };
+  std::vector<Group> groups;
+  if (n_robots <= 2) {
+    Group all;
+    for (int r = 0; r < n_robots; ++r) all.robots.push_back(r);
+    groups.push_back(all);
+  } else {
+    for (int r = 0; r < n_robots; ++r) {
+      Group single{{r}, {}};
+      single.request.robot_robot = false;
+      groups.push_back(single);
+    }
+    for (const auto& [a, b] : interactingPairs(sweptBoxes(world, trajectories), sc.safetyDistance())) {
+      Group pair{{a, b}, {}};
+      pair.request.self = false;
+      pair.request.obstacles = false;
+      groups.push_back(pair);
+    }
+  }
+  const int workers = std::clamp(settings.threads, 1, static_cast<int>(groups.size()));
+  std::vector<std::unique_ptr<collision::CollisionWorld>> copies;
+  for (int w = 1; w < workers; ++w) copies.push_back(std::make_unique<collision::CollisionWorld>(world));
+  std::vector<CertificationResult> verdicts(groups.size());
+  parallelFor(static_cast<int>(groups.size()), workers, [&](int g, int worker) {
+    collision::CollisionWorld& w = worker == 0 ? world : *copies[static_cast<std::size_t>(worker - 1)];
+    certifyGroup(w, trajectories, peaks, bounds, settings, t_end, velocity_continuous,
+                 groups[static_cast<std::size_t>(g)].robots, groups[static_cast<std::size_t>(g)].request,
+                 verdicts[static_cast<std::size_t>(g)]);
+  });
+  out.collision_free = true;
+  bool timed_out = false, collided = false;
+  for (const CertificationResult& v : verdicts) {
+    out.distance_queries += v.distance_queries;
+    out.time_steps += v.time_steps;
+    if (v.min_clearance_m < out.min_clearance_m) {
+      out.min_clearance_m = v.min_clearance_m;
+      out.min_clearance_time_s = v.min_clearance_time_s;
+    }
+    if (v.collision_free) continue;
+    out.collision_free = false;
+    timed_out = timed_out || v.timed_out;
+    collided = collided || !v.timed_out;
+    violate(v.first_violation_time_s, v.violation);
+  }
+  // Timed out only when nothing else failed: a limit or a collision is the verdict then.
+  out.timed_out = timed_out && !collided && out.within_limits && out.continuous && out.orientation_held;
   out.certified = out.collision_free && out.within_limits && out.continuous && out.orientation_held;
   if (out.certified) out.first_violation_time_s = std::numeric_limits<double>::quiet_NaN();
   return out;

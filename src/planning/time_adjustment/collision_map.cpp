@@ -5,9 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <unordered_map>
 
 #include "multiarm/core/error.hpp"
+#include "multiarm/core/parallel.hpp"
 
 namespace multiarm::planning {
 
@@ -59,7 +61,7 @@ double DisplacementBound::radius(double a, double c, double b) const {
 namespace {
 
 struct Builder {
-  const ClearanceFunction& clearance;
+  const ClearanceFunction& clearance;  // the first worker's; clearance_ is the one used
   const DisplacementBound& bound1;
   const DisplacementBound& bound2;
   const CollisionMapRequest& request;
@@ -74,13 +76,14 @@ struct Builder {
     double value, needed;
   };
   std::unordered_map<std::uint64_t, Cached> cache;
+  const ClearanceFunction* clearance_ = nullptr;  // the evaluating worker's function
 
   double eval(int x2, int y2, double needed) {
     const std::uint64_t key = (static_cast<std::uint64_t>(x2) << 32) | static_cast<std::uint32_t>(y2);
     auto it = cache.find(key);
     if (it != cache.end() && (it->second.value < it->second.needed || needed <= it->second.needed))
       return it->second.value;
-    const double v = clearance(0.5 * h * x2, 0.5 * h * y2, needed);
+    const double v = (*clearance_)(0.5 * h * x2, 0.5 * h * y2, needed);
     ++evaluations;
     cache[key] = {v, needed};
     return v;
@@ -131,22 +134,67 @@ struct Builder {
 CollisionMap CollisionMap::compute(const ClearanceFunction& clearance, const DisplacementBound& bound1,
                                    const DisplacementBound& bound2, const CollisionMapRequest& request) {
   if (!clearance) throw Error("CollisionMap::compute: clearance function is empty");
+  CollisionMapRequest one = request;
+  one.threads = 1;  // one function: one thread
+  return compute([&](int) { return clearance; }, bound1, bound2, one);
+}
+
+CollisionMap CollisionMap::compute(const ClearanceFactory& make, const DisplacementBound& bound1,
+                                   const DisplacementBound& bound2, const CollisionMapRequest& request) {
+  if (!make) throw Error("CollisionMap::compute: clearance factory is empty");
   if (request.max_depth < 1 || request.max_depth > 12)
     throw Error("CollisionMapRequest.max_depth must be in 1..12, got " + std::to_string(request.max_depth));
   if (request.min_depth < 0 || request.min_depth > request.max_depth)
     throw Error("CollisionMapRequest.min_depth must be in 0..max_depth, got " + std::to_string(request.min_depth));
   if (request.interior_depth < 0)
     throw Error("CollisionMapRequest.interior_depth must be >= 0, got " + std::to_string(request.interior_depth));
+  if (request.threads < 1)
+    throw Error("CollisionMapRequest.threads must be >= 1, got " + std::to_string(request.threads));
 
   CollisionMap map;
   map.depth_ = request.max_depth;
   map.n_ = 1 << request.max_depth;
-  Builder b{clearance, bound1, bound2, request, map.n_, 1.0 / map.n_, {}, 0, false, {}};
-  b.cache.reserve(4096);
-  b.visit(0, 0, map.n_, 0);
-  map.leaves_ = std::move(b.leaves);
-  map.evaluations_ = b.evaluations;
-  map.timed_out_ = b.timed_out;
+  // The subtrees at split depth, in the order the recursive visit reaches them (so that their
+  // leaves, concatenated, are the leaves of one visit from the root).
+  const int split = std::min(kMapSplitDepth, request.min_depth);
+  struct Root {
+    int i, j, size;
+  };
+  std::vector<Root> roots;
+  std::function<void(int, int, int, int)> collect = [&](int i, int j, int size, int depth) {
+    if (depth == split) {
+      roots.push_back({i, j, size});
+      return;
+    }
+    const int half = size / 2;
+    collect(i, j, half, depth + 1);
+    collect(i + half, j, half, depth + 1);
+    collect(i, j + half, half, depth + 1);
+    collect(i + half, j + half, half, depth + 1);
+  };
+  collect(0, 0, map.n_, 0);
+  const int workers = std::min<int>(request.threads, static_cast<int>(roots.size()));
+  std::vector<ClearanceFunction> functions;
+  for (int w = 0; w < workers; ++w) {
+    functions.push_back(make(w));
+    if (!functions.back()) throw Error("CollisionMap::compute: clearance factory returned an empty function");
+  }
+  std::vector<Builder> builders;
+  builders.reserve(roots.size());
+  for (std::size_t k = 0; k < roots.size(); ++k)
+    builders.push_back(Builder{functions[0], bound1, bound2, request, map.n_, 1.0 / map.n_, {}, 0, false, {}});
+  parallelFor(static_cast<int>(roots.size()), workers, [&](int k, int worker) {
+    Builder& b = builders[static_cast<std::size_t>(k)];
+    b.clearance_ = &functions[static_cast<std::size_t>(worker)];
+    b.cache.reserve(1024);
+    b.visit(roots[static_cast<std::size_t>(k)].i, roots[static_cast<std::size_t>(k)].j,
+            roots[static_cast<std::size_t>(k)].size, split);
+  });
+  for (Builder& b : builders) {
+    map.leaves_.insert(map.leaves_.end(), b.leaves.begin(), b.leaves.end());
+    map.evaluations_ += b.evaluations;
+    map.timed_out_ = map.timed_out_ || b.timed_out;
+  }
   map.blocked_.assign(static_cast<std::size_t>(map.n_) * map.n_, 0);
   for (const MapCell& c : map.leaves_) {
     if (c.free) continue;

@@ -5,14 +5,17 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <sstream>
 
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/collision/synchronous_motion.hpp"
 #include "multiarm/core/error.hpp"
+#include "multiarm/core/parallel.hpp"
 #include "multiarm/planning/certification/certification.hpp"
 #include "multiarm/planning/certification/motion_bound.hpp"
+#include "multiarm/planning/certification/swept_bounds.hpp"
 #include "multiarm/planning/fixed_paths/fixed_paths.hpp"
 #include "multiarm/planning/fixed_paths/plan_context.hpp"
 #include "multiarm/planning/repair/conflict_window.hpp"
@@ -122,7 +125,15 @@ struct Pass {
   bool timed_out = false;         // the deadline passed: the pass proves nothing (reason says where)
 };
 
-Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const std::vector<int>& order,
+// What a pass shares: the workers' collision worlds (worker 0 is the plan's own) and which robot
+// pairs can interact at all (swept_bounds.hpp); `interacts` empty: every pair may.
+struct PassResources {
+  std::vector<collision::CollisionWorld*> worlds;
+  std::vector<std::vector<bool>> interacts;
+  bool mayInteract(int a, int b) const { return interacts.empty() || interacts[a][b]; }
+};
+
+Pass runOrder(const scene::Scene& scene, const PassResources& resources, const std::vector<int>& order,
               const std::vector<tr::JointTrajectory>& nominal, const std::vector<DisplacementBound>& nominal_bounds,
               const PlanOptions& options, const Deadline& deadline, PhaseClock& clock, PlanReport& report) {
   Pass pass;
@@ -147,51 +158,83 @@ Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const
     CoordinationStep step;
     step.robot = robot;
     step.fixed = scheduled;
-    const double T1 = endTime(scheduled, current), T2 = nominal[robot].endTime();
+
+    // ---- pruning: only the scheduled robots whose swept volumes come near this robot's can
+    // meet it, whatever the timings; with none there is nothing to coordinate (no map).
+    std::vector<int> partners;
+    for (int g : scheduled)
+      if (resources.mayInteract(g, robot)) partners.push_back(g);
+    std::vector<int> now_scheduled = scheduled;
+    now_scheduled.push_back(robot);
+    if (partners.empty()) {
+      step.chosen.found = true;
+      step.chosen.method = "free";
+      step.chosen.reason = "no scheduled robot's swept volume comes within the safety distance";
+      pass.steps.push_back(std::move(step));
+      scheduled = now_scheduled;
+      if (k + 1 == order.size()) {
+        Candidate c;
+        c.trajs = current;
+        c.makespan = endTime(now_scheduled, c.trajs);
+        pass.finals.push_back(std::move(c));
+      }
+      continue;
+    }
+    step.fixed = partners;
+    const double T1 = endTime(partners, current), T2 = nominal[robot].endTime();
     step.axis1 = {T1, pair};
     step.axis2 = {T2, true};
 
-    // ---- collision map: the group along its (fixed or nominal) timing vs the robot's path
-    const DisplacementBound b1 = pair ? nominal_bounds[order[0]] : groupBound(scene, scheduled, current, T1);
+    // ---- collision map: the partners along their (fixed or nominal) timing vs the robot's path
+    const DisplacementBound b1 = pair ? nominal_bounds[order[0]] : groupBound(scene, partners, current, T1);
     const DisplacementBound& b2 = nominal_bounds[robot];
-    Eigen::VectorXd q = q_base;
     const double safety = scene.safetyDistance();
-    long queries = 0;
-    auto clearance = [&](double s1, double s2, double needed) {
-      for (int g : scheduled) {
-        const scene::Robot& rb = scene.robots()[g];
-        for (int j = 0; j < rb.dof(); ++j) q[rb.offset + j] = current[g].joint(j).position(s1 * T1);
-      }
-      const scene::Robot& rr = scene.robots()[robot];
-      for (int j = 0; j < rr.dof(); ++j) q[rr.offset + j] = nominal[robot].joint(j).position(s2 * T2);
-      // The map is exactly "robot against each scheduled robot": one query per pair (robot
-      // masks), so neither the fixed robots' clearance to each other (proved in earlier steps)
-      // nor robots not yet scheduled (their own maps cover them) constrain it.
-      collision::DistanceRequest req;
-      req.self = false;
-      req.obstacles = false;
-      req.cap = safety + std::max(needed, 0.0);
-      double d = std::numeric_limits<double>::infinity();
-      for (int g : scheduled) {
-        req.robots = (std::uint64_t{1} << robot) | (std::uint64_t{1} << g);
-        ++queries;
-        d = std::min(d, world.distance(q, req).robot_robot.distance);
-        if (d - safety <= 0.0) break;
-      }
-      return d - safety;
+    std::vector<long> worker_queries(resources.worlds.size(), 0);
+    auto clearanceFor = [&](int worker) -> ClearanceFunction {
+      collision::CollisionWorld* world = resources.worlds[static_cast<std::size_t>(worker)];
+      long* queries = &worker_queries[static_cast<std::size_t>(worker)];
+      return [&, world, queries, q = Eigen::VectorXd(q_base)](double s1, double s2, double needed) mutable {
+        for (int g : partners) {
+          const scene::Robot& rb = scene.robots()[g];
+          for (int j = 0; j < rb.dof(); ++j) q[rb.offset + j] = current[g].joint(j).position(s1 * T1);
+        }
+        const scene::Robot& rr = scene.robots()[robot];
+        for (int j = 0; j < rr.dof(); ++j) q[rr.offset + j] = nominal[robot].joint(j).position(s2 * T2);
+        // The map is exactly "robot against each partner": one query per pair (robot masks), so
+        // neither the fixed robots' clearance to each other (proved in earlier steps) nor robots
+        // not yet scheduled (their own maps cover them) constrain it.
+        collision::DistanceRequest req;
+        req.self = false;
+        req.obstacles = false;
+        req.cap = safety + std::max(needed, 0.0);
+        double d = std::numeric_limits<double>::infinity();
+        for (int g : partners) {
+          req.robots = (std::uint64_t{1} << robot) | (std::uint64_t{1} << g);
+          ++*queries;
+          d = std::min(d, world->distance(q, req).robot_robot.distance);
+          if (d - safety <= 0.0) break;
+        }
+        return d - safety;
+      };
+    };
+    auto takeQueries = [&]() {
+      long sum = 0;
+      for (long& n : worker_queries) sum += n, n = 0;
+      return sum;
     };
     CollisionMapRequest mreq;
     mreq.max_depth = ta.map_depth;
     mreq.deadline = deadline;
+    mreq.threads = static_cast<int>(resources.worlds.size());
     if (timedOut("the collision map of " + scene.robots()[robot].name)) return pass;
-    step.map.emplace(CollisionMap::compute(clearance, b1, b2, mreq));
-    pass.queries += queries;
-    queries = 0;
+    step.map.emplace(CollisionMap::compute(clearanceFor, b1, b2, mreq));
+    pass.queries += takeQueries();
     clock.lap(report, "collision_map");
     if (step.map->timed_out()) {
       timedOut("the collision map of " + scene.robots()[robot].name);
       return pass;
     }
+    const ClearanceFunction clearance = clearanceFor(0);  // the sequential steps' evaluations
 
     // ---- schedules
     const bool want_delay = ta.schedule != ScheduleMethod::SpaceTime;
@@ -201,8 +244,7 @@ Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const
       if (ta.delay_refinement_steps > 0)
         step.delay = refineDelay(step.delay, step.axis1, step.axis2, step.map->resolution(), clearance, b1, b2,
                                  ta.delay_refinement_steps, kRefineCells);
-      pass.refine_queries += queries;
-      queries = 0;
+      pass.refine_queries += takeQueries();
     }
     // Smoothing window: long enough to stop from the nominal speed at the acceleration limit.
     SpaceTimeRequest sreq;
@@ -228,8 +270,6 @@ Pass runOrder(const scene::Scene& scene, collision::CollisionWorld& world, const
     if (timedOut("the schedules of " + scene.robots()[robot].name)) return pass;
 
     // ---- candidates: retime, smooth, scale
-    std::vector<int> now_scheduled = scheduled;
-    now_scheduled.push_back(robot);
     std::vector<Candidate> cands;
     for (const Schedule* s : {&step.delay, &step.space_time}) {
       if (!s->found) continue;
@@ -341,6 +381,22 @@ TimeAdjustmentResult timeAdjust(PlanContext& context) {
     bounds.push_back(groupBound(scene, {r}, out.nominal, out.nominal[r].endTime()));
   clock.lap(plan.report, "paths");
   collision::CollisionWorld& world = context.world();
+  // Workers' worlds (copies share the geometry) and the pairs that can interact at all.
+  const int threads = resolveThreads(options.threads);
+  std::vector<std::unique_ptr<collision::CollisionWorld>> copies;
+  PassResources resources;
+  resources.worlds.push_back(&world);
+  for (int w = 1; w < threads; ++w) {
+    copies.push_back(std::make_unique<collision::CollisionWorld>(world));
+    resources.worlds.push_back(copies.back().get());
+  }
+  {
+    const std::vector<Eigen::AlignedBox3d> boxes = sweptBoxes(world, out.nominal);
+    const int n = scene.robotCount();
+    resources.interacts.assign(n, std::vector<bool>(n, false));
+    for (const auto& [a, b] : interactingPairs(boxes, scene.safetyDistance()))
+      resources.interacts[a][b] = resources.interacts[b][a] = true;
+  }
 
   // ---- prioritized coordination over the orders to try
   std::string reason;
@@ -369,7 +425,7 @@ TimeAdjustmentResult timeAdjust(PlanContext& context) {
   };
   for (const std::vector<int>& order : orders) {
     if (stopped || stopNow()) break;
-    Pass pass = runOrder(scene, world, order, out.nominal, bounds, options, deadline, clock, plan.report);
+    Pass pass = runOrder(scene, resources, order, out.nominal, bounds, options, deadline, clock, plan.report);
     stats.addQueries("collision_map", pass.queries);
     stats.addQueries("delay_refinement", pass.refine_queries);
     if (pass.timed_out) {
@@ -466,7 +522,9 @@ std::optional<CoordinationStep> fixedPathCollisionMap(const scene::Scene& scene,
   for (int r = 0; r < scene.robotCount(); ++r) bounds.push_back(groupBound(scene, {r}, nominal, nominal[r].endTime()));
   PlanReport report;
   // The map of an analysis (check, the collision-map output), not of a planning call: no deadline.
-  Pass pass = runOrder(scene, context.world(), {0, 1}, nominal, bounds, options, Deadline{}, context.clock(), report);
+  PassResources resources;  // one thread, every pair: the map is drawn even when the paths never meet
+  resources.worlds.push_back(&context.world());
+  Pass pass = runOrder(scene, resources, {0, 1}, nominal, bounds, options, Deadline{}, context.clock(), report);
   if (pass.steps.empty() || !pass.steps.front().map) return std::nullopt;
   return std::move(pass.steps.front());
 }

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "multiarm/core/error.hpp"
+#include "multiarm/core/parallel.hpp"
 
 namespace multiarm::planning {
 
@@ -51,10 +52,14 @@ ScheduleMethod parseScheduleMethod(const std::string& text, const std::string& w
 CertificationSettings certificationFor(const PlanOptions& options) {
   CertificationSettings settings = options.certification;
   settings.check_jerk = settings.check_jerk || options.profile == trajectory::ProfileType::TimeOptimal;
+  settings.threads = resolveThreads(options.threads);
   return settings;
 }
 
 void validatePlanOptions(const PlanOptions& options, int robot_count) {
+  if (options.threads < 0 || options.threads > kMaxThreads)
+    throw Error("option threads: " + std::to_string(options.threads) + " (must be 0, every core, or 1.." +
+                std::to_string(kMaxThreads) + ")");
   if (!(options.time_limit_s > 0.0) || !std::isfinite(options.time_limit_s)) {
     throw Error("option time_limit: " + formatValue(options.time_limit_s) + " (must be a positive number of seconds)");
   }

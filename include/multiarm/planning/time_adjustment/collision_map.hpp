@@ -54,6 +54,10 @@ class DisplacementBound {
 /// return any value ≥ needed when the true clearance is ≥ needed (e.g. a capped FCL distance).
 using ClearanceFunction = std::function<double(double s1, double s2, double needed)>;
 
+/// Makes the clearance function of worker @p worker (0 .. threads − 1) of a parallel build; each
+/// function it returns is called from one thread only (give each its own CollisionWorld copy).
+using ClearanceFactory = std::function<ClearanceFunction(int worker)>;
+
 /// Settings of the adaptive construction.
 struct CollisionMapRequest {
   /// Finest cells are 2^-max_depth of each axis (7 → 128 × 128), 1..12.
@@ -69,7 +73,15 @@ struct CollisionMapRequest {
   /// Past it no cell is evaluated any more: the cells left are obstacle (conservative) and the
   /// map is timed_out(), so it proves nothing about the free space. Default: never.
   Deadline deadline;
+  /// Threads that build the map (compute with a ClearanceFactory; 1 with a single function).
+  /// The quadtree is always cut into the 4^split_depth subtrees at depth split_depth =
+  /// min(kMapSplitDepth, min_depth), each built with its own evaluation cache, so the leaves and
+  /// the evaluation count are the same for any thread count.
+  int threads = 1;
 };
+
+/// Depth at which the quadtree is cut into independent subtrees (16 at depth 2).
+inline constexpr int kMapSplitDepth = 2;
 
 /// One leaf of the quadtree. Coordinates are in finest cells: the cell covers
 /// [i·h, (i+size)·h] × [j·h, (j+size)·h] with h = 2^-max_depth.
@@ -86,6 +98,10 @@ class CollisionMap {
   /// @throws multiarm::Error on request values out of range.
   static CollisionMap compute(const ClearanceFunction& clearance, const DisplacementBound& bound1,
                               const DisplacementBound& bound2, const CollisionMapRequest& request = {});
+  /// The same map built by request.threads workers, worker w evaluating with make(w).
+  /// @throws multiarm::Error on request values out of range (threads < 1 too).
+  static CollisionMap compute(const ClearanceFactory& make, const DisplacementBound& bound1,
+                              const DisplacementBound& bound2, const CollisionMapRequest& request);
 
   int depth() const { return depth_; }
   /// Finest cells per axis, 2^depth.

@@ -25,6 +25,8 @@ struct CertificationSettings {
   /// The planning call's deadline (PlanContext::deadline()): past it the certification stops,
   /// not certified (CertificationResult::timed_out). Default: never.
   Deadline deadline;
+  /// Threads checking robot groups in parallel (certification.hpp); the verdict does not depend on it.
+  int threads = 1;
 };
 
 }  // namespace multiarm::planning

@@ -62,6 +62,9 @@ inline constexpr trajectory::ProfileType kDefaultProfile = trajectory::ProfileTy
 /// [joint units, composite space] (issue #15); PlanOptions and PathModificationOptions share it.
 inline constexpr double kDefaultBlendTolerance = 0.05;
 
+/// Most threads a planning call takes (PlanOptions::threads).
+inline constexpr int kMaxThreads = 256;
+
 /// Everything a planning call needs besides the scene and the problem.
 struct PlanOptions {
   Strategy strategy = Strategy::Auto;
@@ -89,6 +92,10 @@ struct PlanOptions {
   /// Keep the time-adjustment run's coordination steps (their collision maps) in
   /// PlanResult::coordination, so that the map of the plan that was made can be drawn.
   bool keep_collision_map = false;
+  /// Threads of the call [count]: the collision maps' subtrees and the certification's robot
+  /// groups run in parallel, each thread on its own CollisionWorld copy; 0: every core. The
+  /// plan is the same for any value (tests compare 1 and 2 bit for bit).
+  int threads = 0;
   /// > 0: record PlanResult::distance_series (the robot–robot minimum distance at
   /// planSampleTimes(result, dt)) with the plan's own collision model [s]; 0: none.
   double distance_series_dt_s = 0.0;

@@ -1,0 +1,134 @@
+// Both cores (PlanOptions::threads): plans made with 1 and 2 threads are identical bit for bit —
+// every polynomial coefficient, the report's counts and choices — and so are collision maps built
+// by 1 and 3 workers; parallelFor runs each task once and reports the first failing task.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "multiarm/collision/collision_world.hpp"
+#include "multiarm/core/error.hpp"
+#include "multiarm/core/parallel.hpp"
+#include "multiarm/planning/plan.hpp"
+#include "multiarm/planning/time_adjustment/collision_map.hpp"
+#include "multiarm/scene/scene.hpp"
+#include "support/test_support.hpp"
+
+namespace multiarm::planning {
+namespace {
+
+scene::Scene load(const std::string& name) { return scene::Scene::fromFile(test::sourcePath("environments/" + name)); }
+
+// Bit-for-bit equality of two plans' trajectories and of what the report says was done.
+void expectIdentical(const PlanResult& a, const PlanResult& b) {
+  ASSERT_EQ(a.status, b.status) << a.reason << " / " << b.reason;
+  EXPECT_EQ(a.reason, b.reason);
+  EXPECT_EQ(a.report.method, b.report.method);
+  EXPECT_EQ(a.report.collision_checks, b.report.collision_checks);
+  EXPECT_EQ(a.report.makespan_s, b.report.makespan_s);  // exact: same arithmetic in the same order
+  EXPECT_EQ(a.report.min_clearance_m, b.report.min_clearance_m);
+  ASSERT_EQ(a.trajectories.size(), b.trajectories.size());
+  for (std::size_t r = 0; r < a.trajectories.size(); ++r) {
+    const auto& ta = a.trajectories[r];
+    const auto& tb = b.trajectories[r];
+    ASSERT_EQ(ta.dof(), tb.dof());
+    for (int j = 0; j < ta.dof(); ++j) {
+      const auto& pa = ta.joint(j);
+      const auto& pb = tb.joint(j);
+      ASSERT_EQ(pa.segmentCount(), pb.segmentCount()) << "robot " << r << " joint " << j;
+      for (int s = 0; s < pa.segmentCount(); ++s) {
+        ASSERT_EQ(pa.segmentStart(s), pb.segmentStart(s));
+        ASSERT_TRUE(pa.coefficients(s) == pb.coefficients(s)) << "robot " << r << " joint " << j << " segment " << s;
+      }
+    }
+  }
+}
+
+TEST(Threads, PlansWithOneAndTwoThreadsAreIdentical) {
+  struct Case {
+    const char* scene;
+    const char* problem;
+    Strategy strategy;
+  };
+  for (const Case& c : {Case{"sand_pool.yaml", "crossing", Strategy::Auto},
+                        Case{"three_gantries.yaml", "three_way", Strategy::TimeAdjustment},
+                        Case{"gantry_row_4.yaml", "shift_east", Strategy::Auto},
+                        Case{"gantry_row_8.yaml", "shift_west", Strategy::TimeAdjustment}}) {
+    SCOPED_TRACE(std::string(c.scene) + " " + c.problem);
+    const scene::Scene s = load(c.scene);
+    PlanOptions options;
+    options.strategy = c.strategy;
+    options.time_limit_s = 120.0;  // a property, not a timing: no deadline may cut either run short
+    options.threads = 1;
+    const PlanResult one = plan(s, c.problem, options);
+    options.threads = 2;
+    const PlanResult two = plan(s, c.problem, options);
+    EXPECT_TRUE(one.solved()) << one.reason;
+    expectIdentical(one, two);
+  }
+}
+
+TEST(Threads, CollisionMapIsTheSameForAnyWorkerCount) {
+  const scene::Scene s = load("sand_pool.yaml");
+  const scene::Problem& p = s.problem("crossing");
+  auto build = [&](int threads) {
+    std::vector<std::unique_ptr<collision::CollisionWorld>> worlds;
+    for (int w = 0; w < threads; ++w) worlds.push_back(std::make_unique<collision::CollisionWorld>(s));
+    ClearanceFactory make = [&](int worker) -> ClearanceFunction {
+      collision::CollisionWorld* world = worlds[static_cast<std::size_t>(worker)].get();
+      return [&, world](double s1, double s2, double) {
+        Eigen::VectorXd q = p.start;
+        q.segment(0, 6) = p.start.segment(0, 6) + s1 * (p.goal.segment(0, 6) - p.start.segment(0, 6));
+        q.segment(6, 6) = p.start.segment(6, 6) + s2 * (p.goal.segment(6, 6) - p.start.segment(6, 6));
+        return world->distance(q).robot_robot.distance - s.safetyDistance();
+      };
+    };
+    CollisionMapRequest request;
+    request.max_depth = 6;
+    request.threads = threads;
+    return CollisionMap::compute(make, DisplacementBound::linear(6.0), DisplacementBound::linear(6.0), request);
+  };
+  const CollisionMap one = build(1), three = build(3);
+  EXPECT_FALSE(one.empty());
+  EXPECT_EQ(one.evaluations(), three.evaluations());
+  ASSERT_EQ(one.leaves().size(), three.leaves().size());
+  for (std::size_t k = 0; k < one.leaves().size(); ++k) {
+    EXPECT_EQ(one.leaves()[k].i, three.leaves()[k].i);
+    EXPECT_EQ(one.leaves()[k].j, three.leaves()[k].j);
+    EXPECT_EQ(one.leaves()[k].size, three.leaves()[k].size);
+    EXPECT_EQ(one.leaves()[k].free, three.leaves()[k].free);
+  }
+}
+
+TEST(Threads, ParallelForRunsEachTaskOnceAndRethrowsTheFirstFailure) {
+  for (int threads : {1, 2, 7}) {
+    std::vector<std::atomic<int>> hits(100);
+    parallelFor(100, threads, [&](int i, int worker) {
+      EXPECT_GE(worker, 0);
+      EXPECT_LT(worker, threads);
+      ++hits[static_cast<std::size_t>(i)];
+    });
+    for (const auto& h : hits) EXPECT_EQ(h.load(), 1);
+  }
+  try {
+    parallelFor(10, 1, [](int i, int) {
+      if (i >= 3) throw Error("task " + std::to_string(i));
+    });
+    ADD_FAILURE() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "task 3");
+  }
+  EXPECT_EQ(resolveThreads(3), 3);
+  EXPECT_GE(resolveThreads(0), 1);
+  EXPECT_THROW(resolveThreads(-1), Error);
+  PlanOptions bad;
+  bad.threads = -2;
+  EXPECT_THROW(plan(load("sand_pool.yaml"), "crossing", bad), Error);
+}
+
+}  // namespace
+}  // namespace multiarm::planning
