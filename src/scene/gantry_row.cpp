@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <random>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "multiarm/core/error.hpp"
@@ -50,6 +51,19 @@ class Draw {
   std::mt19937 gen_;
 };
 
+// The <visual> and <collision> elements of a link made of boxes (origin xyz, size): every drawn
+// body is collision geometry.
+std::string boxes(const std::vector<std::pair<const char*, const char*>>& origin_size) {
+  std::string visual, collision;
+  for (const auto& [xyz, size] : origin_size) {
+    const std::string body = std::string("      <origin xyz=\"") + xyz +
+                             "\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"" + size + "\"/></geometry>\n";
+    visual += "    <visual>\n" + body + "    </visual>\n";
+    collision += "    <collision>\n" + body + "    </collision>\n";
+  }
+  return visual + collision;
+}
+
 std::string urdfText(double rail) {
   std::ostringstream u;
   u << R"(<?xml version="1.0"?>
@@ -78,31 +92,11 @@ std::string urdfText(double rail) {
     << num(rail) << R"(" velocity="1.0" effort="1500"/>
   </joint>
   <link name="bridge">
-    <visual>
-      <origin xyz="-0.325 1.5 2.6" rpy="0 0 0"/>
-      <geometry><box size="0.25 4.2 0.3"/></geometry>
-    </visual>
-    <visual>
-      <origin xyz="-0.325 -0.5 1.225" rpy="0 0 0"/>
-      <geometry><box size="0.25 0.2 2.45"/></geometry>
-    </visual>
-    <visual>
-      <origin xyz="-0.325 3.5 1.225" rpy="0 0 0"/>
-      <geometry><box size="0.25 0.2 2.45"/></geometry>
-    </visual>
-    <collision>
-      <origin xyz="-0.325 1.5 2.6" rpy="0 0 0"/>
-      <geometry><box size="0.25 4.2 0.3"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="-0.325 -0.5 1.225" rpy="0 0 0"/>
-      <geometry><box size="0.25 0.2 2.45"/></geometry>
-    </collision>
-    <collision>
-      <origin xyz="-0.325 3.5 1.225" rpy="0 0 0"/>
-      <geometry><box size="0.25 0.2 2.45"/></geometry>
-    </collision>
-  </link>
+)"
+    << boxes({{"-0.325 1.5 2.6", "0.25 4.2 0.3"},
+              {"-0.325 -0.5 1.225", "0.25 0.2 2.45"},
+              {"-0.325 3.5 1.225", "0.25 0.2 2.45"}})
+    << R"(  </link>
 
   <joint name="y_axis" type="prismatic">
     <parent link="bridge"/>
@@ -125,15 +119,8 @@ std::string urdfText(double rail) {
     <limit lower="0.0" upper="0.9" velocity="0.5" effort="600"/>
   </joint>
   <link name="mast">
-    <visual>
-      <origin xyz="0 0 0.77" rpy="0 0 0"/>
-      <geometry><box size="0.12 0.12 1.4"/></geometry>
-    </visual>
-    <collision>
-      <origin xyz="0 0 0.77" rpy="0 0 0"/>
-      <geometry><box size="0.12 0.12 1.4"/></geometry>
-    </collision>
-  </link>
+)" << boxes({{"0 0 0.77", "0.12 0.12 1.4"}})
+    << R"(  </link>
 
   <!-- Spherical wrist: three revolute joints about x, y, z with one origin (eq. 2.13). -->
   <joint name="wrist_roll" type="revolute">

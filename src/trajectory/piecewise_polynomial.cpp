@@ -370,8 +370,13 @@ std::vector<double> sampleTimes(const std::vector<double>& knots, double dt) {
   const double n = std::floor((t1 - t0) / dt);
   times.reserve(static_cast<size_t>(n) + knots.size() + 1);
   for (long k = 0; k <= static_cast<long>(n); ++k) times.push_back(t0 + static_cast<double>(k) * dt);
+  // Both runs are sorted (knots ascending): merge them instead of sorting the whole.
+  const auto middle = static_cast<std::ptrdiff_t>(times.size());
   times.insert(times.end(), knots.begin(), knots.end());
-  std::sort(times.begin(), times.end());
+  if (std::is_sorted(knots.begin(), knots.end()))
+    std::inplace_merge(times.begin(), times.begin() + middle, times.end());
+  else
+    std::sort(times.begin(), times.end());
   std::vector<double> merged;
   merged.reserve(times.size());
   const double tol = 1e-9 * dt;

@@ -60,6 +60,16 @@ double DisplacementBound::radius(double a, double c, double b) const {
 
 namespace {
 
+// Calls f(i, j, size) on the four quadrants of a cell, in the order the quadtree visits them.
+template <typename F>
+void quadrants(int i, int j, int size, F&& f) {
+  const int half = size / 2;
+  f(i, j, half);
+  f(i + half, j, half);
+  f(i, j + half, half);
+  f(i + half, j + half, half);
+}
+
 struct Builder {
   const ClearanceFunction& clearance;  // the first worker's; clearance_ is the one used
   const DisplacementBound& bound1;
@@ -121,11 +131,7 @@ struct Builder {
         }
       }
     }
-    const int half = size / 2;
-    visit(i, j, half, depth + 1);
-    visit(i + half, j, half, depth + 1);
-    visit(i, j + half, half, depth + 1);
-    visit(i + half, j + half, half, depth + 1);
+    quadrants(i, j, size, [&](int qi, int qj, int qsize) { visit(qi, qj, qsize, depth + 1); });
   }
 };
 
@@ -166,11 +172,7 @@ CollisionMap CollisionMap::compute(const ClearanceFactory& make, const Displacem
       roots.push_back({i, j, size});
       return;
     }
-    const int half = size / 2;
-    collect(i, j, half, depth + 1);
-    collect(i + half, j, half, depth + 1);
-    collect(i, j + half, half, depth + 1);
-    collect(i + half, j + half, half, depth + 1);
+    quadrants(i, j, size, [&](int qi, int qj, int qsize) { collect(qi, qj, qsize, depth + 1); });
   };
   collect(0, 0, map.n_, 0);
   const int workers = std::min<int>(request.threads, static_cast<int>(roots.size()));

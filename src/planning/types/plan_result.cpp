@@ -70,10 +70,40 @@ Eigen::VectorXd PlanResult::positionsAt(double t) const {
 int countInteriorStops(const trajectory::JointTrajectory& trajectory) {
   const std::vector<double> times = trajectory::sampleTimes(trajectory.knots(), kStopSampleStep);
   std::vector<char> moving(times.size(), 0);
-  trajectory::JointState state;
-  for (std::size_t k = 0; k < times.size(); ++k) {
-    trajectory.evaluate(times[k], state);
-    moving[k] = state.velocities.cwiseAbs().maxCoeff() >= kStopSpeed;
+  // The samples are sorted: each joint walks its segments, skips the constant ones (velocity 0
+  // exactly) and elsewhere uses the same Horner recurrence as PiecewisePolynomial::evaluate (the
+  // same bits) without the position's and acceleration's terms or a search per sample — this
+  // count ran a 30 s plan's 30 000 samples through a binary search per joint, the largest part
+  // of time adjustment's plan() on the sand pool's crossing.
+  for (int j = 0; j < trajectory.dof(); ++j) {
+    const trajectory::PiecewisePolynomial& p = trajectory.joint(j);
+    const std::vector<double>& knots = p.knots();
+    const int last = p.segmentCount() - 1;
+    // Samples before the first knot are at rest (clamped); then segment by segment.
+    std::size_t k =
+        static_cast<std::size_t>(std::lower_bound(times.begin(), times.end(), knots.front()) - times.begin());
+    for (int s = 0; s <= last && k < times.size(); ++s) {
+      // This segment's samples: up to its end knot (the end knot itself only in the last one).
+      const double end = knots[static_cast<std::size_t>(s) + 1];
+      std::size_t stop = k;
+      while (stop < times.size() && (times[stop] < end || (s == last && times[stop] == end))) ++stop;
+      const Eigen::VectorXd& c = p.coefficients(s);
+      const Eigen::Index d = c.size() - 1;
+      // A constant segment (a wait, a joint that does not move) has velocity 0 exactly.
+      if (d >= 1 && !c.tail(d).isZero(0.0)) {
+        for (; k < stop; ++k) {
+          if (moving[k]) continue;
+          const double x = times[k] - knots[static_cast<std::size_t>(s)];
+          double pos = c[d], vel = 0.0;
+          for (Eigen::Index i = d - 1; i >= 0; --i) {
+            vel = vel * x + pos;
+            pos = pos * x + c[i];
+          }
+          moving[k] = std::abs(vel) >= kStopSpeed;
+        }
+      }
+      k = stop;
+    }
   }
   int stops = 0;
   std::size_t k = 0;
