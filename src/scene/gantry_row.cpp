@@ -64,6 +64,14 @@ std::string boxes(const std::vector<std::pair<const char*, const char*>>& origin
   return visual + collision;
 }
 
+// One revolute joint of the spherical wrist (all three share the origin; limits ±limit).
+std::string wristJoint(const char* name, const char* parent, const char* child, const char* axis, const char* limit) {
+  return std::string("  <joint name=\"") + name + "\" type=\"revolute\">\n    <parent link=\"" + parent +
+         "\"/>\n    <child link=\"" + child + "\"/>\n    <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n    <axis xyz=\"" +
+         axis + "\"/>\n    <limit lower=\"-" + limit + "\" upper=\"" + limit +
+         "\" velocity=\"2.0\" effort=\"40\"/>\n  </joint>\n";
+}
+
 std::string urdfText(double rail) {
   std::ostringstream u;
   u << R"(<?xml version="1.0"?>
@@ -123,30 +131,11 @@ std::string urdfText(double rail) {
     << R"(  </link>
 
   <!-- Spherical wrist: three revolute joints about x, y, z with one origin (eq. 2.13). -->
-  <joint name="wrist_roll" type="revolute">
-    <parent link="mast"/>
-    <child link="wrist_roll_link"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/>
-    <axis xyz="1 0 0"/>
-    <limit lower="-1.5708" upper="1.5708" velocity="2.0" effort="40"/>
-  </joint>
-  <link name="wrist_roll_link"/>
-  <joint name="wrist_pitch" type="revolute">
-    <parent link="wrist_roll_link"/>
-    <child link="wrist_pitch_link"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/>
-    <axis xyz="0 1 0"/>
-    <limit lower="-1.5708" upper="1.5708" velocity="2.0" effort="40"/>
-  </joint>
-  <link name="wrist_pitch_link"/>
-  <joint name="wrist_yaw" type="revolute">
-    <parent link="wrist_pitch_link"/>
-    <child link="wrist"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/>
-    <axis xyz="0 0 1"/>
-    <limit lower="-3.1416" upper="3.1416" velocity="2.0" effort="40"/>
-  </joint>
-  <link name="wrist">
+)" << wristJoint("wrist_roll", "mast", "wrist_roll_link", "1 0 0", "1.5708")
+    << "  <link name=\"wrist_roll_link\"/>\n"
+    << wristJoint("wrist_pitch", "wrist_roll_link", "wrist_pitch_link", "0 1 0", "1.5708")
+    << "  <link name=\"wrist_pitch_link\"/>\n"
+    << wristJoint("wrist_yaw", "wrist_pitch_link", "wrist", "0 0 1", "3.1416") << R"(  <link name="wrist">
     <visual><geometry><box size="0.14 0.14 0.14"/></geometry></visual>
     <collision><geometry><box size="0.14 0.14 0.14"/></geometry></collision>
   </link>
