@@ -4,6 +4,7 @@
 // problem needs its order: the default strategy solves it, and a west-first priority cannot.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <random>
 
@@ -100,6 +101,27 @@ TEST(GantryRowScene, ShiftEastIsSolvedByDefaultAndNeedsTheOrder) {
   double first = 1e9, last = 0.0;
   for (double d0 : r.report.start_delays_s) first = std::min(first, d0), last = std::max(last, d0);
   EXPECT_GT(last - first, 0.5);
+}
+
+TEST(GantryRowScene, EveryProblemOfTheEightRowIsSolvedByTimeAdjustment) {
+  // More gantries than every priority order is tried for: the leaders-first order from the pairs'
+  // maps schedules the west half west first and the east half east first (split), which neither
+  // the scene order nor its reverse does.
+  const scene::Scene s = row(8);
+  PlanOptions options;
+  options.strategy = Strategy::TimeAdjustment;
+  options.time_limit_s = 60.0;
+  for (const scene::Problem& p : s.problems()) {
+    SCOPED_TRACE(p.name);
+    const PlanResult r = plan(s, p, options);
+    ASSERT_TRUE(r.solved()) << r.reason;
+    const test::DenseCheck d = test::denseCheck(s, r.trajectories, 5e-3);
+    EXPECT_TRUE(d.clean()) << d.what << " at t = " << d.first_violation;
+  }
+  options.priority = {0, 1, 2, 3, 4, 5, 6, 7};  // west first: the east half's fast gantries cannot wait
+  EXPECT_FALSE(plan(s, "split", options).solved());
+  std::reverse(options.priority.begin(), options.priority.end());  // east first: the west half's cannot
+  EXPECT_FALSE(plan(s, "split", options).solved());
 }
 
 }  // namespace

@@ -335,6 +335,49 @@ std::vector<std::vector<int>> ordersToTry(const scene::Scene& scene, const PlanO
   return orders;
 }
 
+// Leaders first, for more robots than every order is tried for: for each pair that can interact,
+// its map on the nominal paths (minimum delay at the map's resolution) says which of the two must
+// wait for the other; the order is a topological order of "waits for" (the lowest index first
+// among the robots nobody left must precede; a cycle is broken at its lowest index). It puts the
+// slow gantry ahead before the fast one behind it in each direction of travel, which neither the
+// scene order nor its reverse does when a row splits both ways.
+std::vector<int> leadersFirst(const scene::Scene& scene, const PassResources& resources,
+                              const std::vector<tr::JointTrajectory>& nominal,
+                              const std::vector<DisplacementBound>& bounds, const PlanOptions& options,
+                              const Deadline& deadline, PhaseClock& clock, PlanReport& report, long& queries) {
+  const int n = scene.robotCount();
+  PlanOptions quick = options;
+  quick.time_adjustment.schedule = ScheduleMethod::MinimumDelay;
+  quick.time_adjustment.delay_refinement_steps = 0;
+  std::vector<std::vector<int>> after(n);  // after[a]: robots that must come after a
+  std::vector<int> before(n, 0);           // robots that must come first
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) {
+      if (!resources.mayInteract(a, b) || deadline.passed()) continue;
+      const Pass pair = runOrder(scene, resources, {a, b}, nominal, bounds, quick, deadline, clock, report);
+      queries += pair.queries;
+      if (pair.steps.empty() || !pair.steps.front().delay.found) continue;
+      const int delayed = pair.steps.front().delay.delayed_axis;  // 0: a waits, 1: b waits
+      if (delayed < 0 || !(pair.steps.front().delay.delay_s > 0.0)) continue;
+      const int first = delayed == 0 ? b : a, second = delayed == 0 ? a : b;
+      after[first].push_back(second);
+      ++before[second];
+    }
+  std::vector<int> order;
+  std::vector<bool> placed(n, false);
+  while (static_cast<int>(order.size()) < n) {
+    int next = -1;
+    for (int r = 0; r < n && next < 0; ++r)
+      if (!placed[r] && before[r] == 0) next = r;
+    for (int r = 0; r < n && next < 0; ++r)
+      if (!placed[r]) next = r;  // a cycle: break it at its lowest index
+    placed[next] = true;
+    order.push_back(next);
+    for (int r : after[next]) --before[r];
+  }
+  return order;
+}
+
 }  // namespace
 
 namespace {
@@ -353,7 +396,7 @@ TimeAdjustmentResult timeAdjust(PlanContext& context) {
   ++stats.time_adjustment_runs;
   TimeAdjustmentResult out;
   PlanResult& plan = out.plan;
-  const std::vector<std::vector<int>> orders = ordersToTry(scene, options);
+  std::vector<std::vector<int>> orders = ordersToTry(scene, options);
 
   // ---- fixed paths: the nominal trajectories (profiled; a single-arm detour where a profiled
   // path hits the static scene, fixed_paths.hpp), built once per plan() call
@@ -423,8 +466,19 @@ TimeAdjustmentResult timeAdjust(PlanContext& context) {
                             : "stopped by the termination condition after: " + reason;
     return true;
   };
+  // More robots than every order is tried for: leaders first (from the pairs' maps) before the
+  // scene order and its reverse, and the first order that certifies is the plan.
+  const bool first_wins = options.priority.empty() && scene.robotCount() > kAllOrdersUpTo;
+  if (first_wins) {
+    long queries = 0;
+    std::vector<int> leaders =
+        leadersFirst(scene, resources, out.nominal, bounds, options, deadline, clock, plan.report, queries);
+    stats.addQueries("priority_order", queries);
+    orders.erase(std::remove(orders.begin(), orders.end(), leaders), orders.end());
+    orders.insert(orders.begin(), std::move(leaders));
+  }
   for (const std::vector<int>& order : orders) {
-    if (stopped || stopNow()) break;
+    if (stopped || stopNow() || (first_wins && any)) break;
     Pass pass = runOrder(scene, resources, order, out.nominal, bounds, options, deadline, clock, plan.report);
     stats.addQueries("collision_map", pass.queries);
     stats.addQueries("delay_refinement", pass.refine_queries);

@@ -21,9 +21,13 @@
 /// (both may wait or slow down); robot k > 2 is scheduled against the group 1…k−1 whose
 /// timings are then fixed (its map's first axis is the group's time). A map counts only the
 /// pairs (robot, scheduled robot), by robot-masked distance queries: robots not yet scheduled
-/// get their own map later, the group's own clearance was proved before. Empty PlanOptions::priority
-/// tries every order for up to 4 robots (the scene order and its reverse beyond) and keeps the
-/// shortest certified makespan.
+/// get their own map later, the group's own clearance was proved before. Only the scheduled robots
+/// whose swept boxes (swept_bounds.hpp) come within the safety distance of the robot's are on its
+/// map; with none it gets no map and keeps its nominal timing (the step's method is "free"). Empty
+/// PlanOptions::priority tries every order for up to 4 robots and keeps the shortest certified
+/// makespan; beyond, leaders first (from the interacting pairs' maps: who must wait for whom), then
+/// the scene order and its reverse, and the first order that certifies is the plan. The maps are
+/// built on PlanOptions::threads threads (collision_map.hpp), the same for any count.
 ///
 /// When no schedule exists the result is NoSolution with the reason and the sec. 4.1 type of
 /// the synchronous motion's collision (head-on and San-Diego paths overlap, timing cannot help).
