@@ -34,3 +34,6 @@ multiarm_add_test(survey_command_test
 multiarm_add_test(generate_command_test
   SOURCES generate_command_test.cpp
   DEPENDS nlohmann_json::nlohmann_json)
+multiarm_add_test(threads_option_test
+  SOURCES threads_option_test.cpp
+  DEPENDS nlohmann_json::nlohmann_json)
