@@ -6,7 +6,7 @@
 // `solved` counter is the success rate over seeds 1..iterations. The second argument is the
 // thread count (PlanOptions::threads).
 //
-//   ./build/scaling_benchmark --benchmark_out=build/scaling.json --benchmark_out_format=json
+//   ./build/benchmarks/scaling_benchmark --benchmark_out=build/scaling.json --benchmark_out_format=json
 //   /usr/bin/python3 tools/plot_scaling.py build/scaling.json docs/scaling.png   # table + plot
 #include <benchmark/benchmark.h>
 
