@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -16,6 +17,7 @@
 #include "bench_progress.hpp"
 #include "bench_suite.hpp"
 #include "multiarm/core/error.hpp"
+#include "multiarm/core/parallel.hpp"
 #include "multiarm/io/atomic_file.hpp"
 #include "multiarm/io/comparison_table.hpp"
 #include "multiarm/io/ompl_log.hpp"
@@ -123,6 +125,7 @@ io::BenchmarkRun planCell(const BenchJob& job, const Suite& suite, const io::Ben
   options.profile = trajectory::ProfileType::CubicSpline;
   options.time_limit_s = suite.time_limit_s;
   options.seed = static_cast<std::uint32_t>(cell.run);
+  options.threads = 1;
   return io::benchmarkRun(job.label(), planning::strategyName(strategy), cell.run,
                           planning::plan(*job.scene, job.problem, options));
 }
@@ -161,11 +164,15 @@ int runBenchCells(const std::vector<BenchJob>& jobs, const Suite& suite, const i
     for (const auto& [strategy, group] : plan_cells) {
       progress.begin(job.label() + ": " + planning::strategyName(suite.strategies[strategy]) + " x" +
                      std::to_string(group.size()));
-      std::vector<io::BenchmarkRun> runs;
-      for (const io::BenchCell& c : group) {
-        runs.push_back(planCell(job, suite, c));
+      // The runs are independent plan() calls (each its own collision model; the OMPL seed is
+      // held per call): they run side by side, one thread each, every run in its own slot.
+      std::vector<io::BenchmarkRun> runs(group.size());
+      std::mutex progress_mutex;
+      parallelFor(static_cast<int>(group.size()), resolveThreads(suite.threads), [&](int index, int) {
+        runs[static_cast<std::size_t>(index)] = planCell(job, suite, group[static_cast<std::size_t>(index)]);
+        const std::lock_guard<std::mutex> lock(progress_mutex);
         progress.tick();
-      }
+      });
       manifest.runs.insert(manifest.runs.end(), runs.begin(), runs.end());
       rows.push_back(io::summarizeRuns(runs));
     }

@@ -216,6 +216,7 @@ struct BenchArgs {
   double time_limit_s = 0.0;
   long random_problems = 0;
   long long seed = 1;
+  int threads = 0;
 };
 
 int runBench(const BenchArgs& a, const CLI::App& cmd) {
@@ -257,6 +258,7 @@ int runBench(const BenchArgs& a, const CLI::App& cmd) {
     checkRuns(a.runs, "--runs");
     suite.runs = a.runs;
   }
+  suite.threads = threadsOption(a.threads);
   if (cmd.count("--time-limit")) {
     checkTimeLimit(a.time_limit_s, "--time-limit");
     suite.time_limit_s = a.time_limit_s;
@@ -319,6 +321,10 @@ Run addBenchCommand(CLI::App& app) {
                   "merge the --out directories of shards 1..n of one campaign into --out: comparison.csv/.md, "
                   "runs.csv, one OMPL log per problem and results.db (ompl_benchmark_statistics)")
       ->expected(1, -1);
+  cmd->add_option("--threads", a->threads,
+                  "plan() runs at once (each on one thread; timings are then measured side by side: use 1 for "
+                  "timings on a busy machine); 0: every core. The outcomes do not depend on it")
+      ->capture_default_str();
   cmd->add_option("--out", a->out, "output directory (created)")->required();
   return [a, cmd] { return runBench(*a, *cmd); };
 }

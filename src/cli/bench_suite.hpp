@@ -30,6 +30,7 @@ struct Suite {
   std::vector<std::string> planners{"RRTConnect", "PRM", "RRTstar", "KPIECE1"};
   int runs = 5;
   double time_limit_s = 5.0;
+  int threads = 0;  ///< `--threads`: plan() runs of one cell group at once (each on one thread); 0: every core
 };
 
 /// One problem of the campaign, with its scene (shared by the problems of one entry).

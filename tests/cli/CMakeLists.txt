@@ -38,3 +38,9 @@ add_test(NAME cli.bench_shards_merge_to_the_unsharded_run
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_shards_test.sh $<TARGET_FILE:multiarm_cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/bench_shards)
 set_tests_properties(cli.bench_shards_merge_to_the_unsharded_run PROPERTIES TIMEOUT 600)
+multiarm_add_test(generate_command_test
+  SOURCES generate_command_test.cpp
+  DEPENDS nlohmann_json::nlohmann_json)
+multiarm_add_test(threads_option_test
+  SOURCES threads_option_test.cpp
+  DEPENDS nlohmann_json::nlohmann_json)
