@@ -3,10 +3,19 @@
 //   same through the OMPL validity checker with its bounds check and lock),
 // - full minimum-distance queries per second (robot–robot, self and obstacle, exact),
 // - the same two queries for one robot against the static scene (CollisionRequest::robots),
-// - motion validation of random segments: the certified validator vs OMPL's discrete one at 1 %.
-// Run: <builddir>/benchmarks/collision_benchmark --benchmark_min_time=1 (a Release build).
+// - motion validation of random segments: the certified validator vs OMPL's discrete one at 1 %,
+// - the anchor: the same two queries written by hand as a user of OMPL + FCL would (BM_Fcl*):
+//   one fcl::CollisionObjectd per collision shape, posed by kinematics::forwardKinematics,
+//   checked through an fcl::DynamicAABBTreeCollisionManagerd with the scene's allowed pairs.
+// Run: <builddir>/benchmarks/collision_benchmark --benchmark_repetitions=3 (a Release build);
+// compare ours with the anchor within one run (the machine's speed drifts between minutes).
 #include <benchmark/benchmark.h>
-
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
 #include <ompl/base/ScopedState.h>
 
 #include <algorithm>
@@ -15,6 +24,7 @@
 #include <vector>
 
 #include "multiarm/collision/collision_world.hpp"
+#include "multiarm/kinematics/forward_kinematics.hpp"
 #include "multiarm/planning/certification/certified_segment.hpp"
 #include "multiarm/planning/ompl/certified_motion_validator.hpp"
 #include "multiarm/planning/ompl/space_information.hpp"
@@ -82,6 +92,152 @@ void minimumDistance(benchmark::State& state, std::uint64_t robots) {
   }
   state.SetItemsProcessed(state.iterations());
 }
+
+/// Plain OMPL + FCL, as a user writes it: every collision shape an fcl::CollisionObjectd in one
+/// dynamic AABB tree, the robots posed by kinematics::forwardKinematics, the scene's allowed
+/// pairs (and pairs of one link or of two obstacles) filtered in the callbacks.
+class FclAnchor {
+ public:
+  explicit FclAnchor(const scene::Scene& scene) : scene_(scene) {
+    for (int r = 0; r < scene.robotCount(); ++r) {
+      const scene::Robot& robot = scene.robots()[r];
+      fk_.push_back(kinematics::makeForwardKinematicsResult(robot.chain));
+      for (int l = 0; l < static_cast<int>(robot.links.size()); ++l) {
+        for (const auto& cs : robot.links[l].shapes) add(cs.shape, scene::BodyRef{r, l, -1}, cs.origin);
+      }
+    }
+    for (int o = 0; o < static_cast<int>(scene.obstacles().size()); ++o) {
+      add(scene.obstacles()[o].shape, scene::BodyRef{-1, -1, o}, scene.obstacles()[o].pose);
+    }
+    std::vector<fcl::CollisionObjectd*> raw;
+    for (auto& b : bodies_) raw.push_back(b.object.get());
+    manager_.registerObjects(raw);
+    manager_.setup();
+  }
+
+  /// In collision, or two robots closer than the scene's safety distance.
+  bool valid(const Eigen::VectorXd& q) {
+    pose(q);
+    Query query{this, false, scene_.safetyDistance(), false};
+    manager_.collide(&query, &FclAnchor::collideCallback);
+    if (query.hit) return false;
+    if (query.margin <= 0.0) return true;
+    query.robots_only = true;
+    manager_.distance(&query, &FclAnchor::distanceCallback);
+    return !query.hit;
+  }
+
+  /// Minimum distance over every checked pair (robot-robot, self, robot-obstacle) [m].
+  double minimumDistance(const Eigen::VectorXd& q) {
+    pose(q);
+    Query query{this, false, 0.0, false};
+    manager_.distance(&query, &FclAnchor::distanceCallback);
+    return query.best;
+  }
+
+ private:
+  struct Body {
+    scene::BodyRef ref;
+    Eigen::Isometry3d origin;  // in the link frame (robots) or the world (obstacles)
+    std::unique_ptr<fcl::CollisionObjectd> object;
+  };
+  struct Query {
+    FclAnchor* self;
+    bool hit;
+    double margin;     // safety distance: a robot-robot distance below it is a hit
+    bool robots_only;  // the distance pass of valid(): robot-robot pairs only
+    double best = std::numeric_limits<double>::infinity();
+  };
+
+  void add(const scene::Shape& s, const scene::BodyRef& ref, const Eigen::Isometry3d& origin) {
+    std::shared_ptr<fcl::CollisionGeometryd> g;
+    if (s.kind == scene::ShapeKind::Box) g = std::make_shared<fcl::Boxd>(s.size);
+    if (s.kind == scene::ShapeKind::Cylinder) g = std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+    if (s.kind == scene::ShapeKind::Sphere) g = std::make_shared<fcl::Sphered>(s.radius);
+    Body b{ref, origin, std::make_unique<fcl::CollisionObjectd>(g, origin)};
+    b.object->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(bodies_.size())));
+    b.object->computeAABB();
+    bodies_.push_back(std::move(b));
+  }
+
+  void pose(const Eigen::VectorXd& q) {
+    for (int r = 0; r < scene_.robotCount(); ++r) {
+      const scene::Robot& robot = scene_.robots()[r];
+      kinematics::forwardKinematics(robot.chain, q.segment(robot.offset, robot.dof()), fk_[r]);
+    }
+    for (auto& b : bodies_) {
+      if (!b.ref.isRobot()) continue;
+      const scene::Robot& robot = scene_.robots()[b.ref.robot];
+      b.object->setTransform(robot.base * fk_[b.ref.robot].link_poses[robot.links[b.ref.link].chain_link] * b.origin);
+      b.object->computeAABB();
+    }
+    manager_.update();
+  }
+
+  /// Whether the pair is checked at all (as CollisionWorld decides it).
+  bool checked(const fcl::CollisionObjectd* o1, const fcl::CollisionObjectd* o2, bool robots_only) const {
+    const scene::BodyRef& a = bodies_[reinterpret_cast<std::intptr_t>(o1->getUserData())].ref;
+    const scene::BodyRef& b = bodies_[reinterpret_cast<std::intptr_t>(o2->getUserData())].ref;
+    if (!a.isRobot() && !b.isRobot()) return false;
+    if (a.robot == b.robot && a.link == b.link) return false;
+    if (robots_only && (!a.isRobot() || !b.isRobot() || a.robot == b.robot)) return false;
+    return !scene_.isAllowed(a, b);
+  }
+
+  static bool collideCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data) {
+    auto& query = *static_cast<Query*>(data);
+    if (!query.self->checked(o1, o2, false)) return false;
+    fcl::CollisionRequestd request;
+    fcl::CollisionResultd result;
+    query.hit = fcl::collide(o1, o2, request, result) > 0;
+    return query.hit;  // stop at the first contact
+  }
+
+  static bool distanceCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data, double& dist) {
+    auto& query = *static_cast<Query*>(data);
+    if (!query.self->checked(o1, o2, query.robots_only)) return false;
+    fcl::DistanceRequestd request;
+    fcl::DistanceResultd result;
+    const double d = std::max(0.0, fcl::distance(o1, o2, request, result));
+    query.best = std::min(query.best, d);
+    dist = query.best;
+    if (query.robots_only && d < query.margin) query.hit = true;
+    return query.hit || query.best <= 0.0;
+  }
+
+  const scene::Scene& scene_;
+  std::vector<kinematics::ForwardKinematicsResult> fk_;
+  std::vector<Body> bodies_;
+  fcl::DynamicAABBTreeCollisionManagerd manager_;
+};
+
+void BM_FclValidity(benchmark::State& state) {
+  FclAnchor anchor(sandPool());
+  const auto qs = uniformStates(kStates, kSeed);
+  std::size_t k = 0;
+  long valid = 0;
+  for (auto _ : state) {
+    const bool ok = anchor.valid(qs[k]);
+    valid += ok;
+    benchmark::DoNotOptimize(ok);
+    k = (k + 1) % qs.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["valid_fraction"] = static_cast<double>(valid) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_FclValidity);
+
+void BM_FclMinimumDistance(benchmark::State& state) {
+  FclAnchor anchor(sandPool());
+  const auto qs = uniformStates(kStates, kSeed);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(anchor.minimumDistance(qs[k]));
+    k = (k + 1) % qs.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_FclMinimumDistance);
 
 constexpr std::uint64_t kAllRobots = ~std::uint64_t{0};
 constexpr std::uint64_t kTransmitterOnly = 0b01;  // one arm against the static scene
