@@ -31,6 +31,7 @@ if(NOT TARGET ompl::ompl)
 endif()
 find_package(fcl 0.7 REQUIRED)      # target: fcl
 find_package(ccd REQUIRED)          # target: ccd (Debian's config says 2.0)
+find_package(hwy REQUIRED)          # target: hwy::hwy (Highway: the collision module's SIMD kernels)
 find_package(urdfdom REQUIRED)      # target: urdfdom::urdfdom_model
 find_package(yaml-cpp REQUIRED)     # target: yaml-cpp
 find_package(nlohmann_json 3 REQUIRED)

@@ -239,6 +239,135 @@ void BM_FclMinimumDistance(benchmark::State& state) {
 }
 BENCHMARK(BM_FclMinimumDistance);
 
+/// The other way a user writes it with plain FCL: the candidate pairs listed once (the allowed
+/// ones left out), each tested with fcl::collide / fcl::distance after a world-AABB check
+/// (contact: the AABBs overlap; safety distance and minimum: the AABBs' gap is below the margin
+/// or the best distance so far). Same posing and answers as FclAnchor.
+class FclPairsAnchor {
+ public:
+  explicit FclPairsAnchor(const scene::Scene& scene) : scene_(scene) {
+    for (int r = 0; r < scene.robotCount(); ++r) {
+      const scene::Robot& robot = scene.robots()[r];
+      fk_.push_back(kinematics::makeForwardKinematicsResult(robot.chain));
+      for (int l = 0; l < static_cast<int>(robot.links.size()); ++l) {
+        for (const auto& cs : robot.links[l].shapes) add(cs.shape, scene::BodyRef{r, l, -1}, cs.origin);
+      }
+    }
+    for (int o = 0; o < static_cast<int>(scene.obstacles().size()); ++o) {
+      add(scene.obstacles()[o].shape, scene::BodyRef{-1, -1, o}, scene.obstacles()[o].pose);
+    }
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      for (std::size_t j = i + 1; j < bodies_.size(); ++j) {
+        const scene::BodyRef& a = bodies_[i].ref;
+        const scene::BodyRef& b = bodies_[j].ref;
+        if (!a.isRobot() && !b.isRobot()) continue;
+        if ((a.robot == b.robot && a.link == b.link) || scene.isAllowed(a, b)) continue;
+        pairs_.push_back(
+            {bodies_[i].object.get(), bodies_[j].object.get(), a.isRobot() && b.isRobot() && a.robot != b.robot});
+      }
+    }
+  }
+
+  bool valid(const Eigen::VectorXd& q) {
+    pose(q);
+    for (const Pair& p : pairs_) {
+      if (!p.a->getAABB().overlap(p.b->getAABB())) continue;
+      fcl::CollisionRequestd request;
+      fcl::CollisionResultd result;
+      if (fcl::collide(p.a, p.b, request, result) > 0) return false;
+    }
+    const double margin = scene_.safetyDistance();
+    if (margin <= 0.0) return true;
+    for (const Pair& p : pairs_) {
+      if (!p.robots || p.a->getAABB().distance(p.b->getAABB()) >= margin) continue;
+      fcl::DistanceRequestd request;
+      fcl::DistanceResultd result;
+      if (fcl::distance(p.a, p.b, request, result) < margin) return false;
+    }
+    return true;
+  }
+
+  double minimumDistance(const Eigen::VectorXd& q) {
+    pose(q);
+    double best = std::numeric_limits<double>::infinity();
+    for (const Pair& p : pairs_) {
+      if (p.a->getAABB().distance(p.b->getAABB()) >= best) continue;
+      fcl::DistanceRequestd request;
+      fcl::DistanceResultd result;
+      best = std::min(best, std::max(0.0, fcl::distance(p.a, p.b, request, result)));
+    }
+    return best;
+  }
+
+ private:
+  struct Body {
+    scene::BodyRef ref;
+    Eigen::Isometry3d origin;
+    std::unique_ptr<fcl::CollisionObjectd> object;
+  };
+  struct Pair {
+    fcl::CollisionObjectd* a;
+    fcl::CollisionObjectd* b;
+    bool robots;  // links of two different robots (the safety distance applies)
+  };
+
+  void add(const scene::Shape& s, const scene::BodyRef& ref, const Eigen::Isometry3d& origin) {
+    std::shared_ptr<fcl::CollisionGeometryd> g;
+    if (s.kind == scene::ShapeKind::Box) g = std::make_shared<fcl::Boxd>(s.size);
+    if (s.kind == scene::ShapeKind::Cylinder) g = std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+    if (s.kind == scene::ShapeKind::Sphere) g = std::make_shared<fcl::Sphered>(s.radius);
+    Body b{ref, origin, std::make_unique<fcl::CollisionObjectd>(g, origin)};
+    b.object->computeAABB();
+    bodies_.push_back(std::move(b));
+  }
+
+  void pose(const Eigen::VectorXd& q) {
+    for (int r = 0; r < scene_.robotCount(); ++r) {
+      const scene::Robot& robot = scene_.robots()[r];
+      kinematics::forwardKinematics(robot.chain, q.segment(robot.offset, robot.dof()), fk_[r]);
+    }
+    for (auto& b : bodies_) {
+      if (!b.ref.isRobot()) continue;
+      const scene::Robot& robot = scene_.robots()[b.ref.robot];
+      b.object->setTransform(robot.base * fk_[b.ref.robot].link_poses[robot.links[b.ref.link].chain_link] * b.origin);
+      b.object->computeAABB();
+    }
+  }
+
+  const scene::Scene& scene_;
+  std::vector<kinematics::ForwardKinematicsResult> fk_;
+  std::vector<Body> bodies_;
+  std::vector<Pair> pairs_;
+};
+
+void BM_FclPairsValidity(benchmark::State& state) {
+  FclPairsAnchor anchor(sandPool());
+  const auto qs = uniformStates(kStates, kSeed);
+  std::size_t k = 0;
+  long valid = 0;
+  for (auto _ : state) {
+    const bool ok = anchor.valid(qs[k]);
+    valid += ok;
+    benchmark::DoNotOptimize(ok);
+    k = (k + 1) % qs.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["valid_fraction"] = static_cast<double>(valid) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_FclPairsValidity);
+
+void BM_FclPairsMinimumDistance(benchmark::State& state) {
+  FclPairsAnchor anchor(sandPool());
+  const auto qs = uniformStates(kStates, kSeed);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(anchor.minimumDistance(qs[k]));
+    k = (k + 1) % qs.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_FclPairsMinimumDistance);
+
 constexpr std::uint64_t kAllRobots = ~std::uint64_t{0};
 constexpr std::uint64_t kTransmitterOnly = 0b01;  // one arm against the static scene
 

@@ -7,6 +7,7 @@ packages=(
   build-essential cmake git
   libompl-dev ompl-demos
   libfcl-dev libccd-dev
+  libhwy-dev  # Highway: the collision module's SIMD narrow phase
   libeigen3-dev
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-program-options-dev
   liburdfdom-dev libtinyxml-dev libtinyxml2-dev

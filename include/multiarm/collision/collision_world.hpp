@@ -1,24 +1,23 @@
 #pragma once
 /// @file
-/// The FCL collision world of a scene: one FCL shape for every collision shape of every
-/// robot link and every obstacle, posed from a composite joint vector through
-/// kinematics::forwardKinematics and each robot's base pose. Queries are request/result
-/// structs: collide (with the first colliding pair named) and minimum distance
-/// (robot–robot, robot–self and robot–obstacle separately, with the pair and nearest
-/// points; the thesis's minimum distance function r = min ||p_a - p_b||, eq. 4.3).
+/// Collision queries on a scene's CollisionModel: a composite joint vector poses every shape
+/// (kinematics::forwardKinematics per robot, then each robot's base pose), then collide (with the
+/// first colliding pair named) or minimum distance (robot–robot, robot–self and robot–obstacle
+/// separately, with the pair and nearest points; the thesis's minimum distance function
+/// r = min ||p_a - p_b||, eq. 4.3). Queries are request/result structs.
 ///
-/// Broad phase: every candidate pair is first tested with the bounding spheres of its two
-/// shapes, then with their world axis-aligned boxes; only pairs these cannot decide go to the
-/// narrow phase. For distances the same bounds are lower bounds, pairs are visited in increasing
-/// lower bound and skipped once the bound exceeds the best distance found (branch and bound).
+/// Broad phase: groups of pairs (two robots, a robot and an obstacle) are tested with the robots'
+/// AABBs; the pairs left go through one SIMD pass (box_batch) giving each a lower bound from
+/// the bounding spheres and world AABBs of its two shapes.
 ///
-/// Narrow phase: box-box pairs (all of the shipped scenes) are decided exactly without FCL —
-/// the separating-axis test for contact (FCL's boxBox2 decision) and a certified closed-form
-/// distance (separating-axis lower bound met by a vertex-box or edge-edge pair); a box against an
-/// axis-aligned box (the pool's walls and sand, a gantry's carriage and mast) whose AABB lies
-/// within it on two axes is decided from the AABBs alone. Pairs with a cylinder or a sphere go
-/// to FCL. Joint frames are posed by a world-frame copy of kinematics::forwardKinematics's
-/// recursion with the prismatic prefix of each chain precomputed.
+/// Narrow phase: the box-box pairs left (all of the shipped scenes) go through one SIMD pass of
+/// the 15-axis separating-axis test (FCL's boxBox2 decision), with an early exit once the face
+/// axes separate a whole vector of pairs; a pair of axis-aligned boxes of constant orientation
+/// (carriages, masts, walls) is decided by its AABBs. Distances: the separating-axis gaps are
+/// lower bounds, pairs are measured in increasing lower bound, exactly (box_distance: the
+/// separating-axis lower bound met by a vertex-box or edge-edge pair), and skipped once the
+/// bound reaches the best distance found (branch and bound). Pairs with a cylinder or a sphere
+/// go to FCL.
 
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -27,11 +26,10 @@
 #include <string>
 #include <vector>
 
+#include "multiarm/collision/collision_model.hpp"
 #include "multiarm/scene/scene.hpp"
 
 namespace multiarm::collision {
-
-using scene::BodyRef;
 
 /// Options of a collision query.
 struct CollisionRequest {
@@ -59,7 +57,9 @@ struct CollisionResult {
   /// The first offending pair found (contact if in_collision, else the safety violation);
   /// both refs are invalid (robot == obstacle == -1) when the state is free.
   BodyRef first_a, first_b;
-  int narrow_phase_checks = 0;  ///< exact shape-pair tests made (FCL or the box-box routines; statistics)
+  /// Scalar exact shape-pair tests made (FCL or the box routines; the pairs the SIMD pass decides
+  /// are not counted; statistics).
+  int narrow_phase_checks = 0;
 
   /// True when nothing the request asked for was violated.
   bool valid() const { return !in_collision && !safety_violation; }
@@ -102,16 +102,20 @@ struct DistanceResult {
   double minimum() const;
 };
 
-/// The collision world of one scene (real state: FCL geometry and the posed transforms).
+/// The query object of a collision model (the "Data" of Pinocchio's Model/Data split): the
+/// posed world of one thread. It holds a shared, immutable CollisionModel (geometry, pairs) and
+/// its own workspace (kinematics results, shape poses, the SIMD batches, FCL buffers).
 ///
-/// Thread safety: queries mutate internal workspaces (poses, FK results, pair buffers), so
-/// one CollisionWorld must not be queried from two threads at once. Copying is cheap (the
-/// FCL geometry is shared, immutable) and gives an independent workspace: use one copy per
-/// thread (e.g. one per OMPL validity checker). The hot-path queries do not allocate.
-/// The Scene must outlive the world.
+/// Thread safety: queries mutate the workspace, so one CollisionWorld must not be queried from
+/// two threads at once; make one per thread from the same model (or copy one: a copy shares the
+/// model and gets its own workspace). The hot-path queries do not allocate.
+/// The Scene must outlive the model.
 class CollisionWorld {
  public:
-  /// Builds the FCL geometry and pair lists of the scene.
+  /// A query object of a model built once and shared. @throws multiarm::Error on a null model.
+  explicit CollisionWorld(std::shared_ptr<const CollisionModel> model);
+  /// Convenience: builds a model of the scene and a query object of it (the model is built each
+  /// time: to share one, build it with CollisionModel::build and pass it instead).
   /// @throws multiarm::Error when the scene has more than 64 robots (the request masks are 64 bits).
   explicit CollisionWorld(const scene::Scene& scene);
   CollisionWorld(const CollisionWorld& other);
@@ -120,7 +124,9 @@ class CollisionWorld {
   CollisionWorld& operator=(CollisionWorld&&) noexcept;
   ~CollisionWorld();
 
-  const scene::Scene& scene() const { return *scene_; }
+  const scene::Scene& scene() const { return model_->scene(); }
+  /// The model this world queries (share it with further worlds of the same scene).
+  const std::shared_ptr<const CollisionModel>& model() const { return model_; }
 
   /// Poses the world at composite joint vector q (Scene::totalDof() entries) and checks it.
   /// @throws multiarm::Error when q has the wrong size (checked before any work).
@@ -141,36 +147,25 @@ class CollisionWorld {
   /// Poses the world at q without querying (for linkPose/tipPose). @throws multiarm::Error on a wrong size.
   void setConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q);
 
-  /// Radius of the smallest sphere about the link frame's origin containing all of the link's
-  /// collision shapes (Robot::links()[link]) [m]. With the largest lever arm of the joints
-  /// above it, this bounds how far any point of the link moves per unit joint motion.
-  double linkOriginRadius(int robot, int link) const;
+  /// CollisionModel::linkOriginRadius: with the largest lever arm of the joints above it, this
+  /// bounds how far any point of the link moves per unit joint motion [m].
+  double linkOriginRadius(int robot, int link) const { return model_->linkOriginRadius(robot, link); }
 
   /// "robot/link" or the obstacle name; "" for an invalid ref.
-  std::string bodyName(const BodyRef& body) const;
+  std::string bodyName(const BodyRef& body) const { return model_->bodyName(body); }
 
   /// Number of candidate (non-allowed) pairs of each kind, for statistics.
-  int robotRobotPairCount() const;
-  int selfPairCount() const;
-  int obstaclePairCount() const;
+  int robotRobotPairCount() const { return model_->robotRobotPairCount(); }
+  int selfPairCount() const { return model_->selfPairCount(); }
+  int obstaclePairCount() const { return model_->obstaclePairCount(); }
+
+  struct Workspace;  // mutable: kinematics results, poses, bounds, batches (internal)
 
  private:
-  struct Geometry;   // immutable: FCL shapes, pair lists (shared between copies)
-  struct Workspace;  // mutable: FK results, poses, bounds, FCL result buffers
   void pose(const Eigen::Ref<const Eigen::VectorXd>& q, std::uint64_t robots);
-  void updateKinematics(int robot) const;
-  bool intersects(int body_a, int body_b) const;
-  double pairDistance(int body_a, int body_b, double lower_bound, Eigen::Vector3d& point_a, Eigen::Vector3d& point_b,
-                      int& narrow_checks) const;
   void checkSize(const Eigen::Ref<const Eigen::VectorXd>& q) const;
-  void reserve();
-  const scene::Scene* scene_ = nullptr;
-  std::shared_ptr<const Geometry> geometry_;
+  std::shared_ptr<const CollisionModel> model_;
   std::unique_ptr<Workspace> work_;
 };
-
-/// Collision models (CollisionWorld geometry built from a scene; copies share it and are not
-/// counted) built so far on the calling thread; planning reports the difference over a call.
-long collisionModelsBuilt();
 
 }  // namespace multiarm::collision

@@ -1,0 +1,297 @@
+// The batched narrow phase (box_batch.hpp), compiled once per instruction set Highway targets
+// (foreach_target.h re-includes this file) and dispatched at run time: no -march flag, so the
+// library runs on any x86-64 and uses AVX2 or AVX-512 where the machine has them.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "box_batch.cpp"
+#include <hwy/foreach_target.h>  // must come before highway.h
+#include <hwy/highway.h>
+
+#include "box_batch.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+HWY_BEFORE_NAMESPACE();
+namespace multiarm::collision::detail {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+using D = hn::CappedTag<double, kRowLanes>;
+using V = hn::Vec<D>;
+using M = hn::Mask<D>;
+
+/// A box in the separating-axis frame: centre, rotation (row-major), half extents.
+struct Box {
+  V c[3];
+  V r[9];
+  V h[3];
+};
+
+inline Box broadcast(const BodyColumns& b, int k) {
+  const D d;
+  Box out;
+  out.c[0] = hn::Set(d, b.cx[k]);
+  out.c[1] = hn::Set(d, b.cy[k]);
+  out.c[2] = hn::Set(d, b.cz[k]);
+  for (int e = 0; e < 9; ++e) out.r[e] = hn::Set(d, b.r[e][k]);
+  out.h[0] = hn::Set(d, b.hx[k]);
+  out.h[1] = hn::Set(d, b.hy[k]);
+  out.h[2] = hn::Set(d, b.hz[k]);
+  return out;
+}
+
+inline Box load(const BodyColumns& b, int k) {
+  const D d;
+  Box out;
+  out.c[0] = hn::LoadU(d, b.cx.data() + k);
+  out.c[1] = hn::LoadU(d, b.cy.data() + k);
+  out.c[2] = hn::LoadU(d, b.cz.data() + k);
+  for (int e = 0; e < 9; ++e) out.r[e] = hn::LoadU(d, b.r[e].data() + k);
+  out.h[0] = hn::LoadU(d, b.hx.data() + k);
+  out.h[1] = hn::LoadU(d, b.hy.data() + k);
+  out.h[2] = hn::LoadU(d, b.hz.data() + k);
+  return out;
+}
+
+/// The 15-axis separating-axis test of boxes a and b per lane: `touch` as boxesIntersect decides
+/// it, `gap` the largest separation over the axes (edge axes normalised, unpadded), >= 0. Lanes
+/// in `decided` whose face gap exceeds `threshold` need no edge axes: when that is every lane of
+/// `decided`, the edge axes are skipped (touch false there, gap the face gap).
+inline void separatingAxes(const Box& a, const Box& b, M decided, V threshold, M& touch, V& gap, bool edges = true) {
+  const D d;
+  const V zero = hn::Zero(d);
+  const V one = hn::Set(d, 1.0);
+  V p[3], pp[3], R[9], Q[9];
+  for (int i = 0; i < 3; ++i) p[i] = hn::Sub(b.c[i], a.c[i]);
+  // b's centre and axes in a's frame: pp = Raᵀ p, R = Raᵀ Rb.
+  for (int i = 0; i < 3; ++i) {
+    pp[i] = hn::MulAdd(a.r[i], p[0], hn::MulAdd(a.r[3 + i], p[1], hn::Mul(a.r[6 + i], p[2])));
+    for (int j = 0; j < 3; ++j) {
+      R[3 * i + j] = hn::MulAdd(a.r[i], b.r[j], hn::MulAdd(a.r[3 + i], b.r[3 + j], hn::Mul(a.r[6 + i], b.r[6 + j])));
+      Q[3 * i + j] = hn::Abs(R[3 * i + j]);
+    }
+  }
+  const V* A = a.h;
+  const V* B = b.h;
+  gap = zero;
+  for (int i = 0; i < 3; ++i) {  // a's face normals
+    const V ri = hn::MulAdd(Q[3 * i], B[0], hn::MulAdd(Q[3 * i + 1], B[1], hn::MulAdd(Q[3 * i + 2], B[2], A[i])));
+    gap = hn::Max(gap, hn::Sub(hn::Abs(pp[i]), ri));
+  }
+  for (int j = 0; j < 3; ++j) {  // b's face normals
+    const V proj = hn::MulAdd(b.r[j], p[0], hn::MulAdd(b.r[3 + j], p[1], hn::Mul(b.r[6 + j], p[2])));
+    const V rj = hn::MulAdd(Q[j], A[0], hn::MulAdd(Q[3 + j], A[1], hn::MulAdd(Q[6 + j], A[2], B[j])));
+    gap = hn::Max(gap, hn::Sub(hn::Abs(proj), rj));
+  }
+  M separated = hn::Gt(gap, zero);
+  if (!edges || hn::AllFalse(d, hn::AndNot(hn::Gt(gap, threshold), decided))) {  // early exit: the faces decide
+    touch = hn::Not(separated);
+    return;
+  }
+  // Edge-edge axes a_i x b_j. The decision pads |R| as FCL does (10 eps times the largest half
+  // extent, at least 1) so round-off cannot make a near-parallel pair's axis separate; the gap
+  // uses the unpadded radius, normalised by |a_i x b_j| (pairs with |a_i x b_j|² < 1e-18 are
+  // parallel edges, covered by the face axes, as in box_distance.cpp).
+  const V largest = hn::Max(one, hn::Max(hn::Max(hn::Max(A[0], A[1]), hn::Max(A[2], B[0])), hn::Max(B[1], B[2])));
+  const V pad = hn::Mul(largest, hn::Set(d, 10.0 * std::numeric_limits<double>::epsilon()));
+  const V parallel = hn::Set(d, 1e-18);
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const V t = hn::Abs(hn::Sub(hn::Mul(pp[i2], R[3 * i1 + j]), hn::Mul(pp[i1], R[3 * i2 + j])));
+      const V r =
+          hn::MulAdd(A[i1], Q[3 * i2 + j],
+                     hn::MulAdd(A[i2], Q[3 * i1 + j], hn::MulAdd(B[j1], Q[3 * i + j2], hn::Mul(B[j2], Q[3 * i + j1]))));
+      const V r_pad = hn::MulAdd(pad, hn::Add(hn::Add(A[i1], A[i2]), hn::Add(B[j1], B[j2])), r);
+      separated = hn::Or(separated, hn::Gt(hn::Sub(t, r_pad), zero));
+      const V l2 = hn::MulAdd(R[3 * i1 + j], R[3 * i1 + j], hn::Mul(R[3 * i2 + j], R[3 * i2 + j]));
+      const V num = hn::Sub(t, r);
+      const M use = hn::And(hn::Ge(l2, parallel), hn::Gt(num, zero));
+      const V edge_gap = hn::Div(num, hn::Sqrt(hn::IfThenElse(use, l2, one)));  // no 0 / 0 off `use`
+      gap = hn::IfThenElse(use, hn::Max(gap, edge_gap), gap);
+    }
+  }
+  touch = hn::Not(separated);
+}
+
+/// The lanes of one chunk of a row: broad-phase bound, and what kind of pair each lane is.
+struct Chunk {
+  M valid, aligned_pair, box_pair, other_pair;
+  V broad, centre_distance;
+};
+
+inline Chunk chunk(const BodyColumns& b, const RowSet& set, const Row& row, int first, double fixed_box,
+                   double fixed_aligned) {
+  const D d;
+  const V zero = hn::Zero(d);
+  const V half = hn::Set(d, 0.5);
+  const int k = row.start + first;
+  const int f = row.fixed;
+  Chunk out;
+  out.valid = hn::Gt(hn::LoadU(d, set.valid.data() + row.lanes + first), half);
+  const V dx = hn::Sub(hn::LoadU(d, b.cx.data() + k), hn::Set(d, b.cx[f]));
+  const V dy = hn::Sub(hn::LoadU(d, b.cy.data() + k), hn::Set(d, b.cy[f]));
+  const V dz = hn::Sub(hn::LoadU(d, b.cz.data() + k), hn::Set(d, b.cz[f]));
+  out.centre_distance = hn::Sqrt(hn::MulAdd(dx, dx, hn::MulAdd(dy, dy, hn::Mul(dz, dz))));
+  const V sphere = hn::Sub(out.centre_distance, hn::Add(hn::LoadU(d, b.radius.data() + k), hn::Set(d, b.radius[f])));
+  const V gx = hn::Max(zero, hn::Sub(hn::Abs(dx), hn::Add(hn::LoadU(d, b.ax.data() + k), hn::Set(d, b.ax[f]))));
+  const V gy = hn::Max(zero, hn::Sub(hn::Abs(dy), hn::Add(hn::LoadU(d, b.ay.data() + k), hn::Set(d, b.ay[f]))));
+  const V gz = hn::Max(zero, hn::Sub(hn::Abs(dz), hn::Add(hn::LoadU(d, b.az.data() + k), hn::Set(d, b.az[f]))));
+  out.broad = hn::Max(sphere, hn::Sqrt(hn::MulAdd(gx, gx, hn::MulAdd(gy, gy, hn::Mul(gz, gz)))));
+  const M box = hn::Gt(hn::LoadU(d, b.box.data() + k), half);
+  const M aligned = hn::Gt(hn::LoadU(d, b.aligned.data() + k), half);
+  const M none = hn::Lt(zero, zero);
+  out.aligned_pair = fixed_aligned > 0.5 ? hn::And(out.valid, aligned) : none;
+  out.box_pair = fixed_box > 0.5 ? hn::AndNot(out.aligned_pair, hn::And(out.valid, box)) : none;
+  out.other_pair = hn::AndNot(hn::Or(out.aligned_pair, out.box_pair), out.valid);
+  return out;
+}
+
+/// Scan: which lanes of a chunk may be within margin, from squared distances (no square roots):
+/// the spheres, each axis's AABB gap, and the AABBs' gap vector.
+inline M nearLanes(const BodyColumns& b, const RowSet& set, const Row& row, int first, double margin) {
+  const D d;
+  const V zero = hn::Zero(d);
+  const int k = row.start + first;
+  const int f = row.fixed;
+  const V vmargin = hn::Set(d, margin);
+  const M valid = hn::Gt(hn::LoadU(d, set.valid.data() + row.lanes + first), hn::Set(d, 0.5));
+  const V dx = hn::Sub(hn::LoadU(d, b.cx.data() + k), hn::Set(d, b.cx[f]));
+  const V dy = hn::Sub(hn::LoadU(d, b.cy.data() + k), hn::Set(d, b.cy[f]));
+  const V dz = hn::Sub(hn::LoadU(d, b.cz.data() + k), hn::Set(d, b.cz[f]));
+  const V rr = hn::Add(hn::Add(hn::LoadU(d, b.radius.data() + k), hn::Set(d, b.radius[f])), vmargin);
+  const V gx = hn::Sub(hn::Abs(dx), hn::Add(hn::LoadU(d, b.ax.data() + k), hn::Set(d, b.ax[f])));
+  const V gy = hn::Sub(hn::Abs(dy), hn::Add(hn::LoadU(d, b.ay.data() + k), hn::Set(d, b.ay[f])));
+  const V gz = hn::Sub(hn::Abs(dz), hn::Add(hn::LoadU(d, b.az.data() + k), hn::Set(d, b.az[f])));
+  const M sphere_far = hn::Gt(hn::MulAdd(dx, dx, hn::MulAdd(dy, dy, hn::Mul(dz, dz))), hn::Mul(rr, rr));
+  const M axis_far = hn::Or(hn::Gt(gx, vmargin), hn::Or(hn::Gt(gy, vmargin), hn::Gt(gz, vmargin)));
+  M far = hn::Or(sphere_far, axis_far);
+  if (margin > 0.0) {  // the AABBs' gap vector at least the margin long
+    const V px = hn::Max(gx, zero), py = hn::Max(gy, zero), pz = hn::Max(gz, zero);
+    far = hn::Or(far, hn::Ge(hn::MulAdd(px, px, hn::MulAdd(py, py, hn::Mul(pz, pz))), hn::Mul(vmargin, vmargin)));
+  }
+  return hn::AndNot(far, valid);
+}
+
+int ScanRowsImpl(const BodyColumns& b, const RowSet& set, const int* active, int n, double margin, LaneResults& out) {
+  const D d;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  const V zero = hn::Zero(d);
+  const V one = hn::Set(d, 1.0);
+  const V two = hn::Set(d, 2.0);
+  const V half = hn::Set(d, 0.5);
+  const V vmargin = hn::Set(d, margin);
+  out.flagged.clear();
+  for (int a = 0; a < n; ++a) {
+    const Row& row = set.rows[active[a]];
+    const bool fixed_box = b.box[row.fixed] > 0.5, fixed_aligned = b.aligned[row.fixed] > 0.5;
+    bool hit = false, flagged = false;
+    for (int first = 0; first < row.count; first += lanes) {
+      const M near = nearLanes(b, set, row, first, margin);
+      if (hn::AllFalse(d, near)) {
+        hn::StoreU(zero, d, out.value.data() + row.lanes + first);
+        continue;
+      }
+      const int k = row.start + first;
+      const M box = fixed_box ? hn::Gt(hn::LoadU(d, b.box.data() + k), half) : hn::Lt(one, zero);
+      const M aligned = fixed_aligned ? hn::Gt(hn::LoadU(d, b.aligned.data() + k), half) : hn::Lt(one, zero);
+      // Two aligned boxes: their AABBs are the boxes (exact); a cylinder or a sphere: the scalar test.
+      V status = hn::IfThenElseZero(hn::And(near, aligned), one);
+      status = hn::IfThenElse(hn::AndNot(box, near), two, status);
+      const M sat = hn::AndNot(aligned, hn::And(near, box));
+      if (!hn::AllFalse(d, sat)) {
+        const Box fixed = broadcast(b, row.fixed);
+        const Box other = load(b, k);
+        M touch;
+        V gap;
+        separatingAxes(fixed, other, sat, margin > 0.0 ? vmargin : zero, touch, gap);
+        status = hn::IfThenElse(hn::And(sat, touch), one, status);
+        if (margin > 0.0) status = hn::IfThenElse(hn::AndNot(touch, hn::And(sat, hn::Lt(gap, vmargin))), two, status);
+      }
+      hn::StoreU(status, d, out.value.data() + row.lanes + first);
+      hit = hit || !hn::AllFalse(d, hn::Eq(status, one));
+      flagged = flagged || !hn::AllFalse(d, hn::Gt(status, zero));
+    }
+    if (flagged) out.flagged.push_back(a);
+    if (hit) return a + 1;  // the first contact is in the rows processed so far
+  }
+  return n;
+}
+
+double BoundRowsImpl(const BodyColumns& b, const RowSet& set, const int* active, int n, LaneResults& out) {
+  const D d;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  const V inf = hn::Set(d, std::numeric_limits<double>::infinity());
+  V upper = inf;  // lane-wise least distance some candidate pair is known not to exceed
+  for (int a = 0; a < n; ++a) {
+    const Row& row = set.rows[active[a]];
+    const double fixed_box = b.box[row.fixed], fixed_aligned = b.aligned[row.fixed];
+    for (int first = 0; first < row.count; first += lanes) {
+      const Chunk c = chunk(b, set, row, first, fixed_box, fixed_aligned);
+      // A shape contains its centre; two aligned boxes are exactly as far apart as their AABBs.
+      upper = hn::Min(upper, hn::IfThenElse(c.valid, hn::IfThenElse(c.aligned_pair, c.broad, c.centre_distance), inf));
+      hn::StoreU(hn::IfThenElse(c.valid, c.broad, inf), d, out.value.data() + row.lanes + first);
+    }
+  }
+  return hn::GetLane(hn::MinOfLanes(d, upper));
+}
+
+void RefineRowsImpl(const BodyColumns& b, const RowSet& set, const int* active, int n, double below, LaneResults& out) {
+  const D d;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  const V half = hn::Set(d, 0.5);
+  const V vbelow = hn::Set(d, below);
+  for (int a = 0; a < n; ++a) {
+    const Row& row = set.rows[active[a]];
+    if (b.box[row.fixed] < 0.5) continue;
+    const bool fixed_aligned = b.aligned[row.fixed] > 0.5;
+    for (int first = 0; first < row.count; first += lanes) {
+      const int k = row.start + first;
+      double* value = out.value.data() + row.lanes + first;
+      const V bound = hn::LoadU(d, value);
+      M sat = hn::And(hn::Lt(bound, vbelow), hn::Gt(hn::LoadU(d, b.box.data() + k), half));
+      if (fixed_aligned) sat = hn::AndNot(hn::Gt(hn::LoadU(d, b.aligned.data() + k), half), sat);
+      if (hn::AllFalse(d, sat)) continue;
+      M touch;
+      V gap;
+      separatingAxes(broadcast(b, row.fixed), load(b, k), sat, vbelow, touch, gap, /*edges=*/false);
+      hn::StoreU(hn::IfThenElse(sat, hn::Max(bound, gap), bound), d, value);
+    }
+  }
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace multiarm::collision::detail
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace multiarm::collision::detail {
+
+HWY_EXPORT(ScanRowsImpl);
+HWY_EXPORT(BoundRowsImpl);
+HWY_EXPORT(RefineRowsImpl);
+
+void BodyColumns::resize(std::size_t bodies) {
+  const std::size_t n = bodies + kRowLanes;  // a row's last vector may read past the end
+  for (auto* v : {&cx, &cy, &cz, &hx, &hy, &hz, &ax, &ay, &az, &radius, &box, &aligned}) v->assign(n, 0.0);
+  for (auto& v : r) v.assign(n, 0.0);
+}
+
+int scanRows(const BodyColumns& bodies, const RowSet& set, const int* active, int n, double margin,
+             LaneResults& out) noexcept {
+  return HWY_DYNAMIC_DISPATCH(ScanRowsImpl)(bodies, set, active, n, margin, out);
+}
+
+double boundRows(const BodyColumns& bodies, const RowSet& set, const int* active, int n, LaneResults& out) noexcept {
+  return HWY_DYNAMIC_DISPATCH(BoundRowsImpl)(bodies, set, active, n, out);
+}
+
+void refineRows(const BodyColumns& bodies, const RowSet& set, const int* active, int n, double below,
+                LaneResults& out) noexcept {
+  HWY_DYNAMIC_DISPATCH(RefineRowsImpl)(bodies, set, active, n, below, out);
+}
+
+}  // namespace multiarm::collision::detail
+#endif  // HWY_ONCE
