@@ -86,19 +86,24 @@ void minimumDistance(benchmark::State& state, std::uint64_t robots) {
   request.robots = robots;
   for (const auto& q : qs) benchmark::DoNotOptimize(world.distance(q, request));  // warm-up, untimed
   std::size_t k = 0;
+  long exact = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(world.distance(qs[k], request));
+    const collision::DistanceResult d = world.distance(qs[k], request);
+    exact += d.narrow_phase_checks;
+    benchmark::DoNotOptimize(d);
     k = (k + 1) % qs.size();
   }
   state.SetItemsProcessed(state.iterations());
+  state.counters["exact_pair_distances"] = static_cast<double>(exact) / static_cast<double>(state.iterations());
 }
 
-/// Plain OMPL + FCL, as a user writes it: every collision shape an fcl::CollisionObjectd in one
-/// dynamic AABB tree, the robots posed by kinematics::forwardKinematics, the scene's allowed
-/// pairs (and pairs of one link or of two obstacles) filtered in the callbacks.
-class FclAnchor {
+/// The anchors' common part, as a user of plain OMPL + FCL writes it: every collision shape an
+/// fcl::CollisionObjectd, the robots posed by kinematics::forwardKinematics, and which pairs are
+/// checked (CollisionWorld's choice: not two obstacles, not two shapes of one link, not an allowed
+/// pair of the scene).
+class FclScene {
  public:
-  explicit FclAnchor(const scene::Scene& scene) : scene_(scene) {
+  explicit FclScene(const scene::Scene& scene) : scene_(scene) {
     for (int r = 0; r < scene.robotCount(); ++r) {
       const scene::Robot& robot = scene.robots()[r];
       fk_.push_back(kinematics::makeForwardKinematicsResult(robot.chain));
@@ -109,16 +114,77 @@ class FclAnchor {
     for (int o = 0; o < static_cast<int>(scene.obstacles().size()); ++o) {
       add(scene.obstacles()[o].shape, scene::BodyRef{-1, -1, o}, scene.obstacles()[o].pose);
     }
+  }
+
+  void pose(const Eigen::VectorXd& q) {
+    for (int r = 0; r < scene_.robotCount(); ++r) {
+      const scene::Robot& robot = scene_.robots()[r];
+      kinematics::forwardKinematics(robot.chain, q.segment(robot.offset, robot.dof()), fk_[r]);
+    }
+    for (auto& b : bodies_) {
+      if (!b.ref.isRobot()) continue;
+      const scene::Robot& robot = scene_.robots()[b.ref.robot];
+      b.object->setTransform(robot.base * fk_[b.ref.robot].link_poses[robot.links[b.ref.link].chain_link] * b.origin);
+      b.object->computeAABB();
+    }
+  }
+
+  int size() const { return static_cast<int>(bodies_.size()); }
+  fcl::CollisionObjectd* object(int k) const { return bodies_[k].object.get(); }
+  /// Index of an object (its user data).
+  static int index(const fcl::CollisionObjectd* o) {
+    return static_cast<int>(reinterpret_cast<std::intptr_t>(o->getUserData()));
+  }
+  /// Whether the pair is checked; robots_only: links of two different robots only.
+  bool checked(int i, int j, bool robots_only) const {
+    const scene::BodyRef& a = bodies_[i].ref;
+    const scene::BodyRef& b = bodies_[j].ref;
+    if (!a.isRobot() && !b.isRobot()) return false;
+    if (a.robot == b.robot && a.link == b.link) return false;
+    if (robots_only && (!a.isRobot() || !b.isRobot() || a.robot == b.robot)) return false;
+    return !scene_.isAllowed(a, b);
+  }
+  double safetyDistance() const { return scene_.safetyDistance(); }
+
+ private:
+  struct Body {
+    scene::BodyRef ref;
+    Eigen::Isometry3d origin;  // in the link frame (robots) or the world (obstacles)
+    std::unique_ptr<fcl::CollisionObjectd> object;
+  };
+
+  void add(const scene::Shape& s, const scene::BodyRef& ref, const Eigen::Isometry3d& origin) {
+    std::shared_ptr<fcl::CollisionGeometryd> g;
+    if (s.kind == scene::ShapeKind::Box) g = std::make_shared<fcl::Boxd>(s.size);
+    if (s.kind == scene::ShapeKind::Cylinder) g = std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+    if (s.kind == scene::ShapeKind::Sphere) g = std::make_shared<fcl::Sphered>(s.radius);
+    Body b{ref, origin, std::make_unique<fcl::CollisionObjectd>(g, origin)};
+    b.object->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(bodies_.size())));
+    b.object->computeAABB();
+    bodies_.push_back(std::move(b));
+  }
+
+  const scene::Scene& scene_;
+  std::vector<kinematics::ForwardKinematicsResult> fk_;
+  std::vector<Body> bodies_;
+};
+
+/// Anchor 1: the objects in one fcl::DynamicAABBTreeCollisionManagerd; collide for contact, then
+/// distance over robot-robot pairs for the safety distance; distance for the minimum. The scene's
+/// pair choice is made in the callbacks.
+class FclAnchor {
+ public:
+  explicit FclAnchor(const scene::Scene& scene) : fcl_(scene) {
     std::vector<fcl::CollisionObjectd*> raw;
-    for (auto& b : bodies_) raw.push_back(b.object.get());
+    for (int k = 0; k < fcl_.size(); ++k) raw.push_back(fcl_.object(k));
     manager_.registerObjects(raw);
     manager_.setup();
   }
 
-  /// In collision, or two robots closer than the scene's safety distance.
+  /// Not in collision, and no two robots closer than the scene's safety distance.
   bool valid(const Eigen::VectorXd& q) {
     pose(q);
-    Query query{this, false, scene_.safetyDistance(), false};
+    Query query{this, false, fcl_.safetyDistance(), false};
     manager_.collide(&query, &FclAnchor::collideCallback);
     if (query.hit) return false;
     if (query.margin <= 0.0) return true;
@@ -136,11 +202,6 @@ class FclAnchor {
   }
 
  private:
-  struct Body {
-    scene::BodyRef ref;
-    Eigen::Isometry3d origin;  // in the link frame (robots) or the world (obstacles)
-    std::unique_ptr<fcl::CollisionObjectd> object;
-  };
   struct Query {
     FclAnchor* self;
     bool hit;
@@ -149,44 +210,14 @@ class FclAnchor {
     double best = std::numeric_limits<double>::infinity();
   };
 
-  void add(const scene::Shape& s, const scene::BodyRef& ref, const Eigen::Isometry3d& origin) {
-    std::shared_ptr<fcl::CollisionGeometryd> g;
-    if (s.kind == scene::ShapeKind::Box) g = std::make_shared<fcl::Boxd>(s.size);
-    if (s.kind == scene::ShapeKind::Cylinder) g = std::make_shared<fcl::Cylinderd>(s.radius, s.length);
-    if (s.kind == scene::ShapeKind::Sphere) g = std::make_shared<fcl::Sphered>(s.radius);
-    Body b{ref, origin, std::make_unique<fcl::CollisionObjectd>(g, origin)};
-    b.object->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(bodies_.size())));
-    b.object->computeAABB();
-    bodies_.push_back(std::move(b));
-  }
-
   void pose(const Eigen::VectorXd& q) {
-    for (int r = 0; r < scene_.robotCount(); ++r) {
-      const scene::Robot& robot = scene_.robots()[r];
-      kinematics::forwardKinematics(robot.chain, q.segment(robot.offset, robot.dof()), fk_[r]);
-    }
-    for (auto& b : bodies_) {
-      if (!b.ref.isRobot()) continue;
-      const scene::Robot& robot = scene_.robots()[b.ref.robot];
-      b.object->setTransform(robot.base * fk_[b.ref.robot].link_poses[robot.links[b.ref.link].chain_link] * b.origin);
-      b.object->computeAABB();
-    }
+    fcl_.pose(q);
     manager_.update();
-  }
-
-  /// Whether the pair is checked at all (as CollisionWorld decides it).
-  bool checked(const fcl::CollisionObjectd* o1, const fcl::CollisionObjectd* o2, bool robots_only) const {
-    const scene::BodyRef& a = bodies_[reinterpret_cast<std::intptr_t>(o1->getUserData())].ref;
-    const scene::BodyRef& b = bodies_[reinterpret_cast<std::intptr_t>(o2->getUserData())].ref;
-    if (!a.isRobot() && !b.isRobot()) return false;
-    if (a.robot == b.robot && a.link == b.link) return false;
-    if (robots_only && (!a.isRobot() || !b.isRobot() || a.robot == b.robot)) return false;
-    return !scene_.isAllowed(a, b);
   }
 
   static bool collideCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data) {
     auto& query = *static_cast<Query*>(data);
-    if (!query.self->checked(o1, o2, false)) return false;
+    if (!query.self->fcl_.checked(FclScene::index(o1), FclScene::index(o2), false)) return false;
     fcl::CollisionRequestd request;
     fcl::CollisionResultd result;
     query.hit = fcl::collide(o1, o2, request, result) > 0;
@@ -195,7 +226,7 @@ class FclAnchor {
 
   static bool distanceCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data, double& dist) {
     auto& query = *static_cast<Query*>(data);
-    if (!query.self->checked(o1, o2, query.robots_only)) return false;
+    if (!query.self->fcl_.checked(FclScene::index(o1), FclScene::index(o2), query.robots_only)) return false;
     fcl::DistanceRequestd request;
     fcl::DistanceResultd result;
     const double d = std::max(0.0, fcl::distance(o1, o2, request, result));
@@ -205,78 +236,32 @@ class FclAnchor {
     return query.hit || query.best <= 0.0;
   }
 
-  const scene::Scene& scene_;
-  std::vector<kinematics::ForwardKinematicsResult> fk_;
-  std::vector<Body> bodies_;
+  FclScene fcl_;
   fcl::DynamicAABBTreeCollisionManagerd manager_;
 };
 
-void BM_FclValidity(benchmark::State& state) {
-  FclAnchor anchor(sandPool());
-  const auto qs = uniformStates(kStates, kSeed);
-  std::size_t k = 0;
-  long valid = 0;
-  for (auto _ : state) {
-    const bool ok = anchor.valid(qs[k]);
-    valid += ok;
-    benchmark::DoNotOptimize(ok);
-    k = (k + 1) % qs.size();
-  }
-  state.SetItemsProcessed(state.iterations());
-  state.counters["valid_fraction"] = static_cast<double>(valid) / static_cast<double>(state.iterations());
-}
-BENCHMARK(BM_FclValidity);
-
-void BM_FclMinimumDistance(benchmark::State& state) {
-  FclAnchor anchor(sandPool());
-  const auto qs = uniformStates(kStates, kSeed);
-  std::size_t k = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(anchor.minimumDistance(qs[k]));
-    k = (k + 1) % qs.size();
-  }
-  state.SetItemsProcessed(state.iterations());
-}
-BENCHMARK(BM_FclMinimumDistance);
-
-/// The other way a user writes it with plain FCL: the candidate pairs listed once (the allowed
-/// ones left out), each tested with fcl::collide / fcl::distance after a world-AABB check
-/// (contact: the AABBs overlap; safety distance and minimum: the AABBs' gap is below the margin
-/// or the best distance so far). Same posing and answers as FclAnchor.
+/// Anchor 2: the checked pairs listed once, each tested with fcl::collide / fcl::distance after a
+/// world-AABB check (contact: the AABBs overlap; safety distance and minimum: the AABBs' gap is
+/// below the margin or the best distance so far).
 class FclPairsAnchor {
  public:
-  explicit FclPairsAnchor(const scene::Scene& scene) : scene_(scene) {
-    for (int r = 0; r < scene.robotCount(); ++r) {
-      const scene::Robot& robot = scene.robots()[r];
-      fk_.push_back(kinematics::makeForwardKinematicsResult(robot.chain));
-      for (int l = 0; l < static_cast<int>(robot.links.size()); ++l) {
-        for (const auto& cs : robot.links[l].shapes) add(cs.shape, scene::BodyRef{r, l, -1}, cs.origin);
-      }
-    }
-    for (int o = 0; o < static_cast<int>(scene.obstacles().size()); ++o) {
-      add(scene.obstacles()[o].shape, scene::BodyRef{-1, -1, o}, scene.obstacles()[o].pose);
-    }
-    for (std::size_t i = 0; i < bodies_.size(); ++i) {
-      for (std::size_t j = i + 1; j < bodies_.size(); ++j) {
-        const scene::BodyRef& a = bodies_[i].ref;
-        const scene::BodyRef& b = bodies_[j].ref;
-        if (!a.isRobot() && !b.isRobot()) continue;
-        if ((a.robot == b.robot && a.link == b.link) || scene.isAllowed(a, b)) continue;
-        pairs_.push_back(
-            {bodies_[i].object.get(), bodies_[j].object.get(), a.isRobot() && b.isRobot() && a.robot != b.robot});
+  explicit FclPairsAnchor(const scene::Scene& scene) : fcl_(scene) {
+    for (int i = 0; i < fcl_.size(); ++i) {
+      for (int j = i + 1; j < fcl_.size(); ++j) {
+        if (fcl_.checked(i, j, false)) pairs_.push_back({fcl_.object(i), fcl_.object(j), fcl_.checked(i, j, true)});
       }
     }
   }
 
   bool valid(const Eigen::VectorXd& q) {
-    pose(q);
+    fcl_.pose(q);
     for (const Pair& p : pairs_) {
       if (!p.a->getAABB().overlap(p.b->getAABB())) continue;
       fcl::CollisionRequestd request;
       fcl::CollisionResultd result;
       if (fcl::collide(p.a, p.b, request, result) > 0) return false;
     }
-    const double margin = scene_.safetyDistance();
+    const double margin = fcl_.safetyDistance();
     if (margin <= 0.0) return true;
     for (const Pair& p : pairs_) {
       if (!p.robots || p.a->getAABB().distance(p.b->getAABB()) >= margin) continue;
@@ -288,7 +273,7 @@ class FclPairsAnchor {
   }
 
   double minimumDistance(const Eigen::VectorXd& q) {
-    pose(q);
+    fcl_.pose(q);
     double best = std::numeric_limits<double>::infinity();
     for (const Pair& p : pairs_) {
       if (p.a->getAABB().distance(p.b->getAABB()) >= best) continue;
@@ -300,48 +285,18 @@ class FclPairsAnchor {
   }
 
  private:
-  struct Body {
-    scene::BodyRef ref;
-    Eigen::Isometry3d origin;
-    std::unique_ptr<fcl::CollisionObjectd> object;
-  };
   struct Pair {
     fcl::CollisionObjectd* a;
     fcl::CollisionObjectd* b;
     bool robots;  // links of two different robots (the safety distance applies)
   };
-
-  void add(const scene::Shape& s, const scene::BodyRef& ref, const Eigen::Isometry3d& origin) {
-    std::shared_ptr<fcl::CollisionGeometryd> g;
-    if (s.kind == scene::ShapeKind::Box) g = std::make_shared<fcl::Boxd>(s.size);
-    if (s.kind == scene::ShapeKind::Cylinder) g = std::make_shared<fcl::Cylinderd>(s.radius, s.length);
-    if (s.kind == scene::ShapeKind::Sphere) g = std::make_shared<fcl::Sphered>(s.radius);
-    Body b{ref, origin, std::make_unique<fcl::CollisionObjectd>(g, origin)};
-    b.object->computeAABB();
-    bodies_.push_back(std::move(b));
-  }
-
-  void pose(const Eigen::VectorXd& q) {
-    for (int r = 0; r < scene_.robotCount(); ++r) {
-      const scene::Robot& robot = scene_.robots()[r];
-      kinematics::forwardKinematics(robot.chain, q.segment(robot.offset, robot.dof()), fk_[r]);
-    }
-    for (auto& b : bodies_) {
-      if (!b.ref.isRobot()) continue;
-      const scene::Robot& robot = scene_.robots()[b.ref.robot];
-      b.object->setTransform(robot.base * fk_[b.ref.robot].link_poses[robot.links[b.ref.link].chain_link] * b.origin);
-      b.object->computeAABB();
-    }
-  }
-
-  const scene::Scene& scene_;
-  std::vector<kinematics::ForwardKinematicsResult> fk_;
-  std::vector<Body> bodies_;
+  FclScene fcl_;
   std::vector<Pair> pairs_;
 };
 
-void BM_FclPairsValidity(benchmark::State& state) {
-  FclPairsAnchor anchor(sandPool());
+template <typename Anchor>
+void fclValidity(benchmark::State& state) {
+  Anchor anchor(sandPool());
   const auto qs = uniformStates(kStates, kSeed);
   std::size_t k = 0;
   long valid = 0;
@@ -354,10 +309,10 @@ void BM_FclPairsValidity(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
   state.counters["valid_fraction"] = static_cast<double>(valid) / static_cast<double>(state.iterations());
 }
-BENCHMARK(BM_FclPairsValidity);
 
-void BM_FclPairsMinimumDistance(benchmark::State& state) {
-  FclPairsAnchor anchor(sandPool());
+template <typename Anchor>
+void fclMinimumDistance(benchmark::State& state) {
+  Anchor anchor(sandPool());
   const auto qs = uniformStates(kStates, kSeed);
   std::size_t k = 0;
   for (auto _ : state) {
@@ -366,6 +321,14 @@ void BM_FclPairsMinimumDistance(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
+
+void BM_FclValidity(benchmark::State& state) { fclValidity<FclAnchor>(state); }
+BENCHMARK(BM_FclValidity);
+void BM_FclMinimumDistance(benchmark::State& state) { fclMinimumDistance<FclAnchor>(state); }
+BENCHMARK(BM_FclMinimumDistance);
+void BM_FclPairsValidity(benchmark::State& state) { fclValidity<FclPairsAnchor>(state); }
+BENCHMARK(BM_FclPairsValidity);
+void BM_FclPairsMinimumDistance(benchmark::State& state) { fclMinimumDistance<FclPairsAnchor>(state); }
 BENCHMARK(BM_FclPairsMinimumDistance);
 
 constexpr std::uint64_t kAllRobots = ~std::uint64_t{0};

@@ -27,8 +27,8 @@
 #include "multiarm/scene/survey.hpp"
 #include "multiarm/scene/tip_path.hpp"
 
-#include "multiarm/collision/collision_type.hpp"
 #include "multiarm/collision/collision_model.hpp"
+#include "multiarm/collision/collision_type.hpp"
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/collision/synchronous_motion.hpp"
 

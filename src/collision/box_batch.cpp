@@ -220,44 +220,62 @@ int ScanRowsImpl(const BodyColumns& b, const RowSet& set, const int* active, int
   return n;
 }
 
-double BoundRowsImpl(const BodyColumns& b, const RowSet& set, const int* active, int n, LaneResults& out) {
+void CandidateRowsImpl(const BodyColumns& b, const RowSet& set, const int* active, int n, double cap,
+                       LaneResults& out) {
   const D d;
+  const hn::RebindToSigned<D> di;
   const int lanes = static_cast<int>(hn::Lanes(d));
+  const V vcap = hn::Set(d, cap);
   const V inf = hn::Set(d, std::numeric_limits<double>::infinity());
-  V upper = inf;  // lane-wise least distance some candidate pair is known not to exceed
+  V upper = inf;                 // least distance some pair so far is known not to exceed (in every lane)
+  V floor = inf;                 // lane-wise least bound at or above the cap
+  auto floor_id = hn::Zero(di);  // and its pair
+  std::size_t count = 0;
   for (int a = 0; a < n; ++a) {
     const Row& row = set.rows[active[a]];
     const double fixed_box = b.box[row.fixed], fixed_aligned = b.aligned[row.fixed];
     for (int first = 0; first < row.count; first += lanes) {
+      const int k = row.start + first;
       const Chunk c = chunk(b, set, row, first, fixed_box, fixed_aligned);
       // A shape contains its centre; two aligned boxes are exactly as far apart as their AABBs.
-      upper = hn::Min(upper, hn::IfThenElse(c.valid, hn::IfThenElse(c.aligned_pair, c.broad, c.centre_distance), inf));
-      hn::StoreU(hn::IfThenElse(c.valid, c.broad, inf), d, out.value.data() + row.lanes + first);
+      upper = hn::MinOfLanes(
+          d, hn::Min(upper, hn::IfThenElse(c.valid, hn::IfThenElse(c.aligned_pair, c.broad, c.centre_distance), inf)));
+      const V vbelow = hn::Min(upper, vcap);
+      V bound = hn::IfThenElse(c.valid, c.broad, inf);
+      if (fixed_box > 0.5) {  // box pairs that may matter: the face axes' gap
+        const M sat = hn::And(hn::Lt(bound, vbelow), c.box_pair);
+        if (!hn::AllFalse(d, sat)) {
+          M touch;
+          V gap;
+          separatingAxes(broadcast(b, row.fixed), load(b, k), sat, vbelow, touch, gap, /*edges=*/false);
+          bound = hn::IfThenElse(sat, hn::Max(bound, gap), bound);
+        }
+      }
+      const auto ids = hn::Iota(di, static_cast<std::int64_t>(a) * kLaneIdStride + first);
+      const M within = hn::Le(bound, upper);
+      const M candidate = hn::And(within, hn::Lt(bound, vcap));
+      const M capped = hn::AndNot(candidate, within);
+      const M lower_floor = hn::And(capped, hn::Lt(bound, floor));
+      floor = hn::IfThenElse(lower_floor, bound, floor);
+      floor_id = hn::IfThenElse(hn::RebindMask(di, lower_floor), ids, floor_id);
+      if (hn::AllFalse(d, candidate)) continue;
+      hn::CompressStore(bound, candidate, d, out.candidate_bound.data() + count);
+      count += hn::CompressStore(ids, hn::RebindMask(di, candidate), di, out.candidate_id.data() + count);
     }
   }
-  return hn::GetLane(hn::MinOfLanes(d, upper));
-}
-
-void RefineRowsImpl(const BodyColumns& b, const RowSet& set, const int* active, int n, double below, LaneResults& out) {
-  const D d;
-  const int lanes = static_cast<int>(hn::Lanes(d));
-  const V half = hn::Set(d, 0.5);
-  const V vbelow = hn::Set(d, below);
-  for (int a = 0; a < n; ++a) {
-    const Row& row = set.rows[active[a]];
-    if (b.box[row.fixed] < 0.5) continue;
-    const bool fixed_aligned = b.aligned[row.fixed] > 0.5;
-    for (int first = 0; first < row.count; first += lanes) {
-      const int k = row.start + first;
-      double* value = out.value.data() + row.lanes + first;
-      const V bound = hn::LoadU(d, value);
-      M sat = hn::And(hn::Lt(bound, vbelow), hn::Gt(hn::LoadU(d, b.box.data() + k), half));
-      if (fixed_aligned) sat = hn::AndNot(hn::Gt(hn::LoadU(d, b.aligned.data() + k), half), sat);
-      if (hn::AllFalse(d, sat)) continue;
-      M touch;
-      V gap;
-      separatingAxes(broadcast(b, row.fixed), load(b, k), sat, vbelow, touch, gap, /*edges=*/false);
-      hn::StoreU(hn::IfThenElse(sat, hn::Max(bound, gap), bound), d, value);
+  out.candidates = static_cast<int>(count);
+  out.upper = hn::GetLane(upper);
+  // The least bound at or above the cap, and its pair.
+  alignas(64) double floors[kRowLanes];
+  alignas(64) std::int64_t floor_ids[kRowLanes];
+  hn::StoreU(floor, d, floors);
+  hn::StoreU(floor_id, di, floor_ids);
+  out.floor = std::numeric_limits<double>::infinity();
+  out.floor_id = -1;
+  for (int l = 0; l < lanes; ++l) {
+    if (floors[l] < out.floor) {
+      out.floor = floors[l];
+      out.floor_id = floor_ids[l];
     }
   }
 }
@@ -270,8 +288,13 @@ HWY_AFTER_NAMESPACE();
 namespace multiarm::collision::detail {
 
 HWY_EXPORT(ScanRowsImpl);
-HWY_EXPORT(BoundRowsImpl);
-HWY_EXPORT(RefineRowsImpl);
+HWY_EXPORT(CandidateRowsImpl);
+
+void LaneResults::resize(std::size_t lanes) {
+  value.resize(lanes);
+  candidate_bound.resize(lanes + kRowLanes);
+  candidate_id.resize(lanes + kRowLanes);
+}
 
 void BodyColumns::resize(std::size_t bodies) {
   const std::size_t n = bodies + kRowLanes;  // a row's last vector may read past the end
@@ -284,13 +307,9 @@ int scanRows(const BodyColumns& bodies, const RowSet& set, const int* active, in
   return HWY_DYNAMIC_DISPATCH(ScanRowsImpl)(bodies, set, active, n, margin, out);
 }
 
-double boundRows(const BodyColumns& bodies, const RowSet& set, const int* active, int n, LaneResults& out) noexcept {
-  return HWY_DYNAMIC_DISPATCH(BoundRowsImpl)(bodies, set, active, n, out);
-}
-
-void refineRows(const BodyColumns& bodies, const RowSet& set, const int* active, int n, double below,
-                LaneResults& out) noexcept {
-  HWY_DYNAMIC_DISPATCH(RefineRowsImpl)(bodies, set, active, n, below, out);
+void candidateRows(const BodyColumns& bodies, const RowSet& set, const int* active, int n, double cap,
+                   LaneResults& out) noexcept {
+  HWY_DYNAMIC_DISPATCH(CandidateRowsImpl)(bodies, set, active, n, cap, out);
 }
 
 }  // namespace multiarm::collision::detail

@@ -56,9 +56,22 @@ struct RowSet {
 };
 
 /// Per-lane results of a pass (sized RowSet::lanes).
+/// A candidate's pair as an id: active-row index * kLaneIdStride + lane in the row.
+inline constexpr std::int64_t kLaneIdStride = std::int64_t{1} << 20;
+
 struct LaneResults {
   std::vector<double> value;
   std::vector<int> flagged;  // scanRows: the active rows (indices into `active`) with a non-zero lane, in order
+  // candidateRows: the pairs left for branch and bound (first `candidates` entries; sized to the
+  // lanes plus kRowLanes: a compressing store may write a whole vector), and the least bound at
+  // or above the cap (+inf, id -1: none).
+  std::vector<double> candidate_bound;
+  std::vector<std::int64_t> candidate_id;
+  int candidates = 0;
+  double floor = 0.0;
+  std::int64_t floor_id = -1;
+  double upper = 0.0;
+  void resize(std::size_t lanes);
 };
 
 /// Contact (margin == 0) or safety-distance (margin > 0) pass over the rows active[0..n):
@@ -70,18 +83,19 @@ struct LaneResults {
 int scanRows(const BodyColumns& bodies, const RowSet& set, const int* active, int n, double margin,
              LaneResults& out) noexcept;
 
-/// Distance pass over the rows active[0..n): value[lane] = a lower bound on the pair's distance
-/// from its bounding spheres and AABBs (exact for two aligned boxes) [m], +inf for lanes that are
-/// not candidates. Returns an upper bound on the minimum: the least over the candidate pairs of
-/// the distance of their centres (each shape contains its centre) or, for two aligned boxes,
-/// their exact distance; +inf when there is none.
-double boundRows(const BodyColumns& bodies, const RowSet& set, const int* active, int n, LaneResults& out) noexcept;
-
-/// Tightens the bounds of boundRows: every box pair (not two aligned boxes) whose bound is below
-/// `below` gets max(bound, its gap on the six face axes). The nine edge axes are left out here:
-/// on the sand pool the distance query was slower with them (1.44 vs 1.34 us; without this pass
-/// at all 1.35 us): the exact distances they would save cost less than the extra axes.
-void refineRows(const BodyColumns& bodies, const RowSet& set, const int* active, int n, double below,
-                LaneResults& out) noexcept;
+/// Distance pass over the rows active[0..n): the pairs that may be the minimum, for branch and
+/// bound. Per lane a lower bound on the pair's distance from its bounding spheres and AABBs
+/// (exact for two aligned boxes) and, row by row, an upper bound on the minimum (`upper`: the
+/// least over the pairs so far of the distance of their centres — each shape contains its centre
+/// — or of two aligned boxes' exact distance). Box pairs (not two aligned boxes) whose bound is
+/// below min(upper, cap) get max(bound, their gap on the six face axes). Stored: the pairs with
+/// bound <= upper and < cap as candidates (bound and id, in row order), the least bound >= cap
+/// (<= upper) as the floor, the final upper bound. A pair left out has a bound above a distance
+/// some candidate or the floor's pair does not exceed, so it cannot be the minimum.
+/// The nine edge axes are left out: on the sand pool the distance query was slower with them
+/// (1.48 vs 1.32 us, and 1.43 us with no face axes either): the exact distances they save cost
+/// less than the extra axes.
+void candidateRows(const BodyColumns& bodies, const RowSet& set, const int* active, int n, double cap,
+                   LaneResults& out) noexcept;
 
 }  // namespace multiarm::collision::detail

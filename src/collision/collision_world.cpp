@@ -16,9 +16,8 @@ using detail::ModelData;
 
 void CollisionWorld::Workspace::reserve(const ModelData& m) {
   active.reserve(m.max_rows);
-  lanes.value.resize(m.max_lanes);
+  lanes.resize(m.max_lanes);
   lanes.flagged.reserve(m.max_rows);
-  candidates.reserve(m.max_lanes);
   fcl.contacts.reserve(8);
 }
 

@@ -25,11 +25,6 @@ struct CollisionWorld::Workspace {
   detail::BodyColumns columns;                             // the same, in columns for the SIMD passes
   std::vector<int> active;                                 // a query's rows (RowSet indices)
   detail::LaneResults lanes;                               // the SIMD pass's per-lane results
-  struct Candidate {
-    double bound;
-    int i, j;
-  };
-  std::vector<Candidate> candidates;  // distance: the pairs left for branch and bound
   detail::FclScratch fcl;
 
   /// Sizes every buffer for the model (no query allocates afterwards).

@@ -44,7 +44,7 @@ TEST(BoxBatch, MatchesTheScalarBoxCodeOnRandomRows) {
   std::uniform_real_distribution<double> size(0.02, 0.8), pos(-1.0, 1.0), unit(0.0, 1.0);
   constexpr int kFixed = 3;
   constexpr double kMargin = 0.1;
-  int touching = 0, separated = 0, refined = 0, near_margin = 0;
+  int touching = 0, separated = 0, refined = 0, near_margin = 0, pruned = 0;
   for (int round = 0; round < 600; ++round) {
     const int count = 1 + round % 13;
     const int n = kFixed + count;
@@ -85,13 +85,14 @@ TEST(BoxBatch, MatchesTheScalarBoxCodeOnRandomRows) {
     }
     const std::vector<int> active = round % 2 ? std::vector<int>{0, 1, 2} : std::vector<int>{2, 0};
     detail::LaneResults contact, safety, bound;
-    for (auto* r : {&contact, &safety, &bound}) r->value.assign(set.lanes, -1.0);
+    for (auto* r : {&contact, &safety}) r->value.assign(set.lanes, -1.0);
+    bound.resize(set.lanes);
     const int scanned = detail::scanRows(cols, set, active.data(), static_cast<int>(active.size()), 0.0, contact);
     const int scanned_safety =
         detail::scanRows(cols, set, active.data(), static_cast<int>(active.size()), kMargin, safety);
-    const double upper = detail::boundRows(cols, set, active.data(), static_cast<int>(active.size()), bound);
-    detail::refineRows(cols, set, active.data(), static_cast<int>(active.size()),
-                       std::numeric_limits<double>::infinity(), bound);
+    // Distance pass: no cap on even rounds, a cap at 0.2 m on odd ones.
+    const double cap = round % 2 ? 0.2 : std::numeric_limits<double>::infinity();
+    detail::candidateRows(cols, set, active.data(), static_cast<int>(active.size()), cap, bound);
     double least = std::numeric_limits<double>::infinity();
     int contact_rows = 0;  // the contact scan stops after the first row with a contact
     for (int a = 0; a < static_cast<int>(active.size()); ++a) {
@@ -99,7 +100,7 @@ TEST(BoxBatch, MatchesTheScalarBoxCodeOnRandomRows) {
       for (int k = 0; k < row.count; ++k) {
         SCOPED_TRACE("round " + std::to_string(round) + " row " + std::to_string(active[a]) + " lane " +
                      std::to_string(k));
-        const double s = contact.value[row.lanes + k], v = safety.value[row.lanes + k], b = bound.value[row.lanes + k];
+        const double s = contact.value[row.lanes + k], v = safety.value[row.lanes + k];
         if (set.valid[row.lanes + k] == 0.0) {
           if (a < scanned) {
             EXPECT_EQ(s, 0.0);
@@ -107,7 +108,6 @@ TEST(BoxBatch, MatchesTheScalarBoxCodeOnRandomRows) {
           if (a < scanned_safety) {
             EXPECT_EQ(v, 0.0);
           }
-          EXPECT_TRUE(std::isinf(b));
           continue;
         }
         const detail::BoxRef& fa = boxes[row.fixed];
@@ -119,10 +119,6 @@ TEST(BoxBatch, MatchesTheScalarBoxCodeOnRandomRows) {
         if (a < scanned) {
           EXPECT_EQ(s == 1.0, intersect);
           EXPECT_NE(s, 2.0);  // boxes only: no scalar test needed
-        }
-        EXPECT_LE(b, exact + 1e-12);
-        if (cols.aligned[row.fixed] > 0 && cols.aligned[row.start + k] > 0) {
-          EXPECT_NEAR(b, exact, 1e-12);
         }
         if (a >= scanned_safety) {
           // not reached: the safety scan stopped at an earlier row's violation
@@ -136,7 +132,6 @@ TEST(BoxBatch, MatchesTheScalarBoxCodeOnRandomRows) {
         }
         touching += intersect;
         separated += !intersect;
-        refined += b > detail::faceAxisBound(fa, fb) + 1e-9;
         near_margin += v == 2.0;
       }
       if (a < scanned) {
@@ -149,11 +144,51 @@ TEST(BoxBatch, MatchesTheScalarBoxCodeOnRandomRows) {
       }
     }
     EXPECT_TRUE(scanned == static_cast<int>(active.size()) || contact_rows == 1) << "round " << round;
-    EXPECT_GE(upper, least - 1e-12);  // an upper bound on the minimum
+    // Distance pass: every candidate's bound is below its distance (equal for two aligned boxes),
+    // the minimum is among the candidates (or, capped, the floor is a lower bound >= cap), and
+    // upper is an upper bound on it.
+    EXPECT_GE(bound.upper, least - 1e-12);
+    double least_candidate = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < bound.candidates; ++c) {
+      const std::int64_t id = bound.candidate_id[c];
+      const detail::Row& row = set.rows[active[id / detail::kLaneIdStride]];
+      const int k = static_cast<int>(id % detail::kLaneIdStride);
+      ASSERT_LT(k, row.count);
+      ASSERT_GT(set.valid[row.lanes + k], 0.0);
+      const detail::BoxRef& fa = boxes[row.fixed];
+      const detail::BoxRef& fb = boxes[row.start + k];
+      Eigen::Vector3d pa, pb;
+      const double exact = detail::boxDistance(fa, fb, pa, pb);
+      EXPECT_LE(bound.candidate_bound[c], exact + 1e-12);
+      EXPECT_LT(bound.candidate_bound[c], cap);
+      if (cols.aligned[row.fixed] > 0 && cols.aligned[row.start + k] > 0) {
+        EXPECT_NEAR(bound.candidate_bound[c], exact, 1e-12);
+      }
+      refined += bound.candidate_bound[c] > 0.0 && bound.candidate_bound[c] >= detail::faceAxisBound(fa, fb) - 1e-12 &&
+                 !(cols.aligned[row.fixed] > 0 && cols.aligned[row.start + k] > 0);
+      least_candidate = std::min(least_candidate, exact);
+    }
+    // What distance() reports: the least candidate measured exactly, unless the floor is lower.
+    if (std::isinf(least)) {
+      EXPECT_EQ(bound.candidates, 0);  // every lane masked out
+    } else if (least_candidate <= bound.floor) {
+      EXPECT_NEAR(least_candidate, least, 1e-12) << "round " << round;
+    } else {
+      EXPECT_GE(bound.floor, cap) << "round " << round;
+      EXPECT_LE(bound.floor, least + 1e-12) << "round " << round;
+    }
+    pruned += bound.candidates < [&] {
+      int valid = 0;
+      for (const int r : active) {
+        for (int k = 0; k < set.rows[r].count; ++k) valid += set.valid[set.rows[r].lanes + k] > 0.0;
+      }
+      return valid;
+    }();
   }
   EXPECT_GT(touching, 500);  // the sample covers both outcomes and the edge axes' own gaps
   EXPECT_GT(separated, 500);
   EXPECT_GT(refined, 50);
+  EXPECT_GT(pruned, 100);  // the upper bound leaves pairs out
   EXPECT_GT(near_margin, 50);
 }
 
