@@ -175,14 +175,18 @@ inline M nearLanes(const BodyColumns& b, const RowSet& set, const Row& row, int 
   return hn::AndNot(far, valid);
 }
 
-int ScanRowsImpl(const BodyColumns& b, const RowSet& set, const int* active, int n, double margin, LaneResults& out) {
+int ScanRowsImpl(const BodyColumns& b, const RowSet& set, const int* active, int n, double margin, ScanMode mode,
+                 LaneResults& out) {
   const D d;
   const int lanes = static_cast<int>(hn::Lanes(d));
   const V zero = hn::Zero(d);
   const V one = hn::Set(d, 1.0);
   const V two = hn::Set(d, 2.0);
+  const V three = hn::Set(d, 3.0);
+  const V four = hn::Set(d, 4.0);
   const V half = hn::Set(d, 0.5);
   const V vmargin = hn::Set(d, margin);
+  const bool both = mode == ScanMode::ContactAndMargin;
   out.flagged.clear();
   for (int a = 0; a < n; ++a) {
     const Row& row = set.rows[active[a]];
@@ -198,8 +202,15 @@ int ScanRowsImpl(const BodyColumns& b, const RowSet& set, const int* active, int
       const M box = fixed_box ? hn::Gt(hn::LoadU(d, b.box.data() + k), half) : hn::Lt(one, zero);
       const M aligned = fixed_aligned ? hn::Gt(hn::LoadU(d, b.aligned.data() + k), half) : hn::Lt(one, zero);
       // Two aligned boxes: their AABBs are the boxes (exact); a cylinder or a sphere: the scalar test.
-      V status = hn::IfThenElseZero(hn::And(near, aligned), one);
-      status = hn::IfThenElse(hn::AndNot(box, near), two, status);
+      const M near_aligned = hn::And(near, aligned);
+      V status;
+      if (both && !hn::AllFalse(d, near_aligned)) {  // touching AABBs, or only within the margin
+        const M touching = hn::And(near_aligned, nearLanes(b, set, row, first, 0.0));
+        status = hn::IfThenElse(touching, one, hn::IfThenElseZero(near_aligned, three));
+      } else {
+        status = hn::IfThenElseZero(near_aligned, one);
+      }
+      status = hn::IfThenElse(hn::AndNot(box, near), both ? four : two, status);
       const M sat = hn::AndNot(aligned, hn::And(near, box));
       if (!hn::AllFalse(d, sat)) {
         const Box fixed = broadcast(b, row.fixed);
@@ -302,9 +313,9 @@ void BodyColumns::resize(std::size_t bodies) {
   for (auto& v : r) v.assign(n, 0.0);
 }
 
-int scanRows(const BodyColumns& bodies, const RowSet& set, const int* active, int n, double margin,
+int scanRows(const BodyColumns& bodies, const RowSet& set, const int* active, int n, double margin, ScanMode mode,
              LaneResults& out) noexcept {
-  return HWY_DYNAMIC_DISPATCH(ScanRowsImpl)(bodies, set, active, n, margin, out);
+  return HWY_DYNAMIC_DISPATCH(ScanRowsImpl)(bodies, set, active, n, margin, mode, out);
 }
 
 void candidateRows(const BodyColumns& bodies, const RowSet& set, const int* active, int n, double cap,

@@ -74,13 +74,25 @@ struct LaneResults {
   void resize(std::size_t lanes);
 };
 
-/// Contact (margin == 0) or safety-distance (margin > 0) pass over the rows active[0..n):
-/// value[lane] = 0 when the pair is clear (apart, or apart by at least margin), 1 when it is in
-/// contact (margin 0) or nearer than margin (known without an exact distance: aligned boxes, or
-/// boxes the separating axes find touching), 2 when only the exact scalar test can tell (a
-/// cylinder or a sphere; with margin > 0, a box pair whose separating-axis gap is below it).
-/// Stops after the first row with a 1; returns the number of active rows it processed.
-int scanRows(const BodyColumns& bodies, const RowSet& set, const int* active, int n, double margin,
+/// What scanRows looks for.
+enum class ScanMode {
+  /// Contact (margin 0): value[lane] = 0 clear, 1 touching (two aligned boxes' AABBs, or no
+  /// separating axis), 2 only the exact scalar test can tell (a cylinder or a sphere).
+  Contact,
+  /// Safety distance (margin > 0), no contact anywhere: 0 apart by at least margin, 1 nearer than
+  /// margin (two aligned boxes, or boxes the axes find touching), 2 only the exact distance can tell.
+  Margin,
+  /// Both at once (margin > 0): 0 apart by at least margin, 1 touching, 3 not touching but nearer
+  /// than margin (two aligned boxes), 2 a box pair not touching whose separating-axis gap is below
+  /// margin (the exact distance tells), 4 a cylinder or a sphere within margin by the bounds (the
+  /// exact scalar test tells contact, the exact distance the margin).
+  ContactAndMargin,
+};
+
+/// One pass over the rows active[0..n) (in this order), lane results in out.value and the rows
+/// with a non-zero lane in out.flagged. Stops after the first row with a 1; returns the number of
+/// active rows it processed.
+int scanRows(const BodyColumns& bodies, const RowSet& set, const int* active, int n, double margin, ScanMode mode,
              LaneResults& out) noexcept;
 
 /// Distance pass over the rows active[0..n): the pairs that may be the minimum, for branch and

@@ -18,6 +18,9 @@ void CollisionWorld::Workspace::reserve(const ModelData& m) {
   active.reserve(m.max_rows);
   lanes.resize(m.max_lanes);
   lanes.flagged.reserve(m.max_rows);
+  robot_active.reserve(m.max_rows);
+  robot_lanes.resize(m.max_lanes);
+  robot_lanes.flagged.reserve(m.max_rows);
   fcl.contacts.reserve(8);
 }
 
@@ -190,40 +193,43 @@ void detail::activeRows(const CollisionWorld::Workspace& w, const std::vector<Gr
 
 namespace {
 
-/// One category of pairs through the SIMD scan (contact, margin 0, or the safety distance,
-/// margin > 0), then, in the model's pair order, the first pair the scan found touching (or
-/// nearer than the margin) or that the exact scalar test finds so. True when there is one.
-bool scanCategory(const ModelData& m, CollisionWorld::Workspace& w, const std::vector<Group>& groups,
-                  const detail::RowSet& set, std::uint64_t mask, double margin, CollisionResult& result) {
-  detail::activeRows(w, groups, set, mask, margin, w.active);
-  if (w.active.empty()) return false;
-  detail::scanRows(w.columns, set, w.active.data(), static_cast<int>(w.active.size()), margin, w.lanes);
-  for (const int a : w.lanes.flagged) {  // rows with a pair to look at, in order
-    const detail::Row& row = set.rows[w.active[a]];
+/// Reports pair (i, j) as the result's first pair; returns true.
+bool report(const ModelData& m, int i, int j, CollisionResult& result) {
+  result.first_a = m.bodies[i].ref;
+  result.first_b = m.bodies[j].ref;
+  return true;
+}
+
+/// The rows' lanes scanned (the flagged rows, in order) for the first pair `decide` finds.
+template <typename Decide>
+bool firstPair(const detail::RowSet& set, const std::vector<int>& active, const detail::LaneResults& lanes,
+               Decide&& decide) {
+  for (const int a : lanes.flagged) {
+    const detail::Row& row = set.rows[active[a]];
     for (int k = 0; k < row.count; ++k) {
-      const double status = w.lanes.value[row.lanes + k];
+      const double status = lanes.value[row.lanes + k];
       if (status == 0.0) continue;
       int i, j;
       detail::rowPair(row, k, i, j);
-      bool hit = status == 1.0;
-      if (!hit) {  // the exact scalar test
-        if (margin > 0.0) {
-          Eigen::Vector3d pa, pb;
-          hit = detail::shapeDistance(w.posed(m, i), w.posed(m, j), 0.0, pa, pb, result.narrow_phase_checks, w.fcl) <
-                margin;
-        } else {
-          ++result.narrow_phase_checks;
-          hit = detail::shapesIntersect(w.posed(m, i), w.posed(m, j), w.fcl);
-        }
-      }
-      if (hit) {
-        result.first_a = m.bodies[i].ref;
-        result.first_b = m.bodies[j].ref;
-        return true;
-      }
+      if (decide(status, i, j)) return true;
     }
   }
   return false;
+}
+
+/// One category of pairs through the SIMD contact scan, then, in the model's pair order, the
+/// first pair the scan found touching or that the exact scalar test finds so.
+bool contactIn(const ModelData& m, CollisionWorld::Workspace& w, const std::vector<Group>& groups,
+               const detail::RowSet& set, std::uint64_t mask, CollisionResult& result) {
+  detail::activeRows(w, groups, set, mask, 0.0, w.active);
+  if (w.active.empty()) return false;
+  detail::scanRows(w.columns, set, w.active.data(), static_cast<int>(w.active.size()), 0.0, detail::ScanMode::Contact,
+                   w.lanes);
+  return firstPair(set, w.active, w.lanes, [&](double status, int i, int j) {
+    if (status == 1.0) return report(m, i, j, result);
+    ++result.narrow_phase_checks;
+    return detail::shapesIntersect(w.posed(m, i), w.posed(m, j), w.fcl) && report(m, i, j, result);
+  });
 }
 
 }  // namespace
@@ -234,10 +240,31 @@ CollisionResult CollisionWorld::collide(const Eigen::Ref<const Eigen::VectorXd>&
   pose(q, mask);
   Workspace& w = *work_;
   const ModelData& m = model_->data();
+  const double margin = model_->scene().safetyDistance();
+  const bool safety = request.enforce_safety_distance && request.robot_robot && margin > 0.0;
   CollisionResult result;
-  if ((request.robot_robot && scanCategory(m, w, m.robot_groups, m.robot_rows, mask, 0.0, result)) ||
-      (request.obstacles && scanCategory(m, w, m.obstacle_groups, m.obstacle_rows, mask, 0.0, result)) ||
-      (request.self_collision && scanCategory(m, w, m.self_groups, m.self_rows, mask, 0.0, result))) {
+  auto distanceBelowMargin = [&](int i, int j) {
+    Eigen::Vector3d pa, pb;
+    return detail::shapeDistance(w.posed(m, i), w.posed(m, j), 0.0, pa, pb, result.narrow_phase_checks, w.fcl) < margin;
+  };
+  // Robot-robot pairs: with a safety distance, one scan answers contact and the margin (the
+  // margin's lanes kept for after the other categories' contact scans).
+  bool contact = false;
+  if (safety) {
+    detail::activeRows(w, m.robot_groups, m.robot_rows, mask, margin, w.robot_active);
+    detail::scanRows(w.columns, m.robot_rows, w.robot_active.data(), static_cast<int>(w.robot_active.size()), margin,
+                     detail::ScanMode::ContactAndMargin, w.robot_lanes);
+    contact = firstPair(m.robot_rows, w.robot_active, w.robot_lanes, [&](double status, int i, int j) {
+      if (status == 1.0) return report(m, i, j, result);
+      if (status != 4.0) return false;
+      ++result.narrow_phase_checks;
+      return detail::shapesIntersect(w.posed(m, i), w.posed(m, j), w.fcl) && report(m, i, j, result);
+    });
+  } else if (request.robot_robot) {
+    contact = contactIn(m, w, m.robot_groups, m.robot_rows, mask, result);
+  }
+  if (contact || (request.obstacles && contactIn(m, w, m.obstacle_groups, m.obstacle_rows, mask, result)) ||
+      (request.self_collision && contactIn(m, w, m.self_groups, m.self_rows, mask, result))) {
     result.in_collision = true;
     if (request.enforce_safety_distance && result.first_a.isRobot() && result.first_b.isRobot() &&
         result.first_a.robot != result.first_b.robot) {
@@ -245,11 +272,12 @@ CollisionResult CollisionWorld::collide(const Eigen::Ref<const Eigen::VectorXd>&
     }
     return result;
   }
-  // Safety distance: pairs of different robots whose lower bounds (spheres and AABBs, then the
-  // 15 separating axes for box pairs) fall below the margin are measured exactly.
-  const double margin = model_->scene().safetyDistance();
-  if (request.enforce_safety_distance && request.robot_robot && margin > 0.0) {
-    result.safety_violation = scanCategory(m, w, m.robot_groups, m.robot_rows, mask, margin, result);
+  // Safety distance: pairs of different robots nearer than the margin by the bounds, or by the
+  // exact distance where the bounds (spheres and AABBs, then the separating axes) cannot tell.
+  if (safety) {
+    result.safety_violation = firstPair(m.robot_rows, w.robot_active, w.robot_lanes, [&](double status, int i, int j) {
+      return (status == 3.0 || distanceBelowMargin(i, j)) && report(m, i, j, result);
+    });
   }
   return result;
 }

@@ -25,6 +25,8 @@ struct CollisionWorld::Workspace {
   detail::BodyColumns columns;                             // the same, in columns for the SIMD passes
   std::vector<int> active;                                 // a query's rows (RowSet indices)
   detail::LaneResults lanes;                               // the SIMD pass's per-lane results
+  std::vector<int> robot_active;                           // collide: the robot-robot rows and
+  detail::LaneResults robot_lanes;                         // their results, kept for the safety distance
   detail::FclScratch fcl;
 
   /// Sizes every buffer for the model (no query allocates afterwards).

@@ -44,7 +44,7 @@ TEST(BoxBatch, MatchesTheScalarBoxCodeOnRandomRows) {
   std::uniform_real_distribution<double> size(0.02, 0.8), pos(-1.0, 1.0), unit(0.0, 1.0);
   constexpr int kFixed = 3;
   constexpr double kMargin = 0.1;
-  int touching = 0, separated = 0, refined = 0, near_margin = 0, pruned = 0;
+  int touching = 0, separated = 0, refined = 0, near_margin = 0, pruned = 0, both_checked = 0;
   for (int round = 0; round < 600; ++round) {
     const int count = 1 + round % 13;
     const int n = kFixed + count;
@@ -87,9 +87,14 @@ TEST(BoxBatch, MatchesTheScalarBoxCodeOnRandomRows) {
     detail::LaneResults contact, safety, bound;
     for (auto* r : {&contact, &safety}) r->value.assign(set.lanes, -1.0);
     bound.resize(set.lanes);
-    const int scanned = detail::scanRows(cols, set, active.data(), static_cast<int>(active.size()), 0.0, contact);
-    const int scanned_safety =
-        detail::scanRows(cols, set, active.data(), static_cast<int>(active.size()), kMargin, safety);
+    const int scanned = detail::scanRows(cols, set, active.data(), static_cast<int>(active.size()), 0.0,
+                                         detail::ScanMode::Contact, contact);
+    const int scanned_safety = detail::scanRows(cols, set, active.data(), static_cast<int>(active.size()), kMargin,
+                                                detail::ScanMode::Margin, safety);
+    detail::LaneResults both;
+    both.value.assign(set.lanes, -1.0);
+    const int scanned_both = detail::scanRows(cols, set, active.data(), static_cast<int>(active.size()), kMargin,
+                                              detail::ScanMode::ContactAndMargin, both);
     // Distance pass: no cap on even rounds, a cap at 0.2 m on odd ones.
     const double cap = round % 2 ? 0.2 : std::numeric_limits<double>::infinity();
     detail::candidateRows(cols, set, active.data(), static_cast<int>(active.size()), cap, bound);
@@ -100,7 +105,7 @@ TEST(BoxBatch, MatchesTheScalarBoxCodeOnRandomRows) {
       for (int k = 0; k < row.count; ++k) {
         SCOPED_TRACE("round " + std::to_string(round) + " row " + std::to_string(active[a]) + " lane " +
                      std::to_string(k));
-        const double s = contact.value[row.lanes + k], v = safety.value[row.lanes + k];
+        const double s = contact.value[row.lanes + k], v = safety.value[row.lanes + k], t = both.value[row.lanes + k];
         if (set.valid[row.lanes + k] == 0.0) {
           if (a < scanned) {
             EXPECT_EQ(s, 0.0);
@@ -116,6 +121,18 @@ TEST(BoxBatch, MatchesTheScalarBoxCodeOnRandomRows) {
         const double exact = detail::boxDistance(fa, fb, pa, pb);
         const bool intersect = detail::boxesIntersect(fa, fb);
         least = std::min(least, exact);
+        if (a < scanned_both) {  // contact and margin at once
+          EXPECT_EQ(t == 1.0, intersect);
+          if (t == 3.0) {
+            EXPECT_TRUE(cols.aligned[row.fixed] > 0 && cols.aligned[row.start + k] > 0);
+            EXPECT_LT(exact, kMargin);
+          }
+          if (t == 0.0) {
+            EXPECT_GE(exact, kMargin - 1e-12);
+          }
+          EXPECT_NE(t, 4.0);  // boxes only
+          both_checked += 1;
+        }
         if (a < scanned) {
           EXPECT_EQ(s == 1.0, intersect);
           EXPECT_NE(s, 2.0);  // boxes only: no scalar test needed
@@ -189,6 +206,7 @@ TEST(BoxBatch, MatchesTheScalarBoxCodeOnRandomRows) {
   EXPECT_GT(separated, 500);
   EXPECT_GT(refined, 50);
   EXPECT_GT(pruned, 100);  // the upper bound leaves pairs out
+  EXPECT_GT(both_checked, 1000);
   EXPECT_GT(near_margin, 50);
 }
 
