@@ -2,12 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "multiarm/core/error.hpp"
 #include "world_workspace.hpp"
 
 namespace multiarm::collision {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
 
 using detail::Body;
 using detail::Group;
@@ -107,6 +112,9 @@ void CollisionWorld::pose(const Eigen::Ref<const Eigen::VectorXd>& q, std::uint6
   const ModelData& m = model_->data();
   const auto& robots = model_->scene().robots();
   detail::BodyColumns& col = w.columns;
+  double* const cx = col.cx.data();
+  double* const cy = col.cy.data();
+  double* const cz = col.cz.data();
   for (int r = 0; r < static_cast<int>(robots.size()); ++r) {
     if (!inMask(mask, r)) continue;  // not posed: its joint values may be anything
     const scene::Robot& robot = robots[r];
@@ -115,15 +123,17 @@ void CollisionWorld::pose(const Eigen::Ref<const Eigen::VectorXd>& q, std::uint6
     int frame_dof = -1;  // the joint frame in the world last computed (shapes on one joint share it)
     Eigen::Matrix3d fr = Eigen::Matrix3d::Identity();
     Eigen::Vector3d ft = Eigen::Vector3d::Zero();
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf), hi = Eigen::Vector3d::Constant(-kInf);  // robot AABB
     for (int k = rp.first_body; k < rp.first_body + rp.body_count; ++k) {
       const Body& b = m.bodies[k];
       Eigen::Isometry3d& out = w.pose[k];
       if (b.attach_dof >= 0) {
         const Eigen::Isometry3d& f = w.fk[r].dof_frames[b.attach_dof];
+        Eigen::Vector3d t;
         if (b.fixed_rotation) {
           // Below the prismatic prefix only: a pure translation of the rest pose.
-          out.translation().noalias() = rp.base_r * f.translation();
-          out.translation() += b.fixed_offset;
+          t.noalias() = rp.base_r * f.translation();
+          t += b.fixed_offset;
         } else {
           if (frame_dof != b.attach_dof) {
             fr.noalias() = rp.base_r * f.linear();
@@ -131,34 +141,32 @@ void CollisionWorld::pose(const Eigen::Ref<const Eigen::VectorXd>& q, std::uint6
             ft += rp.base_t;
             frame_dof = b.attach_dof;
           }
+          Eigen::Matrix3d rot;
           if (b.attach_rotates) {
-            out.linear().noalias() = fr * b.attach_r;
+            rot.noalias() = fr * b.attach_r;
           } else {
-            out.linear() = fr;
+            rot = fr;
           }
-          out.translation() = ft;
-          out.translation().noalias() += fr * b.attach_t;
-          w.aabb_half[k].noalias() = out.linear().cwiseAbs() * b.half;
-          const Eigen::Matrix3d& rot = out.linear();
+          t = ft;
+          t.noalias() += fr * b.attach_t;
+          out.linear() = rot;
+          const Eigen::Vector3d ah = rot.cwiseAbs() * b.half;
+          w.aabb_half[k] = ah;
           for (int e = 0; e < 9; ++e) col.r[e][k] = rot(e / 3, e % 3);
-          col.ax[k] = w.aabb_half[k].x();
-          col.ay[k] = w.aabb_half[k].y();
-          col.az[k] = w.aabb_half[k].z();
+          col.ax[k] = ah.x();
+          col.ay[k] = ah.y();
+          col.az[k] = ah.z();
         }
-        col.cx[k] = out.translation().x();
-        col.cy[k] = out.translation().y();
-        col.cz[k] = out.translation().z();
+        out.translation() = t;
+        cx[k] = t.x();
+        cy[k] = t.y();
+        cz[k] = t.z();
       }
-      const Eigen::Vector3d lo = out.translation() - w.aabb_half[k];
-      const Eigen::Vector3d hi = out.translation() + w.aabb_half[k];
-      if (k == rp.first_body) {
-        w.robot_min[r] = lo;
-        w.robot_max[r] = hi;
-      } else {
-        w.robot_min[r] = w.robot_min[r].cwiseMin(lo);
-        w.robot_max[r] = w.robot_max[r].cwiseMax(hi);
-      }
+      lo = lo.cwiseMin(out.translation() - w.aabb_half[k]);
+      hi = hi.cwiseMax(out.translation() + w.aabb_half[k]);
     }
+    w.robot_min[r] = lo;
+    w.robot_max[r] = hi;
   }
 }
 
