@@ -18,7 +18,7 @@ constexpr double kMinSegment = 1e-3;    // output knots closer than this are mer
 constexpr double kUniformSlack = 0.01;  // worst limit ratio left to the final uniform slow-down
 constexpr double kCapFloor = 0.3;       // a stage-2 round lowers ṡ² by at most this factor ...
 constexpr double kCapCeiling = 0.95;    // ... and at least by this one
-constexpr double kPathJerkShare = 0.5;  // share of the jerk limit a blended path's q''' ṡ³ may use
+constexpr double kFloorShare = 0.5;     // x_floor: this share of one step's reach from rest
 
 struct Limits {
   Eigen::VectorXd v, a, j;
@@ -49,6 +49,13 @@ Limits validate(const BlendedPath& path, const TimeOptimalRequest& r) {
   }
   if (r.max_iterations < 0) {
     throw Error("time-optimal profile: max_iterations = " + std::to_string(r.max_iterations) + ": must be >= 0");
+  }
+  if (!(r.path_jerk_share > 0.0 && r.path_jerk_share < 1.0)) {
+    throw Error("time-optimal profile: path_jerk_share = " + formatValue(r.path_jerk_share) + ": must be in (0, 1)");
+  }
+  if (!(r.min_filter_time >= 0.0 && std::isfinite(r.min_filter_time))) {
+    throw Error("time-optimal profile: min_filter_time = " + formatValue(r.min_filter_time) +
+                ": must be finite and >= 0");
   }
   if (!std::isfinite(r.start_time)) throw Error("time-optimal profile: start_time = " + formatValue(r.start_time));
   return L;
@@ -161,11 +168,21 @@ PhaseProfile topp(const GridData& g, const Limits& L, const std::vector<double>&
   P.s = g.s;
   P.x_max.assign(n, 0.0);
   std::vector<Affine> lower, upper;
-  // Backward: controllable sets K_i = [0, x_max_i], K_N = {0}.
+  // Backward: controllable sets K_i = [0, x_max_i], K_N = {0}. A step may not land below
+  // x_floor_{i+1} > 0 where the motion does not rest: the upper end of K_i can be the x whose
+  // only admissible s̈ (the acceleration limit with a large q'' x term, deep in a tight blend)
+  // lands exactly on x = 0 at an interior point, and the step from there to a rest point has
+  // ṡ = 0 at both ends — the forward pass stalled (three_way seed 1, and ~1 % of random paths
+  // whose last segment is short). The floor is a share of what one step from rest reaches,
+  // so x = 0 stays in every K_i.
+  std::vector<double> x_floor(n, 0.0);
   for (size_t i = N; i-- > 0;) {
     const double two_d = 2.0 * (g.s[i + 1] - g.s[i]);
     accelerationBounds(g, L, static_cast<Eigen::Index>(i), lower, upper);
-    lower.push_back({-1.0 / two_d, 0.0});                     // x + 2Δu ≥ 0
+    double reach = P.x_max[i + 1];  // the largest x_{i+1} one step from x_i = 0
+    for (const Affine& r : upper) reach = std::min(reach, two_d * r.offset);
+    x_floor[i + 1] = kFloorShare * std::max(reach, 0.0);
+    lower.push_back({-1.0 / two_d, x_floor[i + 1] / two_d});  // x + 2Δu ≥ x_floor_{i+1}
     upper.push_back({-1.0 / two_d, P.x_max[i + 1] / two_d});  // x + 2Δu ≤ x_max_{i+1}
     P.x_max[i] = projectedUpper(lower, upper, cap.empty() ? g.x_bound[i] : std::min(g.x_bound[i], cap[i]));
   }
@@ -176,7 +193,7 @@ PhaseProfile topp(const GridData& g, const Limits& L, const std::vector<double>&
   for (size_t i = 0; i < N; ++i) {
     const double two_d = 2.0 * (g.s[i + 1] - g.s[i]), x = P.x[i];
     accelerationBounds(g, L, static_cast<Eigen::Index>(i), lower, upper);
-    double u_hi = (P.x_max[i + 1] - x) / two_d, u_lo = -x / two_d;
+    double u_hi = (P.x_max[i + 1] - x) / two_d, u_lo = (x_floor[i + 1] - x) / two_d;
     for (const Affine& r : upper) u_hi = std::min(u_hi, r.at(x));
     for (const Affine& l : lower) u_lo = std::max(u_lo, l.at(x));
     const double u = std::max(u_hi, u_lo);  // u_hi ≥ u_lo up to round-off, since x ∈ K_i
@@ -346,9 +363,9 @@ TimeOptimalResult timeOptimalTrajectory(const BlendedPath& path, const TimeOptim
   // filter, whose width keeps a jump of s̈ to zero within the rest.
   bool blended = false;
   for (int k = 0; k < path.waypointCount(); ++k) blended = blended || path.blendHalfLength(k) > 0.0;
-  const double path_share = blended ? kPathJerkShare : 0.0;
+  const double path_share = blended ? request.path_jerk_share : 0.0;
   const GridData g = gridData(path, L, request.grid_intervals, path_share);
-  const double T = (L.a.array() / ((1.0 - path_share) * L.j.array())).maxCoeff();
+  const double T = std::max((L.a.array() / ((1.0 - path_share) * L.j.array())).maxCoeff(), request.min_filter_time);
   std::vector<double> cap(g.s.size(), kInf), knots;
   PhaseProfile P = topp(g, L, cap);
   // Every round's trajectory, slowed down uniformly onto its limits, is a valid answer: keep the

@@ -281,7 +281,70 @@ TEST(TimeOptimal, BadInputThrowsNamingTheField) {
   r.grid_intervals = 100;
   r.max_iterations = -1;
   EXPECT_NE(message(r).find("max_iterations = -1"), std::string::npos) << message(r);
+  r.max_iterations = 30;
+  r.path_jerk_share = 1.0;
+  EXPECT_NE(message(r).find("path_jerk_share = 1: must be in (0, 1)"), std::string::npos) << message(r);
+  r.path_jerk_share = 0.5;
+  r.min_filter_time = NAN;
+  EXPECT_NE(message(r).find("min_filter_time = nan"), std::string::npos) << message(r);
   EXPECT_THROW(tr::timeOptimalPhaseProfile(path, limits(Eigen::VectorXd(), ok)), multiarm::Error);
 }
 
 }  // namespace
+
+namespace {
+
+/// Random 3-joint paths through 4 waypoints whose last segment is short (1-20 % of a random
+/// one): the blend at the last corner is then tight, and deep in it the acceleration limit with
+/// its large q'' ṡ² term can leave a single admissible s̈ that brakes to ṡ = 0 one grid point
+/// before the goal. Before the floor on x, 202 of 20000 such paths stalled there (trial 91 first).
+std::vector<Eigen::MatrixXd> shortLastSegmentPaths(int count) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> coordinate(-1, 1), fraction(0.001, 0.2);
+  std::vector<Eigen::MatrixXd> out;
+  for (int n = 0; n < count; ++n) {
+    Eigen::MatrixXd w(3, 4);
+    for (int k = 0; k < 4; ++k)
+      for (int j = 0; j < 3; ++j) w(j, k) = coordinate(rng);
+    const double f = fraction(rng);
+    w.col(3) = w.col(2) + f * (w.col(3) - w.col(2));
+    out.push_back(w);
+  }
+  return out;
+}
+
+}  // namespace
+
+// The forward pass never comes to rest before the goal on a blended path: every interior grid
+// point keeps ṡ > 0, the duration is finite, and both stages build (three_way seed 1 on the
+// three gantries stalled so, "the phase-plane profile stalls at s = 13.904").
+TEST(TimeOptimal, ForwardPassNeverStallsBeforeTheGoal) {
+  const Eigen::Vector3d v(0.5, 0.5, 0.5), a(0.5, 0.5, 0.5);
+  int trial = 0;
+  for (const Eigen::MatrixXd& w : shortLastSegmentPaths(1000)) {
+    SCOPED_TRACE(trial++);
+    const tr::BlendedPath path = makePath(w, 0.05);
+    ASSERT_TRUE(path.breakPoints().empty());
+    tr::PhaseProfile P;
+    ASSERT_NO_THROW(P = tr::timeOptimalPhaseProfile(path, limits(v, a)));
+    ASSERT_TRUE(std::isfinite(P.duration));
+    for (size_t i = 1; i + 1 < P.x.size(); ++i) ASSERT_GT(P.x[i], 0.0) << "s = " << P.s[i];
+  }
+}
+
+// The floor on x costs (almost) no time: on the first path that stalled without it, TOPP-RA
+// is within 2 % of the independent dynamic program, and the jerk-limited stage holds every
+// limit at 1 ms.
+TEST(TimeOptimal, FlooredProfileOfATightLastBlendMatchesTheDynamicProgram) {
+  const Eigen::Vector3d v(0.5, 0.5, 0.5), a(0.5, 0.5, 0.5);
+  const Eigen::MatrixXd w = shortLastSegmentPaths(92).back();  // trial 91
+  const tr::BlendedPath path = makePath(w, 0.05);
+  tr::TimeOptimalRequest r = limits(v, a);
+  r.grid_intervals = 800;
+  const tr::PhaseProfile P = tr::timeOptimalPhaseProfile(path, r);
+  const double dp = dpMinimumTime(path, v, a, 300, 3000, 1.5 * *std::max_element(P.x.begin(), P.x.end()));
+  EXPECT_LE(P.duration, 1.02 * dp) << "TOPP-RA " << P.duration << " s, DP " << dp << " s";
+  const tr::TimeOptimalResult res = tr::timeOptimalTrajectory(path, limits(v, a));
+  const DenseCheck c = denseCheck(res.trajectory, v, a, a / 0.25, w);
+  EXPECT_LE(std::max({c.rv, c.ra, c.rj}), 1 + 1e-9);
+}

@@ -11,16 +11,20 @@
 /// The controllable sets K_N = {0}, K_i = {x : ∃u feasible with x + 2Δ_i u ∈ K_{i+1}} are
 /// computed backward (each a two-variable LP, solved exactly by eliminating u), then a greedy
 /// forward pass takes the largest u that stays controllable. Break points of the path (corners
-/// without a blend) are grid points with x = 0.
+/// without a blend) are grid points with x = 0; elsewhere a step may not land below half of what
+/// one step from rest reaches (else an acceleration limit with a large q'' ṡ² term could leave,
+/// deep in a tight blend, a single admissible u braking to x = 0 at an interior point, from
+/// which the next step cannot move).
 ///
 /// Stage 2 limits jerk (it is jerk-LIMITED, not jerk-time-optimal). Stage 1's s̈ jumps, so s(t)
 /// is filtered by a moving average of width T_f (a FIR filter, as in Biagiotti & Melchiorri's FIR
 /// trajectory generators): the filtered s(t) is C2 and piecewise cubic, with
 /// s⃛ = (s̈(t) − s̈(t − T_f))/T_f. The path rests T_f at each break point, so the filtered motion
 /// stops there too. The joint jerk is q⃛ = q''' ṡ³ + 3 q'' ṡ s̈ + q' s⃛: on a path with blends,
-/// half of each joint's jerk limit goes to the path term (stage 1 then also bounds
-/// |q'''_j| ṡ³ ≤ j_j / 2) and half to the filter (T_f = max_j 2 a_j / j_j); without blends the
-/// filter has it all (T_f = max_j a_j / j_j). The joint trajectory q(s(t)) is then checked exactly
+/// a share σ of each joint's jerk limit (path_jerk_share, default 1/2) goes to the path term
+/// (stage 1 then also bounds |q'''_j| ṡ³ ≤ σ j_j) and the rest to the filter
+/// (T_f = max_j a_j / ((1 − σ) j_j), or min_filter_time if longer); without blends the filter
+/// has it all (T_f = max_j a_j / j_j). The joint trajectory q(s(t)) is then checked exactly
 /// (segment extrema from polynomial roots) against every velocity, acceleration and jerk limit;
 /// where a segment breaks one by more than 1 %, ṡ² of stage 1 is capped below its current value
 /// over the stretch of path the filter mixed into that segment, and both stages run again. Each
@@ -48,6 +52,12 @@ struct TimeOptimalRequest {
   int grid_intervals = 400;
   /// Stage-1/stage-2 rounds before the final uniform slow-down (≥ 0).
   int max_iterations = 30;
+  /// Share of each joint's jerk limit a blended path's own term q''' ṡ³ may use, in (0, 1); the
+  /// rest goes to the filter. A smaller share slows the motion through the blends.
+  double path_jerk_share = 0.5;
+  /// Smallest width of the jerk filter T_f [s] (0: the width the jerk budget needs). A wider
+  /// filter spreads each change of s̈ over a longer time: less jerk, T_f − its default longer.
+  double min_filter_time = 0.0;
   double start_time = 0.0;  ///< time of the first point [s]
 };
 

@@ -134,10 +134,11 @@ TEST(MotionQuality, PathModificationFlowsThroughAWait) {
   for (const auto& t : result.trajectories) EXPECT_EQ(mp::countInteriorStops(t), 0);
 }
 
-// On three_way seed 1 the time-optimal timing of the blended 18-joint path cannot be built (its
-// phase plane closes one grid point before the end): path modification falls back to resting at
-// the corners, says why, and still plans — the error used to escape plan() and end `multiarm bench`.
-TEST(MotionQuality, UntimeableBlendFallsBackToRestingAtCorners) {
+// On three_way seed 1 the time-optimal timing of the blended 18-joint path could not be built:
+// deep in the tight last blend the forward pass of the phase plane came to rest one grid point
+// before the goal ("stalls at s = 13.904"), and path modification fell back to resting at the
+// corners. With the floor on ṡ² it flows through its blended corners, certified and clean at 1 ms.
+TEST(MotionQuality, ThreeWaySeed1FlowsThroughBlendedCorners) {
   const ms::Scene scene = ms::Scene::fromFile(multiarm::test::sourcePath("environments/three_gantries.yaml"));
   mp::PlanOptions options;
   options.strategy = mp::Strategy::PathModification;
@@ -145,8 +146,10 @@ TEST(MotionQuality, UntimeableBlendFallsBackToRestingAtCorners) {
   options.time_limit_s = 10.0;
   const mp::PlanResult result = mp::plan(scene, scene.problem("three_way"), options);
   expectClean(scene, result);
-  EXPECT_NE(result.report.method.find("blended corners not certified (timing:"), std::string::npos)
-      << result.report.method;
+  EXPECT_EQ(result.profile, "time-optimal") << result.report.method;
+  EXPECT_NE(result.report.method.find("blended corners, "), std::string::npos) << result.report.method;
+  EXPECT_EQ(result.report.method.find("not certified"), std::string::npos) << result.report.method;
+  EXPECT_LE(sampledJerkRatio(scene, result.trajectories), 1.0 + 1e-3);
 }
 
 // A goal whose wrist differs a little from the start's (within the tolerances, no knots, so the
