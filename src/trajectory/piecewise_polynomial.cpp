@@ -332,15 +332,19 @@ double PiecewisePolynomial::maxAbsDerivative(int order) const {
 
 double PiecewisePolynomial::integratedSquaredJerk() const {
   double total = 0.0;
+  std::vector<double> powers;
   for (int s = 0; s < segmentCount(); ++s) {
     const Eigen::VectorXd j = poly::derivative(coefficients_[static_cast<size_t>(s)], 3);
     if (j.size() == 0) continue;
     // ∫_0^T (Σ j_a x^a)(Σ j_b x^b) dx = Σ_ab j_a j_b T^(a+b+1) / (a+b+1).
     const double T = segmentDuration(s);
+    // T^(a+b+1) by repeated multiplication (std::pow dominated the report's figures).
+    powers.resize(static_cast<size_t>(2 * j.size()));
+    powers[0] = T;
+    for (size_t k = 1; k < powers.size(); ++k) powers[k] = powers[k - 1] * T;
     for (Eigen::Index a = 0; a < j.size(); ++a) {
       for (Eigen::Index b = 0; b < j.size(); ++b) {
-        const double p = static_cast<double>(a + b + 1);
-        total += j[a] * j[b] * std::pow(T, p) / p;
+        total += j[a] * j[b] * powers[static_cast<size_t>(a + b)] / static_cast<double>(a + b + 1);
       }
     }
   }

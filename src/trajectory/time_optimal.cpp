@@ -14,7 +14,13 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTinyTangent = 1e-12;  // |q'_j| below this: the joint does not move with s
-constexpr double kMinSegment = 1e-3;    // output knots closer than this are merged [s]
+constexpr double kMinSegment = 1e-3;    // rest instants closer than this are merged [s]
+// Output knots are at least this far apart [s] (rest instants excepted): a quintic Hermite piece
+// across several of the filtered motion's cubic pieces strays from the path by ~1e-5 (2e-5 at
+// 0.2 s, 1.2e-6 at 1 ms, on the sand pool's crossing), inside the 1e-4 that interior waypoints keep
+// from the joint limits, with 174 pieces instead of 787: the limit checks, the certification and
+// the report's figures all go over every piece.
+constexpr double kKnotSpacing = 0.1;
 constexpr double kUniformSlack = 0.01;  // worst limit ratio left to the final uniform slow-down
 constexpr double kCapFloor = 0.3;       // a stage-2 round lowers ṡ² by at most this factor ...
 constexpr double kCapCeiling = 0.95;    // ... and at least by this one
@@ -218,7 +224,8 @@ class FilteredMotion {
       : T_(T), length_(length) {
     double t = 0.0, S = 0.0;
     for (size_t i = 0; i + 1 < P.s.size(); ++i) {
-      if (is_break[i]) {  // rest T at the break point, so the average rests there too
+      if (is_break[i]) {          // rest T at the break point, so the average rests there too
+        rests_.push_back(t + T);  // the filtered motion passes the corner at rest at this instant
         pieces_.push_back({t, T, P.s[i], 0.0, 0.0, S});
         S += P.s[i] * T;
         t += T;
@@ -234,17 +241,35 @@ class FilteredMotion {
 
   double rawDuration() const { return raw_end_; }
   double duration() const { return raw_end_ + T_; }
-  /// Raw knot times t_k and t_k + T, merged where closer than kMinSegment.
+  /// The start, the end and every instant the motion passes a break point at rest (a piece
+  /// must end there, at the corner of the path), and between them raw knot times t_k and
+  /// t_k + T at least kKnotSpacing apart (kMinSegment near the rests).
   std::vector<double> knots() const {
+    std::vector<double> must{0.0};
+    for (double t : rests_) {
+      if (t - must.back() >= kMinSegment) must.push_back(t);
+    }
+    if (must.size() > 1 && duration() - must.back() < kMinSegment) must.pop_back();
+    must.push_back(duration());
     std::vector<double> k;
     for (const Piece& p : pieces_) k.insert(k.end(), {p.t0, p.t0 + T_});
-    k.insert(k.end(), {raw_end_, duration()});
+    k.push_back(raw_end_);
     std::sort(k.begin(), k.end());
     std::vector<double> merged{0.0};
-    for (double t : k) {
-      if (t - merged.back() >= kMinSegment) merged.push_back(t);
+    auto next = k.begin();
+    // Within T + kKnotSpacing of a rest (the start, the goal, a break point) s is within ~1e-2 of
+    // where it rests, and a Hermite piece spanning several cubic pieces could step back past it
+    // (the transmitter's z, resting on its end stop at the start, went 8e-8 below it): dense there.
+    const double dense = T_ + kKnotSpacing;
+    for (size_t m = 1; m < must.size(); ++m) {
+      for (; next != k.end() && *next < must[m]; ++next) {
+        const double gap = *next - merged.back(), near = std::min(*next - must[m - 1], must[m] - *next);
+        if (near < dense ? gap >= kMinSegment && must[m] - *next >= kMinSegment
+                         : gap >= kKnotSpacing && must[m] - *next >= kKnotSpacing)
+          merged.push_back(*next);
+      }
+      merged.push_back(must[m]);
     }
-    merged.back() = duration();
     return merged;
   }
   /// Raw s at time t.
@@ -276,6 +301,7 @@ class FilteredMotion {
   }
 
   std::vector<Piece> pieces_;
+  std::vector<double> rests_;
   double T_, length_, raw_end_ = 0.0, S_end_ = 0.0;
 };
 

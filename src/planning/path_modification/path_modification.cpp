@@ -3,8 +3,10 @@
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
@@ -65,6 +67,26 @@ void pinHeldWrists(const scene::Scene& scene, const scene::Problem& problem, con
 /// exactly straight in joint space): on crossing, head_on and san_diego, seeds 1-10, the
 /// lengths at 0.2 s differ from those at 1 ms by at most 3e-5 (relative).
 constexpr double kMetricsStep = 0.2;
+
+/// The makespan of the repaired path timed resting at the planner's corners (the timing before
+/// blending; uncertified) [s]: the smooth blended timing takes no longer. Infinite when that
+/// timing cannot be built (the blended timing is then time-optimal).
+double restAtCornersMakespan(const scene::Scene& scene, const PathModificationResult& modified,
+                             trajectory::ProfileType profile) {
+  CompositeSmoothingRequest rest;
+  rest.waypoints = modified.waypoints;
+  rest.profile = profile;
+  rest.stops = restAtPlannerCorners(modified);
+  double makespan = 0.0;
+  try {
+    const CompositeSmoothingResult timed = smoothCompositePath(scene, rest);
+    if (!timed.ok) return std::numeric_limits<double>::infinity();
+    for (const auto& t : timed.robots) makespan = std::max(makespan, t.endTime());
+  } catch (const Error&) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return makespan;
+}
 
 }  // namespace
 
@@ -196,6 +218,7 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
     blend.tolerance = pm.blend_tolerance;
     blend.scaling = pm.scaling;
     blend.deadline = deadline.time();
+    if (pm.smooth_timing) blend.max_duration = restAtCornersMakespan(scene, modified, options.profile);
     const BlendedTimingResult blended =
         blendAndCertify(scene, blend, [&](const std::vector<trajectory::JointTrajectory>& trajectories) {
           if (!options.certification.enabled) {
@@ -213,6 +236,10 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
       result.report.certified = options.certification.enabled;
       result.report.method = options.planner + (modified.fallback ? " start-to-goal fallback" : " local repair") +
                              ", blended corners, " + std::to_string(blended.shrinks) + " blend shrinks" +
+                             (blended.acceleration_share < 1.0
+                                  ? ", smooth timing at " + formatValue(blended.acceleration_share) +
+                                        " of the acceleration limits within " + formatValue(blend.max_duration) + " s"
+                                  : std::string()) +
                              (rests_flowed ? ", " + std::to_string(rests_flowed) + " rests flowed" : "") +
                              (path_note.empty() ? "" : "; " + path_note);
       return finish();

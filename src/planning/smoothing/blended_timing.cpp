@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "multiarm/core/error.hpp"
+#include "multiarm/planning/types/plan_result.hpp"
 #include "multiarm/scene/scene.hpp"
 #include "multiarm/trajectory/blended_path.hpp"
 #include "multiarm/trajectory/time_optimal.hpp"
@@ -69,13 +70,38 @@ tr::BlendedPath compositePath(const scene::Scene& scene, const std::vector<Eigen
 
 std::vector<tr::JointTrajectory> blendedTiming(const scene::Scene& scene, const std::vector<Eigen::VectorXd>& waypoints,
                                                double tolerance, const Eigen::VectorXd& scale, int grid_intervals,
-                                               const LimitScaling& scaling) {
+                                               const LimitScaling& scaling, double max_duration,
+                                               double* acceleration_share) {
   const tr::BlendedPath path = compositePath(scene, waypoints, tolerance, scale);
   tr::TimeOptimalRequest limits;
   limits.max_velocity = scaling.velocity * scene.compositeVelocity();
   limits.max_acceleration = scaling.acceleration * scene.compositeAcceleration();
   limits.max_jerk = scaling.jerk * compositeJerk(scene);
   limits.grid_intervals = grid_intervals;
+  if (acceleration_share) *acceleration_share = 1.0;
+  if (max_duration < std::numeric_limits<double>::infinity()) {
+    for (const double share : kSmoothAccelerationShares) {
+      tr::TimeOptimalRequest smooth = limits;
+      smooth.max_acceleration = share * limits.max_acceleration;
+      smooth.path_jerk_share = kSmoothPathJerkShare;
+      // Stage 1 alone and the filter's width bound the duration from below (jerk limiting and
+      // its caps only add): a share that cannot fit is not built.
+      const double filter =
+          (smooth.max_acceleration.array() / ((1.0 - kSmoothPathJerkShare) * smooth.max_jerk.array())).maxCoeff();
+      if (tr::timeOptimalPhaseProfile(path, smooth).duration + filter > max_duration) continue;
+      tr::TimeOptimalResult timed = tr::timeOptimalTrajectory(path, smooth);
+      if (timed.duration > max_duration) continue;
+      std::vector<tr::JointTrajectory> robots = splitByRobot(scene, timed.trajectory);
+      // A robot whose own path reverses passes zero velocity; at a low acceleration it stays
+      // below the stop speed for ≥ 10 ms (the transmitter on san_diego seed 2 at 0.35: 67 ms),
+      // a stop the time-optimal timing does not make. Only the corners left unblended may stop.
+      int stops = 0;
+      for (const auto& r : robots) stops += countInteriorStops(r);
+      if (stops > static_cast<int>(path.breakPoints().size()) * scene.robotCount()) continue;
+      if (acceleration_share) *acceleration_share = share;
+      return robots;
+    }
+  }
   return splitByRobot(scene, tr::timeOptimalTrajectory(path, limits).trajectory);
 }
 
@@ -87,6 +113,9 @@ BlendedTimingResult blendAndCertify(const scene::Scene& scene, const BlendedTimi
     throw Error("blended timing: stops has " + std::to_string(request.stops.size()) + " entries for " +
                 std::to_string(K) + " waypoints");
   }
+  if (!(request.max_duration > 0.0)) {
+    throw Error("blended timing: max_duration = " + formatValue(request.max_duration) + ": must be > 0");
+  }
   BlendedTimingResult out;
   out.blend_scale = Eigen::VectorXd::Ones(K);
   for (int k = 0; k < K; ++k) {
@@ -96,7 +125,7 @@ BlendedTimingResult blendAndCertify(const scene::Scene& scene, const BlendedTimi
   while (true) {
     try {
       out.robots = blendedTiming(scene, request.waypoints, request.tolerance, out.blend_scale, request.grid_intervals,
-                                 request.scaling);
+                                 request.scaling, request.max_duration, &out.acceleration_share);
     } catch (const Error& e) {
       // The timing cannot be built on this path (e.g. the phase plane closes at an interior
       // point): not a bad input of the plan — the caller falls back to resting at the corners.

@@ -70,8 +70,35 @@ Eigen::VectorXd PlanResult::positionsAt(double t) const {
 int countInteriorStops(const trajectory::JointTrajectory& trajectory) {
   const std::vector<double> times = trajectory::sampleTimes(trajectory.knots(), kStopSampleStep);
   std::vector<char> moving(times.size(), 0);
+  // A segment on which some joint's |velocity| stays ≥ kStopSpeed (its value at the start less a
+  // bound on how far it can fall, Σ_k |c_k| h^k of the velocity polynomial's higher terms) moves
+  // at every sample: only the other segments are evaluated (the same flags, for a fraction of
+  // the work on long motions sampled every millisecond).
+  const std::vector<double>& knots = trajectory.knots();
+  std::vector<char> moves(static_cast<std::size_t>(trajectory.segmentCount()), 0);
+  for (int s = 0; s < trajectory.segmentCount(); ++s) {
+    const double h = trajectory.joint(0).segmentDuration(s);
+    for (int j = 0; j < trajectory.dof() && !moves[static_cast<std::size_t>(s)]; ++j) {
+      const Eigen::VectorXd& c = trajectory.joint(j).coefficients(s);
+      if (c.size() < 2) continue;
+      double drop = 0.0, hk = 1.0;
+      for (Eigen::Index k = 2; k < c.size(); ++k) {
+        hk *= h;
+        drop += static_cast<double>(k) * std::abs(c[k]) * hk;  // velocity term k·c_k τ^(k−1)
+      }
+      moves[static_cast<std::size_t>(s)] = std::abs(c[1]) - drop >= kStopSpeed;
+    }
+  }
   trajectory::JointState state;
+  std::size_t seg = 0;
   for (std::size_t k = 0; k < times.size(); ++k) {
+    while (seg + 1 < moves.size() && times[k] >= knots[seg + 1]) ++seg;
+    // A sample on a knot belongs to both segments: evaluated unless both move.
+    const bool on_knot = times[k] == knots[seg] && seg > 0;
+    if (!moves.empty() && moves[seg] && (!on_knot || moves[seg - 1])) {
+      moving[k] = 1;
+      continue;
+    }
     trajectory.evaluate(times[k], state);
     moving[k] = state.velocities.cwiseAbs().maxCoeff() >= kStopSpeed;
   }

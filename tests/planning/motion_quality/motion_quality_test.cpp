@@ -196,15 +196,18 @@ double sampledAccelerationRatio(const ms::Scene& scene, const std::vector<mt::Jo
 // Scaled limits (MoveIt's scaling factors, plus jerk): path modification's timing uses at most
 // the given fractions of the acceleration and jerk limits (1 ms samples), is smoother (squared
 // jerk) and slower than at full limits, and stays certified and clean.
+// (Time-optimal timing: the smooth timing, the default, picks its own fractions.)
 TEST(MotionQuality, PathModificationHonoursLimitScaling) {
   mp::PlanOptions options;
   options.strategy = mp::Strategy::PathModification;
   options.seed = 3;
   options.time_limit_s = 10.0;
-  const mp::PlanResult full = mp::planPathModification(sandPool(), sandPool().problem("crossing"), options);
-  options.path_modification_scaling.acceleration = 0.5;
-  options.path_modification_scaling.jerk = 0.25;
-  const mp::PlanResult gentle = mp::planPathModification(sandPool(), sandPool().problem("crossing"), options);
+  mp::PathModificationOptions pm = mp::pathModificationOptions(options);
+  pm.smooth_timing = false;
+  const mp::PlanResult full = mp::planPathModification(sandPool(), sandPool().problem("crossing"), options, pm);
+  pm.scaling.acceleration = 0.5;
+  pm.scaling.jerk = 0.25;
+  const mp::PlanResult gentle = mp::planPathModification(sandPool(), sandPool().problem("crossing"), options, pm);
   expectClean(sandPool(), full);
   expectClean(sandPool(), gentle);
   ASSERT_TRUE(full.solved() && gentle.solved());
@@ -360,6 +363,73 @@ TEST(MotionQuality, FailingBlendShrinks) {
   EXPECT_FALSE(lim.ok);
   EXPECT_EQ(limit_calls, 1);
   request.stops = {0, 0};
+  EXPECT_THROW(mp::blendAndCertify(scene, request,
+                                   [](const std::vector<mt::JointTrajectory>&) { return mp::SmoothingVerdict{}; }),
+               multiarm::Error);
+}
+
+namespace {
+
+double squaredJerk(const std::vector<mt::JointTrajectory>& trajectories) {
+  double total = 0.0;
+  for (const auto& t : trajectories) total += t.integratedSquaredJerk().sum();
+  return total;
+}
+
+}  // namespace
+
+// The smooth timing (the default) takes no longer than resting at the planner's corners (the
+// timing before blending, same seed, same repaired path) and has far less squared jerk than
+// the time-optimal timing of the same blended path; it flows (no interior stop), holds every
+// limit (jerk at 1 ms) and is certified and clean at 1 ms.
+TEST(MotionQuality, SmoothTimingNoLongerThanRestingAtCorners) {
+  for (const char* problem : {"crossing", "obtuse"}) {
+    SCOPED_TRACE(problem);
+    mp::PlanOptions options;
+    options.strategy = mp::Strategy::PathModification;
+    options.seed = 3;
+    options.time_limit_s = 10.0;
+    mp::PathModificationOptions pm = mp::pathModificationOptions(options);
+    ASSERT_TRUE(pm.smooth_timing);
+    const mp::PlanResult smooth = mp::planPathModification(sandPool(), sandPool().problem(problem), options, pm);
+    pm.smooth_timing = false;
+    const mp::PlanResult optimal = mp::planPathModification(sandPool(), sandPool().problem(problem), options, pm);
+    pm.blend_tolerance = 0.0;
+    const mp::PlanResult rest = mp::planPathModification(sandPool(), sandPool().problem(problem), options, pm);
+    expectClean(sandPool(), smooth);
+    ASSERT_TRUE(smooth.solved() && optimal.solved() && rest.solved());
+    EXPECT_NE(smooth.report.method.find("smooth timing at"), std::string::npos) << smooth.report.method;
+    EXPECT_LE(smooth.report.makespan_s, rest.report.makespan_s + 1e-9);
+    EXPECT_GE(smooth.report.makespan_s, optimal.report.makespan_s);
+    EXPECT_LT(squaredJerk(smooth.trajectories), 0.5 * squaredJerk(optimal.trajectories));
+    for (const auto& t : smooth.trajectories) EXPECT_EQ(mp::countInteriorStops(t), 0);
+    EXPECT_LE(sampledJerkRatio(sandPool(), smooth.trajectories), 1.0 + 1e-3);
+  }
+}
+
+// blendedTiming's makespan budget: within a budget the smoothest timing of the family that fits
+// (no longer, smoother); below the time-optimal duration the time-optimal timing itself.
+TEST(MotionQuality, BlendedTimingKeepsToItsBudget) {
+  const ms::Scene& scene = sandPool();
+  const ms::Problem& p = scene.problem("crossing");
+  std::vector<Eigen::VectorXd> waypoints = {p.start, 0.5 * (p.start + p.goal), p.goal};
+  waypoints[1][0] += 0.3;
+  const Eigen::VectorXd scale = Eigen::VectorXd::Ones(3);
+  double share = 0.0;
+  const auto optimal = mp::blendedTiming(scene, waypoints, 0.05, scale, 400, {}, INFINITY, &share);
+  EXPECT_EQ(share, 1.0);
+  const double t_opt = optimal[0].endTime();
+  const auto within = mp::blendedTiming(scene, waypoints, 0.05, scale, 400, {}, 1.3 * t_opt, &share);
+  EXPECT_LT(share, 1.0);
+  EXPECT_LE(within[0].endTime(), 1.3 * t_opt);
+  EXPECT_GT(within[0].endTime(), t_opt);
+  EXPECT_LT(squaredJerk(within), squaredJerk(optimal));
+  const auto tight = mp::blendedTiming(scene, waypoints, 0.05, scale, 400, {}, 0.9 * t_opt, &share);
+  EXPECT_EQ(share, 1.0);
+  EXPECT_DOUBLE_EQ(tight[0].endTime(), t_opt);
+  mp::BlendedTimingRequest request;
+  request.waypoints = waypoints;
+  request.max_duration = 0.0;
   EXPECT_THROW(mp::blendAndCertify(scene, request,
                                    [](const std::vector<mt::JointTrajectory>&) { return mp::SmoothingVerdict{}; }),
                multiarm::Error);

@@ -50,6 +50,11 @@ struct PathModificationOptions {
   double blend_tolerance = kDefaultBlendTolerance;
   /// planPathModification: fractions of the joint limits the blended timing uses.
   LimitScaling scaling;
+  /// planPathModification: time the blended path smoothly rather than time-optimally, no longer
+  /// than resting at the planner's corners would take (the timing before blending): the
+  /// smoothest of blendedTiming()'s family within that makespan (far less jerk for a longer
+  /// motion); false: time-optimal at the (scaled) limits.
+  bool smooth_timing = true;
   /// planPathModification: conflict windows and detours are planned keeping the robots this much
   /// further apart than the safety distance [m] (not for obstacles), so that the result has
   /// clearance to spare for smoothing and certification steps longer than a hair's breadth.

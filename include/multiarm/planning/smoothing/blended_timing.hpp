@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <chrono>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,10 @@ struct BlendedTimingRequest {
   LimitScaling scaling;      ///< fractions of the velocity, acceleration and jerk limits the timing uses
   /// Wall clock after which no further shrink is tried (the last result is returned).
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  /// Longest duration the timing may take [s]. Infinite (default): the time-optimal timing at
+  /// the (scaled) limits. Finite: the smoothest timing of blendedTiming()'s family that is no
+  /// longer (the time-optimal one when none is).
+  double max_duration = std::numeric_limits<double>::infinity();
 };
 
 /// Outcome of blendAndCertify().
@@ -46,7 +51,9 @@ struct BlendedTimingResult {
   std::vector<trajectory::JointTrajectory> robots;  ///< one per robot (scene order), from t = 0, at rest at both ends
   Eigen::VectorXd blend_scale;                      ///< per waypoint: the blend scale used (0: stops there)
   int shrinks = 0;                                  ///< blends halved or dropped before the end
-  SmoothingVerdict verdict;                         ///< the certifier's verdict on the last timing
+  /// The fraction of the acceleration limits the chosen timing plans with (1: time-optimal).
+  double acceleration_share = 1.0;
+  SmoothingVerdict verdict;  ///< the certifier's verdict on the last timing
 };
 
 /// Distance interior waypoints keep from the joints' position limits in blendedTiming() [m or
@@ -61,14 +68,30 @@ inline constexpr double kBlendLimitInset = 1e-4;
 void insetFromLimits(std::vector<Eigen::VectorXd>& waypoints, const Eigen::VectorXd& lower,
                      const Eigen::VectorXd& upper);
 
-/// Time-optimal, jerk-limited timing of the composite path through @p waypoints with blend
-/// scales @p scale (BlendedPathRequest::blend_scale) under the scene's limits (velocity,
-/// acceleration and Robot::jerk) times @p scaling, split per robot; interior waypoints inset from the position
-/// limits (insetFromLimits). @throws multiarm::Error as BlendedPath.
+/// The fractions of the acceleration limits the smooth timings of blendedTiming() plan with,
+/// smoothest first. Each gives 0.8 of the jerk limit to the path's own q''' ṡ³ (slower through
+/// tight blends) and the rest to the jerk filter; the velocity and jerk limits stay. On the sand
+/// pool's crossing, acute and obtuse (seed 3) the time-optimal timing spends most of its squared
+/// jerk in the blends (15.4 of 20.9 on crossing): the blends of a repaired path are short (half
+/// its segments, 0.05–0.4) and turn by up to 80°, and their jerk grows with ṡ⁵ / ℓ³.
+inline constexpr double kSmoothAccelerationShares[] = {0.25, 0.35, 0.5, 0.7};
+inline constexpr double kSmoothPathJerkShare = 0.8;
+
+/// Timing of the composite path through @p waypoints with blend scales @p scale
+/// (BlendedPathRequest::blend_scale) under the scene's limits (velocity, acceleration and
+/// Robot::jerk) times @p scaling, split per robot; interior waypoints inset from the position
+/// limits (insetFromLimits). With an infinite @p max_duration the time-optimal, jerk-limited
+/// timing; else the first of kSmoothAccelerationShares whose timing is no longer than
+/// @p max_duration (a share whose stage-1 duration plus filter already exceeds it is skipped
+/// unbuilt) and has no more interior stops (countInteriorStops) than the path has unblended
+/// corners times robots, and the time-optimal one when none is. @p acceleration_share (if given) receives
+/// the share used (1: time-optimal). @throws multiarm::Error as BlendedPath and timeOptimalTrajectory().
 std::vector<trajectory::JointTrajectory> blendedTiming(const scene::Scene& scene,
                                                        const std::vector<Eigen::VectorXd>& waypoints, double tolerance,
                                                        const Eigen::VectorXd& scale, int grid_intervals = 400,
-                                                       const LimitScaling& scaling = {});
+                                                       const LimitScaling& scaling = {},
+                                                       double max_duration = std::numeric_limits<double>::infinity(),
+                                                       double* acceleration_share = nullptr);
 
 /// Blends, times, certifies and shrinks (see the file comment).
 /// @throws multiarm::Error on fewer than two waypoints, a waypoint of the wrong size, all
