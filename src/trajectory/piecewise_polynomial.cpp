@@ -370,12 +370,19 @@ std::vector<double> sampleTimes(const std::vector<double>& knots, double dt) {
     throw Error("sample times: dt must be positive and finite, got " + formatValue(dt));
   if (knots.empty()) return {};
   const double t0 = knots.front(), t1 = knots.back();
-  std::vector<double> times;
+  std::vector<double> grid;
   const double n = std::floor((t1 - t0) / dt);
-  times.reserve(static_cast<size_t>(n) + knots.size() + 1);
-  for (long k = 0; k <= static_cast<long>(n); ++k) times.push_back(t0 + static_cast<double>(k) * dt);
-  times.insert(times.end(), knots.begin(), knots.end());
-  std::sort(times.begin(), times.end());
+  grid.reserve(static_cast<size_t>(n) + 1);
+  for (long k = 0; k <= static_cast<long>(n); ++k) grid.push_back(t0 + static_cast<double>(k) * dt);
+  // Both sequences are ascending: merged in linear time (sorting them together dominated the
+  // report's interior-stop count of a long motion sampled every millisecond).
+  std::vector<double> times(grid.size() + knots.size());
+  if (std::is_sorted(knots.begin(), knots.end())) {
+    std::merge(grid.begin(), grid.end(), knots.begin(), knots.end(), times.begin());
+  } else {
+    std::copy(knots.begin(), knots.end(), std::copy(grid.begin(), grid.end(), times.begin()));
+    std::sort(times.begin(), times.end());
+  }
   std::vector<double> merged;
   merged.reserve(times.size());
   const double tol = 1e-9 * dt;
