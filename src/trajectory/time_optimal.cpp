@@ -376,21 +376,10 @@ SegmentCheck check(const JointTrajectory& traj, const Limits& L) {
 
 }  // namespace
 
-namespace {
-
-bool hasBlends(const BlendedPath& path) {
-  for (int k = 0; k < path.waypointCount(); ++k) {
-    if (path.blendHalfLength(k) > 0.0) return true;
-  }
-  return false;
-}
-
-}  // namespace
-
 PhaseProfile timeOptimalPhaseProfile(const BlendedPath& path, const TimeOptimalRequest& request) {
   const Limits L = validate(path, request);
-  const double share = request.bound_path_jerk && hasBlends(path) ? request.path_jerk_share : 0.0;
-  return topp(gridData(path, L, request.grid_intervals, share), L, {});
+  const GridData g = gridData(path, L, request.grid_intervals, 0.0);
+  return topp(g, L, {});
 }
 
 TimeOptimalResult timeOptimalTrajectory(const BlendedPath& path, const TimeOptimalRequest& request) {
@@ -398,7 +387,9 @@ TimeOptimalResult timeOptimalTrajectory(const BlendedPath& path, const TimeOptim
   const double topp_duration = topp(gridData(path, L, request.grid_intervals, 0.0), L, {}).duration;
   // The jerk budget: a blended path spends part of it on its own q''' ṡ³, the rest goes to the
   // filter, whose width keeps a jump of s̈ to zero within the rest.
-  const double path_share = hasBlends(path) ? request.path_jerk_share : 0.0;
+  bool blended = false;
+  for (int k = 0; k < path.waypointCount(); ++k) blended = blended || path.blendHalfLength(k) > 0.0;
+  const double path_share = blended ? request.path_jerk_share : 0.0;
   const GridData g = gridData(path, L, request.grid_intervals, path_share);
   const double T = std::max((L.a.array() / ((1.0 - path_share) * L.j.array())).maxCoeff(), request.min_filter_time);
   std::vector<double> cap(g.s.size(), kInf), knots;

@@ -348,26 +348,3 @@ TEST(TimeOptimal, FlooredProfileOfATightLastBlendMatchesTheDynamicProgram) {
   const DenseCheck c = denseCheck(res.trajectory, v, a, a / 0.25, w);
   EXPECT_LE(std::max({c.rv, c.ra, c.rj}), 1 + 1e-9);
 }
-
-// With bound_path_jerk, stage 1 alone also bounds the path's own jerk term as stage 1 of the
-// jerk-limited timing does: slower than without it, and with the filter width a lower bound of
-// the jerk-limited duration (what blended timing uses to skip timings that cannot fit).
-TEST(TimeOptimal, PhaseProfileWithThePathJerkBoundBoundsTheDurationFromBelow) {
-  std::mt19937 rng(77);
-  std::uniform_real_distribution<double> lim(0.3, 1.5);
-  for (int trial = 0; trial < 6; ++trial) {
-    const int dof = 2 + trial % 3;
-    const Eigen::MatrixXd w = randomWaypoints(rng, dof, 5);
-    Eigen::VectorXd v(dof), a(dof);
-    for (int j = 0; j < dof; ++j) v[j] = lim(rng), a[j] = lim(rng);
-    const tr::BlendedPath path = makePath(w, 0.1);
-    tr::TimeOptimalRequest r = limits(v, a);
-    r.path_jerk_share = 0.8;
-    const double plain = tr::timeOptimalPhaseProfile(path, r).duration;
-    r.bound_path_jerk = true;
-    const double bounded = tr::timeOptimalPhaseProfile(path, r).duration;
-    const tr::TimeOptimalResult full = tr::timeOptimalTrajectory(path, r);
-    EXPECT_GE(bounded, plain) << trial;
-    EXPECT_LE(bounded + full.filter_time, full.duration * (1 + 1e-9)) << trial;
-  }
-}

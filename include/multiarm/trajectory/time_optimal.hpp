@@ -58,10 +58,6 @@ struct TimeOptimalRequest {
   /// Smallest width of the jerk filter T_f [s] (0: the width the jerk budget needs). A wider
   /// filter spreads each change of s̈ over a longer time: less jerk, T_f − its default longer.
   double min_filter_time = 0.0;
-  /// timeOptimalPhaseProfile() only: on a path with blends, also bound |q'''_j| ṡ³ by
-  /// path_jerk_share · max_jerk_j, as stage 1 of timeOptimalTrajectory() does — its duration plus
-  /// the filter width then bounds timeOptimalTrajectory()'s duration from below.
-  bool bound_path_jerk = false;
   double start_time = 0.0;  ///< time of the first point [s]
 };
 
@@ -92,7 +88,7 @@ struct TimeOptimalResult {
 };
 
 /// Stage 1 alone (TOPP-RA, no jerk limit): the time-optimal ṡ(s) under velocity and
-/// acceleration limits. max_jerk is ignored unless bound_path_jerk; max_iterations is ignored.
+/// acceleration limits. max_jerk and max_iterations are ignored.
 /// @throws multiarm::Error as timeOptimalTrajectory().
 PhaseProfile timeOptimalPhaseProfile(const BlendedPath& path, const TimeOptimalRequest& request);
 

@@ -84,7 +84,6 @@ std::vector<tr::JointTrajectory> blendedTiming(const scene::Scene& scene, const 
       tr::TimeOptimalRequest smooth = limits;
       smooth.max_acceleration = share * limits.max_acceleration;
       smooth.path_jerk_share = kSmoothPathJerkShare;
-      smooth.bound_path_jerk = true;
       // Stage 1 alone and the filter's width bound the duration from below (jerk limiting and
       // its caps only add): a share that cannot fit is not built.
       const double filter =
