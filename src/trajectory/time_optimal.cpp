@@ -63,6 +63,9 @@ Limits validate(const BlendedPath& path, const TimeOptimalRequest& r) {
     throw Error("time-optimal profile: min_filter_time = " + formatValue(r.min_filter_time) +
                 ": must be finite and >= 0");
   }
+  if (!(r.give_up_beyond > 0.0)) {
+    throw Error("time-optimal profile: give_up_beyond = " + formatValue(r.give_up_beyond) + ": must be > 0");
+  }
   if (!std::isfinite(r.start_time)) throw Error("time-optimal profile: start_time = " + formatValue(r.start_time));
   return L;
 }
@@ -407,6 +410,13 @@ TimeOptimalResult timeOptimalTrajectory(const BlendedPath& path, const TimeOptim
   for (int iterations = 1;; ++iterations) {
     const FilteredMotion motion(P, g.is_break, T, path.length());
     JointTrajectory traj = jointTrajectory(path, motion, request.start_time, knots);
+    if (traj.duration() > request.give_up_beyond) {
+      if (best && best->factor * best->trajectory.duration() <= request.give_up_beyond) break;
+      TimeOptimalResult none{std::move(traj), std::move(P), topp_duration, 0.0, T, iterations, 1.0, {}, {}, {}};
+      none.duration = none.trajectory.duration();
+      none.gave_up = true;
+      return none;
+    }
     const SegmentCheck c = check(traj, L);
     const double k = std::max(1.0, c.worst);
     if (!best || k * traj.duration() < best->factor * best->trajectory.duration()) {

@@ -348,3 +348,24 @@ TEST(TimeOptimal, FlooredProfileOfATightLastBlendMatchesTheDynamicProgram) {
   const DenseCheck c = denseCheck(res.trajectory, v, a, a / 0.25, w);
   EXPECT_LE(std::max({c.rv, c.ra, c.rj}), 1 + 1e-9);
 }
+
+// give_up_beyond: with a bound below what the first round takes, gave_up (its rounds stop); with
+// one above the time the unbounded request returns, the same trajectory.
+TEST(TimeOptimal, GivesUpBeyondTheDurationTheCallerCanUse) {
+  Eigen::MatrixXd w(2, 4);
+  w << 0, 1, 1, 2, 0, 0, 1, 1;
+  const tr::BlendedPath path = makePath(w, 0.05);
+  tr::TimeOptimalRequest r = limits(Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(0.5, 0.5));
+  const tr::TimeOptimalResult free = tr::timeOptimalTrajectory(path, r);
+  ASSERT_FALSE(free.gave_up);
+  r.give_up_beyond = 0.9 * free.topp_duration;
+  const tr::TimeOptimalResult none = tr::timeOptimalTrajectory(path, r);
+  EXPECT_TRUE(none.gave_up);
+  EXPECT_GT(none.duration, r.give_up_beyond);
+  r.give_up_beyond = 1.01 * free.duration;
+  const tr::TimeOptimalResult fits = tr::timeOptimalTrajectory(path, r);
+  EXPECT_FALSE(fits.gave_up);
+  EXPECT_DOUBLE_EQ(fits.duration, free.duration);
+  r.give_up_beyond = NAN;
+  EXPECT_THROW(tr::timeOptimalTrajectory(path, r), multiarm::Error);
+}

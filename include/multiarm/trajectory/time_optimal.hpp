@@ -32,6 +32,7 @@
 /// jerk /k³), is valid; the shortest is returned, so the result always holds every limit.
 
 #include <Eigen/Core>
+#include <limits>
 #include <vector>
 
 #include "multiarm/trajectory/blended_path.hpp"
@@ -58,6 +59,10 @@ struct TimeOptimalRequest {
   /// Smallest width of the jerk filter T_f [s] (0: the width the jerk budget needs). A wider
   /// filter spreads each change of s̈ over a longer time: less jerk, T_f − its default longer.
   double min_filter_time = 0.0;
+  /// A caller that can use no timing longer than this [s]: once a round's trajectory (before its
+  /// uniform slow-down) is longer, and no earlier round's fits, the rounds stop — later ones only
+  /// slow stage 1 down — and the result has gave_up set. Infinite: never.
+  double give_up_beyond = std::numeric_limits<double>::infinity();
   double start_time = 0.0;  ///< time of the first point [s]
 };
 
@@ -85,6 +90,9 @@ struct TimeOptimalResult {
   Eigen::VectorXd peak_velocity;      ///< exact per joint [unit/s]
   Eigen::VectorXd peak_acceleration;  ///< exact per joint [unit/s²]
   Eigen::VectorXd peak_jerk;          ///< exact per joint [unit/s³]
+  /// A round was longer than give_up_beyond: trajectory is that round's, NOT checked against the
+  /// limits (do not use it), and duration its duration.
+  bool gave_up = false;
 };
 
 /// Stage 1 alone (TOPP-RA, no jerk limit): the time-optimal ṡ(s) under velocity and

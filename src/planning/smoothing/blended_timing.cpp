@@ -89,8 +89,9 @@ std::vector<tr::JointTrajectory> blendedTiming(const scene::Scene& scene, const 
       const double filter =
           (smooth.max_acceleration.array() / ((1.0 - kSmoothPathJerkShare) * smooth.max_jerk.array())).maxCoeff();
       if (tr::timeOptimalPhaseProfile(path, smooth).duration + filter > max_duration) continue;
+      smooth.give_up_beyond = max_duration;  // a round already longer ends that share's rounds
       tr::TimeOptimalResult timed = tr::timeOptimalTrajectory(path, smooth);
-      if (timed.duration > max_duration) continue;
+      if (timed.gave_up || timed.duration > max_duration) continue;
       std::vector<tr::JointTrajectory> robots = splitByRobot(scene, timed.trajectory);
       // A robot whose own path reverses passes zero velocity; at a low acceleration it stays
       // below the stop speed for ≥ 10 ms (the transmitter on san_diego seed 2 at 0.35: 67 ms),
