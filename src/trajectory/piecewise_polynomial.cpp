@@ -382,15 +382,19 @@ double PiecewisePolynomial::maxAbsDerivative(int order) const {
 
 double PiecewisePolynomial::integratedSquaredJerk() const {
   double total = 0.0;
+  std::vector<double> powers;
   for (int s = 0; s < segmentCount(); ++s) {
     const Eigen::VectorXd j = poly::derivative(coefficients_[static_cast<size_t>(s)], 3);
     if (j.size() == 0) continue;
     // ∫_0^T (Σ j_a x^a)(Σ j_b x^b) dx = Σ_ab j_a j_b T^(a+b+1) / (a+b+1).
     const double T = segmentDuration(s);
+    // T^(a+b+1) by repeated multiplication (std::pow dominated the report's figures).
+    powers.resize(static_cast<size_t>(2 * j.size()));
+    powers[0] = T;
+    for (size_t k = 1; k < powers.size(); ++k) powers[k] = powers[k - 1] * T;
     for (Eigen::Index a = 0; a < j.size(); ++a) {
       for (Eigen::Index b = 0; b < j.size(); ++b) {
-        const double p = static_cast<double>(a + b + 1);
-        total += j[a] * j[b] * std::pow(T, p) / p;
+        total += j[a] * j[b] * powers[static_cast<size_t>(a + b)] / static_cast<double>(a + b + 1);
       }
     }
   }
@@ -416,17 +420,19 @@ std::vector<double> sampleTimes(const std::vector<double>& knots, double dt) {
     throw Error("sample times: dt must be positive and finite, got " + formatValue(dt));
   if (knots.empty()) return {};
   const double t0 = knots.front(), t1 = knots.back();
-  std::vector<double> times;
+  std::vector<double> grid;
   const double n = std::floor((t1 - t0) / dt);
-  times.reserve(static_cast<size_t>(n) + knots.size() + 1);
-  for (long k = 0; k <= static_cast<long>(n); ++k) times.push_back(t0 + static_cast<double>(k) * dt);
-  // Both runs are sorted (knots ascending): merge them instead of sorting the whole.
-  const auto middle = static_cast<std::ptrdiff_t>(times.size());
-  times.insert(times.end(), knots.begin(), knots.end());
-  if (std::is_sorted(knots.begin(), knots.end()))
-    std::inplace_merge(times.begin(), times.begin() + middle, times.end());
-  else
+  grid.reserve(static_cast<size_t>(n) + 1);
+  for (long k = 0; k <= static_cast<long>(n); ++k) grid.push_back(t0 + static_cast<double>(k) * dt);
+  // Both sequences are ascending: merged in linear time (sorting them together dominated the
+  // report's interior-stop count of a long motion sampled every millisecond).
+  std::vector<double> times(grid.size() + knots.size());
+  if (std::is_sorted(knots.begin(), knots.end())) {
+    std::merge(grid.begin(), grid.end(), knots.begin(), knots.end(), times.begin());
+  } else {
+    std::copy(knots.begin(), knots.end(), std::copy(grid.begin(), grid.end(), times.begin()));
     std::sort(times.begin(), times.end());
+  }
   std::vector<double> merged;
   merged.reserve(times.size());
   const double tol = 1e-9 * dt;

@@ -14,11 +14,17 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTinyTangent = 1e-12;  // |q'_j| below this: the joint does not move with s
-constexpr double kMinSegment = 1e-3;    // output knots closer than this are merged [s]
+constexpr double kMinSegment = 1e-3;    // rest instants closer than this are merged [s]
+// Output knots are at least this far apart [s] (rest instants excepted): a quintic Hermite piece
+// across several of the filtered motion's cubic pieces strays from the path by ~1e-5 (2e-5 at
+// 0.2 s, 1.2e-6 at 1 ms, on the sand pool's crossing), inside the 1e-4 that interior waypoints keep
+// from the joint limits, with 174 pieces instead of 787: the limit checks, the certification and
+// the report's figures all go over every piece.
+constexpr double kKnotSpacing = 0.1;
 constexpr double kUniformSlack = 0.01;  // worst limit ratio left to the final uniform slow-down
 constexpr double kCapFloor = 0.3;       // a stage-2 round lowers ṡ² by at most this factor ...
 constexpr double kCapCeiling = 0.95;    // ... and at least by this one
-constexpr double kPathJerkShare = 0.5;  // share of the jerk limit a blended path's q''' ṡ³ may use
+constexpr double kFloorShare = 0.5;     // x_floor: this share of one step's reach from rest
 
 struct Limits {
   Eigen::VectorXd v, a, j;
@@ -49,6 +55,16 @@ Limits validate(const BlendedPath& path, const TimeOptimalRequest& r) {
   }
   if (r.max_iterations < 0) {
     throw Error("time-optimal profile: max_iterations = " + std::to_string(r.max_iterations) + ": must be >= 0");
+  }
+  if (!(r.path_jerk_share > 0.0 && r.path_jerk_share < 1.0)) {
+    throw Error("time-optimal profile: path_jerk_share = " + formatValue(r.path_jerk_share) + ": must be in (0, 1)");
+  }
+  if (!(r.min_filter_time >= 0.0 && std::isfinite(r.min_filter_time))) {
+    throw Error("time-optimal profile: min_filter_time = " + formatValue(r.min_filter_time) +
+                ": must be finite and >= 0");
+  }
+  if (!(r.give_up_beyond > 0.0)) {
+    throw Error("time-optimal profile: give_up_beyond = " + formatValue(r.give_up_beyond) + ": must be > 0");
   }
   if (!std::isfinite(r.start_time)) throw Error("time-optimal profile: start_time = " + formatValue(r.start_time));
   return L;
@@ -161,11 +177,21 @@ PhaseProfile topp(const GridData& g, const Limits& L, const std::vector<double>&
   P.s = g.s;
   P.x_max.assign(n, 0.0);
   std::vector<Affine> lower, upper;
-  // Backward: controllable sets K_i = [0, x_max_i], K_N = {0}.
+  // Backward: controllable sets K_i = [0, x_max_i], K_N = {0}. A step may not land below
+  // x_floor_{i+1} > 0 where the motion does not rest: the upper end of K_i can be the x whose
+  // only admissible s̈ (the acceleration limit with a large q'' x term, deep in a tight blend)
+  // lands exactly on x = 0 at an interior point, and the step from there to a rest point has
+  // ṡ = 0 at both ends — the forward pass stalled (three_way seed 1, and ~1 % of random paths
+  // whose last segment is short). The floor is a share of what one step from rest reaches,
+  // so x = 0 stays in every K_i.
+  std::vector<double> x_floor(n, 0.0);
   for (size_t i = N; i-- > 0;) {
     const double two_d = 2.0 * (g.s[i + 1] - g.s[i]);
     accelerationBounds(g, L, static_cast<Eigen::Index>(i), lower, upper);
-    lower.push_back({-1.0 / two_d, 0.0});                     // x + 2Δu ≥ 0
+    double reach = P.x_max[i + 1];  // the largest x_{i+1} one step from x_i = 0
+    for (const Affine& r : upper) reach = std::min(reach, two_d * r.offset);
+    x_floor[i + 1] = kFloorShare * std::max(reach, 0.0);
+    lower.push_back({-1.0 / two_d, x_floor[i + 1] / two_d});  // x + 2Δu ≥ x_floor_{i+1}
     upper.push_back({-1.0 / two_d, P.x_max[i + 1] / two_d});  // x + 2Δu ≤ x_max_{i+1}
     P.x_max[i] = projectedUpper(lower, upper, cap.empty() ? g.x_bound[i] : std::min(g.x_bound[i], cap[i]));
   }
@@ -176,7 +202,7 @@ PhaseProfile topp(const GridData& g, const Limits& L, const std::vector<double>&
   for (size_t i = 0; i < N; ++i) {
     const double two_d = 2.0 * (g.s[i + 1] - g.s[i]), x = P.x[i];
     accelerationBounds(g, L, static_cast<Eigen::Index>(i), lower, upper);
-    double u_hi = (P.x_max[i + 1] - x) / two_d, u_lo = -x / two_d;
+    double u_hi = (P.x_max[i + 1] - x) / two_d, u_lo = (x_floor[i + 1] - x) / two_d;
     for (const Affine& r : upper) u_hi = std::min(u_hi, r.at(x));
     for (const Affine& l : lower) u_lo = std::max(u_lo, l.at(x));
     const double u = std::max(u_hi, u_lo);  // u_hi ≥ u_lo up to round-off, since x ∈ K_i
@@ -201,7 +227,8 @@ class FilteredMotion {
       : T_(T), length_(length) {
     double t = 0.0, S = 0.0;
     for (size_t i = 0; i + 1 < P.s.size(); ++i) {
-      if (is_break[i]) {  // rest T at the break point, so the average rests there too
+      if (is_break[i]) {          // rest T at the break point, so the average rests there too
+        rests_.push_back(t + T);  // the filtered motion passes the corner at rest at this instant
         pieces_.push_back({t, T, P.s[i], 0.0, 0.0, S});
         S += P.s[i] * T;
         t += T;
@@ -217,17 +244,35 @@ class FilteredMotion {
 
   double rawDuration() const { return raw_end_; }
   double duration() const { return raw_end_ + T_; }
-  /// Raw knot times t_k and t_k + T, merged where closer than kMinSegment.
+  /// The start, the end and every instant the motion passes a break point at rest (a piece
+  /// must end there, at the corner of the path), and between them raw knot times t_k and
+  /// t_k + T at least kKnotSpacing apart (kMinSegment near the rests).
   std::vector<double> knots() const {
+    std::vector<double> must{0.0};
+    for (double t : rests_) {
+      if (t - must.back() >= kMinSegment) must.push_back(t);
+    }
+    if (must.size() > 1 && duration() - must.back() < kMinSegment) must.pop_back();
+    must.push_back(duration());
     std::vector<double> k;
     for (const Piece& p : pieces_) k.insert(k.end(), {p.t0, p.t0 + T_});
-    k.insert(k.end(), {raw_end_, duration()});
+    k.push_back(raw_end_);
     std::sort(k.begin(), k.end());
     std::vector<double> merged{0.0};
-    for (double t : k) {
-      if (t - merged.back() >= kMinSegment) merged.push_back(t);
+    auto next = k.begin();
+    // Within T + kKnotSpacing of a rest (the start, the goal, a break point) s is within ~1e-2 of
+    // where it rests, and a Hermite piece spanning several cubic pieces could step back past it
+    // (the transmitter's z, resting on its end stop at the start, went 8e-8 below it): dense there.
+    const double dense = T_ + kKnotSpacing;
+    for (size_t m = 1; m < must.size(); ++m) {
+      for (; next != k.end() && *next < must[m]; ++next) {
+        const double gap = *next - merged.back(), near = std::min(*next - must[m - 1], must[m] - *next);
+        if (near < dense ? gap >= kMinSegment && must[m] - *next >= kMinSegment
+                         : gap >= kKnotSpacing && must[m] - *next >= kKnotSpacing)
+          merged.push_back(*next);
+      }
+      merged.push_back(must[m]);
     }
-    merged.back() = duration();
     return merged;
   }
   /// Raw s at time t.
@@ -259,6 +304,7 @@ class FilteredMotion {
   }
 
   std::vector<Piece> pieces_;
+  std::vector<double> rests_;
   double T_, length_, raw_end_ = 0.0, S_end_ = 0.0;
 };
 
@@ -346,9 +392,9 @@ TimeOptimalResult timeOptimalTrajectory(const BlendedPath& path, const TimeOptim
   // filter, whose width keeps a jump of s̈ to zero within the rest.
   bool blended = false;
   for (int k = 0; k < path.waypointCount(); ++k) blended = blended || path.blendHalfLength(k) > 0.0;
-  const double path_share = blended ? kPathJerkShare : 0.0;
+  const double path_share = blended ? request.path_jerk_share : 0.0;
   const GridData g = gridData(path, L, request.grid_intervals, path_share);
-  const double T = (L.a.array() / ((1.0 - path_share) * L.j.array())).maxCoeff();
+  const double T = std::max((L.a.array() / ((1.0 - path_share) * L.j.array())).maxCoeff(), request.min_filter_time);
   std::vector<double> cap(g.s.size(), kInf), knots;
   PhaseProfile P = topp(g, L, cap);
   // Every round's trajectory, slowed down uniformly onto its limits, is a valid answer: keep the
@@ -364,6 +410,13 @@ TimeOptimalResult timeOptimalTrajectory(const BlendedPath& path, const TimeOptim
   for (int iterations = 1;; ++iterations) {
     const FilteredMotion motion(P, g.is_break, T, path.length());
     JointTrajectory traj = jointTrajectory(path, motion, request.start_time, knots);
+    if (traj.duration() > request.give_up_beyond) {
+      if (best && best->factor * best->trajectory.duration() <= request.give_up_beyond) break;
+      TimeOptimalResult none{std::move(traj), std::move(P), topp_duration, 0.0, T, iterations, 1.0, {}, {}, {}};
+      none.duration = none.trajectory.duration();
+      none.gave_up = true;
+      return none;
+    }
     const SegmentCheck c = check(traj, L);
     const double k = std::max(1.0, c.worst);
     if (!best || k * traj.duration() < best->factor * best->trajectory.duration()) {
