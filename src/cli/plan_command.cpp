@@ -46,7 +46,7 @@ namespace fs = std::filesystem;
 constexpr double kDefaultSamplePeriod = 0.01;
 
 struct PlanArgs {
-  std::string scene, problem, strategy, profile, planner, schedule;
+  std::string scene, problem, strategy, profile, planner, schedule, path_timing = "smooth";
   double time_limit_s = 0.0, dt = kDefaultSamplePeriod, trigger_distance = 0.0,
          blend_tolerance = planning::kDefaultBlendTolerance;
   planning::LimitScaling scaling;
@@ -133,6 +133,9 @@ planning::PlanOptions planOptions(const PlanArgs& a) {
     throw Error("--blend-tolerance: must be 0 or a distance > 0 [joint units], got " + formatValue(a.blend_tolerance));
   }
   options.blend_tolerance = a.blend_tolerance;
+  if (a.path_timing != "smooth" && a.path_timing != "time-optimal")
+    throw Error("--path-timing: must be smooth or time-optimal, got '" + a.path_timing + "'");
+  options.smooth_path_timing = a.path_timing == "smooth";
   for (const auto& [name, value] : {std::pair<const char*, double>{"--velocity-scaling", a.scaling.velocity},
                                     {"--acceleration-scaling", a.scaling.acceleration},
                                     {"--jerk-scaling", a.scaling.jerk}}) {
@@ -282,7 +285,12 @@ Run addPlanCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--blend-tolerance", a->blend_tolerance,
                   "path modification: corners of the repaired path are blended within this distance of it [m or "
-                  "rad, composite space] and timed time-optimal, jerk-limited; 0: rest at every corner")
+                  "rad, composite space] and timed (--path-timing); 0: rest at every corner")
+      ->capture_default_str();
+  cmd->add_option("--path-timing", a->path_timing,
+                  "path modification: timing of the blended path: smooth (the smoothest of a family of timings at "
+                  "0.25-0.7 of the acceleration limits that is no longer than resting at the corners) or "
+                  "time-optimal (the fastest jerk-limited one)")
       ->capture_default_str();
   cmd->add_option("--velocity-scaling", a->scaling.velocity,
                   "path modification: fraction of the velocity limits its timing uses, in (0, 1]")

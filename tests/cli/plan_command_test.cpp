@@ -79,6 +79,29 @@ TEST(PlanCommand, EveryOptionIsAcceptedAndShapesTheOutput) {
   EXPECT_EQ(std::string(magic + 1, 3), "PNG");
 }
 
+// --path-timing: path modification's blended path timed smoothly (the default: within the time of
+// resting at the corners, less jerk) or time-optimally (the fastest): both solved and certified,
+// the time-optimal one no longer, the smooth one no more squared jerk.
+TEST(PlanCommand, PathTimingChoosesSmoothOrTimeOptimal) {
+  const std::string smooth = tempPath("timing_smooth.json"), fastest = tempPath("timing_fastest.json");
+  const std::string base = "plan " + kScene + " --problem crossing --strategy path-modify --seed 3 --out ";
+  const auto a = runCli(base + smooth);
+  const auto b = runCli(base + fastest + " --path-timing=time-optimal");
+  ASSERT_EQ(a.exit_code, 0) << a.err << a.out;
+  ASSERT_EQ(b.exit_code, 0) << b.err << b.out;
+  const auto js = readJson(smooth)["report"], jt = readJson(fastest)["report"];
+  EXPECT_TRUE(js["certified"].get<bool>());
+  EXPECT_TRUE(jt["certified"].get<bool>());
+  EXPECT_LE(jt["makespan_s"].get<double>(), js["makespan_s"].get<double>() + 1e-9);
+  EXPECT_NE(js["method"].get<std::string>(), jt["method"].get<std::string>());
+  const auto jerk = [](const nlohmann::json& report) {
+    double sum = 0.0;
+    for (const auto& value : report["integrated_squared_jerk"]) sum += value.get<double>();
+    return sum;
+  };
+  EXPECT_LE(jerk(js), jerk(jt) + 1e-9);
+}
+
 // --schedule picks the time-adjustment schedule; --collision-map map.json writes the map's data
 // with the chosen schedule (a delay schedule names its delay, a space-time one has none).
 TEST(PlanCommand, ScheduleChoiceAndCollisionMapData) {
@@ -173,6 +196,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"plan " + kScene + " --collision-map map.bmp", "--collision-map"},
         BadInput{"plan " + kScene + " --time-limit -1", "--time-limit"}, BadInput{"plan " + kScene + " --dt 0", "--dt"},
         BadInput{"plan " + kScene + " --blend-tolerance -0.1", "--blend-tolerance"},
+        BadInput{"plan " + kScene + " --path-timing fastest", "--path-timing"},
         BadInput{"plan " + kScene + " --jerk-scaling 0", "--jerk-scaling"},
         BadInput{"plan " + kScene + " --acceleration-scaling 1.5", "--acceleration-scaling"},
         BadInput{"plan " + kScene + " --velocity-scaling nan", "--velocity-scaling"},

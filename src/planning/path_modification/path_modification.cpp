@@ -293,6 +293,7 @@ PathModificationOptions pathModificationOptions(const PlanOptions& options) {
   PathModificationOptions pm;
   pm.blend_tolerance = options.blend_tolerance;
   pm.scaling = options.path_modification_scaling;
+  pm.smooth_timing = options.smooth_path_timing;
   return pm;
 }
 

@@ -86,9 +86,13 @@ struct PlanOptions {
   /// the robots' stopping distance (reactive.hpp).
   double reactive_trigger_distance_m = 0.0;
   /// Path modification: corners of the repaired path blended within this distance of the
-  /// polyline [joint units, composite space], then timed time-optimal and jerk-limited;
-  /// 0: rest at the planner's corners.
+  /// polyline [joint units, composite space], then timed (smooth_path_timing); 0: rest at the
+  /// planner's corners.
   double blend_tolerance = kDefaultBlendTolerance;
+  /// Path modification: time the blended path with the smoothest of a family of timings (0.25 to
+  /// 0.7 of the acceleration limits) that is no longer than resting at the planner's corners
+  /// (PathModificationOptions::smooth_timing); false: the fastest, time-optimal jerk-limited one.
+  bool smooth_path_timing = true;
   /// Path modification: the fractions of the joint limits its time-optimal timing uses.
   LimitScaling path_modification_scaling;
   /// Keep the time-adjustment run's coordination steps (their collision maps) in
