@@ -137,8 +137,8 @@ namespace mc = multiarm::collision;
 // Item 2 of issue #13: Auto on head_on (time adjustment proves no schedule, path modification
 // solves it) builds the fixed paths once and one collision model of the scene; before, each
 // strategy built its own (two fixed-path builds, six collision worlds). The count is the
-// collision module's own (collisionModelsBuilt), not the planner's word: the plan's world plus
-// the one-robot static worlds fixed paths certify each robot in.
+// collision module's own (collisionModelsBuilt), not the planner's word: the plan's world only
+// (fixed paths certify each robot alone in it, with a robot mask).
 TEST(PlanPipeline, AutoOnHeadOnBuildsTheFixedPathsOnceAndOneSceneModel) {
   const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
   mp::PlanOptions options;
@@ -152,8 +152,8 @@ TEST(PlanPipeline, AutoOnHeadOnBuildsTheFixedPathsOnceAndOneSceneModel) {
   EXPECT_EQ(r.report.statistics.fixed_path_builds, 1);
   EXPECT_EQ(r.report.statistics.time_adjustment_runs, 1);
   EXPECT_EQ(mp::timeAdjustmentRuns() - runs_before, 1);
-  // One model of the whole scene + one static world per robot inside fixedPaths.
-  EXPECT_EQ(models, 1 + scene.robotCount());
+  // One model of the whole scene, also for the fixed paths' static check.
+  EXPECT_EQ(models, 1);
   EXPECT_EQ(r.report.statistics.collision_models_built, models);
   // The classification is the one time adjustment made, kept in the path-modification result.
   EXPECT_EQ(r.collision_type, mc::CollisionType::HeadOn);
@@ -162,6 +162,20 @@ TEST(PlanPipeline, AutoOnHeadOnBuildsTheFixedPathsOnceAndOneSceneModel) {
   for (const auto& p : r.report.statistics.distance_queries) sum += p.queries;
   EXPECT_EQ(sum, r.report.collision_checks);
   EXPECT_GT(sum, 0);
+}
+
+// Path modification on crossing: one collision model for the whole plan (it built three: the
+// plan's world and a one-robot world per robot for the fixed paths' static check).
+TEST(PlanPipeline, PathModificationOnCrossingBuildsOneCollisionModel) {
+  const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
+  mp::PlanOptions options;
+  options.strategy = mp::Strategy::PathModification;
+  const long models_before = mc::collisionModelsBuilt();
+  const mp::PlanResult r = mp::plan(scene, "crossing", options);
+  ASSERT_TRUE(r.solved()) << r.reason;
+  EXPECT_EQ(r.report.statistics.fixed_path_builds, 1);
+  EXPECT_EQ(mc::collisionModelsBuilt() - models_before, 1);
+  EXPECT_EQ(r.report.statistics.collision_models_built, 1);
 }
 
 // keep_collision_map keeps the map of the plan that was made (the CLI draws it); no second run.

@@ -24,7 +24,7 @@ struct PlanFile {
   /// The exact trajectories (`robots[i].piecewise_polynomial`, plan_json.hpp), one per robot,
   /// scene order, joints in the robot's order, bit for bit what was written; empty when the
   /// file has none (sample-only files, written before issue #19, still check on their samples).
-  std::vector<trajectory::JointTrajectory> exact;
+  trajectory::RobotTrajectories exact;
 };
 
 /// Most coefficients a segment of a piecewise polynomial in a plan file may have (degree 63):

@@ -56,4 +56,8 @@ class JointTrajectory {
   std::vector<PiecewisePolynomial> joints_;
 };
 
+/// A trajectory per robot: entry r is robot r's JointTrajectory, in scene order (Scene::robots()),
+/// the form every multi-robot motion takes (fixed paths, plans, certification, plan files).
+using RobotTrajectories = std::vector<JointTrajectory>;
+
 }  // namespace multiarm::trajectory

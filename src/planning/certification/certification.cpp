@@ -127,12 +127,18 @@ struct SpeedBounds {
   std::vector<IntervalBound> interval;
 };
 
-SpeedBounds speedBounds(const scene::Scene& sc, const std::vector<tr::JointTrajectory>& trajectories,
-                        const std::vector<RobotPeaks>& peaks, double t_end) {
+/// Robot r is certified (CertificationSettings::robots).
+bool inMask(std::uint64_t robots, int r) { return robots == ~std::uint64_t{0} || (r < 64 && (robots >> r & 1u)); }
+
+SpeedBounds speedBounds(const scene::Scene& sc, const tr::RobotTrajectories& trajectories,
+                        const std::vector<RobotPeaks>& peaks, double t_end, std::uint64_t robots) {
   SpeedBounds out;
   out.grid = {0.0, t_end};
-  for (const tr::JointTrajectory& traj : trajectories)
+  for (int r = 0; r < sc.robotCount(); ++r) {
+    if (!inMask(robots, r)) continue;
+    const tr::JointTrajectory& traj = trajectories[static_cast<std::size_t>(r)];
     out.grid.insert(out.grid.end(), traj.knots().begin(), traj.knots().end());
+  }
   std::sort(out.grid.begin(), out.grid.end());
   out.grid.erase(std::unique(out.grid.begin(), out.grid.end()), out.grid.end());
   const int n = sc.robotCount();
@@ -141,6 +147,7 @@ SpeedBounds speedBounds(const scene::Scene& sc, const std::vector<tr::JointTraje
   for (std::size_t m = 0; m + 1 < out.grid.size(); ++m) {
     const double mid = 0.5 * (out.grid[m] + out.grid[m + 1]);
     for (int r = 0; r < n; ++r) {
+      if (!inMask(robots, r)) continue;
       const tr::JointTrajectory& traj = trajectories[static_cast<std::size_t>(r)];
       if (mid <= traj.startTime() || mid >= traj.endTime()) continue;  // at rest (clamped)
       // The grid holds this robot's knots, so the interval lies inside one of its segments.
@@ -174,7 +181,7 @@ double allowedStep(double m, double a, double b, double c) {
 // Distance stepping (see the header) of the robots @p group (scene indices) with the kinds of
 // pairs @p request asks for; the robots outside the group are not posed. The group's verdict
 // (collision_free, the first violation, timed_out), counts and minimum clearance go to @p out.
-void certifyGroup(collision::CollisionWorld& world, const std::vector<tr::JointTrajectory>& trajectories,
+void certifyGroup(collision::CollisionWorld& world, const tr::RobotTrajectories& trajectories,
                   const std::vector<RobotPeaks>& peaks, const SpeedBounds& bounds,
                   const CertificationSettings& settings, double t_end, bool velocity_continuous,
                   const std::vector<int>& group, collision::DistanceRequest request, CertificationResult& out) {
@@ -324,15 +331,15 @@ void certifyGroup(collision::CollisionWorld& world, const std::vector<tr::JointT
 
 }  // namespace
 
-CertificationResult certifyTrajectories(collision::CollisionWorld& world,
-                                        const std::vector<tr::JointTrajectory>& trajectories,
+CertificationResult certifyTrajectories(collision::CollisionWorld& world, const tr::RobotTrajectories& trajectories,
                                         const CertificationSettings& settings) {
   const scene::Scene& sc = world.scene();
   if (static_cast<int>(trajectories.size()) != sc.robotCount())
     throw Error("certifyTrajectories: " + std::to_string(trajectories.size()) + " trajectories for " +
                 std::to_string(sc.robotCount()) + " robots of scene " + sc.source());
+  const std::uint64_t mask = settings.robots;
   for (int r = 0; r < sc.robotCount(); ++r)
-    if (trajectories[r].dof() != sc.robots()[r].dof())
+    if (inMask(mask, r) && trajectories[r].dof() != sc.robots()[r].dof())
       throw Error("certifyTrajectories: trajectory " + std::to_string(r) + " has " +
                   std::to_string(trajectories[r].dof()) + " joints, robot " + sc.robots()[r].name + " has " +
                   std::to_string(sc.robots()[r].dof()));
@@ -357,6 +364,7 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
   double t_end = 0.0;
   std::vector<RobotPeaks> peaks(static_cast<std::size_t>(n_robots));
   for (int r = 0; r < n_robots; ++r) {
+    if (!inMask(mask, r)) continue;
     const scene::Robot& robot = sc.robots()[r];
     const tr::JointTrajectory& traj = trajectories[r];
     t_end = std::max(t_end, traj.endTime());
@@ -436,11 +444,13 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
   // ---- tool orientation (sampled), for robots with a tolerance.
   out.orientation_held = true;
   bool constrained = false;
-  for (const scene::Robot& robot : sc.robots()) {
-    constrained |= std::isfinite(robot.tool_tilt_tolerance) || std::isfinite(robot.tool_yaw_tolerance);
+  for (int r = 0; r < n_robots; ++r) {
+    const scene::Robot& robot = sc.robots()[r];
+    constrained |=
+        inMask(mask, r) && (std::isfinite(robot.tool_tilt_tolerance) || std::isfinite(robot.tool_yaw_tolerance));
   }
   if (constrained) {
-    const ToolOrientationCheck orientation = checkToolOrientation(sc, trajectories, settings.orientation_step_s);
+    const ToolOrientationCheck orientation = checkToolOrientation(sc, trajectories, settings.orientation_step_s, mask);
     if (!orientation.ok) {
       out.orientation_held = false;
       violate(orientation.first_violation_time_s, orientation.violation);
@@ -448,13 +458,14 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
   }
 
   // ---- collision: distance stepping (see header), per group of robots.
-  const SpeedBounds bounds = speedBounds(sc, trajectories, peaks, t_end);
+  const SpeedBounds bounds = speedBounds(sc, trajectories, peaks, t_end, mask);
   // The acceleration bound needs velocities without jumps: inside each trajectory (checked
   // above) and where a robot starts later than t = 0 from rest (it rests before its start).
   bool velocity_continuous = out.continuous;
   {
     tr::JointState state;
     for (int r = 0; r < n_robots && velocity_continuous; ++r) {
+      if (!inMask(mask, r)) continue;
       const tr::JointTrajectory& traj = trajectories[r];
       if (traj.startTime() > 0.0) {
         traj.evaluate(traj.startTime(), state);
@@ -473,17 +484,19 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
     collision::DistanceRequest request;
   };
   std::vector<Group> groups;
-  if (n_robots <= 2) {
-    Group all;
-    for (int r = 0; r < n_robots; ++r) all.robots.push_back(r);
-    groups.push_back(all);
+  std::vector<int> certified;  // the robots of the mask
+  for (int r = 0; r < n_robots; ++r)
+    if (inMask(mask, r)) certified.push_back(r);
+  if (certified.size() <= 2) {
+    groups.push_back(Group{certified, {}});
   } else {
-    for (int r = 0; r < n_robots; ++r) {
+    for (int r : certified) {
       Group single{{r}, {}};
       single.request.robot_robot = false;
       groups.push_back(single);
     }
-    for (const auto& [a, b] : interactingPairs(sweptBoxes(world, trajectories), sc.safetyDistance())) {
+    const std::vector<Eigen::AlignedBox3d> boxes = sweptBoxes(world, trajectories, kSweptSamples, mask);
+    for (const auto& [a, b] : interactingPairs(boxes, sc.safetyDistance())) {
       Group pair{{a, b}, {}};
       pair.request.self = false;
       pair.request.obstacles = false;
@@ -520,6 +533,18 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
   out.certified = out.collision_free && out.within_limits && out.continuous && out.orientation_held;
   if (out.certified) out.first_violation_time_s = std::numeric_limits<double>::quiet_NaN();
   return out;
+}
+
+CertificationResult certifyRobotTrajectory(collision::CollisionWorld& world, int robot,
+                                           const tr::JointTrajectory& trajectory, CertificationSettings settings) {
+  const scene::Scene& sc = world.scene();
+  if (robot < 0 || robot >= sc.robotCount() || robot >= 64)
+    throw Error("certifyRobotTrajectory: robot " + std::to_string(robot) + " is not a robot of scene " + sc.source() +
+                " (" + std::to_string(sc.robotCount()) + " robots)");
+  settings.robots = std::uint64_t{1} << robot;
+  // The other robots' entries are placeholders (outside the mask, never read).
+  const tr::RobotTrajectories trajectories(static_cast<std::size_t>(sc.robotCount()), trajectory);
+  return certifyTrajectories(world, trajectories, settings);
 }
 
 }  // namespace multiarm::planning

@@ -13,8 +13,8 @@ namespace multiarm::planning {
 
 namespace tr = multiarm::trajectory;
 
-std::vector<Eigen::AlignedBox3d> sweptBoxes(collision::CollisionWorld& world,
-                                            const std::vector<tr::JointTrajectory>& trajectories, int samples) {
+std::vector<Eigen::AlignedBox3d> sweptBoxes(collision::CollisionWorld& world, const tr::RobotTrajectories& trajectories,
+                                            int samples, std::uint64_t robots) {
   const scene::Scene& scene = world.scene();
   if (static_cast<int>(trajectories.size()) != scene.robotCount())
     throw Error("sweptBoxes: " + std::to_string(trajectories.size()) + " trajectories for " +
@@ -28,6 +28,7 @@ std::vector<Eigen::AlignedBox3d> sweptBoxes(collision::CollisionWorld& world,
   pose_only.robot_robot = false;
   pose_only.enforce_safety_distance = false;
   for (int r = 0; r < scene.robotCount(); ++r) {
+    if (robots != ~std::uint64_t{0} && (r >= 64 || !(robots >> r & 1u))) continue;
     const scene::Robot& robot = scene.robots()[r];
     const tr::JointTrajectory& traj = trajectories[r];
     if (traj.dof() != robot.dof())

@@ -149,8 +149,7 @@ void checkSamples(const scene::Robot& robot, const tr::JointTrajectory& traj, co
 
 }  // namespace
 
-TrajectoryVerification verifyExactTrajectories(const scene::Scene& scene,
-                                               const std::vector<tr::JointTrajectory>& trajectories,
+TrajectoryVerification verifyExactTrajectories(const scene::Scene& scene, const tr::RobotTrajectories& trajectories,
                                                const VerificationSettings& settings, bool check_jerk,
                                                const std::vector<SampledTrajectory>* samples) {
   const std::size_t n = static_cast<std::size_t>(scene.robotCount());

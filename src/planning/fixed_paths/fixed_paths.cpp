@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <sstream>
 
 #include "multiarm/collision/collision_world.hpp"
@@ -40,33 +42,47 @@ std::string knotName(std::size_t k, std::size_t count) {
   return "knot " + std::to_string(k);
 }
 
-/// The first knot of @p task that touches the static scene of @p alone (a one-robot world), as
-/// "its lift_off: transmitter/antenna touches sand"; "" when every knot is free.
-std::string knotCollision(collision::CollisionWorld& alone, const scene::ArmTask& task) {
+/// The composite vector of @p world's scene with robot @p r at @p q and the other robots' entries
+/// NaN (they are outside the queries' robot masks, so never posed or read).
+Eigen::VectorXd robotAlone(const collision::CollisionWorld& world, int r, const Eigen::VectorXd& q) {
+  const scene::Robot& robot = world.scene().robots()[static_cast<std::size_t>(r)];
+  Eigen::VectorXd out = Eigen::VectorXd::Constant(world.scene().totalDof(), std::numeric_limits<double>::quiet_NaN());
+  out.segment(robot.offset, robot.dof()) = q;
+  return out;
+}
+
+/// The first knot of @p task that puts robot @p r of @p world (the plan's world; the other robots
+/// are not posed) in collision with the static scene or itself, as "its lift_off:
+/// transmitter/antenna touches sand"; "" when every knot is free.
+std::string knotCollision(collision::CollisionWorld& world, int r, const scene::ArmTask& task) {
   const std::vector<Eigen::VectorXd> knots = task.knots();
+  collision::CollisionRequest alone;
+  alone.robots = std::uint64_t{1} << r;
   for (std::size_t k = 0; k < knots.size(); ++k) {
-    const collision::CollisionResult c = alone.collide(knots[k]);
+    const collision::CollisionResult c = world.collide(robotAlone(world, r, knots[k]), alone);
     if (c.in_collision) {
-      return "its " + knotName(k, knots.size()) + " is in collision: " + alone.bodyName(c.first_a) + " touches " +
-             alone.bodyName(c.first_b);
+      return "its " + knotName(k, knots.size()) + " is in collision: " + world.bodyName(c.first_a) + " touches " +
+             world.bodyName(c.first_b);
     }
   }
   return "";
 }
 
-/// What robot 0 of @p alone is closest to at time @p t of @p trajectory, as "loader/gripper runs
-/// into press at t = 4.33 s" (the certifier's violation may only say the clearance got too small
-/// to certify, without the bodies).
-std::string closestAt(collision::CollisionWorld& alone, const tr::JointTrajectory& trajectory, double t) {
-  const collision::DistanceResult d = alone.distance(trajectory.evaluate(t).positions);
+/// What robot @p r of @p world (alone: the other robots are not posed) is closest to at time
+/// @p t of @p trajectory, as "loader/gripper runs into press at t = 4.33 s" (the certifier's
+/// violation may only say the clearance got too small to certify, without the bodies).
+std::string closestAt(collision::CollisionWorld& world, int r, const tr::JointTrajectory& trajectory, double t) {
+  collision::DistanceRequest alone;
+  alone.robots = std::uint64_t{1} << r;
+  const collision::DistanceResult d = world.distance(robotAlone(world, r, trajectory.evaluate(t).positions), alone);
   const collision::PairDistance& p = d.obstacle.distance <= d.self.distance ? d.obstacle : d.self;
   std::ostringstream o;
   o.precision(3);
   // The certifier stops where the clearance is too small to step past (a hair before contact).
   constexpr double kContact = 1e-4;  // [m]
-  o << alone.bodyName(p.a) << (p.distance > kContact ? " comes within " : " runs into ");
+  o << world.bodyName(p.a) << (p.distance > kContact ? " comes within " : " runs into ");
   if (p.distance > kContact) o << p.distance << " m of ";
-  o << alone.bodyName(p.b) << " at t = " << t << " s";
+  o << world.bodyName(p.b) << " at t = " << t << " s";
   return o.str();
 }
 
@@ -96,8 +112,8 @@ FixedPathsRequest fixedPathsRequest(const PlanOptions& options, int robot_count)
   return r;
 }
 
-std::vector<tr::JointTrajectory> FixedPathsResult::trajectories() const {
-  std::vector<tr::JointTrajectory> out;
+tr::RobotTrajectories FixedPathsResult::trajectories() const {
+  tr::RobotTrajectories out;
   out.reserve(paths.size());
   for (const FixedPath& p : paths) out.push_back(p.trajectory);
   return out;
@@ -146,6 +162,13 @@ std::string FixedPathsResult::profileFallbackReason() const {
 
 FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& problem,
                             const FixedPathsRequest& request) {
+  collision::CollisionWorld world(scene);
+  return fixedPaths(world, problem, request);
+}
+
+FixedPathsResult fixedPaths(collision::CollisionWorld& world, const scene::Problem& problem,
+                            const FixedPathsRequest& request) {
+  const scene::Scene& scene = world.scene();
   checkPlannerName(request.planner, "option planner");
   if (!(request.detour_time_limit_s > 0.0) || !std::isfinite(request.detour_time_limit_s)) {
     throw Error("fixed paths: detour_time_limit_s = " + formatValue(request.detour_time_limit_s) +
@@ -178,10 +201,9 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
       out.paths.push_back(std::move(path));
       continue;
     }
-    // The robot alone with the obstacles: the other robots are the coordination's business.
-    const scene::Scene alone = scene.withRobots({r});
-    collision::CollisionWorld world(alone);
-    const CertificationResult profiled = certifyTrajectories(world, {path.trajectory}, certification);
+    // The robot alone with the obstacles (the other robots are the coordination's business),
+    // in the plan's world: the others are outside the certification's robot mask.
+    const CertificationResult profiled = certifyRobotTrajectory(world, r, path.trajectory, certification);
     out.distance_queries += profiled.distance_queries;
     if (profiled.timed_out) return timedOut(path.robot);
     if (profiled.collision_free) {
@@ -191,12 +213,12 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
     if (tip_path) {  // a tool path is the motion asked for: it is not replanned around obstacles
       out.outcome = Outcome::Impossible;
       out.reason = "robot " + path.robot + ": its tip_path " +
-                   closestAt(world, path.trajectory, profiled.first_violation_time_s) +
+                   closestAt(world, r, path.trajectory, profiled.first_violation_time_s) +
                    " (a tool path is followed as given, never replanned)";
       return out;
     }
     const scene::ArmTask& task = problem.arms[static_cast<std::size_t>(r)];
-    const std::string knot = knotCollision(world, task);
+    const std::string knot = knotCollision(world, r, task);
     if (!knot.empty()) {
       out.outcome = Outcome::Impossible;
       out.reason = "robot " + path.robot + ": " + knot + " (no motion can start, pass or end there)";
@@ -205,7 +227,11 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
 
     // Single-arm plan against the static scene: repair only the stretches of the profiled path
     // that the certified validator rejects, in the robot's own joint space.
-    path.static_hit = closestAt(world, path.trajectory, profiled.first_violation_time_s);
+    path.static_hit = closestAt(world, r, path.trajectory, profiled.first_violation_time_s);
+    // The detour is planned in the robot's own joint space (the OMPL space of a one-robot
+    // scene): the only place a second collision model is built, and only for this robot.
+    const scene::Scene alone = scene.withRobots({r});
+    collision::CollisionWorld alone_world(alone);
     const SynchronousPath original = sampleSynchronous(alone, {path.trajectory}, kDetourPathSamples);
     const OmplSeedScope seed(request.seed);
     const ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
@@ -216,10 +242,11 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
     // table a few millimetres below the gripper).
     SpaceInformationOptions padded;
     padded.certified.padding = kDetourPadding;
-    PathModificationResult detour = modifyPath(makeSpaceInformation(world, padded), original, request.planner, ptc);
+    PathModificationResult detour =
+        modifyPath(makeSpaceInformation(alone_world, padded), original, request.planner, ptc);
     path.planner_calls = detour.planner_calls;
     if (!detour.solved && !ptc()) {
-      detour = modifyPath(makeSpaceInformation(world), original, request.planner, ptc);
+      detour = modifyPath(makeSpaceInformation(alone_world), original, request.planner, ptc);
       path.planner_calls += detour.planner_calls;
     }
     if (!detour.solved && request.deadline.passed()) return timedOut(path.robot);
@@ -239,8 +266,8 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
     smoothing.monotone = true;
     smoothing.per_segment_scaling = true;  // the detour's slow corners must not slow the whole path
     smoothing.stops = restAtPlannerCorners(detour);
-    const TrajectoryCertifier certify = [&](const std::vector<tr::JointTrajectory>& trajectories) {
-      const CertificationResult c = certifyTrajectories(world, trajectories, certification);
+    const TrajectoryCertifier certify = [&](const tr::RobotTrajectories& trajectories) {
+      const CertificationResult c = certifyTrajectories(alone_world, trajectories, certification);
       out.distance_queries += c.distance_queries;
       return verdictOf(c);
     };

@@ -39,7 +39,7 @@ const FixedPathsResult& PlanContext::fixedPaths() {
     clock_.skip();
     FixedPathsRequest request = fixedPathsRequest(options_, scene_.robotCount());
     request.deadline = deadline_;
-    fixed_ = planning::fixedPaths(scene_, problem_, request);
+    fixed_ = planning::fixedPaths(world(), problem_, request);  // the plan's one collision model
     ++statistics_.fixed_path_builds;
     statistics_.addQueries("fixed_paths", fixed_->distance_queries);
     clock_.lap(shared_, "paths");

@@ -192,9 +192,9 @@ tr::JointTrajectory profiledTrajectory(const scene::Scene& scene, const scene::P
   return profiled;
 }
 
-std::vector<tr::JointTrajectory> profiledTrajectories(const scene::Scene& scene, const scene::Problem& problem,
-                                                      tr::ProfileType profile) {
-  std::vector<tr::JointTrajectory> out;
+tr::RobotTrajectories profiledTrajectories(const scene::Scene& scene, const scene::Problem& problem,
+                                           tr::ProfileType profile) {
+  tr::RobotTrajectories out;
   for (int r = 0; r < scene.robotCount(); ++r) out.push_back(profiledTrajectory(scene, problem, r, profile));
   return out;
 }

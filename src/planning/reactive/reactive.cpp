@@ -150,7 +150,7 @@ ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem
                 formatValue(scene.safetyDistance()) + " m of '" + scene.source() + "'");
   }
   result.trigger_distance_m = trigger;
-  const std::vector<tr::JointTrajectory> reference = profiledTrajectories(scene, problem, options.profile);
+  const tr::RobotTrajectories reference = profiledTrajectories(scene, problem, options.profile);
   const int r = ro.reacting_robot;
   const scene::Robot& robot = scene.robots()[static_cast<size_t>(r)];
   const int n = robot.dof();

@@ -62,7 +62,7 @@ SurveyCheck checkSurveyStations(const scene::Scene& scene, const std::string& na
                     " stations";
     return out;
   }
-  std::vector<trajectory::JointTrajectory> joined;
+  trajectory::RobotTrajectories joined;
   for (const auto& t : trajectories) joined.push_back(hermiteTrajectory(t));
   for (int r = 0; r < scene.robotCount(); ++r) {
     const Eigen::VectorXd home = scene.slice(survey.home, r);

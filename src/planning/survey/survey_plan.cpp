@@ -32,7 +32,7 @@ class Composite {
   }
 
   /// Appends @p piece; returns its duration [s].
-  double append(const std::vector<trajectory::JointTrajectory>& piece) {
+  double append(const trajectory::RobotTrajectories& piece) {
     double duration = 0.0;
     for (const auto& t : piece) duration = std::max(duration, t.duration());
     for (size_t r = 0; r < piece.size(); ++r) {
@@ -59,8 +59,8 @@ class Composite {
 
   double now() const { return now_; }
 
-  std::vector<trajectory::JointTrajectory> trajectories() const {
-    std::vector<trajectory::JointTrajectory> out;
+  trajectory::RobotTrajectories trajectories() const {
+    trajectory::RobotTrajectories out;
     for (size_t r = 0; r < knots_.size(); ++r) {
       std::vector<trajectory::PiecewisePolynomial> joints;
       for (const auto& c : coefficients_[r]) joints.emplace_back(knots_[r], c);
@@ -230,7 +230,7 @@ SurveyResult planSurvey(const scene::Scene& scene, const std::string& name, cons
   }
 
   // One composite trajectory, certified as a whole.
-  std::vector<trajectory::JointTrajectory> trajectories = composite.trajectories();
+  trajectory::RobotTrajectories trajectories = composite.trajectories();
   const CertificationResult cert = certifyTrajectories(world, trajectories, certificationFor(options.plan));
   clock.lap(result.report, "certification");
   result.report.collision_checks += cert.distance_queries;

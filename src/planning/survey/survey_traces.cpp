@@ -35,7 +35,7 @@ ToolState toolState(const scene::Robot& robot, const trajectory::JointTrajectory
 std::vector<SurveyTrace> measureTraces(const scene::Scene& scene, const scene::Survey& survey,
                                        const std::vector<SurveyStation>& stations,
                                        const std::vector<double>& trigger_times,
-                                       const std::vector<trajectory::JointTrajectory>& trajectories) {
+                                       const trajectory::RobotTrajectories& trajectories) {
   if (stations.size() != trigger_times.size() || static_cast<int>(trajectories.size()) != scene.robotCount()) {
     throw Error(survey.where + ": " + std::to_string(stations.size()) + " stations, " +
                 std::to_string(trigger_times.size()) + " trigger times and " + std::to_string(trajectories.size()) +

@@ -19,6 +19,7 @@
 #include "multiarm/planning/fixed_paths/fixed_paths.hpp"
 #include "multiarm/planning/fixed_paths/plan_context.hpp"
 #include "multiarm/planning/repair/conflict_window.hpp"
+#include "multiarm/planning/types/outcome.hpp"
 #include "multiarm/trajectory/time_scaling.hpp"
 
 namespace multiarm::planning {
@@ -35,7 +36,7 @@ constexpr int kAllOrdersUpTo = 4;  // default priority: every order up to this m
 // A(s), s = t / T: displacement bound of the robots in @p group following @p trajs over [0, T].
 // Between samples δ apart a joint moves at most |Δq| + â δ² (â its peak acceleration).
 DisplacementBound groupBound(const scene::Scene& scene, const std::vector<int>& group,
-                             const std::vector<tr::JointTrajectory>& trajs, double T) {
+                             const tr::RobotTrajectories& trajs, double T) {
   std::vector<double> A(kBoundSamples + 1, 0.0);
   const double dt = T / kBoundSamples;
   for (int r : group) {
@@ -55,7 +56,7 @@ DisplacementBound groupBound(const scene::Scene& scene, const std::vector<int>& 
   return DisplacementBound::fromSamples(std::move(A));
 }
 
-double endTime(const std::vector<int>& group, const std::vector<tr::JointTrajectory>& trajs) {
+double endTime(const std::vector<int>& group, const tr::RobotTrajectories& trajs) {
   double T = 0.0;
   for (int r : group) T = std::max(T, trajs[r].endTime());
   return T;
@@ -83,7 +84,7 @@ double firstMotionTime(const tr::JointTrajectory& traj) {
 
 struct Candidate {
   Schedule schedule;
-  std::vector<tr::JointTrajectory> trajs;  // all robots, scene order
+  tr::RobotTrajectories trajs;  // all robots, scene order
   double makespan = 0.0;
   double scale = 1.0;
 };
@@ -116,13 +117,14 @@ std::string robotList(const scene::Scene& scene, const std::vector<int>& robots)
 // One full prioritized pass with a given order. Returns the candidates of the last step
 // sorted by makespan (the earlier steps keep their shortest candidate), or a reason.
 struct Pass {
-  bool ok = false;
+  // Done: finals holds the candidates. Impossible: a step's map admits no schedule for this order
+  // (reason). GaveUp: the deadline passed, the pass proves nothing (reason says where).
+  Outcome outcome = Outcome::Impossible;
   std::string reason;
   std::vector<CoordinationStep> steps;
   std::vector<Candidate> finals;  // candidates for the whole set, best first
   long queries = 0;               // collision maps
   long refine_queries = 0;        // delay refinement
-  bool timed_out = false;         // the deadline passed: the pass proves nothing (reason says where)
 };
 
 // What a pass shares: the workers' collision worlds (worker 0 is the plan's own) and which robot
@@ -134,13 +136,13 @@ struct PassResources {
 };
 
 Pass runOrder(const scene::Scene& scene, const PassResources& resources, const std::vector<int>& order,
-              const std::vector<tr::JointTrajectory>& nominal, const std::vector<DisplacementBound>& nominal_bounds,
+              const tr::RobotTrajectories& nominal, const std::vector<DisplacementBound>& nominal_bounds,
               const PlanOptions& options, const Deadline& deadline, PhaseClock& clock, PlanReport& report) {
   Pass pass;
   // Each phase of a step starts only within the time limit.
   auto timedOut = [&](const std::string& phase) {
     if (!deadline.passed()) return false;
-    pass.timed_out = true;
+    pass.outcome = Outcome::GaveUp;
     pass.reason = timeLimitReason(deadline, phase);
     return true;
   };
@@ -150,7 +152,7 @@ Pass runOrder(const scene::Scene& scene, const PassResources& resources, const s
   for (int r = 0; r < n; ++r)
     q_base.segment(scene.robots()[r].offset, scene.robots()[r].dof()) = nominal[r].evaluate(0.0).positions;
 
-  std::vector<tr::JointTrajectory> current = nominal;
+  tr::RobotTrajectories current = nominal;
   std::vector<int> scheduled{order[0]};
   for (std::size_t k = 1; k < order.size(); ++k) {
     const int robot = order[k];
@@ -311,7 +313,7 @@ Pass runOrder(const scene::Scene& scene, const PassResources& resources, const s
     c.makespan = nominal[order[0]].endTime();
     pass.finals.push_back(std::move(c));
   }
-  pass.ok = true;
+  pass.outcome = Outcome::Done;
   return pass;
 }
 
@@ -342,9 +344,9 @@ std::vector<std::vector<int>> ordersToTry(const scene::Scene& scene, const PlanO
 // slow gantry ahead before the fast one behind it in each direction of travel, which neither the
 // scene order nor its reverse does when a row splits both ways.
 std::vector<int> leadersFirst(const scene::Scene& scene, const PassResources& resources,
-                              const std::vector<tr::JointTrajectory>& nominal,
-                              const std::vector<DisplacementBound>& bounds, const PlanOptions& options,
-                              const Deadline& deadline, PhaseClock& clock, PlanReport& report, long& queries) {
+                              const tr::RobotTrajectories& nominal, const std::vector<DisplacementBound>& bounds,
+                              const PlanOptions& options, const Deadline& deadline, PhaseClock& clock,
+                              PlanReport& report, long& queries) {
   const int n = scene.robotCount();
   PlanOptions quick = options;
   quick.time_adjustment.schedule = ScheduleMethod::MinimumDelay;
@@ -482,7 +484,7 @@ TimeAdjustmentResult timeAdjust(PlanContext& context) {
     Pass pass = runOrder(scene, resources, order, out.nominal, bounds, options, deadline, clock, plan.report);
     stats.addQueries("collision_map", pass.queries);
     stats.addQueries("delay_refinement", pass.refine_queries);
-    if (pass.timed_out) {
+    if (pass.outcome == Outcome::GaveUp) {
       // Nothing is proved: the run gave up (never no_solution on a map cut short).
       stopped = true;
       failure = Outcome::GaveUp;
@@ -490,7 +492,7 @@ TimeAdjustmentResult timeAdjust(PlanContext& context) {
       if (!any) out.steps = std::move(pass.steps), out.order = order;
       break;
     }
-    if (!pass.ok) {
+    if (pass.outcome == Outcome::Impossible) {
       if (reason.empty()) reason = pass.reason;
       if (!any) out.steps = std::move(pass.steps), out.order = order;
       continue;
@@ -571,7 +573,7 @@ std::optional<CoordinationStep> fixedPathCollisionMap(const scene::Scene& scene,
   PlanContext context(scene, problem, options);
   const FixedPathsResult& fixed = context.fixedPaths();
   if (!fixed.ok()) throw Error("collision map of problem " + problem.name + ": fixed paths: " + fixed.reason);
-  const std::vector<tr::JointTrajectory> nominal = fixed.trajectories();
+  const tr::RobotTrajectories nominal = fixed.trajectories();
   std::vector<DisplacementBound> bounds;
   for (int r = 0; r < scene.robotCount(); ++r) bounds.push_back(groupBound(scene, {r}, nominal, nominal[r].endTime()));
   PlanReport report;

@@ -119,7 +119,7 @@ int countInteriorStops(const trajectory::JointTrajectory& trajectory) {
   return stops;
 }
 
-void fillTrajectoryMetrics(const scene::Scene& scene, const std::vector<trajectory::JointTrajectory>& trajectories,
+void fillTrajectoryMetrics(const scene::Scene& scene, const trajectory::RobotTrajectories& trajectories,
                            PlanReport& report, double dt) {
   if (static_cast<int>(trajectories.size()) != scene.robotCount())
     throw Error("fillTrajectoryMetrics: " + std::to_string(trajectories.size()) + " trajectories for " +

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "multiarm/core/error.hpp"
 #include "multiarm/kinematics/forward_kinematics.hpp"
@@ -81,8 +82,8 @@ std::string problemToolOrientationViolation(const scene::Scene& scene, const sce
   return {};
 }
 
-ToolOrientationCheck checkToolOrientation(const scene::Scene& scene,
-                                          const std::vector<trajectory::JointTrajectory>& trajectories, double step_s) {
+ToolOrientationCheck checkToolOrientation(const scene::Scene& scene, const trajectory::RobotTrajectories& trajectories,
+                                          double step_s, std::uint64_t robots) {
   if (static_cast<int>(trajectories.size()) != scene.robotCount()) {
     throw Error("tool orientation check: " + std::to_string(trajectories.size()) + " trajectories for " +
                 std::to_string(scene.robotCount()) + " robots of scene '" + scene.source() + "'");
@@ -91,8 +92,14 @@ ToolOrientationCheck checkToolOrientation(const scene::Scene& scene,
     throw Error("tool orientation check: step " + formatValue(step_s) + " s (must be > 0)");
   ToolOrientationCheck check;
   double end = 0.0;
-  for (const auto& t : trajectories) end = std::max(end, t.endTime());
+  auto checked = [&](int r) { return robots == ~std::uint64_t{0} || (r < 64 && (robots >> r & 1u) != 0); };
+  for (int r = 0; r < scene.robotCount(); ++r)
+    if (checked(r)) end = std::max(end, trajectories[static_cast<size_t>(r)].endTime());
   for (int r = 0; r < scene.robotCount(); ++r) {
+    if (!checked(r)) {
+      check.robots.emplace_back();
+      continue;
+    }
     const scene::Robot& robot = scene.robots()[static_cast<size_t>(r)];
     const trajectory::JointTrajectory& traj = trajectories[static_cast<size_t>(r)];
     if (traj.dof() != robot.dof()) {

@@ -7,6 +7,11 @@
 
 #include <ompl/util/Console.h>
 
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/certification/certification.hpp"
@@ -81,6 +86,70 @@ TEST(FixedPaths, ProfiledPathThroughThePressIsReplacedByACertifiedDetour) {
   const ms::Scene alone = scene.withRobots({0});
   const multiarm::test::DenseCheck dense = multiarm::test::denseCheck(alone, {detour});
   EXPECT_TRUE(dense.clean()) << dense.what << " at t = " << dense.first_violation;
+}
+
+// The static check certifies each robot alone in the plan's own world (the other robots outside
+// the robot mask): the verdict, where it fails, and the very steps are those of the one-robot
+// world it used to build — on a path that hits the press and on free paths of two and three robots.
+TEST(FixedPaths, OneRobotInThePlanWorldCertifiesAsInItsOwnWorld) {
+  for (const auto& [file, name] : std::vector<std::pair<std::string, std::string>>{
+           {"environments/portal_cell.yaml", "transfer"}, {"environments/three_gantries.yaml", "three_way"}}) {
+    const ms::Scene scene = ms::Scene::fromFile(multiarm::test::sourcePath(file));
+    const auto profiled = mp::profiledTrajectories(scene, scene.problem(name), mt::ProfileType::FourThreeFour);
+    mc::CollisionWorld world(scene);
+    bool hit = false;
+    for (int r = 0; r < scene.robotCount(); ++r) {
+      const ms::Scene alone = scene.withRobots({r});
+      mc::CollisionWorld own(alone);
+      const mp::CertificationResult a = mp::certifyRobotTrajectory(world, r, profiled[r]);
+      const mp::CertificationResult b = mp::certifyTrajectories(own, {profiled[r]});
+      SCOPED_TRACE(file + " robot " + std::to_string(r));
+      EXPECT_EQ(a.collision_free, b.collision_free);
+      EXPECT_EQ(a.certified, b.certified);
+      EXPECT_EQ(a.distance_queries, b.distance_queries);
+      EXPECT_EQ(a.time_steps, b.time_steps);
+      EXPECT_DOUBLE_EQ(a.min_clearance_m, b.min_clearance_m);
+      EXPECT_EQ(std::isnan(a.first_violation_time_s), std::isnan(b.first_violation_time_s));
+      if (!b.collision_free) EXPECT_DOUBLE_EQ(a.first_violation_time_s, b.first_violation_time_s);
+      EXPECT_EQ(a.violation, b.violation);
+      hit = hit || !b.collision_free;
+    }
+    // The premise of the portal cell: its loader hits the press (a failing verdict is compared too).
+    if (name == "transfer") EXPECT_TRUE(hit);
+  }
+  mc::CollisionWorld world(portalCell());
+  EXPECT_THROW(mp::certifyRobotTrajectory(world, 2,
+                                          mp::profiledTrajectories(portalCell(), portalCell().problem("transfer"),
+                                                                   mt::ProfileType::FourThreeFour)[0]),
+               multiarm::Error);
+}
+
+// Given the plan's world, fixed paths build no collision model of their own unless a detour must
+// be planned (its OMPL space is a one-robot scene): one for the portal cell's loader, none on
+// sand_pool's crossing.
+TEST(FixedPaths, BuildOnlyTheDetoursOneRobotModels) {
+  const ms::Scene sand = ms::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
+  mc::CollisionWorld sand_world(sand);
+  long before = mc::collisionModelsBuilt();
+  const mp::FixedPathsResult free = mp::fixedPaths(sand_world, sand.problem("crossing"), {});
+  ASSERT_TRUE(free.ok()) << free.reason;
+  EXPECT_EQ(mc::collisionModelsBuilt() - before, 0);
+  mc::CollisionWorld cell_world(portalCell());
+  before = mc::collisionModelsBuilt();
+  const mp::FixedPathsResult detour = mp::fixedPaths(cell_world, portalCell().problem("transfer"), {});
+  ASSERT_TRUE(detour.ok()) << detour.reason;
+  ASSERT_EQ(detour.paths[0].kind, mp::FixedPathKind::StaticDetour);
+  EXPECT_EQ(mc::collisionModelsBuilt() - before, 1);
+  // The same paths as with a world built for the call.
+  const mp::FixedPathsResult own = mp::fixedPaths(portalCell(), portalCell().problem("transfer"), {});
+  ASSERT_TRUE(own.ok()) << own.reason;
+  for (std::size_t r = 0; r < own.paths.size(); ++r) {
+    const auto& a = detour.paths[r].trajectory;
+    const auto& b = own.paths[r].trajectory;
+    ASSERT_DOUBLE_EQ(a.endTime(), b.endTime());
+    for (double t = 0.0; t <= a.endTime(); t += 0.01)
+      EXPECT_TRUE(multiarm::test::matrixNear(a.evaluate(t).positions, b.evaluate(t).positions, 0.0));
+  }
 }
 
 TEST(FixedPaths, FreeProfiledPathsAreKeptAsTheyAre) {

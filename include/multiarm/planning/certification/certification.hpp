@@ -75,10 +75,20 @@ std::string continuityViolation(const trajectory::PiecewisePolynomial& p, double
                                 double relative_tolerance, double& at);
 
 /// Certifies @p trajectories (one per robot of world.scene(), scene order, all on [0, T]) on
-/// [0, max end time]. Only the world's internal workspace is modified.
-/// @throws multiarm::Error when the count or a trajectory's dof does not match the scene.
+/// [0, max end time]. Only the robots of settings.robots are certified (posed, checked against
+/// each other, themselves and the obstacles; the others' trajectories are not read). Only the
+/// world's internal workspace is modified.
+/// @throws multiarm::Error when the count or a certified trajectory's dof does not match the scene.
 CertificationResult certifyTrajectories(collision::CollisionWorld& world,
-                                        const std::vector<trajectory::JointTrajectory>& trajectories,
+                                        const trajectory::RobotTrajectories& trajectories,
                                         const CertificationSettings& settings = {});
+
+/// Certifies robot @p robot of world.scene() alone on @p trajectory against the obstacles and
+/// itself, in the world of the whole scene (the other robots are not posed): certifyTrajectories
+/// with settings.robots = that robot only, so no one-robot world is built for it.
+/// @throws multiarm::Error on a robot index out of range or a dof mismatch.
+CertificationResult certifyRobotTrajectory(collision::CollisionWorld& world, int robot,
+                                           const trajectory::JointTrajectory& trajectory,
+                                           CertificationSettings settings = {});
 
 }  // namespace multiarm::planning

@@ -30,11 +30,12 @@ namespace multiarm::planning {
 inline constexpr int kSweptSamples = 64;
 
 /// One box per robot of world.scene() (scene order) containing all its collision shapes along
-/// @p trajectories[r] over [0, its end time]. A robot without collision links gets an empty box.
+/// @p trajectories[r] over [0, its end time]. A robot without collision links, or outside the
+/// @p robots mask (bit r; its trajectory is not read), gets an empty box.
 /// Only the world's workspace is modified. @throws multiarm::Error on a count or dof mismatch.
 std::vector<Eigen::AlignedBox3d> sweptBoxes(collision::CollisionWorld& world,
-                                            const std::vector<trajectory::JointTrajectory>& trajectories,
-                                            int samples = kSweptSamples);
+                                            const trajectory::RobotTrajectories& trajectories,
+                                            int samples = kSweptSamples, std::uint64_t robots = ~std::uint64_t{0});
 
 /// Distance between two boxes [m] (0 when they touch or overlap; +inf when one is empty).
 double boxDistance(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b);

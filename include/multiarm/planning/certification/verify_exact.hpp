@@ -28,7 +28,7 @@ namespace multiarm::planning {
 /// @throws multiarm::Error on a wrong robot count or joint count, or settings.problem not a
 /// problem of the scene.
 TrajectoryVerification verifyExactTrajectories(const scene::Scene& scene,
-                                               const std::vector<trajectory::JointTrajectory>& trajectories,
+                                               const trajectory::RobotTrajectories& trajectories,
                                                const VerificationSettings& settings = {}, bool check_jerk = false,
                                                const std::vector<SampledTrajectory>* samples = nullptr);
 

@@ -5,8 +5,9 @@
 ///
 /// By default a robot's path is its problem knots joined by the chosen profile
 /// (profiledTrajectories, profiled_paths.hpp). That path is then certified in continuous time
-/// against the static scene only — the robot alone with the obstacles (Scene::withRobots),
-/// other robots ignored, as they are the coordination's business. When it hits an obstacle (or
+/// against the static scene only — the robot alone with the obstacles, in the plan's collision
+/// model of the whole scene with the other robots outside the query masks (they are the
+/// coordination's business). When it hits an obstacle (or
 /// the robot itself), the robot gets a single-arm OMPL plan against the static scene instead:
 /// the profiled path's samples where it is free, a certified detour (options.planner, the
 /// certified motion validator) across each stretch where it is not (modifyPath in the robot's
@@ -34,6 +35,10 @@ namespace multiarm::scene {
 class Scene;
 struct Problem;
 }  // namespace multiarm::scene
+
+namespace multiarm::collision {
+class CollisionWorld;
+}
 
 namespace multiarm::planning {
 
@@ -97,7 +102,7 @@ struct FixedPathsResult {
   long distance_queries = 0;     ///< distance queries of the static certification and detours
 
   /// paths[r].trajectory for every robot.
-  std::vector<trajectory::JointTrajectory> trajectories() const;
+  trajectory::RobotTrajectories trajectories() const;
   /// "" when every path is the profiled one, else e.g. "static detour for loader (loader/gripper
   /// runs into press at t = 4.33 s on the 434 path); rest-at-knots paths for unloader (...)".
   std::string note(trajectory::ProfileType profile) const;
@@ -109,8 +114,14 @@ struct FixedPathsResult {
   std::string profileFallbackReason() const;
 };
 
-/// Fixed paths of @p problem's robots (see the file comment).
+/// Fixed paths of @p problem's robots (see the file comment), certified against the static scene
+/// in @p world, the collision model of the whole scene (world.scene()), each robot alone in it
+/// (CertificationSettings::robots); a one-robot model is built only for a robot whose detour
+/// must be planned. Only the world's workspace is modified.
 /// @throws multiarm::Error when the problem does not match the scene or the planner name is unknown.
+FixedPathsResult fixedPaths(collision::CollisionWorld& world, const scene::Problem& problem,
+                            const FixedPathsRequest& request);
+/// The same with a collision model of @p scene built for the call.
 FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& problem, const FixedPathsRequest& request);
 
 }  // namespace multiarm::planning

@@ -36,8 +36,8 @@ namespace multiarm::planning {
 /// 2 cm / 0.02 rad at the interior knots, under the robot's velocity, acceleration and jerk
 /// limits; given durations are not kept (it is the fastest motion along that path).
 /// @throws multiarm::Error when the problem does not match the scene.
-std::vector<trajectory::JointTrajectory> profiledTrajectories(const scene::Scene& scene, const scene::Problem& problem,
-                                                              trajectory::ProfileType profile);
+trajectory::RobotTrajectories profiledTrajectories(const scene::Scene& scene, const scene::Problem& problem,
+                                                   trajectory::ProfileType profile);
 
 /// Robot @p robot's trajectory of profiledTrajectories(); @p fallback_reason (when given) is set
 /// to why it fell back to resting at every knot ("the 434 profile through 4 knots: z_axis reaches

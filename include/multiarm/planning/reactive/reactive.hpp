@@ -68,7 +68,7 @@ double defaultTriggerDistance(const scene::Scene& scene, const ReactiveOptions& 
 /// What the rule did and what certification says about it.
 struct ReactiveResult {
   /// One trajectory per robot (scene order): the references, robot 2's with the deviation.
-  std::vector<trajectory::JointTrajectory> trajectories;
+  trajectory::RobotTrajectories trajectories;
   CertificationResult certification;  ///< the shared certification of those trajectories
   /// Intervals [start, end] during which robot 2 was deviating (moving away) [s].
   std::vector<std::pair<double, double>> deviations;

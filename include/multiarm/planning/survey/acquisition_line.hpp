@@ -31,7 +31,7 @@ inline constexpr double kSurveyLimitShare = 0.95;
 struct AcquisitionLine {
   /// One per robot of the scene (scene order), on [0, duration], at rest at both ends; robots
   /// not in the survey hold their `reference` positions.
-  std::vector<trajectory::JointTrajectory> trajectories;
+  trajectory::RobotTrajectories trajectories;
   std::vector<double> trigger_times;  ///< one per station, from the line's start [s]
   Eigen::VectorXd start, end;         ///< composite joint vectors at both ends
   double duration = 0.0;              ///< [s]

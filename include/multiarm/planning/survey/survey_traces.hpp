@@ -47,7 +47,7 @@ inline constexpr const char* kTracesCsvHeader = "trace,line,t,tx_x,tx_y,tx_z,rx_
 std::vector<SurveyTrace> measureTraces(const scene::Scene& scene, const scene::Survey& survey,
                                        const std::vector<SurveyStation>& stations,
                                        const std::vector<double>& trigger_times,
-                                       const std::vector<trajectory::JointTrajectory>& trajectories);
+                                       const trajectory::RobotTrajectories& trajectories);
 
 /// The worst figures of @p traces against @p stations (same order and count).
 TraceAccuracy traceAccuracy(const scene::Survey& survey, const std::vector<SurveyStation>& stations,

@@ -61,11 +61,11 @@ struct CoordinationStep {
 /// Everything time adjustment computed, for plots, the CLI's --collision-map and tests.
 struct TimeAdjustmentResult {
   PlanResult plan;
-  std::vector<trajectory::JointTrajectory> nominal;  ///< per robot, scene order: P_i
-  std::vector<FixedPathKind> fixed_kinds;            ///< per robot: how P_i was made (fixed_paths.hpp)
-  std::vector<int> order;                            ///< the priority order used (scene indices)
-  std::vector<CoordinationStep> steps;               ///< one per robot after the first, in order
-  double time_scale = 1.0;                           ///< uniform slow-down applied for acceleration limits
+  trajectory::RobotTrajectories nominal;   ///< per robot, scene order: P_i
+  std::vector<FixedPathKind> fixed_kinds;  ///< per robot: how P_i was made (fixed_paths.hpp)
+  std::vector<int> order;                  ///< the priority order used (scene indices)
+  std::vector<CoordinationStep> steps;     ///< one per robot after the first, in order
+  double time_scale = 1.0;                 ///< uniform slow-down applied for acceleration limits
 };
 
 /// Runs the strategy (see file comment) and keeps its intermediate results.

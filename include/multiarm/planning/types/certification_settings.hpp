@@ -3,6 +3,8 @@
 /// Settings of the continuous-time certification (certification/certification.hpp): a type of
 /// the planning vocabulary, held by PlanOptions and by the certifier's callers in every layer.
 
+#include <cstdint>
+
 #include "multiarm/planning/types/deadline.hpp"
 
 namespace multiarm::planning {
@@ -27,6 +29,10 @@ struct CertificationSettings {
   Deadline deadline;
   /// Threads checking robot groups in parallel (certification.hpp); the verdict does not depend on it.
   int threads = 1;
+  /// Robots certified, bit r = robot r of the scene (as CollisionRequest::robots). A robot outside
+  /// the mask is not posed and its trajectory is not read (any placeholder will do): one robot
+  /// against the obstacles in the plan's own world, without a one-robot world. Default: all.
+  std::uint64_t robots = ~std::uint64_t{0};
 };
 
 }  // namespace multiarm::planning

@@ -102,7 +102,7 @@ struct PlanResult {
   std::vector<std::string> robot_names;  ///< scene order
   /// One trajectory per robot (scene order), all starting at t = 0 and at rest after their end
   /// (PiecewisePolynomial clamps); empty unless status == Solved.
-  std::vector<trajectory::JointTrajectory> trajectories;
+  trajectory::RobotTrajectories trajectories;
   PlanReport report;
   /// The time-adjustment run's coordination steps (each with its collision map), when
   /// PlanOptions::keep_collision_map and time adjustment ran (also when Auto then solved by
@@ -138,7 +138,7 @@ std::vector<double> planSampleTimes(const PlanResult& result, double dt);
 /// 10 ms and at every knot) of @p report from @p trajectories (one per robot of @p scene, scene order).
 /// Peaks and jerk are exact (polynomial roots); path lengths are sampled every @p dt seconds.
 /// @throws multiarm::Error when the count or a dof does not match the scene.
-void fillTrajectoryMetrics(const scene::Scene& scene, const std::vector<trajectory::JointTrajectory>& trajectories,
+void fillTrajectoryMetrics(const scene::Scene& scene, const trajectory::RobotTrajectories& trajectories,
                            PlanReport& report, double dt = 1e-3);
 
 }  // namespace multiarm::planning

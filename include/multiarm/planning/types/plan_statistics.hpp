@@ -19,8 +19,9 @@ struct PhaseQueries {
 struct PlanStatistics {
   int fixed_path_builds = 0;  ///< fixedPaths() runs (1 per call, Auto included)
   /// Collision models (collision::CollisionWorld built from a scene) built during the call, on
-  /// the calling thread (collision::collisionModelsBuilt()): the plan's one world plus fixed
-  /// paths' one-robot static worlds when certification is on.
+  /// the calling thread (collision::collisionModelsBuilt()): the plan's one world (the fixed
+  /// paths' static check included), plus a one-robot world per robot whose fixed path needs a
+  /// static detour (the detour's OMPL space is a one-robot scene).
   long collision_models_built = 0;
   int time_adjustment_runs = 0;                ///< time-adjustment strategy runs
   std::vector<PhaseQueries> distance_queries;  ///< by phase, in first-use order

@@ -5,6 +5,7 @@
 /// against the robots' `tool_orientation_tolerance_deg` / `tool_yaw_tolerance_deg`.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -69,10 +70,11 @@ struct ToolOrientationCheck {
 /// rate (tilt margin / ω, yaw margin · cos(tilt) / ω; at most 0.25 s): a held wrist (ω = 0) takes
 /// 0.25 s steps, and between steps the tolerance provably holds. Steps are never shorter than
 /// @p step_s (a margin that needs less is checked only at step_s). Robots without a tolerance
-/// (the worst tilt and yaw of the report) are sampled every @p step_s.
+/// (the worst tilt and yaw of the report) are sampled every @p step_s. Only the robots in the
+/// @p robots mask (bit r) are checked, to the latest end of theirs; the others' trajectories are
+/// not read and their stats stay at the defaults.
 /// @throws multiarm::Error when the count or a dof does not match the scene, or step_s <= 0.
-ToolOrientationCheck checkToolOrientation(const scene::Scene& scene,
-                                          const std::vector<trajectory::JointTrajectory>& trajectories,
-                                          double step_s = 1e-3);
+ToolOrientationCheck checkToolOrientation(const scene::Scene& scene, const trajectory::RobotTrajectories& trajectories,
+                                          double step_s = 1e-3, std::uint64_t robots = ~std::uint64_t{0});
 
 }  // namespace multiarm::planning
