@@ -3,10 +3,19 @@
 //   same through the OMPL validity checker with its bounds check and lock),
 // - full minimum-distance queries per second (robot–robot, self and obstacle, exact),
 // - the same two queries for one robot against the static scene (CollisionRequest::robots),
-// - motion validation of random segments: the certified validator vs OMPL's discrete one at 1 %.
-// Run: <builddir>/benchmarks/collision_benchmark --benchmark_min_time=1 (a Release build).
+// - motion validation of random segments: the certified validator vs OMPL's discrete one at 1 %,
+// - the anchor: the same two queries written by hand as a user of OMPL + FCL would (BM_Fcl*):
+//   one fcl::CollisionObjectd per collision shape, posed by kinematics::forwardKinematics,
+//   checked through an fcl::DynamicAABBTreeCollisionManagerd with the scene's allowed pairs.
+// Run: <builddir>/benchmarks/collision_benchmark --benchmark_repetitions=3 (a Release build);
+// compare ours with the anchor within one run (the machine's speed drifts between minutes).
 #include <benchmark/benchmark.h>
-
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
 #include <ompl/base/ScopedState.h>
 
 #include <algorithm>
@@ -15,6 +24,7 @@
 #include <vector>
 
 #include "multiarm/collision/collision_world.hpp"
+#include "multiarm/kinematics/forward_kinematics.hpp"
 #include "multiarm/planning/certification/certified_segment.hpp"
 #include "multiarm/planning/ompl/certified_motion_validator.hpp"
 #include "multiarm/planning/ompl/space_information.hpp"
@@ -76,12 +86,250 @@ void minimumDistance(benchmark::State& state, std::uint64_t robots) {
   request.robots = robots;
   for (const auto& q : qs) benchmark::DoNotOptimize(world.distance(q, request));  // warm-up, untimed
   std::size_t k = 0;
+  long exact = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(world.distance(qs[k], request));
+    const collision::DistanceResult d = world.distance(qs[k], request);
+    exact += d.narrow_phase_checks;
+    benchmark::DoNotOptimize(d);
+    k = (k + 1) % qs.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["exact_pair_distances"] = static_cast<double>(exact) / static_cast<double>(state.iterations());
+}
+
+/// The anchors' common part, as a user of plain OMPL + FCL writes it: every collision shape an
+/// fcl::CollisionObjectd, the robots posed by kinematics::forwardKinematics, and which pairs are
+/// checked (CollisionWorld's choice: not two obstacles, not two shapes of one link, not an allowed
+/// pair of the scene).
+class FclScene {
+ public:
+  explicit FclScene(const scene::Scene& scene) : scene_(scene) {
+    for (int r = 0; r < scene.robotCount(); ++r) {
+      const scene::Robot& robot = scene.robots()[r];
+      fk_.push_back(kinematics::makeForwardKinematicsResult(robot.chain));
+      for (int l = 0; l < static_cast<int>(robot.links.size()); ++l) {
+        for (const auto& cs : robot.links[l].shapes) add(cs.shape, scene::BodyRef{r, l, -1}, cs.origin);
+      }
+    }
+    for (int o = 0; o < static_cast<int>(scene.obstacles().size()); ++o) {
+      add(scene.obstacles()[o].shape, scene::BodyRef{-1, -1, o}, scene.obstacles()[o].pose);
+    }
+  }
+
+  void pose(const Eigen::VectorXd& q) {
+    for (int r = 0; r < scene_.robotCount(); ++r) {
+      const scene::Robot& robot = scene_.robots()[r];
+      kinematics::forwardKinematics(robot.chain, q.segment(robot.offset, robot.dof()), fk_[r]);
+    }
+    for (auto& b : bodies_) {
+      if (!b.ref.isRobot()) continue;
+      const scene::Robot& robot = scene_.robots()[b.ref.robot];
+      b.object->setTransform(robot.base * fk_[b.ref.robot].link_poses[robot.links[b.ref.link].chain_link] * b.origin);
+      b.object->computeAABB();
+    }
+  }
+
+  int size() const { return static_cast<int>(bodies_.size()); }
+  fcl::CollisionObjectd* object(int k) const { return bodies_[k].object.get(); }
+  /// Index of an object (its user data).
+  static int index(const fcl::CollisionObjectd* o) {
+    return static_cast<int>(reinterpret_cast<std::intptr_t>(o->getUserData()));
+  }
+  /// Whether the pair is checked; robots_only: links of two different robots only.
+  bool checked(int i, int j, bool robots_only) const {
+    const scene::BodyRef& a = bodies_[i].ref;
+    const scene::BodyRef& b = bodies_[j].ref;
+    if (!a.isRobot() && !b.isRobot()) return false;
+    if (a.robot == b.robot && a.link == b.link) return false;
+    if (robots_only && (!a.isRobot() || !b.isRobot() || a.robot == b.robot)) return false;
+    return !scene_.isAllowed(a, b);
+  }
+  double safetyDistance() const { return scene_.safetyDistance(); }
+
+ private:
+  struct Body {
+    scene::BodyRef ref;
+    Eigen::Isometry3d origin;  // in the link frame (robots) or the world (obstacles)
+    std::unique_ptr<fcl::CollisionObjectd> object;
+  };
+
+  void add(const scene::Shape& s, const scene::BodyRef& ref, const Eigen::Isometry3d& origin) {
+    std::shared_ptr<fcl::CollisionGeometryd> g;
+    if (s.kind == scene::ShapeKind::Box) g = std::make_shared<fcl::Boxd>(s.size);
+    if (s.kind == scene::ShapeKind::Cylinder) g = std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+    if (s.kind == scene::ShapeKind::Sphere) g = std::make_shared<fcl::Sphered>(s.radius);
+    Body b{ref, origin, std::make_unique<fcl::CollisionObjectd>(g, origin)};
+    b.object->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(bodies_.size())));
+    b.object->computeAABB();
+    bodies_.push_back(std::move(b));
+  }
+
+  const scene::Scene& scene_;
+  std::vector<kinematics::ForwardKinematicsResult> fk_;
+  std::vector<Body> bodies_;
+};
+
+/// Anchor 1: the objects in one fcl::DynamicAABBTreeCollisionManagerd; collide for contact, then
+/// distance over robot-robot pairs for the safety distance; distance for the minimum. The scene's
+/// pair choice is made in the callbacks.
+class FclAnchor {
+ public:
+  explicit FclAnchor(const scene::Scene& scene) : fcl_(scene) {
+    std::vector<fcl::CollisionObjectd*> raw;
+    for (int k = 0; k < fcl_.size(); ++k) raw.push_back(fcl_.object(k));
+    manager_.registerObjects(raw);
+    manager_.setup();
+  }
+
+  /// Not in collision, and no two robots closer than the scene's safety distance.
+  bool valid(const Eigen::VectorXd& q) {
+    pose(q);
+    Query query{this, false, fcl_.safetyDistance(), false};
+    manager_.collide(&query, &FclAnchor::collideCallback);
+    if (query.hit) return false;
+    if (query.margin <= 0.0) return true;
+    query.robots_only = true;
+    manager_.distance(&query, &FclAnchor::distanceCallback);
+    return !query.hit;
+  }
+
+  /// Minimum distance over every checked pair (robot-robot, self, robot-obstacle) [m].
+  double minimumDistance(const Eigen::VectorXd& q) {
+    pose(q);
+    Query query{this, false, 0.0, false};
+    manager_.distance(&query, &FclAnchor::distanceCallback);
+    return query.best;
+  }
+
+ private:
+  struct Query {
+    FclAnchor* self;
+    bool hit;
+    double margin;     // safety distance: a robot-robot distance below it is a hit
+    bool robots_only;  // the distance pass of valid(): robot-robot pairs only
+    double best = std::numeric_limits<double>::infinity();
+  };
+
+  void pose(const Eigen::VectorXd& q) {
+    fcl_.pose(q);
+    manager_.update();
+  }
+
+  static bool collideCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data) {
+    auto& query = *static_cast<Query*>(data);
+    if (!query.self->fcl_.checked(FclScene::index(o1), FclScene::index(o2), false)) return false;
+    fcl::CollisionRequestd request;
+    fcl::CollisionResultd result;
+    query.hit = fcl::collide(o1, o2, request, result) > 0;
+    return query.hit;  // stop at the first contact
+  }
+
+  static bool distanceCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data, double& dist) {
+    auto& query = *static_cast<Query*>(data);
+    if (!query.self->fcl_.checked(FclScene::index(o1), FclScene::index(o2), query.robots_only)) return false;
+    fcl::DistanceRequestd request;
+    fcl::DistanceResultd result;
+    const double d = std::max(0.0, fcl::distance(o1, o2, request, result));
+    query.best = std::min(query.best, d);
+    dist = query.best;
+    if (query.robots_only && d < query.margin) query.hit = true;
+    return query.hit || query.best <= 0.0;
+  }
+
+  FclScene fcl_;
+  fcl::DynamicAABBTreeCollisionManagerd manager_;
+};
+
+/// Anchor 2: the checked pairs listed once, each tested with fcl::collide / fcl::distance after a
+/// world-AABB check (contact: the AABBs overlap; safety distance and minimum: the AABBs' gap is
+/// below the margin or the best distance so far).
+class FclPairsAnchor {
+ public:
+  explicit FclPairsAnchor(const scene::Scene& scene) : fcl_(scene) {
+    for (int i = 0; i < fcl_.size(); ++i) {
+      for (int j = i + 1; j < fcl_.size(); ++j) {
+        if (fcl_.checked(i, j, false)) pairs_.push_back({fcl_.object(i), fcl_.object(j), fcl_.checked(i, j, true)});
+      }
+    }
+  }
+
+  bool valid(const Eigen::VectorXd& q) {
+    fcl_.pose(q);
+    for (const Pair& p : pairs_) {
+      if (!p.a->getAABB().overlap(p.b->getAABB())) continue;
+      fcl::CollisionRequestd request;
+      fcl::CollisionResultd result;
+      if (fcl::collide(p.a, p.b, request, result) > 0) return false;
+    }
+    const double margin = fcl_.safetyDistance();
+    if (margin <= 0.0) return true;
+    for (const Pair& p : pairs_) {
+      if (!p.robots || p.a->getAABB().distance(p.b->getAABB()) >= margin) continue;
+      fcl::DistanceRequestd request;
+      fcl::DistanceResultd result;
+      if (fcl::distance(p.a, p.b, request, result) < margin) return false;
+    }
+    return true;
+  }
+
+  double minimumDistance(const Eigen::VectorXd& q) {
+    fcl_.pose(q);
+    double best = std::numeric_limits<double>::infinity();
+    for (const Pair& p : pairs_) {
+      if (p.a->getAABB().distance(p.b->getAABB()) >= best) continue;
+      fcl::DistanceRequestd request;
+      fcl::DistanceResultd result;
+      best = std::min(best, std::max(0.0, fcl::distance(p.a, p.b, request, result)));
+    }
+    return best;
+  }
+
+ private:
+  struct Pair {
+    fcl::CollisionObjectd* a;
+    fcl::CollisionObjectd* b;
+    bool robots;  // links of two different robots (the safety distance applies)
+  };
+  FclScene fcl_;
+  std::vector<Pair> pairs_;
+};
+
+template <typename Anchor>
+void fclValidity(benchmark::State& state) {
+  Anchor anchor(sandPool());
+  const auto qs = uniformStates(kStates, kSeed);
+  std::size_t k = 0;
+  long valid = 0;
+  for (auto _ : state) {
+    const bool ok = anchor.valid(qs[k]);
+    valid += ok;
+    benchmark::DoNotOptimize(ok);
+    k = (k + 1) % qs.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["valid_fraction"] = static_cast<double>(valid) / static_cast<double>(state.iterations());
+}
+
+template <typename Anchor>
+void fclMinimumDistance(benchmark::State& state) {
+  Anchor anchor(sandPool());
+  const auto qs = uniformStates(kStates, kSeed);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(anchor.minimumDistance(qs[k]));
     k = (k + 1) % qs.size();
   }
   state.SetItemsProcessed(state.iterations());
 }
+
+void BM_FclValidity(benchmark::State& state) { fclValidity<FclAnchor>(state); }
+BENCHMARK(BM_FclValidity);
+void BM_FclMinimumDistance(benchmark::State& state) { fclMinimumDistance<FclAnchor>(state); }
+BENCHMARK(BM_FclMinimumDistance);
+void BM_FclPairsValidity(benchmark::State& state) { fclValidity<FclPairsAnchor>(state); }
+BENCHMARK(BM_FclPairsValidity);
+void BM_FclPairsMinimumDistance(benchmark::State& state) { fclMinimumDistance<FclPairsAnchor>(state); }
+BENCHMARK(BM_FclPairsMinimumDistance);
 
 constexpr std::uint64_t kAllRobots = ~std::uint64_t{0};
 constexpr std::uint64_t kTransmitterOnly = 0b01;  // one arm against the static scene
