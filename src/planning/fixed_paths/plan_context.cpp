@@ -50,8 +50,8 @@ const FixedPathsResult& PlanContext::fixedPaths() {
 collision::CollisionType PlanContext::classification() {
   if (!type_) {
     const FixedPathsResult& fixed = fixedPaths();
-    // Past the deadline the plan's collision model is not built for it (the strategy that asked
-    // gives up on the deadline itself): not classified, None.
+    // Past the deadline no classification queries are made (the strategy that asked gives up on
+    // the deadline itself): not classified, None.
     if (fixed.ok() && deadline_.passed()) return collision::CollisionType::None;
     type_ = collision::CollisionType::None;
     if (fixed.ok()) {
