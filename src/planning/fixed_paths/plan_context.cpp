@@ -39,7 +39,7 @@ const FixedPathsResult& PlanContext::fixedPaths() {
     clock_.skip();
     FixedPathsRequest request = fixedPathsRequest(options_, scene_.robotCount());
     request.deadline = deadline_;
-    fixed_ = planning::fixedPaths(scene_, problem_, request);
+    fixed_ = planning::fixedPaths(world(), problem_, request);  // the plan's one collision model
     ++statistics_.fixed_path_builds;
     statistics_.addQueries("fixed_paths", fixed_->distance_queries);
     clock_.lap(shared_, "paths");
@@ -50,8 +50,8 @@ const FixedPathsResult& PlanContext::fixedPaths() {
 collision::CollisionType PlanContext::classification() {
   if (!type_) {
     const FixedPathsResult& fixed = fixedPaths();
-    // Past the deadline the plan's collision model is not built for it (the strategy that asked
-    // gives up on the deadline itself): not classified, None.
+    // Past the deadline no classification queries are made (the strategy that asked gives up on
+    // the deadline itself): not classified, None.
     if (fixed.ok() && deadline_.passed()) return collision::CollisionType::None;
     type_ = collision::CollisionType::None;
     if (fixed.ok()) {
