@@ -120,7 +120,7 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
   pinHeldWrists(scene, context.problem(), si);
   clock.lap(result.report, "setup");
   const CertificationSettings certification = context.certification();
-  auto certify = [&](const std::vector<trajectory::JointTrajectory>& trajectories, bool check_jerk = false) {
+  auto certify = [&](const trajectory::RobotTrajectories& trajectories, bool check_jerk = false) {
     CertificationSettings settings = certification;
     settings.check_jerk = settings.check_jerk || check_jerk;
     const CertificationResult c = certifyTrajectories(world, trajectories, settings);
@@ -160,7 +160,7 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
     result.reason = "fixed paths: " + fixed_paths.reason;
     return finish();
   }
-  const std::vector<trajectory::JointTrajectory> fixed = fixed_paths.trajectories();
+  const trajectory::RobotTrajectories fixed = fixed_paths.trajectories();
   const std::string path_note = fixed_paths.note(options.profile);
   const SynchronousPath original = sampleSynchronous(scene, fixed, pm.path_samples);
   clock.lap(result.report, "paths");
@@ -220,7 +220,7 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
     blend.deadline = deadline;
     if (pm.smooth_timing) blend.max_duration = restAtCornersMakespan(scene, modified, options.profile);
     const BlendedTimingResult blended =
-        blendAndCertify(scene, blend, [&](const std::vector<trajectory::JointTrajectory>& trajectories) {
+        blendAndCertify(scene, blend, [&](const trajectory::RobotTrajectories& trajectories) {
           if (!options.certification.enabled) {
             SmoothingVerdict v;
             v.ok = true;
@@ -254,7 +254,7 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
   request.waypoints = modified.waypoints;
   request.profile = options.profile;
   request.stops = restAtPlannerCorners(modified);
-  const TrajectoryCertifier certifier = [&](const std::vector<trajectory::JointTrajectory>& trajectories) {
+  const TrajectoryCertifier certifier = [&](const trajectory::RobotTrajectories& trajectories) {
     if (!options.certification.enabled) {
       SmoothingVerdict v;
       v.ok = true;

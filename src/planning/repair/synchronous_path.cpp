@@ -16,8 +16,7 @@ namespace {
 constexpr double kLimitRounding = 1e-9;
 }  // namespace
 
-SynchronousPath sampleSynchronous(const scene::Scene& scene, const std::vector<tr::JointTrajectory>& trajectories,
-                                  int samples) {
+SynchronousPath sampleSynchronous(const scene::Scene& scene, const tr::RobotTrajectories& trajectories, int samples) {
   if (samples < 2) throw Error("synchronous sampling: samples = " + std::to_string(samples) + ", need >= 2");
   if (static_cast<int>(trajectories.size()) != scene.robotCount()) {
     throw Error("synchronous sampling: " + std::to_string(trajectories.size()) + " trajectories for " +

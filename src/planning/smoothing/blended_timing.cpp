@@ -68,10 +68,9 @@ tr::BlendedPath compositePath(const scene::Scene& scene, const std::vector<Eigen
 
 }  // namespace
 
-std::vector<tr::JointTrajectory> blendedTiming(const scene::Scene& scene, const std::vector<Eigen::VectorXd>& waypoints,
-                                               double tolerance, const Eigen::VectorXd& scale, int grid_intervals,
-                                               const LimitScaling& scaling, double max_duration,
-                                               double* acceleration_share) {
+tr::RobotTrajectories blendedTiming(const scene::Scene& scene, const std::vector<Eigen::VectorXd>& waypoints,
+                                    double tolerance, const Eigen::VectorXd& scale, int grid_intervals,
+                                    const LimitScaling& scaling, double max_duration, double* acceleration_share) {
   const tr::BlendedPath path = compositePath(scene, waypoints, tolerance, scale);
   tr::TimeOptimalRequest limits;
   limits.max_velocity = scaling.velocity * scene.compositeVelocity();
@@ -92,7 +91,7 @@ std::vector<tr::JointTrajectory> blendedTiming(const scene::Scene& scene, const 
       smooth.give_up_beyond = max_duration;  // a round already longer ends that share's rounds
       tr::TimeOptimalResult timed = tr::timeOptimalTrajectory(path, smooth);
       if (timed.gave_up || timed.duration > max_duration) continue;
-      std::vector<tr::JointTrajectory> robots = splitByRobot(scene, timed.trajectory);
+      tr::RobotTrajectories robots = splitByRobot(scene, timed.trajectory);
       // A robot whose own path reverses passes zero velocity; at a low acceleration it stays
       // below the stop speed for ≥ 10 ms (the transmitter on san_diego seed 2 at 0.35: 67 ms),
       // a stop the time-optimal timing does not make. Only the corners left unblended may stop.

@@ -340,8 +340,8 @@ CertifiedSmoothingResult smoothAndCertify(const scene::Scene& scene, CompositeSm
   }
 }
 
-std::vector<tr::JointTrajectory> splitByRobot(const scene::Scene& scene, const tr::JointTrajectory& all) {
-  std::vector<tr::JointTrajectory> out;
+tr::RobotTrajectories splitByRobot(const scene::Scene& scene, const tr::JointTrajectory& all) {
+  tr::RobotTrajectories out;
   out.reserve(static_cast<size_t>(scene.robotCount()));
   for (const auto& robot : scene.robots()) {
     std::vector<tr::PiecewisePolynomial> joints(all.joints().begin() + robot.offset,

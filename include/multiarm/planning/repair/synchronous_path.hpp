@@ -24,7 +24,7 @@ struct SynchronousPath {
 /// [0, longest end time]; a robot that has finished stays at its goal. A position within 1e-9 past
 /// a joint limit (the rounding of a profile evaluated at a goal on the limit) is put on the limit.
 /// @throws multiarm::Error when samples < 2 or the trajectories do not match the scene.
-SynchronousPath sampleSynchronous(const scene::Scene& scene,
-                                  const std::vector<trajectory::JointTrajectory>& trajectories, int samples);
+SynchronousPath sampleSynchronous(const scene::Scene& scene, const trajectory::RobotTrajectories& trajectories,
+                                  int samples);
 
 }  // namespace multiarm::planning

@@ -47,11 +47,11 @@ struct BlendedTimingRequest {
 
 /// Outcome of blendAndCertify().
 struct BlendedTimingResult {
-  bool ok = false;                                  ///< the last timing was accepted by the certifier
-  std::string reason;                               ///< why not
-  std::vector<trajectory::JointTrajectory> robots;  ///< one per robot (scene order), from t = 0, at rest at both ends
-  Eigen::VectorXd blend_scale;                      ///< per waypoint: the blend scale used (0: stops there)
-  int shrinks = 0;                                  ///< blends halved or dropped before the end
+  bool ok = false;                       ///< the last timing was accepted by the certifier
+  std::string reason;                    ///< why not
+  trajectory::RobotTrajectories robots;  ///< one per robot (scene order), from t = 0, at rest at both ends
+  Eigen::VectorXd blend_scale;           ///< per waypoint: the blend scale used (0: stops there)
+  int shrinks = 0;                       ///< blends halved or dropped before the end
   /// The fraction of the acceleration limits the chosen timing plans with (1: time-optimal).
   double acceleration_share = 1.0;
   SmoothingVerdict verdict;  ///< the certifier's verdict on the last timing
@@ -87,12 +87,11 @@ inline constexpr double kSmoothPathJerkShare = 0.8;
 /// unbuilt) and has no more interior stops (countInteriorStops) than the path has unblended
 /// corners times robots, and the time-optimal one when none is. @p acceleration_share (if given) receives
 /// the share used (1: time-optimal). @throws multiarm::Error as BlendedPath and timeOptimalTrajectory().
-std::vector<trajectory::JointTrajectory> blendedTiming(const scene::Scene& scene,
-                                                       const std::vector<Eigen::VectorXd>& waypoints, double tolerance,
-                                                       const Eigen::VectorXd& scale, int grid_intervals = 400,
-                                                       const LimitScaling& scaling = {},
-                                                       double max_duration = std::numeric_limits<double>::infinity(),
-                                                       double* acceleration_share = nullptr);
+trajectory::RobotTrajectories blendedTiming(const scene::Scene& scene, const std::vector<Eigen::VectorXd>& waypoints,
+                                            double tolerance, const Eigen::VectorXd& scale, int grid_intervals = 400,
+                                            const LimitScaling& scaling = {},
+                                            double max_duration = std::numeric_limits<double>::infinity(),
+                                            double* acceleration_share = nullptr);
 
 /// Blends, times, certifies and shrinks (see the file comment).
 /// @throws multiarm::Error on fewer than two waypoints, a waypoint of the wrong size, all

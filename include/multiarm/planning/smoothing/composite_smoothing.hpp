@@ -71,7 +71,7 @@ struct CompositeSmoothingResult {
   trajectory::ProfileType profile = trajectory::ProfileType::CubicSpline;  ///< the profile used
   bool monotone = false;  ///< the monotone quintic Hermite was used instead of `profile`
   /// One trajectory per robot (scene order), all with the same knot times.
-  std::vector<trajectory::JointTrajectory> robots;
+  trajectory::RobotTrajectories robots;
   /// Time of each waypoint [s] (K entries; for five-cubic the two free interior knots are not
   /// waypoints and are not listed).
   std::vector<double> waypoint_times;
@@ -80,8 +80,7 @@ struct CompositeSmoothingResult {
 };
 
 /// A composite trajectory (Scene::totalDof() joints) as one trajectory per robot (scene order).
-std::vector<trajectory::JointTrajectory> splitByRobot(const scene::Scene& scene,
-                                                      const trajectory::JointTrajectory& all);
+trajectory::RobotTrajectories splitByRobot(const scene::Scene& scene, const trajectory::JointTrajectory& all);
 
 /// Smooths and time-scales a composite path (no certification).
 /// Initial segment durations are the time the slowest joint needs at its velocity limit
@@ -111,7 +110,7 @@ struct CertificationResult;
 SmoothingVerdict verdictOf(const CertificationResult& certification);
 
 /// Certifies one set of per-robot trajectories (the planning module's certification path).
-using TrajectoryCertifier = std::function<SmoothingVerdict(const std::vector<trajectory::JointTrajectory>&)>;
+using TrajectoryCertifier = std::function<SmoothingVerdict(const trajectory::RobotTrajectories&)>;
 
 /// Result of smoothAndCertify().
 struct CertifiedSmoothingResult {
