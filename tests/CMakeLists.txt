@@ -6,13 +6,17 @@ target_compile_definitions(multiarm_test_support INTERFACE
   MULTIARM_CLI_PATH="$<TARGET_FILE:multiarm_cli>")
 target_link_libraries(multiarm_test_support INTERFACE GTest::gtest_main Eigen3::Eigen)
 
+# Time limit of one GoogleTest case [s]; tools/sanitizers.sh raises it (ASan + UBSan at -O1 run
+# the heaviest property tests, dense checks of every shipped plan, several times slower).
+set(MULTIARM_TEST_TIMEOUT 300 CACHE STRING "time limit of one GoogleTest case [s]")
+
 # multiarm_add_test(NAME SOURCES ... DEPENDS ...): one GoogleTest binary, tests discovered by ctest.
 function(multiarm_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;DEPENDS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_compile_options(${name} PRIVATE ${MULTIARM_WARNINGS})
   target_link_libraries(${name} PRIVATE multiarm_test_support ${T_DEPENDS})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${MULTIARM_TEST_TIMEOUT})
 endfunction()
 
 foreach(module core kinematics trajectory scene collision planning io cli viz cmake_consumer include_order python slurm)

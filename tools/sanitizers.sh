@@ -16,7 +16,7 @@ flags+=" -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 cmake -S . -B "$build" "${launcher[@]}" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="$flags" \
-  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DMULTIARM_BUILD_BENCHMARKS=OFF \
+  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DMULTIARM_BUILD_BENCHMARKS=OFF -DMULTIARM_TEST_TIMEOUT=1500 \
   -DMULTIARM_BUILD_PYTHON=OFF  # an uninstrumented interpreter cannot load an ASan module
 cmake --build "$build" -j2
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1:${ASAN_OPTIONS:-}"

@@ -104,8 +104,14 @@ SegmentCertificationResult certifySegment(collision::CollisionWorld& world, cons
                                           const Eigen::Ref<const Eigen::VectorXd>& qb,
                                           const SegmentCertificationRequest& request) {
   checkRequest(request);
+  // Before the stepper: its qb - qa must not read past a short vector (in a build without
+  // Eigen's asserts that is an out-of-bounds read, not an error).
+  const Eigen::Index dof = world.scene().totalDof();
+  if (qa.size() != dof || qb.size() != dof)
+    throw Error("certifySegment: scene '" + world.scene().name() + "' has " + std::to_string(dof) +
+                " joints, the segment's ends have " + std::to_string(qa.size()) + " and " + std::to_string(qb.size()));
   SegmentCertificationResult result;
-  Stepper stepper(world, qa, qb, request, result);  // checks the sizes (motionBound)
+  Stepper stepper(world, qa, qb, request, result);
 
   auto stop = [&](double rho, double s, double last_free) {
     result.status = rho == -2.0 ? SegmentStatus::Unresolved : SegmentStatus::Blocked;
