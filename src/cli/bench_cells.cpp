@@ -168,11 +168,16 @@ int runBenchCells(const std::vector<BenchJob>& jobs, const Suite& suite, const i
       // held per call): they run side by side, one thread each, every run in its own slot.
       std::vector<io::BenchmarkRun> runs(group.size());
       std::mutex progress_mutex;
-      parallelFor(static_cast<int>(group.size()), resolveThreads(suite.threads), [&](int index, int) {
-        runs[static_cast<std::size_t>(index)] = planCell(job, suite, group[static_cast<std::size_t>(index)]);
-        const std::lock_guard<std::mutex> lock(progress_mutex);
-        progress.tick();
-      });
+      // Only time adjustment's runs side by side: two path-modification runs at once drew from OMPL's
+      // process-wide random generator in turn (seed 2 of crossing differed with 2 threads), so
+      // strategies that plan with OMPL run one at a time.
+      const bool side_by_side = suite.strategies[strategy] == planning::Strategy::TimeAdjustment;
+      parallelFor(
+          static_cast<int>(group.size()), side_by_side ? resolveThreads(suite.threads) : 1, [&](int index, int) {
+            runs[static_cast<std::size_t>(index)] = planCell(job, suite, group[static_cast<std::size_t>(index)]);
+            const std::lock_guard<std::mutex> lock(progress_mutex);
+            progress.tick();
+          });
       manifest.runs.insert(manifest.runs.end(), runs.begin(), runs.end());
       rows.push_back(io::summarizeRuns(runs));
     }

@@ -29,6 +29,8 @@ TEST(ThreadsOption, PlanWritesTheSameTrajectoryForOneAndTwoThreads) {
   EXPECT_EQ(a["report"]["makespan_s"], b["report"]["makespan_s"]);
 }
 
+// A time limit far above what the runs take: a run that reaches its limit (under the sanitizers, two
+// runs side by side) simplifies its repaired path less, and the outcome then depends on the clock.
 TEST(ThreadsOption, BenchOutcomesDoNotDependOnTheThreadCount) {
   const std::string dir = ::testing::TempDir() + "threads_bench_";
   auto run = [&](int threads) {
@@ -36,7 +38,7 @@ TEST(ThreadsOption, BenchOutcomesDoNotDependOnTheThreadCount) {
     std::filesystem::remove_all(out);
     const auto r = runCli("bench " + sourcePath("environments/sand_pool.yaml") +
                           " --problems crossing --strategies time-adjust,path-modify --planners RRTConnect --runs 4 "
-                          "--time-limit 5 --threads " +
+                          "--time-limit 120 --threads " +
                           std::to_string(threads) + " --out " + out);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     // runs.csv: problem, strategy, seed, status, planning time, makespan — all but the time.
