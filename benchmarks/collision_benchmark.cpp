@@ -338,10 +338,10 @@ void BM_CollideRandomStates(benchmark::State& state) { collideRandomStates(state
 BENCHMARK(BM_CollideRandomStates);
 
 void BM_OmplValidityChecker(benchmark::State& state) {
-  auto si = planning::makeSpaceInformation(sandPool());
-  const auto& space = planning::compositeSpace(*si);
+  auto si = planning::ompl::makeSpaceInformation(sandPool());
+  const auto& space = planning::ompl::compositeSpace(*si);
   const auto qs = uniformStates(kStates, kSeed);
-  std::vector<ompl::base::ScopedState<>> states;
+  std::vector<::ompl::base::ScopedState<>> states;
   for (const auto& q : qs) {
     states.emplace_back(si);
     space.fromVector(q, states.back().get());
@@ -369,17 +369,17 @@ BENCHMARK(BM_MinimumDistanceOneRobotMasked);
 /// Segments as an RRT makes them: from a valid random state towards a random state, at most
 /// OMPL's default range (0.2 × the space's maximum extent) long.
 struct Segments {
-  ompl::base::SpaceInformationPtr si;
-  std::vector<ompl::base::ScopedState<>> from, to;
+  ::ompl::base::SpaceInformationPtr si;
+  std::vector<::ompl::base::ScopedState<>> from, to;
 };
 
-Segments makeSegments(const ompl::base::SpaceInformationPtr& si) {
-  const auto& space = planning::compositeSpace(*si);
+Segments makeSegments(const ::ompl::base::SpaceInformationPtr& si) {
+  const auto& space = planning::ompl::compositeSpace(*si);
   Segments s{si, {}, {}};
   const auto qs = uniformStates(8 * kSegments, kSeed + 1);
   const double range = 0.2 * si->getMaximumExtent();
   for (std::size_t k = 0; k + 1 < qs.size() && static_cast<int>(s.from.size()) < kSegments; k += 2) {
-    ompl::base::ScopedState<> a(si), b(si);
+    ::ompl::base::ScopedState<> a(si), b(si);
     space.fromVector(qs[k], a.get());
     if (!si->isValid(a.get())) continue;
     Eigen::VectorXd d = qs[k + 1] - qs[k];
@@ -405,8 +405,8 @@ void runSegments(benchmark::State& state, const Segments& s) {
 }
 
 void BM_CertifiedSegment(benchmark::State& state) {
-  auto si = planning::makeSpaceInformation(sandPool());
-  auto mv = std::dynamic_pointer_cast<planning::CertifiedMotionValidator>(si->getMotionValidator());
+  auto si = planning::ompl::makeSpaceInformation(sandPool());
+  auto mv = std::dynamic_pointer_cast<planning::ompl::CertifiedMotionValidator>(si->getMotionValidator());
   const Segments s = makeSegments(si);
   mv->resetDistanceQueries();
   runSegments(state, s);
@@ -419,13 +419,14 @@ BENCHMARK(BM_CertifiedSegment)->Unit(benchmark::kMicrosecond);
 /// rejected segment (where the certified validator's time goes).
 void BM_CertifiedSegmentByOutcome(benchmark::State& state) {
   collision::CollisionWorld world(sandPool());
-  auto si = planning::makeSpaceInformation(world);
-  const auto& space = planning::compositeSpace(*si);
+  auto si = planning::ompl::makeSpaceInformation(world);
+  const auto& space = planning::ompl::compositeSpace(*si);
   const Segments s = makeSegments(si);
   std::size_t k = 0;
   double free_queries = 0, blocked_queries = 0, free_count = 0, blocked_count = 0;
   for (auto _ : state) {
-    const auto r = planning::certifySegment(world, space.view(s.from[k].get()), space.view(s.to[k].get()));
+    const auto r =
+        planning::certification::certifySegment(world, space.view(s.from[k].get()), space.view(s.to[k].get()));
     (r.free() ? free_queries : blocked_queries) += r.distance_queries;
     (r.free() ? free_count : blocked_count) += 1;
     k = (k + 1) % s.from.size();
@@ -437,11 +438,12 @@ void BM_CertifiedSegmentByOutcome(benchmark::State& state) {
 BENCHMARK(BM_CertifiedSegmentByOutcome)->Unit(benchmark::kMicrosecond);
 
 void BM_DiscreteSegment1Percent(benchmark::State& state) {
-  planning::SpaceInformationOptions o;
-  o.motion_validation = planning::MotionValidation::Discrete;
+  planning::ompl::SpaceInformationOptions o;
+  o.motion_validation = planning::ompl::MotionValidation::Discrete;
   o.discrete_resolution = 0.01;
-  auto si = planning::makeSpaceInformation(sandPool(), o);
-  const auto checker = std::dynamic_pointer_cast<planning::CompositeValidityChecker>(si->getStateValidityChecker());
+  auto si = planning::ompl::makeSpaceInformation(sandPool(), o);
+  const auto checker =
+      std::dynamic_pointer_cast<planning::ompl::CompositeValidityChecker>(si->getStateValidityChecker());
   const Segments s = makeSegments(si);
   const std::uint64_t before = checker->checkCount();
   runSegments(state, s);

@@ -29,14 +29,14 @@ namespace {
 
 const ms::Scene& sandPool() {
   static const ms::Scene scene = [] {
-    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
     return ms::Scene::fromFile(std::string(MULTIARM_SOURCE_DIR) + "/environments/sand_pool.yaml");
   }();
   return scene;
 }
 
 /// Independent re-check at 1 ms: any collision or safety violation.
-bool collidesDense(const ms::Scene& scene, const mp::PlanResult& r) {
+bool collidesDense(const ms::Scene& scene, const mp::types::PlanResult& r) {
   multiarm::collision::CollisionWorld world(scene);
   double end = 0.0;
   for (const auto& t : r.trajectories) end = std::max(end, t.endTime());
@@ -49,19 +49,19 @@ bool collidesDense(const ms::Scene& scene, const mp::PlanResult& r) {
 void BM_PathModification(benchmark::State& state, const std::string& problem_name, double blend_tolerance) {
   const ms::Scene& scene = sandPool();
   const ms::Problem& problem = scene.problem(problem_name);
-  mp::PlanOptions options;
-  options.strategy = mp::Strategy::PathModification;
+  mp::types::PlanOptions options;
+  options.strategy = mp::types::Strategy::PathModification;
   options.time_limit_s = 5.0;
   options.blend_tolerance = blend_tolerance;
   std::uint32_t seed = 1;
   int runs = 0, solved = 0, certified = 0, colliding = 0;
   std::map<std::string, double> phases;
-  std::vector<mp::PlanResult> results;
+  std::vector<mp::types::PlanResult> results;
   std::vector<double> wall_ms;
   for (auto _ : state) {
     options.seed = seed++;
     const auto t0 = std::chrono::steady_clock::now();
-    mp::PlanResult r = mp::planPathModification(scene, problem, options);
+    mp::types::PlanResult r = mp::path_modification::planPathModification(scene, problem, options);
     wall_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     ++runs;
     solved += r.solved() ? 1 : 0;
@@ -90,7 +90,7 @@ void BM_PathModification(benchmark::State& state, const std::string& problem_nam
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_PathModification, crossing_blended, std::string("crossing"), mp::kDefaultBlendTolerance)
+BENCHMARK_CAPTURE(BM_PathModification, crossing_blended, std::string("crossing"), mp::types::kDefaultBlendTolerance)
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
@@ -98,7 +98,7 @@ BENCHMARK_CAPTURE(BM_PathModification, crossing_rest_at_corners, std::string("cr
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
-BENCHMARK_CAPTURE(BM_PathModification, head_on_blended, std::string("head_on"), mp::kDefaultBlendTolerance)
+BENCHMARK_CAPTURE(BM_PathModification, head_on_blended, std::string("head_on"), mp::types::kDefaultBlendTolerance)
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
@@ -106,7 +106,7 @@ BENCHMARK_CAPTURE(BM_PathModification, head_on_rest_at_corners, std::string("hea
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
-BENCHMARK_CAPTURE(BM_PathModification, san_diego_blended, std::string("san_diego"), mp::kDefaultBlendTolerance)
+BENCHMARK_CAPTURE(BM_PathModification, san_diego_blended, std::string("san_diego"), mp::types::kDefaultBlendTolerance)
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);

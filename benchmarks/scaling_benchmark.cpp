@@ -34,7 +34,7 @@ const ms::Scene& row(int n) {
   static std::map<int, std::unique_ptr<ms::Scene>> rows;
   auto& slot = rows[n];
   if (!slot) {
-    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
     const std::filesystem::path dir =
         std::filesystem::temp_directory_path() / ("multiarm_scaling_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir / "robots");
@@ -51,11 +51,11 @@ const ms::Scene& row(int n) {
   return *slot;
 }
 
-void runRow(benchmark::State& state, mp::Strategy strategy) {
+void runRow(benchmark::State& state, mp::types::Strategy strategy) {
   const int n = static_cast<int>(state.range(0));
   const ms::Scene& scene = row(n);
   const ms::Problem& problem = scene.problems().front();
-  mp::PlanOptions options;
+  mp::types::PlanOptions options;
   options.strategy = strategy;
   options.threads = static_cast<int>(state.range(1));
   options.time_limit_s = 30.0;
@@ -64,7 +64,7 @@ void runRow(benchmark::State& state, mp::Strategy strategy) {
   std::string method;
   for (auto _ : state) {
     options.seed = static_cast<std::uint32_t>(++runs);
-    const mp::PlanResult r = mp::plan(scene, problem, options);
+    const mp::types::PlanResult r = mp::plan(scene, problem, options);
     solved += r.solved();
     certified += r.solved() && r.report.certified;
     if (r.solved()) makespan += r.report.makespan_s;
@@ -80,9 +80,9 @@ void runRow(benchmark::State& state, mp::Strategy strategy) {
   state.SetLabel(method.substr(0, 60));
 }
 
-void BM_Row_TimeAdjust(benchmark::State& state) { runRow(state, mp::Strategy::TimeAdjustment); }
-void BM_Row_PathModify(benchmark::State& state) { runRow(state, mp::Strategy::PathModification); }
-void BM_Row_Auto(benchmark::State& state) { runRow(state, mp::Strategy::Auto); }
+void BM_Row_TimeAdjust(benchmark::State& state) { runRow(state, mp::types::Strategy::TimeAdjustment); }
+void BM_Row_PathModify(benchmark::State& state) { runRow(state, mp::types::Strategy::PathModification); }
+void BM_Row_Auto(benchmark::State& state) { runRow(state, mp::types::Strategy::Auto); }
 
 void rows(benchmark::internal::Benchmark* b) {
   for (int threads : {1, 2})

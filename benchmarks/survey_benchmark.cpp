@@ -16,7 +16,7 @@ namespace {
 
 const multiarm::scene::Scene& sandPool() {
   static const multiarm::scene::Scene scene = [] {
-    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
     return multiarm::scene::Scene::fromFile(std::string(MULTIARM_SOURCE_DIR) + "/environments/sand_pool.yaml");
   }();
   return scene;
@@ -25,9 +25,9 @@ const multiarm::scene::Scene& sandPool() {
 void planShippedSurvey(benchmark::State& state, const std::string& name) {
   const auto& scene = sandPool();
   bool all_solved = true;
-  multiarm::planning::SurveyResult last;
+  multiarm::planning::survey::SurveyResult last;
   for (auto _ : state) {
-    last = multiarm::planning::planSurvey(scene, name);
+    last = multiarm::planning::survey::planSurvey(scene, name);
     all_solved = all_solved && last.solved() && last.plan.report.certified;
     benchmark::DoNotOptimize(last.plan.trajectories.data());
   }

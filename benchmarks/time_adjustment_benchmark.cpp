@@ -27,23 +27,23 @@ const ms::Scene& sandPool() {
 
 const ms::Scene& portalCell() {
   static const ms::Scene scene = [] {
-    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);  // the detour's RRTConnect would log every run
+    ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);  // the detour's RRTConnect would log every run
     return ms::Scene::fromFile(std::string(MULTIARM_SOURCE_DIR) + "/environments/portal_cell.yaml");
   }();
   return scene;
 }
 
-void runStrategy(benchmark::State& state, mp::ScheduleMethod method, int refinement,
+void runStrategy(benchmark::State& state, mp::types::ScheduleMethod method, int refinement,
                  const ms::Scene& scene = sandPool(), const char* problem_name = "crossing", int threads = 0) {
   const ms::Problem& problem = scene.problem(problem_name);
-  mp::PlanOptions options;
+  mp::types::PlanOptions options;
   options.threads = threads;  // 0: every core (the default)
-  options.strategy = mp::Strategy::TimeAdjustment;
+  options.strategy = mp::types::Strategy::TimeAdjustment;
   options.time_adjustment.schedule = method;
   options.time_adjustment.delay_refinement_steps = refinement;
-  mp::TimeAdjustmentResult r;
+  mp::time_adjustment::TimeAdjustmentResult r;
   for (auto _ : state) {
-    r = mp::timeAdjust(scene, problem, options);
+    r = mp::time_adjustment::timeAdjust(scene, problem, options);
     benchmark::DoNotOptimize(r.plan.trajectories.data());
   }
   if (!r.plan.solved()) state.SkipWithError(("not solved: " + r.plan.reason).c_str());
@@ -52,41 +52,41 @@ void runStrategy(benchmark::State& state, mp::ScheduleMethod method, int refinem
   state.counters["map_evaluations"] = static_cast<double>(r.steps.at(0).map->evaluations());
   state.counters["map_cells_per_axis"] = r.steps.at(0).map->resolution();
   state.counters["min_clearance_mm"] = 1e3 * r.plan.report.min_clearance_m;
-  for (const mp::PhaseTime& p : r.plan.report.phases) state.counters[p.phase + "_us"] = 1e6 * p.seconds;
+  for (const mp::types::PhaseTime& p : r.plan.report.phases) state.counters[p.phase + "_us"] = 1e6 * p.seconds;
 }
 
 // Default options: minimum delay (refined) and space-time, the shorter kept, certified; every core.
-void BM_TimeAdjustment_Crossing(benchmark::State& state) { runStrategy(state, mp::ScheduleMethod::Best, 6); }
+void BM_TimeAdjustment_Crossing(benchmark::State& state) { runStrategy(state, mp::types::ScheduleMethod::Best, 6); }
 // The same on one thread (PlanOptions::threads = 1).
 void BM_TimeAdjustment_Crossing_OneThread(benchmark::State& state) {
-  runStrategy(state, mp::ScheduleMethod::Best, 6, sandPool(), "crossing", 1);
+  runStrategy(state, mp::types::ScheduleMethod::Best, 6, sandPool(), "crossing", 1);
 }
 // Minimum delay only, at the map's resolution (no refinement).
 void BM_TimeAdjustment_Crossing_DelayUnrefined(benchmark::State& state) {
-  runStrategy(state, mp::ScheduleMethod::MinimumDelay, 0);
+  runStrategy(state, mp::types::ScheduleMethod::MinimumDelay, 0);
 }
 void BM_TimeAdjustment_Crossing_Delay(benchmark::State& state) {
-  runStrategy(state, mp::ScheduleMethod::MinimumDelay, 6);
+  runStrategy(state, mp::types::ScheduleMethod::MinimumDelay, 6);
 }
 void BM_TimeAdjustment_Crossing_SpaceTime(benchmark::State& state) {
-  runStrategy(state, mp::ScheduleMethod::SpaceTime, 0);
+  runStrategy(state, mp::types::ScheduleMethod::SpaceTime, 0);
 }
 // The portal cell: a static detour for the loader (RRTConnect, certified), then the coordination.
 void BM_TimeAdjustment_PortalCell(benchmark::State& state) {
-  runStrategy(state, mp::ScheduleMethod::Best, 6, portalCell(), "transfer");
+  runStrategy(state, mp::types::ScheduleMethod::Best, 6, portalCell(), "transfer");
 }
 
 void runFixedPaths(benchmark::State& state, const ms::Scene& scene, const char* problem_name) {
   const ms::Problem& problem = scene.problem(problem_name);
-  mp::FixedPathsResult r;
+  mp::fixed_paths::FixedPathsResult r;
   for (auto _ : state) {
-    r = mp::fixedPaths(scene, problem, {});
+    r = mp::fixed_paths::fixedPaths(scene, problem, {});
     benchmark::DoNotOptimize(r.paths.data());
   }
   if (!r.ok()) state.SkipWithError(("no fixed paths: " + r.reason).c_str());
   state.counters["queries"] = static_cast<double>(r.distance_queries);
   int planner_calls = 0;
-  for (const mp::FixedPath& p : r.paths) planner_calls += p.planner_calls;
+  for (const mp::fixed_paths::FixedPath& p : r.paths) planner_calls += p.planner_calls;
   state.counters["planner_calls"] = planner_calls;
 }
 // The fixed paths alone: certification of both profiled paths against the static scene, the
@@ -102,8 +102,8 @@ struct Fixture {
   multiarm::collision::CollisionWorld world{scene};
   Eigen::VectorXd q;
   Fixture() {
-    mp::PlanOptions o;
-    nominal = mp::timeAdjust(scene, scene.problem("crossing"), o).nominal;
+    mp::types::PlanOptions o;
+    nominal = mp::time_adjustment::timeAdjust(scene, scene.problem("crossing"), o).nominal;
     q = Eigen::VectorXd::Zero(scene.totalDof());
   }
   double clearance(double s1, double s2, double needed) {

@@ -26,15 +26,15 @@ namespace {
 
 const ms::Scene& farScene() {
   static const ms::Scene scene = [] {
-    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
     return multiarm::test::sandPoolWithFarObstacles(3000);
   }();
   return scene;
 }
 
-void BM_TimeLimitOverrun(benchmark::State& state, mp::Strategy strategy, const std::string& planner) {
+void BM_TimeLimitOverrun(benchmark::State& state, mp::types::Strategy strategy, const std::string& planner) {
   const ms::Scene& scene = farScene();
-  mp::PlanOptions options;
+  mp::types::PlanOptions options;
   options.strategy = strategy;
   options.planner = planner;
   options.time_limit_s = static_cast<double>(state.range(0)) / 1000.0;
@@ -44,7 +44,7 @@ void BM_TimeLimitOverrun(benchmark::State& state, mp::Strategy strategy, const s
   for (auto _ : state) {
     options.seed = seed++;
     const auto t0 = std::chrono::steady_clock::now();
-    const mp::PlanResult r = mp::plan(scene, "crossing", options);
+    const mp::types::PlanResult r = mp::plan(scene, "crossing", options);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     benchmark::DoNotOptimize(r.status);
     overrun_ms.push_back(1e3 * (r.report.planning_time_s - options.time_limit_s));
@@ -69,19 +69,22 @@ void limits(benchmark::internal::Benchmark* b) {
   b->Unit(benchmark::kMillisecond)->Iterations(5);
 }
 
-BENCHMARK_CAPTURE(BM_TimeLimitOverrun, time_adjustment, mp::Strategy::TimeAdjustment, "RRTConnect")->Apply(limits);
-BENCHMARK_CAPTURE(BM_TimeLimitOverrun, reactive, mp::Strategy::Reactive, "RRTConnect")->Apply(limits);
-BENCHMARK_CAPTURE(BM_TimeLimitOverrun, auto_RRTConnect, mp::Strategy::Auto, "RRTConnect")->Apply(limits);
-BENCHMARK_CAPTURE(BM_TimeLimitOverrun, path_modification_RRTConnect, mp::Strategy::PathModification, "RRTConnect")
+BENCHMARK_CAPTURE(BM_TimeLimitOverrun, time_adjustment, mp::types::Strategy::TimeAdjustment, "RRTConnect")
     ->Apply(limits);
-BENCHMARK_CAPTURE(BM_TimeLimitOverrun, path_modification_PRM, mp::Strategy::PathModification, "PRM")->Apply(limits);
-BENCHMARK_CAPTURE(BM_TimeLimitOverrun, path_modification_LazyPRM, mp::Strategy::PathModification, "LazyPRM")
+BENCHMARK_CAPTURE(BM_TimeLimitOverrun, reactive, mp::types::Strategy::Reactive, "RRTConnect")->Apply(limits);
+BENCHMARK_CAPTURE(BM_TimeLimitOverrun, auto_RRTConnect, mp::types::Strategy::Auto, "RRTConnect")->Apply(limits);
+BENCHMARK_CAPTURE(BM_TimeLimitOverrun, path_modification_RRTConnect, mp::types::Strategy::PathModification,
+                  "RRTConnect")
     ->Apply(limits);
-BENCHMARK_CAPTURE(BM_TimeLimitOverrun, path_modification_RRTstar, mp::Strategy::PathModification, "RRTstar")
+BENCHMARK_CAPTURE(BM_TimeLimitOverrun, path_modification_PRM, mp::types::Strategy::PathModification, "PRM")
     ->Apply(limits);
-BENCHMARK_CAPTURE(BM_TimeLimitOverrun, path_modification_BITstar, mp::Strategy::PathModification, "BITstar")
+BENCHMARK_CAPTURE(BM_TimeLimitOverrun, path_modification_LazyPRM, mp::types::Strategy::PathModification, "LazyPRM")
     ->Apply(limits);
-BENCHMARK_CAPTURE(BM_TimeLimitOverrun, path_modification_KPIECE1, mp::Strategy::PathModification, "KPIECE1")
+BENCHMARK_CAPTURE(BM_TimeLimitOverrun, path_modification_RRTstar, mp::types::Strategy::PathModification, "RRTstar")
+    ->Apply(limits);
+BENCHMARK_CAPTURE(BM_TimeLimitOverrun, path_modification_BITstar, mp::types::Strategy::PathModification, "BITstar")
+    ->Apply(limits);
+BENCHMARK_CAPTURE(BM_TimeLimitOverrun, path_modification_KPIECE1, mp::types::Strategy::PathModification, "KPIECE1")
     ->Apply(limits);
 
 }  // namespace

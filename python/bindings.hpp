@@ -23,7 +23,7 @@ struct SceneHandle {
 
 /// A plan with the scene it was made for (sample() names the joints from it).
 struct PlanHandle {
-  planning::PlanResult result;
+  planning::types::PlanResult result;
   std::shared_ptr<const scene::Scene> scene;
 };
 

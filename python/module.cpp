@@ -94,7 +94,7 @@ PYBIND11_MODULE(multiarm, m) {
       "multiarm: collision-free, certified, time-parameterized motions for several Cartesian arms "
       "(scenes, plan, check, surveys, kinematics). Units are SI (m, rad, s). See docs/python.md.";
   // OMPL's informational messages would drown a session's output (the CLI does the same).
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_WARN);
   // Bad input is a ValueError with the library's one-line message (the CLI's, without its prefix).
   pybind11::register_exception_translator([](std::exception_ptr p) {
     try {

@@ -36,7 +36,7 @@ std::vector<double> column(const nlohmann::json& points, const char* key, std::s
 // JSON (io::planToJson, what `multiarm plan --out` writes), as numpy arrays (samples x joints).
 py::dict sample(const PlanHandle& h, double dt) {
   if (!h.result.solved()) {
-    throw Error("sample: the plan is " + std::string(planning::toString(h.result.status)) +
+    throw Error("sample: the plan is " + std::string(planning::types::toString(h.result.status)) +
                 ", it has no trajectory (reason: " + h.result.reason + ")");
   }
   const nlohmann::json doc = io::planToJson(h.result, io::sceneJointNames(*h.scene), dt);
@@ -63,20 +63,20 @@ py::dict sample(const PlanHandle& h, double dt) {
   return out;
 }
 
-planning::PlanOptions planOptions(const std::string& strategy, const std::string& profile, const std::string& planner,
-                                  long long seed, double time_limit, const std::string& schedule,
-                                  double blend_tolerance, double velocity_scaling, double acceleration_scaling,
-                                  double jerk_scaling) {
-  planning::PlanOptions o;
-  o.strategy = planning::parseStrategy(strategy, "strategy");
+planning::types::PlanOptions planOptions(const std::string& strategy, const std::string& profile,
+                                         const std::string& planner, long long seed, double time_limit,
+                                         const std::string& schedule, double blend_tolerance, double velocity_scaling,
+                                         double acceleration_scaling, double jerk_scaling) {
+  planning::types::PlanOptions o;
+  o.strategy = planning::types::parseStrategy(strategy, "strategy");
   o.profile = trajectory::parseProfileType(profile, "profile");
   o.planner = planner;
   o.seed = checkedSeed(seed);
   o.time_limit_s = time_limit;
-  o.time_adjustment.schedule = planning::parseScheduleMethod(schedule, "schedule");
+  o.time_adjustment.schedule = planning::types::parseScheduleMethod(schedule, "schedule");
   o.blend_tolerance = blend_tolerance;
   o.path_modification_scaling = {velocity_scaling, acceleration_scaling, jerk_scaling};
-  planning::validateLimitScaling(o.path_modification_scaling, "scaling");
+  planning::types::validateLimitScaling(o.path_modification_scaling, "scaling");
   return o;
 }
 
@@ -88,10 +88,10 @@ std::uint32_t checkedSeed(long long seed) {
 }
 
 void bindPlanResult(py::module_& m) {
-  py::enum_<planning::PlanStatus>(m, "PlanStatus", "Outcome of a planning call (the JSON's `status` words).")
-      .value("solved", planning::PlanStatus::Solved)
-      .value("no_solution", planning::PlanStatus::NoSolution)
-      .value("failed", planning::PlanStatus::Failed);
+  py::enum_<planning::types::PlanStatus>(m, "PlanStatus", "Outcome of a planning call (the JSON's `status` words).")
+      .value("solved", planning::types::PlanStatus::Solved)
+      .value("no_solution", planning::types::PlanStatus::NoSolution)
+      .value("failed", planning::types::PlanStatus::Failed);
 
   py::class_<PlanHandle>(m, "PlanResult", "The result of plan(): status, reason, trajectories and report.")
       .def_property_readonly("status", [](const PlanHandle& h) { return h.result.status; })
@@ -128,20 +128,20 @@ void bindPlanResult(py::module_& m) {
           py::arg("path"), py::arg("dt") = kDefaultSamplePeriod,
           "writes the trajectory JSON as `multiarm plan --out` does (whole: temporary file, then rename)")
       .def("__repr__", [](const PlanHandle& h) {
-        return "<multiarm.PlanResult " + h.result.problem + ": " + planning::toString(h.result.status) + ">";
+        return "<multiarm.PlanResult " + h.result.problem + ": " + planning::types::toString(h.result.status) + ">";
       });
 }
 
 void bindPlan(py::module_& m) {
   bindPlanResult(m);
-  const planning::PlanOptions d;
+  const planning::types::PlanOptions d;
   m.def(
       "plan",
       [](const SceneHandle& s, const py::object& problem, const std::string& strategy, const std::string& profile,
          const std::string& planner, long long seed, double time_limit, const std::string& schedule,
          double blend_tolerance, double velocity_scaling, double acceleration_scaling, double jerk_scaling,
          double distance_series_dt) {
-        planning::PlanOptions options =
+        planning::types::PlanOptions options =
             planOptions(strategy, profile, planner, seed, time_limit, schedule, blend_tolerance, velocity_scaling,
                         acceleration_scaling, jerk_scaling);
         options.distance_series_dt_s = distance_series_dt;
@@ -151,14 +151,14 @@ void bindPlan(py::module_& m) {
                                                                   : problem.cast<scene::Problem>();
         auto cancel = std::make_shared<std::atomic<bool>>(false);
         options.cancel = cancel;
-        PlanHandle out{planning::PlanResult{}, s.scene};
+        PlanHandle out{planning::types::PlanResult{}, s.scene};
         runInterruptible([&] { out.result = planning::plan(*s.scene, p, options); }, cancel);
         return out;
       },
-      py::arg("scene"), py::arg("problem"), py::arg("strategy") = planning::strategyName(d.strategy),
+      py::arg("scene"), py::arg("problem"), py::arg("strategy") = planning::types::strategyName(d.strategy),
       py::arg("profile") = trajectory::profileTypeName(d.profile), py::arg("planner") = d.planner,
       py::arg("seed") = d.seed, py::arg("time_limit") = d.time_limit_s,
-      py::arg("schedule") = planning::scheduleMethodName(d.time_adjustment.schedule),
+      py::arg("schedule") = planning::types::scheduleMethodName(d.time_adjustment.schedule),
       py::arg("blend_tolerance") = d.blend_tolerance, py::arg("velocity_scaling") = 1.0,
       py::arg("acceleration_scaling") = 1.0, py::arg("jerk_scaling") = 1.0, py::arg("distance_series_dt") = 0.0,
       "Plans a problem (its name or a Problem) of the scene, as `multiarm plan` does with the same options "

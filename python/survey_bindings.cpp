@@ -14,12 +14,12 @@ namespace multiarm::python {
 namespace {
 
 struct SurveyHandle {
-  planning::SurveyResult result;
+  planning::survey::SurveyResult result;
   std::shared_ptr<const scene::Scene> scene;
 };
 
 // The trace table (traces.csv's columns) as numpy arrays: N values, or N x 3 / N x 2 points.
-py::dict traces(const planning::SurveyResult& r) {
+py::dict traces(const planning::survey::SurveyResult& r) {
   const auto n = static_cast<py::ssize_t>(r.traces.size());
   py::array_t<int> trace(n), line(n);
   py::array_t<double> t(n), offset(n), speed(n), tx({n, py::ssize_t{3}}), rx({n, py::ssize_t{3}}),
@@ -28,7 +28,7 @@ py::dict traces(const planning::SurveyResult& r) {
   auto tt = t.mutable_unchecked<1>(), of = offset.mutable_unchecked<1>(), sp = speed.mutable_unchecked<1>();
   auto txv = tx.mutable_unchecked<2>(), rxv = rx.mutable_unchecked<2>(), mv = mid.mutable_unchecked<2>();
   for (py::ssize_t i = 0; i < n; ++i) {
-    const planning::SurveyTrace& s = r.traces[static_cast<std::size_t>(i)];
+    const planning::survey::SurveyTrace& s = r.traces[static_cast<std::size_t>(i)];
     tr(i) = s.trace;
     li(i) = s.line;
     tt(i) = s.t;
@@ -79,16 +79,17 @@ void bindSurvey(py::module_& m) {
           "section", [](const SurveyHandle& h) { return toPython(io::surveyToJson(h.result)); },
           "the plan JSON's `survey` section (stations, accuracy, transitions) as a dict")
       .def("__repr__", [](const SurveyHandle& h) {
-        return "<multiarm.SurveyResult " + h.result.survey + ": " + planning::toString(h.result.plan.status) + ">";
+        return "<multiarm.SurveyResult " + h.result.survey + ": " + planning::types::toString(h.result.plan.status) +
+               ">";
       });
 
-  const planning::SurveyOptions d;
+  const planning::survey::SurveyOptions d;
   m.def(
       "plan_survey",
       [](const SceneHandle& s, const std::optional<std::string>& survey, const std::string& strategy,
          const std::string& profile, const std::string& planner, long long seed, double time_limit, int from_line) {
-        planning::SurveyOptions options;
-        options.plan.strategy = planning::parseStrategy(strategy, "strategy");
+        planning::survey::SurveyOptions options;
+        options.plan.strategy = planning::types::parseStrategy(strategy, "strategy");
         options.plan.profile = trajectory::parseProfileType(profile, "profile");
         options.plan.planner = planner;
         options.plan.seed = checkedSeed(seed);
@@ -99,11 +100,12 @@ void bindSurvey(py::module_& m) {
         const std::string name = survey ? *survey : s.scene->surveys().front().name;
         auto cancel = std::make_shared<std::atomic<bool>>(false);
         options.plan.cancel = cancel;
-        SurveyHandle out{planning::SurveyResult{}, s.scene};
-        runInterruptible([&] { out.result = planning::planSurvey(*s.scene, name, options); }, cancel);
+        SurveyHandle out{planning::survey::SurveyResult{}, s.scene};
+        runInterruptible([&] { out.result = planning::survey::planSurvey(*s.scene, name, options); }, cancel);
         return out;
       },
-      py::arg("scene"), py::arg("survey") = py::none(), py::arg("strategy") = planning::strategyName(d.plan.strategy),
+      py::arg("scene"), py::arg("survey") = py::none(),
+      py::arg("strategy") = planning::types::strategyName(d.plan.strategy),
       py::arg("profile") = trajectory::profileTypeName(d.plan.profile), py::arg("planner") = d.plan.planner,
       py::arg("seed") = d.plan.seed, py::arg("time_limit") = d.plan.time_limit_s, py::arg("from_line") = 0,
       "Plans a survey of the scene (default: its first) as `multiarm survey` does. Releases the GIL; Ctrl-C stops "

@@ -12,7 +12,10 @@ facade (the files at the planning root) < survey (a survey's transitions are pro
 < ompl_planners; a library file may include its own
 layer and the layers below. types, certification and smoothing include no OMPL header. No
 header includes itself through a chain of headers (no include loop). Tests follow the module
-order only (a test may set up with the facade). Prints every violation; exit 1 if any.
+order only (a test may set up with the facade). Namespaces nest like the folders: a planning file
+of layer folder L (library or test) declares its code in multiarm::planning::L (the facade's files in
+multiarm::planning); a block of another planning namespace may only forward-declare (`struct X;`).
+Prints every violation; exit 1 if any.
 """
 import os
 import re
@@ -24,6 +27,25 @@ LAYERS = {"types": 0, "certification": 1, "smoothing": 2, "ompl": 3, "repair": 4
           "ompl_planners": 9}
 NO_OMPL_BELOW = LAYERS["ompl"]
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^">]+)[">]')
+NAMESPACE = re.compile(r'^namespace multiarm::planning(?:::(\w+))? \{', re.M)
+FORWARD_ONLY = re.compile(r'^(\s*((struct|class) \w+;)?\s*(//.*)?)$')
+
+
+def namespace_errors(rel, text, layer):
+    """Blocks of multiarm::planning[::X] in a file of planning layer folder `layer`."""
+    errors = []
+    for m in NAMESPACE.finditer(text):
+        name = m.group(1) or ""
+        if name == layer:
+            continue
+        body = text[m.end():].split("\n}", 1)[0].split("\n")[1:]
+        if all(FORWARD_ONLY.match(line) for line in body):
+            continue
+        line = text.count("\n", 0, m.start()) + 1
+        errors.append("%s:%d: code of planning/%s in namespace multiarm::planning%s (expected %s)" %
+                      (rel, line, layer or "(facade)", "::" + name if name else "",
+                       "multiarm::planning" + ("::" + layer if layer else "")))
+    return errors
 
 
 def classify(rel):
@@ -70,31 +92,34 @@ def main(root):
                     continue
                 includes = []
                 with open(path, encoding="utf-8") as f:
-                    for number, line in enumerate(f, 1):
-                        m = INCLUDE.match(line)
-                        if not m:
-                            continue
-                        quote, target = m.groups()
-                        if quote == "<" and target.startswith("ompl/") and module == "planning" and \
-                                kind == "lib" and LAYERS[layer] < NO_OMPL_BELOW:
-                            errors.append("%s:%d: planning/%s includes OMPL (<%s>)" % (rel, number, layer, target))
-                        if quote != '"':
-                            continue
-                        key = header_key(target)
-                        if key is None:
-                            continue
-                        includes.append(target)
-                        to_module, to_layer = key
-                        if MODULES.index(to_module) > MODULES.index(module):
-                            errors.append("%s:%d: %s includes %s (module %s above %s)" %
-                                          (rel, number, module, target, to_module, module))
-                        elif kind == "lib" and module == "planning" == to_module:
-                            if to_layer not in LAYERS:
-                                errors.append("%s:%d: unknown planning layer in %s" % (rel, number, target))
-                            elif LAYERS[to_layer] > LAYERS[layer] or \
-                                    (LAYERS[to_layer] == LAYERS[layer] and to_layer != layer):
-                                errors.append("%s:%d: planning/%s includes %s (layer %s is not below)" %
-                                              (rel, number, layer or "(facade)", target, to_layer or "(facade)"))
+                    text = f.read()
+                if module == "planning":
+                    errors += namespace_errors(rel, text, layer)
+                for number, line in enumerate(text.split("\n"), 1):
+                    m = INCLUDE.match(line)
+                    if not m:
+                        continue
+                    quote, target = m.groups()
+                    if quote == "<" and target.startswith("ompl/") and module == "planning" and \
+                            kind == "lib" and LAYERS[layer] < NO_OMPL_BELOW:
+                        errors.append("%s:%d: planning/%s includes OMPL (<%s>)" % (rel, number, layer, target))
+                    if quote != '"':
+                        continue
+                    key = header_key(target)
+                    if key is None:
+                        continue
+                    includes.append(target)
+                    to_module, to_layer = key
+                    if MODULES.index(to_module) > MODULES.index(module):
+                        errors.append("%s:%d: %s includes %s (module %s above %s)" %
+                                      (rel, number, module, target, to_module, module))
+                    elif kind == "lib" and module == "planning" == to_module:
+                        if to_layer not in LAYERS:
+                            errors.append("%s:%d: unknown planning layer in %s" % (rel, number, target))
+                        elif LAYERS[to_layer] > LAYERS[layer] or \
+                                (LAYERS[to_layer] == LAYERS[layer] and to_layer != layer):
+                            errors.append("%s:%d: planning/%s includes %s (layer %s is not below)" %
+                                          (rel, number, layer or "(facade)", target, to_layer or "(facade)"))
                 if rel.startswith("include/"):
                     graph[rel[len("include/"):]] = includes
     # Include loops among the headers.

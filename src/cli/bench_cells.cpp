@@ -38,7 +38,7 @@ namespace fs = std::filesystem;
 
 /// A planner of the OMPL logs: a strategy as an OMPL planner, or a stock planner by name.
 struct OmplEntry {
-  std::optional<planning::Strategy> strategy;
+  std::optional<planning::types::Strategy> strategy;
   std::string stock;
   std::string label;
 };
@@ -47,44 +47,44 @@ struct OmplEntry {
 std::vector<OmplEntry> omplEntries(const Suite& suite) {
   std::vector<OmplEntry> entries;
   for (auto s : suite.strategies) {
-    if (s == planning::Strategy::TimeAdjustment) entries.push_back({s, "", "TimeAdjustment"});
-    if (s == planning::Strategy::PathModification) entries.push_back({s, "", "PathModification"});
+    if (s == planning::types::Strategy::TimeAdjustment) entries.push_back({s, "", "TimeAdjustment"});
+    if (s == planning::types::Strategy::PathModification) entries.push_back({s, "", "PathModification"});
   }
   for (const auto& name : suite.planners) entries.push_back({std::nullopt, name, name});
   return entries;
 }
 
-ompl::base::PlannerPtr makeOmplPlanner(const ompl::base::SpaceInformationPtr& si, const BenchJob& job,
-                                       const Suite& suite, const OmplEntry& entry) {
+::ompl::base::PlannerPtr makeOmplPlanner(const ::ompl::base::SpaceInformationPtr& si, const BenchJob& job,
+                                         const Suite& suite, const OmplEntry& entry) {
   const scene::Scene& scene = *job.scene;
-  if (!entry.strategy) return planning::makePlanner(si, entry.stock);
-  planning::PlanOptions options;
+  if (!entry.strategy) return planning::ompl::makePlanner(si, entry.stock);
+  planning::types::PlanOptions options;
   options.profile = trajectory::ProfileType::CubicSpline;
-  if (*entry.strategy == planning::Strategy::TimeAdjustment)
-    return std::make_shared<planning::TimeAdjustPlanner>(si, scene, options);
+  if (*entry.strategy == planning::types::Strategy::TimeAdjustment)
+    return std::make_shared<planning::ompl_planners::TimeAdjustPlanner>(si, scene, options);
   // The fixed paths every strategy starts from (single-arm detours where a profiled path hits
   // the static scene); the profiled paths when those cannot be made (the planner's own repairs
   // then face the obstacles too).
   options.time_limit_s = suite.time_limit_s;
-  const planning::FixedPathsResult fixed =
-      planning::fixedPaths(scene, job.problem, planning::fixedPathsRequest(options, scene.robotCount()));
-  const auto paths = fixed.ok()
-                         ? fixed.trajectories()
-                         : planning::profiledTrajectories(scene, job.problem, trajectory::ProfileType::CubicSpline);
-  planning::PathModificationOptions pm;
-  pm.hold_joints = planning::revoluteJointIndices(scene);  // as planPathModification holds the wrists
-  return std::make_shared<planning::PathModificationPlanner>(
-      si, planning::sampleSynchronous(scene, paths, pm.path_samples), pm);
+  const planning::fixed_paths::FixedPathsResult fixed = planning::fixed_paths::fixedPaths(
+      scene, job.problem, planning::fixed_paths::fixedPathsRequest(options, scene.robotCount()));
+  const auto paths = fixed.ok() ? fixed.trajectories()
+                                : planning::fixed_paths::profiledTrajectories(scene, job.problem,
+                                                                              trajectory::ProfileType::CubicSpline);
+  planning::repair::PathModificationOptions pm;
+  pm.hold_joints = planning::repair::revoluteJointIndices(scene);  // as planPathModification holds the wrists
+  return std::make_shared<planning::ompl_planners::PathModificationPlanner>(
+      si, planning::repair::sampleSynchronous(scene, paths, pm.path_samples), pm);
 }
 
 // The OMPL log of one problem's OMPL cells: one ompl::tools::Benchmark per planner that has
 // cells here (run r of planner p seeded io::omplRunSeed(p, r)), their logs merged into one.
 std::string runOmplCells(const BenchJob& job, const Suite& suite, const std::vector<io::BenchCell>& cells,
                          BenchProgress& progress) {
-  auto si = planning::makeSpaceInformation(*job.scene);
-  const auto& space = planning::compositeSpace(*si);
-  ompl::geometric::SimpleSetup ss(si);
-  ompl::base::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
+  auto si = planning::ompl::makeSpaceInformation(*job.scene);
+  const auto& space = planning::ompl::compositeSpace(*si);
+  ::ompl::geometric::SimpleSetup ss(si);
+  ::ompl::base::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
   space.fromVector(job.problem.start, start.get());
   space.fromVector(job.problem.goal, goal.get());
   ss.setStartAndGoalStates(start, goal);
@@ -95,15 +95,16 @@ std::string runOmplCells(const BenchJob& job, const Suite& suite, const std::vec
   std::vector<io::OmplLog> logs;
   for (const auto& [planner, runs] : runs_of) {
     progress.begin(job.label() + ": OMPL " + entries[planner].label + " x" + std::to_string(runs.size()));
-    ompl::tools::Benchmark bench(ss, job.experiment());
+    ::ompl::tools::Benchmark bench(ss, job.experiment());
     bench.addPlanner(makeOmplPlanner(si, job, suite, entries[planner]));
     std::size_t next = 0;
     const std::size_t p = planner;
-    bench.setPreRunEvent(
-        [&, p](const ompl::base::PlannerPtr&) { ompl::RNG::setSeed(io::omplRunSeed(p, runs[next++], suite.runs)); });
+    bench.setPreRunEvent([&, p](const ::ompl::base::PlannerPtr&) {
+      ::ompl::RNG::setSeed(io::omplRunSeed(p, runs[next++], suite.runs));
+    });
     bench.setPostRunEvent(
-        [&progress](const ompl::base::PlannerPtr&, ompl::tools::Benchmark::RunProperties&) { progress.tick(); });
-    ompl::tools::Benchmark::Request request;
+        [&progress](const ::ompl::base::PlannerPtr&, ::ompl::tools::Benchmark::RunProperties&) { progress.tick(); });
+    ::ompl::tools::Benchmark::Request request;
     request.maxTime = suite.time_limit_s;
     request.maxMem = 4096.0;
     request.runCount = static_cast<unsigned>(runs.size());
@@ -119,14 +120,14 @@ std::string runOmplCells(const BenchJob& job, const Suite& suite, const std::vec
 }
 
 io::BenchmarkRun planCell(const BenchJob& job, const Suite& suite, const io::BenchCell& cell) {
-  const planning::Strategy strategy = suite.strategies[cell.item];
-  planning::PlanOptions options;
+  const planning::types::Strategy strategy = suite.strategies[cell.item];
+  planning::types::PlanOptions options;
   options.strategy = strategy;
   options.profile = trajectory::ProfileType::CubicSpline;
   options.time_limit_s = suite.time_limit_s;
   options.seed = static_cast<std::uint32_t>(cell.run);
   options.threads = 1;
-  return io::benchmarkRun(job.label(), planning::strategyName(strategy), cell.run,
+  return io::benchmarkRun(job.label(), planning::types::strategyName(strategy), cell.run,
                           planning::plan(*job.scene, job.problem, options));
 }
 
@@ -143,7 +144,7 @@ int runBenchCells(const std::vector<BenchJob>& jobs, const Suite& suite, const i
     manifest.experiments.push_back(job.experiment());
   }
   for (const auto& e : omplEntries(suite)) manifest.shape.ompl_planners.push_back(e.label);
-  for (auto s : suite.strategies) manifest.shape.strategies.push_back(planning::strategyName(s));
+  for (auto s : suite.strategies) manifest.shape.strategies.push_back(planning::types::strategyName(s));
   const std::vector<io::BenchCell> cells = io::shardCells(manifest.shape, shard);
 
   BenchProgress progress(cells.size(), std::cerr, BenchProgress::stderrIsTerminal());
@@ -162,7 +163,7 @@ int runBenchCells(const std::vector<BenchJob>& jobs, const Suite& suite, const i
                               runOmplCells(job, suite, ompl_cells, progress));
     }
     for (const auto& [strategy, group] : plan_cells) {
-      progress.begin(job.label() + ": " + planning::strategyName(suite.strategies[strategy]) + " x" +
+      progress.begin(job.label() + ": " + planning::types::strategyName(suite.strategies[strategy]) + " x" +
                      std::to_string(group.size()));
       // The runs are independent plan() calls (each its own collision model; the OMPL seed is
       // held per call): they run side by side, one thread each, every run in its own slot.
@@ -171,7 +172,7 @@ int runBenchCells(const std::vector<BenchJob>& jobs, const Suite& suite, const i
       // Only time adjustment's runs side by side: two path-modification runs at once drew from OMPL's
       // process-wide random generator in turn (seed 2 of crossing differed with 2 threads), so
       // strategies that plan with OMPL run one at a time.
-      const bool side_by_side = suite.strategies[strategy] == planning::Strategy::TimeAdjustment;
+      const bool side_by_side = suite.strategies[strategy] == planning::types::Strategy::TimeAdjustment;
       parallelFor(
           static_cast<int>(group.size()), side_by_side ? resolveThreads(suite.threads) : 1, [&](int index, int) {
             runs[static_cast<std::size_t>(index)] = planCell(job, suite, group[static_cast<std::size_t>(index)]);

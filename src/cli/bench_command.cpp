@@ -48,7 +48,7 @@ namespace {
 namespace fs = std::filesystem;
 
 void checkPlanners(const std::vector<std::string>& names, const std::string& what) {
-  for (const auto& n : names) planning::checkPlannerName(n, what);
+  for (const auto& n : names) planning::ompl::checkPlannerName(n, what);
 }
 
 void checkRuns(long runs, const std::string& what) {
@@ -88,7 +88,7 @@ Suite loadSuite(const std::string& path) {
       } else if (key == "strategies") {
         suite.strategies.clear();
         for (const auto& s : v)
-          suite.strategies.push_back(planning::parseStrategy(s.as<std::string>(), path + ": strategies"));
+          suite.strategies.push_back(planning::types::parseStrategy(s.as<std::string>(), path + ": strategies"));
       } else if (key == "planners") {
         suite.planners = v.as<std::vector<std::string>>();
         checkPlanners(suite.planners, path + ": planners");
@@ -146,11 +146,11 @@ std::vector<scene::Problem> randomProblems(const scene::Scene& scene, int count,
   const auto holdTool = [&](const scene::Robot& robot, Eigen::Ref<Eigen::VectorXd> q, const Eigen::VectorXd* start) {
     if (!std::isfinite(robot.tool_tilt_tolerance) && !std::isfinite(robot.tool_yaw_tolerance)) return;
     const auto within = [&] {
-      const planning::ToolOrientation o = planning::toolOrientation(robot, q);
+      const planning::types::ToolOrientation o = planning::types::toolOrientation(robot, q);
       if (o.tilt > robot.tool_tilt_tolerance) return false;
       if (!start) return true;
-      const double from = planning::toolOrientation(robot, *start).heading;
-      return std::abs(planning::headingChange(from, o.heading)) <= robot.tool_yaw_tolerance;
+      const double from = planning::types::toolOrientation(robot, *start).heading;
+      return std::abs(planning::types::headingChange(from, o.heading)) <= robot.tool_yaw_tolerance;
     };
     for (int halving = 0; halving < 40 && !within(); ++halving) {
       for (int j = 0; j < robot.dof(); ++j) {
@@ -221,7 +221,7 @@ struct BenchArgs {
 
 int runBench(const BenchArgs& a, const CLI::App& cmd) {
   // OMPL's informational messages would drown the summary; warnings and errors still show.
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_WARN);
   if (a.out == kStandardOutput) throw Error("--out: needs a directory, got '-' (the comparison goes to stdout anyway)");
   if (cmd.count("--merge")) {
     for (const char* other : {"SCENE", "--suite", "--problems", "--strategies", "--planners", "--runs", "--time-limit",
@@ -248,7 +248,7 @@ int runBench(const BenchArgs& a, const CLI::App& cmd) {
   if (cmd.count("--strategies")) {
     suite.strategies.clear();
     for (const auto& name : splitList(a.strategies))
-      suite.strategies.push_back(planning::parseStrategy(name, "--strategies"));
+      suite.strategies.push_back(planning::types::parseStrategy(name, "--strategies"));
   }
   if (cmd.count("--planners")) {
     suite.planners = splitList(a.planners);

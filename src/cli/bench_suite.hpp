@@ -24,8 +24,9 @@ struct SuiteEntry {
 
 struct Suite {
   std::vector<SuiteEntry> entries;
-  std::vector<planning::Strategy> strategies{planning::Strategy::TimeAdjustment, planning::Strategy::PathModification,
-                                             planning::Strategy::Reactive};
+  std::vector<planning::types::Strategy> strategies{planning::types::Strategy::TimeAdjustment,
+                                                    planning::types::Strategy::PathModification,
+                                                    planning::types::Strategy::Reactive};
   // Not BITstar: OMPL 1.5's Benchmark polls its progress from another thread, which races.
   std::vector<std::string> planners{"RRTConnect", "PRM", "RRTstar", "KPIECE1"};
   int runs = 5;

@@ -88,10 +88,10 @@ ordered_json staticHits(collision::CollisionWorld& world, const std::vector<Eige
 }
 
 int checkProblems(const scene::Scene& scene, const std::optional<std::string>& only,
-                  const planning::PlanOptions& options) {
+                  const planning::types::PlanOptions& options) {
   // Time adjustment may plan a single-arm detour with OMPL, whose messages would corrupt the JSON
   // on standard output; warnings and errors still show.
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_WARN);
   collision::CollisionWorld world(scene);
   std::vector<const scene::Problem*> problems;
   if (only) {
@@ -111,8 +111,9 @@ int checkProblems(const scene::Scene& scene, const std::optional<std::string>& o
     j["goal"] = stateJson(world, p->goal, goal_ok);
     all_valid = all_valid && start_ok && goal_ok;
     // The classification of plan(): the same profiled motion, the same maps.
-    const planning::TimeAdjustability ta =
-        start_ok && goal_ok ? planning::timeAdjustability(scene, *p, options) : planning::TimeAdjustability{};
+    const planning::time_adjustment::TimeAdjustability ta =
+        start_ok && goal_ok ? planning::time_adjustment::timeAdjustability(scene, *p, options)
+                            : planning::time_adjustment::TimeAdjustability{};
     j["collision_type"] = collision::toString(ta.collision_type);
     j["time_adjustable"] = ta.time_adjustable;
     j["rule_time_adjustable"] = ta.rule_time_adjustable;
@@ -157,7 +158,7 @@ int runCheck(const CheckArgs& a, const CLI::App& cmd) {
   }
   const scene::Scene scene = scene::Scene::fromFile(a.scene);
   if (trajectory) return checkTrajectory(scene, a.trajectory);
-  planning::PlanOptions options;
+  planning::types::PlanOptions options;
   options.profile = trajectory::parseProfileType(a.profile, "--profile");
   return checkProblems(scene, problem ? std::optional<std::string>(a.problem) : std::nullopt, options);
 }
@@ -166,7 +167,7 @@ int runCheck(const CheckArgs& a, const CLI::App& cmd) {
 
 Run addCheckCommand(CLI::App& app) {
   auto a = std::make_shared<CheckArgs>();
-  a->profile = trajectory::profileTypeName(planning::PlanOptions{}.profile);
+  a->profile = trajectory::profileTypeName(planning::types::PlanOptions{}.profile);
   CLI::App* cmd = app.add_subcommand(
       "check",
       "validity of a scene's problems, or re-check of a trajectory file (limits, continuity, certified collisions)");

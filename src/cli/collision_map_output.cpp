@@ -62,7 +62,7 @@ void checkCollisionMapPath(const std::string& path) {
   }
 }
 
-std::string collisionMapBytes(const scene::Scene& scene, const planning::CoordinationStep& step,
+std::string collisionMapBytes(const scene::Scene& scene, const planning::time_adjustment::CoordinationStep& step,
                               const std::string& path) {
   checkCollisionMapPath(path);
   if (!step.map) throw Error("--collision-map " + path + ": the coordination step has no map");

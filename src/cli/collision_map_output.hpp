@@ -18,7 +18,7 @@ void checkCollisionMapPath(const std::string& path);
 /// names. @throws multiarm::Error naming --collision-map on a bad extension, a step without a map
 /// or a failed plot.
 /// The bytes of the collision-map file @p path (.json data, .png labelled picture, .ppm/.pgm image).
-std::string collisionMapBytes(const scene::Scene& scene, const planning::CoordinationStep& step,
+std::string collisionMapBytes(const scene::Scene& scene, const planning::time_adjustment::CoordinationStep& step,
                               const std::string& path);
 
 }  // namespace multiarm::cli

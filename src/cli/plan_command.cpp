@@ -48,8 +48,8 @@ constexpr double kDefaultSamplePeriod = 0.01;
 struct PlanArgs {
   std::string scene, problem, strategy, profile, planner, schedule, path_timing = "smooth";
   double time_limit_s = 0.0, dt = kDefaultSamplePeriod, trigger_distance = 0.0,
-         blend_tolerance = planning::kDefaultBlendTolerance;
-  planning::LimitScaling scaling;
+         blend_tolerance = planning::types::kDefaultBlendTolerance;
+  planning::types::LimitScaling scaling;
   long long seed = 0;
   int threads = 0;
   std::optional<std::string> out, csv, collision_map;  // given (even as '') or not
@@ -66,8 +66,8 @@ std::string fixed(double x, int digits) {
 // The map of the plan that was made (time adjustment's, kept in the result), else the fixed
 // paths' map computed once (path modification makes none). Returns the image bytes and which map.
 std::pair<std::string, std::string> collisionMap(const scene::Scene& scene, const scene::Problem& problem,
-                                                 const planning::PlanOptions& options,
-                                                 const planning::PlanResult& result, const std::string& path) {
+                                                 const planning::types::PlanOptions& options,
+                                                 const planning::types::PlanResult& result, const std::string& path) {
   if (result.coordination) {
     for (const auto& step : *result.coordination) {
       if (step.map) {
@@ -77,7 +77,8 @@ std::pair<std::string, std::string> collisionMap(const scene::Scene& scene, cons
       }
     }
   }
-  const std::optional<planning::CoordinationStep> step = planning::fixedPathCollisionMap(scene, problem, options);
+  const std::optional<planning::time_adjustment::CoordinationStep> step =
+      planning::time_adjustment::fixedPathCollisionMap(scene, problem, options);
   if (!step) {
     throw Error("--collision-map: problem '" + problem.name + "' has no collision map (fewer than two robots)");
   }
@@ -119,12 +120,12 @@ bool holdsSolvedPlan(const std::string& path, bool csv) {
   }
 }
 
-planning::PlanOptions planOptions(const PlanArgs& a) {
-  planning::PlanOptions options;
-  options.strategy = planning::parseStrategy(a.strategy, "--strategy");
+planning::types::PlanOptions planOptions(const PlanArgs& a) {
+  planning::types::PlanOptions options;
+  options.strategy = planning::types::parseStrategy(a.strategy, "--strategy");
   options.profile = trajectory::parseProfileType(a.profile, "--profile");
   options.planner = a.planner;
-  options.time_adjustment.schedule = planning::parseScheduleMethod(a.schedule, "--schedule");
+  options.time_adjustment.schedule = planning::types::parseScheduleMethod(a.schedule, "--schedule");
   if (!(a.trigger_distance >= 0.0) || !std::isfinite(a.trigger_distance)) {
     throw Error("--trigger-distance: must be a distance >= 0 [m], got " + formatValue(a.trigger_distance));
   }
@@ -144,7 +145,7 @@ planning::PlanOptions planOptions(const PlanArgs& a) {
     }
   }
   options.path_modification_scaling = a.scaling;
-  planning::checkPlannerName(options.planner, "--planner");
+  planning::ompl::checkPlannerName(options.planner, "--planner");
   options.keep_collision_map = a.collision_map.has_value();
   if (a.out) options.distance_series_dt_s = a.dt;
   options.time_limit_s = a.time_limit_s;
@@ -159,9 +160,9 @@ planning::PlanOptions planOptions(const PlanArgs& a) {
   return options;
 }
 
-void printSummary(const planning::PlanResult& result, std::ostream& out) {
+void printSummary(const planning::types::PlanResult& result, std::ostream& out) {
   const auto& r = result.report;
-  out << "scene " << result.scene << ", problem " << result.problem << ": " << planning::toString(result.status)
+  out << "scene " << result.scene << ", problem " << result.problem << ": " << planning::types::toString(result.status)
       << "\n";
   if (!result.reason.empty()) out << "  reason: " << result.reason << "\n";
   out << "  strategy:       " << r.strategy << (r.method.empty() ? "" : " (" + r.method + ")") << "\n"
@@ -174,14 +175,14 @@ void printSummary(const planning::PlanResult& result, std::ostream& out) {
   }
   out << "  planning time:  " << fixed(r.planning_time_s * 1e3, 2) << " ms, " << r.collision_checks
       << " collision checks\n";
-  const planning::PlanStatistics& st = r.statistics;
+  const planning::types::PlanStatistics& st = r.statistics;
   out << "  built:          " << st.fixed_path_builds << " fixed-path build(s), " << st.collision_models_built
       << " collision model(s), " << st.time_adjustment_runs << " time-adjustment run(s)\n";
 }
 
 int runPlan(const PlanArgs& a) {
   // OMPL's informational messages would drown the summary; warnings and errors still show.
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_WARN);
   if (a.scene.empty()) throw Error("expected one SCENE argument (usage: multiarm plan SCENE [OPTIONS]; see --help)");
   if (a.out == kStandardOutput && a.csv == kStandardOutput) {
     throw Error("--out - and --csv -: only one of them can go to standard output");
@@ -190,11 +191,11 @@ int runPlan(const PlanArgs& a) {
   const scene::Scene scene = scene::Scene::fromFile(a.scene);
   if (scene.problems().empty()) throw Error(scene.source() + ": problems: the scene has no problem to plan");
   if (!(a.dt > 0.0) || !std::isfinite(a.dt)) throw Error("--dt: must be positive, got " + formatValue(a.dt));
-  const planning::PlanOptions options = planOptions(a);
+  const planning::types::PlanOptions options = planOptions(a);
   checkOutputs(a, scene);
 
   const std::string problem_name = a.problem.empty() ? scene.problems().front().name : a.problem;
-  const planning::PlanResult result = planning::plan(scene, problem_name, options);
+  const planning::types::PlanResult result = planning::plan(scene, problem_name, options);
   const bool to_stdout = a.out == kStandardOutput || a.csv == kStandardOutput;
   std::ostream& log = to_stdout ? std::cerr : std::cout;
 
@@ -202,7 +203,8 @@ int runPlan(const PlanArgs& a) {
   // a missing map) leaves every file as it was. An unsolved plan is written only when asked,
   // and never over a solved one without --force; the collision map is written either way.
   // The output files reuse what planning recorded: these counters show what they cost.
-  const long runs_before = planning::timeAdjustmentRuns(), models_before = collision::collisionModelsBuilt();
+  const long runs_before = planning::time_adjustment::timeAdjustmentRuns(),
+             models_before = collision::collisionModelsBuilt();
   std::vector<std::pair<std::string, std::string>> writes;  // path, contents
   const bool write_plan = result.solved() || a.write_unsolved;
   std::vector<std::string> kept;
@@ -227,7 +229,7 @@ int runPlan(const PlanArgs& a) {
     map_note = std::move(note);
   }
   for (const auto& [path, contents] : writes) writeOutput(path, contents);
-  const long output_runs = planning::timeAdjustmentRuns() - runs_before;
+  const long output_runs = planning::time_adjustment::timeAdjustmentRuns() - runs_before;
   const long output_models = collision::collisionModelsBuilt() - models_before;
 
   printSummary(result, log);
@@ -252,12 +254,12 @@ int runPlan(const PlanArgs& a) {
 
 Run addPlanCommand(CLI::App& app) {
   // The library's defaults are the command's: one PlanOptions.
-  const planning::PlanOptions defaults;
+  const planning::types::PlanOptions defaults;
   auto a = std::make_shared<PlanArgs>();
-  a->strategy = planning::strategyName(defaults.strategy);
+  a->strategy = planning::types::strategyName(defaults.strategy);
   a->profile = trajectory::profileTypeName(defaults.profile);
   a->planner = defaults.planner;
-  a->schedule = planning::scheduleMethodName(defaults.time_adjustment.schedule);
+  a->schedule = planning::types::scheduleMethodName(defaults.time_adjustment.schedule);
   a->time_limit_s = defaults.time_limit_s;
   a->seed = defaults.seed;
 

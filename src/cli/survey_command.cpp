@@ -49,18 +49,18 @@ std::string fixed(double x, int digits) {
   return s.str();
 }
 
-planning::SurveyOptions surveyOptions(const SurveyArgs& a) {
-  planning::SurveyOptions options;
-  planning::PlanOptions& p = options.plan;
-  p.strategy = planning::parseStrategy(a.strategy, "--strategy");
-  if (p.strategy == planning::Strategy::Reactive) {
+planning::survey::SurveyOptions surveyOptions(const SurveyArgs& a) {
+  planning::survey::SurveyOptions options;
+  planning::types::PlanOptions& p = options.plan;
+  p.strategy = planning::types::parseStrategy(a.strategy, "--strategy");
+  if (p.strategy == planning::types::Strategy::Reactive) {
     throw Error(
         "--strategy: reactive is a baseline that does not certify its plans; a survey takes auto, "
         "time-adjust or path-modify (value: reactive)");
   }
   p.profile = trajectory::parseProfileType(a.profile, "--profile");
   p.planner = a.planner;
-  planning::checkPlannerName(p.planner, "--planner");
+  planning::ompl::checkPlannerName(p.planner, "--planner");
   p.time_limit_s = a.time_limit_s;
   if (!(p.time_limit_s > 0.0) || !std::isfinite(p.time_limit_s)) {
     throw Error("--time-limit: must be positive, got " + formatValue(p.time_limit_s));
@@ -76,17 +76,18 @@ planning::SurveyOptions surveyOptions(const SurveyArgs& a) {
   return options;
 }
 
-void printSummary(const planning::SurveyResult& r, double speed, std::ostream& out) {
-  const planning::PlanReport& rep = r.plan.report;
-  const planning::SurveyFigures& f = r.figures;
-  out << "scene " << r.plan.scene << ", survey " << r.survey << ": " << planning::toString(r.plan.status) << "\n";
+void printSummary(const planning::survey::SurveyResult& r, double speed, std::ostream& out) {
+  const planning::types::PlanReport& rep = r.plan.report;
+  const planning::survey::SurveyFigures& f = r.figures;
+  out << "scene " << r.plan.scene << ", survey " << r.survey << ": " << planning::types::toString(r.plan.status)
+      << "\n";
   if (!r.plan.reason.empty()) out << "  reason: " << r.plan.reason << "\n";
   out << "  pattern:             " << scene::toString(r.pattern) << " (" << scene::toString(r.mode) << "), " << f.lines
       << " line(s), " << f.stations << " stations" << (r.from_line > 0 ? ", from line " : "")
       << (r.from_line > 0 ? std::to_string(r.from_line) : "") << "\n";
   if (r.solved()) {
     const double share = f.survey_time_s > 0.0 ? 100.0 * f.acquisition_time_s / f.survey_time_s : 0.0;
-    const planning::TraceAccuracy& a = f.accuracy;
+    const planning::survey::TraceAccuracy& a = f.accuracy;
     out << "  survey time:         " << fixed(f.survey_time_s, 2) << " s, acquisition "
         << fixed(f.acquisition_time_s, 2) << " s (" << fixed(share, 1) << " %)\n"
         << "  worst height error:  " << fixed(a.height_error_m * 1e3, 6) << " mm\n"
@@ -105,7 +106,7 @@ void printSummary(const planning::SurveyResult& r, double speed, std::ostream& o
 }
 
 int runSurvey(const SurveyArgs& a) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_WARN);
   if (a.scene.empty()) throw Error("expected one SCENE argument (usage: multiarm survey SCENE [OPTIONS]; see --help)");
   int to_stdout = 0;
   for (const auto* o : {&a.out, &a.csv, &a.traces}) to_stdout += *o == kStandardOutput ? 1 : 0;
@@ -113,18 +114,18 @@ int runSurvey(const SurveyArgs& a) {
   if (!(a.dt > 0.0) || !std::isfinite(a.dt)) throw Error("--dt: must be positive, got " + formatValue(a.dt));
   const scene::Scene scene = scene::Scene::fromFile(a.scene);
   if (scene.surveys().empty()) throw Error(scene.source() + ": surveys: the scene has no survey to plan");
-  const planning::SurveyOptions options = surveyOptions(a);
+  const planning::survey::SurveyOptions options = surveyOptions(a);
   checkOutputFiles({{"--out", a.out}, {"--csv", a.csv}, {"--traces", a.traces}}, scene);
 
   const std::string name = a.survey.empty() ? scene.surveys().front().name : a.survey;
-  const planning::SurveyResult result = planning::planSurvey(scene, name, options);
+  const planning::survey::SurveyResult result = planning::survey::planSurvey(scene, name, options);
   std::ostream& log = to_stdout ? std::cerr : std::cout;
   // Every output's contents first, then the writes (a failure while building one leaves every file as it was).
   std::vector<std::pair<std::string, std::string>> writes;
   if (result.solved()) {
     if (a.out) writes.emplace_back(*a.out, io::surveyPlanToJson(result, scene, a.dt).dump(1) + "\n");
     if (a.csv) writes.emplace_back(*a.csv, io::planToCsv(result.plan, io::sceneJointNames(scene), a.dt));
-    if (a.traces) writes.emplace_back(*a.traces, planning::tracesToCsv(result.traces));
+    if (a.traces) writes.emplace_back(*a.traces, planning::survey::tracesToCsv(result.traces));
   }
   for (const auto& [path, contents] : writes) writeOutput(path, contents);
   printSummary(result, scene.survey(name).speed, log);
@@ -135,9 +136,9 @@ int runSurvey(const SurveyArgs& a) {
 }  // namespace
 
 Run addSurveyCommand(CLI::App& app) {
-  const planning::SurveyOptions defaults;
+  const planning::survey::SurveyOptions defaults;
   auto a = std::make_shared<SurveyArgs>();
-  a->strategy = planning::strategyName(defaults.plan.strategy);
+  a->strategy = planning::types::strategyName(defaults.plan.strategy);
   a->profile = trajectory::profileTypeName(defaults.plan.profile);
   a->planner = defaults.plan.planner;
   a->time_limit_s = defaults.plan.time_limit_s;

@@ -67,8 +67,8 @@ void writeOutput(const std::string& path, const std::string& contents) {
 }
 
 int threadsOption(long long threads) {
-  if (threads < 0 || threads > planning::kMaxThreads)
-    throw Error("--threads: must be 0 (every core) or 1.." + std::to_string(planning::kMaxThreads) + ", got " +
+  if (threads < 0 || threads > planning::types::kMaxThreads)
+    throw Error("--threads: must be 0 (every core) or 1.." + std::to_string(planning::types::kMaxThreads) + ", got " +
                 std::to_string(threads));
   return static_cast<int>(threads);
 }

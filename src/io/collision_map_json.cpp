@@ -8,7 +8,8 @@ namespace {
 
 using nlohmann::ordered_json;
 
-ordered_json axisJson(const std::vector<int>& robots, const planning::AxisTiming& axis, const scene::Scene& scene) {
+ordered_json axisJson(const std::vector<int>& robots, const planning::time_adjustment::AxisTiming& axis,
+                      const scene::Scene& scene) {
   ordered_json names = ordered_json::array();
   for (int r : robots) names.push_back(scene.robots()[static_cast<std::size_t>(r)].name);
   return {{"robots", names}, {"duration_s", axis.duration_s}, {"adjustable", axis.adjustable}};
@@ -16,9 +17,9 @@ ordered_json axisJson(const std::vector<int>& robots, const planning::AxisTiming
 
 }  // namespace
 
-ordered_json collisionMapToJson(const planning::CoordinationStep& step, const scene::Scene& scene) {
+ordered_json collisionMapToJson(const planning::time_adjustment::CoordinationStep& step, const scene::Scene& scene) {
   if (!step.map) throw Error("collision map data: the coordination step has no map");
-  const planning::CollisionMap& map = *step.map;
+  const planning::time_adjustment::CollisionMap& map = *step.map;
   ordered_json j;
   j["axis1"] = axisJson(step.fixed, step.axis1, scene);
   j["axis2"] = axisJson({step.robot}, step.axis2, scene);
@@ -27,7 +28,7 @@ ordered_json collisionMapToJson(const planning::CoordinationStep& step, const sc
   j["obstacle_fraction"] = map.obstacleFraction();
   j["evaluations"] = map.evaluations();
   ordered_json obstacle = ordered_json::array(), uncertain = ordered_json::array();
-  for (const planning::MapCell& c : map.leaves()) {
+  for (const planning::time_adjustment::MapCell& c : map.leaves()) {
     if (c.free) continue;
     // A finest blocked cell beside a free one: the construction stopped at max_depth, so whether
     // it really collides is not known at this resolution.
@@ -40,7 +41,7 @@ ordered_json collisionMapToJson(const planning::CoordinationStep& step, const sc
   }
   j["obstacle"] = obstacle;
   j["uncertain"] = uncertain;
-  const planning::Schedule& s = step.chosen;
+  const planning::time_adjustment::Schedule& s = step.chosen;
   ordered_json schedule{{"found", s.found},
                         {"method", s.method},
                         {"makespan_s", s.makespan_s},
@@ -48,7 +49,7 @@ ordered_json collisionMapToJson(const planning::CoordinationStep& step, const sc
                         {"delayed_axis", s.delayed_axis},
                         {"reason", s.reason}};
   if (s.found) {
-    const planning::MapCurve curve = s.curve(step.axis1, step.axis2);
+    const planning::time_adjustment::MapCurve curve = s.curve(step.axis1, step.axis2);
     schedule["t"] = s.t;
     schedule["s1"] = curve.s1;
     schedule["s2"] = curve.s2;

@@ -44,14 +44,14 @@ std::string fixed(double x, int digits) {
 }  // namespace
 
 BenchmarkRun benchmarkRun(const std::string& problem, const std::string& strategy, int seed,
-                          const planning::PlanResult& result) {
+                          const planning::types::PlanResult& result) {
   BenchmarkRun run;
   run.problem = problem;
   run.strategy = strategy;
   run.seed = seed;
-  run.status = planning::toString(result.status);
+  run.status = planning::types::toString(result.status);
   run.solved = result.solved();
-  const planning::PlanReport& r = result.report;
+  const planning::types::PlanReport& r = result.report;
   run.certified = run.solved && r.certified;
   run.planning_time_s = r.planning_time_s;
   run.makespan_s = run.solved ? r.makespan_s : kNaN;

@@ -194,7 +194,7 @@ PlanFile readPlanJson(const json& root, const std::string& file, const scene::Sc
     if (!points.is_array() || points.empty()) {
       r.fail(rp + ".points", "expected a non-empty array, got " + JsonReader::shown(points));
     }
-    planning::SampledTrajectory& s = out.trajectories[static_cast<std::size_t>(index)];
+    planning::certification::SampledTrajectory& s = out.trajectories[static_cast<std::size_t>(index)];
     for (std::size_t k = 0; k < points.size(); ++k) {
       const std::string pp = rp + ".points[" + std::to_string(k) + "]";
       const double t = r.number(r.member(points[k], "t", pp), pp + ".t");

@@ -17,7 +17,7 @@ std::vector<double> toStd(const Eigen::VectorXd& v) { return {v.data(), v.data()
 nlohmann::json finiteOrNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
 
 // An unsolved plan has no trajectories: its robots are written with names and no points.
-void checkNames(const planning::PlanResult& result, const std::vector<std::vector<std::string>>& joint_names) {
+void checkNames(const planning::types::PlanResult& result, const std::vector<std::vector<std::string>>& joint_names) {
   if (result.trajectories.empty()) return;
   if (joint_names.size() != result.trajectories.size()) {
     throw Error("plan output: " + std::to_string(joint_names.size()) + " joint-name lists for " +
@@ -48,7 +48,7 @@ nlohmann::json polynomialToJson(const trajectory::JointTrajectory& trajectory) {
 
 }  // namespace
 
-nlohmann::json reportToJson(const planning::PlanReport& report) {
+nlohmann::json reportToJson(const planning::types::PlanReport& report) {
   nlohmann::json phases = nlohmann::json::object();
   for (const auto& p : report.phases) phases[p.phase] = p.seconds;
   nlohmann::json queries = nlohmann::json::object();
@@ -83,10 +83,10 @@ nlohmann::json reportToJson(const planning::PlanReport& report) {
   return out;
 }
 
-nlohmann::json planToJson(const planning::PlanResult& result, const std::vector<std::vector<std::string>>& joint_names,
-                          double dt) {
+nlohmann::json planToJson(const planning::types::PlanResult& result,
+                          const std::vector<std::vector<std::string>>& joint_names, double dt) {
   checkNames(result, joint_names);
-  const std::vector<double> times = planning::planSampleTimes(result, dt);
+  const std::vector<double> times = planning::types::planSampleTimes(result, dt);
   nlohmann::json robots = nlohmann::json::array();
   for (size_t r = 0; r < joint_names.size(); ++r) {
     nlohmann::json points = nlohmann::json::array();
@@ -107,7 +107,7 @@ nlohmann::json planToJson(const planning::PlanResult& result, const std::vector<
           {"problem", result.problem},
           {"strategy", result.report.strategy},
           {"profile", result.profile},
-          {"status", planning::toString(result.status)},
+          {"status", planning::types::toString(result.status)},
           {"reason", result.reason},
           {"collision_type", collision::toString(result.collision_type)},
           {"robots", std::move(robots)},
@@ -131,7 +131,7 @@ nlohmann::json coverageToJson(const scene::Scene& scene) {
   return out;
 }
 
-nlohmann::json planToJson(const planning::PlanResult& result, const scene::Scene& scene, double dt) {
+nlohmann::json planToJson(const planning::types::PlanResult& result, const scene::Scene& scene, double dt) {
   if (!result.trajectories.empty() && result.trajectories.size() != scene.robots().size()) {
     throw Error(scene.source() + ": plan has " + std::to_string(result.trajectories.size()) + " trajectories for " +
                 std::to_string(scene.robots().size()) + " robots");
@@ -149,7 +149,7 @@ nlohmann::json planToJson(const planning::PlanResult& result, const scene::Scene
   j["report"]["not_checked"] = coverageToJson(scene);
   if (result.trajectories.empty() || scene.robotCount() < 2) return j;
 
-  const planning::DistanceSeries& series = result.distance_series;
+  const planning::types::DistanceSeries& series = result.distance_series;
   if (series.empty()) return j;
   nlohmann::json ds = nlohmann::json::array(), pairs = nlohmann::json::array();
   for (double d : series.distance_m) ds.push_back(finiteOrNull(d));
@@ -168,8 +168,8 @@ std::string csvField(const std::string& text) {
   return quoted + '"';
 }
 
-std::string planToCsv(const planning::PlanResult& result, const std::vector<std::vector<std::string>>& joint_names,
-                      double dt) {
+std::string planToCsv(const planning::types::PlanResult& result,
+                      const std::vector<std::vector<std::string>>& joint_names, double dt) {
   checkNames(result, joint_names);
   std::ostringstream out;
   out.precision(12);
@@ -180,7 +180,7 @@ std::string planToCsv(const planning::PlanResult& result, const std::vector<std:
   }
   out << "\n";
   trajectory::JointState state;
-  for (double t : planning::planSampleTimes(result, dt)) {
+  for (double t : planning::types::planSampleTimes(result, dt)) {
     out << t;
     for (const auto& traj : result.trajectories) {
       traj.evaluate(t, state);

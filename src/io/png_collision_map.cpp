@@ -55,8 +55,8 @@ std::string encodePng(int width, int height, const std::vector<std::uint8_t>& rg
 
 }  // namespace
 
-std::string collisionMapImage(const planning::CollisionMap& map, const std::string& path,
-                              const std::vector<planning::MapCurve>& curves, int pixels_per_cell) {
+std::string collisionMapImage(const planning::time_adjustment::CollisionMap& map, const std::string& path,
+                              const std::vector<planning::time_adjustment::MapCurve>& curves, int pixels_per_cell) {
   auto endsWith = [&](const char* ext) {
     const std::string e(ext);
     return path.size() >= e.size() && path.compare(path.size() - e.size(), e.size(), e) == 0;
@@ -85,7 +85,7 @@ std::string collisionMapImage(const planning::CollisionMap& map, const std::stri
     rgb[o + 2] = c[2];
   };
   const std::array<std::uint8_t, 3> dark{40, 40, 40}, border{215, 215, 215}, red{220, 20, 20};
-  for (const planning::MapCell& c : map.leaves()) {
+  for (const planning::time_adjustment::MapCell& c : map.leaves()) {
     const int x0 = c.i * pixels_per_cell, y0 = c.j * pixels_per_cell, s = c.size * pixels_per_cell;
     for (int y = y0; y < y0 + s; ++y)
       for (int x = x0; x < x0 + s; ++x) {
@@ -96,7 +96,7 @@ std::string collisionMapImage(const planning::CollisionMap& map, const std::stri
           set(x, y, border);
       }
   }
-  for (const planning::MapCurve& curve : curves) {
+  for (const planning::time_adjustment::MapCurve& curve : curves) {
     const std::size_t m = std::min(curve.s1.size(), curve.s2.size());
     for (std::size_t k = 0; k + 1 < m; ++k) {
       const double x0 = curve.s1[k] * w, y0 = curve.s2[k] * hgt, x1 = curve.s1[k + 1] * w, y1 = curve.s2[k + 1] * hgt;
@@ -127,19 +127,21 @@ std::string collisionMapImage(const planning::CollisionMap& map, const std::stri
   return bytes;
 }
 
-void writeCollisionMapImage(const planning::CollisionMap& map, const std::string& path,
-                            const std::vector<planning::MapCurve>& curves, int pixels_per_cell) {
+void writeCollisionMapImage(const planning::time_adjustment::CollisionMap& map, const std::string& path,
+                            const std::vector<planning::time_adjustment::MapCurve>& curves, int pixels_per_cell) {
   writeFileAtomically(path, collisionMapImage(map, path, curves, pixels_per_cell));
 }
 
-std::string stepImage(const planning::CoordinationStep& step, const std::string& path, int pixels_per_cell) {
+std::string stepImage(const planning::time_adjustment::CoordinationStep& step, const std::string& path,
+                      int pixels_per_cell) {
   if (!step.map) throw Error("collision map image " + path + ": the step has no map");
-  std::vector<planning::MapCurve> curves;
+  std::vector<planning::time_adjustment::MapCurve> curves;
   if (step.chosen.found) curves.push_back(step.chosen.curve(step.axis1, step.axis2));
   return collisionMapImage(*step.map, path, curves, pixels_per_cell);
 }
 
-void writeStepImage(const planning::CoordinationStep& step, const std::string& path, int pixels_per_cell) {
+void writeStepImage(const planning::time_adjustment::CoordinationStep& step, const std::string& path,
+                    int pixels_per_cell) {
   writeFileAtomically(path, stepImage(step, path, pixels_per_cell));
 }
 

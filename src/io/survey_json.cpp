@@ -8,7 +8,7 @@
 
 namespace multiarm::io {
 
-nlohmann::json surveyToJson(const planning::SurveyResult& r) {
+nlohmann::json surveyToJson(const planning::survey::SurveyResult& r) {
   nlohmann::json j;
   j["name"] = r.survey;
   j["pattern"] = scene::toString(r.pattern);
@@ -27,7 +27,7 @@ nlohmann::json surveyToJson(const planning::SurveyResult& r) {
   }
   j["survey_time_s"] = r.figures.survey_time_s;
   j["acquisition_time_s"] = r.figures.acquisition_time_s;
-  const planning::TraceAccuracy& a = r.figures.accuracy;
+  const planning::survey::TraceAccuracy& a = r.figures.accuracy;
   j["accuracy"] = {{"station_error_m", a.station_error_m},
                    {"height_error_m", a.height_error_m},
                    {"speed_deviation", a.speed_deviation},
@@ -39,7 +39,7 @@ nlohmann::json surveyToJson(const planning::SurveyResult& r) {
   return j;
 }
 
-nlohmann::json surveyPlanToJson(const planning::SurveyResult& result, const scene::Scene& scene, double dt) {
+nlohmann::json surveyPlanToJson(const planning::survey::SurveyResult& result, const scene::Scene& scene, double dt) {
   nlohmann::json j = planToJson(result.plan, scene, dt);
   j["problem"] = nullptr;
   j["survey"] = surveyToJson(result);

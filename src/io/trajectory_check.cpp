@@ -18,7 +18,7 @@ using nlohmann::ordered_json;
 
 ordered_json distanceJson(double d) { return std::isfinite(d) ? ordered_json(d) : ordered_json(nullptr); }
 
-ordered_json violationJson(const planning::Violation& v) {
+ordered_json violationJson(const planning::certification::Violation& v) {
   ordered_json j;
   if (!v.robot.empty()) j["robot"] = v.robot;
   if (!v.joint.empty()) j["joint"] = v.joint;
@@ -31,7 +31,7 @@ ordered_json violationJson(const planning::Violation& v) {
   return j;
 }
 
-ordered_json checkJson(const planning::CheckOutcome& c) {
+ordered_json checkJson(const planning::certification::CheckOutcome& c) {
   ordered_json j;
   j["ok"] = c.ok();
   j["violations"] = c.violations;
@@ -39,7 +39,7 @@ ordered_json checkJson(const planning::CheckOutcome& c) {
   return j;
 }
 
-ordered_json collisionJson(const planning::CollisionVerification& c) {
+ordered_json collisionJson(const planning::certification::CollisionVerification& c) {
   if (!c.skipped.empty()) return {{"ok", false}, {"skipped", c.skipped}};
   ordered_json j = checkJson(c);
   j["samples"] = c.samples;
@@ -56,14 +56,14 @@ ordered_json collisionJson(const planning::CollisionVerification& c) {
 
 ordered_json trajectoryCheckJson(const scene::Scene& scene, const nlohmann::json& root, const std::string& file) {
   const PlanFile plan = readPlanJson(root, file, scene);
-  planning::VerificationSettings settings;
+  planning::certification::VerificationSettings settings;
   settings.problem = plan.problem;
   // The exact trajectory when the file has it (what plan certified); the samples otherwise.
   const bool exact = !plan.exact.empty();
-  const planning::TrajectoryVerification v =
-      exact ? planning::verifyExactTrajectories(scene, plan.exact, settings, plan.profile == "time-optimal",
-                                                &plan.trajectories)
-            : planning::verifyTrajectories(scene, plan.trajectories, settings);
+  const planning::certification::TrajectoryVerification v =
+      exact ? planning::certification::verifyExactTrajectories(scene, plan.exact, settings,
+                                                               plan.profile == "time-optimal", &plan.trajectories)
+            : planning::certification::verifyTrajectories(scene, plan.trajectories, settings);
   ordered_json out;
   out["scene"] = scene.name();
   out["trajectory"] = file;
@@ -87,8 +87,8 @@ ordered_json trajectoryCheckJson(const scene::Scene& scene, const nlohmann::json
   if (root.contains("survey")) {
     // A survey plan: its stations too (positions, heights, tilt, speed at the triggers).
     const SurveySection section = readSurveySection(root, file, scene);
-    const planning::SurveyCheck s =
-        planning::checkSurveyStations(scene, section.name, section.from_line, section.trigger_times, plan.trajectories);
+    const planning::survey::SurveyCheck s = planning::survey::checkSurveyStations(
+        scene, section.name, section.from_line, section.trigger_times, plan.trajectories);
     ordered_json j;
     j["ok"] = s.ok;
     j["survey"] = section.name;

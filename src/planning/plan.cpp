@@ -13,30 +13,30 @@ namespace multiarm::planning {
 namespace {
 
 // The strategy of @p options on @p context's shared work (not finished).
-PlanResult runStrategy(PlanContext& context, Strategy strategy) {
+types::PlanResult runStrategy(fixed_paths::PlanContext& context, types::Strategy strategy) {
   switch (strategy) {
-    case Strategy::TimeAdjustment:
-      return timeAdjust(context).plan;
-    case Strategy::PathModification:
-      return planPathModification(context);
-    case Strategy::Reactive: {
-      ReactiveOptions reactive;
+    case types::Strategy::TimeAdjustment:
+      return time_adjustment::timeAdjust(context).plan;
+    case types::Strategy::PathModification:
+      return path_modification::planPathModification(context);
+    case types::Strategy::Reactive: {
+      reactive::ReactiveOptions reactive;
       reactive.trigger_distance_m = context.options().reactive_trigger_distance_m;
       reactive.deadline = context.deadline();
-      PlanResult r = planReactive(context.scene(), context.problem(), context.options(), reactive);
+      types::PlanResult r = reactive::planReactive(context.scene(), context.problem(), context.options(), reactive);
       // The baseline keeps its own report (its own clock and queries); the call's counters.
       context.statistics().addQueries("reactive", r.report.collision_checks);
       return r;
     }
-    case Strategy::Auto: {
-      PlanResult r = timeAdjust(context).plan;
+    case types::Strategy::Auto: {
+      types::PlanResult r = time_adjustment::timeAdjust(context).plan;
       // Path modification also when time adjustment failed for another reason (e.g. its
       // smoothed schedule did not certify): Auto promises a plan whenever either strategy has
       // one. It reuses the same fixed paths, collision model and classification.
       if (r.solved()) return r;
       double attempt = 0.0;
-      for (const PhaseTime& p : r.report.phases) attempt += p.seconds;
-      PlanResult alt = planPathModification(context);
+      for (const types::PhaseTime& p : r.report.phases) attempt += p.seconds;
+      types::PlanResult alt = path_modification::planPathModification(context);
       // The time spent on the failed attempt is part of the call.
       alt.report.phases.insert(alt.report.phases.begin(), {"time_adjustment_attempt", attempt});
       alt.coordination = r.coordination;
@@ -50,14 +50,15 @@ PlanResult runStrategy(PlanContext& context, Strategy strategy) {
 
 }  // namespace
 
-PlanResult plan(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options) {
-  PlanContext context(scene, problem, options);
-  PlanResult result = runStrategy(context, options.strategy);
+types::PlanResult plan(const scene::Scene& scene, const scene::Problem& problem, const types::PlanOptions& options) {
+  fixed_paths::PlanContext context(scene, problem, options);
+  types::PlanResult result = runStrategy(context, options.strategy);
   if (options.distance_series_dt_s > 0.0 && !result.trajectories.empty()) {
     context.clock().skip();
     long queries = 0;
     // The reactive baseline builds its own world; the series then uses the context's.
-    result.distance_series = distanceSeries(context.world(), result, options.distance_series_dt_s, &queries);
+    result.distance_series =
+        certification::distanceSeries(context.world(), result, options.distance_series_dt_s, &queries);
     context.statistics().addQueries("distance_series", queries);
     context.clock().lap(result.report, "distance_series");
   }
@@ -65,7 +66,7 @@ PlanResult plan(const scene::Scene& scene, const scene::Problem& problem, const 
   return result;
 }
 
-PlanResult plan(const scene::Scene& scene, const std::string& problem_name, const PlanOptions& options) {
+types::PlanResult plan(const scene::Scene& scene, const std::string& problem_name, const types::PlanOptions& options) {
   return plan(scene, scene.problem(problem_name), options);
 }
 

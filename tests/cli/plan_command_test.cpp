@@ -42,9 +42,11 @@ TEST(PlanCommand, DefaultsPlanTheFirstProblemWithAutoAndSpline) {
   const auto& pts = j["robots"][0]["points"];
   ASSERT_GT(pts.size(), 2u);
   EXPECT_NEAR(pts[1]["t"].get<double>() - pts[0]["t"].get<double>(), 0.01, 1e-12);
-  // The file is whole: no temporary left beside it.
+  // The file is whole: no temporary of it left beside it (NAME.tmp.PID; the folder is shared with
+  // the other cases, which may be writing their own at this moment).
+  const std::string temporary = std::filesystem::path(out).filename().string() + ".tmp.";
   for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(out).parent_path())) {
-    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+    EXPECT_NE(e.path().filename().string().rfind(temporary, 0), 0u) << e.path();
   }
 }
 

@@ -23,7 +23,8 @@ target_include_directories(http_request_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/src
 # `multiarm profile`'s arguments through CLI11 and the command itself (src/cli).
 find_package(CLI11 CONFIG REQUIRED)
 multiarm_add_fuzzer(profile_args
-  SOURCES ${PROJECT_SOURCE_DIR}/src/cli/profile_command.cpp ${PROJECT_SOURCE_DIR}/src/cli/values.cpp
+  SOURCES ${PROJECT_SOURCE_DIR}/src/cli/profile_command.cpp ${PROJECT_SOURCE_DIR}/src/cli/profile_cartesian.cpp
+          ${PROJECT_SOURCE_DIR}/src/cli/values.cpp
           ${PROJECT_SOURCE_DIR}/src/io/atomic_file.cpp
   DEPENDS multiarm_kinematics multiarm_trajectory CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(profile_args_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)

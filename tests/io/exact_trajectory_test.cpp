@@ -39,23 +39,23 @@ std::string writeTemp(const std::string& name, const std::string& text) {
 }
 
 // The reactive baseline solves only san_diego on this rig; the others solve crossing.
-std::string problemFor(mp::Strategy s) { return s == mp::Strategy::Reactive ? "san_diego" : "crossing"; }
+std::string problemFor(mp::types::Strategy s) { return s == mp::types::Strategy::Reactive ? "san_diego" : "crossing"; }
 
-mp::PlanResult planned(mp::Strategy strategy, tr::ProfileType profile) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  mp::PlanOptions options;
+mp::types::PlanResult planned(mp::types::Strategy strategy, tr::ProfileType profile) {
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
+  mp::types::PlanOptions options;
   options.strategy = strategy;
   options.profile = profile;
   return mp::plan(sandPool(), problemFor(strategy), options);
 }
 
-class ExactRoundTrip : public ::testing::TestWithParam<std::tuple<mp::Strategy, tr::ProfileType>> {};
+class ExactRoundTrip : public ::testing::TestWithParam<std::tuple<mp::types::Strategy, tr::ProfileType>> {};
 
 TEST_P(ExactRoundTrip, ACoarsePlanReadsBackBitForBitAndChecksAsPlanned) {
   const auto [strategy, profile] = GetParam();
-  const mp::PlanResult plan = planned(strategy, profile);
+  const mp::types::PlanResult plan = planned(strategy, profile);
   ASSERT_TRUE(plan.solved()) << plan.reason;
-  const std::string file = writeTemp(mp::strategyName(strategy) + "_" + tr::profileTypeName(profile) + ".json",
+  const std::string file = writeTemp(mp::types::strategyName(strategy) + "_" + tr::profileTypeName(profile) + ".json",
                                      io::planToJson(plan, sandPool(), 0.2).dump());
   const io::PlanFile read = io::readPlanJson(file, sandPool());
   ASSERT_EQ(read.exact.size(), plan.trajectories.size());
@@ -68,10 +68,10 @@ TEST_P(ExactRoundTrip, ACoarsePlanReadsBackBitForBitAndChecksAsPlanned) {
       for (int s = 0; s < a.segmentCount(); ++s)
         ASSERT_TRUE(a.joint(j).coefficients(s) == b.joint(j).coefficients(s)) << "robot " << r << " joint " << j;
   }
-  mp::VerificationSettings settings;
+  mp::certification::VerificationSettings settings;
   settings.problem = read.problem;
-  const mp::TrajectoryVerification v =
-      mp::verifyExactTrajectories(sandPool(), read.exact, settings, read.profile == "time-optimal", &read.trajectories);
+  const mp::certification::TrajectoryVerification v = mp::certification::verifyExactTrajectories(
+      sandPool(), read.exact, settings, read.profile == "time-optimal", &read.trajectories);
   EXPECT_TRUE(v.ok) << (v.collision.first ? v.collision.first->what : "") << " "
                     << (v.continuity.first ? v.continuity.first->what : "");
   EXPECT_TRUE(v.samples_checked && v.samples_match.ok());
@@ -82,26 +82,27 @@ TEST_P(ExactRoundTrip, ACoarsePlanReadsBackBitForBitAndChecksAsPlanned) {
   std::filesystem::remove(file);
 }
 
-std::string comboName(const ::testing::TestParamInfo<std::tuple<mp::Strategy, tr::ProfileType>>& info) {
-  std::string name = mp::strategyName(std::get<0>(info.param)) + "_" + tr::profileTypeName(std::get<1>(info.param));
+std::string comboName(const ::testing::TestParamInfo<std::tuple<mp::types::Strategy, tr::ProfileType>>& info) {
+  std::string name =
+      mp::types::strategyName(std::get<0>(info.param)) + "_" + tr::profileTypeName(std::get<1>(info.param));
   for (char& c : name)
     if (c == '-') c = '_';
   return name;
 }
 
-INSTANTIATE_TEST_SUITE_P(StrategiesAndProfiles, ExactRoundTrip,
-                         ::testing::Combine(::testing::Values(mp::Strategy::TimeAdjustment,
-                                                              mp::Strategy::PathModification, mp::Strategy::Auto),
-                                            ::testing::Values(tr::ProfileType::FourThreeFour,
-                                                              tr::ProfileType::ThreeFiveThree,
-                                                              tr::ProfileType::FiveCubic, tr::ProfileType::CubicSpline,
-                                                              tr::ProfileType::TimeOptimal)),
-                         comboName);
+INSTANTIATE_TEST_SUITE_P(
+    StrategiesAndProfiles, ExactRoundTrip,
+    ::testing::Combine(::testing::Values(mp::types::Strategy::TimeAdjustment, mp::types::Strategy::PathModification,
+                                         mp::types::Strategy::Auto),
+                       ::testing::Values(tr::ProfileType::FourThreeFour, tr::ProfileType::ThreeFiveThree,
+                                         tr::ProfileType::FiveCubic, tr::ProfileType::CubicSpline,
+                                         tr::ProfileType::TimeOptimal)),
+    comboName);
 // The reactive baseline's time-optimal deviation fails its own certification on every shipped
 // problem (a velocity far past the limit at t = 0): there is no solved plan to round-trip.
 INSTANTIATE_TEST_SUITE_P(
     ReactiveAndProfiles, ExactRoundTrip,
-    ::testing::Combine(::testing::Values(mp::Strategy::Reactive),
+    ::testing::Combine(::testing::Values(mp::types::Strategy::Reactive),
                        ::testing::Values(tr::ProfileType::FourThreeFour, tr::ProfileType::ThreeFiveThree,
                                          tr::ProfileType::FiveCubic, tr::ProfileType::CubicSpline)),
     comboName);
@@ -109,7 +110,7 @@ INSTANTIATE_TEST_SUITE_P(
 // One plan shared by the tests below (time adjustment, spline, crossing).
 const json& crossingJson() {
   static const json j =
-      io::planToJson(planned(mp::Strategy::TimeAdjustment, tr::ProfileType::CubicSpline), sandPool(), 0.2);
+      io::planToJson(planned(mp::types::Strategy::TimeAdjustment, tr::ProfileType::CubicSpline), sandPool(), 0.2);
   return j;
 }
 
@@ -136,8 +137,8 @@ TEST(ExactTrajectory, AnEditedCoefficientIsCaughtBySamplesMatch) {
   double& c = j["robots"][0]["piecewise_polynomial"]["coefficients"][0][1][0].get_ref<double&>();
   c += 0.01;  // the x axis 1 cm off over the second segment
   const io::PlanFile read = io::readPlanJson(writeTemp("edited.json", j.dump()), sandPool());
-  const mp::TrajectoryVerification v =
-      mp::verifyExactTrajectories(sandPool(), read.exact, {}, false, &read.trajectories);
+  const mp::certification::TrajectoryVerification v =
+      mp::certification::verifyExactTrajectories(sandPool(), read.exact, {}, false, &read.trajectories);
   EXPECT_FALSE(v.ok);
   EXPECT_FALSE(v.samples_match.ok());
   EXPECT_FALSE(v.continuity.ok());  // and the polynomial now jumps at its knots

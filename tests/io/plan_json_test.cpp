@@ -13,7 +13,7 @@
 
 namespace {
 
-using multiarm::planning::PlanResult;
+using multiarm::planning::types::PlanResult;
 using multiarm::trajectory::JointTrajectory;
 using multiarm::trajectory::PiecewisePolynomial;
 
@@ -30,7 +30,7 @@ JointTrajectory linear(double a, double b, double T) {
 
 PlanResult twoRobotPlan() {
   PlanResult r;
-  r.status = multiarm::planning::PlanStatus::Solved;
+  r.status = multiarm::planning::types::PlanStatus::Solved;
   r.scene = "unit";
   r.problem = "p";
   r.profile = "spline";
@@ -46,12 +46,12 @@ const std::vector<std::vector<std::string>> kNames = {{"a", "b"}, {"c", "d"}};
 
 TEST(PlanJson, SampleTimesCoverTheMakespanIncludingAnOffGridEnd) {
   PlanResult r = twoRobotPlan();
-  const auto t = multiarm::planning::planSampleTimes(r, 0.3);
+  const auto t = multiarm::planning::types::planSampleTimes(r, 0.3);
   ASSERT_EQ(t.size(), 5u);  // 0, 0.3, 0.6, 0.9, 1.0
   EXPECT_DOUBLE_EQ(t.front(), 0.0);
   EXPECT_DOUBLE_EQ(t.back(), 1.0);
-  EXPECT_THROW(multiarm::planning::planSampleTimes(r, 0.0), multiarm::Error);
-  EXPECT_THROW(multiarm::planning::planSampleTimes(r, std::nan("")), multiarm::Error);
+  EXPECT_THROW(multiarm::planning::types::planSampleTimes(r, 0.0), multiarm::Error);
+  EXPECT_THROW(multiarm::planning::types::planSampleTimes(r, std::nan("")), multiarm::Error);
 }
 
 TEST(PlanJson, FollowsTheDesignFormatAndHoldsRobotsAtRestAfterTheirEnd) {
@@ -91,7 +91,7 @@ TEST(PlanJson, WrongJointNameCountsAreRejected) {
 
 TEST(PlanJson, UnsolvedPlanKeepsRobotNamesWithNoPoints) {
   PlanResult r = twoRobotPlan();
-  r.status = multiarm::planning::PlanStatus::NoSolution;
+  r.status = multiarm::planning::types::PlanStatus::NoSolution;
   r.reason = "head-on";
   r.trajectories.clear();
   const auto j = multiarm::io::planToJson(r, kNames, 0.1);
@@ -106,7 +106,7 @@ TEST(PlanJson, WithTheSceneItCarriesLimitsSafetyDistanceAndTheDistanceSeries) {
   const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
   const auto& problem = scene.problems().front();
   PlanResult r;
-  r.status = multiarm::planning::PlanStatus::Solved;
+  r.status = multiarm::planning::types::PlanStatus::Solved;
   for (int k = 0; k < scene.robotCount(); ++k) {
     const auto& robot = scene.robots()[static_cast<size_t>(k)];
     r.robot_names.push_back(robot.name);
@@ -119,7 +119,7 @@ TEST(PlanJson, WithTheSceneItCarriesLimitsSafetyDistanceAndTheDistanceSeries) {
   // Without a recorded series the JSON has none: io only writes what planning measured.
   EXPECT_FALSE(multiarm::io::planToJson(r, scene, 0.5)["report"].contains("min_distance_series"));
   multiarm::collision::CollisionWorld recorder(scene);
-  r.distance_series = multiarm::planning::distanceSeries(recorder, r, 0.5);
+  r.distance_series = multiarm::planning::certification::distanceSeries(recorder, r, 0.5);
   const auto j = multiarm::io::planToJson(r, scene, 0.5);
   EXPECT_DOUBLE_EQ(j["report"]["safety_distance_m"].get<double>(), scene.safetyDistance());
   const auto& limits = j["report"]["joint_limits"][scene.robots()[0].name];

@@ -13,17 +13,18 @@ namespace mp = multiarm::planning;
 
 namespace {
 
-mp::CollisionMap discMap() {
-  mp::CollisionMapRequest req;
+mp::time_adjustment::CollisionMap discMap() {
+  mp::time_adjustment::CollisionMapRequest req;
   req.max_depth = 5;
-  return mp::CollisionMap::compute([](double s1, double s2, double) { return std::hypot(s1 - 0.5, s2 - 0.5) - 0.2; },
-                                   mp::DisplacementBound::linear(1.0), mp::DisplacementBound::linear(1.0), req);
+  return mp::time_adjustment::CollisionMap::compute(
+      [](double s1, double s2, double) { return std::hypot(s1 - 0.5, s2 - 0.5) - 0.2; },
+      mp::time_adjustment::DisplacementBound::linear(1.0), mp::time_adjustment::DisplacementBound::linear(1.0), req);
 }
 
 TEST(CollisionMapImage, WritesPngPpmPgm) {
-  const mp::CollisionMap m = discMap();
+  const mp::time_adjustment::CollisionMap m = discMap();
   ASSERT_FALSE(m.empty());
-  mp::MapCurve c;
+  mp::time_adjustment::MapCurve c;
   c.s1 = {0.0, 0.5, 1.0};
   c.s2 = {0.0, 0.2, 1.0};
   for (const char* ext : {".png", ".ppm", ".pgm"}) {
@@ -41,7 +42,7 @@ TEST(CollisionMapImage, WritesPngPpmPgm) {
 }
 
 TEST(CollisionMapImage, RejectsUnknownExtensionAndScale) {
-  const mp::CollisionMap m = discMap();
+  const mp::time_adjustment::CollisionMap m = discMap();
   EXPECT_THROW(mio::writeCollisionMapImage(m, "map.bmp"), multiarm::Error);
   EXPECT_THROW(mio::writeCollisionMapImage(m, ::testing::TempDir() + "map.png", {}, 0), multiarm::Error);
 }

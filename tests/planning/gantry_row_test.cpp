@@ -84,18 +84,18 @@ TEST(GantryRowScene, StartsAndGoalsAreValid) {
 
 TEST(GantryRowScene, ShiftEastIsSolvedByDefaultAndNeedsTheOrder) {
   const scene::Scene s = row(4);
-  PlanOptions options;
+  types::PlanOptions options;
   options.time_limit_s = 60.0;  // a property test, not a timing: room for a slow machine
-  const PlanResult r = plan(s, "shift_east", options);
+  const types::PlanResult r = plan(s, "shift_east", options);
   ASSERT_TRUE(r.solved()) << r.reason;
   EXPECT_TRUE(r.report.certified);
   const test::DenseCheck d = test::denseCheck(s, r.trajectories, 2e-3);
   EXPECT_TRUE(d.clean()) << d.what << " at t = " << d.first_violation;
   // A west-first priority fixes each fast gantry's timing before the slow one ahead of it is
   // scheduled, and the slow one cannot start earlier than at once: no schedule.
-  options.strategy = Strategy::TimeAdjustment;
+  options.strategy = types::Strategy::TimeAdjustment;
   options.priority = {0, 1, 2, 3};
-  const PlanResult west_first = plan(s, "shift_east", options);
+  const types::PlanResult west_first = plan(s, "shift_east", options);
   EXPECT_FALSE(west_first.solved());
   // The fast gantries wait: some robot starts later than another.
   double first = 1e9, last = 0.0;
@@ -108,12 +108,12 @@ TEST(GantryRowScene, EveryProblemOfTheEightRowIsSolvedByTimeAdjustment) {
   // maps schedules the west half west first and the east half east first (split), which neither
   // the scene order nor its reverse does.
   const scene::Scene s = row(8);
-  PlanOptions options;
-  options.strategy = Strategy::TimeAdjustment;
+  types::PlanOptions options;
+  options.strategy = types::Strategy::TimeAdjustment;
   options.time_limit_s = 60.0;
   for (const scene::Problem& p : s.problems()) {
     SCOPED_TRACE(p.name);
-    const PlanResult r = plan(s, p, options);
+    const types::PlanResult r = plan(s, p, options);
     ASSERT_TRUE(r.solved()) << r.reason;
     const test::DenseCheck d = test::denseCheck(s, r.trajectories, 5e-3);
     EXPECT_TRUE(d.clean()) << d.what << " at t = " << d.first_violation;

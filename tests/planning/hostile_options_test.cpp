@@ -34,8 +34,8 @@ problems:
 // checked: a heap-buffer-overflow under ASan, garbage otherwise. Now one clear error.
 TEST(HostileOptions, ReactiveOnOneRobotSceneIsAnError) {
   const ms::Scene scene = ms::Scene::fromString(kOneRobot, "lonely.yaml", multiarm::test::sourcePath("environments"));
-  mp::PlanOptions options;
-  options.strategy = mp::Strategy::Reactive;
+  mp::types::PlanOptions options;
+  options.strategy = mp::types::Strategy::Reactive;
   try {
     mp::plan(scene, "move", options);
     FAIL() << "a reactive plan of one robot was accepted";
@@ -50,25 +50,25 @@ TEST(HostileOptions, ReactiveOnOneRobotSceneIsAnError) {
 // that wrapped into the past and planning "failed" after a millisecond.
 TEST(HostileOptions, HugeTimeLimitsDoNotExpireAtOnce) {
   for (const double limit : {1e10, 1e12, 1e300, 1.7e308}) {
-    const ompl::base::PlannerTerminationCondition ptc = mp::timeLimitCondition(limit);
+    const ::ompl::base::PlannerTerminationCondition ptc = mp::ompl::timeLimitCondition(limit);
     EXPECT_FALSE(ptc()) << limit;
   }
-  EXPECT_FALSE(ompl::base::timedPlannerTerminationCondition(mp::kMaxOmplTimeLimit_s)());
-  const ompl::base::PlannerTerminationCondition short_limit = mp::timeLimitCondition(1e-6);
+  EXPECT_FALSE(::ompl::base::timedPlannerTerminationCondition(mp::ompl::kMaxOmplTimeLimit_s)());
+  const ::ompl::base::PlannerTerminationCondition short_limit = mp::ompl::timeLimitCondition(1e-6);
   while (!short_limit()) {
   }
   SUCCEED();  // a short limit still ends
 }
 
 TEST(HostileOptions, HeadOnIsSolvedWithAHugeTimeLimit) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_WARN);
   const ms::Scene scene = ms::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
-  mp::PlanOptions options;
-  options.strategy = mp::Strategy::PathModification;  // head-on needs OMPL (time adjustment cannot)
+  mp::types::PlanOptions options;
+  options.strategy = mp::types::Strategy::PathModification;  // head-on needs OMPL (time adjustment cannot)
   options.seed = 3;
   for (const double limit : {1e10, 1e300}) {
     options.time_limit_s = limit;
-    const mp::PlanResult r = mp::plan(scene, "head_on", options);
+    const mp::types::PlanResult r = mp::plan(scene, "head_on", options);
     ASSERT_TRUE(r.solved()) << "time limit " << limit << ": " << r.reason;
     const auto check = multiarm::test::denseCheck(scene, r.trajectories, 1e-3);
     EXPECT_FALSE(check.collision || check.safety || check.limits || check.continuity)

@@ -34,11 +34,11 @@ class EveryShippedProblem : public ::testing::TestWithParam<ShippedProblem> {};
 
 TEST_P(EveryShippedProblem, AutoSolvesAndCertifiesOrExplains) {
   const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath(GetParam().scene));
-  mp::PlanOptions options;
-  options.strategy = mp::Strategy::Auto;
+  mp::types::PlanOptions options;
+  options.strategy = mp::types::Strategy::Auto;
   options.profile = multiarm::trajectory::ProfileType::CubicSpline;
   options.seed = 3;
-  const mp::PlanResult r = mp::plan(scene, GetParam().problem, options);
+  const mp::types::PlanResult r = mp::plan(scene, GetParam().problem, options);
   if (!r.solved()) {
     EXPECT_FALSE(r.reason.empty()) << "an unsolved plan must say why";
     EXPECT_TRUE(r.trajectories.empty());
@@ -73,25 +73,25 @@ INSTANTIATE_TEST_SUITE_P(Shipped, EveryShippedProblem, ::testing::ValuesIn(shipp
 
 TEST(PlanFacade, HeadOnNeedsPathModificationAndAutoSaysWhichStrategyItUsed) {
   const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
-  mp::PlanOptions options;
-  options.strategy = mp::Strategy::TimeAdjustment;
-  const mp::PlanResult ta = mp::plan(scene, "head_on", options);
-  EXPECT_EQ(ta.status, mp::PlanStatus::NoSolution);
+  mp::types::PlanOptions options;
+  options.strategy = mp::types::Strategy::TimeAdjustment;
+  const mp::types::PlanResult ta = mp::plan(scene, "head_on", options);
+  EXPECT_EQ(ta.status, mp::types::PlanStatus::NoSolution);
   EXPECT_EQ(ta.collision_type, multiarm::collision::CollisionType::HeadOn);
-  options.strategy = mp::Strategy::Auto;
-  const mp::PlanResult autoplan = mp::plan(scene, "head_on", options);
+  options.strategy = mp::types::Strategy::Auto;
+  const mp::types::PlanResult autoplan = mp::plan(scene, "head_on", options);
   ASSERT_TRUE(autoplan.solved()) << autoplan.reason;
-  EXPECT_EQ(autoplan.report.strategy, mp::strategyName(mp::Strategy::PathModification));
+  EXPECT_EQ(autoplan.report.strategy, mp::types::strategyName(mp::types::Strategy::PathModification));
 }
 
 // A two-knot problem with the spline profile: the robot must still start and stop at rest
 // (zero acceleration), or the delayed robot's acceleration would jump when it sets off.
 TEST(PlanFacade, ThesisRobotsCrossingIsSolvedByTimeAdjustmentAlone) {
   const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/thesis_robots.yaml"));
-  mp::PlanOptions options;
-  options.strategy = mp::Strategy::TimeAdjustment;
+  mp::types::PlanOptions options;
+  options.strategy = mp::types::Strategy::TimeAdjustment;
   options.profile = multiarm::trajectory::ProfileType::CubicSpline;
-  const mp::PlanResult r = mp::plan(scene, "crossing", options);
+  const mp::types::PlanResult r = mp::plan(scene, "crossing", options);
   ASSERT_TRUE(r.solved()) << r.reason;
   const auto check = multiarm::test::denseCheck(scene, r.trajectories, 1e-3);
   EXPECT_FALSE(check.collision || check.safety || check.limits || check.continuity)
@@ -116,11 +116,11 @@ TEST(PlanFacade, UnknownProblemIsAnErrorNamingSceneAndProblem) {
 
 TEST(PlanFacade, SameSeedSamePlan) {
   const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
-  mp::PlanOptions options;
-  options.strategy = mp::Strategy::Auto;
+  mp::types::PlanOptions options;
+  options.strategy = mp::types::Strategy::Auto;
   options.seed = 11;
-  const mp::PlanResult a = mp::plan(scene, "head_on", options);
-  const mp::PlanResult b = mp::plan(scene, "head_on", options);
+  const mp::types::PlanResult a = mp::plan(scene, "head_on", options);
+  const mp::types::PlanResult b = mp::plan(scene, "head_on", options);
   ASSERT_EQ(a.status, b.status);
   ASSERT_TRUE(a.solved());
   for (double t = 0.0; t <= a.report.makespan_s; t += 0.25) {
@@ -141,17 +141,17 @@ namespace mc = multiarm::collision;
 // (fixed paths certify each robot alone in it, with a robot mask).
 TEST(PlanPipeline, AutoOnHeadOnBuildsTheFixedPathsOnceAndOneSceneModel) {
   const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
-  mp::PlanOptions options;
-  options.strategy = mp::Strategy::Auto;
+  mp::types::PlanOptions options;
+  options.strategy = mp::types::Strategy::Auto;
   const long models_before = mc::collisionModelsBuilt();
-  const long runs_before = mp::timeAdjustmentRuns();
-  const mp::PlanResult r = mp::plan(scene, "head_on", options);
+  const long runs_before = mp::time_adjustment::timeAdjustmentRuns();
+  const mp::types::PlanResult r = mp::plan(scene, "head_on", options);
   const long models = mc::collisionModelsBuilt() - models_before;
   ASSERT_TRUE(r.solved()) << r.reason;
   EXPECT_EQ(r.report.strategy, "path-modify");
   EXPECT_EQ(r.report.statistics.fixed_path_builds, 1);
   EXPECT_EQ(r.report.statistics.time_adjustment_runs, 1);
-  EXPECT_EQ(mp::timeAdjustmentRuns() - runs_before, 1);
+  EXPECT_EQ(mp::time_adjustment::timeAdjustmentRuns() - runs_before, 1);
   // One model of the whole scene, also for the fixed paths' static check.
   EXPECT_EQ(models, 1);
   EXPECT_EQ(r.report.statistics.collision_models_built, models);
@@ -168,10 +168,10 @@ TEST(PlanPipeline, AutoOnHeadOnBuildsTheFixedPathsOnceAndOneSceneModel) {
 // plan's world and a one-robot world per robot for the fixed paths' static check).
 TEST(PlanPipeline, PathModificationOnCrossingBuildsOneCollisionModel) {
   const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
-  mp::PlanOptions options;
-  options.strategy = mp::Strategy::PathModification;
+  mp::types::PlanOptions options;
+  options.strategy = mp::types::Strategy::PathModification;
   const long models_before = mc::collisionModelsBuilt();
-  const mp::PlanResult r = mp::plan(scene, "crossing", options);
+  const mp::types::PlanResult r = mp::plan(scene, "crossing", options);
   ASSERT_TRUE(r.solved()) << r.reason;
   EXPECT_EQ(r.report.statistics.fixed_path_builds, 1);
   EXPECT_EQ(mc::collisionModelsBuilt() - models_before, 1);
@@ -181,14 +181,14 @@ TEST(PlanPipeline, PathModificationOnCrossingBuildsOneCollisionModel) {
 // keep_collision_map keeps the map of the plan that was made (the CLI draws it); no second run.
 TEST(PlanPipeline, KeepCollisionMapKeepsTheTimeAdjustmentStepsOfThePlan) {
   const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
-  mp::PlanOptions options;
-  options.strategy = mp::Strategy::TimeAdjustment;
-  mp::PlanResult plain = mp::plan(scene, "crossing", options);
+  mp::types::PlanOptions options;
+  options.strategy = mp::types::Strategy::TimeAdjustment;
+  mp::types::PlanResult plain = mp::plan(scene, "crossing", options);
   EXPECT_FALSE(plain.coordination);
   options.keep_collision_map = true;
-  const long runs_before = mp::timeAdjustmentRuns();
-  const mp::PlanResult kept = mp::plan(scene, "crossing", options);
-  EXPECT_EQ(mp::timeAdjustmentRuns() - runs_before, 1);
+  const long runs_before = mp::time_adjustment::timeAdjustmentRuns();
+  const mp::types::PlanResult kept = mp::plan(scene, "crossing", options);
+  EXPECT_EQ(mp::time_adjustment::timeAdjustmentRuns() - runs_before, 1);
   ASSERT_TRUE(kept.solved()) << kept.reason;
   ASSERT_TRUE(kept.coordination);
   ASSERT_EQ(kept.coordination->size(), 1u);
@@ -202,12 +202,12 @@ TEST(PlanPipeline, KeepCollisionMapKeepsTheTimeAdjustmentStepsOfThePlan) {
 // independent world gives the same distances.
 TEST(PlanPipeline, DistanceSeriesIsRecordedByPlanning) {
   const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
-  mp::PlanOptions options;
-  options.strategy = mp::Strategy::TimeAdjustment;
+  mp::types::PlanOptions options;
+  options.strategy = mp::types::Strategy::TimeAdjustment;
   options.distance_series_dt_s = 0.5;
-  const mp::PlanResult r = mp::plan(scene, "crossing", options);
+  const mp::types::PlanResult r = mp::plan(scene, "crossing", options);
   ASSERT_TRUE(r.solved()) << r.reason;
-  const std::vector<double> times = mp::planSampleTimes(r, 0.5);
+  const std::vector<double> times = mp::types::planSampleTimes(r, 0.5);
   ASSERT_EQ(r.distance_series.t.size(), times.size());
   mc::CollisionWorld world(scene);
   mc::DistanceRequest req;
@@ -229,7 +229,7 @@ TEST(PlanPipeline, DistanceSeriesIsRecordedByPlanning) {
 // Options are validated once, by plan(), before anything is built.
 TEST(PlanPipeline, BadOptionsAreRejectedBeforeAnythingIsBuilt) {
   const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
-  mp::PlanOptions options;
+  mp::types::PlanOptions options;
   options.time_adjustment.map_depth = 11;
   const long models_before = mc::collisionModelsBuilt();
   EXPECT_THROW(mp::plan(scene, "crossing", options), multiarm::Error);

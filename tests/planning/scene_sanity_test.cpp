@@ -158,12 +158,12 @@ TEST(SceneSanity, EveryShippedProblemIsPerformableOnItsRig) {
 
       // The fastest strategy first: time adjustment reports head-on / San-Diego as not
       // time-adjustable within milliseconds; path modification then solves them.
-      mp::PlanOptions options;
+      mp::types::PlanOptions options;
       options.seed = 1;
-      options.strategy = mp::Strategy::TimeAdjustment;
-      mp::PlanResult result = mp::plan(scene, p, options);
+      options.strategy = mp::types::Strategy::TimeAdjustment;
+      mp::types::PlanResult result = mp::plan(scene, p, options);
       if (!result.solved()) {
-        options.strategy = mp::Strategy::PathModification;
+        options.strategy = mp::types::Strategy::PathModification;
         result = mp::plan(scene, p, options);
       }
       ASSERT_TRUE(result.solved()) << result.reason;

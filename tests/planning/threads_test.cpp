@@ -24,7 +24,7 @@ namespace {
 scene::Scene load(const std::string& name) { return scene::Scene::fromFile(test::sourcePath("environments/" + name)); }
 
 // Bit-for-bit equality of two plans' trajectories and of what the report says was done.
-void expectIdentical(const PlanResult& a, const PlanResult& b) {
+void expectIdentical(const types::PlanResult& a, const types::PlanResult& b) {
   ASSERT_EQ(a.status, b.status) << a.reason << " / " << b.reason;
   EXPECT_EQ(a.reason, b.reason);
   EXPECT_EQ(a.report.method, b.report.method);
@@ -52,21 +52,21 @@ TEST(Threads, PlansWithOneAndTwoThreadsAreIdentical) {
   struct Case {
     const char* scene;
     const char* problem;
-    Strategy strategy;
+    types::Strategy strategy;
   };
-  for (const Case& c : {Case{"sand_pool.yaml", "crossing", Strategy::Auto},
-                        Case{"three_gantries.yaml", "three_way", Strategy::TimeAdjustment},
-                        Case{"gantry_row_4.yaml", "shift_east", Strategy::Auto},
-                        Case{"gantry_row_8.yaml", "shift_west", Strategy::TimeAdjustment}}) {
+  for (const Case& c : {Case{"sand_pool.yaml", "crossing", types::Strategy::Auto},
+                        Case{"three_gantries.yaml", "three_way", types::Strategy::TimeAdjustment},
+                        Case{"gantry_row_4.yaml", "shift_east", types::Strategy::Auto},
+                        Case{"gantry_row_8.yaml", "shift_west", types::Strategy::TimeAdjustment}}) {
     SCOPED_TRACE(std::string(c.scene) + " " + c.problem);
     const scene::Scene s = load(c.scene);
-    PlanOptions options;
+    types::PlanOptions options;
     options.strategy = c.strategy;
     options.time_limit_s = 120.0;  // a property, not a timing: no deadline may cut either run short
     options.threads = 1;
-    const PlanResult one = plan(s, c.problem, options);
+    const types::PlanResult one = plan(s, c.problem, options);
     options.threads = 2;
-    const PlanResult two = plan(s, c.problem, options);
+    const types::PlanResult two = plan(s, c.problem, options);
     EXPECT_TRUE(one.solved()) << one.reason;
     expectIdentical(one, two);
   }
@@ -78,7 +78,7 @@ TEST(Threads, CollisionMapIsTheSameForAnyWorkerCount) {
   auto build = [&](int threads) {
     std::vector<std::unique_ptr<collision::CollisionWorld>> worlds;
     for (int w = 0; w < threads; ++w) worlds.push_back(std::make_unique<collision::CollisionWorld>(s));
-    ClearanceFactory make = [&](int worker) -> ClearanceFunction {
+    time_adjustment::ClearanceFactory make = [&](int worker) -> time_adjustment::ClearanceFunction {
       collision::CollisionWorld* world = worlds[static_cast<std::size_t>(worker)].get();
       return [&, world](double s1, double s2, double) {
         Eigen::VectorXd q = p.start;
@@ -87,12 +87,13 @@ TEST(Threads, CollisionMapIsTheSameForAnyWorkerCount) {
         return world->distance(q).robot_robot.distance - s.safetyDistance();
       };
     };
-    CollisionMapRequest request;
+    time_adjustment::CollisionMapRequest request;
     request.max_depth = 6;
     request.threads = threads;
-    return CollisionMap::compute(make, DisplacementBound::linear(6.0), DisplacementBound::linear(6.0), request);
+    return time_adjustment::CollisionMap::compute(make, time_adjustment::DisplacementBound::linear(6.0),
+                                                  time_adjustment::DisplacementBound::linear(6.0), request);
   };
-  const CollisionMap one = build(1), three = build(3);
+  const time_adjustment::CollisionMap one = build(1), three = build(3);
   EXPECT_FALSE(one.empty());
   EXPECT_EQ(one.evaluations(), three.evaluations());
   ASSERT_EQ(one.leaves().size(), three.leaves().size());
@@ -125,7 +126,7 @@ TEST(Threads, ParallelForRunsEachTaskOnceAndRethrowsTheFirstFailure) {
   EXPECT_EQ(resolveThreads(3), 3);
   EXPECT_GE(resolveThreads(0), 1);
   EXPECT_THROW(resolveThreads(-1), Error);
-  PlanOptions bad;
+  types::PlanOptions bad;
   bad.threads = -2;
   EXPECT_THROW(plan(load("sand_pool.yaml"), "crossing", bad), Error);
 }

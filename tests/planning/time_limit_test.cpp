@@ -43,9 +43,9 @@ const ms::Scene& farScene() {
   return s;
 }
 
-class TimeLimit : public ::testing::TestWithParam<mp::Strategy> {
+class TimeLimit : public ::testing::TestWithParam<mp::types::Strategy> {
  protected:
-  void SetUp() override { ompl::msg::setLogLevel(ompl::msg::LOG_NONE); }
+  void SetUp() override { ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE); }
 };
 
 TEST_P(TimeLimit, EveryPhaseStopsNearTheLimitAndAnOverrunIsAFailureNamingIt) {
@@ -53,12 +53,12 @@ TEST_P(TimeLimit, EveryPhaseStopsNearTheLimitAndAnOverrunIsAFailureNamingIt) {
   ASSERT_EQ(scene.obstacles().size(), multiarm::test::sandPool().obstacles().size() + 3000);
   bool dense_checked = false;
   for (const double limit : {0.05, 0.1, 0.3, 1.0}) {
-    mp::PlanOptions options;
+    mp::types::PlanOptions options;
     options.strategy = GetParam();
     options.time_limit_s = limit;
-    const mp::PlanResult r = mp::plan(scene, "crossing", options);
-    SCOPED_TRACE(mp::strategyName(options.strategy) + " at --time-limit " + std::to_string(limit) + ": " +
-                 mp::toString(r.status) + " " + r.reason);
+    const mp::types::PlanResult r = mp::plan(scene, "crossing", options);
+    SCOPED_TRACE(mp::types::strategyName(options.strategy) + " at --time-limit " + std::to_string(limit) + ": " +
+                 mp::types::toString(r.status) + " " + r.reason);
     EXPECT_LT(r.report.planning_time_s, limit + kAllowedOverrun_s);
     if (r.solved()) {
       EXPECT_TRUE(r.report.certified);
@@ -70,54 +70,55 @@ TEST_P(TimeLimit, EveryPhaseStopsNearTheLimitAndAnOverrunIsAFailureNamingIt) {
       continue;
     }
     // Running out of time proves nothing: failed, never no_solution.
-    EXPECT_EQ(r.status, mp::PlanStatus::Failed);
+    EXPECT_EQ(r.status, mp::types::PlanStatus::Failed);
     EXPECT_TRUE(r.trajectories.empty());
-    if (r.report.planning_time_s >= limit && GetParam() != mp::Strategy::Reactive) {
+    if (r.report.planning_time_s >= limit && GetParam() != mp::types::Strategy::Reactive) {
       EXPECT_NE(r.reason.find("time limit of"), std::string::npos);
     }
   }
   // The smallest limit cannot be met on this scene (each collision model of it takes longer).
-  mp::PlanOptions tight;
+  mp::types::PlanOptions tight;
   tight.strategy = GetParam();
   tight.time_limit_s = 0.01;
-  const mp::PlanResult r = mp::plan(scene, "crossing", tight);
-  EXPECT_EQ(r.status, mp::PlanStatus::Failed);
+  const mp::types::PlanResult r = mp::plan(scene, "crossing", tight);
+  EXPECT_EQ(r.status, mp::types::PlanStatus::Failed);
   EXPECT_NE(r.reason.find("time limit of 0.01 s reached during"), std::string::npos) << r.reason;
 }
 
 INSTANTIATE_TEST_SUITE_P(Strategies, TimeLimit,
-                         ::testing::Values(mp::Strategy::TimeAdjustment, mp::Strategy::PathModification,
-                                           mp::Strategy::Reactive, mp::Strategy::Auto),
+                         ::testing::Values(mp::types::Strategy::TimeAdjustment, mp::types::Strategy::PathModification,
+                                           mp::types::Strategy::Reactive, mp::types::Strategy::Auto),
                          [](const auto& info) {
-                           std::string name = mp::strategyName(info.param);
+                           std::string name = mp::types::strategyName(info.param);
                            for (char& c : name)
                              if (c == '-') c = '_';
                            return name;
                          });
 
 TEST(Deadline, NeverUnlessSetAndClampedWhenHuge) {
-  const mp::Deadline never;
+  const mp::types::Deadline never;
   EXPECT_TRUE(never.never());
   EXPECT_FALSE(never.passed());
-  const mp::Deadline huge = mp::Deadline::after(1e300);  // defect 7: no overflow to "passed"
+  const mp::types::Deadline huge = mp::types::Deadline::after(1e300);  // defect 7: no overflow to "passed"
   EXPECT_FALSE(huge.passed());
   EXPECT_GT(huge.remaining_s(), 1e8);
-  const mp::Deadline zero = mp::Deadline::after(0.0);
+  const mp::types::Deadline zero = mp::types::Deadline::after(0.0);
   EXPECT_TRUE(zero.passed());
   EXPECT_EQ(zero.remaining_s(), 0.0);
 }
 
 TEST(Deadline, APassedDeadlineStopsTheCertificationUncertifiedAndTimedOut) {
   const ms::Scene& scene = multiarm::test::sandPool();
-  mp::PlanOptions options;
-  options.strategy = mp::Strategy::TimeAdjustment;
-  const mp::PlanResult plan = mp::plan(scene, "crossing", options);
+  mp::types::PlanOptions options;
+  options.strategy = mp::types::Strategy::TimeAdjustment;
+  const mp::types::PlanResult plan = mp::plan(scene, "crossing", options);
   ASSERT_TRUE(plan.solved()) << plan.reason;
   multiarm::collision::CollisionWorld world(scene);
-  mp::CertificationSettings settings;
-  EXPECT_TRUE(mp::certifyTrajectories(world, plan.trajectories, settings).certified);
-  settings.deadline = mp::Deadline::after(0.0);
-  const mp::CertificationResult late = mp::certifyTrajectories(world, plan.trajectories, settings);
+  mp::types::CertificationSettings settings;
+  EXPECT_TRUE(mp::certification::certifyTrajectories(world, plan.trajectories, settings).certified);
+  settings.deadline = mp::types::Deadline::after(0.0);
+  const mp::certification::CertificationResult late =
+      mp::certification::certifyTrajectories(world, plan.trajectories, settings);
   EXPECT_FALSE(late.certified);
   EXPECT_TRUE(late.timed_out);
   EXPECT_NE(late.violation.find("time limit"), std::string::npos) << late.violation;
@@ -125,18 +126,20 @@ TEST(Deadline, APassedDeadlineStopsTheCertificationUncertifiedAndTimedOut) {
 
 TEST(Deadline, APassedDeadlineLeavesTheCollisionMapAllObstacleAndTimedOut) {
   int calls = 0;
-  const mp::ClearanceFunction free_everywhere = [&](double, double, double) {
+  const mp::time_adjustment::ClearanceFunction free_everywhere = [&](double, double, double) {
     ++calls;
     return 1.0;
   };
-  const mp::DisplacementBound b = mp::DisplacementBound::linear(0.1);
-  mp::CollisionMapRequest request;
-  const mp::CollisionMap in_time = mp::CollisionMap::compute(free_everywhere, b, b, request);
+  const mp::time_adjustment::DisplacementBound b = mp::time_adjustment::DisplacementBound::linear(0.1);
+  mp::time_adjustment::CollisionMapRequest request;
+  const mp::time_adjustment::CollisionMap in_time =
+      mp::time_adjustment::CollisionMap::compute(free_everywhere, b, b, request);
   EXPECT_FALSE(in_time.timed_out());
   EXPECT_TRUE(in_time.empty());
   calls = 0;
-  request.deadline = mp::Deadline::after(0.0);
-  const mp::CollisionMap late = mp::CollisionMap::compute(free_everywhere, b, b, request);
+  request.deadline = mp::types::Deadline::after(0.0);
+  const mp::time_adjustment::CollisionMap late =
+      mp::time_adjustment::CollisionMap::compute(free_everywhere, b, b, request);
   EXPECT_TRUE(late.timed_out());
   EXPECT_EQ(calls, 0);
   EXPECT_DOUBLE_EQ(late.obstacleFraction(), 1.0);  // unevaluated cells are obstacle (conservative)
@@ -146,22 +149,22 @@ TEST(Deadline, APassedDeadlineLeavesTheCollisionMapAllObstacleAndTimedOut) {
 
 TEST(Deadline, ACancelFlagPassesTheDeadlineWhateverTheTime) {
   auto flag = std::make_shared<std::atomic<bool>>(false);
-  const mp::Deadline d = mp::Deadline::after(1e6, flag);
+  const mp::types::Deadline d = mp::types::Deadline::after(1e6, flag);
   EXPECT_FALSE(d.passed());
   EXPECT_FALSE(d.cancelled());
   flag->store(true);
   EXPECT_TRUE(d.passed());
   EXPECT_TRUE(d.cancelled());
   EXPECT_EQ(d.remaining_s(), 0.0);
-  EXPECT_EQ(mp::timeLimitReason(d, "certification"), "cancelled during certification");
+  EXPECT_EQ(mp::types::timeLimitReason(d, "certification"), "cancelled during certification");
 }
 
 // An anytime planner runs until its budget: set from another thread, the flag ends the call at
 // its next check, long before the budget (the Python module's KeyboardInterrupt relies on it).
 TEST(Deadline, ACancelledPlanStopsAtTheNextCheckAsFailed) {
   const ms::Scene& scene = multiarm::test::sandPool();
-  mp::PlanOptions options;
-  options.strategy = mp::Strategy::PathModification;
+  mp::types::PlanOptions options;
+  options.strategy = mp::types::Strategy::PathModification;
   options.planner = "RRTstar";
   options.time_limit_s = 600.0;
   auto flag = std::make_shared<std::atomic<bool>>(false);
@@ -171,10 +174,10 @@ TEST(Deadline, ACancelledPlanStopsAtTheNextCheckAsFailed) {
     flag->store(true);
   });
   const auto start = std::chrono::steady_clock::now();
-  const mp::PlanResult result = mp::plan(scene, "head_on", options);
+  const mp::types::PlanResult result = mp::plan(scene, "head_on", options);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   canceller.join();
-  EXPECT_EQ(result.status, mp::PlanStatus::Failed);
+  EXPECT_EQ(result.status, mp::types::PlanStatus::Failed);
   EXPECT_NE(result.reason.find("cancelled during"), std::string::npos) << result.reason;
   EXPECT_LT(elapsed, options.time_limit_s / 2);  // stopped, not run to its budget
 }

@@ -23,6 +23,7 @@
 namespace multiarm::io {
 
 /// The JSON above for one coordination step of @p scene. @throws multiarm::Error when the step has no map.
-nlohmann::ordered_json collisionMapToJson(const planning::CoordinationStep& step, const scene::Scene& scene);
+nlohmann::ordered_json collisionMapToJson(const planning::time_adjustment::CoordinationStep& step,
+                                          const scene::Scene& scene);
 
 }  // namespace multiarm::io

@@ -15,7 +15,7 @@ struct BenchmarkRun {
   std::string problem;   ///< label, e.g. "sand_pool/crossing"
   std::string strategy;  ///< planning::strategyName()
   int seed = 0;
-  std::string status;  ///< planning::toString(status)
+  std::string status;  ///< planning::types::toString(status)
   bool solved = false;
   bool certified = false;
   double planning_time_s = 0.0;          ///< [s]
@@ -31,7 +31,7 @@ struct BenchmarkRun {
 
 /// The run's figures from a plan result (NaN figures when it is not solved).
 BenchmarkRun benchmarkRun(const std::string& problem, const std::string& strategy, int seed,
-                          const planning::PlanResult& result);
+                          const planning::types::PlanResult& result);
 
 /// One problem and strategy over its runs: rates over all runs, medians over the solved ones.
 struct ComparisonRow {

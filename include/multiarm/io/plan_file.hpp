@@ -20,7 +20,7 @@ struct PlanFile {
   std::string status;                  ///< `status`, empty when absent
   std::string profile;                 ///< `profile`, empty when absent
   /// One per robot of the scene, scene order, vectors reordered to the robot's joint order.
-  std::vector<planning::SampledTrajectory> trajectories;
+  std::vector<planning::certification::SampledTrajectory> trajectories;
   /// The exact trajectories (`robots[i].piecewise_polynomial`, plan_json.hpp), one per robot,
   /// scene order, joints in the robot's order, bit for bit what was written; empty when the
   /// file has none (sample-only files, written before issue #19, still check on their samples).

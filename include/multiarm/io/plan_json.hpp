@@ -21,8 +21,8 @@ namespace multiarm::io {
 /// order, per segment, the coefficients in ascending powers of the time since the segment's
 /// start (trajectory::PiecewisePolynomial), written so that they read back bit for bit.
 /// @param joint_names per robot (scene order), the names written in "joint_names".
-nlohmann::json planToJson(const planning::PlanResult& result, const std::vector<std::vector<std::string>>& joint_names,
-                          double dt);
+nlohmann::json planToJson(const planning::types::PlanResult& result,
+                          const std::vector<std::vector<std::string>>& joint_names, double dt);
 
 /// planToJson() with the scene's joint names, plus what plots and the viewer read from the
 /// scene: `report.joint_limits` ({robot: {lower, upper, velocity, acceleration}} in joint_names
@@ -30,7 +30,7 @@ nlohmann::json planToJson(const planning::PlanResult& result, const std::vector<
 /// the robot–robot minimum distance and its closest link pair at every sample time) when planning
 /// recorded it (PlanResult::distance_series, PlanOptions::distance_series_dt_s): io only writes it.
 /// @throws multiarm::Error when the plan is not of this scene.
-nlohmann::json planToJson(const planning::PlanResult& result, const scene::Scene& scene, double dt);
+nlohmann::json planToJson(const planning::types::PlanResult& result, const scene::Scene& scene, double dt);
 
 /// What the scene's certificates leave out (scene/coverage.hpp), per robot:
 /// `[{"robot", "visual_only": [{"link", "reason"}], "allowed_pairs": [{"a", "b", "reason"}]}]`.
@@ -41,7 +41,7 @@ nlohmann::json coverageToJson(const scene::Scene& scene);
 std::vector<std::vector<std::string>> sceneJointNames(const scene::Scene& scene);
 
 /// The report part alone (planning_time_s, makespan_s, min_clearance_m, collision_checks, ...).
-nlohmann::json reportToJson(const planning::PlanReport& report);
+nlohmann::json reportToJson(const planning::types::PlanReport& report);
 
 /// @p text as one RFC 4180 CSV field: quoted (and its quotes doubled) when it holds a comma, a
 /// quote, CR or LF; as is otherwise.
@@ -49,7 +49,7 @@ std::string csvField(const std::string& text);
 
 /// CSV text: header `t,<robot>/<joint>,...` (each name an RFC 4180 field, csvField) then one row
 /// per sample time.
-std::string planToCsv(const planning::PlanResult& result, const std::vector<std::vector<std::string>>& joint_names,
-                      double dt);
+std::string planToCsv(const planning::types::PlanResult& result,
+                      const std::vector<std::vector<std::string>>& joint_names, double dt);
 
 }  // namespace multiarm::io

@@ -16,18 +16,22 @@ namespace multiarm::io {
 /// red (grey in PGM). The format follows the file extension: .png (zlib), .ppm (colour) or
 /// .pgm (grey). @throws multiarm::Error naming the file when it cannot be written or the
 /// extension is none of these. Written whole (writeFileAtomically).
-void writeCollisionMapImage(const planning::CollisionMap& map, const std::string& path,
-                            const std::vector<planning::MapCurve>& curves = {}, int pixels_per_cell = 4);
+void writeCollisionMapImage(const planning::time_adjustment::CollisionMap& map, const std::string& path,
+                            const std::vector<planning::time_adjustment::MapCurve>& curves = {},
+                            int pixels_per_cell = 4);
 
 /// The image bytes writeCollisionMapImage() writes (the format from @p path's extension).
-std::string collisionMapImage(const planning::CollisionMap& map, const std::string& path,
-                              const std::vector<planning::MapCurve>& curves = {}, int pixels_per_cell = 4);
+std::string collisionMapImage(const planning::time_adjustment::CollisionMap& map, const std::string& path,
+                              const std::vector<planning::time_adjustment::MapCurve>& curves = {},
+                              int pixels_per_cell = 4);
 
 /// The image bytes of the collision map of @p step with its chosen schedule drawn.
 /// @throws multiarm::Error naming @p path when the step has no map.
-std::string stepImage(const planning::CoordinationStep& step, const std::string& path, int pixels_per_cell = 4);
+std::string stepImage(const planning::time_adjustment::CoordinationStep& step, const std::string& path,
+                      int pixels_per_cell = 4);
 
 /// Writes the collision map of @p step with its chosen schedule drawn (writeCollisionMapImage).
-void writeStepImage(const planning::CoordinationStep& step, const std::string& path, int pixels_per_cell = 4);
+void writeStepImage(const planning::time_adjustment::CoordinationStep& step, const std::string& path,
+                    int pixels_per_cell = 4);
 
 }  // namespace multiarm::io

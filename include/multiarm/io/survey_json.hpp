@@ -17,10 +17,10 @@
 namespace multiarm::io {
 
 /// The section of @p result (trigger times [s] from the start of the plan).
-nlohmann::json surveyToJson(const planning::SurveyResult& result);
+nlohmann::json surveyToJson(const planning::survey::SurveyResult& result);
 
 /// planToJson(result.plan, scene, dt) with `problem` null and the `survey` section.
-nlohmann::json surveyPlanToJson(const planning::SurveyResult& result, const scene::Scene& scene, double dt);
+nlohmann::json surveyPlanToJson(const planning::survey::SurveyResult& result, const scene::Scene& scene, double dt);
 
 /// What `multiarm check` needs back from a `survey` section.
 struct SurveySection {

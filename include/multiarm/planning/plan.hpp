@@ -19,9 +19,11 @@ namespace multiarm::planning {
 /// modification; the report then counts both attempts' time and collision checks.
 /// A strategy that is not available returns status Failed with the reason.
 /// @throws multiarm::Error on bad input (problem not of this scene, bad options).
-PlanResult plan(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options = {});
+types::PlanResult plan(const scene::Scene& scene, const scene::Problem& problem,
+                       const types::PlanOptions& options = {});
 
 /// Same, with the problem named. @throws multiarm::Error naming the scene file and the unknown name.
-PlanResult plan(const scene::Scene& scene, const std::string& problem_name, const PlanOptions& options = {});
+types::PlanResult plan(const scene::Scene& scene, const std::string& problem_name,
+                       const types::PlanOptions& options = {});
 
 }  // namespace multiarm::planning

@@ -17,7 +17,7 @@
 #include "multiarm/scene/scene.hpp"
 #include "multiarm/trajectory/piecewise_polynomial.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::certification {
 
 namespace tr = multiarm::trajectory;
 
@@ -183,7 +183,7 @@ double allowedStep(double m, double a, double b, double c) {
 // (collision_free, the first violation, timed_out), counts and minimum clearance go to @p out.
 void certifyGroup(collision::CollisionWorld& world, const tr::RobotTrajectories& trajectories,
                   const std::vector<RobotPeaks>& peaks, const SpeedBounds& bounds,
-                  const CertificationSettings& settings, double t_end, bool velocity_continuous,
+                  const types::CertificationSettings& settings, double t_end, bool velocity_continuous,
                   const std::vector<int>& group, collision::DistanceRequest request, CertificationResult& out) {
   auto violate = [&](double t, const std::string& what) {
     out.first_violation_time_s = t;
@@ -257,8 +257,8 @@ void certifyGroup(collision::CollisionWorld& world, const tr::RobotTrajectories&
     if (out.time_steps % kDeadlineSteps == 0 && settings.deadline.passed()) {
       out.collision_free = false;
       out.timed_out = out.violation.empty();  // else a limit already failed: that is the verdict
-      violate(t, timeLimitReason(settings.deadline, "certification") + " (certified up to t = " + fmt(t) + " s of " +
-                     fmt(t_end) + " s)");
+      violate(t, types::timeLimitReason(settings.deadline, "certification") + " (certified up to t = " + fmt(t) +
+                     " s of " + fmt(t_end) + " s)");
       break;
     }
     while (interval + 1 < intervals && bounds.grid[interval + 1] <= t) ++interval;
@@ -332,7 +332,7 @@ void certifyGroup(collision::CollisionWorld& world, const tr::RobotTrajectories&
 }  // namespace
 
 CertificationResult certifyTrajectories(collision::CollisionWorld& world, const tr::RobotTrajectories& trajectories,
-                                        const CertificationSettings& settings) {
+                                        const types::CertificationSettings& settings) {
   const scene::Scene& sc = world.scene();
   if (static_cast<int>(trajectories.size()) != sc.robotCount())
     throw Error("certifyTrajectories: " + std::to_string(trajectories.size()) + " trajectories for " +
@@ -450,7 +450,8 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world, const 
         inMask(mask, r) && (std::isfinite(robot.tool_tilt_tolerance) || std::isfinite(robot.tool_yaw_tolerance));
   }
   if (constrained) {
-    const ToolOrientationCheck orientation = checkToolOrientation(sc, trajectories, settings.orientation_step_s, mask);
+    const types::ToolOrientationCheck orientation =
+        types::checkToolOrientation(sc, trajectories, settings.orientation_step_s, mask);
     if (!orientation.ok) {
       out.orientation_held = false;
       violate(orientation.first_violation_time_s, orientation.violation);
@@ -536,7 +537,8 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world, const 
 }
 
 CertificationResult certifyRobotTrajectory(collision::CollisionWorld& world, int robot,
-                                           const tr::JointTrajectory& trajectory, CertificationSettings settings) {
+                                           const tr::JointTrajectory& trajectory,
+                                           types::CertificationSettings settings) {
   const scene::Scene& sc = world.scene();
   if (robot < 0 || robot >= sc.robotCount() || robot >= 64)
     throw Error("certifyRobotTrajectory: robot " + std::to_string(robot) + " is not a robot of scene " + sc.source() +
@@ -547,4 +549,4 @@ CertificationResult certifyRobotTrajectory(collision::CollisionWorld& world, int
   return certifyTrajectories(world, trajectories, settings);
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::certification

@@ -9,7 +9,7 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/certification/motion_bound.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::certification {
 
 const char* toString(SegmentStatus status) {
   switch (status) {
@@ -147,4 +147,4 @@ SegmentCertificationResult certifySegment(collision::CollisionWorld& world, cons
   return result;
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::certification

@@ -3,11 +3,12 @@
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/scene/scene.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::certification {
 
-DistanceSeries distanceSeries(collision::CollisionWorld& world, const PlanResult& result, double dt, long* queries) {
-  DistanceSeries series;
-  const std::vector<double> times = planSampleTimes(result, dt);
+types::DistanceSeries distanceSeries(collision::CollisionWorld& world, const types::PlanResult& result, double dt,
+                                     long* queries) {
+  types::DistanceSeries series;
+  const std::vector<double> times = types::planSampleTimes(result, dt);
   if (times.empty() || world.scene().robotCount() < 2) return series;
   collision::DistanceRequest request;
   request.self = false;
@@ -23,4 +24,4 @@ DistanceSeries distanceSeries(collision::CollisionWorld& world, const PlanResult
   return series;
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::certification

@@ -7,7 +7,7 @@
 
 #include "multiarm/core/error.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::certification {
 
 namespace {
 
@@ -242,4 +242,4 @@ MotionBoundResult motionBoundForDelta(const scene::Scene& scene, const Ref<const
   return assemble(scene, abs_delta.cwiseAbs(), extent, nullptr);
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::certification

@@ -9,7 +9,7 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/certification/motion_bound.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::certification {
 
 namespace tr = multiarm::trajectory;
 
@@ -80,4 +80,4 @@ std::vector<std::pair<int, int>> interactingPairs(const std::vector<Eigen::Align
   return pairs;
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::certification

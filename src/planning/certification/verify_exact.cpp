@@ -10,7 +10,7 @@
 #include "multiarm/planning/certification/certification.hpp"
 #include "multiarm/planning/types/tool_orientation.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::certification {
 
 namespace tr = multiarm::trajectory;
 
@@ -202,7 +202,7 @@ TrajectoryVerification verifyExactTrajectories(const scene::Scene& scene, const 
   // Collision: the planner's certificate on the same polynomials. Limits and continuity are
   // checked above, each on its own; here only the collision stepping decides.
   collision::CollisionWorld world(scene);
-  CertificationSettings certification;
+  types::CertificationSettings certification;
   certification.limit_tolerance = kInf;
   certification.position_tolerance = kInf;
   const CertificationResult c = certifyTrajectories(world, trajectories, certification);
@@ -216,14 +216,14 @@ TrajectoryVerification verifyExactTrajectories(const scene::Scene& scene, const 
     out.collision.fail(v);
   }
 
-  const ToolOrientationCheck orientation = checkToolOrientation(scene, trajectories, kOrientationStep_s);
+  const types::ToolOrientationCheck orientation = types::checkToolOrientation(scene, trajectories, kOrientationStep_s);
   if (!orientation.ok) {
     Violation v;
     v.t = orientation.first_violation_time_s;
     v.what = orientation.violation;
     out.tool_orientation.fail(v);
   }
-  for (const ToolOrientationStats& s : orientation.robots) {
+  for (const types::ToolOrientationStats& s : orientation.robots) {
     out.worst_tilt_deg.push_back(s.worst_tilt * 180.0 / M_PI);
     out.worst_yaw_deg.push_back(s.worst_yaw * 180.0 / M_PI);
   }
@@ -233,4 +233,4 @@ TrajectoryVerification verifyExactTrajectories(const scene::Scene& scene, const 
   return out;
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::certification

@@ -11,7 +11,7 @@
 #include "multiarm/planning/certification/motion_bound.hpp"
 #include "multiarm/planning/types/tool_orientation.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::certification {
 
 Violation jointViolation(const scene::Robot& robot, int joint, double t, const std::string& what, double value,
                          double limit) {
@@ -258,20 +258,20 @@ TrajectoryVerification verifyTrajectories(const scene::Scene& scene, const std::
     const scene::Robot& robot = scene.robots()[r];
     kinematics::ForwardKinematicsResult fk = kinematics::makeForwardKinematicsResult(robot.chain);
     const SampledTrajectory& st = trajectories[r];
-    const double heading = toolOrientation(robot, st.positions.front(), fk).heading;
+    const double heading = types::toolOrientation(robot, st.positions.front(), fk).heading;
     double tilt = 0.0, yaw = 0.0;
     for (std::size_t k = 0; k < st.t.size(); ++k) {
-      const ToolOrientation o = toolOrientation(robot, st.positions[k], fk);
+      const types::ToolOrientation o = types::toolOrientation(robot, st.positions[k], fk);
       tilt = std::max(tilt, o.tilt);
-      yaw = std::max(yaw, std::abs(headingChange(heading, o.heading)));
-      const std::string broken = toolOrientationViolation(robot, o, heading);
+      yaw = std::max(yaw, std::abs(types::headingChange(heading, o.heading)));
+      const std::string broken = types::toolOrientationViolation(robot, o, heading);
       if (!broken.empty()) {
         Violation v;
         v.robot = robot.name;
         v.t = st.t[k];
         v.what = broken;
         const bool tilted = o.tilt > robot.tool_tilt_tolerance;
-        v.value = (tilted ? o.tilt : std::abs(headingChange(heading, o.heading))) * 180.0 / M_PI;
+        v.value = (tilted ? o.tilt : std::abs(types::headingChange(heading, o.heading))) * 180.0 / M_PI;
         v.limit = (tilted ? robot.tool_tilt_tolerance : robot.tool_yaw_tolerance) * 180.0 / M_PI;
         out.tool_orientation.fail(v);
       }
@@ -284,4 +284,4 @@ TrajectoryVerification verifyTrajectories(const scene::Scene& scene, const std::
   return out;
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::certification

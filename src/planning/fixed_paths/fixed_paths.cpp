@@ -21,10 +21,10 @@
 #include "multiarm/planning/types/tool_orientation.hpp"
 #include "multiarm/scene/scene.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::fixed_paths {
 namespace {
 
-namespace ob = ompl::base;
+namespace ob = ::ompl::base;
 namespace tr = multiarm::trajectory;
 
 /// Samples of the profiled path that a detour keeps where the path is free: a colliding
@@ -102,7 +102,7 @@ const char* toString(FixedPathKind kind) {
   return "?";
 }
 
-FixedPathsRequest fixedPathsRequest(const PlanOptions& options, int robot_count) {
+FixedPathsRequest fixedPathsRequest(const types::PlanOptions& options, int robot_count) {
   FixedPathsRequest r;
   r.profile = options.profile;
   r.planner = options.planner;
@@ -169,22 +169,22 @@ FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& pro
 FixedPathsResult fixedPaths(collision::CollisionWorld& world, const scene::Problem& problem,
                             const FixedPathsRequest& request) {
   const scene::Scene& scene = world.scene();
-  checkPlannerName(request.planner, "option planner");
+  ompl::checkPlannerName(request.planner, "option planner");
   if (!(request.detour_time_limit_s > 0.0) || !std::isfinite(request.detour_time_limit_s)) {
     throw Error("fixed paths: detour_time_limit_s = " + formatValue(request.detour_time_limit_s) +
                 " (must be a positive number of seconds)");
   }
   FixedPathsResult out;
-  CertificationSettings certification = request.certification;
+  types::CertificationSettings certification = request.certification;
   certification.deadline = request.deadline;
   auto timedOut = [&](const std::string& robot) {
-    out.outcome = Outcome::GaveUp;
-    out.reason = timeLimitReason(request.deadline, "the fixed path of robot " + robot);
+    out.outcome = types::Outcome::GaveUp;
+    out.reason = types::timeLimitReason(request.deadline, "the fixed path of robot " + robot);
     return out;
   };
   // A start, knot or goal that breaks a tool tolerance (issue #15) admits no motion either.
-  if (const std::string broken = problemToolOrientationViolation(scene, problem); !broken.empty()) {
-    out.outcome = Outcome::Impossible;
+  if (const std::string broken = types::problemToolOrientationViolation(scene, problem); !broken.empty()) {
+    out.outcome = types::Outcome::Impossible;
     out.reason = broken;
     return out;
   }
@@ -203,7 +203,8 @@ FixedPathsResult fixedPaths(collision::CollisionWorld& world, const scene::Probl
     }
     // The robot alone with the obstacles (the other robots are the coordination's business),
     // in the plan's world: the others are outside the certification's robot mask.
-    const CertificationResult profiled = certifyRobotTrajectory(world, r, path.trajectory, certification);
+    const certification::CertificationResult profiled =
+        certification::certifyRobotTrajectory(world, r, path.trajectory, certification);
     out.distance_queries += profiled.distance_queries;
     if (profiled.timed_out) return timedOut(path.robot);
     if (profiled.collision_free) {
@@ -211,7 +212,7 @@ FixedPathsResult fixedPaths(collision::CollisionWorld& world, const scene::Probl
       continue;
     }
     if (tip_path) {  // a tool path is the motion asked for: it is not replanned around obstacles
-      out.outcome = Outcome::Impossible;
+      out.outcome = types::Outcome::Impossible;
       out.reason = "robot " + path.robot + ": its tip_path " +
                    closestAt(world, r, path.trajectory, profiled.first_violation_time_s) +
                    " (a tool path is followed as given, never replanned)";
@@ -220,7 +221,7 @@ FixedPathsResult fixedPaths(collision::CollisionWorld& world, const scene::Probl
     const scene::ArmTask& task = problem.arms[static_cast<std::size_t>(r)];
     const std::string knot = knotCollision(world, r, task);
     if (!knot.empty()) {
-      out.outcome = Outcome::Impossible;
+      out.outcome = types::Outcome::Impossible;
       out.reason = "robot " + path.robot + ": " + knot + " (no motion can start, pass or end there)";
       return out;
     }
@@ -232,21 +233,21 @@ FixedPathsResult fixedPaths(collision::CollisionWorld& world, const scene::Probl
     // scene): the only place a second collision model is built, and only for this robot.
     const scene::Scene alone = scene.withRobots({r});
     collision::CollisionWorld alone_world(alone);
-    const SynchronousPath original = sampleSynchronous(alone, {path.trajectory}, kDetourPathSamples);
-    const OmplSeedScope seed(request.seed);
+    const repair::SynchronousPath original = repair::sampleSynchronous(alone, {path.trajectory}, kDetourPathSamples);
+    const ompl::OmplSeedScope seed(request.seed);
     const ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
-        timeLimitCondition(std::min(request.detour_time_limit_s, request.deadline.remaining_s())),
-        timeLimitCondition(request.deadline));
+        ompl::timeLimitCondition(std::min(request.detour_time_limit_s, request.deadline.remaining_s())),
+        ompl::timeLimitCondition(request.deadline));
     // Plan keeping kDetourPadding from the obstacles (a shortcut detour otherwise grazes the
     // obstacle it goes round); without it when the path has to run closer (e.g. a pick from a
     // table a few millimetres below the gripper).
-    SpaceInformationOptions padded;
+    ompl::SpaceInformationOptions padded;
     padded.certified.padding = kDetourPadding;
-    PathModificationResult detour =
-        modifyPath(makeSpaceInformation(alone_world, padded), original, request.planner, ptc);
+    repair::PathModificationResult detour =
+        repair::modifyPath(ompl::makeSpaceInformation(alone_world, padded), original, request.planner, ptc);
     path.planner_calls = detour.planner_calls;
     if (!detour.solved && !ptc()) {
-      detour = modifyPath(makeSpaceInformation(alone_world), original, request.planner, ptc);
+      detour = repair::modifyPath(ompl::makeSpaceInformation(alone_world), original, request.planner, ptc);
       path.planner_calls += detour.planner_calls;
     }
     if (!detour.solved && request.deadline.passed()) return timedOut(path.robot);
@@ -260,23 +261,24 @@ FixedPathsResult fixedPaths(collision::CollisionWorld& world, const scene::Probl
     // everywhere (the certified polyline exactly). Not the clamped cubic spline: it starts and
     // ends at rest but with an acceleration, and a fixed path must start and end with zero
     // acceleration, since the coordination may hold the robot at its start (a delay) or goal.
-    CompositeSmoothingRequest smoothing;
+    smoothing::CompositeSmoothingRequest smoothing;
     smoothing.waypoints = detour.waypoints;
     smoothing.profile = tr::ProfileType::CubicSpline;
     smoothing.monotone = true;
     smoothing.per_segment_scaling = true;  // the detour's slow corners must not slow the whole path
-    smoothing.stops = restAtPlannerCorners(detour);
-    const TrajectoryCertifier certify = [&](const tr::RobotTrajectories& trajectories) {
-      const CertificationResult c = certifyTrajectories(alone_world, trajectories, certification);
+    smoothing.stops = repair::restAtPlannerCorners(detour);
+    const smoothing::TrajectoryCertifier certify = [&](const tr::RobotTrajectories& trajectories) {
+      const certification::CertificationResult c =
+          certification::certifyTrajectories(alone_world, trajectories, certification);
       out.distance_queries += c.distance_queries;
-      return verdictOf(c);
+      return smoothing::verdictOf(c);
     };
-    CertifiedSmoothingResult smooth = smoothAndCertify(alone, smoothing, certify);
+    smoothing::CertifiedSmoothingResult smooth = smoothing::smoothAndCertify(alone, smoothing, certify);
     if (!smooth.ok && request.deadline.passed()) return timedOut(path.robot);
     if (!smooth.ok) {
       smoothing.stops.assign(detour.waypoints.size(), 1);
       smoothing.monotone = true;
-      smooth = smoothAndCertify(alone, smoothing, certify, 0);
+      smooth = smoothing::smoothAndCertify(alone, smoothing, certify, 0);
     }
     if (!smooth.ok && request.deadline.passed()) return timedOut(path.robot);
     if (!smooth.ok) {
@@ -289,8 +291,8 @@ FixedPathsResult fixedPaths(collision::CollisionWorld& world, const scene::Probl
     path.smoothing_refinements = smooth.refinements;
     out.paths.push_back(std::move(path));
   }
-  out.outcome = Outcome::Done;
+  out.outcome = types::Outcome::Done;
   return out;
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::fixed_paths

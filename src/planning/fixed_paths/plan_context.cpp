@@ -9,20 +9,20 @@
 #include "multiarm/planning/ompl/planner_factory.hpp"
 #include "multiarm/scene/scene.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::fixed_paths {
 
-PlanContext::PlanContext(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options)
+PlanContext::PlanContext(const scene::Scene& scene, const scene::Problem& problem, const types::PlanOptions& options)
     : scene_(scene), problem_(problem), options_(options), models_at_start_(collision::collisionModelsBuilt()) {
   if (static_cast<int>(problem.arms.size()) != scene.robotCount())
     throw Error("plan: problem " + problem.name + " has " + std::to_string(problem.arms.size()) + " arms, scene " +
                 scene.source() + " has " + std::to_string(scene.robotCount()) + " robots");
-  validatePlanOptions(options, scene.robotCount());
-  if (options.strategy != Strategy::Reactive) checkPlannerName(options.planner, "option planner");
-  deadline_ = Deadline::after(options.time_limit_s, options.cancel);
+  types::validatePlanOptions(options, scene.robotCount());
+  if (options.strategy != types::Strategy::Reactive) ompl::checkPlannerName(options.planner, "option planner");
+  deadline_ = types::Deadline::after(options.time_limit_s, options.cancel);
 }
 
-CertificationSettings PlanContext::certification() const {
-  CertificationSettings settings = certificationFor(options_);
+types::CertificationSettings PlanContext::certification() const {
+  types::CertificationSettings settings = types::certificationFor(options_);
   settings.deadline = deadline_;
   return settings;
 }
@@ -39,7 +39,7 @@ const FixedPathsResult& PlanContext::fixedPaths() {
     clock_.skip();
     FixedPathsRequest request = fixedPathsRequest(options_, scene_.robotCount());
     request.deadline = deadline_;
-    fixed_ = planning::fixedPaths(world(), problem_, request);  // the plan's one collision model
+    fixed_ = planning::fixed_paths::fixedPaths(world(), problem_, request);  // the plan's one collision model
     ++statistics_.fixed_path_builds;
     statistics_.addQueries("fixed_paths", fixed_->distance_queries);
     clock_.lap(shared_, "paths");
@@ -78,18 +78,18 @@ collision::CollisionType PlanContext::classification() {
   return *type_;
 }
 
-PlanResult PlanContext::newResult(Strategy strategy) const {
-  PlanResult r;
+types::PlanResult PlanContext::newResult(types::Strategy strategy) const {
+  types::PlanResult r;
   r.scene = scene_.name();
   r.problem = problem_.name;
   r.profile = trajectory::profileTypeName(options_.profile);
   for (const scene::Robot& robot : scene_.robots()) r.robot_names.push_back(robot.name);
-  r.report.strategy = strategyName(strategy);
+  r.report.strategy = types::strategyName(strategy);
   if (type_) r.collision_type = *type_;
   return r;
 }
 
-void PlanContext::finish(PlanResult& result) {
+void PlanContext::finish(types::PlanResult& result) {
   // The profile of the fixed paths; the reactive baseline (and a failed fixed-path build) did
   // not build them all, so its profiled paths are made here (a small linear solve per robot).
   const bool built = fixed_ && static_cast<int>(fixed_->paths.size()) == scene_.robotCount();
@@ -108,9 +108,9 @@ void PlanContext::finish(PlanResult& result) {
   const FixedPathsResult& paths = built ? *fixed_ : profiled_only;
   result.report.profile_used = paths.profileUsed(options_.profile);
   result.report.profile_fallback_reason = paths.profileFallbackReason();
-  std::vector<PhaseTime> phases = shared_.phases;
-  for (const PhaseTime& p : result.report.phases) {
-    auto it = std::find_if(phases.begin(), phases.end(), [&](const PhaseTime& q) { return q.phase == p.phase; });
+  std::vector<types::PhaseTime> phases = shared_.phases;
+  for (const types::PhaseTime& p : result.report.phases) {
+    auto it = std::find_if(phases.begin(), phases.end(), [&](const types::PhaseTime& q) { return q.phase == p.phase; });
     if (it == phases.end()) {
       phases.push_back(p);
     } else {
@@ -124,4 +124,4 @@ void PlanContext::finish(PlanResult& result) {
   result.report.planning_time_s = clock_.elapsed();
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::fixed_paths

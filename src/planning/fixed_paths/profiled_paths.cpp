@@ -11,7 +11,7 @@
 #include "multiarm/trajectory/time_optimal.hpp"
 #include "multiarm/trajectory/time_scaling.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::fixed_paths {
 namespace {
 
 namespace tr = multiarm::trajectory;
@@ -115,7 +115,7 @@ tr::JointTrajectory timeOptimalThroughKnots(const std::vector<Eigen::VectorXd>& 
   for (const auto& k : knots) moves |= (k - knots.front()).cwiseAbs().maxCoeff() > 1e-12;
   if (!moves) return restAtKnots(knots, {}, robot);
   std::vector<Eigen::VectorXd> inset = knots;
-  insetFromLimits(inset, robot.lower, robot.upper);
+  smoothing::insetFromLimits(inset, robot.lower, robot.upper);
   tr::BlendedPathRequest path_request;
   path_request.waypoints.resize(robot.dof(), static_cast<Eigen::Index>(knots.size()));
   for (size_t k = 0; k < knots.size(); ++k) path_request.waypoints.col(static_cast<Eigen::Index>(k)) = inset[k];
@@ -199,4 +199,4 @@ tr::RobotTrajectories profiledTrajectories(const scene::Scene& scene, const scen
   return out;
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::fixed_paths

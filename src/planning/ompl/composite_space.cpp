@@ -6,7 +6,7 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/scene/scene.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::ompl {
 
 namespace {
 
@@ -98,7 +98,7 @@ Eigen::Ref<const Eigen::VectorXd> CompositeSpace::armSegment(const Eigen::Ref<co
   return q.segment(b.offset, b.dof());
 }
 
-void CompositeSpace::fromVector(const Eigen::Ref<const Eigen::VectorXd>& q, ompl::base::State* state) const {
+void CompositeSpace::fromVector(const Eigen::Ref<const Eigen::VectorXd>& q, ::ompl::base::State* state) const {
   checkSize(q.size(), "fromVector");
   view(state) = q;
 }
@@ -133,4 +133,4 @@ bool CompositeSpace::withinLimits(const Eigen::Ref<const Eigen::VectorXd>& q) co
   return (q.array() >= lower_.array()).all() && (q.array() <= upper_.array()).all();
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::ompl

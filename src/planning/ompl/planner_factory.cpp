@@ -39,11 +39,11 @@
 #include <functional>
 #include <map>
 
-namespace multiarm::planning {
+namespace multiarm::planning::ompl {
 namespace {
 
-namespace og = ompl::geometric;
-namespace ob = ompl::base;
+namespace og = ::ompl::geometric;
+namespace ob = ::ompl::base;
 
 using Factory = std::function<ob::PlannerPtr(const ob::SpaceInformationPtr&)>;
 
@@ -159,10 +159,10 @@ ob::PlannerPtr makePlanner(const ob::SpaceInformationPtr& si, const std::string&
 
 OmplSeedScope::OmplSeedScope(std::uint32_t seed) : lock_(seedMutex()) {
   // OMPL reports re-seeding after RNGs exist as an error; here re-seeding is the point.
-  const ompl::msg::LogLevel level = ompl::msg::getLogLevel();
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  ompl::RNG::setSeed(seed == 0 ? 1u : seed);
-  ompl::msg::setLogLevel(level);
+  const ::ompl::msg::LogLevel level = ::ompl::msg::getLogLevel();
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
+  ::ompl::RNG::setSeed(seed == 0 ? 1u : seed);
+  ::ompl::msg::setLogLevel(level);
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::ompl

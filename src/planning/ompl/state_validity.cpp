@@ -7,11 +7,11 @@
 
 #include "multiarm/core/error.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::ompl {
 
 namespace {
 
-const CompositeSpace* requireComposite(const ompl::base::SpaceInformationPtr& si, const scene::Scene& scene,
+const CompositeSpace* requireComposite(const ::ompl::base::SpaceInformationPtr& si, const scene::Scene& scene,
                                        const char* who) {
   const auto* space = si ? dynamic_cast<const CompositeSpace*>(si->getStateSpace().get()) : nullptr;
   if (space == nullptr) throw Error(std::string(who) + ": the state space is not a multiarm CompositeSpace");
@@ -24,10 +24,10 @@ const CompositeSpace* requireComposite(const ompl::base::SpaceInformationPtr& si
 
 }  // namespace
 
-CompositeValidityChecker::CompositeValidityChecker(const ompl::base::SpaceInformationPtr& si,
+CompositeValidityChecker::CompositeValidityChecker(const ::ompl::base::SpaceInformationPtr& si,
                                                    const collision::CollisionWorld& world,
                                                    const ValidityOptions& options)
-    : ompl::base::StateValidityChecker(si),
+    : ::ompl::base::StateValidityChecker(si),
       space_(requireComposite(si, world.scene(), "CompositeValidityChecker")),
       safety_distance_(options.safety_distance.value_or(world.scene().safetyDistance())),
       scene_safety_(!options.safety_distance || *options.safety_distance == world.scene().safetyDistance()),
@@ -35,7 +35,7 @@ CompositeValidityChecker::CompositeValidityChecker(const ompl::base::SpaceInform
   if (!(safety_distance_ >= 0.0) || !std::isfinite(safety_distance_)) {
     throw Error("validity checker: safety_distance must be >= 0 and finite, got " + formatValue(safety_distance_));
   }
-  specs_.clearanceComputationType = ompl::base::StateValidityCheckerSpecs::EXACT;
+  specs_.clearanceComputationType = ::ompl::base::StateValidityCheckerSpecs::EXACT;
 }
 
 collision::CollisionResult CompositeValidityChecker::collide(const Eigen::Ref<const Eigen::VectorXd>& q) const {
@@ -63,7 +63,7 @@ collision::CollisionResult CompositeValidityChecker::collide(const Eigen::Ref<co
 
 bool CompositeValidityChecker::isValid(const Eigen::Ref<const Eigen::VectorXd>& q) const { return collide(q).valid(); }
 
-bool CompositeValidityChecker::isValid(const ompl::base::State* state) const {
+bool CompositeValidityChecker::isValid(const ::ompl::base::State* state) const {
   checks_.fetch_add(1, std::memory_order_relaxed);
   if (!si_->satisfiesBounds(state)) return false;
   return isValid(space_->view(state));
@@ -75,8 +75,8 @@ double CompositeValidityChecker::clearance(const Eigen::Ref<const Eigen::VectorX
   return std::min({d.robot_robot.distance - safety_distance_, d.self.distance, d.obstacle.distance});
 }
 
-double CompositeValidityChecker::clearance(const ompl::base::State* state) const {
+double CompositeValidityChecker::clearance(const ::ompl::base::State* state) const {
   return clearance(space_->view(state));
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::ompl

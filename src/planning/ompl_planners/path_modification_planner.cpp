@@ -11,11 +11,11 @@
 #include "multiarm/planning/ompl/planner_factory.hpp"
 #include "multiarm/planning/ompl/state_conversion.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::ompl_planners {
 namespace {
 
-namespace ob = ompl::base;
-namespace og = ompl::geometric;
+namespace ob = ::ompl::base;
+namespace og = ::ompl::geometric;
 
 /// Two composite vectors equal to round-off.
 bool same(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
@@ -25,8 +25,8 @@ bool same(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 }  // namespace
 
 PathModificationPlanner::PathModificationPlanner(const ob::SpaceInformationPtr& si,
-                                                 std::optional<SynchronousPath> fixed, PathModificationOptions options,
-                                                 std::string inner_planner)
+                                                 std::optional<repair::SynchronousPath> fixed,
+                                                 repair::PathModificationOptions options, std::string inner_planner)
     : ob::Planner(si, "PathModification"), fixed_(std::move(fixed)), options_(options) {
   setInnerPlanner(inner_planner);
   specs_.approximateSolutions = false;
@@ -49,8 +49,8 @@ PathModificationPlanner::PathModificationPlanner(const ob::SpaceInformationPtr& 
 }
 
 void PathModificationPlanner::setInnerPlanner(const std::string& name) {
-  const auto& names = plannerNames();
-  if (std::find(names.begin(), names.end(), name) == names.end()) (void)makePlanner(si_, name);  // throws
+  const auto& names = ompl::plannerNames();
+  if (std::find(names.begin(), names.end(), name) == names.end()) (void)ompl::makePlanner(si_, name);  // throws
   inner_planner_ = name;
 }
 
@@ -58,7 +58,7 @@ void PathModificationPlanner::setup() { ob::Planner::setup(); }
 
 void PathModificationPlanner::clear() {
   ob::Planner::clear();
-  last_ = PathModificationResult();
+  last_ = repair::PathModificationResult();
   solution_.reset();
 }
 
@@ -69,20 +69,20 @@ ob::PlannerStatus PathModificationPlanner::solve(const ob::PlannerTerminationCon
   const ob::GoalPtr& goal = pdef_->getGoal();
   Eigen::VectorXd goal_q;
   if (auto gs = std::dynamic_pointer_cast<ob::GoalState>(goal)) {
-    goal_q = stateVector(*si_->getStateSpace(), gs->getState());
+    goal_q = ompl::stateVector(*si_->getStateSpace(), gs->getState());
   } else if (auto region = std::dynamic_pointer_cast<ob::GoalSampleableRegion>(goal)) {
     const ob::State* g = pis_.nextGoal(ptc);
     if (!g) return ob::PlannerStatus::INVALID_GOAL;
-    goal_q = stateVector(*si_->getStateSpace(), g);
+    goal_q = ompl::stateVector(*si_->getStateSpace(), g);
   } else {
     return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
   }
-  const Eigen::VectorXd start_q = stateVector(*si_->getStateSpace(), start_state);
+  const Eigen::VectorXd start_q = ompl::stateVector(*si_->getStateSpace(), start_state);
 
-  std::optional<OmplSeedScope> seed;
+  std::optional<ompl::OmplSeedScope> seed;
   if (seed_ != 0) seed.emplace(seed_);
 
-  SynchronousPath path;
+  repair::SynchronousPath path;
   if (fixed_ && same(fixed_->states.front(), start_q) && same(fixed_->states.back(), goal_q)) {
     path = *fixed_;
   } else {
@@ -93,13 +93,13 @@ ob::PlannerStatus PathModificationPlanner::solve(const ob::PlannerTerminationCon
       path.states.push_back((1.0 - s) * start_q + s * goal_q);
     }
   }
-  last_ = modifyPath(si_, path, inner_planner_, ptc, options_);
+  last_ = repair::modifyPath(si_, path, inner_planner_, ptc, options_);
   if (!last_.solved) return ptc() ? ob::PlannerStatus::TIMEOUT : ob::PlannerStatus::ABORT;
 
   auto solution = std::make_shared<og::PathGeometric>(si_);
   ob::State* s = si_->allocState();
   for (const Eigen::VectorXd& q : last_.waypoints) {
-    setStateVector(*si_->getStateSpace(), s, q);
+    ompl::setStateVector(*si_->getStateSpace(), s, q);
     solution->append(s);
   }
   si_->freeState(s);
@@ -127,4 +127,4 @@ void PathModificationPlanner::getPlannerData(ob::PlannerData& data) const {
   }
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::ompl_planners

@@ -11,23 +11,24 @@
 #include "multiarm/planning/ompl/composite_space.hpp"
 #include "multiarm/planning/ompl/space_information.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::ompl_planners {
 
-namespace ob = ompl::base;
+namespace ob = ::ompl::base;
 
-TimeAdjustPlanner::TimeAdjustPlanner(const ob::SpaceInformationPtr& si, const scene::Scene& scene, PlanOptions options)
+TimeAdjustPlanner::TimeAdjustPlanner(const ob::SpaceInformationPtr& si, const scene::Scene& scene,
+                                     types::PlanOptions options)
     : ob::Planner(si, "TimeAdjustment"), scene_(&scene), options_(std::move(options)) {
   specs_.approximateSolutions = false;
   specs_.optimizingPaths = false;
   specs_.multithreaded = false;
-  compositeSpace(*si);  // throws when the space is not a multiarm composite space
+  ompl::compositeSpace(*si);  // throws when the space is not a multiarm composite space
   params().declareParam<int>(
       "map_depth", [this](int d) { options_.time_adjustment.map_depth = d; },
       [this] { return options_.time_adjustment.map_depth; });
   params()["map_depth"].setRangeSuggestion("2:10");
   params().declareParam<int>(
       "schedule",
-      [this](int s) { options_.time_adjustment.schedule = static_cast<ScheduleMethod>(std::clamp(s, 0, 2)); },
+      [this](int s) { options_.time_adjustment.schedule = static_cast<types::ScheduleMethod>(std::clamp(s, 0, 2)); },
       [this] { return static_cast<int>(options_.time_adjustment.schedule); });
   params()["schedule"].setRangeSuggestion("0:2");
   params().declareParam<int>(
@@ -42,13 +43,13 @@ void TimeAdjustPlanner::setPathSamples(int samples) {
 
 void TimeAdjustPlanner::clear() {
   Planner::clear();
-  last_ = TimeAdjustmentResult{};
+  last_ = time_adjustment::TimeAdjustmentResult{};
   solution_.reset();
 }
 
 ob::PlannerStatus TimeAdjustPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
-  const CompositeSpace& space = compositeSpace(*si_);
+  const ompl::CompositeSpace& space = ompl::compositeSpace(*si_);
   const ob::State* start = pdef_->getStartStateCount() > 0 ? pdef_->getStartState(0) : nullptr;
   if (start == nullptr) return ob::PlannerStatus::INVALID_START;
   ob::State* goal_state = si_->allocState();
@@ -89,16 +90,16 @@ ob::PlannerStatus TimeAdjustPlanner::solve(const ob::PlannerTerminationCondition
   }
   if (ptc()) return ob::PlannerStatus::TIMEOUT;
   // The strategy asks the termination condition between its priority orders.
-  PlanContext context(*scene_, *problem, options_);
+  fixed_paths::PlanContext context(*scene_, *problem, options_);
   context.stop = [&ptc] { return ptc(); };
-  last_ = timeAdjust(context);
+  last_ = time_adjustment::timeAdjust(context);
   context.finish(last_.plan);
   if (!last_.plan.solved()) {
-    const bool stopped = last_.plan.status == PlanStatus::Failed && ptc();
+    const bool stopped = last_.plan.status == types::PlanStatus::Failed && ptc();
     return stopped ? ob::PlannerStatus::TIMEOUT : ob::PlannerStatus::ABORT;
   }
 
-  solution_ = std::make_shared<ompl::geometric::PathGeometric>(si_);
+  solution_ = std::make_shared<::ompl::geometric::PathGeometric>(si_);
   ob::State* s = si_->allocState();
   const double T = last_.plan.report.makespan_s;
   for (int k = 0; k < samples_; ++k) {
@@ -125,4 +126,4 @@ void TimeAdjustPlanner::getPlannerData(ob::PlannerData& data) const {
   }
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::ompl_planners

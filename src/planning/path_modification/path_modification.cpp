@@ -22,9 +22,9 @@
 #include "multiarm/planning/smoothing/composite_smoothing.hpp"
 #include "multiarm/scene/scene.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::path_modification {
 
-namespace ob = ompl::base;
+namespace ob = ::ompl::base;
 
 namespace {
 
@@ -41,7 +41,7 @@ void pinHeldWrists(const scene::Scene& scene, const scene::Problem& problem, con
     const scene::Robot& robot = scene.robots()[r];
     if (!std::isfinite(robot.tool_tilt_tolerance) && !std::isfinite(robot.tool_yaw_tolerance)) continue;
     const scene::ArmTask& arm = problem.arms[r];
-    for (const int j : revoluteJointIndices(scene)) {
+    for (const int j : repair::revoluteJointIndices(scene)) {
       const int k = j - robot.offset;
       if (k < 0 || k >= robot.dof()) continue;
       // Pinned where start, knots and goal agree; else kept between the values they take (a
@@ -71,15 +71,15 @@ constexpr double kMetricsStep = 0.2;
 /// The makespan of the repaired path timed resting at the planner's corners (the timing before
 /// blending; uncertified) [s]: the smooth blended timing takes no longer. Infinite when that
 /// timing cannot be built (the blended timing is then time-optimal).
-double restAtCornersMakespan(const scene::Scene& scene, const PathModificationResult& modified,
+double restAtCornersMakespan(const scene::Scene& scene, const repair::PathModificationResult& modified,
                              trajectory::ProfileType profile) {
-  CompositeSmoothingRequest rest;
+  smoothing::CompositeSmoothingRequest rest;
   rest.waypoints = modified.waypoints;
   rest.profile = profile;
-  rest.stops = restAtPlannerCorners(modified);
+  rest.stops = repair::restAtPlannerCorners(modified);
   double makespan = 0.0;
   try {
-    const CompositeSmoothingResult timed = smoothCompositePath(scene, rest);
+    const smoothing::CompositeSmoothingResult timed = smoothing::smoothCompositePath(scene, rest);
     if (!timed.ok) return std::numeric_limits<double>::infinity();
     for (const auto& t : timed.robots) makespan = std::max(makespan, t.endTime());
   } catch (const Error&) {
@@ -90,40 +90,40 @@ double restAtCornersMakespan(const scene::Scene& scene, const PathModificationRe
 
 }  // namespace
 
-PlanResult planPathModification(PlanContext& context, const PathModificationOptions& pm) {
+types::PlanResult planPathModification(fixed_paths::PlanContext& context, const repair::PathModificationOptions& pm) {
   const scene::Scene& scene = context.scene();
-  const PlanOptions& options = context.options();
-  const Deadline& deadline = context.deadline();
-  PhaseClock& clock = context.clock();
-  PlanStatistics& stats = context.statistics();
+  const types::PlanOptions& options = context.options();
+  const types::Deadline& deadline = context.deadline();
+  types::PhaseClock& clock = context.clock();
+  types::PlanStatistics& stats = context.statistics();
   if (!(pm.planning_margin_m >= 0.0) || !std::isfinite(pm.planning_margin_m)) {
     throw Error("path modification option planning_margin_m: " + formatValue(pm.planning_margin_m) + " (must be >= 0)");
   }
   // Fixed paths (the same as time adjustment's, built once per plan() call: profiled, or a
   // single-arm detour where a profiled path hits the static scene) and their classification.
-  const FixedPathsResult& fixed_paths = context.fixedPaths();
+  const fixed_paths::FixedPathsResult& fixed_paths = context.fixedPaths();
   context.classification();
-  PlanResult result = context.newResult(Strategy::PathModification);
+  types::PlanResult result = context.newResult(types::Strategy::PathModification);
   result.report.method = options.planner;
   clock.skip();
   if (deadline.passed()) {  // before the collision model and the planner's setup are built
-    result.status = fixed_paths.ok() ? PlanStatus::Failed : planStatus(fixed_paths.outcome);
-    result.reason = fixed_paths.ok() ? timeLimitReason(deadline, "path modification (setup)")
+    result.status = fixed_paths.ok() ? types::PlanStatus::Failed : types::planStatus(fixed_paths.outcome);
+    result.reason = fixed_paths.ok() ? types::timeLimitReason(deadline, "path modification (setup)")
                                      : "fixed paths: " + fixed_paths.reason;
     return result;
   }
 
   collision::CollisionWorld& world = context.world();
-  SpaceInformationOptions padded;
+  ompl::SpaceInformationOptions padded;
   padded.safety_distance = scene.safetyDistance() + pm.planning_margin_m;
-  ob::SpaceInformationPtr si = makeSpaceInformation(world, padded);
+  ob::SpaceInformationPtr si = ompl::makeSpaceInformation(world, padded);
   pinHeldWrists(scene, context.problem(), si);
   clock.lap(result.report, "setup");
-  const CertificationSettings certification = context.certification();
+  const types::CertificationSettings certification = context.certification();
   auto certify = [&](const trajectory::RobotTrajectories& trajectories, bool check_jerk = false) {
-    CertificationSettings settings = certification;
+    types::CertificationSettings settings = certification;
     settings.check_jerk = settings.check_jerk || check_jerk;
-    const CertificationResult c = certifyTrajectories(world, trajectories, settings);
+    const certification::CertificationResult c = certification::certifyTrajectories(world, trajectories, settings);
     stats.addQueries("certification", c.distance_queries);
     result.report.min_clearance_m = c.min_clearance_m;
     return c;
@@ -131,10 +131,10 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
   long planner_queries = 0;  // of the space informations already replaced
   auto plannerQueries = [&]() {
     long checks = 0;
-    if (auto vc = std::dynamic_pointer_cast<CompositeValidityChecker>(si->getStateValidityChecker())) {
+    if (auto vc = std::dynamic_pointer_cast<ompl::CompositeValidityChecker>(si->getStateValidityChecker())) {
       checks += static_cast<long>(vc->checkCount());
     }
-    if (auto mv = std::dynamic_pointer_cast<CertifiedMotionValidator>(si->getMotionValidator())) {
+    if (auto mv = std::dynamic_pointer_cast<ompl::CertifiedMotionValidator>(si->getMotionValidator())) {
       checks += static_cast<long>(mv->distanceQueries());
     }
     return checks;
@@ -142,44 +142,44 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
   auto finish = [&]() {
     stats.addQueries("path_modification", planner_queries + plannerQueries());
     if (result.solved()) {
-      fillTrajectoryMetrics(scene, result.trajectories, result.report, kMetricsStep);
+      types::fillTrajectoryMetrics(scene, result.trajectories, result.report, kMetricsStep);
       clock.lap(result.report, "metrics");
     }
     return result;
   };
   // A phase begun (or a result found) past the deadline: failed, naming the phase.
   auto timedOut = [&](const std::string& phase) {
-    result.status = PlanStatus::Failed;
-    result.reason = timeLimitReason(deadline, phase);
+    result.status = types::PlanStatus::Failed;
+    result.reason = types::timeLimitReason(deadline, phase);
     result.trajectories.clear();
     return finish();
   };
 
   if (!fixed_paths.ok()) {
-    result.status = planStatus(fixed_paths.outcome);
+    result.status = types::planStatus(fixed_paths.outcome);
     result.reason = "fixed paths: " + fixed_paths.reason;
     return finish();
   }
   const trajectory::RobotTrajectories fixed = fixed_paths.trajectories();
   const std::string path_note = fixed_paths.note(options.profile);
-  const SynchronousPath original = sampleSynchronous(scene, fixed, pm.path_samples);
+  const repair::SynchronousPath original = repair::sampleSynchronous(scene, fixed, pm.path_samples);
   clock.lap(result.report, "paths");
   if (deadline.passed()) return timedOut("path modification (before the planner)");
 
   // Conflict windows, local repairs, fallback.
-  PathModificationOptions repair_options = pm;
+  repair::PathModificationOptions repair_options = pm;
   if (pm.hold_revolute_joints) {
-    for (const int j : revoluteJointIndices(scene)) repair_options.hold_joints.push_back(j);
+    for (const int j : repair::revoluteJointIndices(scene)) repair_options.hold_joints.push_back(j);
   }
-  const OmplSeedScope seed(options.seed);
-  const ob::PlannerTerminationCondition ptc = timeLimitCondition(deadline);
-  PathModificationResult modified = modifyPath(si, original, options.planner, ptc, repair_options);
+  const ompl::OmplSeedScope seed(options.seed);
+  const ob::PlannerTerminationCondition ptc = ompl::timeLimitCondition(deadline);
+  repair::PathModificationResult modified = repair::modifyPath(si, original, options.planner, ptc, repair_options);
   if (!modified.solved && pm.planning_margin_m > 0.0 && !ptc()) {
     // Without the margin (e.g. a start closer than safety distance + margin).
     planner_queries += plannerQueries();
-    si = makeSpaceInformation(world);
+    si = ompl::makeSpaceInformation(world);
     pinHeldWrists(scene, context.problem(), si);
-    modified = modifyPath(si, original, options.planner, ptc, repair_options);
+    modified = repair::modifyPath(si, original, options.planner, ptc, repair_options);
   }
   if (!modified.solved && deadline.passed()) {
     clock.lap(result.report, "path_modification");
@@ -187,21 +187,21 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
   }
   if (!modified.solved) {
     clock.lap(result.report, "path_modification");
-    result.status = PlanStatus::Failed;
+    result.status = types::PlanStatus::Failed;
     result.reason = modified.reason;
     return finish();
   }
-  const int rests_flowed = modified.windows.empty() ? 0 : flowThroughRests(*si, modified.waypoints);
+  const int rests_flowed = modified.windows.empty() ? 0 : repair::flowThroughRests(*si, modified.waypoints);
   clock.lap(result.report, "path_modification");
   if (deadline.passed()) return timedOut("path modification (a path was found, not yet smoothed and certified)");
 
   // Nothing to change: the fixed trajectories themselves, when they certify.
   if (modified.windows.empty()) {
-    const CertificationResult c = certify(fixed);
+    const certification::CertificationResult c = certify(fixed);
     clock.lap(result.report, "certification");
     if (c.timed_out) return timedOut("the certification of the fixed paths");
     if (c.certified || !options.certification.enabled) {
-      result.status = PlanStatus::Solved;
+      result.status = types::PlanStatus::Solved;
       result.trajectories = fixed;
       result.report.certified = c.certified;
       if (!path_note.empty()) result.report.method += " (nothing to repair); " + path_note;
@@ -213,24 +213,24 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
   // time-optimal and jerk-limited, certified (jerk included); failing blends are shrunk.
   std::string blend_note;
   if (pm.blend_tolerance > 0.0) {
-    BlendedTimingRequest blend;
+    smoothing::BlendedTimingRequest blend;
     blend.waypoints = modified.waypoints;
     blend.tolerance = pm.blend_tolerance;
     blend.scaling = pm.scaling;
     blend.deadline = deadline;
     if (pm.smooth_timing) blend.max_duration = restAtCornersMakespan(scene, modified, options.profile);
-    const BlendedTimingResult blended =
-        blendAndCertify(scene, blend, [&](const trajectory::RobotTrajectories& trajectories) {
+    const smoothing::BlendedTimingResult blended =
+        smoothing::blendAndCertify(scene, blend, [&](const trajectory::RobotTrajectories& trajectories) {
           if (!options.certification.enabled) {
-            SmoothingVerdict v;
+            smoothing::SmoothingVerdict v;
             v.ok = true;
             return v;
           }
-          return verdictOf(certify(trajectories, true));
+          return smoothing::verdictOf(certify(trajectories, true));
         });
     clock.lap(result.report, "blending_and_certification");
     if (blended.ok) {
-      result.status = PlanStatus::Solved;
+      result.status = types::PlanStatus::Solved;
       result.trajectories = blended.robots;
       result.profile = trajectory::profileTypeName(trajectory::ProfileType::TimeOptimal);
       result.report.certified = options.certification.enabled;
@@ -250,29 +250,30 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
   }
 
   // Smoothing with shared waypoint times, certification, midpoint refinement.
-  CompositeSmoothingRequest request;
+  smoothing::CompositeSmoothingRequest request;
   request.waypoints = modified.waypoints;
   request.profile = options.profile;
-  request.stops = restAtPlannerCorners(modified);
-  const TrajectoryCertifier certifier = [&](const trajectory::RobotTrajectories& trajectories) {
+  request.stops = repair::restAtPlannerCorners(modified);
+  const smoothing::TrajectoryCertifier certifier = [&](const trajectory::RobotTrajectories& trajectories) {
     if (!options.certification.enabled) {
-      SmoothingVerdict v;
+      smoothing::SmoothingVerdict v;
       v.ok = true;
       return v;
     }
-    return verdictOf(certify(trajectories));
+    return smoothing::verdictOf(certify(trajectories));
   };
-  const CertifiedSmoothingResult smooth = smoothAndCertify(scene, request, certifier, pm.max_smoothing_refinements);
+  const smoothing::CertifiedSmoothingResult smooth =
+      smoothing::smoothAndCertify(scene, request, certifier, pm.max_smoothing_refinements);
   clock.lap(result.report, "smoothing_and_certification");
-  result.profile = smoothingProfileName(smooth.smoothing);
+  result.profile = smoothing::smoothingProfileName(smooth.smoothing);
   if (!smooth.ok && deadline.passed())
     return timedOut("smoothing and certification (last attempt: " + smooth.reason + ")");
   if (!smooth.ok) {
-    result.status = PlanStatus::Failed;
+    result.status = types::PlanStatus::Failed;
     result.reason = "smoothing: " + smooth.reason;
     return finish();
   }
-  result.status = PlanStatus::Solved;
+  result.status = types::PlanStatus::Solved;
   result.trajectories = smooth.smoothing.robots;
   result.report.certified = options.certification.enabled;
   result.report.method = options.planner + (modified.fallback ? " start-to-goal fallback" : " local repair") + ", " +
@@ -281,28 +282,29 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
   return finish();
 }
 
-PlanResult planPathModification(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options,
-                                const PathModificationOptions& pm) {
-  PlanContext context(scene, problem, options);
-  PlanResult result = planPathModification(context, pm);
+types::PlanResult planPathModification(const scene::Scene& scene, const scene::Problem& problem,
+                                       const types::PlanOptions& options, const repair::PathModificationOptions& pm) {
+  fixed_paths::PlanContext context(scene, problem, options);
+  types::PlanResult result = planPathModification(context, pm);
   context.finish(result);
   return result;
 }
 
-PathModificationOptions pathModificationOptions(const PlanOptions& options) {
-  PathModificationOptions pm;
+repair::PathModificationOptions pathModificationOptions(const types::PlanOptions& options) {
+  repair::PathModificationOptions pm;
   pm.blend_tolerance = options.blend_tolerance;
   pm.scaling = options.path_modification_scaling;
   pm.smooth_timing = options.smooth_path_timing;
   return pm;
 }
 
-PlanResult planPathModification(PlanContext& context) {
+types::PlanResult planPathModification(fixed_paths::PlanContext& context) {
   return planPathModification(context, pathModificationOptions(context.options()));
 }
 
-PlanResult planPathModification(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options) {
+types::PlanResult planPathModification(const scene::Scene& scene, const scene::Problem& problem,
+                                       const types::PlanOptions& options) {
   return planPathModification(scene, problem, options, pathModificationOptions(options));
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::path_modification

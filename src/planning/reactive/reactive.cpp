@@ -14,7 +14,7 @@
 #include "multiarm/planning/types/tool_orientation.hpp"
 #include "multiarm/scene/scene.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::reactive {
 namespace {
 
 namespace tr = multiarm::trajectory;
@@ -119,8 +119,8 @@ double defaultTriggerDistance(const scene::Scene& scene, const ReactiveOptions& 
   return d;
 }
 
-ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options,
-                                 const ReactiveOptions& ro) {
+ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem& problem,
+                                 const types::PlanOptions& options, const ReactiveOptions& ro) {
   // Any problem shaped for this scene is accepted (benchmarks make random ones); a mismatch
   // in robot or joint counts is rejected by profiledTrajectories() with the sizes named.
   if (problem.arms.size() != scene.robots().size()) {
@@ -150,7 +150,7 @@ ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem
                 formatValue(scene.safetyDistance()) + " m of '" + scene.source() + "'");
   }
   result.trigger_distance_m = trigger;
-  const tr::RobotTrajectories reference = profiledTrajectories(scene, problem, options.profile);
+  const tr::RobotTrajectories reference = fixed_paths::profiledTrajectories(scene, problem, options.profile);
   const int r = ro.reacting_robot;
   const scene::Robot& robot = scene.robots()[static_cast<size_t>(r)];
   const int n = robot.dof();
@@ -179,7 +179,7 @@ ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem
     if (ro.deadline.passed()) {
       result.certification.timed_out = true;
       result.certification.violation =
-          timeLimitReason(ro.deadline, "the reactive simulation (at t = " + formatValue(t) + " s)");
+          types::timeLimitReason(ro.deadline, "the reactive simulation (at t = " + formatValue(t) + " s)");
       return result;
     }
     // Pose everything at t: the references, robot 2 offset by δ.
@@ -295,44 +295,44 @@ ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem
     }
     result.trajectories[static_cast<size_t>(r)] = tr::JointTrajectory(std::move(joints));
   }
-  CertificationSettings certification = certificationFor(options);
+  types::CertificationSettings certification = types::certificationFor(options);
   certification.deadline = ro.deadline;
-  result.certification = certifyTrajectories(world, result.trajectories, certification);
+  result.certification = certification::certifyTrajectories(world, result.trajectories, certification);
   return result;
 }
 
-PlanResult planReactive(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options,
-                        const ReactiveOptions& reactive) {
+types::PlanResult planReactive(const scene::Scene& scene, const scene::Problem& problem,
+                               const types::PlanOptions& options, const ReactiveOptions& reactive) {
   const auto t0 = std::chrono::steady_clock::now();
-  PlanResult plan;
+  types::PlanResult plan;
   plan.scene = scene.name();
   plan.problem = problem.name;
   plan.profile = trajectory::profileTypeName(options.profile);
   for (const auto& robot : scene.robots()) plan.robot_names.push_back(robot.name);
-  plan.report.strategy = strategyName(Strategy::Reactive);
-  if (const std::string broken = problemToolOrientationViolation(scene, problem); !broken.empty()) {
-    plan.status = PlanStatus::NoSolution;  // a start, knot or goal already breaks a tool tolerance
+  plan.report.strategy = types::strategyName(types::Strategy::Reactive);
+  if (const std::string broken = types::problemToolOrientationViolation(scene, problem); !broken.empty()) {
+    plan.status = types::PlanStatus::NoSolution;  // a start, knot or goal already breaks a tool tolerance
     plan.reason = broken;
     return plan;
   }
   ReactiveResult r = reactiveDeviation(scene, problem, options, reactive);  // checks reacting_robot first
   plan.report.method =
       "minimum-distance deviation of " + scene.robots()[static_cast<size_t>(reactive.reacting_robot)].name;
-  const CertificationResult& c = r.certification;
+  const certification::CertificationResult& c = r.certification;
   plan.report.certified = c.certified;
   plan.report.min_clearance_m = c.min_clearance_m;
   plan.report.collision_checks = r.distance_queries + c.distance_queries;
   plan.report.method += " (trigger distance " + formatValue(r.trigger_distance_m) + " m), " +
                         std::to_string(r.deviations.size()) + " deviations";
   if (c.certified) {
-    plan.status = PlanStatus::Solved;
+    plan.status = types::PlanStatus::Solved;
     plan.trajectories = std::move(r.trajectories);
-    fillTrajectoryMetrics(scene, plan.trajectories, plan.report, 0.02);
+    types::fillTrajectoryMetrics(scene, plan.trajectories, plan.report, 0.02);
   } else if (c.timed_out) {
-    plan.status = PlanStatus::Failed;
+    plan.status = types::PlanStatus::Failed;
     plan.reason = c.violation;
   } else {
-    plan.status = PlanStatus::Failed;
+    plan.status = types::PlanStatus::Failed;
     plan.reason =
         "reactive deviation fails certification at t = " + formatValue(c.first_violation_time_s) + " s: " + c.violation;
   }
@@ -340,4 +340,4 @@ PlanResult planReactive(const scene::Scene& scene, const scene::Problem& problem
   return plan;
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::reactive

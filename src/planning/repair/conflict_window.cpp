@@ -3,13 +3,13 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/ompl/state_conversion.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::repair {
 namespace {
 
 struct StateHolder {
-  const ompl::base::SpaceInformation& si;
-  ompl::base::State* state;
-  explicit StateHolder(const ompl::base::SpaceInformation& s) : si(s), state(s.allocState()) {}
+  const ::ompl::base::SpaceInformation& si;
+  ::ompl::base::State* state;
+  explicit StateHolder(const ::ompl::base::SpaceInformation& s) : si(s), state(s.allocState()) {}
   ~StateHolder() { si.freeState(state); }
   StateHolder(const StateHolder&) = delete;
   StateHolder& operator=(const StateHolder&) = delete;
@@ -17,13 +17,13 @@ struct StateHolder {
 
 }  // namespace
 
-ConflictWindowResult findConflictWindows(const ompl::base::SpaceInformation& si, const SynchronousPath& path) {
+ConflictWindowResult findConflictWindows(const ::ompl::base::SpaceInformation& si, const SynchronousPath& path) {
   ConflictWindowResult result;
   const int M = static_cast<int>(path.states.size());
   if (M < 2) throw Error("conflict windows: the path has fewer than two samples");
-  const ompl::base::StateSpacePtr& space = si.getStateSpace();
+  const ::ompl::base::StateSpacePtr& space = si.getStateSpace();
   StateHolder a(si), b(si);
-  auto load = [&](ompl::base::State* s, const Eigen::VectorXd& q) { setStateVector(*space, s, q); };
+  auto load = [&](::ompl::base::State* s, const Eigen::VectorXd& q) { ompl::setStateVector(*space, s, q); };
   std::vector<char> valid(static_cast<size_t>(M));
   for (int k = 0; k < M; ++k) {
     load(a.state, path.states[static_cast<size_t>(k)]);
@@ -51,4 +51,4 @@ ConflictWindowResult findConflictWindows(const ompl::base::SpaceInformation& si,
   return result;
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::repair

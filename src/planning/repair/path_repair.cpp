@@ -23,11 +23,11 @@
 #include "multiarm/planning/smoothing/composite_smoothing.hpp"
 #include "multiarm/scene/scene.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::repair {
 namespace {
 
-namespace ob = ompl::base;
-namespace og = ompl::geometric;
+namespace ob = ::ompl::base;
+namespace og = ::ompl::geometric;
 
 /// The goal region of a local connection: the exit state itself (planners that end near the
 /// goal get the exact exit appended when the last step to it is valid).
@@ -51,7 +51,7 @@ void holdUnchangedJoints(const ob::SpaceInformation& si, const std::vector<int>&
                          const Eigen::VectorXd& b, og::PathGeometric& path) {
   const std::size_t n = path.getStateCount();
   if (n < 3) return;
-  const CompositeSpace& space = compositeSpace(si);
+  const ompl::CompositeSpace& space = ompl::compositeSpace(si);
   og::PathGeometric candidate(path);
   bool changed = false;
   for (std::size_t i = 1; i + 1 < n; ++i) {
@@ -92,8 +92,8 @@ bool connect(const ob::SpaceInformationPtr& si, const std::string& planner_name,
              const Eigen::VectorXd& b, const ob::PlannerTerminationCondition& ptc,
              const ob::PlannerTerminationCondition& stop, const PathModificationOptions& options,
              std::vector<Eigen::VectorXd>& interior) {
-  ob::ScopedState<> start = makeState(si, a);
-  ob::ScopedState<> goal = makeState(si, b);
+  ob::ScopedState<> start = ompl::makeState(si, a);
+  ob::ScopedState<> goal = ompl::makeState(si, b);
   // The direct segment first: no planner needed when it is free.
   if (si->checkMotion(start.get(), goal.get())) {
     interior.clear();
@@ -101,7 +101,7 @@ bool connect(const ob::SpaceInformationPtr& si, const std::string& planner_name,
   }
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   pdef->setStartAndGoalStates(start, goal, kGoalThreshold);
-  ob::PlannerPtr planner = makePlanner(si, planner_name);
+  ob::PlannerPtr planner = ompl::makePlanner(si, planner_name);
   planner->setProblemDefinition(pdef);
   planner->setup();
   const ob::PlannerStatus status = planner->solve(ptc);
@@ -131,7 +131,7 @@ bool connect(const ob::SpaceInformationPtr& si, const std::string& planner_name,
   }
   interior.clear();
   for (std::size_t i = 1; i + 1 < path->getStateCount(); ++i)
-    interior.push_back(stateVector(*si->getStateSpace(), path->getState(i)));
+    interior.push_back(ompl::stateVector(*si->getStateSpace(), path->getState(i)));
   return true;
 }
 
@@ -143,7 +143,7 @@ PathModificationResult modifyPath(const ob::SpaceInformationPtr& si, const Synch
   if (!si) throw Error("path modification: the space information is null");
   const int M = static_cast<int>(original.states.size());
   if (M < 2) throw Error("path modification: the original path has " + std::to_string(M) + " samples, need >= 2");
-  checkPlannerName(planner, "path modification planner");  // before any work (throws multiarm::Error)
+  ompl::checkPlannerName(planner, "path modification planner");  // before any work (throws multiarm::Error)
   if (options.widen_step < 1 || options.max_widenings < 0) {
     throw Error("path modification: widen_step = " + std::to_string(options.widen_step) +
                 ", max_widenings = " + std::to_string(options.max_widenings) + " (need >= 1 and >= 0)");
@@ -188,7 +188,7 @@ PathModificationResult modifyPath(const ob::SpaceInformationPtr& si, const Synch
       ++result.planner_calls;
       // One attempt may use attempt_time_s; the rest is kept for widenings and the fallback.
       const ob::PlannerTerminationCondition attempt =
-          ob::plannerOrTerminationCondition(ptc, timeLimitCondition(options.attempt_time_s));
+          ob::plannerOrTerminationCondition(ptc, ompl::timeLimitCondition(options.attempt_time_s));
       if (connect(si, planner, original.states[static_cast<std::size_t>(a)],
                   original.states[static_cast<std::size_t>(b)], attempt, ptc, options, interior)) {
         for (int k = last + 1; k <= a; ++k) out.push_back(original.states[static_cast<std::size_t>(k)]);
@@ -233,7 +233,7 @@ PathModificationResult modifyPath(const ob::SpaceInformationPtr& si, const Synch
 }
 
 int flowThroughRests(const ob::SpaceInformation& si, std::vector<Eigen::VectorXd>& waypoints) {
-  const CompositeSpace& space = compositeSpace(si);
+  const ompl::CompositeSpace& space = ompl::compositeSpace(si);
   const int K = static_cast<int>(waypoints.size());
   int changed = 0;
   for (int arm = 0; arm < space.armCount(); ++arm) {
@@ -293,4 +293,4 @@ std::vector<int> revoluteJointIndices(const scene::Scene& scene) {
   return out;
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::repair

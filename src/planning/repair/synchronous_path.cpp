@@ -5,7 +5,7 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/scene/scene.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::repair {
 
 namespace tr = multiarm::trajectory;
 
@@ -50,4 +50,4 @@ SynchronousPath sampleSynchronous(const scene::Scene& scene, const tr::RobotTraj
   return path;
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::repair

@@ -10,7 +10,7 @@
 #include "multiarm/trajectory/blended_path.hpp"
 #include "multiarm/trajectory/time_optimal.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::smoothing {
 
 namespace tr = multiarm::trajectory;
 
@@ -70,7 +70,8 @@ tr::BlendedPath compositePath(const scene::Scene& scene, const std::vector<Eigen
 
 tr::RobotTrajectories blendedTiming(const scene::Scene& scene, const std::vector<Eigen::VectorXd>& waypoints,
                                     double tolerance, const Eigen::VectorXd& scale, int grid_intervals,
-                                    const LimitScaling& scaling, double max_duration, double* acceleration_share) {
+                                    const types::LimitScaling& scaling, double max_duration,
+                                    double* acceleration_share) {
   const tr::BlendedPath path = compositePath(scene, waypoints, tolerance, scale);
   tr::TimeOptimalRequest limits;
   limits.max_velocity = scaling.velocity * scene.compositeVelocity();
@@ -96,7 +97,7 @@ tr::RobotTrajectories blendedTiming(const scene::Scene& scene, const std::vector
       // below the stop speed for ≥ 10 ms (the transmitter on san_diego seed 2 at 0.35: 67 ms),
       // a stop the time-optimal timing does not make. Only the corners left unblended may stop.
       int stops = 0;
-      for (const auto& r : robots) stops += countInteriorStops(r);
+      for (const auto& r : robots) stops += types::countInteriorStops(r);
       if (stops > static_cast<int>(path.breakPoints().size()) * scene.robotCount()) continue;
       if (acceleration_share) *acceleration_share = share;
       return robots;
@@ -171,4 +172,4 @@ BlendedTimingResult blendAndCertify(const scene::Scene& scene, const BlendedTimi
   }
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::smoothing

@@ -8,7 +8,7 @@
 #include "multiarm/scene/scene.hpp"
 #include "multiarm/trajectory/time_scaling.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::smoothing {
 namespace {
 
 namespace tr = multiarm::trajectory;
@@ -351,7 +351,7 @@ tr::RobotTrajectories splitByRobot(const scene::Scene& scene, const tr::JointTra
   return out;
 }
 
-SmoothingVerdict verdictOf(const CertificationResult& c) {
+SmoothingVerdict verdictOf(const certification::CertificationResult& c) {
   SmoothingVerdict v;
   v.ok = c.certified;
   v.first_violation_time = std::isnan(c.first_violation_time_s) ? 0.0 : c.first_violation_time_s;
@@ -361,4 +361,4 @@ SmoothingVerdict verdictOf(const CertificationResult& c) {
   return v;
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::smoothing

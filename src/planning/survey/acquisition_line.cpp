@@ -11,7 +11,7 @@
 #include "multiarm/trajectory/cartesian_path.hpp"
 #include "multiarm/trajectory/cartesian_to_joint.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::survey {
 
 namespace {
 
@@ -344,4 +344,4 @@ AcquisitionLine acquisitionLine(const scene::Scene& scene, const scene::Survey& 
   return LineBuilder(scene, survey, line, reference).build();
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::survey

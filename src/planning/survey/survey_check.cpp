@@ -5,9 +5,9 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/survey/survey_stations.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::survey {
 
-trajectory::JointTrajectory hermiteTrajectory(const SampledTrajectory& samples) {
+trajectory::JointTrajectory hermiteTrajectory(const certification::SampledTrajectory& samples) {
   const size_t n = samples.t.size();
   if (n < 2) throw Error("survey check: a trajectory needs two samples, has " + std::to_string(n));
   const int dof = static_cast<int>(samples.positions.front().size());
@@ -38,7 +38,7 @@ trajectory::JointTrajectory hermiteTrajectory(const SampledTrajectory& samples) 
 
 SurveyCheck checkSurveyStations(const scene::Scene& scene, const std::string& name, int from_line,
                                 const std::vector<double>& trigger_times,
-                                const std::vector<SampledTrajectory>& trajectories,
+                                const std::vector<certification::SampledTrajectory>& trajectories,
                                 const SurveyCheckSettings& settings) {
   const scene::Survey& survey = scene.survey(name);
   const std::vector<SurveyLine> lines = surveyLines(survey);
@@ -100,4 +100,4 @@ SurveyCheck checkSurveyStations(const scene::Scene& scene, const std::string& na
   return out;
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::survey

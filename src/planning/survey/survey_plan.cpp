@@ -11,7 +11,7 @@
 #include "multiarm/planning/survey/acquisition_line.hpp"
 #include "multiarm/planning/types/phase_clock.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::survey {
 
 namespace {
 
@@ -136,16 +136,16 @@ scene::Problem transitionProblem(const scene::Scene& scene, const std::string& n
 
 }  // namespace
 
-PlanOptions defaultSurveyPlanOptions() {
-  PlanOptions options;
+types::PlanOptions defaultSurveyPlanOptions() {
+  types::PlanOptions options;
   options.profile = kDefaultSurveyProfile;
   return options;
 }
 
 SurveyResult planSurvey(const scene::Scene& scene, const std::string& name, const SurveyOptions& options) {
-  PhaseClock clock;
+  types::PhaseClock clock;
   const scene::Survey& survey = scene.survey(name);
-  validatePlanOptions(options.plan, scene.robotCount());
+  types::validatePlanOptions(options.plan, scene.robotCount());
   if (options.plan.profile == trajectory::ProfileType::CubicSpline) {
     throw Error(survey.where +
                 ": profile 'spline' cannot time survey transitions: its end accelerations are not "
@@ -163,12 +163,12 @@ SurveyResult planSurvey(const scene::Scene& scene, const std::string& name, cons
   out.pattern = survey.pattern;
   out.mode = survey.mode;
   out.from_line = options.from_line;
-  PlanResult& result = out.plan;
+  types::PlanResult& result = out.plan;
   result.scene = scene.name();
   result.problem = survey.name;
   result.profile = trajectory::profileTypeName(options.plan.profile);
   for (const auto& r : scene.robots()) result.robot_names.push_back(r.name);
-  result.report.strategy = strategyName(options.plan.strategy);
+  result.report.strategy = types::strategyName(options.plan.strategy);
 
   collision::CollisionWorld world(scene);
   checkHome(world, survey);
@@ -189,7 +189,8 @@ SurveyResult planSurvey(const scene::Scene& scene, const std::string& name, cons
     t.name = what;
     t.strategy = "none";
     if ((from - to).cwiseAbs().maxCoeff() > kSameConfiguration) {
-      const PlanResult r = plan(scene, transitionProblem(scene, survey.name + ": " + what, from, to), options.plan);
+      const types::PlanResult r =
+          plan(scene, transitionProblem(scene, survey.name + ": " + what, from, to), options.plan);
       transition_queries += r.report.collision_checks;
       if (!r.solved()) {
         result.status = r.status;
@@ -197,7 +198,8 @@ SurveyResult planSurvey(const scene::Scene& scene, const std::string& name, cons
         return false;
       }
       t.strategy = r.report.strategy;
-      (r.report.strategy == strategyName(Strategy::PathModification) ? path_modified : time_adjusted) += 1;
+      (r.report.strategy == types::strategyName(types::Strategy::PathModification) ? path_modified : time_adjusted) +=
+          1;
       t.duration_s = composite.append(r.trajectories);
     }
     out.transitions.push_back(t);
@@ -231,27 +233,28 @@ SurveyResult planSurvey(const scene::Scene& scene, const std::string& name, cons
 
   // One composite trajectory, certified as a whole.
   trajectory::RobotTrajectories trajectories = composite.trajectories();
-  const CertificationResult cert = certifyTrajectories(world, trajectories, certificationFor(options.plan));
+  const certification::CertificationResult cert =
+      certification::certifyTrajectories(world, trajectories, types::certificationFor(options.plan));
   clock.lap(result.report, "certification");
   result.report.collision_checks += cert.distance_queries;
   result.report.certified = cert.certified;
   result.report.min_clearance_m = cert.min_clearance_m;
   out.figures.survey_time_s = composite.now();
   if (!cert.certified) {
-    result.status = PlanStatus::Failed;
+    result.status = types::PlanStatus::Failed;
     result.reason = "the composite survey trajectory is not certified: " + cert.violation;
     result.report.planning_time_s = clock.elapsed();
     return out;
   }
   // Path lengths sampled every 10 ms (the default 1 ms costs 0.2 s on a 4-minute survey; peaks stay exact).
-  fillTrajectoryMetrics(scene, trajectories, result.report, kMetricsStep);
+  types::fillTrajectoryMetrics(scene, trajectories, result.report, kMetricsStep);
   out.traces = measureTraces(scene, survey, out.stations, out.trigger_times, trajectories);
   out.figures.accuracy = traceAccuracy(survey, out.stations, out.traces);
   result.trajectories = std::move(trajectories);
-  result.status = PlanStatus::Solved;
+  result.status = types::PlanStatus::Solved;
   clock.lap(result.report, "traces");
   result.report.planning_time_s = clock.elapsed();
   return out;
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::survey

@@ -1,6 +1,6 @@
 #include "multiarm/planning/survey/survey_stations.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::survey {
 
 namespace {
 
@@ -62,4 +62,4 @@ std::vector<SurveyLine> surveyLines(const scene::Survey& survey) {
   return lines;
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::survey

@@ -8,7 +8,7 @@
 #include "multiarm/kinematics/forward_kinematics.hpp"
 #include "multiarm/kinematics/jacobian.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::survey {
 
 namespace {
 
@@ -100,4 +100,4 @@ std::string tracesToCsv(const std::vector<SurveyTrace>& traces) {
   return out.str();
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::survey

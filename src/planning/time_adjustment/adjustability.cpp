@@ -4,17 +4,17 @@
 
 #include "multiarm/planning/time_adjustment/time_adjustment.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::time_adjustment {
 
 TimeAdjustability timeAdjustability(const scene::Scene& scene, const scene::Problem& problem,
-                                    const PlanOptions& options) {
-  PlanOptions ta_options = options;
-  ta_options.strategy = Strategy::TimeAdjustment;
+                                    const types::PlanOptions& options) {
+  types::PlanOptions ta_options = options;
+  ta_options.strategy = types::Strategy::TimeAdjustment;
   const TimeAdjustmentResult ta = timeAdjust(scene, problem, ta_options);
   TimeAdjustability out;
   out.collision_type = ta.plan.collision_type;
   out.rule_time_adjustable = collision::timeAdjustable(out.collision_type);
-  out.solved = ta.plan.status == PlanStatus::Solved;
+  out.solved = ta.plan.status == types::PlanStatus::Solved;
   // The map's verdict: a schedule on every map. A solved plan had one; an unsolved one kept the
   // steps of its first failing order, whose last step says whether a schedule existed.
   const bool fixed_paths_ok = !ta.nominal.empty();
@@ -34,4 +34,4 @@ TimeAdjustability timeAdjustability(const scene::Scene& scene, const scene::Prob
   return out;
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::time_adjustment

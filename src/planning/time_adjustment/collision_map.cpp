@@ -11,7 +11,7 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/core/parallel.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::time_adjustment {
 
 // ---------------------------------------------------------------- DisplacementBound
 
@@ -247,4 +247,4 @@ bool CollisionMap::segmentFree(double s1a, double s2a, double s1b, double s2b) c
   return true;
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::time_adjustment

@@ -7,7 +7,7 @@
 
 #include "multiarm/core/error.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::time_adjustment {
 
 namespace tr = multiarm::trajectory;
 
@@ -469,4 +469,4 @@ tr::PiecewisePolynomial composeTiming(const tr::PiecewisePolynomial& nominal, co
   return tr::PiecewisePolynomial(knots, coeffs);
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::time_adjustment

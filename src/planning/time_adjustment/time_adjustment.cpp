@@ -22,7 +22,7 @@
 #include "multiarm/planning/types/outcome.hpp"
 #include "multiarm/trajectory/time_scaling.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::time_adjustment {
 
 namespace tr = multiarm::trajectory;
 
@@ -48,7 +48,7 @@ DisplacementBound groupBound(const scene::Scene& scene, const std::vector<int>& 
     double acc = 0.0;
     for (int k = 1; k <= kBoundSamples; ++k) {
       for (int j = 0; j < robot.dof(); ++j) cur[j] = traj.joint(j).position(k * dt);
-      acc += robotMotionBoundForDelta(robot, (cur - prev).cwiseAbs() + pad);
+      acc += certification::robotMotionBoundForDelta(robot, (cur - prev).cwiseAbs() + pad);
       A[k] += acc;
       prev = cur;
     }
@@ -119,7 +119,7 @@ std::string robotList(const scene::Scene& scene, const std::vector<int>& robots)
 struct Pass {
   // Done: finals holds the candidates. Impossible: a step's map admits no schedule for this order
   // (reason). GaveUp: the deadline passed, the pass proves nothing (reason says where).
-  Outcome outcome = Outcome::Impossible;
+  types::Outcome outcome = types::Outcome::Impossible;
   std::string reason;
   std::vector<CoordinationStep> steps;
   std::vector<Candidate> finals;  // candidates for the whole set, best first
@@ -137,16 +137,17 @@ struct PassResources {
 
 Pass runOrder(const scene::Scene& scene, const PassResources& resources, const std::vector<int>& order,
               const tr::RobotTrajectories& nominal, const std::vector<DisplacementBound>& nominal_bounds,
-              const PlanOptions& options, const Deadline& deadline, PhaseClock& clock, PlanReport& report) {
+              const types::PlanOptions& options, const types::Deadline& deadline, types::PhaseClock& clock,
+              types::PlanReport& report) {
   Pass pass;
   // Each phase of a step starts only within the time limit.
   auto timedOut = [&](const std::string& phase) {
     if (!deadline.passed()) return false;
-    pass.outcome = Outcome::GaveUp;
-    pass.reason = timeLimitReason(deadline, phase);
+    pass.outcome = types::Outcome::GaveUp;
+    pass.reason = types::timeLimitReason(deadline, phase);
     return true;
   };
-  const TimeAdjustmentOptions& ta = options.time_adjustment;
+  const types::TimeAdjustmentOptions& ta = options.time_adjustment;
   const int n = scene.robotCount();
   Eigen::VectorXd q_base = Eigen::VectorXd::Zero(scene.totalDof());
   for (int r = 0; r < n; ++r)
@@ -239,8 +240,8 @@ Pass runOrder(const scene::Scene& scene, const PassResources& resources, const s
     const ClearanceFunction clearance = clearanceFor(0);  // the sequential steps' evaluations
 
     // ---- schedules
-    const bool want_delay = ta.schedule != ScheduleMethod::SpaceTime;
-    const bool want_st = ta.schedule != ScheduleMethod::MinimumDelay;
+    const bool want_delay = ta.schedule != types::ScheduleMethod::SpaceTime;
+    const bool want_st = ta.schedule != types::ScheduleMethod::MinimumDelay;
     if (want_delay) {
       step.delay = minimumDelaySchedule(*step.map, step.axis1, step.axis2);
       if (ta.delay_refinement_steps > 0)
@@ -313,11 +314,11 @@ Pass runOrder(const scene::Scene& scene, const PassResources& resources, const s
     c.makespan = nominal[order[0]].endTime();
     pass.finals.push_back(std::move(c));
   }
-  pass.outcome = Outcome::Done;
+  pass.outcome = types::Outcome::Done;
   return pass;
 }
 
-std::vector<std::vector<int>> ordersToTry(const scene::Scene& scene, const PlanOptions& options) {
+std::vector<std::vector<int>> ordersToTry(const scene::Scene& scene, const types::PlanOptions& options) {
   const int n = scene.robotCount();
   if (!options.priority.empty()) {
     return {options.priority};
@@ -345,11 +346,11 @@ std::vector<std::vector<int>> ordersToTry(const scene::Scene& scene, const PlanO
 // scene order nor its reverse does when a row splits both ways.
 std::vector<int> leadersFirst(const scene::Scene& scene, const PassResources& resources,
                               const tr::RobotTrajectories& nominal, const std::vector<DisplacementBound>& bounds,
-                              const PlanOptions& options, const Deadline& deadline, PhaseClock& clock,
-                              PlanReport& report, long& queries) {
+                              const types::PlanOptions& options, const types::Deadline& deadline,
+                              types::PhaseClock& clock, types::PlanReport& report, long& queries) {
   const int n = scene.robotCount();
-  PlanOptions quick = options;
-  quick.time_adjustment.schedule = ScheduleMethod::MinimumDelay;
+  types::PlanOptions quick = options;
+  quick.time_adjustment.schedule = types::ScheduleMethod::MinimumDelay;
   quick.time_adjustment.delay_refinement_steps = 0;
   std::vector<std::vector<int>> after(n);  // after[a]: robots that must come after a
   std::vector<int> before(n, 0);           // robots that must come first
@@ -388,34 +389,34 @@ thread_local long runs_on_this_thread = 0;
 
 long timeAdjustmentRuns() { return runs_on_this_thread; }
 
-TimeAdjustmentResult timeAdjust(PlanContext& context) {
+TimeAdjustmentResult timeAdjust(fixed_paths::PlanContext& context) {
   ++runs_on_this_thread;
   const scene::Scene& scene = context.scene();
   const scene::Problem& problem = context.problem();
-  const PlanOptions& options = context.options();
-  PhaseClock& clock = context.clock();
-  PlanStatistics& stats = context.statistics();
+  const types::PlanOptions& options = context.options();
+  types::PhaseClock& clock = context.clock();
+  types::PlanStatistics& stats = context.statistics();
   ++stats.time_adjustment_runs;
   TimeAdjustmentResult out;
-  PlanResult& plan = out.plan;
+  types::PlanResult& plan = out.plan;
   std::vector<std::vector<int>> orders = ordersToTry(scene, options);
 
   // ---- fixed paths: the nominal trajectories (profiled; a single-arm detour where a profiled
   // path hits the static scene, fixed_paths.hpp), built once per plan() call
-  const FixedPathsResult& fixed = context.fixedPaths();
+  const fixed_paths::FixedPathsResult& fixed = context.fixedPaths();
   if (!fixed.ok()) {
-    plan = context.newResult(Strategy::TimeAdjustment);
-    plan.status = planStatus(fixed.outcome);
+    plan = context.newResult(types::Strategy::TimeAdjustment);
+    plan.status = types::planStatus(fixed.outcome);
     plan.reason = "fixed paths: " + fixed.reason;
     return out;
   }
   // ---- sec. 4.1 type of the unadjusted (synchronous) motion, classified once per call
   context.classification();
-  plan = context.newResult(Strategy::TimeAdjustment);
+  plan = context.newResult(types::Strategy::TimeAdjustment);
   clock.skip();
   out.nominal = fixed.trajectories();
   out.fixed_kinds.clear();
-  for (const FixedPath& p : fixed.paths) out.fixed_kinds.push_back(p.kind);
+  for (const fixed_paths::FixedPath& p : fixed.paths) out.fixed_kinds.push_back(p.kind);
   std::string path_note = fixed.note(options.profile);
   if (!path_note.empty()) path_note = "; " + path_note;
   for (int r = 0; r < scene.robotCount(); ++r)
@@ -436,10 +437,10 @@ TimeAdjustmentResult timeAdjust(PlanContext& context) {
     resources.worlds.push_back(copies.back().get());
   }
   {
-    const std::vector<Eigen::AlignedBox3d> boxes = sweptBoxes(world, out.nominal);
+    const std::vector<Eigen::AlignedBox3d> boxes = certification::sweptBoxes(world, out.nominal);
     const int n = scene.robotCount();
     resources.interacts.assign(n, std::vector<bool>(n, false));
-    for (const auto& [a, b] : interactingPairs(boxes, scene.safetyDistance()))
+    for (const auto& [a, b] : certification::interactingPairs(boxes, scene.safetyDistance()))
       resources.interacts[a][b] = resources.interacts[b][a] = true;
   }
 
@@ -447,23 +448,23 @@ TimeAdjustmentResult timeAdjust(PlanContext& context) {
   std::string reason;
   // Impossible when the first failure was a pass that proved no schedule exists (a blocked map);
   // GaveUp when it was a candidate that did not certify.
-  Outcome failure = Outcome::Impossible;
+  types::Outcome failure = types::Outcome::Impossible;
   bool any = false;
   Candidate best;
   // Stopped before every order was tried: nothing is proved, the run gave up.
   bool stopped = false;
-  const Deadline& deadline = context.deadline();
-  const CertificationSettings certification = context.certification();
+  const types::Deadline& deadline = context.deadline();
+  const types::CertificationSettings certification = context.certification();
   auto stopNow = [&]() {
     if (deadline.passed()) {
       stopped = true;
-      failure = Outcome::GaveUp;
-      reason = timeLimitReason(deadline, "time adjustment") + (reason.empty() ? "" : " after: " + reason);
+      failure = types::Outcome::GaveUp;
+      reason = types::timeLimitReason(deadline, "time adjustment") + (reason.empty() ? "" : " after: " + reason);
       return true;
     }
     if (!context.stopRequested()) return false;
     stopped = true;
-    failure = Outcome::GaveUp;
+    failure = types::Outcome::GaveUp;
     reason = reason.empty() ? "stopped by the termination condition"
                             : "stopped by the termination condition after: " + reason;
     return true;
@@ -484,15 +485,15 @@ TimeAdjustmentResult timeAdjust(PlanContext& context) {
     Pass pass = runOrder(scene, resources, order, out.nominal, bounds, options, deadline, clock, plan.report);
     stats.addQueries("collision_map", pass.queries);
     stats.addQueries("delay_refinement", pass.refine_queries);
-    if (pass.outcome == Outcome::GaveUp) {
+    if (pass.outcome == types::Outcome::GaveUp) {
       // Nothing is proved: the run gave up (never no_solution on a map cut short).
       stopped = true;
-      failure = Outcome::GaveUp;
+      failure = types::Outcome::GaveUp;
       reason = pass.reason + (reason.empty() ? "" : " after: " + reason);
       if (!any) out.steps = std::move(pass.steps), out.order = order;
       break;
     }
-    if (pass.outcome == Outcome::Impossible) {
+    if (pass.outcome == types::Outcome::Impossible) {
       if (reason.empty()) reason = pass.reason;
       if (!any) out.steps = std::move(pass.steps), out.order = order;
       continue;
@@ -500,9 +501,9 @@ TimeAdjustmentResult timeAdjust(PlanContext& context) {
     // Certify the candidates best first; keep the first that passes.
     for (Candidate& c : pass.finals) {
       if (stopNow()) break;
-      CertificationResult cert;
+      certification::CertificationResult cert;
       if (options.certification.enabled) {
-        cert = certifyTrajectories(world, c.trajs, certification);
+        cert = certification::certifyTrajectories(world, c.trajs, certification);
         stats.addQueries("certification", cert.distance_queries);
       } else {
         cert.certified = true;
@@ -511,14 +512,14 @@ TimeAdjustmentResult timeAdjust(PlanContext& context) {
       clock.lap(plan.report, "certification");
       if (cert.timed_out) {
         stopped = true;
-        failure = Outcome::GaveUp;
+        failure = types::Outcome::GaveUp;
         reason = "certification: " + cert.violation + (reason.empty() ? "" : " after: " + reason);
         break;
       }
       if (!cert.certified) {
         if (reason.empty()) {
           reason = "certification failed: " + cert.violation;
-          failure = Outcome::GaveUp;
+          failure = types::Outcome::GaveUp;
         }
         continue;
       }
@@ -536,17 +537,17 @@ TimeAdjustmentResult timeAdjust(PlanContext& context) {
   }
 
   if (any) {
-    plan.status = PlanStatus::Solved;
+    plan.status = types::PlanStatus::Solved;
     plan.trajectories = best.trajs;
     out.time_scale = best.scale;
     std::string method;
     for (const CoordinationStep& s : out.steps) method += (method.empty() ? "" : "+") + s.chosen.method;
     plan.report.method = (method.empty() ? "nominal" : method) + path_note;
-    fillTrajectoryMetrics(scene, plan.trajectories, plan.report, std::max(1e-3, best.makespan / 400.0));
+    types::fillTrajectoryMetrics(scene, plan.trajectories, plan.report, std::max(1e-3, best.makespan / 400.0));
     for (const tr::JointTrajectory& t : plan.trajectories) plan.report.start_delays_s.push_back(firstMotionTime(t));
   } else {
-    const bool proved = failure == Outcome::Impossible;
-    plan.status = planStatus(failure);
+    const bool proved = failure == types::Outcome::Impossible;
+    plan.status = types::planStatus(failure);
     std::ostringstream why;
     if (proved && plan.collision_type != collision::CollisionType::None) {
       why << collision::toString(plan.collision_type) << " collision (thesis sec. 4.1)";
@@ -560,33 +561,35 @@ TimeAdjustmentResult timeAdjust(PlanContext& context) {
   return out;
 }
 
-TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options) {
-  PlanContext context(scene, problem, options);
+TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem& problem,
+                                const types::PlanOptions& options) {
+  fixed_paths::PlanContext context(scene, problem, options);
   TimeAdjustmentResult out = timeAdjust(context);
   context.finish(out.plan);
   return out;
 }
 
 std::optional<CoordinationStep> fixedPathCollisionMap(const scene::Scene& scene, const scene::Problem& problem,
-                                                      const PlanOptions& options) {
+                                                      const types::PlanOptions& options) {
   if (scene.robotCount() < 2) return std::nullopt;
-  PlanContext context(scene, problem, options);
-  const FixedPathsResult& fixed = context.fixedPaths();
+  fixed_paths::PlanContext context(scene, problem, options);
+  const fixed_paths::FixedPathsResult& fixed = context.fixedPaths();
   if (!fixed.ok()) throw Error("collision map of problem " + problem.name + ": fixed paths: " + fixed.reason);
   const tr::RobotTrajectories nominal = fixed.trajectories();
   std::vector<DisplacementBound> bounds;
   for (int r = 0; r < scene.robotCount(); ++r) bounds.push_back(groupBound(scene, {r}, nominal, nominal[r].endTime()));
-  PlanReport report;
+  types::PlanReport report;
   // The map of an analysis (check, the collision-map output), not of a planning call: no deadline.
   PassResources resources;  // one thread, every pair: the map is drawn even when the paths never meet
   resources.worlds.push_back(&context.world());
-  Pass pass = runOrder(scene, resources, {0, 1}, nominal, bounds, options, Deadline{}, context.clock(), report);
+  Pass pass = runOrder(scene, resources, {0, 1}, nominal, bounds, options, types::Deadline{}, context.clock(), report);
   if (pass.steps.empty() || !pass.steps.front().map) return std::nullopt;
   return std::move(pass.steps.front());
 }
 
-PlanResult planTimeAdjustment(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options) {
+types::PlanResult planTimeAdjustment(const scene::Scene& scene, const scene::Problem& problem,
+                                     const types::PlanOptions& options) {
   return timeAdjust(scene, problem, options).plan;
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::time_adjustment

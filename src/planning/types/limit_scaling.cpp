@@ -5,7 +5,7 @@
 
 #include "multiarm/core/error.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::types {
 
 void validateLimitScaling(const LimitScaling& scaling, const char* field) {
   const std::pair<const char*, double> factors[] = {
@@ -18,4 +18,4 @@ void validateLimitScaling(const LimitScaling& scaling, const char* field) {
   }
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::types

@@ -6,7 +6,7 @@
 #include "multiarm/core/error.hpp"
 #include "multiarm/core/parallel.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::types {
 
 std::string strategyName(Strategy strategy) {
   switch (strategy) {
@@ -88,4 +88,4 @@ void validatePlanOptions(const PlanOptions& options, int robot_count) {
   }
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::types

@@ -10,7 +10,7 @@
 #include "multiarm/scene/scene.hpp"
 #include "multiarm/trajectory/piecewise_polynomial.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::types {
 
 namespace {
 /// Sampling step of the report's worst tilt / yaw [s] (certification checks the tolerances at 1 ms).
@@ -225,4 +225,4 @@ void PhaseClock::lap(PlanReport& report, const std::string& phase) {
   report.phases.push_back({phase, s});
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::types

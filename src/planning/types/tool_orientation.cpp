@@ -9,7 +9,7 @@
 #include "multiarm/scene/problem.hpp"
 #include "multiarm/scene/scene.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::types {
 
 namespace {
 constexpr double kDegree = 180.0 / M_PI;
@@ -154,4 +154,4 @@ ToolOrientationCheck checkToolOrientation(const scene::Scene& scene, const traje
   return check;
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::types

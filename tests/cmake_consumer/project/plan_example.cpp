@@ -6,12 +6,12 @@
 int main(int argc, char** argv) {
   namespace mp = multiarm::planning;
   const auto scene = multiarm::scene::Scene::fromFile(argc > 1 ? argv[1] : "environments/sand_pool.yaml");
-  mp::PlanOptions options;
-  options.strategy = mp::Strategy::Auto;  // time adjustment first, path modification if needed
+  mp::types::PlanOptions options;
+  options.strategy = mp::types::Strategy::Auto;  // time adjustment first, path modification if needed
   options.profile = multiarm::trajectory::ProfileType::CubicSpline;
   options.seed = 42;
-  const mp::PlanResult result = mp::plan(scene, "crossing", options);
-  std::cout << mp::toString(result.status) << ", makespan " << result.report.makespan_s << " s, clearance "
+  const mp::types::PlanResult result = mp::plan(scene, "crossing", options);
+  std::cout << mp::types::toString(result.status) << ", makespan " << result.report.makespan_s << " s, clearance "
             << result.report.min_clearance_m << " m\n";
   if (!result.solved()) return 1;
   for (double t = 0.0; t <= result.report.makespan_s; t += 1.0) {

@@ -12,7 +12,7 @@
 #include "support/scenes.hpp"
 #include "support/test_support.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::certification {
 namespace {
 
 using multiarm::test::sandPool;
@@ -181,4 +181,4 @@ TEST(MotionBound, SelfBoundIgnoresSharedPrismaticJoints) {
 }
 
 }  // namespace
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::certification

@@ -14,7 +14,7 @@
 #include "multiarm/scene/scene.hpp"
 #include "support/test_support.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::certification {
 namespace {
 
 namespace tr = multiarm::trajectory;
@@ -38,7 +38,7 @@ TEST(SweptBounds, BoxesHoldEveryShapeAtEveryMillisecond) {
   for (const char* name : {"gantry_row_4.yaml", "three_gantries.yaml"}) {
     SCOPED_TRACE(name);
     const scene::Scene s = load(name);
-    const auto trajs = profiledTrajectories(s, s.problems().front(), tr::ProfileType::CubicSpline);
+    const auto trajs = fixed_paths::profiledTrajectories(s, s.problems().front(), tr::ProfileType::CubicSpline);
     collision::CollisionWorld world(s);
     const auto boxes = sweptBoxes(world, trajs);
     ASSERT_EQ(static_cast<int>(boxes.size()), s.robotCount());
@@ -60,7 +60,7 @@ TEST(SweptBounds, BoxesHoldEveryShapeAtEveryMillisecond) {
 
 TEST(SweptBounds, PairsLeftOutNeverComeWithinTheSafetyDistance) {
   const scene::Scene s = load("gantry_row_8.yaml");
-  const auto trajs = profiledTrajectories(s, s.problems().front(), tr::ProfileType::CubicSpline);
+  const auto trajs = fixed_paths::profiledTrajectories(s, s.problems().front(), tr::ProfileType::CubicSpline);
   collision::CollisionWorld world(s);
   const auto pairs = interactingPairs(sweptBoxes(world, trajs), s.safetyDistance());
   // In a row, neighbours only: fewer pairs than all of them, and every neighbour pair kept.
@@ -89,7 +89,7 @@ TEST(SweptBounds, PairsLeftOutNeverComeWithinTheSafetyDistance) {
 TEST(SweptBounds, CertifierWithPrunedPairsStillFindsTheCollision) {
   // All gantries start at once on shift_east: the fast ones run into the slow ones ahead.
   const scene::Scene s = load("gantry_row_4.yaml");
-  const auto trajs = profiledTrajectories(s, s.problems().front(), tr::ProfileType::CubicSpline);
+  const auto trajs = fixed_paths::profiledTrajectories(s, s.problems().front(), tr::ProfileType::CubicSpline);
   collision::CollisionWorld world(s);
   const CertificationResult c = certifyTrajectories(world, trajs);
   EXPECT_FALSE(c.collision_free);
@@ -107,4 +107,4 @@ TEST(SweptBounds, CertifierWithPrunedPairsStillFindsTheCollision) {
 }
 
 }  // namespace
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::certification

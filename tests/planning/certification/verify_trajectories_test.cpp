@@ -12,7 +12,7 @@
 namespace multiarm {
 namespace {
 
-using planning::SampledTrajectory;
+using planning::certification::SampledTrajectory;
 
 using multiarm::test::sandPool;
 
@@ -60,14 +60,14 @@ std::vector<SampledTrajectory> takingTurns() {
                quintic(rx.goal, rx.goal, T, dt))};
 }
 
-planning::VerificationSettings crossing() {
-  planning::VerificationSettings s;
+planning::certification::VerificationSettings crossing() {
+  planning::certification::VerificationSettings s;
   s.problem = "crossing";
   return s;
 }
 
 TEST(VerifyTrajectories, TakingTurnsOnTheCrossingHolds) {
-  const auto v = planning::verifyTrajectories(sandPool(), takingTurns(), crossing());
+  const auto v = planning::certification::verifyTrajectories(sandPool(), takingTurns(), crossing());
   EXPECT_TRUE(v.ok);
   EXPECT_TRUE(v.endpoints_checked);
   EXPECT_DOUBLE_EQ(v.duration_s, 48.0);
@@ -86,7 +86,7 @@ TEST(VerifyTrajectories, ARobotParkedOnTheOthersLineCollides) {
   parked.head(3) << 6.5, 2.5, 1.0;  // transmitter antenna at (7, 3), on the receiver's line
   const std::vector<SampledTrajectory> t = {quintic(parked, parked, 16.0, 0.1),
                                             quintic(p.arms[1].start, p.arms[1].goal, 16.0, 0.1)};
-  const auto v = planning::verifyTrajectories(sandPool(), t);
+  const auto v = planning::certification::verifyTrajectories(sandPool(), t);
   EXPECT_FALSE(v.ok);
   EXPECT_FALSE(v.endpoints_checked);
   EXPECT_FALSE(v.collision.ok());
@@ -101,7 +101,7 @@ TEST(VerifyTrajectories, LimitContinuityAndEndpointViolationsAreCountedWithTheFi
   auto t = takingTurns();
   t[1].velocities[80][0] = 0.9;  // above the 0.5 m/s limit
   t[1].positions[40][1] += 0.6;  // a jump
-  const auto v = planning::verifyTrajectories(sandPool(), t, crossing());
+  const auto v = planning::certification::verifyTrajectories(sandPool(), t, crossing());
   EXPECT_FALSE(v.ok);
   ASSERT_FALSE(v.velocity_limits.ok());
   EXPECT_EQ(v.velocity_limits.first->robot, "receiver");
@@ -111,15 +111,15 @@ TEST(VerifyTrajectories, LimitContinuityAndEndpointViolationsAreCountedWithTheFi
   EXPECT_FALSE(v.continuity.ok());
   EXPECT_TRUE(v.position_limits.ok());
 
-  planning::VerificationSettings acute;
+  planning::certification::VerificationSettings acute;
   acute.problem = "acute";
-  EXPECT_FALSE(planning::verifyTrajectories(sandPool(), takingTurns(), acute).endpoints.ok());
+  EXPECT_FALSE(planning::certification::verifyTrajectories(sandPool(), takingTurns(), acute).endpoints.ok());
 }
 
 TEST(VerifyTrajectories, TimeThatDoesNotIncreaseSkipsTheCollisionCheck) {
   auto t = takingTurns();
   t[0].t[10] = t[0].t[9];
-  const auto v = planning::verifyTrajectories(sandPool(), t);
+  const auto v = planning::certification::verifyTrajectories(sandPool(), t);
   EXPECT_FALSE(v.ok);
   EXPECT_FALSE(v.continuity.ok());
   EXPECT_FALSE(v.collision.ok());
@@ -129,16 +129,16 @@ TEST(VerifyTrajectories, TimeThatDoesNotIncreaseSkipsTheCollisionCheck) {
 TEST(VerifyTrajectories, BadInputThrows) {
   auto one = takingTurns();
   one.pop_back();
-  EXPECT_THROW(planning::verifyTrajectories(sandPool(), one), Error);
+  EXPECT_THROW(planning::certification::verifyTrajectories(sandPool(), one), Error);
   auto empty = takingTurns();
   empty[1] = SampledTrajectory{};
-  EXPECT_THROW(planning::verifyTrajectories(sandPool(), empty), Error);
+  EXPECT_THROW(planning::certification::verifyTrajectories(sandPool(), empty), Error);
   auto short_vector = takingTurns();
   short_vector[0].accelerations[3] = Eigen::VectorXd::Zero(5);
-  EXPECT_THROW(planning::verifyTrajectories(sandPool(), short_vector), Error);
-  planning::VerificationSettings nowhere;
+  EXPECT_THROW(planning::certification::verifyTrajectories(sandPool(), short_vector), Error);
+  planning::certification::VerificationSettings nowhere;
   nowhere.problem = "nowhere";
-  EXPECT_THROW(planning::verifyTrajectories(sandPool(), takingTurns(), nowhere), Error);
+  EXPECT_THROW(planning::certification::verifyTrajectories(sandPool(), takingTurns(), nowhere), Error);
 }
 
 }  // namespace

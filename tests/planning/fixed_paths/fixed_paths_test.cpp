@@ -30,7 +30,7 @@ namespace mt = multiarm::trajectory;
 
 const ms::Scene& portalCell() {
   static const ms::Scene scene = [] {
-    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
     return ms::Scene::fromFile(multiarm::test::sourcePath("environments/portal_cell.yaml"));
   }();
   return scene;
@@ -50,18 +50,18 @@ TEST(FixedPaths, ProfiledPathThroughThePressIsReplacedByACertifiedDetour) {
   const ms::Scene& scene = portalCell();
   const ms::Problem& problem = scene.problem("transfer");
   // The premise: the loader's own profiled path runs into the press, the unloader's does not.
-  const auto profiled = mp::profiledTrajectories(scene, problem, mt::ProfileType::FourThreeFour);
+  const auto profiled = mp::fixed_paths::profiledTrajectories(scene, problem, mt::ProfileType::FourThreeFour);
   ASSERT_GE(firstStaticHit(scene, 0, profiled[0]), 0.0);
   ASSERT_LT(firstStaticHit(scene, 1, profiled[1]), 0.0);
 
-  mp::FixedPathsRequest request;
-  const mp::FixedPathsResult fixed = mp::fixedPaths(scene, problem, request);
+  mp::fixed_paths::FixedPathsRequest request;
+  const mp::fixed_paths::FixedPathsResult fixed = mp::fixed_paths::fixedPaths(scene, problem, request);
   ASSERT_TRUE(fixed.ok()) << fixed.reason;
   ASSERT_EQ(fixed.paths.size(), 2u);
-  EXPECT_EQ(fixed.paths[0].kind, mp::FixedPathKind::StaticDetour);
+  EXPECT_EQ(fixed.paths[0].kind, mp::fixed_paths::FixedPathKind::StaticDetour);
   EXPECT_NE(fixed.paths[0].static_hit.find("press"), std::string::npos) << fixed.paths[0].static_hit;
   EXPECT_GE(fixed.paths[0].planner_calls, 1);
-  EXPECT_NE(fixed.paths[1].kind, mp::FixedPathKind::StaticDetour);
+  EXPECT_NE(fixed.paths[1].kind, mp::fixed_paths::FixedPathKind::StaticDetour);
   EXPECT_NE(fixed.note(request.profile).find("static detour for loader"), std::string::npos)
       << fixed.note(request.profile);
 
@@ -95,14 +95,15 @@ TEST(FixedPaths, OneRobotInThePlanWorldCertifiesAsInItsOwnWorld) {
   for (const auto& [file, name] : std::vector<std::pair<std::string, std::string>>{
            {"environments/portal_cell.yaml", "transfer"}, {"environments/three_gantries.yaml", "three_way"}}) {
     const ms::Scene scene = ms::Scene::fromFile(multiarm::test::sourcePath(file));
-    const auto profiled = mp::profiledTrajectories(scene, scene.problem(name), mt::ProfileType::FourThreeFour);
+    const auto profiled =
+        mp::fixed_paths::profiledTrajectories(scene, scene.problem(name), mt::ProfileType::FourThreeFour);
     mc::CollisionWorld world(scene);
     bool hit = false;
     for (int r = 0; r < scene.robotCount(); ++r) {
       const ms::Scene alone = scene.withRobots({r});
       mc::CollisionWorld own(alone);
-      const mp::CertificationResult a = mp::certifyRobotTrajectory(world, r, profiled[r]);
-      const mp::CertificationResult b = mp::certifyTrajectories(own, {profiled[r]});
+      const mp::certification::CertificationResult a = mp::certification::certifyRobotTrajectory(world, r, profiled[r]);
+      const mp::certification::CertificationResult b = mp::certification::certifyTrajectories(own, {profiled[r]});
       SCOPED_TRACE(file + " robot " + std::to_string(r));
       EXPECT_EQ(a.collision_free, b.collision_free);
       EXPECT_EQ(a.certified, b.certified);
@@ -118,9 +119,10 @@ TEST(FixedPaths, OneRobotInThePlanWorldCertifiesAsInItsOwnWorld) {
     if (name == "transfer") EXPECT_TRUE(hit);
   }
   mc::CollisionWorld world(portalCell());
-  EXPECT_THROW(mp::certifyRobotTrajectory(world, 2,
-                                          mp::profiledTrajectories(portalCell(), portalCell().problem("transfer"),
-                                                                   mt::ProfileType::FourThreeFour)[0]),
+  EXPECT_THROW(mp::certification::certifyRobotTrajectory(
+                   world, 2,
+                   mp::fixed_paths::profiledTrajectories(portalCell(), portalCell().problem("transfer"),
+                                                         mt::ProfileType::FourThreeFour)[0]),
                multiarm::Error);
 }
 
@@ -131,17 +133,19 @@ TEST(FixedPaths, BuildOnlyTheDetoursOneRobotModels) {
   const ms::Scene sand = ms::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
   mc::CollisionWorld sand_world(sand);
   long before = mc::collisionModelsBuilt();
-  const mp::FixedPathsResult free = mp::fixedPaths(sand_world, sand.problem("crossing"), {});
+  const mp::fixed_paths::FixedPathsResult free = mp::fixed_paths::fixedPaths(sand_world, sand.problem("crossing"), {});
   ASSERT_TRUE(free.ok()) << free.reason;
   EXPECT_EQ(mc::collisionModelsBuilt() - before, 0);
   mc::CollisionWorld cell_world(portalCell());
   before = mc::collisionModelsBuilt();
-  const mp::FixedPathsResult detour = mp::fixedPaths(cell_world, portalCell().problem("transfer"), {});
+  const mp::fixed_paths::FixedPathsResult detour =
+      mp::fixed_paths::fixedPaths(cell_world, portalCell().problem("transfer"), {});
   ASSERT_TRUE(detour.ok()) << detour.reason;
-  ASSERT_EQ(detour.paths[0].kind, mp::FixedPathKind::StaticDetour);
+  ASSERT_EQ(detour.paths[0].kind, mp::fixed_paths::FixedPathKind::StaticDetour);
   EXPECT_EQ(mc::collisionModelsBuilt() - before, 1);
   // The same paths as with a world built for the call.
-  const mp::FixedPathsResult own = mp::fixedPaths(portalCell(), portalCell().problem("transfer"), {});
+  const mp::fixed_paths::FixedPathsResult own =
+      mp::fixed_paths::fixedPaths(portalCell(), portalCell().problem("transfer"), {});
   ASSERT_TRUE(own.ok()) << own.reason;
   for (std::size_t r = 0; r < own.paths.size(); ++r) {
     const auto& a = detour.paths[r].trajectory;
@@ -155,14 +159,14 @@ TEST(FixedPaths, BuildOnlyTheDetoursOneRobotModels) {
 TEST(FixedPaths, FreeProfiledPathsAreKeptAsTheyAre) {
   const ms::Scene scene = ms::Scene::fromFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
   const ms::Problem& problem = scene.problem("crossing");
-  const mp::FixedPathsRequest request;
-  const mp::FixedPathsResult fixed = mp::fixedPaths(scene, problem, request);
+  const mp::fixed_paths::FixedPathsRequest request;
+  const mp::fixed_paths::FixedPathsResult fixed = mp::fixed_paths::fixedPaths(scene, problem, request);
   ASSERT_TRUE(fixed.ok()) << fixed.reason;
   // The same profile as the request's (the receiver's spline passes through its knots, so it
   // differs from the 434; they used to coincide only because both fell back to resting).
-  const auto profiled = mp::profiledTrajectories(scene, problem, request.profile);
+  const auto profiled = mp::fixed_paths::profiledTrajectories(scene, problem, request.profile);
   for (int r = 0; r < 2; ++r) {
-    EXPECT_NE(fixed.paths[r].kind, mp::FixedPathKind::StaticDetour);
+    EXPECT_NE(fixed.paths[r].kind, mp::fixed_paths::FixedPathKind::StaticDetour);
     const auto& a = fixed.paths[r].trajectory;
     ASSERT_DOUBLE_EQ(a.endTime(), profiled[r].endTime());
     for (double t = 0.0; t <= a.endTime(); t += 0.5)
@@ -172,10 +176,10 @@ TEST(FixedPaths, FreeProfiledPathsAreKeptAsTheyAre) {
 
 TEST(FixedPaths, SameSeedSameDetour) {
   const ms::Scene& scene = portalCell();
-  mp::FixedPathsRequest request;
+  mp::fixed_paths::FixedPathsRequest request;
   request.seed = 7;
-  const auto a = mp::fixedPaths(scene, scene.problem("transfer"), request);
-  const auto b = mp::fixedPaths(scene, scene.problem("transfer"), request);
+  const auto a = mp::fixed_paths::fixedPaths(scene, scene.problem("transfer"), request);
+  const auto b = mp::fixed_paths::fixedPaths(scene, scene.problem("transfer"), request);
   ASSERT_TRUE(a.ok() && b.ok());
   const auto& ta = a.paths[0].trajectory;
   const auto& tb = b.paths[0].trajectory;
@@ -197,9 +201,9 @@ ms::Scene cellWithKnotInPress() {
 
 TEST(FixedPaths, KnotInCollisionIsReportedNotPlannedAround) {
   const ms::Scene scene = cellWithKnotInPress();
-  const mp::FixedPathsResult fixed = mp::fixedPaths(scene, scene.problem("transfer"), {});
+  const mp::fixed_paths::FixedPathsResult fixed = mp::fixed_paths::fixedPaths(scene, scene.problem("transfer"), {});
   EXPECT_FALSE(fixed.ok());
-  EXPECT_EQ(fixed.outcome, mp::Outcome::Impossible);
+  EXPECT_EQ(fixed.outcome, mp::types::Outcome::Impossible);
   EXPECT_NE(fixed.reason.find("loader"), std::string::npos) << fixed.reason;
   EXPECT_NE(fixed.reason.find("set_down"), std::string::npos) << fixed.reason;
   EXPECT_NE(fixed.reason.find("press"), std::string::npos) << fixed.reason;
@@ -207,15 +211,15 @@ TEST(FixedPaths, KnotInCollisionIsReportedNotPlannedAround) {
 
 TEST(FixedPaths, BadRequestIsAnError) {
   const ms::Scene& scene = portalCell();
-  mp::FixedPathsRequest request;
+  mp::fixed_paths::FixedPathsRequest request;
   request.planner = "NoSuchPlanner";
-  EXPECT_THROW(mp::fixedPaths(scene, scene.problem("transfer"), request), multiarm::Error);
+  EXPECT_THROW(mp::fixed_paths::fixedPaths(scene, scene.problem("transfer"), request), multiarm::Error);
   request = {};
   request.detour_time_limit_s = 0.0;
-  EXPECT_THROW(mp::fixedPaths(scene, scene.problem("transfer"), request), multiarm::Error);
+  EXPECT_THROW(mp::fixed_paths::fixedPaths(scene, scene.problem("transfer"), request), multiarm::Error);
   ms::Problem wrong = scene.problem("transfer");
   wrong.arms.pop_back();
-  EXPECT_THROW(mp::fixedPaths(scene, wrong, {}), multiarm::Error);
+  EXPECT_THROW(mp::fixed_paths::fixedPaths(scene, wrong, {}), multiarm::Error);
 }
 
 }  // namespace

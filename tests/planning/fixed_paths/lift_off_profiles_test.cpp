@@ -55,12 +55,12 @@ std::pair<double, double> closestApproach(const mt::JointTrajectory& t, const Ei
 
 /// Plans @p problem with time adjustment and @p profile, and checks what every plan here must
 /// satisfy: solved, certified, and clean under the independent dense check.
-mp::PlanResult planAndCheck(const ms::Scene& scene, const std::string& problem, mt::ProfileType profile) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  mp::PlanOptions options;
-  options.strategy = mp::Strategy::TimeAdjustment;
+mp::types::PlanResult planAndCheck(const ms::Scene& scene, const std::string& problem, mt::ProfileType profile) {
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
+  mp::types::PlanOptions options;
+  options.strategy = mp::types::Strategy::TimeAdjustment;
   options.profile = profile;
-  const mp::PlanResult r = mp::plan(scene, problem, options);
+  const mp::types::PlanResult r = mp::plan(scene, problem, options);
   const std::string name = problem + " " + mt::profileTypeName(profile);
   EXPECT_TRUE(r.solved()) << name << ": " << r.reason;
   EXPECT_TRUE(r.report.certified) << name;
@@ -108,7 +108,7 @@ TEST(LiftOffProfiles, CrossingReceiverPassesThroughItsKnotsWithEveryThesisProfil
   std::vector<mt::JointTrajectory> planned;
   for (const mt::ProfileType profile : kThesisProfiles) {
     const std::string name = mt::profileTypeName(profile);
-    const mp::PlanResult r = planAndCheck(scene, "crossing", profile);
+    const mp::types::PlanResult r = planAndCheck(scene, "crossing", profile);
     ASSERT_TRUE(r.solved()) << name;
     // Never silent: the transmitter's fallback (its knots are at its end stop) is named.
     EXPECT_EQ(r.report.profile_used, name + " (rest-at-knots for transmitter)");
@@ -140,7 +140,7 @@ TEST(LiftOffProfiles, TransferUnloaderPassesThroughItsKnotsWithEveryThesisProfil
   std::vector<mt::JointTrajectory> planned;
   for (const mt::ProfileType profile : kThesisProfiles) {
     const std::string name = mt::profileTypeName(profile);
-    const mp::PlanResult r = planAndCheck(scene, "transfer", profile);
+    const mp::types::PlanResult r = planAndCheck(scene, "transfer", profile);
     ASSERT_TRUE(r.solved()) << name;
     // The loader's profiled path runs into the press: replanned there, and said so.
     EXPECT_EQ(r.report.profile_used, name + " (static detour for loader)");
@@ -158,7 +158,7 @@ TEST(LiftOffProfiles, FallbackReasonNamesTheJointTheValueAndTheLimits) {
   const ms::Scene& scene = multiarm::test::sandPool();
   std::string why;
   const mt::JointTrajectory t =
-      mp::profiledTrajectory(scene, scene.problem("crossing"), 0, mt::ProfileType::FourThreeFour, &why);
+      mp::fixed_paths::profiledTrajectory(scene, scene.problem("crossing"), 0, mt::ProfileType::FourThreeFour, &why);
   EXPECT_NE(why.find("the 434 profile through 4 knots: z_axis reaches -1.18"), std::string::npos) << why;
   EXPECT_NE(why.find("outside its limits [0, 1]"), std::string::npos) << why;
   // The fallback rests at the knots: within the limits everywhere.
@@ -166,11 +166,11 @@ TEST(LiftOffProfiles, FallbackReasonNamesTheJointTheValueAndTheLimits) {
   EXPECT_FALSE(check.limits) << check.what;
   // The receiver's knots leave room for every profile's swing: no reason.
   for (const mt::ProfileType profile : kThesisProfiles) {
-    mp::profiledTrajectory(scene, scene.problem("crossing"), 1, profile, &why);
+    mp::fixed_paths::profiledTrajectory(scene, scene.problem("crossing"), 1, profile, &why);
     EXPECT_TRUE(why.empty()) << mt::profileTypeName(profile) << ": " << why;
   }
   // Two knots: a clamped spline from rest to rest starts with an acceleration; said so.
-  mp::profiledTrajectory(scene, scene.problem("head_on"), 0, mt::ProfileType::CubicSpline, &why);
+  mp::fixed_paths::profiledTrajectory(scene, scene.problem("head_on"), 0, mt::ProfileType::CubicSpline, &why);
   EXPECT_NE(why.find("starts with an acceleration"), std::string::npos) << why;
 }
 

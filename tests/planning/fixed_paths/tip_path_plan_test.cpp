@@ -15,14 +15,14 @@ namespace mp = multiarm::planning;
 namespace ms = multiarm::scene;
 
 TEST(TipPathPlan, ToolLinesIsPlannedCertifiedAndFollowsTheToolPath) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
   const ms::Scene scene = ms::Scene::fromFile(multiarm::test::sourcePath("environments/thesis_robots.yaml"));
   const ms::ArmTask& arm = scene.problem("tool_lines").arms[0];
   ASSERT_TRUE(arm.tip_path);
-  for (const mp::Strategy strategy : {mp::Strategy::TimeAdjustment, mp::Strategy::Auto}) {
-    mp::PlanOptions options;
+  for (const mp::types::Strategy strategy : {mp::types::Strategy::TimeAdjustment, mp::types::Strategy::Auto}) {
+    mp::types::PlanOptions options;
     options.strategy = strategy;
-    const mp::PlanResult r = mp::plan(scene, "tool_lines", options);
+    const mp::types::PlanResult r = mp::plan(scene, "tool_lines", options);
     ASSERT_TRUE(r.solved()) << r.reason;
     EXPECT_TRUE(r.report.certified);
     EXPECT_NE(r.report.profile_used.find("tip-path for robot1"), std::string::npos) << r.report.profile_used;
@@ -41,7 +41,7 @@ TEST(TipPathPlan, ToolLinesIsPlannedCertifiedAndFollowsTheToolPath) {
               .tip_pose.translation();
       worst = std::max(worst, (planned - given).norm());
     }
-    EXPECT_LT(worst, 1e-9) << mp::strategyName(strategy);
+    EXPECT_LT(worst, 1e-9) << mp::types::strategyName(strategy);
   }
 }
 

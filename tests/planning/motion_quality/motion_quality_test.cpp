@@ -30,7 +30,7 @@ using multiarm::test::denseCheck;
 namespace {
 
 const bool kQuietOmpl = [] {
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_WARN);
   return true;
 }();
 
@@ -77,14 +77,14 @@ double sampledWorstTilt(const ms::Scene& scene, const std::vector<mt::JointTraje
   for (int r = 0; r < scene.robotCount(); ++r) {
     const mt::JointTrajectory& t = trajectories[static_cast<std::size_t>(r)];
     for (double x = t.startTime(); x <= t.endTime(); x += 1e-3) {
-      worst = std::max(worst,
-                       mp::toolOrientation(scene.robots()[static_cast<std::size_t>(r)], t.evaluate(x).positions).tilt);
+      worst = std::max(
+          worst, mp::types::toolOrientation(scene.robots()[static_cast<std::size_t>(r)], t.evaluate(x).positions).tilt);
     }
   }
   return worst * 180.0 / M_PI;
 }
 
-void expectClean(const ms::Scene& scene, const mp::PlanResult& result) {
+void expectClean(const ms::Scene& scene, const mp::types::PlanResult& result) {
   ASSERT_TRUE(result.solved()) << result.reason;
   EXPECT_TRUE(result.report.certified);
   const DenseCheck check = denseCheck(scene, result.trajectories);
@@ -101,16 +101,17 @@ TEST(MotionQuality, PathModificationBlendsCorners) {
   for (const auto& [problem, seed] :
        {std::pair<const char*, unsigned>{"crossing", 3}, {"crossing", 1}, {"head_on", 3}}) {
     SCOPED_TRACE(std::string(problem) + " seed " + std::to_string(seed));
-    mp::PlanOptions options;
-    options.strategy = mp::Strategy::PathModification;
+    mp::types::PlanOptions options;
+    options.strategy = mp::types::Strategy::PathModification;
     options.seed = seed;
     options.time_limit_s = 10.0;
-    const mp::PlanResult result = mp::planPathModification(sandPool(), sandPool().problem(problem), options);
+    const mp::types::PlanResult result =
+        mp::path_modification::planPathModification(sandPool(), sandPool().problem(problem), options);
     expectClean(sandPool(), result);
     if (!result.solved()) continue;
     EXPECT_EQ(result.profile, "time-optimal") << result.report.method;
     int stops = 0;
-    for (const auto& t : result.trajectories) stops += mp::countInteriorStops(t);
+    for (const auto& t : result.trajectories) stops += mp::types::countInteriorStops(t);
     EXPECT_EQ(stops, 0);
     EXPECT_EQ(result.report.interior_stops, std::vector<int>({0, 0}));
     EXPECT_LE(sampledJerkRatio(sandPool(), result.trajectories), 1.0 + 1e-3);
@@ -123,15 +124,16 @@ TEST(MotionQuality, PathModificationBlendsCorners) {
 // the wait spread over the detour's approach it never stops (seed 2; seed 1's spreading is not
 // valid and keeps its one stop).
 TEST(MotionQuality, PathModificationFlowsThroughAWait) {
-  mp::PlanOptions options;
-  options.strategy = mp::Strategy::PathModification;
+  mp::types::PlanOptions options;
+  options.strategy = mp::types::Strategy::PathModification;
   options.seed = 2;
   options.time_limit_s = 10.0;
-  const mp::PlanResult result = mp::planPathModification(sandPool(), sandPool().problem("san_diego"), options);
+  const mp::types::PlanResult result =
+      mp::path_modification::planPathModification(sandPool(), sandPool().problem("san_diego"), options);
   expectClean(sandPool(), result);
   ASSERT_TRUE(result.solved());
   EXPECT_NE(result.report.method.find("1 rests flowed"), std::string::npos) << result.report.method;
-  for (const auto& t : result.trajectories) EXPECT_EQ(mp::countInteriorStops(t), 0);
+  for (const auto& t : result.trajectories) EXPECT_EQ(mp::types::countInteriorStops(t), 0);
 }
 
 // On three_way seed 1 the time-optimal timing of the blended 18-joint path could not be built:
@@ -140,11 +142,11 @@ TEST(MotionQuality, PathModificationFlowsThroughAWait) {
 // corners. With the floor on ṡ² it flows through its blended corners, certified and clean at 1 ms.
 TEST(MotionQuality, ThreeWaySeed1FlowsThroughBlendedCorners) {
   const ms::Scene scene = ms::Scene::fromFile(multiarm::test::sourcePath("environments/three_gantries.yaml"));
-  mp::PlanOptions options;
-  options.strategy = mp::Strategy::PathModification;
+  mp::types::PlanOptions options;
+  options.strategy = mp::types::Strategy::PathModification;
   options.seed = 1;
   options.time_limit_s = 10.0;
-  const mp::PlanResult result = mp::plan(scene, scene.problem("three_way"), options);
+  const mp::types::PlanResult result = mp::plan(scene, scene.problem("three_way"), options);
   expectClean(scene, result);
   EXPECT_EQ(result.profile, "time-optimal") << result.report.method;
   EXPECT_NE(result.report.method.find("blended corners, "), std::string::npos) << result.report.method;
@@ -169,11 +171,12 @@ problems:
 )");
   for (unsigned seed : {1u, 2u, 3u}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
-    mp::PlanOptions options;
-    options.strategy = mp::Strategy::PathModification;
+    mp::types::PlanOptions options;
+    options.strategy = mp::types::Strategy::PathModification;
     options.seed = seed;
     options.time_limit_s = 10.0;
-    const mp::PlanResult result = mp::planPathModification(scene, scene.problem("wrist_turn"), options);
+    const mp::types::PlanResult result =
+        mp::path_modification::planPathModification(scene, scene.problem("wrist_turn"), options);
     expectClean(scene, result);
     if (result.solved()) EXPECT_LE(sampledWorstTilt(scene, result.trajectories), 2.0);
   }
@@ -198,16 +201,18 @@ double sampledAccelerationRatio(const ms::Scene& scene, const std::vector<mt::Jo
 // jerk) and slower than at full limits, and stays certified and clean.
 // (Time-optimal timing: the smooth timing, the default, picks its own fractions.)
 TEST(MotionQuality, PathModificationHonoursLimitScaling) {
-  mp::PlanOptions options;
-  options.strategy = mp::Strategy::PathModification;
+  mp::types::PlanOptions options;
+  options.strategy = mp::types::Strategy::PathModification;
   options.seed = 3;
   options.time_limit_s = 10.0;
-  mp::PathModificationOptions pm = mp::pathModificationOptions(options);
+  mp::repair::PathModificationOptions pm = mp::path_modification::pathModificationOptions(options);
   pm.smooth_timing = false;
-  const mp::PlanResult full = mp::planPathModification(sandPool(), sandPool().problem("crossing"), options, pm);
+  const mp::types::PlanResult full =
+      mp::path_modification::planPathModification(sandPool(), sandPool().problem("crossing"), options, pm);
   pm.scaling.acceleration = 0.5;
   pm.scaling.jerk = 0.25;
-  const mp::PlanResult gentle = mp::planPathModification(sandPool(), sandPool().problem("crossing"), options, pm);
+  const mp::types::PlanResult gentle =
+      mp::path_modification::planPathModification(sandPool(), sandPool().problem("crossing"), options, pm);
   expectClean(sandPool(), full);
   expectClean(sandPool(), gentle);
   ASSERT_TRUE(full.solved() && gentle.solved());
@@ -225,30 +230,32 @@ TEST(MotionQuality, PathModificationHonoursLimitScaling) {
 // A scaling factor outside (0, 1] is bad input naming the option and the factor.
 TEST(MotionQuality, LimitScalingOutsideZeroOneIsRejected) {
   for (double bad : {0.0, -0.5, 1.5, std::nan("")}) {
-    mp::PlanOptions options;
+    mp::types::PlanOptions options;
     options.path_modification_scaling.jerk = bad;
     try {
-      mp::validatePlanOptions(options, 2);
+      mp::types::validatePlanOptions(options, 2);
       ADD_FAILURE() << bad << " accepted";
     } catch (const multiarm::Error& e) {
       EXPECT_NE(std::string(e.what()).find("path_modification_scaling.jerk"), std::string::npos) << e.what();
     }
   }
-  mp::PlanOptions options;
+  mp::types::PlanOptions options;
   options.blend_tolerance = -1.0;
-  EXPECT_THROW(mp::validatePlanOptions(options, 2), multiarm::Error);
+  EXPECT_THROW(mp::types::validatePlanOptions(options, 2), multiarm::Error);
 }
 
 // Time adjustment times its fixed paths time-optimally: certified (jerk included), clean at
 // 1 ms, jerk within the limits, and at most 0.8 times the spline profile's makespan on crossing.
 TEST(MotionQuality, TimeAdjustmentTimeOptimalCrossing) {
-  mp::PlanOptions options;
-  options.strategy = mp::Strategy::TimeAdjustment;
+  mp::types::PlanOptions options;
+  options.strategy = mp::types::Strategy::TimeAdjustment;
   options.profile = mt::ProfileType::CubicSpline;
-  const mp::PlanResult spline = mp::planTimeAdjustment(sandPool(), sandPool().problem("crossing"), options);
+  const mp::types::PlanResult spline =
+      mp::time_adjustment::planTimeAdjustment(sandPool(), sandPool().problem("crossing"), options);
   expectClean(sandPool(), spline);
   options.profile = mt::ProfileType::TimeOptimal;
-  const mp::PlanResult fast = mp::planTimeAdjustment(sandPool(), sandPool().problem("crossing"), options);
+  const mp::types::PlanResult fast =
+      mp::time_adjustment::planTimeAdjustment(sandPool(), sandPool().problem("crossing"), options);
   expectClean(sandPool(), fast);
   ASSERT_TRUE(spline.solved() && fast.solved());
   EXPECT_EQ(fast.profile, "time-optimal");
@@ -261,23 +268,25 @@ TEST(MotionQuality, TimeAdjustmentTimeOptimalCrossing) {
 
 // Certification with the jerk check rejects a trajectory over a jerk limit (naming the joint).
 TEST(MotionQuality, CertificationChecksJerk) {
-  mp::PlanOptions options;
-  options.strategy = mp::Strategy::TimeAdjustment;
+  mp::types::PlanOptions options;
+  options.strategy = mp::types::Strategy::TimeAdjustment;
   options.profile = mt::ProfileType::TimeOptimal;
-  const mp::PlanResult fast = mp::planTimeAdjustment(sandPool(), sandPool().problem("crossing"), options);
+  const mp::types::PlanResult fast =
+      mp::time_adjustment::planTimeAdjustment(sandPool(), sandPool().problem("crossing"), options);
   ASSERT_TRUE(fast.solved()) << fast.reason;
   const ms::Scene tight =
       sandPoolVariant("    acceleration_limits: [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]\n",
                       "    acceleration_limits: [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]\n    jerk_limits: 1.0\n");
   multiarm::collision::CollisionWorld world(tight);
-  mp::CertificationSettings settings;
+  mp::types::CertificationSettings settings;
   settings.check_jerk = true;
-  const mp::CertificationResult c = mp::certifyTrajectories(world, fast.trajectories, settings);
+  const mp::certification::CertificationResult c =
+      mp::certification::certifyTrajectories(world, fast.trajectories, settings);
   EXPECT_FALSE(c.certified);
   EXPECT_NE(c.violation.find("jerk"), std::string::npos) << c.violation;
   EXPECT_NE(c.violation.find("transmitter/"), std::string::npos) << c.violation;
   settings.check_jerk = false;
-  EXPECT_TRUE(mp::certifyTrajectories(world, fast.trajectories, settings).certified);
+  EXPECT_TRUE(mp::certification::certifyTrajectories(world, fast.trajectories, settings).certified);
 }
 
 // A tilted antenna is not certified: the violation names the robot, the time and the angle.
@@ -288,18 +297,18 @@ TEST(MotionQuality, CertificationChecksToolTilt) {
   std::vector<Eigen::VectorXd> waypoints{p.start, p.start, p.goal};
   waypoints[1] = 0.5 * (p.start + p.goal);
   waypoints[1][3] = 0.1745;
-  const std::vector<mt::JointTrajectory> t = mp::blendedTiming(scene, waypoints, 0.0, Eigen::VectorXd());
+  const std::vector<mt::JointTrajectory> t = mp::smoothing::blendedTiming(scene, waypoints, 0.0, Eigen::VectorXd());
   multiarm::collision::CollisionWorld world(scene);
-  mp::CertificationSettings settings;
+  mp::types::CertificationSettings settings;
   settings.max_time_step_s = 0.25;
-  const mp::CertificationResult c = mp::certifyTrajectories(world, t, settings);
+  const mp::certification::CertificationResult c = mp::certification::certifyTrajectories(world, t, settings);
   EXPECT_FALSE(c.orientation_held);
   EXPECT_FALSE(c.certified);
   EXPECT_NE(c.violation.find("transmitter"), std::string::npos) << c.violation;
   EXPECT_NE(c.violation.find("tilted"), std::string::npos) << c.violation;
   EXPECT_NE(c.violation.find("deg"), std::string::npos) << c.violation;
   EXPECT_NE(c.violation.find("t = "), std::string::npos) << c.violation;
-  const mp::ToolOrientationCheck o = mp::checkToolOrientation(scene, t);
+  const mp::types::ToolOrientationCheck o = mp::types::checkToolOrientation(scene, t);
   EXPECT_NEAR(o.robots[0].worst_tilt, 0.1745, 1e-3);
   EXPECT_LT(o.robots[1].worst_tilt, 1e-9);
 }
@@ -309,12 +318,13 @@ TEST(MotionQuality, CertificationChecksToolTilt) {
 TEST(MotionQuality, StartBreakingToleranceIsNoSolution) {
   const ms::Scene scene =
       sandPoolVariant("transmitter: [4.5, 2.5, 1.0, 0.0, 0.0, 0.0]", "transmitter: [4.5, 2.5, 1.0, 0.1, 0.0, 0.0]");
-  for (mp::Strategy s : {mp::Strategy::TimeAdjustment, mp::Strategy::PathModification, mp::Strategy::Reactive}) {
-    SCOPED_TRACE(mp::strategyName(s));
-    mp::PlanOptions options;
+  for (mp::types::Strategy s :
+       {mp::types::Strategy::TimeAdjustment, mp::types::Strategy::PathModification, mp::types::Strategy::Reactive}) {
+    SCOPED_TRACE(mp::types::strategyName(s));
+    mp::types::PlanOptions options;
     options.strategy = s;
-    const mp::PlanResult r = mp::plan(scene, scene.problem("crossing"), options);
-    EXPECT_EQ(r.status, mp::PlanStatus::NoSolution) << r.reason;
+    const mp::types::PlanResult r = mp::plan(scene, scene.problem("crossing"), options);
+    EXPECT_EQ(r.status, mp::types::PlanStatus::NoSolution) << r.reason;
     EXPECT_NE(r.reason.find("transmitter"), std::string::npos) << r.reason;
     EXPECT_NE(r.reason.find("5.729"), std::string::npos) << r.reason;  // 0.1 rad in degrees
   }
@@ -328,10 +338,11 @@ TEST(MotionQuality, InteriorStopsCounted) {
   waypoints[1][0] += 0.3;  // a corner
   Eigen::VectorXd stop_there = Eigen::VectorXd::Ones(3);
   stop_there[1] = 0.0;
-  const std::vector<mt::JointTrajectory> stopping = mp::blendedTiming(scene, waypoints, 0.05, stop_there);
-  const std::vector<mt::JointTrajectory> flowing = mp::blendedTiming(scene, waypoints, 0.05, Eigen::VectorXd());
-  EXPECT_EQ(mp::countInteriorStops(stopping[0]), 1);
-  EXPECT_EQ(mp::countInteriorStops(flowing[0]), 0);
+  const std::vector<mt::JointTrajectory> stopping = mp::smoothing::blendedTiming(scene, waypoints, 0.05, stop_there);
+  const std::vector<mt::JointTrajectory> flowing =
+      mp::smoothing::blendedTiming(scene, waypoints, 0.05, Eigen::VectorXd());
+  EXPECT_EQ(mp::types::countInteriorStops(stopping[0]), 1);
+  EXPECT_EQ(mp::types::countInteriorStops(flowing[0]), 0);
 }
 
 // A certifier that rejects the blends near the corner makes blendAndCertify halve that blend,
@@ -339,33 +350,36 @@ TEST(MotionQuality, InteriorStopsCounted) {
 TEST(MotionQuality, FailingBlendShrinks) {
   const ms::Scene& scene = sandPool();
   const ms::Problem& p = scene.problem("crossing");
-  mp::BlendedTimingRequest request;
+  mp::smoothing::BlendedTimingRequest request;
   request.waypoints = {p.start, 0.5 * (p.start + p.goal), p.goal};
   request.waypoints[1][0] += 0.3;
   int calls = 0;
-  const mp::BlendedTimingResult r = mp::blendAndCertify(scene, request, [&](const std::vector<mt::JointTrajectory>& t) {
-    mp::SmoothingVerdict v;
-    v.ok = ++calls > 3;
-    v.first_violation_time = 0.5 * t[0].endTime();
-    return v;
-  });
+  const mp::smoothing::BlendedTimingResult r =
+      mp::smoothing::blendAndCertify(scene, request, [&](const std::vector<mt::JointTrajectory>& t) {
+        mp::smoothing::SmoothingVerdict v;
+        v.ok = ++calls > 3;
+        v.first_violation_time = 0.5 * t[0].endTime();
+        return v;
+      });
   EXPECT_TRUE(r.ok);
   EXPECT_EQ(r.shrinks, 3);
   EXPECT_DOUBLE_EQ(r.blend_scale[1], 0.125);
   int limit_calls = 0;
-  const mp::BlendedTimingResult lim = mp::blendAndCertify(scene, request, [&](const std::vector<mt::JointTrajectory>&) {
-    ++limit_calls;
-    mp::SmoothingVerdict v;
-    v.limit_violation = true;
-    v.reason = "over";
-    return v;
-  });
+  const mp::smoothing::BlendedTimingResult lim =
+      mp::smoothing::blendAndCertify(scene, request, [&](const std::vector<mt::JointTrajectory>&) {
+        ++limit_calls;
+        mp::smoothing::SmoothingVerdict v;
+        v.limit_violation = true;
+        v.reason = "over";
+        return v;
+      });
   EXPECT_FALSE(lim.ok);
   EXPECT_EQ(limit_calls, 1);
   request.stops = {0, 0};
-  EXPECT_THROW(mp::blendAndCertify(scene, request,
-                                   [](const std::vector<mt::JointTrajectory>&) { return mp::SmoothingVerdict{}; }),
-               multiarm::Error);
+  EXPECT_THROW(
+      mp::smoothing::blendAndCertify(
+          scene, request, [](const std::vector<mt::JointTrajectory>&) { return mp::smoothing::SmoothingVerdict{}; }),
+      multiarm::Error);
 }
 
 namespace {
@@ -385,24 +399,27 @@ double squaredJerk(const std::vector<mt::JointTrajectory>& trajectories) {
 TEST(MotionQuality, SmoothTimingNoLongerThanRestingAtCorners) {
   for (const char* problem : {"crossing", "obtuse"}) {
     SCOPED_TRACE(problem);
-    mp::PlanOptions options;
-    options.strategy = mp::Strategy::PathModification;
+    mp::types::PlanOptions options;
+    options.strategy = mp::types::Strategy::PathModification;
     options.seed = 3;
     options.time_limit_s = 10.0;
-    mp::PathModificationOptions pm = mp::pathModificationOptions(options);
+    mp::repair::PathModificationOptions pm = mp::path_modification::pathModificationOptions(options);
     ASSERT_TRUE(pm.smooth_timing);
-    const mp::PlanResult smooth = mp::planPathModification(sandPool(), sandPool().problem(problem), options, pm);
+    const mp::types::PlanResult smooth =
+        mp::path_modification::planPathModification(sandPool(), sandPool().problem(problem), options, pm);
     pm.smooth_timing = false;
-    const mp::PlanResult optimal = mp::planPathModification(sandPool(), sandPool().problem(problem), options, pm);
+    const mp::types::PlanResult optimal =
+        mp::path_modification::planPathModification(sandPool(), sandPool().problem(problem), options, pm);
     pm.blend_tolerance = 0.0;
-    const mp::PlanResult rest = mp::planPathModification(sandPool(), sandPool().problem(problem), options, pm);
+    const mp::types::PlanResult rest =
+        mp::path_modification::planPathModification(sandPool(), sandPool().problem(problem), options, pm);
     expectClean(sandPool(), smooth);
     ASSERT_TRUE(smooth.solved() && optimal.solved() && rest.solved());
     EXPECT_NE(smooth.report.method.find("smooth timing at"), std::string::npos) << smooth.report.method;
     EXPECT_LE(smooth.report.makespan_s, rest.report.makespan_s + 1e-9);
     EXPECT_GE(smooth.report.makespan_s, optimal.report.makespan_s);
     EXPECT_LT(squaredJerk(smooth.trajectories), 0.5 * squaredJerk(optimal.trajectories));
-    for (const auto& t : smooth.trajectories) EXPECT_EQ(mp::countInteriorStops(t), 0);
+    for (const auto& t : smooth.trajectories) EXPECT_EQ(mp::types::countInteriorStops(t), 0);
     EXPECT_LE(sampledJerkRatio(sandPool(), smooth.trajectories), 1.0 + 1e-3);
   }
 }
@@ -416,21 +433,22 @@ TEST(MotionQuality, BlendedTimingKeepsToItsBudget) {
   waypoints[1][0] += 0.3;
   const Eigen::VectorXd scale = Eigen::VectorXd::Ones(3);
   double share = 0.0;
-  const auto optimal = mp::blendedTiming(scene, waypoints, 0.05, scale, 400, {}, INFINITY, &share);
+  const auto optimal = mp::smoothing::blendedTiming(scene, waypoints, 0.05, scale, 400, {}, INFINITY, &share);
   EXPECT_EQ(share, 1.0);
   const double t_opt = optimal[0].endTime();
-  const auto within = mp::blendedTiming(scene, waypoints, 0.05, scale, 400, {}, 1.3 * t_opt, &share);
+  const auto within = mp::smoothing::blendedTiming(scene, waypoints, 0.05, scale, 400, {}, 1.3 * t_opt, &share);
   EXPECT_LT(share, 1.0);
   EXPECT_LE(within[0].endTime(), 1.3 * t_opt);
   EXPECT_GT(within[0].endTime(), t_opt);
   EXPECT_LT(squaredJerk(within), squaredJerk(optimal));
-  const auto tight = mp::blendedTiming(scene, waypoints, 0.05, scale, 400, {}, 0.9 * t_opt, &share);
+  const auto tight = mp::smoothing::blendedTiming(scene, waypoints, 0.05, scale, 400, {}, 0.9 * t_opt, &share);
   EXPECT_EQ(share, 1.0);
   EXPECT_DOUBLE_EQ(tight[0].endTime(), t_opt);
-  mp::BlendedTimingRequest request;
+  mp::smoothing::BlendedTimingRequest request;
   request.waypoints = waypoints;
   request.max_duration = 0.0;
-  EXPECT_THROW(mp::blendAndCertify(scene, request,
-                                   [](const std::vector<mt::JointTrajectory>&) { return mp::SmoothingVerdict{}; }),
-               multiarm::Error);
+  EXPECT_THROW(
+      mp::smoothing::blendAndCertify(
+          scene, request, [](const std::vector<mt::JointTrajectory>&) { return mp::smoothing::SmoothingVerdict{}; }),
+      multiarm::Error);
 }

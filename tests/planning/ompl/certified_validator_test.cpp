@@ -19,7 +19,7 @@
 #include "support/scenes.hpp"
 #include "support/test_support.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::ompl {
 namespace {
 
 constexpr double kBruteForceStep = 1e-4;  // [m] of maximum point motion between brute-force samples
@@ -64,7 +64,7 @@ class SegmentSource {
     }
     Eigen::VectorXd dir(qa.size());
     for (Eigen::Index i = 0; i < dir.size(); ++i) dir[i] = uniform(rng, -1.0, 1.0);
-    const MotionBoundResult unit = motionBound(scene_, qa, qa + dir);
+    const certification::MotionBoundResult unit = certification::motionBound(scene_, qa, qa + dir);
     const double m = std::max({unit.robot_robot, unit.obstacle, unit.self_max});
     return {qa, qa + dir * (reach / m)};
   }
@@ -77,7 +77,7 @@ class SegmentSource {
 /// First invalid brute-force sample parameter, -1 if none: samples so dense that no point of
 /// any link moves more than kBruteForceStep between two of them.
 double bruteForce(collision::CollisionWorld& world, const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) {
-  const MotionBoundResult b = motionBound(world.scene(), qa, qb);
+  const certification::MotionBoundResult b = certification::motionBound(world.scene(), qa, qb);
   const double m = std::max({b.robot_robot, b.obstacle, b.self_max});
   const int n = std::max(1, static_cast<int>(std::ceil(m / kBruteForceStep)));
   for (int k = 0; k <= n; ++k) {
@@ -97,7 +97,7 @@ int neverCallsACollidingSegmentFree(const scene::Scene& scene, int count, unsign
   int colliding = 0, free_by_brute_force = 0, certified_free = 0, misses = 0;
   for (int k = 0; k < count; ++k) {
     const auto [qa, qb] = source.segment(rng, uniform(rng, 0.005, 0.04));
-    const SegmentCertificationResult c = certifySegment(world, qa, qb);
+    const certification::SegmentCertificationResult c = certification::certifySegment(world, qa, qb);
     const double hit = bruteForce(world, qa, qb);
     if (hit >= 0.0) {
       ++colliding;
@@ -133,18 +133,18 @@ TEST(CertifiedSegment, AcceptsClearlyFreeSegmentsWithFewQueries) {
   const scene::Problem& p = scene.problem("crossing");
   Eigen::VectorXd qa = p.start, qb = p.start;
   qb.segment(0, 6) = p.arms[0].lift_off.value();  // transmitter antenna rises 0.94 m
-  SegmentCertificationResult r = certifySegment(world, qa, qb);
+  certification::SegmentCertificationResult r = certification::certifySegment(world, qa, qb);
   EXPECT_TRUE(r.free());
   EXPECT_LT(r.distance_queries, 40);
   EXPECT_NEAR(r.min_obstacle_distance, 0.1, 1e-9);  // the receiver's girder over the walls
   // From the start, reporting the furthest point reached: the whole segment.
-  SegmentCertificationRequest forward;
+  certification::SegmentCertificationRequest forward;
   forward.from_start = true;
-  r = certifySegment(world, qa, qb, forward);
+  r = certification::certifySegment(world, qa, qb, forward);
   EXPECT_TRUE(r.free());
   EXPECT_EQ(r.last_free, 1.0);
   // A segment of zero length is one query.
-  r = certifySegment(world, qa, qa);
+  r = certification::certifySegment(world, qa, qa);
   EXPECT_TRUE(r.free());
   EXPECT_EQ(r.distance_queries, 1);
 }
@@ -159,10 +159,10 @@ TEST(CertifiedSegment, StopsAtTheFirstBlockedPointFromTheStart) {
   qa.segment(6, 3) << 2.5, 2.5, 0.0;   // receiver tool (7, 3, 1.15)
   Eigen::VectorXd qb = qa;
   qb[0] = 8.5;  // transmitter tool to (9, 3)
-  SegmentCertificationRequest forward;
+  certification::SegmentCertificationRequest forward;
   forward.from_start = true;
-  const SegmentCertificationResult r = certifySegment(world, qa, qb, forward);
-  EXPECT_EQ(r.status, SegmentStatus::Blocked);
+  const certification::SegmentCertificationResult r = certification::certifySegment(world, qa, qb, forward);
+  EXPECT_EQ(r.status, certification::SegmentStatus::Blocked);
   // The transmitter's antenna (0.3 m wide, z 1.61-1.96) reaches the receiver's mast guide (x from
   // 6.85, z 1.80-2.10): the 0.1 m safety distance is lost at tool x = 6.85 - 0.15 - 0.1 = 6.6,
   // s = 0.4 (its wrist would follow at 6.65). Blocking happens within min_margin of that, every
@@ -177,23 +177,23 @@ TEST(CertifiedSegment, StopsAtTheFirstBlockedPointFromTheStart) {
 TEST(CertifiedSegment, RejectsBadRequests) {
   collision::CollisionWorld world(sandPool());
   const Eigen::VectorXd q = sandPool().problem("crossing").start;
-  SegmentCertificationRequest r;
+  certification::SegmentCertificationRequest r;
   r.min_margin = 0.0;
-  EXPECT_THROW(certifySegment(world, q, q, r), Error);
+  EXPECT_THROW(certification::certifySegment(world, q, q, r), Error);
   r = {};
   r.padding = -1.0;
-  EXPECT_THROW(certifySegment(world, q, q, r), Error);
+  EXPECT_THROW(certification::certifySegment(world, q, q, r), Error);
   r = {};
   r.max_distance_queries = 0;
-  EXPECT_THROW(certifySegment(world, q, q, r), Error);
-  EXPECT_THROW(certifySegment(world, q, Eigen::VectorXd::Zero(3)), Error);
+  EXPECT_THROW(certification::certifySegment(world, q, q, r), Error);
+  EXPECT_THROW(certification::certifySegment(world, q, Eigen::VectorXd::Zero(3)), Error);
   // A query budget too small to cover a long segment: unresolved, never free.
   r = {};
   r.max_distance_queries = 2;
   Eigen::VectorXd qb = q;
   qb[0] += 3.0;
-  const auto res = certifySegment(world, q, qb, r);
-  EXPECT_EQ(res.status, SegmentStatus::Unresolved);
+  const auto res = certification::certifySegment(world, q, qb, r);
+  EXPECT_EQ(res.status, certification::SegmentStatus::Unresolved);
   EXPECT_EQ(res.distance_queries, 2);
 }
 
@@ -202,16 +202,16 @@ TEST(CertifiedSegment, PaddingAndSafetyDistanceTightenTheCheck) {
   collision::CollisionWorld world(scene);
   // The crossing start's antennas hang 0.15 m above the sand: free, but not with 0.2 m padding.
   const Eigen::VectorXd q = scene.problem("crossing").start;
-  SegmentCertificationRequest r;
-  EXPECT_TRUE(certifySegment(world, q, q, r).free());
+  certification::SegmentCertificationRequest r;
+  EXPECT_TRUE(certification::certifySegment(world, q, q, r).free());
   r.padding = 0.2;
-  EXPECT_FALSE(certifySegment(world, q, q, r).free());
+  EXPECT_FALSE(certification::certifySegment(world, q, q, r).free());
   // San Diego start: robots 0.54 m apart; blocked with a 0.6 m safety distance.
   const Eigen::VectorXd sd = scene.problem("san_diego").start;
   r = {};
-  EXPECT_TRUE(certifySegment(world, sd, sd, r).free());
+  EXPECT_TRUE(certification::certifySegment(world, sd, sd, r).free());
   r.safety_distance = 0.6;
-  EXPECT_FALSE(certifySegment(world, sd, sd, r).free());
+  EXPECT_FALSE(certification::certifySegment(world, sd, sd, r).free());
 }
 
 TEST(CertifiedMotionValidator, OmplInterfaceAndLastValid) {
@@ -225,11 +225,11 @@ TEST(CertifiedMotionValidator, OmplInterfaceAndLastValid) {
   qa.segment(6, 3) << 2.5, 2.5, 0.0;
   Eigen::VectorXd qb = qa;
   qb[0] = 8.5;
-  ompl::base::ScopedState<> a(si), b(si), last(si);
+  ::ompl::base::ScopedState<> a(si), b(si), last(si);
   space.fromVector(qa, a.get());
   space.fromVector(qb, b.get());
   EXPECT_FALSE(si->checkMotion(a.get(), b.get()));
-  std::pair<ompl::base::State*, double> lv{last.get(), -1.0};
+  std::pair<::ompl::base::State*, double> lv{last.get(), -1.0};
   EXPECT_FALSE(mv->checkMotion(a.get(), b.get(), lv));
   EXPECT_GT(lv.second, 0.35);
   EXPECT_LT(lv.second, 0.4);
@@ -283,7 +283,7 @@ TEST(CertifiedMotionValidator, CatchesWhatTheDiscreteValidatorMisses) {
     }
     return ends;
   };
-  ompl::base::ScopedState<> a(discrete), b(discrete);
+  ::ompl::base::ScopedState<> a(discrete), b(discrete);
   auto [qa, qb] = segment(0.5, 0.099);
   space.fromVector(qa, a.get());
   space.fromVector(qb, b.get());
@@ -308,4 +308,4 @@ TEST(CertifiedMotionValidator, CatchesWhatTheDiscreteValidatorMisses) {
 }
 
 }  // namespace
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::ompl

@@ -17,7 +17,7 @@
 #include "support/scenes.hpp"
 #include "support/test_support.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::ompl {
 namespace {
 
 using multiarm::test::sandPool;
@@ -46,7 +46,7 @@ TEST(CompositeSpace, ThreeArms) {
   EXPECT_EQ(space.dof(), scene.totalDof());
   for (int r = 0; r < 3; ++r) EXPECT_EQ(space.arm(r).offset, scene.robots()[r].offset);
   // Every problem's start is a valid state of the composite space.
-  ompl::base::ScopedState<> state(si);
+  ::ompl::base::ScopedState<> state(si);
   for (const scene::Problem& p : scene.problems()) {
     space.fromVector(p.start, state.get());
     EXPECT_TRUE(si->isValid(state.get())) << p.name;
@@ -79,7 +79,7 @@ TEST(CompositeSpace, BlocksAndBoundsFollowTheScene) {
 TEST(CompositeSpace, ConversionRoundTrips) {
   const auto space = CompositeSpace::fromScene(sandPool());
   std::mt19937 rng(7);
-  ompl::base::State* state = space->allocState();
+  ::ompl::base::State* state = space->allocState();
   for (int k = 0; k < 100; ++k) {
     const Eigen::VectorXd q = randomWithin(*space, rng);
     space->fromVector(q, state);
@@ -128,7 +128,7 @@ TEST(SpaceInformation, InstallsTheChosenValidator) {
   o.motion_validation = MotionValidation::Discrete;
   o.discrete_resolution = 0.005;
   auto discrete = makeSpaceInformation(sandPool(), o);
-  EXPECT_NE(std::dynamic_pointer_cast<ompl::base::DiscreteMotionValidator>(discrete->getMotionValidator()), nullptr);
+  EXPECT_NE(std::dynamic_pointer_cast<::ompl::base::DiscreteMotionValidator>(discrete->getMotionValidator()), nullptr);
   EXPECT_DOUBLE_EQ(discrete->getStateValidityCheckingResolution(), 0.005);
   EXPECT_EQ(compositeSpace(*discrete).armCount(), 2);
   o.discrete_resolution = 0.0;
@@ -142,7 +142,7 @@ TEST(StateValidity, StartStatesValidAndClearanceMatchesDistances) {
   auto si = makeSpaceInformation(scene);
   const auto& space = compositeSpace(*si);
   const auto checker = std::dynamic_pointer_cast<CompositeValidityChecker>(si->getStateValidityChecker());
-  ompl::base::ScopedState<> state(si);
+  ::ompl::base::ScopedState<> state(si);
   collision::CollisionWorld world(scene);
   for (const scene::Problem& p : scene.problems()) {
     SCOPED_TRACE(p.name);
@@ -201,25 +201,26 @@ TEST(StateConversion, RoundTripsOnTheCompositeAndOnACompoundSpace) {
   const auto& space = static_cast<const CompositeSpace&>(*si->getStateSpace());
   std::mt19937 rng(5);
   const Eigen::VectorXd q = randomWithin(space, rng);
-  ompl::base::ScopedState<> s = makeState(si, q);
+  ::ompl::base::ScopedState<> s = makeState(si, q);
   EXPECT_TRUE(test::matrixNear(space.view(s.get()), q, 0.0));
   EXPECT_TRUE(test::matrixNear(stateVector(space, s.get()), q, 0.0));
   EXPECT_THROW(setStateVector(space, s.get(), Eigen::VectorXd::Zero(3)), Error);
 
-  auto compound = std::make_shared<ompl::base::CompoundStateSpace>();
-  auto a = std::make_shared<ompl::base::RealVectorStateSpace>(2);
-  auto b = std::make_shared<ompl::base::RealVectorStateSpace>(1);
+  auto compound = std::make_shared<::ompl::base::CompoundStateSpace>();
+  auto a = std::make_shared<::ompl::base::RealVectorStateSpace>(2);
+  auto b = std::make_shared<::ompl::base::RealVectorStateSpace>(1);
   a->setBounds(-1, 1);
   b->setBounds(-1, 1);
   compound->addSubspace(a, 1.0);
   compound->addSubspace(b, 1.0);
-  auto csi = std::make_shared<ompl::base::SpaceInformation>(compound);
+  auto csi = std::make_shared<::ompl::base::SpaceInformation>(compound);
   csi->setup();
   const Eigen::Vector3d v(0.25, -0.5, 0.75);
-  ompl::base::ScopedState<> cs = makeState(csi, v);
-  EXPECT_EQ(cs->as<ompl::base::CompoundState>()->as<ompl::base::RealVectorStateSpace::StateType>(1)->values[0], 0.75);
+  ::ompl::base::ScopedState<> cs = makeState(csi, v);
+  EXPECT_EQ(cs->as<::ompl::base::CompoundState>()->as<::ompl::base::RealVectorStateSpace::StateType>(1)->values[0],
+            0.75);
   EXPECT_TRUE(test::matrixNear(stateVector(*compound, cs.get()), v, 0.0));
 }
 
 }  // namespace
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::ompl

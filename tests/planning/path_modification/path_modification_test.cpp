@@ -37,15 +37,15 @@ namespace {
 
 /// OMPL's informational messages would drown the test output.
 const bool kQuietOmpl = [] {
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_WARN);
   return true;
 }();
 
 using multiarm::test::sandPool;
 
-mp::PlanOptions pathModifyOptions(std::uint32_t seed = 7) {
-  mp::PlanOptions o;
-  o.strategy = mp::Strategy::PathModification;
+mp::types::PlanOptions pathModifyOptions(std::uint32_t seed = 7) {
+  mp::types::PlanOptions o;
+  o.strategy = mp::types::Strategy::PathModification;
   o.seed = seed;
   o.time_limit_s = 10.0;
   return o;
@@ -54,7 +54,8 @@ mp::PlanOptions pathModifyOptions(std::uint32_t seed = 7) {
 using multiarm::test::portalCell;
 
 void expectSolvedAndClean(const std::string& problem, const ms::Scene& scene = sandPool()) {
-  const mp::PlanResult result = mp::planPathModification(scene, scene.problem(problem), pathModifyOptions());
+  const mp::types::PlanResult result =
+      mp::path_modification::planPathModification(scene, scene.problem(problem), pathModifyOptions());
   ASSERT_TRUE(result.solved()) << problem << ": " << result.reason;
   EXPECT_TRUE(result.report.certified);
   ASSERT_EQ(result.trajectories.size(), 2u);
@@ -78,8 +79,8 @@ TEST(PathModification, SolvesCrossing) { expectSolvedAndClean("crossing"); }
 // detour (the same fixed paths as time adjustment).
 TEST(PathModification, SolvesThePortalCellFromTheStaticDetour) {
   expectSolvedAndClean("transfer", portalCell());
-  const mp::PlanResult result =
-      mp::planPathModification(portalCell(), portalCell().problem("transfer"), pathModifyOptions());
+  const mp::types::PlanResult result =
+      mp::path_modification::planPathModification(portalCell(), portalCell().problem("transfer"), pathModifyOptions());
   EXPECT_NE(result.report.method.find("static detour for loader"), std::string::npos) << result.report.method;
 }
 
@@ -92,8 +93,8 @@ TEST(PathModification, GoalExactlyAtAJointLimit) {
   const ms::Problem& problem = scene.problem("crossing");
   const ms::Robot& transmitter = scene.robots()[0];
   ASSERT_EQ(problem.goal[transmitter.offset + 2], transmitter.upper[2]);  // the goal is on the limit
-  const auto fixed = mp::profiledTrajectories(scene, problem, pathModifyOptions().profile);
-  const mp::SynchronousPath path = mp::sampleSynchronous(scene, fixed, 200);
+  const auto fixed = mp::fixed_paths::profiledTrajectories(scene, problem, pathModifyOptions().profile);
+  const mp::repair::SynchronousPath path = mp::repair::sampleSynchronous(scene, fixed, 200);
   for (const Eigen::VectorXd& q : {path.states.front(), path.states.back()}) {
     for (const ms::Robot& r : scene.robots())
       for (int j = 0; j < r.dof(); ++j) {
@@ -109,7 +110,8 @@ TEST(PathModification, FixedPathsOfHeadOnConflict) {
   // The unmodified synchronous execution really breaks the safety distance (else the test
   // above proves nothing about modification).
   const ms::Scene& scene = sandPool();
-  const auto fixed = mp::profiledTrajectories(scene, scene.problem("head_on"), mt::ProfileType::FourThreeFour);
+  const auto fixed =
+      mp::fixed_paths::profiledTrajectories(scene, scene.problem("head_on"), mt::ProfileType::FourThreeFour);
   const DenseCheck check = denseCheck(scene, fixed, 5e-3);
   EXPECT_TRUE(check.collision || check.safety);
 }
@@ -117,12 +119,13 @@ TEST(PathModification, FixedPathsOfHeadOnConflict) {
 TEST(PathModification, LocalRepairTouchesOnlyTheConflictWindow) {
   const ms::Scene& scene = sandPool();
   for (const std::string name : {"head_on", "crossing", "san_diego"}) {
-    const auto fixed = mp::profiledTrajectories(scene, scene.problem(name), mt::ProfileType::FourThreeFour);
-    const mp::SynchronousPath original = mp::sampleSynchronous(scene, fixed, 17);
-    const auto si = mp::makeSpaceInformation(scene);
-    const mp::OmplSeedScope seed(3);
-    const mp::PathModificationResult r =
-        mp::modifyPath(si, original, "RRTConnect", ompl::base::timedPlannerTerminationCondition(10.0));
+    const auto fixed =
+        mp::fixed_paths::profiledTrajectories(scene, scene.problem(name), mt::ProfileType::FourThreeFour);
+    const mp::repair::SynchronousPath original = mp::repair::sampleSynchronous(scene, fixed, 17);
+    const auto si = mp::ompl::makeSpaceInformation(scene);
+    const mp::ompl::OmplSeedScope seed(3);
+    const mp::repair::PathModificationResult r =
+        mp::repair::modifyPath(si, original, "RRTConnect", ::ompl::base::timedPlannerTerminationCondition(10.0));
     ASSERT_TRUE(r.solved) << name << ": " << r.reason;
     ASSERT_FALSE(r.windows.empty()) << name;
     ASSERT_FALSE(r.fallback) << name;
@@ -130,7 +133,7 @@ TEST(PathModification, LocalRepairTouchesOnlyTheConflictWindow) {
     // Walk the result: outside the repairs it is the original sample sequence, exactly.
     int w = 0;  // waypoint index
     int k = 0;  // original sample index
-    for (const mp::PathRepair& repair : r.repairs) {
+    for (const mp::repair::PathRepair& repair : r.repairs) {
       for (; k <= repair.entry; ++k, ++w) {
         ASSERT_LT(w, static_cast<int>(r.waypoints.size()));
         EXPECT_EQ(r.waypoints[static_cast<size_t>(w)], original.states[static_cast<size_t>(k)])
@@ -151,7 +154,7 @@ TEST(PathModification, LocalRepairTouchesOnlyTheConflictWindow) {
     }
     EXPECT_EQ(w, static_cast<int>(r.waypoints.size())) << name;
     // Every segment of the result is accepted by the certified validator.
-    ompl::base::ScopedState<> a(si), b(si);
+    ::ompl::base::ScopedState<> a(si), b(si);
     for (size_t i = 0; i + 1 < r.waypoints.size(); ++i) {
       const Eigen::VectorXd& qa = r.waypoints[i];
       const Eigen::VectorXd& qb = r.waypoints[i + 1];
@@ -169,22 +172,23 @@ TEST(PathModification, HeldJointsStayPutWhereTheValidatorAllows) {
   // validator accepts without them turning leaves them at their entry values. Every segment of
   // the result is certified either way, and bad indices are refused.
   const ms::Scene& scene = sandPool();
-  const std::vector<int> wrists = mp::revoluteJointIndices(scene);
+  const std::vector<int> wrists = mp::repair::revoluteJointIndices(scene);
   EXPECT_EQ(wrists, (std::vector<int>{3, 4, 5, 9, 10, 11}));  // roll, pitch, yaw of each gantry
   // Detours whose waypoints all keep the wrists at the entry values, with and without holding.
-  auto stillDetours = [&](const mp::PathModificationOptions& options, int& repairs) {
+  auto stillDetours = [&](const mp::repair::PathModificationOptions& options, int& repairs) {
     int still_count = 0;
     repairs = 0;
     for (const std::string name : {"head_on", "crossing", "san_diego"}) {
-      const auto fixed = mp::profiledTrajectories(scene, scene.problem(name), mt::ProfileType::FourThreeFour);
-      const mp::SynchronousPath original = mp::sampleSynchronous(scene, fixed, 17);
-      const auto si = mp::makeSpaceInformation(scene);
+      const auto fixed =
+          mp::fixed_paths::profiledTrajectories(scene, scene.problem(name), mt::ProfileType::FourThreeFour);
+      const mp::repair::SynchronousPath original = mp::repair::sampleSynchronous(scene, fixed, 17);
+      const auto si = mp::ompl::makeSpaceInformation(scene);
       for (std::uint32_t seed = 1; seed <= 4; ++seed) {
-        const mp::OmplSeedScope scope(seed);
-        const mp::PathModificationResult r =
-            mp::modifyPath(si, original, "RRTConnect", ompl::base::timedPlannerTerminationCondition(10.0), options);
+        const mp::ompl::OmplSeedScope scope(seed);
+        const mp::repair::PathModificationResult r = mp::repair::modifyPath(
+            si, original, "RRTConnect", ::ompl::base::timedPlannerTerminationCondition(10.0), options);
         EXPECT_TRUE(r.solved) << name << ": " << r.reason;
-        ompl::base::ScopedState<> a(si), b(si);
+        ::ompl::base::ScopedState<> a(si), b(si);
         for (size_t i = 0; i + 1 < r.waypoints.size(); ++i) {
           for (int j = 0; j < scene.totalDof(); ++j) {
             a[static_cast<unsigned>(j)] = r.waypoints[i][j];
@@ -192,7 +196,7 @@ TEST(PathModification, HeldJointsStayPutWhereTheValidatorAllows) {
           }
           EXPECT_TRUE(si->checkMotion(a.get(), b.get())) << name << " seed " << seed << " segment " << i;
         }
-        for (const mp::PathRepair& repair : r.repairs) {
+        for (const mp::repair::PathRepair& repair : r.repairs) {
           ++repairs;
           bool still = true;
           const Eigen::VectorXd& entry = r.waypoints[static_cast<size_t>(repair.first_waypoint)];
@@ -205,7 +209,7 @@ TEST(PathModification, HeldJointsStayPutWhereTheValidatorAllows) {
     }
     return still_count;
   };
-  mp::PathModificationOptions options;
+  mp::repair::PathModificationOptions options;
   int repairs_free = 0, repairs_held = 0;
   const int free_still = stillDetours(options, repairs_free);
   options.hold_joints = wrists;
@@ -215,15 +219,16 @@ TEST(PathModification, HeldJointsStayPutWhereTheValidatorAllows) {
   EXPECT_GT(held_still, repairs_held / 2) << held_still << " of " << repairs_held;
   EXPECT_GT(held_still, free_still) << free_still << " of " << repairs_free << " without holding";
   options.hold_joints = {12};
-  const auto si = mp::makeSpaceInformation(scene);
-  const auto fixed = mp::profiledTrajectories(scene, scene.problem("head_on"), mt::ProfileType::FourThreeFour);
-  EXPECT_THROW(mp::modifyPath(si, mp::sampleSynchronous(scene, fixed, 17), "RRTConnect",
-                              ompl::base::timedPlannerTerminationCondition(10.0), options),
+  const auto si = mp::ompl::makeSpaceInformation(scene);
+  const auto fixed =
+      mp::fixed_paths::profiledTrajectories(scene, scene.problem("head_on"), mt::ProfileType::FourThreeFour);
+  EXPECT_THROW(mp::repair::modifyPath(si, mp::repair::sampleSynchronous(scene, fixed, 17), "RRTConnect",
+                                      ::ompl::base::timedPlannerTerminationCondition(10.0), options),
                multiarm::Error);
   // An unknown planner name is refused before any work, naming it and the known ones.
   try {
-    mp::modifyPath(si, mp::sampleSynchronous(scene, fixed, 17), "NoSuchPlanner",
-                   ompl::base::timedPlannerTerminationCondition(10.0));
+    mp::repair::modifyPath(si, mp::repair::sampleSynchronous(scene, fixed, 17), "NoSuchPlanner",
+                           ::ompl::base::timedPlannerTerminationCondition(10.0));
     ADD_FAILURE() << "accepted";
   } catch (const multiarm::Error& e) {
     EXPECT_NE(std::string(e.what()).find("'NoSuchPlanner'"), std::string::npos) << e.what();
@@ -237,10 +242,11 @@ TEST(PathModification, CertificationLimitsAreExactAtTheEdge) {
   // computes exact peaks only near a limit: at the edge it passes, 0.1 % faster it fails, naming
   // the exact peak, and 0.1 % slower it passes.
   const ms::Scene& scene = sandPool();
-  const mp::PlanResult plan = mp::planPathModification(scene, scene.problem("crossing"), pathModifyOptions());
+  const mp::types::PlanResult plan =
+      mp::path_modification::planPathModification(scene, scene.problem("crossing"), pathModifyOptions());
   ASSERT_TRUE(plan.solved()) << plan.reason;
   mc::CollisionWorld world(scene);
-  EXPECT_TRUE(mp::certifyTrajectories(world, plan.trajectories).certified);
+  EXPECT_TRUE(mp::certification::certifyTrajectories(world, plan.trajectories).certified);
   double edge = 0.0;  // timeScaled(edge) puts the tightest peak exactly on its limit
   for (size_t r = 0; r < plan.trajectories.size(); ++r) {
     const ms::Robot& robot = scene.robots()[r];
@@ -254,12 +260,12 @@ TEST(PathModification, CertificationLimitsAreExactAtTheEdge) {
     for (const auto& t : plan.trajectories) out.push_back(t.timeScaled(factor * edge));
     return out;
   };
-  EXPECT_TRUE(mp::certifyTrajectories(world, scaled(1.0)).certified);
+  EXPECT_TRUE(mp::certification::certifyTrajectories(world, scaled(1.0)).certified);
   const auto slower = scaled(1.001);
-  const mp::CertificationResult ok = mp::certifyTrajectories(world, slower);
+  const mp::certification::CertificationResult ok = mp::certification::certifyTrajectories(world, slower);
   EXPECT_TRUE(ok.certified) << ok.violation;
   const auto faster = scaled(1.0 / 1.001);
-  const mp::CertificationResult bad = mp::certifyTrajectories(world, faster);
+  const mp::certification::CertificationResult bad = mp::certification::certifyTrajectories(world, faster);
   EXPECT_FALSE(bad.certified);
   EXPECT_FALSE(bad.within_limits);
   EXPECT_TRUE(bad.collision_free);  // the same path, so still free (the timing only)
@@ -282,14 +288,16 @@ TEST(PathModification, CertificationLimitsAreExactAtTheEdge) {
 
 TEST(PathModification, SameSeedSameTrajectory) {
   const ms::Scene& scene = sandPool();
-  const mp::PlanResult a = mp::planPathModification(scene, scene.problem("head_on"), pathModifyOptions(11));
+  const mp::types::PlanResult a =
+      mp::path_modification::planPathModification(scene, scene.problem("head_on"), pathModifyOptions(11));
   // Something else consuming OMPL random numbers in between must not matter.
   {
-    const mp::OmplSeedScope other(99);
-    ompl::RNG rng;
+    const mp::ompl::OmplSeedScope other(99);
+    ::ompl::RNG rng;
     (void)rng.uniform01();
   }
-  const mp::PlanResult b = mp::planPathModification(scene, scene.problem("head_on"), pathModifyOptions(11));
+  const mp::types::PlanResult b =
+      mp::path_modification::planPathModification(scene, scene.problem("head_on"), pathModifyOptions(11));
   ASSERT_TRUE(a.solved() && b.solved());
   ASSERT_EQ(a.trajectories.size(), b.trajectories.size());
   for (size_t r = 0; r < a.trajectories.size(); ++r) {
@@ -305,14 +313,15 @@ TEST(PathModification, SameSeedSameTrajectory) {
 TEST(PathModification, OmplPlannerWrapper) {
   const ms::Scene& scene = sandPool();
   const ms::Problem& problem = scene.problem("head_on");
-  const auto si = mp::makeSpaceInformation(scene);
-  const auto fixed = mp::profiledTrajectories(scene, problem, mt::ProfileType::FourThreeFour);
-  auto planner = std::make_shared<mp::PathModificationPlanner>(si, mp::sampleSynchronous(scene, fixed, 17));
+  const auto si = mp::ompl::makeSpaceInformation(scene);
+  const auto fixed = mp::fixed_paths::profiledTrajectories(scene, problem, mt::ProfileType::FourThreeFour);
+  auto planner =
+      std::make_shared<mp::ompl_planners::PathModificationPlanner>(si, mp::repair::sampleSynchronous(scene, fixed, 17));
   EXPECT_EQ(planner->getName(), "PathModification");
   planner->setSeed(5);
   EXPECT_TRUE(planner->params().setParam("planner", "RRTConnect"));
-  auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
-  ompl::base::ScopedState<> start(si), goal(si);
+  auto pdef = std::make_shared<::ompl::base::ProblemDefinition>(si);
+  ::ompl::base::ScopedState<> start(si), goal(si);
   for (int j = 0; j < scene.totalDof(); ++j) {
     start[static_cast<unsigned>(j)] = problem.start[j];
     goal[static_cast<unsigned>(j)] = problem.goal[j];
@@ -320,37 +329,37 @@ TEST(PathModification, OmplPlannerWrapper) {
   pdef->setStartAndGoalStates(start, goal);
   planner->setProblemDefinition(pdef);
   planner->setup();
-  ASSERT_EQ(planner->solve(ompl::base::timedPlannerTerminationCondition(10.0)),
-            ompl::base::PlannerStatus::EXACT_SOLUTION);
-  auto path = std::dynamic_pointer_cast<ompl::geometric::PathGeometric>(pdef->getSolutionPath());
+  ASSERT_EQ(planner->solve(::ompl::base::timedPlannerTerminationCondition(10.0)),
+            ::ompl::base::PlannerStatus::EXACT_SOLUTION);
+  auto path = std::dynamic_pointer_cast<::ompl::geometric::PathGeometric>(pdef->getSolutionPath());
   ASSERT_TRUE(path);
   EXPECT_TRUE(path->check());  // every state valid and every segment certified
   EXPECT_FALSE(planner->lastResult().windows.empty());
-  ompl::base::PlannerData data(si);
+  ::ompl::base::PlannerData data(si);
   planner->getPlannerData(data);
   EXPECT_EQ(data.numVertices(), path->getStateCount());
 }
 
 TEST(PlannerFactory, EveryNameAndAClearErrorOtherwise) {
   const ms::Scene& scene = sandPool();
-  const auto si = mp::makeSpaceInformation(scene);
+  const auto si = mp::ompl::makeSpaceInformation(scene);
   const ms::Problem& problem = scene.problem("head_on");
-  ompl::base::ScopedState<> start(si), goal(si);
+  ::ompl::base::ScopedState<> start(si), goal(si);
   for (int j = 0; j < scene.totalDof(); ++j) {
     start[static_cast<unsigned>(j)] = problem.start[j];
     goal[static_cast<unsigned>(j)] = problem.goal[j];
   }
-  for (const std::string& name : mp::plannerNames()) {
-    const auto planner = mp::makePlanner(si, name);
+  for (const std::string& name : mp::ompl::plannerNames()) {
+    const auto planner = mp::ompl::makePlanner(si, name);
     ASSERT_TRUE(planner) << name;
     EXPECT_EQ(planner->getName().empty(), false);
-    auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
+    auto pdef = std::make_shared<::ompl::base::ProblemDefinition>(si);
     pdef->setStartAndGoalStates(start, goal);
     planner->setProblemDefinition(pdef);
     EXPECT_NO_THROW(planner->setup()) << name;
   }
   try {
-    (void)mp::makePlanner(si, "RRTConect");
+    (void)mp::ompl::makePlanner(si, "RRTConect");
     FAIL() << "no error";
   } catch (const multiarm::Error& e) {
     EXPECT_NE(std::string(e.what()).find("RRTConect"), std::string::npos) << e.what();
@@ -361,11 +370,11 @@ TEST(PlannerFactory, EveryNameAndAClearErrorOtherwise) {
 TEST(CompositeSmoothing, SharedTimesThroughTheWaypointsWithinLimits) {
   const ms::Scene& scene = sandPool();
   const ms::Problem& p = scene.problem("head_on");
-  mp::CompositeSmoothingRequest request;
+  mp::smoothing::CompositeSmoothingRequest request;
   Eigen::VectorXd mid = 0.5 * (p.start + p.goal);
   mid[2] = 0.1;  // lift the transmitter's mast on the way
   request.waypoints = {p.start, mid, p.goal};
-  const mp::CompositeSmoothingResult r = mp::smoothCompositePath(scene, request);
+  const mp::smoothing::CompositeSmoothingResult r = mp::smoothing::smoothCompositePath(scene, request);
   ASSERT_TRUE(r.ok) << r.reason;
   ASSERT_EQ(r.waypoint_times.size(), 3u);
   for (size_t k = 0; k < 3; ++k) {
@@ -386,7 +395,7 @@ TEST(CompositeSmoothing, SharedTimesThroughTheWaypointsWithinLimits) {
   // Four waypoints take the requested four-knot profile.
   request.waypoints = {p.start, 0.75 * p.start + 0.25 * p.goal, 0.25 * p.start + 0.75 * p.goal, p.goal};
   request.profile = mt::ProfileType::ThreeFiveThree;
-  EXPECT_EQ(mp::smoothCompositePath(scene, request).profile, mt::ProfileType::ThreeFiveThree);
+  EXPECT_EQ(mp::smoothing::smoothCompositePath(scene, request).profile, mt::ProfileType::ThreeFiveThree);
 }
 
 // A robot that arrives, waits while the other moves, and moves on keeps moving after
@@ -402,20 +411,20 @@ TEST(PathModification, FlowThroughRestsSpreadsAWaitingRobot) {
   w[3] = w[2], w[3][7] -= 0.1;
   w[4] = w[3], w[4][0] += 0.2;  // ... and moves on
   const std::vector<Eigen::VectorXd> before = w;
-  const auto si = mp::makeSpaceInformation(scene);
-  EXPECT_EQ(mp::flowThroughRests(*si, w), 1);
+  const auto si = mp::ompl::makeSpaceInformation(scene);
+  EXPECT_EQ(mp::repair::flowThroughRests(*si, w), 1);
   ASSERT_EQ(w.size(), before.size());
   EXPECT_EQ(w.front(), before.front());
   EXPECT_EQ(w.back(), before.back());
   for (std::size_t k = 1; k < w.size(); ++k) {
     EXPECT_GT(w[k][0], w[k - 1][0]) << k;  // never at rest
     EXPECT_EQ(w[k].tail(6), before[k].tail(6)) << k;
-    ompl::base::ScopedState<> a(si), b(si);
+    ::ompl::base::ScopedState<> a(si), b(si);
     for (int j = 0; j < 12; ++j) a[j] = w[k - 1][j], b[j] = w[k][j];
     EXPECT_TRUE(si->checkMotion(a.get(), b.get())) << k;
   }
   // Waiting before the first motion or after the last is not an interior rest.
   std::vector<Eigen::VectorXd> ends{q0, q0, q0, q0};
   ends[1][7] -= 0.1, ends[2] = ends[1], ends[2][0] += 0.2, ends[3] = ends[2];
-  EXPECT_EQ(mp::flowThroughRests(*si, ends), 0);
+  EXPECT_EQ(mp::repair::flowThroughRests(*si, ends), 0);
 }

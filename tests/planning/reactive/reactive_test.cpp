@@ -22,9 +22,9 @@ namespace {
 
 using multiarm::test::sandPool;
 
-mp::PlanOptions reactiveOptions() {
-  mp::PlanOptions o;
-  o.strategy = mp::Strategy::Reactive;
+mp::types::PlanOptions reactiveOptions() {
+  mp::types::PlanOptions o;
+  o.strategy = mp::types::Strategy::Reactive;
   return o;
 }
 
@@ -34,14 +34,14 @@ TEST(Reactive, CrossingReportMatchesDenseCheck) {
   const ms::Scene& scene = sandPool();
   const ms::Problem& problem = scene.problem("crossing");
   // Triggered at the safety distance itself (the rule as it was before its trigger distance).
-  mp::ReactiveOptions at_safety;
+  mp::reactive::ReactiveOptions at_safety;
   at_safety.trigger_distance_m = scene.safetyDistance();
-  const mp::ReactiveResult r = mp::reactiveDeviation(scene, problem, reactiveOptions(), at_safety);
+  const mp::reactive::ReactiveResult r = mp::reactive::reactiveDeviation(scene, problem, reactiveOptions(), at_safety);
   // The rule fired: the undisturbed crossing breaks the safety distance.
   ASSERT_FALSE(r.deviations.empty());
   EXPECT_LT(r.min_distance_m, scene.safetyDistance());
   // Robot 1 keeps its reference; robot 2 starts and ends where the problem says.
-  const auto reference = mp::profiledTrajectories(scene, problem, reactiveOptions().profile);
+  const auto reference = mp::fixed_paths::profiledTrajectories(scene, problem, reactiveOptions().profile);
   for (double t = 0.0; t <= reference[0].endTime(); t += 0.25) {
     EXPECT_TRUE(
         multiarm::test::matrixNear(r.trajectories[0].evaluate(t).positions, reference[0].evaluate(t).positions, 0.0));
@@ -67,11 +67,11 @@ TEST(Reactive, CrossingReportMatchesDenseCheck) {
   }
 
   // The facade reports the same verdict, not hidden: Failed with the time, or Solved.
-  const mp::PlanResult plan = mp::plan(scene, problem, reactiveOptions());
+  const mp::types::PlanResult plan = mp::plan(scene, problem, reactiveOptions());
   EXPECT_EQ(plan.solved(), r.certification.certified);
   EXPECT_EQ(plan.report.certified, r.certification.certified);
   if (!plan.solved()) {
-    EXPECT_EQ(plan.status, mp::PlanStatus::Failed);
+    EXPECT_EQ(plan.status, mp::types::PlanStatus::Failed);
     EXPECT_NE(plan.reason.find("t = "), std::string::npos) << plan.reason;
     EXPECT_TRUE(plan.trajectories.empty());
   }
@@ -81,7 +81,8 @@ TEST(Reactive, TrajectoryIsC2) {
   // The deviation is a triple integrator held per control period plus a settling quintic, so
   // the commanded trajectory has continuous positions, velocities and accelerations.
   const ms::Scene& scene = sandPool();
-  const mp::ReactiveResult r = mp::reactiveDeviation(scene, scene.problem("crossing"), reactiveOptions());
+  const mp::reactive::ReactiveResult r =
+      mp::reactive::reactiveDeviation(scene, scene.problem("crossing"), reactiveOptions());
   EXPECT_TRUE(r.certification.continuous) << r.certification.violation;
   const mt::JointTrajectory& t = r.trajectories[1];
   for (size_t k = 1; k + 1 < t.knots().size(); ++k) {
@@ -101,12 +102,14 @@ TEST(Reactive, TrajectoryIsC2) {
 
 TEST(Reactive, BadOptionsAreErrors) {
   const ms::Scene& scene = sandPool();
-  mp::ReactiveOptions bad;
+  mp::reactive::ReactiveOptions bad;
   bad.reacting_robot = 2;
-  EXPECT_THROW(mp::reactiveDeviation(scene, scene.problem("crossing"), reactiveOptions(), bad), multiarm::Error);
+  EXPECT_THROW(mp::reactive::reactiveDeviation(scene, scene.problem("crossing"), reactiveOptions(), bad),
+               multiarm::Error);
   bad = {};
   bad.control_period_s = 0.0;
-  EXPECT_THROW(mp::reactiveDeviation(scene, scene.problem("crossing"), reactiveOptions(), bad), multiarm::Error);
+  EXPECT_THROW(mp::reactive::reactiveDeviation(scene, scene.problem("crossing"), reactiveOptions(), bad),
+               multiarm::Error);
 }
 
 // Sec. 4.3's minimum distance: the trigger. Default from the stopping distance, above the safety
@@ -114,15 +117,17 @@ TEST(Reactive, BadOptionsAreErrors) {
 // distance is bad input.
 TEST(Reactive, TriggerDistanceDefaultSceneKeyAndOption) {
   const ms::Scene& scene = sandPool();
-  const mp::ReactiveOptions defaults;
+  const mp::reactive::ReactiveOptions defaults;
   // Sand pool: 0.1 + (0.5 + 0.5)(0.01 + 0.05) + 1² / (2 · 0.5) = 1.16 m.
-  EXPECT_NEAR(mp::defaultTriggerDistance(scene, defaults), 1.16, 1e-12);
-  const mp::ReactiveResult by_default = mp::reactiveDeviation(scene, scene.problem("crossing"), reactiveOptions());
+  EXPECT_NEAR(mp::reactive::defaultTriggerDistance(scene, defaults), 1.16, 1e-12);
+  const mp::reactive::ReactiveResult by_default =
+      mp::reactive::reactiveDeviation(scene, scene.problem("crossing"), reactiveOptions());
   EXPECT_NEAR(by_default.trigger_distance_m, 1.16, 1e-12);
   // It reacts earlier than a rule triggered at the safety distance.
-  mp::ReactiveOptions late;
+  mp::reactive::ReactiveOptions late;
   late.trigger_distance_m = scene.safetyDistance();
-  const mp::ReactiveResult at_safety = mp::reactiveDeviation(scene, scene.problem("crossing"), reactiveOptions(), late);
+  const mp::reactive::ReactiveResult at_safety =
+      mp::reactive::reactiveDeviation(scene, scene.problem("crossing"), reactiveOptions(), late);
   ASSERT_FALSE(by_default.deviations.empty());
   ASSERT_FALSE(at_safety.deviations.empty());
   EXPECT_LT(by_default.deviations.front().first, at_safety.deviations.front().first);
@@ -135,14 +140,16 @@ TEST(Reactive, TriggerDistanceDefaultSceneKeyAndOption) {
   with_key.insert(at + key.size(), "reactive: {trigger_distance: 0.4}\n");
   const ms::Scene keyed = ms::Scene::fromString(with_key, "keyed.yaml", multiarm::test::sourcePath("environments"));
   EXPECT_EQ(keyed.reactiveTriggerDistance(), 0.4);
-  EXPECT_EQ(mp::reactiveDeviation(keyed, keyed.problem("crossing"), reactiveOptions()).trigger_distance_m, 0.4);
-  mp::PlanOptions option = reactiveOptions();
+  EXPECT_EQ(mp::reactive::reactiveDeviation(keyed, keyed.problem("crossing"), reactiveOptions()).trigger_distance_m,
+            0.4);
+  mp::types::PlanOptions option = reactiveOptions();
   option.reactive_trigger_distance_m = 0.6;
   EXPECT_NE(mp::plan(keyed, "crossing", option).report.method.find("trigger distance 0.6 m"), std::string::npos);
 
-  mp::ReactiveOptions below;
+  mp::reactive::ReactiveOptions below;
   below.trigger_distance_m = 0.05;
-  EXPECT_THROW(mp::reactiveDeviation(scene, scene.problem("crossing"), reactiveOptions(), below), multiarm::Error);
+  EXPECT_THROW(mp::reactive::reactiveDeviation(scene, scene.problem("crossing"), reactiveOptions(), below),
+               multiarm::Error);
   std::string bad = yaml;
   bad.insert(at + key.size(), "reactive: {trigger_distance: 0.05}\n");
   try {

@@ -25,9 +25,9 @@ scene::Scene edited(const std::string& from, const std::string& to) {
 }
 
 void expectError(const scene::Scene& scene, const std::string& survey, std::initializer_list<std::string> parts,
-                 const planning::SurveyOptions& options = {}) {
+                 const planning::survey::SurveyOptions& options = {}) {
   try {
-    planning::planSurvey(scene, survey, options);
+    planning::survey::planSurvey(scene, survey, options);
     FAIL() << "planned, expected an error containing " << *parts.begin();
   } catch (const Error& e) {
     const std::string msg = e.what();
@@ -95,10 +95,10 @@ TEST(SurveyBadInput, HomeInCollision) {
 TEST(SurveyBadInput, OptionsAndNames) {
   const auto& scene = test::sandPool();
   expectError(scene, "nope", {"no survey named 'nope'", "grid_common_offset, cmp_center"});
-  planning::SurveyOptions from;
+  planning::survey::SurveyOptions from;
   from.from_line = 12;
   expectError(scene, "grid_common_offset", {"from_line must be in [0, 11]", "(value: 12)"}, from);
-  planning::SurveyOptions spline;
+  planning::survey::SurveyOptions spline;
   spline.plan.profile = trajectory::ProfileType::CubicSpline;
   expectError(scene, "cmp_center", {"surveys[1](cmp_center)", "profile 'spline'", "(value: spline)"}, spline);
 }

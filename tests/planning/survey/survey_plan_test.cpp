@@ -16,7 +16,7 @@
 namespace {
 
 using namespace multiarm;
-using planning::SurveyResult;
+using planning::survey::SurveyResult;
 using scene::Scene;
 
 /// The shipped sand pool's text with @p from replaced by @p to inside its surveys block.
@@ -128,7 +128,7 @@ void expectGoodSurvey(const Scene& scene, const SurveyResult& r, double dense_dt
 
 TEST(SurveyPlan, ShippedGridContinuous) {
   const Scene& scene = test::sandPool();
-  const SurveyResult r = planning::planSurvey(scene, "grid_common_offset");
+  const SurveyResult r = planning::survey::planSurvey(scene, "grid_common_offset");
   EXPECT_EQ(r.figures.lines, 12);
   EXPECT_EQ(r.figures.stations, 12 * 61);
   EXPECT_EQ(r.transitions.size(), 13u);
@@ -142,7 +142,7 @@ TEST(SurveyPlan, ShippedGridContinuous) {
 
 TEST(SurveyPlan, ShippedCmpStep) {
   const Scene& scene = test::sandPool();
-  const SurveyResult r = planning::planSurvey(scene, "cmp_center");
+  const SurveyResult r = planning::survey::planSurvey(scene, "cmp_center");
   EXPECT_EQ(r.figures.stations, 25);
   expectGoodSurvey(scene, r, 2e-3);
   ASSERT_EQ(r.traces.size(), 25u);
@@ -161,11 +161,11 @@ TEST(SurveyPlan, ShippedGridStepAndCmpContinuous) {
                                    {"speed: 0.2\n    mode: continuous", "mode: step\n    dwell: 0.1"},
                                    {"from: 0.6, to: 3.0", "from: 0.8, to: 2.0"},
                                    {"mode: step\n    dwell: 0.2", "speed: 0.2\n    mode: continuous"}}));
-  const SurveyResult grid = planning::planSurvey(scene, "grid_common_offset");
+  const SurveyResult grid = planning::survey::planSurvey(scene, "grid_common_offset");
   EXPECT_EQ(grid.mode, scene::SurveyMode::Step);
   EXPECT_EQ(grid.figures.stations, 2 * 11);
   expectGoodSurvey(scene, grid, 2e-3);
-  const SurveyResult cmp = planning::planSurvey(scene, "cmp_center");
+  const SurveyResult cmp = planning::survey::planSurvey(scene, "cmp_center");
   EXPECT_EQ(cmp.mode, scene::SurveyMode::Continuous);
   expectGoodSurvey(scene, cmp, 2e-3);
   ASSERT_GE(cmp.trigger_times.size(), 2u);
@@ -178,7 +178,7 @@ TEST(SurveyPlan, SecondRigBothPatternsBothModes) {
     const Scene scene = twoGantries(mode);
     for (const std::string name : {"grid", "cmp"}) {
       SCOPED_TRACE(mode + " " + name);
-      const SurveyResult r = planning::planSurvey(scene, name);
+      const SurveyResult r = planning::survey::planSurvey(scene, name);
       expectGoodSurvey(scene, r, 2e-3);
     }
   }
@@ -186,9 +186,9 @@ TEST(SurveyPlan, SecondRigBothPatternsBothModes) {
 
 TEST(SurveyPlan, ResumesFromALine) {
   const Scene& scene = test::sandPool();
-  planning::SurveyOptions options;
+  planning::survey::SurveyOptions options;
   options.from_line = 10;
-  const SurveyResult r = planning::planSurvey(scene, "grid_common_offset", options);
+  const SurveyResult r = planning::survey::planSurvey(scene, "grid_common_offset", options);
   ASSERT_TRUE(r.solved()) << r.plan.reason;
   EXPECT_EQ(r.figures.lines, 2);
   EXPECT_EQ(r.stations.front().trace, 10 * 61);  // traces keep their numbers
@@ -198,8 +198,8 @@ TEST(SurveyPlan, ResumesFromALine) {
 
 TEST(SurveyPlan, Deterministic) {
   const Scene& scene = test::sandPool();
-  const SurveyResult a = planning::planSurvey(scene, "cmp_center");
-  const SurveyResult b = planning::planSurvey(scene, "cmp_center");
+  const SurveyResult a = planning::survey::planSurvey(scene, "cmp_center");
+  const SurveyResult b = planning::survey::planSurvey(scene, "cmp_center");
   ASSERT_TRUE(a.solved() && b.solved());
   ASSERT_EQ(a.plan.trajectories.size(), b.plan.trajectories.size());
   for (size_t r = 0; r < a.plan.trajectories.size(); ++r) {
@@ -216,14 +216,14 @@ TEST(SurveyPlan, Deterministic) {
 TEST(SurveyPlan, ToolPoseByResolvedRate) {
   const Scene& scene = test::sandPool();
   const auto& rx = scene.robots()[1];
-  const Eigen::Matrix3d level = planning::surveyToolOrientation(rx, Eigen::VectorXd::Zero(6));
+  const Eigen::Matrix3d level = planning::survey::surveyToolOrientation(rx, Eigen::VectorXd::Zero(6));
   Eigen::VectorXd q;
-  ASSERT_TRUE(planning::solveToolPose(rx, {7.0, 2.0, 0.65}, level, Eigen::VectorXd::Zero(6), q));
+  ASSERT_TRUE(planning::survey::solveToolPose(rx, {7.0, 2.0, 0.65}, level, Eigen::VectorXd::Zero(6), q));
   // Tool at wrist zero = (9.5 - y, 0.5 + x, 1.15 - z) (the scene's comment).
   EXPECT_NEAR(q[0], 1.5, 1e-9);
   EXPECT_NEAR(q[1], 2.5, 1e-9);
   EXPECT_NEAR(q[2], 0.5, 1e-9);
-  EXPECT_FALSE(planning::solveToolPose(rx, {3.0, 2.0, 0.65}, level, Eigen::VectorXd::Zero(6), q));  // x < 4.5
+  EXPECT_FALSE(planning::survey::solveToolPose(rx, {3.0, 2.0, 0.65}, level, Eigen::VectorXd::Zero(6), q));  // x < 4.5
 }
 
 }  // namespace

@@ -62,15 +62,15 @@ ms::Scene scene(const std::string& yaml, const std::string& name) {
   return ms::Scene::fromString(yaml, name + ".yaml", sourcePath("environments"));
 }
 
-mp::PlanOptions timeAdjustOptions() {
-  mp::PlanOptions o;
-  o.strategy = mp::Strategy::TimeAdjustment;
+mp::types::PlanOptions timeAdjustOptions() {
+  mp::types::PlanOptions o;
+  o.strategy = mp::types::Strategy::TimeAdjustment;
   return o;
 }
 
 TEST(TimeAdjustability, RearEndIsNotAdjustableByTheRuleButADelaySolvesIt) {
   const ms::Scene s = scene(kRearEnd, "rear_end");
-  const mp::TimeAdjustability a = mp::timeAdjustability(s, s.problem("rear_end"));
+  const mp::time_adjustment::TimeAdjustability a = mp::time_adjustment::timeAdjustability(s, s.problem("rear_end"));
   EXPECT_EQ(a.collision_type, mc::CollisionType::SanDiego);
   EXPECT_FALSE(a.rule_time_adjustable);
   EXPECT_TRUE(a.time_adjustable) << a.reason;
@@ -78,8 +78,8 @@ TEST(TimeAdjustability, RearEndIsNotAdjustableByTheRuleButADelaySolvesIt) {
   ASSERT_TRUE(a.solved) << a.reason;
   EXPECT_GT(a.delay_s, 0.5);  // the rear robot waits for the front one to get ahead
   // plan() agrees and its plan is collision-free by an independent dense check.
-  const mp::PlanResult p = mp::plan(s, "rear_end", timeAdjustOptions());
-  ASSERT_EQ(p.status, mp::PlanStatus::Solved) << p.reason;
+  const mp::types::PlanResult p = mp::plan(s, "rear_end", timeAdjustOptions());
+  ASSERT_EQ(p.status, mp::types::PlanStatus::Solved) << p.reason;
   EXPECT_EQ(p.collision_type, a.collision_type);
   const multiarm::test::DenseCheck dense = multiarm::test::denseCheck(s, p.trajectories);
   EXPECT_TRUE(dense.clean()) << dense.what << " at " << dense.first_violation;
@@ -87,22 +87,22 @@ TEST(TimeAdjustability, RearEndIsNotAdjustableByTheRuleButADelaySolvesIt) {
 
 TEST(TimeAdjustability, ObtusePassAlongOneLineHasNoSchedule) {
   const ms::Scene s = scene(kNearlyHeadOn, "nearly_head_on");
-  const mp::TimeAdjustability a = mp::timeAdjustability(s, s.problem("pass_168"));
+  const mp::time_adjustment::TimeAdjustability a = mp::time_adjustment::timeAdjustability(s, s.problem("pass_168"));
   EXPECT_EQ(a.collision_type, mc::CollisionType::Obtuse);
   EXPECT_TRUE(a.rule_time_adjustable);
   EXPECT_FALSE(a.time_adjustable);
   EXPECT_FALSE(a.rule_agrees);
   EXPECT_FALSE(a.solved);
   EXPECT_NE(a.reason.find("no schedule"), std::string::npos) << a.reason;
-  const mp::PlanResult p = mp::plan(s, "pass_168", timeAdjustOptions());
-  EXPECT_EQ(p.status, mp::PlanStatus::NoSolution) << p.reason;
+  const mp::types::PlanResult p = mp::plan(s, "pass_168", timeAdjustOptions());
+  EXPECT_EQ(p.status, mp::types::PlanStatus::NoSolution) << p.reason;
   EXPECT_EQ(p.collision_type, mc::CollisionType::Obtuse);
 }
 
 // The shipped perpendicular crossing: rule and map agree.
 TEST(TimeAdjustability, ThesisCrossingRuleAndMapAgree) {
   const ms::Scene s = ms::Scene::fromFile(sourcePath("environments/thesis_robots.yaml"));
-  const mp::TimeAdjustability a = mp::timeAdjustability(s, s.problem("crossing"));
+  const mp::time_adjustment::TimeAdjustability a = mp::time_adjustment::timeAdjustability(s, s.problem("crossing"));
   EXPECT_EQ(a.collision_type, mc::CollisionType::Perpendicular);
   EXPECT_TRUE(a.time_adjustable) << a.reason;
   EXPECT_TRUE(a.rule_agrees);

@@ -25,15 +25,16 @@ struct Crossing {
     return std::hypot(gx, gy);
   }
   double clearance(double s1, double s2) const { return distance(s1, s2) - safety; }
-  mp::CollisionMap map(int depth, long* calls = nullptr) const {
-    mp::CollisionMapRequest req;
+  mp::time_adjustment::CollisionMap map(int depth, long* calls = nullptr) const {
+    mp::time_adjustment::CollisionMapRequest req;
     req.max_depth = depth;
-    return mp::CollisionMap::compute(
+    return mp::time_adjustment::CollisionMap::compute(
         [this, calls](double s1, double s2, double) {
           if (calls) ++*calls;
           return clearance(s1, s2);
         },
-        mp::DisplacementBound::linear(2 * L), mp::DisplacementBound::linear(2 * L), req);
+        mp::time_adjustment::DisplacementBound::linear(2 * L), mp::time_adjustment::DisplacementBound::linear(2 * L),
+        req);
   }
 };
 
@@ -45,9 +46,9 @@ double interpolate(const std::vector<double>& ts, const std::vector<double>& v, 
   return v.back();
 }
 
-bool pointBlocked(const mp::CollisionMap& m, double s1, double s2) {
+bool pointBlocked(const mp::time_adjustment::CollisionMap& m, double s1, double s2) {
   // A point is free when it lies in some free closed leaf.
-  for (const mp::MapCell& c : m.leaves()) {
+  for (const mp::time_adjustment::MapCell& c : m.leaves()) {
     const double h = m.cellSize();
     if (c.free && s1 >= c.i * h && s1 <= (c.i + c.size) * h && s2 >= c.j * h && s2 <= (c.j + c.size) * h) return false;
   }
@@ -58,7 +59,7 @@ bool pointBlocked(const mp::CollisionMap& m, double s1, double s2) {
 
 TEST(CollisionMap, SoundAgainstAnalyticRegion) {
   const Crossing cx;
-  const mp::CollisionMap m = cx.map(7);
+  const mp::time_adjustment::CollisionMap m = cx.map(7);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int colliding = 0;
@@ -71,7 +72,7 @@ TEST(CollisionMap, SoundAgainstAnalyticRegion) {
   }
   EXPECT_GT(colliding, 100);  // the case does have an obstacle region
   // Every free leaf is free at its corners and centre too (exact check of what was certified).
-  for (const mp::MapCell& c : m.leaves()) {
+  for (const mp::time_adjustment::MapCell& c : m.leaves()) {
     if (!c.free) continue;
     const double h = m.cellSize();
     for (double fx : {0.0, 0.5, 1.0})
@@ -83,7 +84,7 @@ TEST(CollisionMap, TightAgainstAnalyticRegion) {
   const Crossing cx;
   long calls = 0;
   const int depth = 7;
-  const mp::CollisionMap m = cx.map(depth, &calls);
+  const mp::time_adjustment::CollisionMap m = cx.map(depth, &calls);
   const int n = m.resolution();
   const double h = m.cellSize();
   // Analytic region: |ax| <= R + rho(|by|) ... measured by fine sampling of the exact clearance.
@@ -111,28 +112,30 @@ TEST(CollisionMap, TightAgainstAnalyticRegion) {
 }
 
 TEST(CollisionMap, EmptyWhenFarApart) {
-  mp::CollisionMapRequest req;
+  mp::time_adjustment::CollisionMapRequest req;
   req.max_depth = 6;
-  const mp::CollisionMap m =
-      mp::CollisionMap::compute([](double, double, double) { return 10.0; }, mp::DisplacementBound::linear(1.0),
-                                mp::DisplacementBound::linear(1.0), req);
+  const mp::time_adjustment::CollisionMap m = mp::time_adjustment::CollisionMap::compute(
+      [](double, double, double) { return 10.0; }, mp::time_adjustment::DisplacementBound::linear(1.0),
+      mp::time_adjustment::DisplacementBound::linear(1.0), req);
   EXPECT_TRUE(m.empty());
   EXPECT_TRUE(m.segmentFree(0, 0, 1, 1));
   EXPECT_LE(m.evaluations(), 16 + 5);  // min_depth 2: 16 cells, all certified at once
 }
 
 TEST(CollisionMap, RejectsBadRequests) {
-  mp::CollisionMapRequest req;
+  mp::time_adjustment::CollisionMapRequest req;
   req.max_depth = 0;
   auto f = [](double, double, double) { return 1.0; };
-  EXPECT_THROW(mp::CollisionMap::compute(f, mp::DisplacementBound::linear(1), mp::DisplacementBound::linear(1), req),
+  EXPECT_THROW(mp::time_adjustment::CollisionMap::compute(f, mp::time_adjustment::DisplacementBound::linear(1),
+                                                          mp::time_adjustment::DisplacementBound::linear(1), req),
                multiarm::Error);
-  EXPECT_THROW(mp::DisplacementBound::linear(-1.0), multiarm::Error);
-  EXPECT_THROW(mp::DisplacementBound::fromSamples({0.0, 1.0, 0.5}), multiarm::Error);
+  EXPECT_THROW(mp::time_adjustment::DisplacementBound::linear(-1.0), multiarm::Error);
+  EXPECT_THROW(mp::time_adjustment::DisplacementBound::fromSamples({0.0, 1.0, 0.5}), multiarm::Error);
 }
 
 TEST(DisplacementBound, SamplesAndRadius) {
-  const mp::DisplacementBound b = mp::DisplacementBound::fromSamples({0.0, 1.0, 1.0, 3.0});
+  const mp::time_adjustment::DisplacementBound b =
+      mp::time_adjustment::DisplacementBound::fromSamples({0.0, 1.0, 1.0, 3.0});
   EXPECT_DOUBLE_EQ(b(0.0), 0.0);
   EXPECT_DOUBLE_EQ(b(1.0 / 6.0), 0.5);
   EXPECT_DOUBLE_EQ(b(0.5), 1.0);
@@ -143,10 +146,10 @@ TEST(DisplacementBound, SamplesAndRadius) {
 TEST(Schedule, MinimumDelayMatchesAnalytic) {
   Crossing cx;
   cx.safety = 0.0;  // squares: collision iff both boxes are within R of the origin at once
-  const mp::CollisionMap m = cx.map(8);
+  const mp::time_adjustment::CollisionMap m = cx.map(8);
   const double T = 2.0;
-  const mp::AxisTiming a{T, true}, b{T, true};
-  const mp::Schedule s = mp::minimumDelaySchedule(m, a, b);
+  const mp::time_adjustment::AxisTiming a{T, true}, b{T, true};
+  const mp::time_adjustment::Schedule s = mp::time_adjustment::minimumDelaySchedule(m, a, b);
   ASSERT_TRUE(s.found) << s.reason;
   // A is inside |x| <= R on [(L-R)/v, (L+R)/v], B likewise shifted by Δ: Δ_min = 2R/v.
   const double R = cx.ra + cx.rb, v = 2 * cx.L / T;
@@ -165,12 +168,12 @@ TEST(Schedule, MinimumDelayMatchesAnalytic) {
 
 TEST(Schedule, SpaceTimeNoWorseThanDelayAndFree) {
   const Crossing cx;
-  const mp::CollisionMap m = cx.map(7);
-  const mp::AxisTiming a{2.0, true}, b{3.0, true};
-  const mp::Schedule d = mp::minimumDelaySchedule(m, a, b);
-  mp::SpaceTimeRequest req;
+  const mp::time_adjustment::CollisionMap m = cx.map(7);
+  const mp::time_adjustment::AxisTiming a{2.0, true}, b{3.0, true};
+  const mp::time_adjustment::Schedule d = mp::time_adjustment::minimumDelaySchedule(m, a, b);
+  mp::time_adjustment::SpaceTimeRequest req;
   req.margin_cells = 0;
-  const mp::Schedule st = mp::spaceTimeSchedule(m, a, b, req);
+  const mp::time_adjustment::Schedule st = mp::time_adjustment::spaceTimeSchedule(m, a, b, req);
   ASSERT_TRUE(d.found);
   ASSERT_TRUE(st.found) << st.reason;
   // The delay line is one of the monotone paths (up to a grid step per axis).
@@ -190,12 +193,12 @@ TEST(Schedule, SpaceTimeNoWorseThanDelayAndFree) {
 
 TEST(Schedule, FixedAxisKeepsItsTiming) {
   const Crossing cx;
-  const mp::CollisionMap m = cx.map(7);
-  const mp::AxisTiming fixed{2.0, false}, moving{2.0, true};
-  const mp::Schedule st = mp::spaceTimeSchedule(m, fixed, moving);
+  const mp::time_adjustment::CollisionMap m = cx.map(7);
+  const mp::time_adjustment::AxisTiming fixed{2.0, false}, moving{2.0, true};
+  const mp::time_adjustment::Schedule st = mp::time_adjustment::spaceTimeSchedule(m, fixed, moving);
   ASSERT_TRUE(st.found) << st.reason;
   for (std::size_t k = 0; k < st.t.size(); ++k) EXPECT_NEAR(st.tau1[k], std::min(st.t[k], 2.0), 1e-9);
-  const mp::Schedule d = mp::minimumDelaySchedule(m, fixed, moving);
+  const mp::time_adjustment::Schedule d = mp::time_adjustment::minimumDelaySchedule(m, fixed, moving);
   ASSERT_TRUE(d.found);
   EXPECT_EQ(d.delayed_axis, 1);
 }
@@ -203,14 +206,14 @@ TEST(Schedule, FixedAxisKeepsItsTiming) {
 TEST(Schedule, BlockedStartHasNoSchedule) {
   // Obstacle over the whole left edge: robot 1 at its start blocks robot 2's whole path, and
   // robot 2 anywhere blocks robot 1 leaving: no timing helps.
-  mp::CollisionMapRequest req;
+  mp::time_adjustment::CollisionMapRequest req;
   req.max_depth = 5;
-  const mp::CollisionMap m =
-      mp::CollisionMap::compute([](double s1, double, double) { return s1 < 0.3 ? -1.0 : 1.0; },
-                                mp::DisplacementBound::linear(1.0), mp::DisplacementBound::linear(1.0), req);
-  const mp::AxisTiming a{1.0, true}, b{1.0, true};
-  EXPECT_FALSE(mp::minimumDelaySchedule(m, a, b).found);
-  const mp::Schedule st = mp::spaceTimeSchedule(m, a, b);
+  const mp::time_adjustment::CollisionMap m = mp::time_adjustment::CollisionMap::compute(
+      [](double s1, double, double) { return s1 < 0.3 ? -1.0 : 1.0; },
+      mp::time_adjustment::DisplacementBound::linear(1.0), mp::time_adjustment::DisplacementBound::linear(1.0), req);
+  const mp::time_adjustment::AxisTiming a{1.0, true}, b{1.0, true};
+  EXPECT_FALSE(mp::time_adjustment::minimumDelaySchedule(m, a, b).found);
+  const mp::time_adjustment::Schedule st = mp::time_adjustment::spaceTimeSchedule(m, a, b);
   EXPECT_FALSE(st.found);
   EXPECT_FALSE(st.reason.empty());
 }
@@ -218,7 +221,7 @@ TEST(Schedule, BlockedStartHasNoSchedule) {
 TEST(SmoothTiming, C2MonotoneAndClose) {
   const std::vector<double> t{0.0, 0.5, 1.2, 2.0, 2.4}, tau{0.0, 0.5, 0.5, 1.3, 1.5};
   const double window = 0.2;
-  const tr::PiecewisePolynomial s = mp::smoothTiming(t, tau, window);
+  const tr::PiecewisePolynomial s = mp::time_adjustment::smoothTiming(t, tau, window);
   EXPECT_NEAR(s.position(0.0), 0.0, 1e-12);
   EXPECT_NEAR(s.velocity(0.0), 0.0, 1e-12);
   EXPECT_NEAR(s.endTime(), t.back() + window, 1e-9);
@@ -248,8 +251,9 @@ TEST(SmoothTiming, C2MonotoneAndClose) {
 
 TEST(ComposeTiming, EqualsNominalAtSmoothedTime) {
   const tr::PiecewisePolynomial p = tr::profile434(Eigen::Vector4d(0.0, 0.2, 0.9, 1.0), Eigen::Vector3d(0.5, 1.0, 0.5));
-  const tr::PiecewisePolynomial timing = mp::smoothTiming({0.0, 0.8, 1.5, 2.9}, {0.0, 0.8, 0.8, 2.0}, 0.1);
-  const tr::PiecewisePolynomial q = mp::composeTiming(p, timing);
+  const tr::PiecewisePolynomial timing =
+      mp::time_adjustment::smoothTiming({0.0, 0.8, 1.5, 2.9}, {0.0, 0.8, 0.8, 2.0}, 0.1);
+  const tr::PiecewisePolynomial q = mp::time_adjustment::composeTiming(p, timing);
   for (int k = 0; k <= 500; ++k) {
     const double t = q.endTime() * k / 500.0;
     EXPECT_NEAR(q.position(t), p.position(timing.position(t)), 1e-9);

@@ -30,9 +30,9 @@ namespace {
 
 using multiarm::test::sandPool;
 
-mp::PlanOptions timeAdjustOptions() {
-  mp::PlanOptions o;
-  o.strategy = mp::Strategy::TimeAdjustment;
+mp::types::PlanOptions timeAdjustOptions() {
+  mp::types::PlanOptions o;
+  o.strategy = mp::types::Strategy::TimeAdjustment;
   return o;
 }
 
@@ -54,8 +54,8 @@ double denseViolation(const ms::Scene& scene, const std::vector<tr::JointTraject
   return -1.0;
 }
 
-void expectSolvedAndClean(const ms::Scene& scene, const mp::PlanResult& p) {
-  ASSERT_EQ(p.status, mp::PlanStatus::Solved) << p.reason;
+void expectSolvedAndClean(const ms::Scene& scene, const mp::types::PlanResult& p) {
+  ASSERT_EQ(p.status, mp::types::PlanStatus::Solved) << p.reason;
   ASSERT_EQ(p.trajectories.size(), static_cast<std::size_t>(scene.robotCount()));
   EXPECT_TRUE(p.report.certified);
   EXPECT_GT(p.report.min_clearance_m, 0.0);
@@ -103,14 +103,15 @@ class SandPoolTimeAdjustment : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(SandPoolTimeAdjustment, SolvedCleanAndDelayNearTrueMinimum) {
   const ms::Scene& scene = sandPool();
-  mp::PlanOptions o = timeAdjustOptions();
-  o.time_adjustment.schedule = mp::ScheduleMethod::MinimumDelay;
-  const mp::TimeAdjustmentResult r = mp::timeAdjust(scene, scene.problem(GetParam()), o);
+  mp::types::PlanOptions o = timeAdjustOptions();
+  o.time_adjustment.schedule = mp::types::ScheduleMethod::MinimumDelay;
+  const mp::time_adjustment::TimeAdjustmentResult r =
+      mp::time_adjustment::timeAdjust(scene, scene.problem(GetParam()), o);
   expectSolvedAndClean(scene, r.plan);
   EXPECT_TRUE(mc::timeAdjustable(r.plan.collision_type));
   EXPECT_NE(r.plan.collision_type, mc::CollisionType::None);  // the unadjusted motion does collide
   ASSERT_EQ(r.steps.size(), 1u);
-  const mp::Schedule& s = r.steps[0].chosen;
+  const mp::time_adjustment::Schedule& s = r.steps[0].chosen;
   ASSERT_EQ(s.method, "delay");
   ASSERT_GE(s.delayed_axis, 0);
   const int late = s.delayed_axis == 1 ? r.steps[0].robot : r.steps[0].fixed[0];
@@ -131,9 +132,10 @@ INSTANTIATE_TEST_SUITE_P(Problems, SandPoolTimeAdjustment, ::testing::Values("cr
 
 TEST(TimeAdjustment, SpaceTimeScheduleIsSmoothAndClean) {
   const ms::Scene& scene = sandPool();
-  mp::PlanOptions o = timeAdjustOptions();
-  o.time_adjustment.schedule = mp::ScheduleMethod::SpaceTime;
-  const mp::TimeAdjustmentResult r = mp::timeAdjust(scene, scene.problem("crossing"), o);
+  mp::types::PlanOptions o = timeAdjustOptions();
+  o.time_adjustment.schedule = mp::types::ScheduleMethod::SpaceTime;
+  const mp::time_adjustment::TimeAdjustmentResult r =
+      mp::time_adjustment::timeAdjust(scene, scene.problem("crossing"), o);
   expectSolvedAndClean(scene, r.plan);
   ASSERT_EQ(r.steps.size(), 1u);
   EXPECT_EQ(r.steps[0].chosen.method, "space-time");
@@ -149,24 +151,27 @@ TEST(TimeAdjustment, SpaceTimeScheduleIsSmoothAndClean) {
 
 TEST(TimeAdjustment, BestKeepsTheShorterMakespan) {
   const ms::Scene& scene = sandPool();
-  const mp::TimeAdjustmentResult r = mp::timeAdjust(scene, scene.problem("crossing"), timeAdjustOptions());
+  const mp::time_adjustment::TimeAdjustmentResult r =
+      mp::time_adjustment::timeAdjust(scene, scene.problem("crossing"), timeAdjustOptions());
   expectSolvedAndClean(scene, r.plan);
   ASSERT_EQ(r.steps.size(), 1u);
-  const mp::CoordinationStep& st = r.steps[0];
+  const mp::time_adjustment::CoordinationStep& st = r.steps[0];
   ASSERT_TRUE(st.delay.found);
   ASSERT_TRUE(st.space_time.found);
-  mp::PlanOptions only = timeAdjustOptions();
-  only.time_adjustment.schedule = mp::ScheduleMethod::MinimumDelay;
-  const double delay_makespan = mp::timeAdjust(scene, scene.problem("crossing"), only).plan.report.makespan_s;
-  only.time_adjustment.schedule = mp::ScheduleMethod::SpaceTime;
-  const double st_makespan = mp::timeAdjust(scene, scene.problem("crossing"), only).plan.report.makespan_s;
+  mp::types::PlanOptions only = timeAdjustOptions();
+  only.time_adjustment.schedule = mp::types::ScheduleMethod::MinimumDelay;
+  const double delay_makespan =
+      mp::time_adjustment::timeAdjust(scene, scene.problem("crossing"), only).plan.report.makespan_s;
+  only.time_adjustment.schedule = mp::types::ScheduleMethod::SpaceTime;
+  const double st_makespan =
+      mp::time_adjustment::timeAdjust(scene, scene.problem("crossing"), only).plan.report.makespan_s;
   EXPECT_NEAR(r.plan.report.makespan_s, std::min(delay_makespan, st_makespan), 1e-9);
 }
 
 TEST(TimeAdjustment, HeadOnHasNoSolution) {
   const ms::Scene& scene = sandPool();
-  const mp::PlanResult p = mp::plan(scene, "head_on", timeAdjustOptions());
-  EXPECT_EQ(p.status, mp::PlanStatus::NoSolution);
+  const mp::types::PlanResult p = mp::plan(scene, "head_on", timeAdjustOptions());
+  EXPECT_EQ(p.status, mp::types::PlanStatus::NoSolution);
   EXPECT_EQ(p.collision_type, mc::CollisionType::HeadOn);
   EXPECT_TRUE(p.trajectories.empty());
   EXPECT_NE(p.reason.find("head-on"), std::string::npos) << p.reason;
@@ -176,8 +181,8 @@ TEST(TimeAdjustment, SanDiegoHasNoSolution) {
   // The receiver starts 1 m behind the transmitter on the same line and must end 1.5 m beyond
   // the transmitter's goal: it has to pass it, which no timing allows.
   const ms::Scene& scene = sandPool();
-  const mp::PlanResult p = mp::plan(scene, "san_diego", timeAdjustOptions());
-  EXPECT_EQ(p.status, mp::PlanStatus::NoSolution);
+  const mp::types::PlanResult p = mp::plan(scene, "san_diego", timeAdjustOptions());
+  EXPECT_EQ(p.status, mp::types::PlanStatus::NoSolution);
   EXPECT_EQ(p.collision_type, mc::CollisionType::SanDiego);
   EXPECT_TRUE(p.trajectories.empty());
   EXPECT_FALSE(p.reason.empty());
@@ -189,12 +194,13 @@ TEST(TimeAdjustment, ThreeGantries) {
   // only the pairs of the robot being scheduled with the scheduled ones).
   for (const char* name : {"three_way", "parallel_scan"}) {
     SCOPED_TRACE(name);
-    const mp::TimeAdjustmentResult r = mp::timeAdjust(scene, scene.problem(name), timeAdjustOptions());
+    const mp::time_adjustment::TimeAdjustmentResult r =
+        mp::time_adjustment::timeAdjust(scene, scene.problem(name), timeAdjustOptions());
     expectSolvedAndClean(scene, r.plan);
     EXPECT_EQ(r.steps.size(), 2u);
   }
   // Side-by-side scans never meet: nothing to adjust.
-  const mp::PlanResult p = mp::plan(scene, "parallel_scan", timeAdjustOptions());
+  const mp::types::PlanResult p = mp::plan(scene, "parallel_scan", timeAdjustOptions());
   ASSERT_TRUE(p.solved()) << p.reason;
   for (double d : p.report.start_delays_s) EXPECT_NEAR(d, 0.0, 1e-9);
 }
@@ -203,11 +209,12 @@ TEST(TimeAdjustment, ThreeGantries) {
 // detour against the static scene, and the coordination works on that path.
 TEST(TimeAdjustment, PortalCellUsesTheStaticDetourAsTheLoadersPath) {
   const ms::Scene scene = ms::Scene::fromFile(sourcePath("environments/portal_cell.yaml"));
-  const mp::TimeAdjustmentResult r = mp::timeAdjust(scene, scene.problem("transfer"), timeAdjustOptions());
+  const mp::time_adjustment::TimeAdjustmentResult r =
+      mp::time_adjustment::timeAdjust(scene, scene.problem("transfer"), timeAdjustOptions());
   expectSolvedAndClean(scene, r.plan);
   ASSERT_EQ(r.fixed_kinds.size(), 2u);
-  EXPECT_EQ(r.fixed_kinds[0], mp::FixedPathKind::StaticDetour);
-  EXPECT_NE(r.fixed_kinds[1], mp::FixedPathKind::StaticDetour);
+  EXPECT_EQ(r.fixed_kinds[0], mp::fixed_paths::FixedPathKind::StaticDetour);
+  EXPECT_NE(r.fixed_kinds[1], mp::fixed_paths::FixedPathKind::StaticDetour);
   EXPECT_NE(r.plan.report.method.find("static detour for loader"), std::string::npos) << r.plan.report.method;
   // The coordinated loader follows its fixed path: the same positions, only retimed. Sample the
   // plan densely and find each sample on the nominal path (monotone in time).
@@ -233,8 +240,8 @@ TEST(TimeAdjustment, KnotInsideAnObstacleIsNoSolution) {
   ASSERT_NE(at, std::string::npos);
   yaml.replace(at, from.size(), "loader:   [2.0, 1.25, 0.45, 0.0, 0.0, 0.0]\n    goal:");
   const ms::Scene scene = ms::Scene::fromString(yaml, "knot_in_press.yaml", sourcePath("environments"));
-  const mp::PlanResult p = mp::plan(scene, "transfer", timeAdjustOptions());
-  EXPECT_EQ(p.status, mp::PlanStatus::NoSolution);
+  const mp::types::PlanResult p = mp::plan(scene, "transfer", timeAdjustOptions());
+  EXPECT_EQ(p.status, mp::types::PlanStatus::NoSolution);
   EXPECT_TRUE(p.trajectories.empty());
   EXPECT_NE(p.reason.find("set_down"), std::string::npos) << p.reason;
   EXPECT_NE(p.reason.find("press"), std::string::npos) << p.reason;
@@ -242,21 +249,21 @@ TEST(TimeAdjustment, KnotInsideAnObstacleIsNoSolution) {
 
 TEST(TimeAdjustment, PriorityOrderIsValidated) {
   const ms::Scene& scene = sandPool();
-  mp::PlanOptions o = timeAdjustOptions();
+  mp::types::PlanOptions o = timeAdjustOptions();
   o.priority = {0, 0};
   EXPECT_THROW(mp::plan(scene, "crossing", o), multiarm::Error);
   o.priority = {1};
   EXPECT_THROW(mp::plan(scene, "crossing", o), multiarm::Error);
   o.priority = {1, 0};
-  const mp::PlanResult p = mp::plan(scene, "crossing", o);
+  const mp::types::PlanResult p = mp::plan(scene, "crossing", o);
   EXPECT_TRUE(p.solved()) << p.reason;
   EXPECT_THROW(mp::plan(scene, "no_such_problem", o), multiarm::Error);
 }
 
 TEST(TimeAdjustment, DeterministicReport) {
   const ms::Scene& scene = sandPool();
-  const mp::PlanResult a = mp::plan(scene, "acute", timeAdjustOptions());
-  const mp::PlanResult b = mp::plan(scene, "acute", timeAdjustOptions());
+  const mp::types::PlanResult a = mp::plan(scene, "acute", timeAdjustOptions());
+  const mp::types::PlanResult b = mp::plan(scene, "acute", timeAdjustOptions());
   ASSERT_TRUE(a.solved());
   EXPECT_EQ(a.report.makespan_s, b.report.makespan_s);
   EXPECT_EQ(a.report.collision_checks, b.report.collision_checks);
@@ -266,9 +273,10 @@ TEST(TimeAdjustment, DeterministicReport) {
 TEST(Certification, RejectsCollidingSynchronousMotion) {
   // The unadjusted crossing collides: the certifier must say so, with a time.
   const ms::Scene& scene = sandPool();
-  const mp::TimeAdjustmentResult r = mp::timeAdjust(scene, scene.problem("crossing"), timeAdjustOptions());
+  const mp::time_adjustment::TimeAdjustmentResult r =
+      mp::time_adjustment::timeAdjust(scene, scene.problem("crossing"), timeAdjustOptions());
   mc::CollisionWorld world(scene);
-  const mp::CertificationResult c = mp::certifyTrajectories(world, r.nominal);
+  const mp::certification::CertificationResult c = mp::certification::certifyTrajectories(world, r.nominal);
   EXPECT_FALSE(c.certified);
   EXPECT_FALSE(c.collision_free);
   EXPECT_TRUE(c.within_limits);
@@ -277,67 +285,67 @@ TEST(Certification, RejectsCollidingSynchronousMotion) {
   // Stopped at a contact, or where the clearance got too small to step over (min_time_step_s).
   EXPECT_LT(c.min_clearance_m, 1e-3);
   // ... and accept the plan.
-  const mp::CertificationResult ok = mp::certifyTrajectories(world, r.plan.trajectories);
+  const mp::certification::CertificationResult ok = mp::certification::certifyTrajectories(world, r.plan.trajectories);
   EXPECT_TRUE(ok.certified) << ok.violation;
   EXPECT_TRUE(std::isnan(ok.first_violation_time_s));
   // A trajectory sped up past its limits is rejected as such.
   std::vector<tr::JointTrajectory> fast = r.plan.trajectories;
   fast[0] = fast[0].timeScaled(0.3);
-  const mp::CertificationResult bad = mp::certifyTrajectories(world, fast);
+  const mp::certification::CertificationResult bad = mp::certification::certifyTrajectories(world, fast);
   EXPECT_FALSE(bad.within_limits);
   EXPECT_FALSE(bad.certified);
-  EXPECT_THROW(mp::certifyTrajectories(world, {r.plan.trajectories[0]}), multiarm::Error);
+  EXPECT_THROW(mp::certification::certifyTrajectories(world, {r.plan.trajectories[0]}), multiarm::Error);
 }
 
 TEST(TimeAdjustPlanner, SolvesCrossingAsAnOmplPlanner) {
   const ms::Scene& scene = sandPool();
-  const auto si = mp::makeSpaceInformation(scene);
-  const auto& space = mp::compositeSpace(*si);
-  auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
-  ompl::base::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
+  const auto si = mp::ompl::makeSpaceInformation(scene);
+  const auto& space = mp::ompl::compositeSpace(*si);
+  auto pdef = std::make_shared<::ompl::base::ProblemDefinition>(si);
+  ::ompl::base::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
   space.fromVector(scene.problem("crossing").start, start.get());
   space.fromVector(scene.problem("crossing").goal, goal.get());
   pdef->setStartAndGoalStates(start, goal);
-  auto planner = std::make_shared<mp::TimeAdjustPlanner>(si, scene);
+  auto planner = std::make_shared<mp::ompl_planners::TimeAdjustPlanner>(si, scene);
   EXPECT_EQ(planner->getName(), "TimeAdjustment");
   planner->setProblemDefinition(pdef);
   planner->setup();
-  const ompl::base::PlannerStatus status = planner->solve(1.0);
-  ASSERT_EQ(status, ompl::base::PlannerStatus::EXACT_SOLUTION);
+  const ::ompl::base::PlannerStatus status = planner->solve(1.0);
+  ASSERT_EQ(status, ::ompl::base::PlannerStatus::EXACT_SOLUTION);
   EXPECT_TRUE(planner->lastResult().plan.solved());
   const auto path = pdef->getSolutionPath();
   ASSERT_TRUE(path);
-  const auto& geo = static_cast<const ompl::geometric::PathGeometric&>(*path);
+  const auto& geo = static_cast<const ::ompl::geometric::PathGeometric&>(*path);
   EXPECT_EQ(geo.getStateCount(), static_cast<std::size_t>(planner->pathSamples()));
   EXPECT_TRUE(multiarm::test::matrixNear(space.toVector(geo.getState(0)), scene.problem("crossing").start, 1e-9));
   EXPECT_TRUE(multiarm::test::matrixNear(space.toVector(geo.getState(geo.getStateCount() - 1)),
                                          scene.problem("crossing").goal, 1e-9));
-  ompl::base::PlannerData data(si);
+  ::ompl::base::PlannerData data(si);
   planner->getPlannerData(data);
   EXPECT_EQ(data.numVertices(), geo.getStateCount());
 
   // head_on: no schedule, reported as ABORT with the reason kept.
-  auto pdef2 = std::make_shared<ompl::base::ProblemDefinition>(si);
+  auto pdef2 = std::make_shared<::ompl::base::ProblemDefinition>(si);
   space.fromVector(scene.problem("head_on").start, start.get());
   space.fromVector(scene.problem("head_on").goal, goal.get());
   pdef2->setStartAndGoalStates(start, goal);
   planner->clear();
   planner->setProblemDefinition(pdef2);
-  EXPECT_EQ(planner->solve(1.0), ompl::base::PlannerStatus::ABORT);
-  EXPECT_EQ(planner->lastResult().plan.status, mp::PlanStatus::NoSolution);
+  EXPECT_EQ(planner->solve(1.0), ::ompl::base::PlannerStatus::ABORT);
+  EXPECT_EQ(planner->lastResult().plan.status, mp::types::PlanStatus::NoSolution);
 
   // The termination condition is honoured: already true, nothing runs; true from its second
   // question on (after the fixed paths, before the first priority order), the run stops.
   planner->clear();
   planner->setProblemDefinition(pdef);
-  EXPECT_EQ(planner->solve(ompl::base::PlannerTerminationCondition([] { return true; })),
-            ompl::base::PlannerStatus::TIMEOUT);
+  EXPECT_EQ(planner->solve(::ompl::base::PlannerTerminationCondition([] { return true; })),
+            ::ompl::base::PlannerStatus::TIMEOUT);
   int asked = 0;
   planner->clear();
   planner->setProblemDefinition(pdef);
-  EXPECT_EQ(planner->solve(ompl::base::PlannerTerminationCondition([&asked] { return ++asked > 1; })),
-            ompl::base::PlannerStatus::TIMEOUT);
-  EXPECT_EQ(planner->lastResult().plan.status, mp::PlanStatus::Failed);
+  EXPECT_EQ(planner->solve(::ompl::base::PlannerTerminationCondition([&asked] { return ++asked > 1; })),
+            ::ompl::base::PlannerStatus::TIMEOUT);
+  EXPECT_EQ(planner->lastResult().plan.status, mp::types::PlanStatus::Failed);
   EXPECT_NE(planner->lastResult().plan.reason.find("stopped by the termination condition"), std::string::npos)
       << planner->lastResult().plan.reason;
 }

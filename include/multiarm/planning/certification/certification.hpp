@@ -40,7 +40,7 @@ namespace multiarm::collision {
 class CollisionWorld;
 }
 
-namespace multiarm::planning {
+namespace multiarm::planning::certification {
 
 /// What the certifier found.
 struct CertificationResult {
@@ -81,7 +81,7 @@ std::string continuityViolation(const trajectory::PiecewisePolynomial& p, double
 /// @throws multiarm::Error when the count or a certified trajectory's dof does not match the scene.
 CertificationResult certifyTrajectories(collision::CollisionWorld& world,
                                         const trajectory::RobotTrajectories& trajectories,
-                                        const CertificationSettings& settings = {});
+                                        const types::CertificationSettings& settings = {});
 
 /// Certifies robot @p robot of world.scene() alone on @p trajectory against the obstacles and
 /// itself, in the world of the whole scene (the other robots are not posed): certifyTrajectories
@@ -89,6 +89,6 @@ CertificationResult certifyTrajectories(collision::CollisionWorld& world,
 /// @throws multiarm::Error on a robot index out of range or a dof mismatch.
 CertificationResult certifyRobotTrajectory(collision::CollisionWorld& world, int robot,
                                            const trajectory::JointTrajectory& trajectory,
-                                           CertificationSettings settings = {});
+                                           types::CertificationSettings settings = {});
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::certification

@@ -19,7 +19,7 @@
 
 #include "multiarm/collision/collision_world.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::certification {
 
 /// Options of certifySegment().
 struct SegmentCertificationRequest {
@@ -76,4 +76,4 @@ SegmentCertificationResult certifySegment(collision::CollisionWorld& world, cons
                                           const Eigen::Ref<const Eigen::VectorXd>& qb,
                                           const SegmentCertificationRequest& request = {});
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::certification

@@ -9,13 +9,13 @@ namespace multiarm::collision {
 class CollisionWorld;
 }
 
-namespace multiarm::planning {
+namespace multiarm::planning::certification {
 
 /// The robot–robot minimum distance and its closest bodies at planSampleTimes(@p result, @p dt)
 /// (robot masks, self and obstacles off); empty when there are no trajectories or fewer than
 /// two robots. @p queries, when given, is incremented by the distance queries made.
 /// @throws multiarm::Error when dt is not positive and finite.
-DistanceSeries distanceSeries(collision::CollisionWorld& world, const PlanResult& result, double dt,
-                              long* queries = nullptr);
+types::DistanceSeries distanceSeries(collision::CollisionWorld& world, const types::PlanResult& result, double dt,
+                                     long* queries = nullptr);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::certification

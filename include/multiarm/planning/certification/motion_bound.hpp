@@ -28,7 +28,7 @@
 
 #include "multiarm/scene/scene.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::certification {
 
 /// Bounds for one straight composite segment. All in metres per whole segment (s from 0 to 1);
 /// for a sub-interval of length Δs multiply by Δs.
@@ -99,4 +99,4 @@ double robotRobotMotionBound(const scene::Scene& scene, const Eigen::Ref<const E
 /// anywhere within the joint limits. @throws multiarm::Error on a wrong size.
 MotionBoundResult motionBoundForDelta(const scene::Scene& scene, const Eigen::Ref<const Eigen::VectorXd>& abs_delta);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::certification

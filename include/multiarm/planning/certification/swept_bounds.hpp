@@ -24,7 +24,7 @@ namespace multiarm::collision {
 class CollisionWorld;
 }
 
-namespace multiarm::planning {
+namespace multiarm::planning::certification {
 
 /// Samples along each trajectory of sweptBoxes().
 inline constexpr int kSweptSamples = 64;
@@ -44,4 +44,4 @@ double boxDistance(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b);
 /// distance): the only pairs that can interact.
 std::vector<std::pair<int, int>> interactingPairs(const std::vector<Eigen::AlignedBox3d>& boxes, double margin);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::certification

@@ -20,7 +20,7 @@
 #include "multiarm/planning/certification/verify_trajectories.hpp"
 #include "multiarm/trajectory/joint_trajectory.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::certification {
 
 /// Verifies @p trajectories (one per robot of @p scene, scene order, the robot's joint order).
 /// @p check_jerk: also the jerk limits (plans of the time-optimal profile enforce them).
@@ -32,4 +32,4 @@ TrajectoryVerification verifyExactTrajectories(const scene::Scene& scene,
                                                const VerificationSettings& settings = {}, bool check_jerk = false,
                                                const std::vector<SampledTrajectory>* samples = nullptr);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::certification

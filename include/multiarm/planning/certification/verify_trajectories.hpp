@@ -25,7 +25,7 @@
 
 #include "multiarm/scene/scene.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::certification {
 
 /// One robot's trajectory as samples (e.g. as read from a plan file by io::readPlanJson).
 /// Vectors are in the robot's joint order (Robot::jointNames()).
@@ -119,4 +119,4 @@ struct TrajectoryVerification {
 TrajectoryVerification verifyTrajectories(const scene::Scene& scene, const std::vector<SampledTrajectory>& trajectories,
                                           const VerificationSettings& settings = {});
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::certification

@@ -40,7 +40,7 @@ namespace multiarm::collision {
 class CollisionWorld;
 }
 
-namespace multiarm::planning {
+namespace multiarm::planning::fixed_paths {
 
 /// How a robot's fixed path was made.
 enum class FixedPathKind {
@@ -55,21 +55,21 @@ const char* toString(FixedPathKind kind);
 
 /// Options of fixedPaths().
 struct FixedPathsRequest {
-  trajectory::ProfileType profile = kDefaultProfile;  ///< PlanOptions' default (one constant)
-  std::string planner = "RRTConnect";                 ///< OMPL planner of the single-arm detours (plannerNames())
+  trajectory::ProfileType profile = types::kDefaultProfile;  ///< PlanOptions' default (one constant)
+  std::string planner = "RRTConnect";  ///< OMPL planner of the single-arm detours (plannerNames())
   /// Wall-clock budget of one robot's detour [s].
   double detour_time_limit_s = 1.0;
   std::uint32_t seed = 1;  ///< OMPL seed of the detours (OmplSeedScope)
   /// Certification of the profiled paths and of the detours against the static scene.
-  CertificationSettings certification;
+  types::CertificationSettings certification;
   /// The planning call's deadline (PlanContext::deadline()): past it the fixed paths give up
   /// (GaveUp, the reason says so); it also bounds the detours and their certification.
-  Deadline deadline;
+  types::Deadline deadline;
 };
 
 /// The request plan() strategies use: @p options' profile, planner, seed and certification,
 /// and a share of its time limit (a quarter, split between the robots).
-FixedPathsRequest fixedPathsRequest(const PlanOptions& options, int robot_count);
+FixedPathsRequest fixedPathsRequest(const types::PlanOptions& options, int robot_count);
 
 /// One robot's fixed path.
 struct FixedPath {
@@ -95,8 +95,8 @@ struct FixedPathsResult {
   /// Impossible: a knot itself is in collision with the static scene, or breaks the robot's
   /// tool orientation tolerances (tool_orientation.hpp) (no plan can exist).
   /// GaveUp: the detour planner found nothing within its budget, or the deadline passed.
-  Outcome outcome = Outcome::GaveUp;
-  bool ok() const { return outcome == Outcome::Done; }
+  types::Outcome outcome = types::Outcome::GaveUp;
+  bool ok() const { return outcome == types::Outcome::Done; }
   std::string reason;            ///< why not ok: robot, knot or stretch, bodies
   std::vector<FixedPath> paths;  ///< one per robot, scene order (filled when ok)
   long distance_queries = 0;     ///< distance queries of the static certification and detours
@@ -124,4 +124,4 @@ FixedPathsResult fixedPaths(collision::CollisionWorld& world, const scene::Probl
 /// The same with a collision model of @p scene built for the call.
 FixedPathsResult fixedPaths(const scene::Scene& scene, const scene::Problem& problem, const FixedPathsRequest& request);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::fixed_paths

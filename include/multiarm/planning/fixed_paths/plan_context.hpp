@@ -21,7 +21,7 @@ namespace multiarm::collision {
 class CollisionWorld;
 }
 
-namespace multiarm::planning {
+namespace multiarm::planning::fixed_paths {
 
 /// Samples of the synchronous fixed-path motion classified by sec. 4.1 (collision::checkMotion).
 inline constexpr int kClassificationSamples = 101;
@@ -32,14 +32,14 @@ class PlanContext {
  public:
   /// Validates @p options for the scene (validatePlanOptions, the planner name) and the
   /// problem's arm count. @throws multiarm::Error naming the option or the counts.
-  PlanContext(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options);
+  PlanContext(const scene::Scene& scene, const scene::Problem& problem, const types::PlanOptions& options);
   ~PlanContext();
   PlanContext(const PlanContext&) = delete;
   PlanContext& operator=(const PlanContext&) = delete;
 
   const scene::Scene& scene() const { return scene_; }
   const scene::Problem& problem() const { return problem_; }
-  const PlanOptions& options() const { return options_; }
+  const types::PlanOptions& options() const { return options_; }
 
   /// The plan's collision model of the whole scene (built on first use).
   collision::CollisionWorld& world();
@@ -52,19 +52,19 @@ class PlanContext {
 
   /// A result with the scene, problem, profile, robot names, @p strategy and the classification
   /// (when it was made) filled in.
-  PlanResult newResult(Strategy strategy) const;
+  types::PlanResult newResult(types::Strategy strategy) const;
   /// Laps go to the report given; the shared work laps into its own phases, merged by finish().
-  PhaseClock& clock() { return clock_; }
-  PlanStatistics& statistics() { return statistics_; }
+  types::PhaseClock& clock() { return clock_; }
+  types::PlanStatistics& statistics() { return statistics_; }
   /// options().time_limit_s from the context's construction (the start of plan()): every phase
   /// asks it (fixed paths, maps, smoothing, OMPL, certification, the report).
-  const Deadline& deadline() const { return deadline_; }
+  const types::Deadline& deadline() const { return deadline_; }
   /// certificationFor(options()) with the deadline.
-  CertificationSettings certification() const;
+  types::CertificationSettings certification() const;
   /// Completes @p result: the shared work's phases first, the statistics (collision models
   /// built on this thread since the context was made), collision_checks = all queries counted,
   /// planning_time_s since the context was made.
-  void finish(PlanResult& result);
+  void finish(types::PlanResult& result);
 
   /// Asked between steps (an OMPL PlannerTerminationCondition, TimeAdjustPlanner); a strategy
   /// that sees it true gives up (Failed). Empty: never.
@@ -74,15 +74,15 @@ class PlanContext {
  private:
   const scene::Scene& scene_;
   const scene::Problem& problem_;
-  const PlanOptions& options_;
-  PhaseClock clock_;
-  Deadline deadline_;
-  PlanReport shared_;  // phases of the shared work
-  PlanStatistics statistics_;
+  const types::PlanOptions& options_;
+  types::PhaseClock clock_;
+  types::Deadline deadline_;
+  types::PlanReport shared_;  // phases of the shared work
+  types::PlanStatistics statistics_;
   long models_at_start_ = 0;
   std::unique_ptr<collision::CollisionWorld> world_;
   std::optional<FixedPathsResult> fixed_;
   std::optional<collision::CollisionType> type_;
 };
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::fixed_paths

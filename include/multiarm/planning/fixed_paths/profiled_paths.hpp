@@ -14,7 +14,7 @@ class Scene;
 struct Problem;
 }  // namespace multiarm::scene
 
-namespace multiarm::planning {
+namespace multiarm::planning::fixed_paths {
 
 /// Each robot's fixed trajectory for @p problem: its knots (start, [lift-off, set-down,] goal)
 /// joined by @p profile (434 / 353 / five-cubic need the four knots; with two knots, or for
@@ -46,4 +46,4 @@ trajectory::RobotTrajectories profiledTrajectories(const scene::Scene& scene, co
 trajectory::JointTrajectory profiledTrajectory(const scene::Scene& scene, const scene::Problem& problem, int robot,
                                                trajectory::ProfileType profile, std::string* fallback_reason = nullptr);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::fixed_paths

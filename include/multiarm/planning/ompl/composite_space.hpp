@@ -26,7 +26,7 @@ namespace multiarm::scene {
 class Scene;
 }
 
-namespace multiarm::planning {
+namespace multiarm::planning::ompl {
 
 /// One arm's block of the composite space.
 struct ArmBlock {
@@ -41,9 +41,9 @@ struct ArmBlock {
 /// OMPL state space of N arms: a RealVectorStateSpace of dimension Σ dof_i with bounds
 /// from the joint limits, plus per-arm views and conversions. Immutable after construction
 /// (OMPL's own setup() may still be called on it by SpaceInformation::setup()).
-class CompositeSpace : public ompl::base::RealVectorStateSpace {
+class CompositeSpace : public ::ompl::base::RealVectorStateSpace {
  public:
-  using StateType = ompl::base::RealVectorStateSpace::StateType;
+  using StateType = ::ompl::base::RealVectorStateSpace::StateType;
 
   /// Blocks from the arms given (their `offset` fields are recomputed).
   /// @throws multiarm::Error when there is no arm, an arm has no joint, a name repeats,
@@ -71,16 +71,16 @@ class CompositeSpace : public ompl::base::RealVectorStateSpace {
   // ---- Conversions (no allocation except where a vector is returned by value).
 
   /// The composite joint vector of a state, as a view into the state (no copy).
-  Eigen::Map<const Eigen::VectorXd> view(const ompl::base::State* state) const {
+  Eigen::Map<const Eigen::VectorXd> view(const ::ompl::base::State* state) const {
     return {state->as<StateType>()->values, dof_};
   }
-  Eigen::Map<Eigen::VectorXd> view(ompl::base::State* state) const { return {state->as<StateType>()->values, dof_}; }
+  Eigen::Map<Eigen::VectorXd> view(::ompl::base::State* state) const { return {state->as<StateType>()->values, dof_}; }
   /// Arm @p arm's block of a state, as a view (no copy).
-  Eigen::Map<const Eigen::VectorXd> armView(const ompl::base::State* state, int arm) const {
+  Eigen::Map<const Eigen::VectorXd> armView(const ::ompl::base::State* state, int arm) const {
     const ArmBlock& b = arms_[static_cast<std::size_t>(arm)];
     return {state->as<StateType>()->values + b.offset, b.dof()};
   }
-  Eigen::Map<Eigen::VectorXd> armView(ompl::base::State* state, int arm) const {
+  Eigen::Map<Eigen::VectorXd> armView(::ompl::base::State* state, int arm) const {
     const ArmBlock& b = arms_[static_cast<std::size_t>(arm)];
     return {state->as<StateType>()->values + b.offset, b.dof()};
   }
@@ -88,9 +88,9 @@ class CompositeSpace : public ompl::base::RealVectorStateSpace {
   Eigen::Ref<const Eigen::VectorXd> armSegment(const Eigen::Ref<const Eigen::VectorXd>& q, int arm) const;
 
   /// Copies a composite vector into a state. @throws multiarm::Error on a size mismatch.
-  void fromVector(const Eigen::Ref<const Eigen::VectorXd>& q, ompl::base::State* state) const;
+  void fromVector(const Eigen::Ref<const Eigen::VectorXd>& q, ::ompl::base::State* state) const;
   /// Copy of a state as a composite vector.
-  Eigen::VectorXd toVector(const ompl::base::State* state) const { return view(state); }
+  Eigen::VectorXd toVector(const ::ompl::base::State* state) const { return view(state); }
 
   /// Concatenates per-arm joint vectors (in arm order) into a composite vector.
   /// @throws multiarm::Error naming the arm whose vector has the wrong size.
@@ -111,4 +111,4 @@ class CompositeSpace : public ompl::base::RealVectorStateSpace {
 
 using CompositeSpacePtr = std::shared_ptr<CompositeSpace>;
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::ompl

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-namespace multiarm::planning {
+namespace multiarm::planning::ompl {
 
 /// Names accepted by makePlanner(), in the spelling OMPL uses for the planner classes
 /// (ompl::geometric::<name>), e.g. "RRTConnect", "PRM", "BITstar", "KPIECE1".
@@ -36,12 +36,12 @@ void checkPlannerName(const std::string& name, const std::string& what = "option
 /// default projection when the space has none.
 /// @throws multiarm::Error naming the option `planner`, the value and the known names when
 ///         @p name is not one of plannerNames().
-ompl::base::PlannerPtr makePlanner(const ompl::base::SpaceInformationPtr& si, const std::string& name);
+::ompl::base::PlannerPtr makePlanner(const ::ompl::base::SpaceInformationPtr& si, const std::string& name);
 
 /// Ensures @p si's state space has a default projection (a random linear projection of its
 /// real coordinates to max(2, ceil(ln n)) dimensions, as OMPL does for real vector spaces).
 /// The projection matrix is drawn from the currently seeded OMPL generator.
-void ensureDefaultProjection(const ompl::base::SpaceInformationPtr& si);
+void ensureDefaultProjection(const ::ompl::base::SpaceInformationPtr& si);
 
 /// Scope that makes OMPL's random numbers a function of @p seed: re-seeds OMPL's global seed
 /// generator on construction (seed 0 is mapped to 1, as OMPL requires a non-zero seed) and
@@ -59,4 +59,4 @@ class OmplSeedScope {
   std::unique_lock<std::recursive_mutex> lock_;
 };
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::ompl

@@ -16,7 +16,7 @@
 #include "multiarm/planning/certification/certified_segment.hpp"
 #include "multiarm/planning/ompl/composite_space.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::ompl {
 
 enum class MotionValidation {
   Certified,  ///< CertifiedMotionValidator: every accepted segment is proven free
@@ -37,20 +37,20 @@ struct SpaceInformationOptions {
   /// Used by the validity checker and by the certified validator alike.
   std::optional<double> safety_distance;
   /// The certified validator's settings (its safety_distance is replaced by the one above).
-  SegmentCertificationRequest certified;
+  certification::SegmentCertificationRequest certified;
 };
 
 /// Builds and sets up the space information of @p scene (which must outlive it).
 /// @throws multiarm::Error on bad options (resolution outside (0, 1], negative safety distance)
 ///         or a robot without finite joint limits.
-ompl::base::SpaceInformationPtr makeSpaceInformation(const scene::Scene& scene,
-                                                     const SpaceInformationOptions& options = {});
+::ompl::base::SpaceInformationPtr makeSpaceInformation(const scene::Scene& scene,
+                                                       const SpaceInformationOptions& options = {});
 
 /// Same with an existing collision world of the scene (copied; saves building the FCL geometry).
-ompl::base::SpaceInformationPtr makeSpaceInformation(const collision::CollisionWorld& world,
-                                                     const SpaceInformationOptions& options = {});
+::ompl::base::SpaceInformationPtr makeSpaceInformation(const collision::CollisionWorld& world,
+                                                       const SpaceInformationOptions& options = {});
 
 /// The CompositeSpace of a space information. @throws multiarm::Error when its space is not one.
-const CompositeSpace& compositeSpace(const ompl::base::SpaceInformation& si);
+const CompositeSpace& compositeSpace(const ::ompl::base::SpaceInformation& si);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::ompl

@@ -16,7 +16,7 @@
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/planning/ompl/composite_space.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::ompl {
 
 /// What a state must satisfy.
 struct ValidityOptions {
@@ -27,18 +27,18 @@ struct ValidityOptions {
 /// Validity and clearance of composite states. Owns a copy of the collision world; calls
 /// from several threads are serialized (OMPL requires checkers to be thread-safe).
 /// The scene of the world must outlive the checker.
-class CompositeValidityChecker : public ompl::base::StateValidityChecker {
+class CompositeValidityChecker : public ::ompl::base::StateValidityChecker {
  public:
   /// @p si's state space must be a CompositeSpace of @p world's scene.
   /// @throws multiarm::Error when it is not, or on a negative or non-finite safety distance.
-  CompositeValidityChecker(const ompl::base::SpaceInformationPtr& si, const collision::CollisionWorld& world,
+  CompositeValidityChecker(const ::ompl::base::SpaceInformationPtr& si, const collision::CollisionWorld& world,
                            const ValidityOptions& options = {});
 
   /// Within the bounds, collision free, robots at least the safety distance apart.
-  bool isValid(const ompl::base::State* state) const override;
+  bool isValid(const ::ompl::base::State* state) const override;
   /// min(robot–robot distance − safety distance, same-robot distance, robot–obstacle distance) [m];
   /// <= 0 for an invalid state (0 at contact: FCL reports no penetration depth).
-  double clearance(const ompl::base::State* state) const override;
+  double clearance(const ::ompl::base::State* state) const override;
 
   /// The same two queries on a composite joint vector (no bounds check in isValid(q)).
   bool isValid(const Eigen::Ref<const Eigen::VectorXd>& q) const;
@@ -60,4 +60,4 @@ class CompositeValidityChecker : public ompl::base::StateValidityChecker {
   mutable std::atomic<std::uint64_t> checks_{0};
 };
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::ompl

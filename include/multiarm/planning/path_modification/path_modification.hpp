@@ -22,20 +22,22 @@ class Scene;
 struct Problem;
 }  // namespace multiarm::scene
 
-namespace multiarm::planning {
-
+namespace multiarm::planning::fixed_paths {
 class PlanContext;
+}  // namespace multiarm::planning::fixed_paths
+
+namespace multiarm::planning::path_modification {
 
 /// The strategy on @p context's fixed paths, collision model and classification (what plan()
 /// calls; context.finish() completes the report).
-PlanResult planPathModification(PlanContext& context, const PathModificationOptions& pm);
+types::PlanResult planPathModification(fixed_paths::PlanContext& context, const repair::PathModificationOptions& pm);
 
 /// The strategy's options from a planning call's (blend tolerance, limit scaling); the rest at
 /// their defaults.
-PathModificationOptions pathModificationOptions(const PlanOptions& options);
+repair::PathModificationOptions pathModificationOptions(const types::PlanOptions& options);
 
 /// planPathModification(context, pathModificationOptions(context.options())).
-PlanResult planPathModification(PlanContext& context);
+types::PlanResult planPathModification(fixed_paths::PlanContext& context);
 
 /// The whole strategy for plan(): fixed paths (fixedPaths with options.profile: profiled, or a
 /// single-arm detour where a profiled path hits the static scene; a knot in collision with it
@@ -46,10 +48,11 @@ PlanResult planPathModification(PlanContext& context);
 /// (same seed, same trajectories, when the planner succeeds within the time limit).
 /// When the fixed paths already certify, they are returned unchanged.
 /// @throws multiarm::Error on bad input (problem not of this scene, unknown planner name).
-PlanResult planPathModification(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options,
-                                const PathModificationOptions& pm);
+types::PlanResult planPathModification(const scene::Scene& scene, const scene::Problem& problem,
+                                       const types::PlanOptions& options, const repair::PathModificationOptions& pm);
 
 /// planPathModification(scene, problem, options, pathModificationOptions(options)).
-PlanResult planPathModification(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options);
+types::PlanResult planPathModification(const scene::Scene& scene, const scene::Problem& problem,
+                                       const types::PlanOptions& options);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::path_modification

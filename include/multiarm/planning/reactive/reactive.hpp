@@ -33,7 +33,7 @@ class Scene;
 struct Problem;
 }  // namespace multiarm::scene
 
-namespace multiarm::planning {
+namespace multiarm::planning::reactive {
 
 /// Settings of the reactive rule.
 struct ReactiveOptions {
@@ -55,7 +55,7 @@ struct ReactiveOptions {
   double max_settle_time_s = 20.0;
   /// The planning call's deadline (plan() passes PlanContext::deadline()): the simulation and
   /// the certification stop past it (certification.timed_out). Default: never.
-  Deadline deadline;
+  types::Deadline deadline;
 };
 
 /// Default trigger distance [m]: safety distance + (v₁ + v₂)(control period + response time) +
@@ -69,7 +69,7 @@ double defaultTriggerDistance(const scene::Scene& scene, const ReactiveOptions& 
 struct ReactiveResult {
   /// One trajectory per robot (scene order): the references, robot 2's with the deviation.
   trajectory::RobotTrajectories trajectories;
-  CertificationResult certification;  ///< the shared certification of those trajectories
+  certification::CertificationResult certification;  ///< the shared certification of those trajectories
   /// Intervals [start, end] during which robot 2 was deviating (moving away) [s].
   std::vector<std::pair<double, double>> deviations;
   double min_distance_m = 0.0;      ///< smallest robot–robot distance measured at the control steps [m]
@@ -81,12 +81,12 @@ struct ReactiveResult {
 /// options.profile) and certifies the result with options.certification.
 /// @throws multiarm::Error on bad options (reacting robot out of range, non-positive periods)
 ///         or a problem not of this scene.
-ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options,
-                                 const ReactiveOptions& reactive = {});
+ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem& problem,
+                                 const types::PlanOptions& options, const ReactiveOptions& reactive = {});
 
 /// reactiveDeviation() as a PlanResult: Solved only when certified; otherwise Failed with the
 /// first violation and its time in the reason (trajectories then empty, as for every strategy).
-PlanResult planReactive(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options,
-                        const ReactiveOptions& reactive = {});
+types::PlanResult planReactive(const scene::Scene& scene, const scene::Problem& problem,
+                               const types::PlanOptions& options, const ReactiveOptions& reactive = {});
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::reactive

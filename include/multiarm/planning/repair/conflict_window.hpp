@@ -17,7 +17,7 @@
 
 #include "multiarm/planning/repair/synchronous_path.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::repair {
 
 /// One conflict window: samples entry < exit, both free; some segment between them is not.
 struct ConflictWindow {
@@ -36,6 +36,6 @@ struct ConflictWindowResult {
 /// Finds the conflict windows of @p path with @p si's state validity checker and motion
 /// validator. When the first or last sample is invalid there is no window that could be
 /// repaired locally at that end: the flags say so and the windows cover what can be.
-ConflictWindowResult findConflictWindows(const ompl::base::SpaceInformation& si, const SynchronousPath& path);
+ConflictWindowResult findConflictWindows(const ::ompl::base::SpaceInformation& si, const SynchronousPath& path);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::repair

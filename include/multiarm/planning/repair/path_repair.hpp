@@ -23,7 +23,7 @@ namespace multiarm::scene {
 class Scene;
 }  // namespace multiarm::scene
 
-namespace multiarm::planning {
+namespace multiarm::planning::repair {
 
 /// Settings of path repair and of the path-modification strategy (defaults used by plan()).
 struct PathModificationOptions {
@@ -47,9 +47,9 @@ struct PathModificationOptions {
   /// planPathModification: the repaired path is blended at its corners within this distance of
   /// the polyline [joint units, composite space] and timed time-optimal and jerk-limited
   /// (smoothing/blended_timing.hpp); 0: stop at the planner's corners (smoothAndCertify).
-  double blend_tolerance = kDefaultBlendTolerance;
+  double blend_tolerance = types::kDefaultBlendTolerance;
   /// planPathModification: fractions of the joint limits the blended timing uses.
-  LimitScaling scaling;
+  types::LimitScaling scaling;
   /// planPathModification: time the blended path smoothly rather than time-optimally, no longer
   /// than resting at the planner's corners would take (the timing before blending): the
   /// smoothest of blendedTiming()'s family within that makespan (far less jerk for a longer
@@ -94,7 +94,7 @@ struct PathModificationResult {
 /// waypoint count and every other robot's positions stay as they were. planPathModification()
 /// applies it to modifyPath()'s waypoints before timing them (modifyPath itself keeps the
 /// original samples outside its repairs).
-int flowThroughRests(const ompl::base::SpaceInformation& si, std::vector<Eigen::VectorXd>& waypoints);
+int flowThroughRests(const ::ompl::base::SpaceInformation& si, std::vector<Eigen::VectorXd>& waypoints);
 
 /// Rest flags for smoothing @p result's waypoints (CompositeSmoothingRequest::stops): 1 at the
 /// planner's corners — every waypoint of a repair (entry, detour vertices, exit), or every
@@ -106,8 +106,8 @@ std::vector<char> restAtPlannerCorners(const PathModificationResult& result);
 /// the validity checker and motion validator to plan under. Planner names: plannerNames().
 /// Random choices come from OMPL's RNGs: wrap the call in an OmplSeedScope for reproducibility.
 /// @throws multiarm::Error on an unknown planner name or a path with fewer than two samples.
-PathModificationResult modifyPath(const ompl::base::SpaceInformationPtr& si, const SynchronousPath& original,
-                                  const std::string& planner, const ompl::base::PlannerTerminationCondition& ptc,
+PathModificationResult modifyPath(const ::ompl::base::SpaceInformationPtr& si, const SynchronousPath& original,
+                                  const std::string& planner, const ::ompl::base::PlannerTerminationCondition& ptc,
                                   const PathModificationOptions& options = {});
 
 /// Composite indices of every robot's revolute joints (a gantry's wrist), in scene order: what
@@ -115,4 +115,4 @@ PathModificationResult modifyPath(const ompl::base::SpaceInformationPtr& si, con
 /// PathModificationPlanner that want the same (PathModificationOptions::hold_joints).
 std::vector<int> revoluteJointIndices(const scene::Scene& scene);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::repair

@@ -12,7 +12,7 @@ namespace multiarm::scene {
 class Scene;
 }  // namespace multiarm::scene
 
-namespace multiarm::planning {
+namespace multiarm::planning::repair {
 
 /// The synchronous execution sampled at common times.
 struct SynchronousPath {
@@ -27,4 +27,4 @@ struct SynchronousPath {
 SynchronousPath sampleSynchronous(const scene::Scene& scene, const trajectory::RobotTrajectories& trajectories,
                                   int samples);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::repair

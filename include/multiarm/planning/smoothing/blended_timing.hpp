@@ -24,7 +24,7 @@ namespace multiarm::scene {
 class Scene;
 }
 
-namespace multiarm::planning {
+namespace multiarm::planning::smoothing {
 
 /// What to blend and time.
 struct BlendedTimingRequest {
@@ -34,11 +34,11 @@ struct BlendedTimingRequest {
   double tolerance = 0.05;
   /// Empty, or one flag per waypoint: 1 = never blend that corner (the motion rests there).
   std::vector<char> stops;
-  int grid_intervals = 400;  ///< TOPP-RA grid (TimeOptimalRequest::grid_intervals)
-  LimitScaling scaling;      ///< fractions of the velocity, acceleration and jerk limits the timing uses
+  int grid_intervals = 400;     ///< TOPP-RA grid (TimeOptimalRequest::grid_intervals)
+  types::LimitScaling scaling;  ///< fractions of the velocity, acceleration and jerk limits the timing uses
   /// After it has passed (or the call was cancelled) no further shrink is tried (the last result
   /// is returned).
-  Deadline deadline;
+  types::Deadline deadline;
   /// Longest duration the timing may take [s]. Infinite (default): the time-optimal timing at
   /// the (scaled) limits. Finite: the smoothest timing of blendedTiming()'s family that is no
   /// longer (the time-optimal one when none is).
@@ -89,7 +89,7 @@ inline constexpr double kSmoothPathJerkShare = 0.8;
 /// the share used (1: time-optimal). @throws multiarm::Error as BlendedPath and timeOptimalTrajectory().
 trajectory::RobotTrajectories blendedTiming(const scene::Scene& scene, const std::vector<Eigen::VectorXd>& waypoints,
                                             double tolerance, const Eigen::VectorXd& scale, int grid_intervals = 400,
-                                            const LimitScaling& scaling = {},
+                                            const types::LimitScaling& scaling = {},
                                             double max_duration = std::numeric_limits<double>::infinity(),
                                             double* acceleration_share = nullptr);
 
@@ -99,4 +99,4 @@ trajectory::RobotTrajectories blendedTiming(const scene::Scene& scene, const std
 BlendedTimingResult blendAndCertify(const scene::Scene& scene, const BlendedTimingRequest& request,
                                     const TrajectoryCertifier& certify);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::smoothing

@@ -35,7 +35,11 @@ namespace multiarm::scene {
 class Scene;
 }
 
-namespace multiarm::planning {
+namespace multiarm::planning::certification {
+struct CertificationResult;
+}  // namespace multiarm::planning::certification
+
+namespace multiarm::planning::smoothing {
 
 /// What to smooth.
 struct CompositeSmoothingRequest {
@@ -102,12 +106,10 @@ struct SmoothingVerdict {
   std::string reason;
 };
 
-struct CertificationResult;
-
 /// A certification result (certification.hpp) as a smoothing verdict: a failure with
 /// collision_free true is a limit or continuity violation; one that timed out ends the
 /// refinement too (limit_violation).
-SmoothingVerdict verdictOf(const CertificationResult& certification);
+SmoothingVerdict verdictOf(const certification::CertificationResult& certification);
 
 /// Certifies one set of per-robot trajectories (the planning module's certification path).
 using TrajectoryCertifier = std::function<SmoothingVerdict(const trajectory::RobotTrajectories&)>;
@@ -130,4 +132,4 @@ std::string smoothingProfileName(const CompositeSmoothingResult& result);
 CertifiedSmoothingResult smoothAndCertify(const scene::Scene& scene, CompositeSmoothingRequest request,
                                           const TrajectoryCertifier& certify, int max_refinements = 16);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::smoothing

@@ -22,7 +22,7 @@
 #include "multiarm/scene/scene.hpp"
 #include "multiarm/trajectory/joint_trajectory.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::survey {
 
 /// Share of the joint limits the acquisition lines plan to (the rest is margin) [-].
 inline constexpr double kSurveyLimitShare = 0.95;
@@ -56,4 +56,4 @@ bool solveToolPose(const scene::Robot& robot, const Eigen::Vector3d& position, c
 AcquisitionLine acquisitionLine(const scene::Scene& scene, const scene::Survey& survey, const SurveyLine& line,
                                 const Eigen::Ref<const Eigen::VectorXd>& reference);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::survey

@@ -14,7 +14,7 @@
 #include "multiarm/planning/survey/survey_traces.hpp"
 #include "multiarm/scene/scene.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::survey {
 
 /// Tolerances of checkSurveyStations() (issue #16's targets).
 struct SurveyCheckSettings {
@@ -35,7 +35,7 @@ struct SurveyCheck {
 
 /// A trajectory (samples) as piecewise quintic Hermite joints between its samples.
 /// @throws multiarm::Error when it has fewer than two samples or times that do not increase.
-trajectory::JointTrajectory hermiteTrajectory(const SampledTrajectory& samples);
+trajectory::JointTrajectory hermiteTrajectory(const certification::SampledTrajectory& samples);
 
 /// Checks survey @p name's stations from line @p from_line on, triggered at @p trigger_times
 /// [s], on @p trajectories (one per robot of @p scene): count, station positions, heights,
@@ -43,7 +43,7 @@ trajectory::JointTrajectory hermiteTrajectory(const SampledTrajectory& samples);
 /// @throws multiarm::Error on an unknown survey, from_line out of range or a wrong robot count.
 SurveyCheck checkSurveyStations(const scene::Scene& scene, const std::string& name, int from_line,
                                 const std::vector<double>& trigger_times,
-                                const std::vector<SampledTrajectory>& trajectories,
+                                const std::vector<certification::SampledTrajectory>& trajectories,
                                 const SurveyCheckSettings& settings = {});
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::survey

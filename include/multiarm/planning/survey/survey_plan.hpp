@@ -23,7 +23,7 @@
 #include "multiarm/planning/types/plan_result.hpp"
 #include "multiarm/scene/scene.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::survey {
 
 /// The profile of a survey's transitions unless one is given: 4-3-4, rest to rest with zero
 /// end accelerations (the spline's end accelerations are not zero, so it cannot be joined C2;
@@ -31,13 +31,13 @@ namespace multiarm::planning {
 inline constexpr trajectory::ProfileType kDefaultSurveyProfile = trajectory::ProfileType::FourThreeFour;
 
 /// PlanOptions for survey transitions: the defaults with kDefaultSurveyProfile.
-PlanOptions defaultSurveyPlanOptions();
+types::PlanOptions defaultSurveyPlanOptions();
 
 /// Options of planSurvey().
 struct SurveyOptions {
   /// How each transition is planned (strategy, profile, planner, seed, certification); its
   /// time limit is each transition's budget [s].
-  PlanOptions plan = defaultSurveyPlanOptions();
+  types::PlanOptions plan = defaultSurveyPlanOptions();
   /// Plan the survey from this line on (0-based): a survey interrupted on the rig is resumed
   /// from home at line K, its traces keep their numbers.
   int from_line = 0;
@@ -63,7 +63,7 @@ struct SurveyFigures {
 struct SurveyResult {
   /// The composite plan: status (solved only when the whole trajectory is certified), reason,
   /// one trajectory per robot from home back to home, the report (planning time, clearance, ...).
-  PlanResult plan;
+  types::PlanResult plan;
   std::string survey;  ///< the survey's name
   scene::SurveyPattern pattern = scene::SurveyPattern::CommonOffset;
   scene::SurveyMode mode = scene::SurveyMode::Continuous;
@@ -83,4 +83,4 @@ struct SurveyResult {
 /// in collision, from_line out of range, the spline profile, bad plan options.
 SurveyResult planSurvey(const scene::Scene& scene, const std::string& name, const SurveyOptions& options = {});
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::survey

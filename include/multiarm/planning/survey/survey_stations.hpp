@@ -10,7 +10,7 @@
 
 #include "multiarm/scene/survey.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::survey {
 
 /// One trace position: both antenna bottom centres as requested, world frame.
 struct SurveyStation {
@@ -38,4 +38,4 @@ struct SurveyLine {
 /// acquisition order, heights at survey.surface_z + survey.height.
 std::vector<SurveyLine> surveyLines(const scene::Survey& survey);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::survey

@@ -11,7 +11,7 @@
 #include "multiarm/scene/scene.hpp"
 #include "multiarm/trajectory/joint_trajectory.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::survey {
 
 /// One row of traces.csv (issue #16), measured on a trajectory.
 struct SurveyTrace {
@@ -56,4 +56,4 @@ TraceAccuracy traceAccuracy(const scene::Survey& survey, const std::vector<Surve
 /// traces.csv: kTracesCsvHeader, then one row per trace, every number with 9 significant digits.
 std::string tracesToCsv(const std::vector<SurveyTrace>& traces);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::survey

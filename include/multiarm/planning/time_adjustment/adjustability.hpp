@@ -17,7 +17,7 @@
 #include "multiarm/planning/types/plan_options.hpp"
 #include "multiarm/scene/scene.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::time_adjustment {
 
 /// What the sec. 4.1 rule and the collision map say about one problem.
 struct TimeAdjustability {
@@ -39,6 +39,6 @@ struct TimeAdjustability {
 /// Runs time adjustment (timeAdjust, deterministic) on @p problem with @p options and reads the
 /// verdicts off its maps. @throws multiarm::Error as timeAdjust does.
 TimeAdjustability timeAdjustability(const scene::Scene& scene, const scene::Problem& problem,
-                                    const PlanOptions& options = {});
+                                    const types::PlanOptions& options = {});
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::time_adjustment

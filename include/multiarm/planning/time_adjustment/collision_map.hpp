@@ -20,7 +20,7 @@
 
 #include "multiarm/planning/types/deadline.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::time_adjustment {
 
 /// A non-decreasing bound A(s), s ∈ [0,1], on how far any point of a robot moves along its path:
 /// for all a ≤ b, every point moves at most A(b) − A(a) [m] while s goes from a to b.
@@ -72,7 +72,7 @@ struct CollisionMapRequest {
   int interior_depth = 4;
   /// Past it no cell is evaluated any more: the cells left are obstacle (conservative) and the
   /// map is timed_out(), so it proves nothing about the free space. Default: never.
-  Deadline deadline;
+  types::Deadline deadline;
   /// Threads that build the map (compute with a ClearanceFactory; 1 with a single function).
   /// The quadtree is always cut into the 4^split_depth subtrees at depth split_depth =
   /// min(kMapSplitDepth, min_depth), each built with its own evaluation cache, so the leaves and
@@ -144,4 +144,4 @@ struct MapCurve {
   std::vector<double> s1, s2;
 };
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::time_adjustment

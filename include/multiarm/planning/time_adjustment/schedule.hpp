@@ -25,7 +25,7 @@
 #include "multiarm/planning/time_adjustment/collision_map.hpp"
 #include "multiarm/trajectory/piecewise_polynomial.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::time_adjustment {
 
 /// One axis of a map as a schedule sees it.
 struct AxisTiming {
@@ -113,4 +113,4 @@ trajectory::PiecewisePolynomial smoothTiming(const std::vector<double>& t, const
 trajectory::PiecewisePolynomial composeTiming(const trajectory::PiecewisePolynomial& nominal,
                                               const trajectory::PiecewisePolynomial& timing);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::time_adjustment

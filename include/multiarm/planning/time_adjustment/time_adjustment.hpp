@@ -43,9 +43,11 @@
 #include "multiarm/scene/scene.hpp"
 #include "multiarm/trajectory/joint_trajectory.hpp"
 
-namespace multiarm::planning {
-
+namespace multiarm::planning::fixed_paths {
 class PlanContext;
+}  // namespace multiarm::planning::fixed_paths
+
+namespace multiarm::planning::time_adjustment {
 
 /// One step of the prioritized coordination: @p robot scheduled against @p fixed.
 struct CoordinationStep {
@@ -60,23 +62,24 @@ struct CoordinationStep {
 
 /// Everything time adjustment computed, for plots, the CLI's --collision-map and tests.
 struct TimeAdjustmentResult {
-  PlanResult plan;
-  trajectory::RobotTrajectories nominal;   ///< per robot, scene order: P_i
-  std::vector<FixedPathKind> fixed_kinds;  ///< per robot: how P_i was made (fixed_paths.hpp)
-  std::vector<int> order;                  ///< the priority order used (scene indices)
-  std::vector<CoordinationStep> steps;     ///< one per robot after the first, in order
-  double time_scale = 1.0;                 ///< uniform slow-down applied for acceleration limits
+  types::PlanResult plan;
+  trajectory::RobotTrajectories nominal;                ///< per robot, scene order: P_i
+  std::vector<fixed_paths::FixedPathKind> fixed_kinds;  ///< per robot: how P_i was made (fixed_paths.hpp)
+  std::vector<int> order;                               ///< the priority order used (scene indices)
+  std::vector<CoordinationStep> steps;                  ///< one per robot after the first, in order
+  double time_scale = 1.0;                              ///< uniform slow-down applied for acceleration limits
 };
 
 /// Runs the strategy (see file comment) and keeps its intermediate results.
 /// @throws multiarm::Error when the problem does not belong to the scene or options are bad
 ///         (priority not a permutation of the robots, map depth out of range).
-TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options);
+TimeAdjustmentResult timeAdjust(const scene::Scene& scene, const scene::Problem& problem,
+                                const types::PlanOptions& options);
 
 /// The strategy on @p context's fixed paths, collision model and classification (what plan()
 /// calls; the result's report is completed by context.finish()). Honours context.stop between
 /// priority orders.
-TimeAdjustmentResult timeAdjust(PlanContext& context);
+TimeAdjustmentResult timeAdjust(fixed_paths::PlanContext& context);
 
 /// Time-adjustment runs (timeAdjust) so far on the calling thread: what a caller compares
 /// before and after some work to show that the work ran none.
@@ -87,9 +90,10 @@ long timeAdjustmentRuns();
 /// map when the plan made none (path modification). nullopt with fewer than two robots.
 /// @throws multiarm::Error when the fixed paths cannot be made (a knot in collision, ...).
 std::optional<CoordinationStep> fixedPathCollisionMap(const scene::Scene& scene, const scene::Problem& problem,
-                                                      const PlanOptions& options);
+                                                      const types::PlanOptions& options);
 
 /// timeAdjust(...).plan: what plan() returns for Strategy::TimeAdjustment.
-PlanResult planTimeAdjustment(const scene::Scene& scene, const scene::Problem& problem, const PlanOptions& options);
+types::PlanResult planTimeAdjustment(const scene::Scene& scene, const scene::Problem& problem,
+                                     const types::PlanOptions& options);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::time_adjustment

@@ -7,7 +7,7 @@
 
 #include "multiarm/planning/types/deadline.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::types {
 
 /// Continuous-time certification of returned trajectories (see certification.hpp).
 struct CertificationSettings {
@@ -35,4 +35,4 @@ struct CertificationSettings {
   std::uint64_t robots = ~std::uint64_t{0};
 };
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::types

@@ -15,7 +15,7 @@
 
 #include "multiarm/core/error.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::types {
 
 /// A point on the steady clock after which the work is to stop. Default: never.
 class Deadline {
@@ -67,4 +67,4 @@ inline std::string timeLimitReason(const Deadline& deadline, const std::string& 
   return "time limit of " + formatValue(deadline.budget_s()) + " s reached during " + phase;
 }
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::types

@@ -4,7 +4,7 @@
 /// max_velocity_scaling_factor / max_acceleration_scaling_factor, plus jerk): the motion is
 /// time-optimal under the scaled limits, so a fraction below 1 trades makespan for smoothness.
 
-namespace multiarm::planning {
+namespace multiarm::planning::types {
 
 /// Each factor in (0, 1]; 1 uses the full limit.
 struct LimitScaling {
@@ -17,4 +17,4 @@ struct LimitScaling {
 /// outside (0, 1].
 void validateLimitScaling(const LimitScaling& scaling, const char* field);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::types

@@ -3,7 +3,7 @@
 /// The outcome of an inner planning step (fixed paths, a coordination pass, a repair): the
 /// one vocabulary the strategies turn into a PlanStatus (planStatus(), plan_result.hpp).
 
-namespace multiarm::planning {
+namespace multiarm::planning::types {
 
 /// What an inner step came to.
 enum class Outcome {
@@ -15,4 +15,4 @@ enum class Outcome {
 /// "done", "impossible", "gave_up".
 const char* toString(Outcome outcome);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::types

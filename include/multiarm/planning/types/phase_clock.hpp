@@ -7,7 +7,7 @@
 
 #include "multiarm/planning/types/plan_result.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::types {
 
 /// Splits the wall-clock time of a planning call into phases (PlanReport::phases).
 class PhaseClock {
@@ -26,4 +26,4 @@ class PhaseClock {
   Clock::time_point start_, last_;
 };
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::types

@@ -14,7 +14,7 @@
 #include "multiarm/planning/types/limit_scaling.hpp"
 #include "multiarm/trajectory/profiles.hpp"
 
-namespace multiarm::planning {
+namespace multiarm::planning::types {
 
 /// The collision-avoidance strategies of thesis ch. 4 (and the reactive baseline of ch. 5).
 enum class Strategy {
@@ -120,4 +120,4 @@ CertificationSettings certificationFor(const PlanOptions& options);
 /// @throws multiarm::Error naming the option and the value.
 void validatePlanOptions(const PlanOptions& options, int robot_count);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::types

@@ -20,9 +20,11 @@ namespace multiarm::scene {
 class Scene;
 }
 
-namespace multiarm::planning {
-
+namespace multiarm::planning::time_adjustment {
 struct CoordinationStep;  // time_adjustment/time_adjustment.hpp (kept opaque at this layer)
+}  // namespace multiarm::planning::time_adjustment
+
+namespace multiarm::planning::types {
 
 /// Outcome of a planning call.
 enum class PlanStatus {
@@ -107,7 +109,7 @@ struct PlanResult {
   /// The time-adjustment run's coordination steps (each with its collision map), when
   /// PlanOptions::keep_collision_map and time adjustment ran (also when Auto then solved by
   /// path modification); null otherwise. Shared, so copies of the result stay cheap.
-  std::shared_ptr<const std::vector<CoordinationStep>> coordination;
+  std::shared_ptr<const std::vector<time_adjustment::CoordinationStep>> coordination;
   /// Filled when PlanOptions::distance_series_dt_s > 0 and there are trajectories.
   DistanceSeries distance_series;
 
@@ -141,4 +143,4 @@ std::vector<double> planSampleTimes(const PlanResult& result, double dt);
 void fillTrajectoryMetrics(const scene::Scene& scene, const trajectory::RobotTrajectories& trajectories,
                            PlanReport& report, double dt = 1e-3);
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::types

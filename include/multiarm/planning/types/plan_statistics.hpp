@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace multiarm::planning {
+namespace multiarm::planning::types {
 
 /// Distance queries of one phase of a planning call.
 struct PhaseQueries {
@@ -32,4 +32,4 @@ struct PlanStatistics {
   long totalQueries() const;
 };
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::types

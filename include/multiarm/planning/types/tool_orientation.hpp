@@ -19,7 +19,7 @@ struct Problem;
 class Scene;
 }  // namespace multiarm::scene
 
-namespace multiarm::planning {
+namespace multiarm::planning::types {
 
 /// Orientation of a robot's tool (the chain's tip frame, in the world).
 struct ToolOrientation {
@@ -77,4 +77,4 @@ struct ToolOrientationCheck {
 ToolOrientationCheck checkToolOrientation(const scene::Scene& scene, const trajectory::RobotTrajectories& trajectories,
                                           double step_s = 1e-3, std::uint64_t robots = ~std::uint64_t{0});
 
-}  // namespace multiarm::planning
+}  // namespace multiarm::planning::types
