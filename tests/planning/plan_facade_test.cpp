@@ -61,6 +61,38 @@ TEST_P(EveryShippedProblem, AutoSolvesAndCertifiesOrExplains) {
   EXPECT_TRUE(multiarm::test::matrixNear(r.positionsAt(r.report.makespan_s), problem.goal, 1e-6));
 }
 
+// Certification checks the joint limits of whatever a strategy returns: no strategy's solved plan
+// has a joint over its velocity or acceleration limit (each segment's exact peak, and the
+// independent 1 ms check), so a result over a limit is never solved.
+TEST_P(EveryShippedProblem, NoStrategysSolvedPlanBreaksAJointLimit) {
+  const auto scene = multiarm::scene::Scene::fromFile(multiarm::test::sourcePath(GetParam().scene));
+  for (const mp::Strategy strategy :
+       {mp::Strategy::TimeAdjustment, mp::Strategy::PathModification, mp::Strategy::Reactive}) {
+    SCOPED_TRACE(mp::strategyName(strategy));
+    mp::PlanOptions options;
+    options.strategy = strategy;
+    options.seed = 1;
+    const mp::PlanResult r = mp::plan(scene, GetParam().problem, options);
+    if (!r.solved()) continue;
+    EXPECT_TRUE(r.report.certified);
+    ASSERT_EQ(r.trajectories.size(), scene.robots().size());
+    for (size_t k = 0; k < r.trajectories.size(); ++k) {
+      const auto& robot = scene.robots()[k];
+      for (int j = 0; j < robot.dof(); ++j) {
+        const auto& p = r.trajectories[k].joint(j);
+        for (int s = 0; s < p.segmentCount(); ++s) {
+          ASSERT_LE(p.maxAbsDerivative(1, s), robot.velocity[j] * (1.0 + 1e-6))
+              << robot.name << " joint " << j << " segment from " << p.segmentStart(s) << " s";
+          ASSERT_LE(p.maxAbsDerivative(2, s), robot.acceleration[j] * (1.0 + 1e-6))
+              << robot.name << " joint " << j << " segment from " << p.segmentStart(s) << " s";
+        }
+      }
+    }
+    const auto check = multiarm::test::denseCheck(scene, r.trajectories, 1e-3);
+    EXPECT_FALSE(check.limits) << check.what << " at t = " << check.first_violation;
+  }
+}
+
 std::string problemName(const ::testing::TestParamInfo<ShippedProblem>& info) {
   std::string name = std::filesystem::path(info.param.scene).stem().string() + "_" + info.param.problem;
   for (char& c : name) {

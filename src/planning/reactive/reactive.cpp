@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "multiarm/collision/collision_world.hpp"
@@ -23,6 +24,8 @@ namespace tr = multiarm::trajectory;
 constexpr double kHeadroomShare = 0.95;
 /// Shortest final settling quintic [s].
 constexpr double kMinSettleDuration = 0.5;
+/// Settling durations tried: kMinSettleDuration · 1.5^k for k below this (up to 19 s).
+constexpr int kSettleAttempts = 10;
 /// A direction shorter than this is not a direction [m].
 constexpr double kTinyDistance = 1e-9;
 
@@ -73,6 +76,26 @@ tr::PiecewisePolynomial sum(const tr::PiecewisePolynomial& a, const tr::Piecewis
   return tr::PiecewisePolynomial(std::move(unique), std::move(coefficients));
 }
 
+/// Exact max of |d^order p/dτ^order| over [t0, t1] (ends, interior knots and the roots of the next
+/// derivative); p is at rest outside its range.
+double peakOver(const tr::PiecewisePolynomial& p, int order, double t0, double t1) {
+  t1 = std::min(t1, p.endTime());
+  t0 = std::max(t0, p.startTime());
+  double peak = 0.0;
+  for (int s = p.segmentIndex(t0); t0 <= t1 && s < p.segmentCount() && p.segmentStart(s) <= t1; ++s) {
+    const Eigen::VectorXd& c = p.coefficients(s);
+    const double start = p.segmentStart(s);
+    const double lo = std::max(t0, start) - start;
+    const double hi = std::min(t1, start + p.segmentDuration(s)) - start;
+    if (hi < lo) continue;
+    peak = std::max(
+        {peak, std::abs(tr::poly::derivativeAt(c, order, lo)), std::abs(tr::poly::derivativeAt(c, order, hi))});
+    for (double x : tr::poly::realRootsIn(tr::poly::derivative(c, order + 1), lo, hi))
+      peak = std::max(peak, std::abs(tr::poly::derivativeAt(c, order, x)));
+  }
+  return peak;
+}
+
 /// The quintic from (p, v, a) to rest at 0 in time D (ascending coefficients).
 Eigen::VectorXd quinticToRest(double p, double v, double a, double D) {
   Eigen::VectorXd c(6);
@@ -80,6 +103,38 @@ Eigen::VectorXd quinticToRest(double p, double v, double a, double D) {
       (30.0 * p + 16.0 * v * D + 3.0 * a * D * D) / (2.0 * D * D * D * D),
       (-12.0 * p - 6.0 * v * D - a * D * D) / (2.0 * D * D * D * D * D);
   return c;
+}
+
+/// A quintic settling of the deviation to rest: its duration and whether it keeps every joint
+/// within kHeadroomShare of its velocity and acceleration limits (with the reference at rest).
+struct Settle {
+  double duration = 0.0;
+  bool fits = false;
+};
+
+/// The shortest of the tried durations whose quintic from (d, dv, da) to rest fits the limits;
+/// when none does, the one that breaks them least (relative to the limit). A longer quintic is not
+/// always gentler: a start acceleration away from rest is held for a share of the duration, so
+/// the speed it reaches grows with the duration.
+Settle settleDeviation(const scene::Robot& robot, const Eigen::VectorXd& d, const Eigen::VectorXd& dv,
+                       const Eigen::VectorXd& da) {
+  Settle best;
+  double best_excess = std::numeric_limits<double>::infinity();
+  double D = kMinSettleDuration;
+  for (int attempt = 0; attempt < kSettleAttempts; ++attempt, D *= 1.5) {
+    double excess = 0.0;  // largest peak / allowed over the joints
+    for (int j = 0; j < robot.dof(); ++j) {
+      const tr::PiecewisePolynomial p({0.0, D}, {quinticToRest(d[j], dv[j], da[j], D)});
+      excess = std::max({excess, p.maxAbsDerivative(1) / (kHeadroomShare * robot.velocity[j]),
+                         p.maxAbsDerivative(2) / (kHeadroomShare * robot.acceleration[j])});
+    }
+    if (excess <= 1.0) return {D, true};
+    if (excess < best_excess) {
+      best_excess = excess;
+      best.duration = D;
+    }
+  }
+  return best;
 }
 
 void check(bool ok, const std::string& what, double value) {
@@ -174,6 +229,7 @@ ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem
   result.min_distance_m = std::numeric_limits<double>::infinity();
   Eigen::VectorXd q(scene.totalDof());
   tr::JointState js;
+  Settle settle;
   double t = 0.0;
   for (;;) {
     if (ro.deadline.passed()) {
@@ -191,9 +247,16 @@ ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem
     ref.evaluate(t, js);
     const Eigen::VectorXd qr = js.positions + d;
     q.segment(robot.offset, n) = qr;
-    const collision::DistanceResult dist = world.distance(q, request);
-    ++result.distance_queries;
-    const collision::PairDistance& pair = dist.robot_robot;
+    // The closest pair between robot 2 and another robot (with more than two robots, the closest
+    // pair of the whole scene may not involve robot 2: its points and link are not robot 2's).
+    collision::PairDistance pair;
+    for (int k = 0; k < scene.robotCount(); ++k) {
+      if (k == r) continue;
+      request.robots = (std::uint64_t{1} << r) | (std::uint64_t{1} << k);
+      const collision::DistanceResult dist = world.distance(q, request);
+      ++result.distance_queries;
+      if (dist.robot_robot.distance < pair.distance) pair = dist.robot_robot;
+    }
     result.min_distance_m = std::min(result.min_distance_m, pair.distance);
     const bool was = deviating;
     if (pair.distance < trigger)
@@ -203,12 +266,23 @@ ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem
     if (deviating && !was) result.deviations.emplace_back(t, t);
     if (deviating) result.deviations.back().second = t + h;
 
-    if (t >= t_end && !deviating) break;
+    // Once the references are at rest and robot 2 is clear, the deviation settles to rest with a
+    // quintic as soon as one fits the limits; until then the return below keeps running.
+    if (t >= t_end && !deviating) {
+      if (d.isZero(0.0) && dv.isZero(0.0) && da.isZero(0.0)) break;
+      settle = settleDeviation(robot, d, dv, da);
+      if (settle.fits) break;
+    }
     if (t >= t_end + ro.max_settle_time_s) break;
 
-    // Headroom the reference leaves.
-    const Eigen::VectorXd vroom = (kHeadroomShare * (robot.velocity - js.velocities.cwiseAbs())).cwiseMax(0.0);
-    const Eigen::VectorXd aroom = (kHeadroomShare * (robot.acceleration - js.accelerations.cwiseAbs())).cwiseMax(0.0);
+    // Headroom the reference leaves over this control period and the next: δ's acceleration
+    // ends this period at a_des and moves linearly from there through the next one, so a_des must
+    // fit both (a cubic spline's acceleration peaks at its knots, inside a period).
+    Eigen::VectorXd vroom(n), aroom(n);
+    for (int j = 0; j < n; ++j) {
+      vroom[j] = std::max(0.0, kHeadroomShare * (robot.velocity[j] - peakOver(ref.joint(j), 1, t, t + 2.0 * h)));
+      aroom[j] = std::max(0.0, kHeadroomShare * (robot.acceleration[j] - peakOver(ref.joint(j), 2, t, t + 2.0 * h)));
+    }
     Eigen::VectorXd v_des(n);
     if (deviating) {
       // Separating direction: from robot 1's nearest point to robot 2's (eq. 4.3's points).
@@ -268,19 +342,12 @@ ReactiveResult reactiveDeviation(const scene::Scene& scene, const scene::Problem
     t += h;
   }
 
-  // Settle δ to rest at 0 with a quintic, as short as the limits allow (the reference is at rest by now
-  // unless the settle time ran out).
+  // Settle δ to rest at 0 with the quintic found above (the references are at rest by now). When
+  // the settle time ran out first, the quintic that breaks the limits least: certification then
+  // reports the violation.
   if (!(d.isZero(0.0) && dv.isZero(0.0) && da.isZero(0.0))) {
-    double D = kMinSettleDuration;
-    for (int attempt = 0; attempt < 20; ++attempt, D *= 1.5) {
-      bool ok = true;
-      for (int j = 0; j < n && ok; ++j) {
-        const tr::PiecewisePolynomial p({0.0, D}, {quinticToRest(d[j], dv[j], da[j], D)});
-        ok = p.maxAbsDerivative(1) <= kHeadroomShare * robot.velocity[j] &&
-             p.maxAbsDerivative(2) <= kHeadroomShare * robot.acceleration[j];
-      }
-      if (ok) break;
-    }
+    if (!settle.fits) settle = settleDeviation(robot, d, dv, da);
+    const double D = settle.duration;
     knots.push_back(t + D);
     for (int j = 0; j < n; ++j) coefficients[static_cast<size_t>(j)].push_back(quinticToRest(d[j], dv[j], da[j], D));
   }

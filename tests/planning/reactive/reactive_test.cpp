@@ -4,6 +4,13 @@
 
 #include <ompl/util/Console.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+
+#include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/fixed_paths/profiled_paths.hpp"
 #include "multiarm/planning/plan.hpp"
@@ -97,6 +104,96 @@ TEST(Reactive, TrajectoryIsC2) {
       EXPECT_NEAR(mt::poly::evaluate(mt::poly::derivative(c, 2), h), p.acceleration(tk), 1e-7);
     }
   }
+}
+
+// Every joint of the rule's result within its velocity and acceleration limits, checked densely
+// (1 ms samples) and by each segment's exact peaks, on every problem of every shipped scene: the
+// deviation uses only the headroom the reference leaves, and settles to rest with a quintic that
+// fits the limits. (Its settling once took 0.5 · 1.5^20 s when no quintic fitted at the end of the
+// reference: robot 2 then ran at 53 m/s on sand_pool/head_on, 107 times its limit.) Whatever the
+// rule breaks instead (the safety distance, position limits), the facade reports it, never solved.
+TEST(Reactive, EveryShippedProblemStaysWithinJointSpeedAndAccelerationLimits) {
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(multiarm::test::sourcePath("environments")))
+    if (entry.path().extension() == ".yaml") files.push_back(entry.path().string());
+  std::sort(files.begin(), files.end());
+  ASSERT_GE(files.size(), 5u);
+  int checked = 0;
+  for (const std::string& file : files) {
+    const ms::Scene scene = ms::Scene::fromFile(file);
+    if (scene.robotCount() < 2) continue;
+    for (const ms::Problem& problem : scene.problems()) {
+      SCOPED_TRACE(scene.name() + "/" + problem.name);
+      const mp::ReactiveResult r = mp::reactiveDeviation(scene, problem, reactiveOptions());
+      ASSERT_EQ(r.trajectories.size(), scene.robots().size());
+      double reference_end = 0.0;
+      for (const auto& t : mp::profiledTrajectories(scene, problem, reactiveOptions().profile))
+        reference_end = std::max(reference_end, t.endTime());
+      for (size_t k = 0; k < r.trajectories.size(); ++k) {
+        const ms::Robot& robot = scene.robots()[k];
+        const mt::JointTrajectory& trajectory = r.trajectories[k];
+        // The settling ends within the settle time plus the longest quintic tried (19.2 s).
+        EXPECT_LE(trajectory.endTime(), reference_end + mp::ReactiveOptions{}.max_settle_time_s + 20.0);
+        for (int j = 0; j < robot.dof(); ++j) {
+          const mt::PiecewisePolynomial& p = trajectory.joint(j);
+          const double v_limit = robot.velocity[j] * (1.0 + 1e-6), a_limit = robot.acceleration[j] * (1.0 + 1e-6);
+          double v = 0.0, a = 0.0, v_at = 0.0, a_at = 0.0;
+          for (double t = 0.0; t <= p.endTime() + 1e-3; t += 1e-3) {
+            if (std::abs(p.velocity(t)) > v) v = std::abs(p.velocity(t)), v_at = t;
+            if (std::abs(p.acceleration(t)) > a) a = std::abs(p.acceleration(t)), a_at = t;
+          }
+          const std::string joint = robot.name + "/" + robot.jointNames()[j];
+          EXPECT_LE(v, v_limit) << joint << " at t = " << v_at << " s";
+          EXPECT_LE(a, a_limit) << joint << " at t = " << a_at << " s";
+          for (int s = 0; s < p.segmentCount(); ++s) {
+            ASSERT_LE(p.maxAbsDerivative(1, s), v_limit) << joint << " segment from " << p.segmentStart(s) << " s";
+            ASSERT_LE(p.maxAbsDerivative(2, s), a_limit) << joint << " segment from " << p.segmentStart(s) << " s";
+          }
+        }
+      }
+      const mp::PlanResult plan = mp::plan(scene, problem, reactiveOptions());
+      EXPECT_EQ(plan.solved(), r.certification.certified) << plan.reason;
+      if (!r.certification.certified) {
+        EXPECT_FALSE(r.certification.violation.empty());
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 10);
+}
+
+// With more than two robots the closest pair of the scene may not involve robot 2 (its nearest
+// points and link are then another robot's): the rule reacts to the robot nearest to robot 2.
+// Every deviation starts at a control step where robot 2 itself is within the trigger distance of
+// another robot (an independent pairwise query).
+TEST(Reactive, DeviatesOnlyWhenRobotTwoItselfIsNearAnother) {
+  int starts = 0;
+  for (const char* name : {"gantry_row_4.yaml", "gantry_row_8.yaml", "three_gantries.yaml"}) {
+    const ms::Scene scene = ms::Scene::fromFile(multiarm::test::sourcePath(std::string("environments/") + name));
+    multiarm::collision::CollisionWorld world(scene);
+    for (const ms::Problem& problem : scene.problems()) {
+      SCOPED_TRACE(scene.name() + "/" + problem.name);
+      const mp::ReactiveResult r = mp::reactiveDeviation(scene, problem, reactiveOptions());
+      const int reacting = mp::ReactiveOptions{}.reacting_robot;
+      for (const auto& [start, end] : r.deviations) {
+        Eigen::VectorXd q(scene.totalDof());
+        for (int k = 0; k < scene.robotCount(); ++k)
+          q.segment(scene.robots()[k].offset, scene.robots()[k].dof()) = r.trajectories[k].evaluate(start).positions;
+        double nearest = std::numeric_limits<double>::infinity();
+        for (int k = 0; k < scene.robotCount(); ++k) {
+          if (k == reacting) continue;
+          multiarm::collision::DistanceRequest request;
+          request.self = false;
+          request.obstacles = false;
+          request.robots = (std::uint64_t{1} << reacting) | (std::uint64_t{1} << k);
+          nearest = std::min(nearest, world.distance(q, request).robot_robot.distance);
+        }
+        EXPECT_LT(nearest, r.trigger_distance_m + 1e-6) << "deviation from t = " << start << " s";
+        ++starts;
+      }
+    }
+  }
+  EXPECT_GT(starts, 0);
 }
 
 TEST(Reactive, BadOptionsAreErrors) {

@@ -18,7 +18,11 @@
 ///
 /// The deviation is an offset δ(t) added to robot 2's reference trajectory. δ is driven by a
 /// piecewise-constant jerk held over each control period (a triple integrator), so δ — and the
-/// commanded trajectory — is a C2 piecewise cubic; a final quintic brings δ, δ̇, δ̈ to rest at 0.
+/// commanded trajectory — is a C2 piecewise cubic; its velocity and acceleration use only the
+/// headroom the reference leaves over the period and the next. After the references end, the
+/// return keeps running until a quintic bringing δ, δ̇, δ̈ to rest at 0 fits the limits (within
+/// ReactiveOptions::max_settle_time_s), and that quintic ends it. With more than two robots,
+/// robot 2 reacts to the robot nearest to itself.
 
 #include <string>
 #include <vector>
