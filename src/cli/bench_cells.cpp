@@ -164,20 +164,18 @@ int runBenchCells(const std::vector<BenchJob>& jobs, const Suite& suite, const i
     for (const auto& [strategy, group] : plan_cells) {
       progress.begin(job.label() + ": " + planning::strategyName(suite.strategies[strategy]) + " x" +
                      std::to_string(group.size()));
-      // The runs are independent plan() calls (each its own collision model; the OMPL seed is
-      // held per call): they run side by side, one thread each, every run in its own slot.
+      // The runs are independent plan() calls (each its own collision model): they run side by
+      // side, one thread each, every run in its own slot. Every strategy: OMPL's random numbers are
+      // drawn only inside each call's OmplSeedScope (planner_factory.hpp), which re-seeds them from
+      // the run's seed and holds them for the call's OMPL work, so a run's outcome does not depend
+      // on the runs beside it.
       std::vector<io::BenchmarkRun> runs(group.size());
       std::mutex progress_mutex;
-      // Only time adjustment's runs side by side: two path-modification runs at once drew from OMPL's
-      // process-wide random generator in turn (seed 2 of crossing differed with 2 threads), so
-      // strategies that plan with OMPL run one at a time.
-      const bool side_by_side = suite.strategies[strategy] == planning::Strategy::TimeAdjustment;
-      parallelFor(
-          static_cast<int>(group.size()), side_by_side ? resolveThreads(suite.threads) : 1, [&](int index, int) {
-            runs[static_cast<std::size_t>(index)] = planCell(job, suite, group[static_cast<std::size_t>(index)]);
-            const std::lock_guard<std::mutex> lock(progress_mutex);
-            progress.tick();
-          });
+      parallelFor(static_cast<int>(group.size()), resolveThreads(suite.threads), [&](int index, int) {
+        runs[static_cast<std::size_t>(index)] = planCell(job, suite, group[static_cast<std::size_t>(index)]);
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        progress.tick();
+      });
       manifest.runs.insert(manifest.runs.end(), runs.begin(), runs.end());
       rows.push_back(io::summarizeRuns(runs));
     }

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <set>
 #include <sstream>
 
 #include "support/test_support.hpp"
@@ -29,33 +30,44 @@ TEST(ThreadsOption, PlanWritesTheSameTrajectoryForOneAndTwoThreads) {
   EXPECT_EQ(a["report"]["makespan_s"], b["report"]["makespan_s"]);
 }
 
-// A time limit far above what the runs take: a run that reaches its limit (under the sanitizers, two
-// runs side by side) simplifies its repaired path less, and the outcome then depends on the clock.
+// Every strategy's runs side by side (path modification's OMPL repairs too: each plan() draws
+// OMPL's random numbers only inside its own seed scope): the outcomes of 1, 2 and 4 threads are the
+// same — every run's status and makespan, and every figure of the comparison but the timings (path
+// length, clearance, jerk, stops, tilt: sensitive to any change of a repaired path). A time limit far
+// above what the runs take: a run that reaches its limit (under the sanitizers, runs side by side)
+// simplifies its repaired path less, and the outcome then depends on the clock.
 TEST(ThreadsOption, BenchOutcomesDoNotDependOnTheThreadCount) {
   const std::string dir = ::testing::TempDir() + "threads_bench_";
-  auto run = [&](int threads) {
-    const std::string out = dir + std::to_string(threads);
-    std::filesystem::remove_all(out);
-    const auto r = runCli("bench " + sourcePath("environments/sand_pool.yaml") +
-                          " --problems crossing --strategies time-adjust,path-modify --planners RRTConnect --runs 4 "
-                          "--time-limit 120 --threads " +
-                          std::to_string(threads) + " --out " + out);
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    // runs.csv: problem, strategy, seed, status, planning time, makespan — all but the time.
-    std::istringstream in(readFile(out + "/runs.csv"));
+  // Keeps every CSV cell but the columns named in @p timing.
+  auto without = [](const std::string& csv, const std::set<int>& timing) {
+    std::istringstream in(csv);
     std::string kept;
     for (std::string line; std::getline(in, line);) {
       std::istringstream cells(line);
       std::string cell;
       for (int c = 0; std::getline(cells, cell, ','); ++c)
-        if (c != 4) kept += cell + ",";
+        if (!timing.count(c)) kept += cell + ",";
       kept += "\n";
     }
     return kept;
   };
-  const std::string one = run(1), two = run(2);
-  EXPECT_EQ(lineCount(one), 9) << one;  // header + 2 strategies x 4 runs
-  EXPECT_EQ(one, two);
+  auto run = [&](int threads) {
+    const std::string out = dir + std::to_string(threads);
+    std::filesystem::remove_all(out);
+    const auto r = runCli("bench " + sourcePath("environments/sand_pool.yaml") +
+                          " --problems crossing,head_on,san_diego --strategies time-adjust,path-modify,auto "
+                          "--planners RRTConnect --runs 4 --time-limit 120 --threads " +
+                          std::to_string(threads) + " --out " + out);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    // runs.csv: problem, strategy, seed, status, planning time, makespan; comparison.csv: problem,
+    // strategy, success and certified rates, median and p90 time, then the motion's figures.
+    return without(readFile(out + "/runs.csv"), {4}) + without(readFile(out + "/comparison.csv"), {4, 5});
+  };
+  const std::string one = run(1);
+  EXPECT_EQ(lineCount(one), 1 + 3 * 3 * 4 + 1 + 3 * 3) << one;  // header + 3 problems x 3 strategies x 4 runs, rows
+  EXPECT_NE(one.find("path-modify,1,solved"), std::string::npos) << one;
+  EXPECT_EQ(one, run(2));
+  EXPECT_EQ(one, run(4));
 }
 
 TEST(ThreadsOption, BadCountIsOneLineAndExitTwo) {

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -69,6 +70,41 @@ TEST(Threads, PlansWithOneAndTwoThreadsAreIdentical) {
     const PlanResult two = plan(s, c.problem, options);
     EXPECT_TRUE(one.solved()) << one.reason;
     expectIdentical(one, two);
+  }
+}
+
+// Plans made at once in one process (bench --threads, Python threads) are the plans made one at a
+// time: OMPL's random numbers come from one process-wide seed generator, and every draw of a plan
+// happens inside its own OmplSeedScope. Four path-modification plans (RRTConnect repairs and
+// simplification) at a time, repeated: before the composite space's projection stopped drawing from
+// that generator during setup, 14 of 800 such plans differed.
+TEST(Threads, PlansMadeAtOnceAreThePlansMadeOneAtATime) {
+  const scene::Scene s = load("sand_pool.yaml");
+  PlanOptions options;
+  options.strategy = Strategy::PathModification;
+  options.time_limit_s = 120.0;  // no deadline may cut a run short
+  options.threads = 1;
+  const std::vector<std::string> problems = {"crossing", "head_on", "san_diego", "obtuse"};
+  std::vector<PlanResult> alone;
+  for (const std::string& problem : problems) {
+    for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+      options.seed = seed;
+      alone.push_back(plan(s, problem, options));
+    }
+  }
+  for (int round = 0; round < 12; ++round) {
+    for (std::size_t p = 0; p < problems.size(); ++p) {
+      std::vector<PlanResult> together(4);
+      parallelFor(4, 4, [&](int i, int) {
+        PlanOptions o = options;
+        o.seed = static_cast<std::uint32_t>(i + 1);
+        together[static_cast<std::size_t>(i)] = plan(s, problems[p], o);
+      });
+      for (std::size_t i = 0; i < 4; ++i) {
+        SCOPED_TRACE(problems[p] + " seed " + std::to_string(i + 1) + " round " + std::to_string(round));
+        expectIdentical(alone[p * 4 + i], together[i]);
+      }
+    }
   }
 }
 

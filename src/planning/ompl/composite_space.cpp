@@ -1,6 +1,12 @@
 #include "multiarm/planning/ompl/composite_space.hpp"
 
+#include <ompl/base/ProjectionEvaluator.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <set>
 
 #include "multiarm/core/error.hpp"
@@ -9,6 +15,49 @@
 namespace multiarm::planning {
 
 namespace {
+
+/// Seed of the default projection's own generator (any fixed value: the projection is the same in
+/// every process and every thread).
+constexpr std::uint32_t kProjectionSeed = 20261223;
+
+/// A linear projection of the joint box whose bounds and cell sizes come from the box's exact image
+/// (a twentieth of each projected extent, OMPL's PROJECTION_DIMENSION_SPLITS): OMPL's own linear
+/// projections infer them in setup() by sampling states, from a sampler whose generator is seeded by
+/// the process-wide seed generator.
+class BoxProjection : public ompl::base::ProjectionEvaluator {
+ public:
+  BoxProjection(const ompl::base::StateSpace* space, Eigen::MatrixXd matrix, Eigen::VectorXd lower,
+                Eigen::VectorXd upper)
+      : ompl::base::ProjectionEvaluator(space),
+        matrix_(std::move(matrix)),
+        lower_(std::move(lower)),
+        upper_(std::move(upper)) {}
+
+  unsigned int getDimension() const override { return static_cast<unsigned int>(matrix_.rows()); }
+
+  void defaultCellSizes() override {
+    const unsigned int dim = getDimension();
+    bounds_.resize(dim);
+    cellSizes_.assign(dim, 1.0);
+    for (unsigned int i = 0; i < dim; ++i) {
+      const Eigen::ArrayXd a = matrix_.row(i).transpose().array() * lower_.array();
+      const Eigen::ArrayXd b = matrix_.row(i).transpose().array() * upper_.array();
+      bounds_.low[i] = a.min(b).sum();
+      bounds_.high[i] = a.max(b).sum();
+      const double size = (bounds_.high[i] - bounds_.low[i]) / 20.0;
+      if (size > std::numeric_limits<double>::epsilon()) cellSizes_[i] = size;
+    }
+  }
+
+  void project(const ompl::base::State* state, Eigen::Ref<Eigen::VectorXd> projection) const override {
+    const double* q = state->as<ompl::base::RealVectorStateSpace::StateType>()->values;
+    projection = matrix_ * Eigen::Map<const Eigen::VectorXd>(q, matrix_.cols());
+  }
+
+ private:
+  Eigen::MatrixXd matrix_;
+  Eigen::VectorXd lower_, upper_;
+};
 
 std::vector<ArmBlock> validated(std::vector<ArmBlock> arms) {
   if (arms.empty()) throw Error("composite space: no robot (the scene must name at least one)");
@@ -54,6 +103,24 @@ std::vector<ArmBlock> blocksOf(const scene::Scene& scene) {
 }  // namespace
 
 CompositeSpace::CompositeSpace(const scene::Scene& scene) : CompositeSpace(blocksOf(scene)) {}
+
+void CompositeSpace::registerProjections() {
+  const unsigned int n = getDimension();
+  if (n == 0) return;
+  Eigen::MatrixXd m = Eigen::MatrixXd::Identity(n, n);
+  if (n > 2) {
+    const unsigned int to = std::max(2u, static_cast<unsigned int>(std::ceil(std::log(static_cast<double>(n)))));
+    ompl::RNG rng(kProjectionSeed);  // a local seed: nothing is drawn from OMPL's seed generator
+    m.resize(to, n);
+    for (unsigned int i = 0; i < to; ++i)
+      for (unsigned int j = 0; j < n; ++j) m(i, j) = rng.gaussian01();
+    for (unsigned int i = 0; i < to; ++i) {  // orthonormal rows (Gram–Schmidt), as ProjectionMatrix::ComputeRandom
+      for (unsigned int k = 0; k < i; ++k) m.row(i) -= m.row(i).dot(m.row(k)) * m.row(k);
+      m.row(i).normalize();
+    }
+  }
+  registerDefaultProjection(std::make_shared<BoxProjection>(this, std::move(m), lower_, upper_));
+}
 
 std::shared_ptr<CompositeSpace> CompositeSpace::fromScene(const scene::Scene& scene) {
   return std::make_shared<CompositeSpace>(scene);

@@ -4,12 +4,17 @@
 
 #include <ompl/base/DiscreteMotionValidator.h>
 #include <ompl/base/ScopedState.h>
+#include <ompl/util/RandomNumbers.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <random>
 
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/ompl/certified_motion_validator.hpp"
 #include "multiarm/planning/ompl/composite_space.hpp"
+#include "multiarm/planning/ompl/planner_factory.hpp"
 #include "multiarm/planning/ompl/space_information.hpp"
 #include "multiarm/planning/ompl/state_conversion.hpp"
 #include "multiarm/planning/ompl/state_validity.hpp"
@@ -135,6 +140,48 @@ TEST(SpaceInformation, InstallsTheChosenValidator) {
   EXPECT_THROW(makeSpaceInformation(sandPool(), o), Error);
   EXPECT_EQ(parseMotionValidation("discrete"), MotionValidation::Discrete);
   EXPECT_THROW(parseMotionValidation("exact"), Error);
+}
+
+// Building a space information draws nothing from OMPL's process-wide seed generator: its setup
+// happens outside the plan's OmplSeedScope (path_modification.cpp), and a draw there would shift the
+// seeds of a plan running in another thread. OMPL's default projection for a real vector space drew
+// two (its random matrix, and a sampler estimating its bounds). The default projection is the same
+// in every call and projects the joint box inside its bounds.
+TEST(SpaceInformation, SetupDrawsNothingFromOmplsSeedGenerator) {
+  std::uint_fast32_t undisturbed = 0, after_setup = 0;
+  {
+    const OmplSeedScope seed(5);
+    undisturbed = ompl::RNG().getLocalSeed();
+  }
+  ompl::base::SpaceInformationPtr si;
+  {
+    const OmplSeedScope seed(5);
+    si = makeSpaceInformation(sandPool());
+    after_setup = ompl::RNG().getLocalSeed();
+  }
+  EXPECT_EQ(after_setup, undisturbed);
+
+  const ompl::base::ProjectionEvaluatorPtr projection = si->getStateSpace()->getDefaultProjection();
+  ASSERT_TRUE(projection);
+  const auto again = makeSpaceInformation(sandPool())->getStateSpace()->getDefaultProjection();
+  const auto& space = compositeSpace(*si);
+  EXPECT_EQ(projection->getDimension(), again->getDimension());
+  EXPECT_EQ(projection->getDimension(),
+            static_cast<unsigned int>(std::max(2.0, std::ceil(std::log(static_cast<double>(space.dof()))))));
+  std::mt19937 rng(3);
+  ompl::base::ScopedState<> state(si);
+  Eigen::VectorXd a(projection->getDimension()), b(projection->getDimension());
+  const ompl::base::RealVectorBounds& bounds = projection->getBounds();
+  for (int k = 0; k < 200; ++k) {
+    space.fromVector(randomWithin(space, rng), state.get());
+    projection->project(state.get(), a);
+    again->project(state.get(), b);
+    EXPECT_EQ(a, b);
+    for (unsigned int i = 0; i < projection->getDimension(); ++i) {
+      EXPECT_GE(a[i], bounds.low[i] - 1e-12);
+      EXPECT_LE(a[i], bounds.high[i] + 1e-12);
+    }
+  }
 }
 
 TEST(StateValidity, StartStatesValidAndClearanceMatchesDistances) {

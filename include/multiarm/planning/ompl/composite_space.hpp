@@ -101,6 +101,15 @@ class CompositeSpace : public ompl::base::RealVectorStateSpace {
   /// True when every joint of @p q is within its limits (inclusive).
   bool withinLimits(const Eigen::Ref<const Eigen::VectorXd>& q) const;
 
+  /// The default projection (for KPIECE1 and the other projection planners): OMPL's kind for a
+  /// real vector space — identity up to 2 joints, else a random linear projection to
+  /// max(2, ceil(ln n)) dimensions with orthonormal rows — but drawn from a generator with a fixed
+  /// seed of its own, with bounds and cell sizes from the joint box's image. OMPL's version draws
+  /// from its process-wide seed generator during SpaceInformation::setup() (the matrix, and a state
+  /// sampler that estimates the bounds), outside any plan's OmplSeedScope: that shifted the seeds of
+  /// a plan running in another thread, and made the projection differ between processes.
+  void registerProjections() override;
+
  private:
   void checkSize(Eigen::Index size, const char* what) const;
 
