@@ -56,8 +56,10 @@ PlanResult plan(const scene::Scene& scene, const scene::Problem& problem, const 
   if (options.distance_series_dt_s > 0.0 && !result.trajectories.empty()) {
     context.clock().skip();
     long queries = 0;
-    // The reactive baseline builds its own world; the series then uses the context's.
-    result.distance_series = distanceSeries(context.world(), result, options.distance_series_dt_s, &queries);
+    // The reactive baseline builds its own world; the series then uses the context's. Its cost
+    // grows with the makespan over dt: it stops at the call's deadline (left empty, the plan kept).
+    result.distance_series =
+        distanceSeries(context.world(), result, options.distance_series_dt_s, &queries, context.deadline());
     context.statistics().addQueries("distance_series", queries);
     context.clock().lap(result.report, "distance_series");
   }

@@ -95,6 +95,54 @@ INSTANTIATE_TEST_SUITE_P(Strategies, TimeLimit,
                            return name;
                          });
 
+// The report's distance series costs one query per sample: a plan of 2,250 s (the sand pool at a
+// hundredth of its speed limits) sampled every millisecond is 2.25 million queries, seconds of
+// work after a plan that took a tenth of a second. It stops at the call's deadline (left empty,
+// timed_out); the certified plan is kept. The loose property: plan() returns within
+// 2 × time_limit + 1 s. With time to spare the series is complete.
+TEST(Deadline, TheReportOfALongPlanStopsAtTheDeadline) {
+  std::string yaml = multiarm::test::readFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
+  const std::string limits = "acceleration_limits: [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]";
+  for (auto at = yaml.find(limits); at != std::string::npos; at = yaml.find(limits, at)) {
+    const std::string slow =
+        "acceleration_limits: [5e-5, 5e-5, 5e-5, 2e-4, 2e-4, 2e-4]\n" +
+        std::string(yaml.begin() + static_cast<long>(yaml.rfind('\n', at)) + 1, yaml.begin() + static_cast<long>(at)) +
+        "velocity_limits: [0.005, 0.005, 0.005, 0.02, 0.02, 0.02]";
+    yaml.replace(at, limits.size(), slow);
+    at += slow.size();
+  }
+  const ms::Scene scene = ms::Scene::fromString(yaml, "slow_pool.yaml", multiarm::test::sourcePath("environments"));
+  mp::PlanOptions options;
+  options.strategy = mp::Strategy::TimeAdjustment;
+  options.time_limit_s = 0.3;
+  options.distance_series_dt_s = 1e-3;
+  const auto start = std::chrono::steady_clock::now();
+  const mp::PlanResult r = mp::plan(scene, "crossing", options);
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(elapsed, 2.0 * options.time_limit_s + 1.0 + (kAllowedOverrun_s - 0.5));
+  if (r.solved()) {
+    EXPECT_GT(r.report.makespan_s, 2000.0);
+    EXPECT_TRUE(r.report.certified);
+    if (!r.distance_series.timed_out) {
+      ASSERT_FALSE(r.distance_series.empty());
+      EXPECT_EQ(r.distance_series.t.back(), r.report.makespan_s);
+    } else {
+      EXPECT_TRUE(r.distance_series.empty());
+    }
+  } else {
+    EXPECT_NE(r.reason.find("time limit of 0.3 s"), std::string::npos) << r.reason;
+  }
+  // With time to spare: the whole series, every sample.
+  options.time_limit_s = 600.0;
+  options.distance_series_dt_s = 1.0;
+  const mp::PlanResult full = mp::plan(scene, "crossing", options);
+  ASSERT_TRUE(full.solved()) << full.reason;
+  EXPECT_FALSE(full.distance_series.timed_out);
+  ASSERT_FALSE(full.distance_series.empty());
+  EXPECT_EQ(full.distance_series.t.back(), full.report.makespan_s);
+  EXPECT_EQ(full.distance_series.t.size(), mp::planSampleTimes(full, 1.0).size());
+}
+
 TEST(Deadline, NeverUnlessSetAndClampedWhenHuge) {
   const mp::Deadline never;
   EXPECT_TRUE(never.never());

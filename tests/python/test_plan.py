@@ -1,6 +1,7 @@
 """plan() from Python: the CLI's plan for the same seed (samples bit for bit, the report's keys
 and figures), the status enum, positions_at, the GIL released while planning and Ctrl-C
-(KeyboardInterrupt) stopping a long plan."""
+(KeyboardInterrupt) stopping a long plan, and plans from several threads at once equal to the plans
+made one at a time."""
 import os
 import signal
 import threading
@@ -108,3 +109,32 @@ def test_keyboard_interrupt_stops_a_long_plan(multiarm, sand_pool):
     assert elapsed < budget / 4, elapsed  # stopped at a check, not at the end of its budget
     # The module works on after an interrupt.
     assert multiarm.plan(sand_pool, "crossing").solved
+
+
+def test_plans_from_several_threads_at_once_are_the_plans_made_one_at_a_time(multiarm, sand_pool):
+    # Path modification repairs with RRTConnect: OMPL's random numbers come from one process-wide
+    # seed generator, drawn only inside each plan's seed scope (docs/python.md).
+    jobs = [(problem, seed) for problem in ("crossing", "head_on", "san_diego") for seed in (1, 2, 3, 4)]
+
+    def samples(problem, seed):
+        r = multiarm.plan(sand_pool, problem, strategy="path-modify", seed=seed, time_limit=120.0)
+        assert r.solved, r.reason
+        return r.sample(0.05)
+
+    alone = {job: samples(*job) for job in jobs}
+    for _ in range(3):
+        together = {}
+
+        def worker(job):
+            together[job] = samples(*job)
+
+        threads = [threading.Thread(target=worker, args=(job,)) for job in jobs]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        assert set(together) == set(jobs)
+        for job in jobs:
+            for name, s in alone[job].items():
+                for key in ("t", "positions", "velocities", "accelerations"):
+                    np.testing.assert_array_equal(together[job][name][key], s[key], err_msg=f"{job} {name} {key}")

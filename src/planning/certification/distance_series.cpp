@@ -5,7 +5,8 @@
 
 namespace multiarm::planning {
 
-DistanceSeries distanceSeries(collision::CollisionWorld& world, const PlanResult& result, double dt, long* queries) {
+DistanceSeries distanceSeries(collision::CollisionWorld& world, const PlanResult& result, double dt, long* queries,
+                              const Deadline& deadline) {
   DistanceSeries series;
   const std::vector<double> times = planSampleTimes(result, dt);
   if (times.empty() || world.scene().robotCount() < 2) return series;
@@ -14,6 +15,13 @@ DistanceSeries distanceSeries(collision::CollisionWorld& world, const PlanResult
   request.obstacles = false;
   series.t.reserve(times.size());
   for (double t : times) {
+    // The clock every 256 queries (a query is a few microseconds).
+    if ((series.t.size() & 255u) == 0 && deadline.passed()) {
+      if (queries != nullptr) *queries += static_cast<long>(series.t.size());
+      DistanceSeries cut;
+      cut.timed_out = true;
+      return cut;
+    }
     const collision::DistanceResult d = world.distance(result.positionsAt(t), request);
     series.t.push_back(t);
     series.distance_m.push_back(d.robot_robot.distance);

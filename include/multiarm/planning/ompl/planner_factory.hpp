@@ -10,7 +10,14 @@
 /// between. `OmplSeedScope` does (1) and, by holding a process-wide mutex for its lifetime,
 /// (2) for every multiarm planning call; it also keeps the "seed changed after RNGs were
 /// created" notice OMPL emits out of the user's log. A planning run is then reproducible when
-/// it ends by finding a solution, not by running out of time.
+/// it ends by finding a solution, not by running out of time — also with other plans running in
+/// other threads, because nothing of multiarm constructs an `ompl::RNG` (or a sampler, planner or
+/// simplifier, which construct one) outside such a scope: the composite space's default
+/// projection, built by SpaceInformation::setup() before the scope, has a generator of its own
+/// (composite_space.hpp). OMPL's planners, samplers and PathSimplifier keep their generators
+/// private and seed them from the process-wide generator, some lazily inside solve(), so the
+/// OMPL part of concurrent plans cannot run in parallel and stay reproducible: the scope
+/// serializes it.
 
 #include <ompl/base/Planner.h>
 #include <ompl/base/SpaceInformation.h>

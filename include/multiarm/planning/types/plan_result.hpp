@@ -86,6 +86,9 @@ struct DistanceSeries {
   std::vector<double> t;           ///< sample times [s] (planSampleTimes)
   std::vector<double> distance_m;  ///< minimum robot–robot distance at t [m] (+inf: nothing to measure)
   std::vector<std::pair<std::string, std::string>> pairs;  ///< the closest bodies at t ("robot/link")
+  /// The planning call's deadline passed before the series was complete: it is left empty (the
+  /// plan itself is not affected).
+  bool timed_out = false;
   bool empty() const { return t.empty(); }
 };
 
