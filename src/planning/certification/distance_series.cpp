@@ -6,7 +6,7 @@
 namespace multiarm::planning::certification {
 
 types::DistanceSeries distanceSeries(collision::CollisionWorld& world, const types::PlanResult& result, double dt,
-                                     long* queries) {
+                                     long* queries, const types::Deadline& deadline) {
   types::DistanceSeries series;
   const std::vector<double> times = types::planSampleTimes(result, dt);
   if (times.empty() || world.scene().robotCount() < 2) return series;
@@ -15,6 +15,13 @@ types::DistanceSeries distanceSeries(collision::CollisionWorld& world, const typ
   request.obstacles = false;
   series.t.reserve(times.size());
   for (double t : times) {
+    // The clock every 256 queries (a query is a few microseconds).
+    if ((series.t.size() & 255u) == 0 && deadline.passed()) {
+      if (queries != nullptr) *queries += static_cast<long>(series.t.size());
+      types::DistanceSeries cut;
+      cut.timed_out = true;
+      return cut;
+    }
     const collision::DistanceResult d = world.distance(result.positionsAt(t), request);
     series.t.push_back(t);
     series.distance_m.push_back(d.robot_robot.distance);
