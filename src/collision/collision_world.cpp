@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <utility>
 
@@ -36,7 +37,9 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const CollisionModel> model) : mo
   work_ = std::make_unique<Workspace>();
   Workspace& w = *work_;
   for (const auto& robot : robots) {
-    w.fk.push_back(kinematics::makeForwardKinematicsResult(robot.chain));
+    w.joint_frames.emplace_back(robot.chain.dof(), Eigen::Isometry3d::Identity());
+    w.posed_q.emplace_back(Eigen::VectorXd::Zero(robot.dof()));
+    w.has_posed_q.push_back(0);
     w.link_world.emplace_back(robot.links.size(), Eigen::Isometry3d::Identity());
     w.tip_world.push_back(robot.base);
   }
@@ -118,7 +121,17 @@ void CollisionWorld::pose(const Eigen::Ref<const Eigen::VectorXd>& q, std::uint6
   for (int r = 0; r < static_cast<int>(robots.size()); ++r) {
     if (!inMask(mask, r)) continue;  // not posed: its joint values may be anything
     const scene::Robot& robot = robots[r];
-    kinematics::forwardKinematics(robot.chain, q.segment(robot.offset, robot.dof()), w.fk[r]);
+    const auto qr = q.segment(robot.offset, robot.dof());
+    Eigen::VectorXd& last = w.posed_q[r];
+    // The same joint values, bit for bit, pose the same shapes (a robot that waits or does not
+    // move along a segment): nothing to redo.
+    if (w.has_posed_q[r] &&
+        std::memcmp(last.data(), qr.data(), sizeof(double) * static_cast<std::size_t>(qr.size())) == 0) {
+      continue;
+    }
+    last = qr;
+    w.has_posed_q[r] = 1;
+    kinematics::forwardKinematicsJointFrames(robot.chain, qr, w.joint_frames[r]);
     const detail::RobotPosing& rp = m.posing[r];
     int frame_dof = -1;  // the joint frame in the world last computed (shapes on one joint share it)
     Eigen::Matrix3d fr = Eigen::Matrix3d::Identity();
@@ -128,7 +141,7 @@ void CollisionWorld::pose(const Eigen::Ref<const Eigen::VectorXd>& q, std::uint6
       const Body& b = m.bodies[k];
       Eigen::Isometry3d& out = w.pose[k];
       if (b.attach_dof >= 0) {
-        const Eigen::Isometry3d& f = w.fk[r].dof_frames[b.attach_dof];
+        const Eigen::Isometry3d& f = w.joint_frames[r][b.attach_dof];
         Eigen::Vector3d t;
         if (b.fixed_rotation) {
           // Below the prismatic prefix only: a pure translation of the rest pose.
@@ -296,14 +309,16 @@ const Eigen::Isometry3d& CollisionWorld::linkPose(int robot, int link) const {
     throw Error(s.source() + ": no collision link " + std::to_string(link) + " of robot " + std::to_string(robot));
   }
   const scene::Robot& r = s.robots()[robot];
-  work_->link_world[robot][link] = r.base * work_->fk[robot].link_poses[r.links[link].chain_link];
+  work_->link_world[robot][link] =
+      r.base * kinematics::linkPoseFromJointFrames(r.chain, work_->joint_frames[robot], r.links[link].chain_link);
   return work_->link_world[robot][link];
 }
 
 const Eigen::Isometry3d& CollisionWorld::tipPose(int robot) const {
   const scene::Scene& s = model_->scene();
   if (robot < 0 || robot >= s.robotCount()) throw Error(s.source() + ": no robot " + std::to_string(robot));
-  work_->tip_world[robot] = s.robots()[robot].base * work_->fk[robot].tip_pose;
+  const scene::Robot& r = s.robots()[robot];
+  work_->tip_world[robot] = r.base * kinematics::tipPoseFromJointFrames(r.chain, work_->joint_frames[robot]);
   return work_->tip_world[robot];
 }
 

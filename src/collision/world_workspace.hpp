@@ -16,7 +16,12 @@
 namespace multiarm::collision {
 
 struct CollisionWorld::Workspace {
-  std::vector<kinematics::ForwardKinematicsResult> fk;     // per robot, at the last q that posed it
+  // Per robot, at the last q that posed it: its actuated joints' child frames (all that posing
+  // reads; linkPose/tipPose derive theirs from them) and that q (a query at the same joint
+  // values leaves the robot's shapes as they are).
+  std::vector<std::vector<Eigen::Isometry3d>> joint_frames;
+  std::vector<Eigen::VectorXd> posed_q;
+  std::vector<char> has_posed_q;                           // posed_q holds the robot's last posing
   std::vector<std::vector<Eigen::Isometry3d>> link_world;  // [robot][link], filled by linkPose
   std::vector<Eigen::Isometry3d> tip_world;                // per robot, filled by tipPose
   std::vector<Eigen::Isometry3d> pose;                     // per body, world

@@ -32,10 +32,10 @@ ForwardKinematicsResult makeForwardKinematicsResult(const Chain& chain) {
   return r;
 }
 
-void forwardKinematics(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q,
-                       ForwardKinematicsResult& result) noexcept {
+void forwardKinematicsJointFrames(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                  std::vector<Eigen::Isometry3d>& dof_frames) noexcept {
   assert(q.size() == chain.dof());
-  assert(static_cast<int>(result.dof_frames.size()) == chain.dof());
+  assert(static_cast<int>(dof_frames.size()) == chain.dof());
   const auto& dofs = chain.dofJoints();
   const int n = chain.dof();
   Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
@@ -58,31 +58,45 @@ void forwardKinematics(const Chain& chain, const Eigen::Ref<const Eigen::VectorX
     } else {
       rot = (rot * rodrigues(d.local_axis, q[i])).eval();
     }
-    Eigen::Isometry3d& f = result.dof_frames[i];
+    Eigen::Isometry3d& f = dof_frames[i];
     f.linear() = rot;
     f.translation() = pos;
   }
+}
+
+Eigen::Isometry3d linkPoseFromJointFrames(const Chain& chain, const std::vector<Eigen::Isometry3d>& dof_frames,
+                                          int link) noexcept {
+  assert(link >= 0 && link < static_cast<int>(chain.links().size()));
+  const ChainLink& l = chain.links()[static_cast<std::size_t>(link)];
+  if (l.dof < 0) return l.dof_offset;
+  const Eigen::Isometry3d& f = dof_frames[static_cast<std::size_t>(l.dof)];
+  if (l.dof_offset_rotates) return f * l.dof_offset;
+  Eigen::Isometry3d pose;
+  pose.linear() = f.linear();
+  pose.translation() = f.translation() + f.linear() * l.dof_offset.translation();
+  return pose;
+}
+
+Eigen::Isometry3d tipPoseFromJointFrames(const Chain& chain,
+                                         const std::vector<Eigen::Isometry3d>& dof_frames) noexcept {
+  const Eigen::Isometry3d& last = dof_frames.back();
+  Eigen::Isometry3d tip;
+  tip.linear().noalias() = last.linear() * chain.tipOffset().linear();
+  tip.translation() = last.translation() + last.linear() * chain.tipOffset().translation();
+  return tip;
+}
+
+void forwardKinematics(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q,
+                       ForwardKinematicsResult& result) noexcept {
+  forwardKinematicsJointFrames(chain, q, result.dof_frames);
   const auto& bodies = chain.joints();
   for (size_t k = 0; k < bodies.size(); ++k) {
     result.body_frames[k] = result.dof_frames[bodies[k].first_dof + bodies[k].dof_count - 1];
   }
-  const auto& links = chain.links();
-  for (size_t l = 0; l < links.size(); ++l) {
-    const ChainLink& link = links[l];
-    Eigen::Isometry3d& pose = result.link_poses[l];
-    if (link.dof < 0) {
-      pose = link.dof_offset;
-    } else if (link.dof_offset_rotates) {
-      pose = result.dof_frames[link.dof] * link.dof_offset;
-    } else {
-      const Eigen::Isometry3d& f = result.dof_frames[link.dof];
-      pose.linear() = f.linear();
-      pose.translation() = f.translation() + f.linear() * link.dof_offset.translation();
-    }
+  for (int l = 0; l < static_cast<int>(chain.links().size()); ++l) {
+    result.link_poses[static_cast<std::size_t>(l)] = linkPoseFromJointFrames(chain, result.dof_frames, l);
   }
-  const Eigen::Isometry3d& last = result.dof_frames[n - 1];
-  result.tip_pose.linear().noalias() = last.linear() * chain.tipOffset().linear();
-  result.tip_pose.translation() = last.translation() + last.linear() * chain.tipOffset().translation();
+  result.tip_pose = tipPoseFromJointFrames(chain, result.dof_frames);
 }
 
 ForwardKinematicsResult forwardKinematics(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q) {

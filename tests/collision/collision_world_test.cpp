@@ -5,9 +5,11 @@
 #include <cmath>
 #include <iostream>
 #include <random>
+#include <utility>
 
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
+#include "multiarm/kinematics/forward_kinematics.hpp"
 #include "support/test_support.hpp"
 
 namespace multiarm::collision {
@@ -384,6 +386,67 @@ TEST(CollisionWorldPosing, ShapePosesAgreeWithForwardKinematics) {
   const CollisionWorld w(s);
   EXPECT_THROW(w.shapePose(0, 0, 1), Error);  // the carriage has one shape
   EXPECT_THROW(w.shapePose(2, 0, 0), Error);
+}
+
+/// A world queried along a sequence in which robots often keep their joint values (a robot that
+/// waits; its shapes are then not posed again) answers every query exactly as a world of the
+/// same model posed from scratch at that state; its link and tip poses are those of
+/// kinematics::forwardKinematics.
+TEST(CollisionWorldPosing, RobotsThatKeepTheirJointValuesAnswerAsIfPosedAnew) {
+  for (const char* file : {"environments/sand_pool.yaml", "environments/three_gantries.yaml",
+                           "environments/thesis_robots.yaml", "environments/gantry_row_4.yaml"}) {
+    SCOPED_TRACE(file);
+    const Scene s = Scene::fromFile(sourcePath(file));
+    CollisionWorld w(s);
+    std::mt19937 rng(5);
+    const Eigen::VectorXd lo = s.compositeLower(), hi = s.compositeUpper();
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(s.totalDof());
+    int kept = 0;
+    for (int k = 0; k < 200; ++k) {
+      // Each robot moves with probability 1/2 (and every robot in state 0).
+      for (int r = 0; r < s.robotCount(); ++r) {
+        const scene::Robot& robot = s.robots()[r];
+        if (k > 0 && std::uniform_int_distribution<int>(0, 1)(rng) == 0) {
+          ++kept;
+          continue;
+        }
+        for (int i = robot.offset; i < robot.offset + robot.dof(); ++i)
+          q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+      }
+      CollisionWorld fresh(w.model());
+      if (k % 2 == 0) {
+        const CollisionResult a = w.collide(q), b = fresh.collide(q);
+        EXPECT_EQ(a.in_collision, b.in_collision) << "state " << k;
+        EXPECT_EQ(a.safety_violation, b.safety_violation) << "state " << k;
+        EXPECT_EQ(w.bodyName(a.first_a), fresh.bodyName(b.first_a)) << "state " << k;
+        EXPECT_EQ(w.bodyName(a.first_b), fresh.bodyName(b.first_b)) << "state " << k;
+      } else {
+        const DistanceResult a = w.distance(q), b = fresh.distance(q);
+        for (const auto& [x, y] :
+             {std::pair{a.robot_robot, b.robot_robot}, std::pair{a.self, b.self}, std::pair{a.obstacle, b.obstacle}}) {
+          EXPECT_EQ(x.distance, y.distance) << "state " << k;
+          EXPECT_TRUE(matrixNear(x.point_a, y.point_a, 0.0)) << "state " << k;
+          EXPECT_TRUE(matrixNear(x.point_b, y.point_b, 0.0)) << "state " << k;
+        }
+      }
+      for (int r = 0; r < s.robotCount(); ++r) {
+        const scene::Robot& robot = s.robots()[r];
+        const kinematics::ForwardKinematicsResult fk =
+            kinematics::forwardKinematics(robot.chain, q.segment(robot.offset, robot.dof()));
+        EXPECT_TRUE(matrixNear(w.tipPose(r).matrix(), (robot.base * fk.tip_pose).matrix(), 0.0)) << "state " << k;
+        for (int l = 0; l < static_cast<int>(robot.links.size()); ++l) {
+          EXPECT_TRUE(matrixNear(w.linkPose(r, l).matrix(),
+                                 (robot.base * fk.link_poses[robot.links[l].chain_link]).matrix(), 0.0))
+              << "state " << k << " robot " << r << " link " << l;
+          for (int c = 0; c < static_cast<int>(robot.links[l].shapes.size()); ++c) {
+            EXPECT_TRUE(matrixNear(w.shapePose(r, l, c).matrix(), fresh.shapePose(r, l, c).matrix(), 0.0))
+                << "state " << k << " robot " << r << " link " << l;
+          }
+        }
+      }
+    }
+    EXPECT_GT(kept, 100);
+  }
 }
 
 TEST(CollisionWorldRobotMask, MoreThan64RobotsAreRefused) {

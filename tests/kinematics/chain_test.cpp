@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <string>
+#include <vector>
 
+#include "kinematics_test_util.hpp"
 #include "multiarm/core/error.hpp"
 #include "multiarm/kinematics/chain.hpp"
 #include "multiarm/kinematics/forward_kinematics.hpp"
@@ -52,6 +56,53 @@ TEST(ForwardKinematics, GantryTipAndLinks) {
   ForwardKinematicsResult hot = makeForwardKinematicsResult(chain);
   forwardKinematics(chain, q, hot);
   EXPECT_TRUE(matrixNear(hot.tip_pose.matrix(), pitched.tip_pose.matrix(), 0.0));
+}
+
+/// The joint frames alone (collision posing's variant), and the link and tip poses derived from
+/// them, against the chain composed by hand with Eigen's own transforms (frame_i = frame_{i-1}
+/// * parent_offset * motion(q_i)), on random configurations of every shipped robot; and they are
+/// what the full forward kinematics stores, bit for bit.
+TEST(ForwardKinematics, JointFramesAloneAgreeWithTheComposedChain) {
+  std::mt19937 rng(7);
+  for (const char* urdf : {"gantry.urdf", "low_gantry.urdf", "portal.urdf", "thesis_robot1.urdf", "thesis_robot2.urdf",
+                           "gantry_row_4.urdf"}) {
+    SCOPED_TRACE(urdf);
+    const Chain chain = Chain::fromUrdfFile(sourcePath(std::string("environments/robots/") + urdf));
+    std::vector<Eigen::Isometry3d> frames(static_cast<std::size_t>(chain.dof()), Eigen::Isometry3d::Identity());
+    ForwardKinematicsResult full = makeForwardKinematicsResult(chain);
+    for (int k = 0; k < 50; ++k) {
+      const Eigen::VectorXd q = test::randomConfiguration(chain, rng);
+      forwardKinematicsJointFrames(chain, q, frames);
+      Eigen::Isometry3d expected = Eigen::Isometry3d::Identity();
+      for (int i = 0; i < chain.dof(); ++i) {
+        const DofJoint& d = chain.dofJoints()[static_cast<std::size_t>(i)];
+        expected = expected * d.parent_offset;
+        if (d.prismatic) {
+          expected = expected * Eigen::Translation3d(d.local_axis * q[i]);
+        } else {
+          expected = expected * Eigen::AngleAxisd(q[i], d.local_axis);
+        }
+        EXPECT_TRUE(matrixNear(frames[static_cast<std::size_t>(i)].matrix(), expected.matrix(), 1e-12))
+            << "joint " << i;
+      }
+      forwardKinematics(chain, q, full);
+      for (int i = 0; i < chain.dof(); ++i) {
+        EXPECT_TRUE(matrixNear(full.dof_frames[static_cast<std::size_t>(i)].matrix(),
+                               frames[static_cast<std::size_t>(i)].matrix(), 0.0));
+      }
+      for (int l = 0; l < static_cast<int>(chain.links().size()); ++l) {
+        const ChainLink& link = chain.links()[static_cast<std::size_t>(l)];
+        const Eigen::Isometry3d by_hand =
+            link.dof < 0 ? link.dof_offset : frames[static_cast<std::size_t>(link.dof)] * link.dof_offset;
+        const Eigen::Isometry3d derived = linkPoseFromJointFrames(chain, frames, l);
+        EXPECT_TRUE(matrixNear(derived.matrix(), by_hand.matrix(), 1e-12)) << "link " << link.name;
+        EXPECT_TRUE(matrixNear(full.link_poses[static_cast<std::size_t>(l)].matrix(), derived.matrix(), 0.0));
+      }
+      const Eigen::Isometry3d tip = tipPoseFromJointFrames(chain, frames);
+      EXPECT_TRUE(matrixNear(tip.matrix(), (frames.back() * chain.tipOffset()).matrix(), 1e-12));
+      EXPECT_TRUE(matrixNear(full.tip_pose.matrix(), tip.matrix(), 0.0));
+    }
+  }
 }
 
 TEST(ForwardKinematics, WrongSizeThrows) {

@@ -27,6 +27,22 @@ ForwardKinematicsResult forwardKinematics(const Chain& chain, const Eigen::Ref<c
 void forwardKinematics(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q,
                        ForwardKinematicsResult& result) noexcept;
 
+/// Hot path of a caller that reads only the actuated joints' child frames (collision posing:
+/// every shape hangs on one of them): fills dof_frames (chain.dof() entries, sized by the
+/// caller; ForwardKinematicsResult::dof_frames' meaning) and nothing else, so no body frame,
+/// link pose or tip is written. The frames are those forwardKinematics computes, bit for bit
+/// (it calls this). Does not allocate; sizes are checked only in debug builds.
+void forwardKinematicsJointFrames(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                  std::vector<Eigen::Isometry3d>& dof_frames) noexcept;
+
+/// Pose of Chain::links()[link] from the joint frames of forwardKinematicsJointFrames (what
+/// forwardKinematics stores as link_poses[link]). link must be in range (debug-checked).
+Eigen::Isometry3d linkPoseFromJointFrames(const Chain& chain, const std::vector<Eigen::Isometry3d>& dof_frames,
+                                          int link) noexcept;
+
+/// The tip's pose from the joint frames (what forwardKinematics stores as tip_pose).
+Eigen::Isometry3d tipPoseFromJointFrames(const Chain& chain, const std::vector<Eigen::Isometry3d>& dof_frames) noexcept;
+
 /// Rodrigues' formula (eq. 2.24): rotation by angle about the unit axis k,
 /// R = I + sin(angle) k̂ + (1 - cos(angle)) k̂².
 Eigen::Matrix3d rodrigues(const Eigen::Vector3d& unit_axis, double angle) noexcept;

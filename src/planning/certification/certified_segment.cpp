@@ -38,10 +38,14 @@ class Stepper {
   Stepper(collision::CollisionWorld& world, const Eigen::Ref<const Eigen::VectorXd>& qa,
           const Eigen::Ref<const Eigen::VectorXd>& qb, const SegmentCertificationRequest& request,
           SegmentCertificationResult& result)
-      : world_(world), qa_(qa), delta_(qb - qa), q_(qa.size()), request_(request), result_(result) {
+      : world_(world), request_(request), result_(result) {
     const scene::Scene& scene = world.scene();
     const double safety = request.safety_distance.value_or(scene.safetyDistance());
+    // motionBound checks both ends' sizes (the one check) before qb - qa reads them.
     const MotionBoundResult bound = motionBound(scene, qa, qb);
+    qa_ = qa;
+    delta_ = qb - qa;
+    q_.resize(qa.size());
     // Robots translating alike close in far slower than the sum of their speeds.
     robot_ = {safety + 2.0 * request.padding, bound.robot_robot_relative};
     self_ = {2.0 * request.padding, bound.self_max};
@@ -104,12 +108,6 @@ SegmentCertificationResult certifySegment(collision::CollisionWorld& world, cons
                                           const Eigen::Ref<const Eigen::VectorXd>& qb,
                                           const SegmentCertificationRequest& request) {
   checkRequest(request);
-  // Before the stepper: its qb - qa must not read past a short vector (in a build without
-  // Eigen's asserts that is an out-of-bounds read, not an error).
-  const Eigen::Index dof = world.scene().totalDof();
-  if (qa.size() != dof || qb.size() != dof)
-    throw Error("certifySegment: scene '" + world.scene().name() + "' has " + std::to_string(dof) +
-                " joints, the segment's ends have " + std::to_string(qa.size()) + " and " + std::to_string(qb.size()));
   SegmentCertificationResult result;
   Stepper stepper(world, qa, qb, request, result);
 
