@@ -27,9 +27,9 @@ struct Body {
   // pair of such boxes, and against any other box it is the box of rotation I and half extents
   // rest_aabb_half (the separating-axis kernels take it so).
   bool aligned_box = false;
-  // Posing (robot bodies): the actuated joint whose child frame (kinematics::forwardKinematics's
-  // dof_frames) carries the shape (-1: the robot's root; the pose then is constant) and the
-  // shape's frame in that joint's child frame.
+  // Posing (robot bodies): the actuated joint whose child frame (one of the frames of
+  // kinematics::forwardKinematicsJointFrames) carries the shape (-1: the robot's root; the pose
+  // then is constant) and the shape's frame in that joint's child frame.
   int attach_dof = -1;
   Eigen::Matrix3d attach_r = Eigen::Matrix3d::Identity();
   Eigen::Vector3d attach_t = Eigen::Vector3d::Zero();

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Collision queries on a scene's CollisionModel: a composite joint vector poses every shape
-/// (kinematics::forwardKinematics per robot, then each robot's base pose), then collide (with the
+/// (kinematics::forwardKinematicsJointFrames per robot, then each robot's base pose; a robot at the
+/// joint values it was last posed at is left as it is), then collide (with the
 /// first colliding pair named) or minimum distance (robot–robot, robot–self and robot–obstacle
 /// separately, with the pair and nearest points; the thesis's minimum distance function
 /// r = min ||p_a - p_b||, eq. 4.3). Queries are request/result structs.
