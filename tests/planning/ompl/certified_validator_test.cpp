@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <random>
+#include <string>
+#include <utility>
 
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/collision/synchronous_motion.hpp"
@@ -187,6 +189,20 @@ TEST(CertifiedSegment, RejectsBadRequests) {
   r.max_distance_queries = 0;
   EXPECT_THROW(certifySegment(world, q, q, r), Error);
   EXPECT_THROW(certifySegment(world, q, Eigen::VectorXd::Zero(3)), Error);
+  // Either end too short or too long: one error naming the scene and both sizes, before the
+  // segment's direction qb - qa is formed.
+  for (const auto& [a, b] : {std::pair<Eigen::VectorXd, Eigen::VectorXd>{Eigen::VectorXd::Zero(3), q},
+                             std::pair<Eigen::VectorXd, Eigen::VectorXd>{q, Eigen::VectorXd::Zero(20)}}) {
+    try {
+      certifySegment(world, a, b);
+      FAIL() << "ends of " << a.size() << " and " << b.size() << " entries accepted";
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("sand_pool"), std::string::npos) << what;
+      EXPECT_NE(what.find("12"), std::string::npos) << what;
+      EXPECT_NE(what.find(std::to_string(a.size() == 12 ? b.size() : a.size())), std::string::npos) << what;
+    }
+  }
   // A query budget too small to cover a long segment: unresolved, never free.
   r = {};
   r.max_distance_queries = 2;
