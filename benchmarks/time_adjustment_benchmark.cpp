@@ -1,6 +1,8 @@
 // Time adjustment on the sand pool's `crossing`: the whole strategy end to end (paths, map,
-// schedule, smoothing, certification), its collision map alone, and the baseline it replaces:
-// a brute-force 100 × 100 grid of FCL distance queries over the same (s1, s2) square. Also the
+// schedule, smoothing, certification; each phase's mean wall time as a counter, `collision_map_us`
+// the map alone), and the baseline it replaces: a brute-force 100 × 100 grid of robot–robot
+// distance queries over the same (s1, s2) square, through CollisionWorld::distance (the world's
+// own exact box routines since they replaced FCL's GJK; the same world the map queries). Also the
 // portal cell's `transfer`, where the loader's fixed path is a single-arm OMPL detour around
 // the press (fixed_paths.hpp) before the coordination.
 //
@@ -8,6 +10,10 @@
 #include <benchmark/benchmark.h>
 
 #include <ompl/util/Console.h>
+
+#include <algorithm>
+#include <map>
+#include <string>
 
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/planning/fixed_paths/fixed_paths.hpp"
@@ -42,9 +48,13 @@ void runStrategy(benchmark::State& state, mp::ScheduleMethod method, int refinem
   options.time_adjustment.schedule = method;
   options.time_adjustment.delay_refinement_steps = refinement;
   mp::TimeAdjustmentResult r;
+  // Phase times (wall clock) summed over the iterations: their means are the counters, so a
+  // phase's share (the map's against the brute-force grid) is not one run's noise.
+  std::map<std::string, double> phase_sum;
   for (auto _ : state) {
     r = mp::timeAdjust(scene, problem, options);
     benchmark::DoNotOptimize(r.plan.trajectories.data());
+    for (const mp::PhaseTime& p : r.plan.report.phases) phase_sum[p.phase] += p.seconds;
   }
   if (!r.plan.solved()) state.SkipWithError(("not solved: " + r.plan.reason).c_str());
   state.SetLabel("makespan " + std::to_string(r.plan.report.makespan_s) + " s, " + r.plan.report.method);
@@ -52,7 +62,8 @@ void runStrategy(benchmark::State& state, mp::ScheduleMethod method, int refinem
   state.counters["map_evaluations"] = static_cast<double>(r.steps.at(0).map->evaluations());
   state.counters["map_cells_per_axis"] = r.steps.at(0).map->resolution();
   state.counters["min_clearance_mm"] = 1e3 * r.plan.report.min_clearance_m;
-  for (const mp::PhaseTime& p : r.plan.report.phases) state.counters[p.phase + "_us"] = 1e6 * p.seconds;
+  const double runs = static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
+  for (const auto& [phase, seconds] : phase_sum) state.counters[phase + "_us"] = 1e6 * seconds / runs;
 }
 
 // Default options: minimum delay (refined) and space-time, the shorter kept, certified; every core.
