@@ -403,15 +403,18 @@ TEST(CollisionWorldPosing, RobotsThatKeepTheirJointValuesAnswerAsIfPosedAnew) {
     Eigen::VectorXd q = Eigen::VectorXd::Zero(s.totalDof());
     int kept = 0;
     for (int k = 0; k < 200; ++k) {
-      // Each robot moves with probability 1/2 (and every robot in state 0).
+      // Each robot keeps its joint values, changes one of them, or changes all, a third of the
+      // time each (every robot changes all in state 0).
       for (int r = 0; r < s.robotCount(); ++r) {
         const scene::Robot& robot = s.robots()[r];
-        if (k > 0 && std::uniform_int_distribution<int>(0, 1)(rng) == 0) {
+        const int what = k == 0 ? 2 : std::uniform_int_distribution<int>(0, 2)(rng);
+        if (what == 0) {
           ++kept;
           continue;
         }
+        const int one = robot.offset + std::uniform_int_distribution<int>(0, robot.dof() - 1)(rng);
         for (int i = robot.offset; i < robot.offset + robot.dof(); ++i)
-          q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+          if (what == 2 || i == one) q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
       }
       CollisionWorld fresh(w.model());
       if (k % 2 == 0) {
@@ -445,7 +448,7 @@ TEST(CollisionWorldPosing, RobotsThatKeepTheirJointValuesAnswerAsIfPosedAnew) {
         }
       }
     }
-    EXPECT_GT(kept, 100);
+    EXPECT_GT(kept, 50);
   }
 }
 
