@@ -66,7 +66,7 @@ py::dict sample(const PlanHandle& h, double dt) {
 planning::PlanOptions planOptions(const std::string& strategy, const std::string& profile, const std::string& planner,
                                   long long seed, double time_limit, const std::string& schedule,
                                   double blend_tolerance, double velocity_scaling, double acceleration_scaling,
-                                  double jerk_scaling) {
+                                  double jerk_scaling, const std::string& path_timing) {
   planning::PlanOptions o;
   o.strategy = planning::parseStrategy(strategy, "strategy");
   o.profile = trajectory::parseProfileType(profile, "profile");
@@ -75,6 +75,10 @@ planning::PlanOptions planOptions(const std::string& strategy, const std::string
   o.time_limit_s = time_limit;
   o.time_adjustment.schedule = planning::parseScheduleMethod(schedule, "schedule");
   o.blend_tolerance = blend_tolerance;
+  // The CLI's --path-timing words (plan_command.cpp).
+  if (path_timing != "smooth" && path_timing != "time-optimal")
+    throw Error("path_timing: must be smooth or time-optimal, got '" + path_timing + "'");
+  o.smooth_path_timing = path_timing == "smooth";
   o.path_modification_scaling = {velocity_scaling, acceleration_scaling, jerk_scaling};
   planning::validateLimitScaling(o.path_modification_scaling, "scaling");
   return o;
@@ -140,10 +144,10 @@ void bindPlan(py::module_& m) {
       [](const SceneHandle& s, const py::object& problem, const std::string& strategy, const std::string& profile,
          const std::string& planner, long long seed, double time_limit, const std::string& schedule,
          double blend_tolerance, double velocity_scaling, double acceleration_scaling, double jerk_scaling,
-         double distance_series_dt) {
+         double distance_series_dt, const std::string& path_timing) {
         planning::PlanOptions options =
             planOptions(strategy, profile, planner, seed, time_limit, schedule, blend_tolerance, velocity_scaling,
-                        acceleration_scaling, jerk_scaling);
+                        acceleration_scaling, jerk_scaling, path_timing);
         options.distance_series_dt_s = distance_series_dt;
         if (!py::isinstance<py::str>(problem) && !py::isinstance<scene::Problem>(problem))
           throw py::type_error("problem: expected a problem name (str) or a multiarm.Problem");
@@ -161,9 +165,11 @@ void bindPlan(py::module_& m) {
       py::arg("schedule") = planning::scheduleMethodName(d.time_adjustment.schedule),
       py::arg("blend_tolerance") = d.blend_tolerance, py::arg("velocity_scaling") = 1.0,
       py::arg("acceleration_scaling") = 1.0, py::arg("jerk_scaling") = 1.0, py::arg("distance_series_dt") = 0.0,
+      py::arg("path_timing") = d.smooth_path_timing ? "smooth" : "time-optimal",
       "Plans a problem (its name or a Problem) of the scene, as `multiarm plan` does with the same options "
       "(same seed, same plan). distance_series_dt > 0 records the robot-robot distance every that many seconds "
-      "(the report's min_distance_series, as --out does with --dt). Releases the GIL; Ctrl-C (KeyboardInterrupt) stops it at its next check. "
+      "(the report's min_distance_series, as --out does with --dt). path_timing ('smooth' or 'time-optimal') "
+      "times path modification's blended path as --path-timing does. Releases the GIL; Ctrl-C (KeyboardInterrupt) stops it at its next check. "
       "Raises ValueError on bad input.");
 
   m.def(

@@ -14,6 +14,7 @@ constexpr double kDuplicateDistance = 1e-12;    // merged waypoints [joint units
 constexpr double kCollinearAngle = 1e-9;        // below this turn a corner is straight [rad]
 constexpr double kReversalAngle = M_PI - 1e-6;  // above this a blend would stop anyway: a break
 constexpr double kMidDeviation = 3.0 / 16.0;    // deviation / (ℓ sin θ) at λ = 1/2
+constexpr double kSliver = 1e-12;               // shorter lines (relative to the path) are dropped
 
 std::string field(const char* name, Eigen::Index i) {
   return std::string("blended path: ") + name + "[" + std::to_string(i) + "]";
@@ -78,17 +79,34 @@ BlendedPath::BlendedPath(const BlendedPathRequest& r) {
   // Blend half-lengths, deviations and angles of the distinct corners.
   std::vector<double> half(static_cast<size_t>(P), 0.0), dev(static_cast<size_t>(P), 0.0),
       ang(static_cast<size_t>(P), 0.0);
+  // Each corner's wish: the half-length that reaches the tolerance (0 where nothing is blended).
+  std::vector<double> wish(static_cast<size_t>(P), 0.0);
   for (int i = 1; i + 1 < P; ++i) {
     const auto& u1 = dir[static_cast<size_t>(i - 1)];
     const auto& u2 = dir[static_cast<size_t>(i)];
     const double c = std::clamp(u1.dot(u2), -1.0, 1.0);
     const double theta = std::atan2((u2 - c * u1).norm(), c);
     ang[static_cast<size_t>(i)] = theta;
+    if (theta >= kCollinearAngle && theta < kReversalAngle && r.tolerance > 0.0)
+      wish[static_cast<size_t>(i)] = r.tolerance / (kMidDeviation * std::sin(theta));
+  }
+  // The part of segment i (between corners i and i+1) corner i may use: all of it when both wishes
+  // fit, else shared in proportion to them, so the two blends never overlap. The first and last
+  // segments have one blend only, which may take the whole segment: a repaired path's short
+  // final set-down after a long transfer is where the blend length matters most (its jerk grows
+  // like ℓ⁻³). The shares come from the unscaled wishes, so shrinking one blend never grows another.
+  auto share = [&](int i, int corner) {
+    const double a = wish[static_cast<size_t>(i)], b = wish[static_cast<size_t>(i + 1)];
+    const double L = seg_len[static_cast<size_t>(i)];
+    if (a + b <= L) return L;
+    return L * wish[static_cast<size_t>(corner)] / (a + b);
+  };
+  for (int i = 1; i + 1 < P; ++i) {
+    const double theta = ang[static_cast<size_t>(i)];
     if (theta < kCollinearAngle) continue;
     double l = 0.0;
-    if (theta < kReversalAngle && r.tolerance > 0.0) {
-      l = std::min({r.tolerance / (kMidDeviation * std::sin(theta)), 0.5 * seg_len[static_cast<size_t>(i - 1)],
-                    0.5 * seg_len[static_cast<size_t>(i)]});
+    if (wish[static_cast<size_t>(i)] > 0.0) {
+      l = std::min({wish[static_cast<size_t>(i)], share(i - 1, i), share(i, i)});
       l *= scale[static_cast<size_t>(i)];
     }
     half[static_cast<size_t>(i)] = l;
@@ -102,8 +120,8 @@ BlendedPath::BlendedPath(const BlendedPathRequest& r) {
       Piece b;
       b.blend = true;
       b.half = half[static_cast<size_t>(i)];
-      b.s0 = cum[static_cast<size_t>(i)] - b.half;
-      b.s1 = cum[static_cast<size_t>(i)] + b.half;
+      b.s0 = std::max(0.0, cum[static_cast<size_t>(i)] - b.half);  // a blend may reach an end
+      b.s1 = std::min(length_, cum[static_cast<size_t>(i)] + b.half);
       b.u1 = dir[static_cast<size_t>(i - 1)];
       b.u2 = dir[static_cast<size_t>(i)];
       b.a = p[static_cast<size_t>(i)] - b.half * b.u1;
@@ -115,7 +133,8 @@ BlendedPath::BlendedPath(const BlendedPathRequest& r) {
     line.u1 = dir[static_cast<size_t>(i)];
     line.a = p[static_cast<size_t>(i)] + half[static_cast<size_t>(i)] * line.u1;
     // A line fully eaten by its two blends (ℓ_i + ℓ_{i+1} = L_i) has zero length: skip it.
-    if (line.s1 > line.s0) pieces_.push_back(std::move(line));
+    // (The round-off of ℓ_i + ℓ_{i+1} = L_i may leave a sliver: skipped too.)
+    if (line.s1 - line.s0 > kSliver * length_) pieces_.push_back(std::move(line));
   }
   boundaries_.push_back(0.0);
   for (const Piece& piece : pieces_) boundaries_.push_back(piece.s1);
@@ -171,6 +190,8 @@ void BlendedPath::evaluate(double s, PathPoint& pt) const {
   const double dh = 6.0 * lam - 6.0 * lam * lam, ddh = 6.0 - 12.0 * lam;
   const auto du = piece.u2 - piece.u1;
   pt.q = piece.a + 2.0 * l * (lam * piece.u1 + H * du);
+  if (s <= 0.0) pt.q = start_;  // a blend that reaches an end still starts or ends exactly there
+  if (s >= length_) pt.q = goal_;
   pt.dq = piece.u1 + h * du;
   pt.ddq = (dh / (2.0 * l)) * du;
   pt.dddq = (ddh / (4.0 * l * l)) * du;

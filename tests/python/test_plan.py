@@ -60,11 +60,32 @@ def test_an_unsolved_plan_has_a_reason_and_no_samples(multiarm, sand_pool):
 def test_bad_options_are_value_errors(multiarm, sand_pool):
     for kwargs, text in [({"strategy": "fast"}, "strategy"), ({"profile": "cubic"}, "profile"),
                          ({"planner": "RRTNope"}, "planner"), ({"time_limit": -1.0}, "time_limit"),
-                         ({"seed": -1}, "seed"), ({"velocity_scaling": 0.0}, "scaling")]:
+                         ({"seed": -1}, "seed"), ({"velocity_scaling": 0.0}, "scaling"),
+                         ({"path_timing": "fastest"}, "path_timing")]:
         with pytest.raises(ValueError, match=text):
             multiarm.plan(sand_pool, "crossing", **kwargs)
     with pytest.raises(TypeError):
         multiarm.plan(sand_pool, 3)
+
+
+@pytest.mark.parametrize("timing", ["smooth", "time-optimal"])
+def test_path_timing_is_the_clis(multiarm, sand_pool, tmp_path, timing):
+    out = tmp_path / "plan.json"
+    run_cli("plan", SAND_POOL, "--problem", "crossing", "--strategy", "path-modify", "--seed", "3",
+            "--path-timing", timing, "--out", str(out))
+    cli = load_json(out)
+    r = multiarm.plan(sand_pool, "crossing", strategy="path-modify", seed=3, path_timing=timing)
+    assert r.solved
+    for key in DETERMINISTIC:
+        assert r.report[key] == cli["report"][key], key
+
+
+def test_smooth_path_timing_is_smoother_and_no_faster(multiarm, sand_pool):
+    smooth = multiarm.plan(sand_pool, "crossing", strategy="path-modify", seed=3)  # the default
+    fast = multiarm.plan(sand_pool, "crossing", strategy="path-modify", seed=3, path_timing="time-optimal")
+    assert smooth.solved and fast.solved
+    assert sum(smooth.report["integrated_squared_jerk"]) < sum(fast.report["integrated_squared_jerk"])
+    assert smooth.report["makespan_s"] >= fast.report["makespan_s"]
 
 
 def _ticks_during(call):

@@ -99,6 +99,32 @@ TEST(BlendedPath, ShrinkingOneBlendScalesOnlyThatCorner) {
   EXPECT_NEAR(makePath(w, 1.0).blendHalfLength(1), 0.5, 1e-12);
 }
 
+// A segment is shared by its two corners in proportion to their wishes (tolerance / ((3/16)
+// sin θ)) only when both do not fit; the first and last segments belong to one corner, whose
+// blend may take all of it (a short set-down after a long transfer); blends never overlap.
+TEST(BlendedPath, SegmentsAreSharedInProportionAndEndSegmentsWhole) {
+  Eigen::MatrixXd w(2, 4);
+  w << 0, 4, 4, 4.2, 0, 0, 3, 3.2;  // 90° then 45°, with a short last segment (0.283)
+  const tr::BlendedPath path = makePath(w, 0.5);
+  const double wish1 = 0.5 / (3.0 / 16.0), wish2 = 0.5 / (3.0 / 16.0 * std::sin(M_PI / 4));
+  EXPECT_NEAR(path.blendHalfLength(1), 3.0 * wish1 / (wish1 + wish2), 1e-12);  // segment 1 (3) is shared
+  EXPECT_NEAR(path.blendHalfLength(2), std::sqrt(0.08), 1e-12);                // the whole last segment
+  // The last blend reaches the goal, which the path still ends at exactly.
+  EXPECT_NEAR(path.waypointS(2) + path.blendHalfLength(2), path.length(), 1e-12);
+  EXPECT_EQ(path.evaluate(path.length()).q, Eigen::VectorXd(w.col(3)));
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 40; ++trial) {
+    const Eigen::MatrixXd r = randomWaypoints(rng, 2 + trial % 4, 3 + trial % 6);
+    const tr::BlendedPath p = makePath(r, 0.05 + 0.1 * (trial % 5));
+    for (int k = 1; k + 1 < p.waypointCount(); ++k) {
+      EXPECT_LE(p.waypointS(k) + p.blendHalfLength(k), p.waypointS(k + 1) - p.blendHalfLength(k + 1) + 1e-12);
+      EXPECT_GE(p.waypointS(k) - p.blendHalfLength(k), p.waypointS(k - 1) + p.blendHalfLength(k - 1) - 1e-12);
+    }
+    EXPECT_EQ(p.evaluate(0.0).q, Eigen::VectorXd(r.col(0)));
+    EXPECT_EQ(p.evaluate(p.length()).q, Eigen::VectorXd(r.col(r.cols() - 1)));
+  }
+}
+
 TEST(BlendedPath, SingleSegmentCollinearAndDuplicateWaypoints) {
   Eigen::MatrixXd one(3, 2);
   one << 0, 1, 0, 2, 0, 2;

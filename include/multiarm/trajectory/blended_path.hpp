@@ -47,8 +47,12 @@ struct PathPoint {
 /// after it with matching q' and q'' = 0. Its largest distance from the polyline is at λ = 1/2:
 /// (3/16) ℓ_k sin θ. So s is arc length on the straight parts and the polyline's arc length at
 /// every blend end (start, goal and every waypoint keep their s_k); inside a blend
-/// cos(θ/2) ≤ |q'| ≤ 1. ℓ_k = blend_scale_k · min(tolerance / ((3/16) sin θ), L_{k−1}/2, L_k/2)
-/// with L the adjacent segment lengths, so neighbouring blends never overlap.
+/// cos(θ/2) ≤ |q'| ≤ 1. ℓ_k = blend_scale_k · min(w_k, c_{k−1}, c_k) with the wish
+/// w_k = tolerance / ((3/16) sin θ) and c the part of each adjacent segment (length L) corner k
+/// may use: all of L when the wishes of its two corners fit in it (w_k + w_other ≤ L; the first
+/// and last segments have one corner, w_other = 0), else L w_k / (w_k + w_other). So neighbouring
+/// blends never overlap, a blend may reach the start or the goal, and shrinking one blend
+/// (blend_scale) changes no other.
 ///
 /// A corner with ℓ_k = 0 (tolerance 0, scale 0, or a reversal θ = π) is a break point: q' jumps
 /// there and any timing must come to rest. Collinear waypoints (θ = 0) are neither blends nor

@@ -68,15 +68,15 @@ void pinHeldWrists(const scene::Scene& scene, const scene::Problem& problem, con
 /// lengths at 0.2 s differ from those at 1 ms by at most 3e-5 (relative).
 constexpr double kMetricsStep = 0.2;
 
-/// The makespan of the repaired path timed resting at the planner's corners (the timing before
-/// blending; uncertified) [s]: the smooth blended timing takes no longer. Infinite when that
-/// timing cannot be built (the blended timing is then time-optimal).
-double restAtCornersMakespan(const scene::Scene& scene, const PathModificationResult& modified,
-                             trajectory::ProfileType profile) {
+/// The makespan of @p waypoints timed resting where @p stops says (uncertified) [s]: the smooth
+/// blended timing's budget. Infinite when that timing cannot be built (the blended timing is
+/// then time-optimal).
+double restAtCornersMakespan(const scene::Scene& scene, const std::vector<Eigen::VectorXd>& waypoints,
+                             const std::vector<char>& stops, trajectory::ProfileType profile) {
   CompositeSmoothingRequest rest;
-  rest.waypoints = modified.waypoints;
+  rest.waypoints = waypoints;
   rest.profile = profile;
-  rest.stops = restAtPlannerCorners(modified);
+  rest.stops = stops;
   double makespan = 0.0;
   try {
     const CompositeSmoothingResult timed = smoothCompositePath(scene, rest);
@@ -215,10 +215,15 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
   if (pm.blend_tolerance > 0.0) {
     BlendedTimingRequest blend;
     blend.waypoints = modified.waypoints;
+    const int shortcut = pm.shortcut_waypoints ? shortcutWaypoints(*si, blend.waypoints) : 0;
     blend.tolerance = pm.blend_tolerance;
     blend.scaling = pm.scaling;
     blend.deadline = deadline;
-    if (pm.smooth_timing) blend.max_duration = restAtCornersMakespan(scene, modified, options.profile);
+    if (pm.smooth_timing) {
+      blend.max_duration =
+          kSmoothTimingAllowance *
+          restAtCornersMakespan(scene, blend.waypoints, std::vector<char>(blend.waypoints.size(), 1), options.profile);
+    }
     const BlendedTimingResult blended =
         blendAndCertify(scene, blend, [&](const trajectory::RobotTrajectories& trajectories) {
           if (!options.certification.enabled) {
@@ -235,7 +240,9 @@ PlanResult planPathModification(PlanContext& context, const PathModificationOpti
       result.profile = trajectory::profileTypeName(trajectory::ProfileType::TimeOptimal);
       result.report.certified = options.certification.enabled;
       result.report.method = options.planner + (modified.fallback ? " start-to-goal fallback" : " local repair") +
-                             ", blended corners, " + std::to_string(blended.shrinks) + " blend shrinks" +
+                             ", blended corners, " +
+                             (shortcut ? std::to_string(shortcut) + " waypoints shortcut away, " : std::string()) +
+                             std::to_string(blended.shrinks) + " blend shrinks" +
                              (blended.acceleration_share < 1.0
                                   ? ", smooth timing at " + formatValue(blended.acceleration_share) +
                                         " of the acceleration limits within " + formatValue(blend.max_duration) + " s"

@@ -274,6 +274,82 @@ int flowThroughRests(const ob::SpaceInformation& si, std::vector<Eigen::VectorXd
   return changed;
 }
 
+int shortcutWaypoints(const ob::SpaceInformation& si, std::vector<Eigen::VectorXd>& waypoints) {
+  const int K = static_cast<int>(waypoints.size());
+  if (K < 3) return 0;
+  ob::ScopedState<> from(si.getStateSpace()), to(si.getStateSpace());
+  const CompositeSpace& space = compositeSpace(si);
+  std::vector<Eigen::VectorXd> kept{waypoints.front()};
+  int i = 0;
+  while (i + 1 < K) {
+    // Reach as far along the path from waypoint i as one certified straight segment does; the
+    // first rejected segment ends the search (each try is longer than the last, so this costs
+    // one failed check per kept waypoint instead of a quadratic search).
+    space.view(from.get()) = waypoints[static_cast<std::size_t>(i)];
+    int reach = i + 1;
+    for (int j = i + 2; j < K; ++j) {
+      space.view(to.get()) = waypoints[static_cast<std::size_t>(j)];
+      if (!si.checkMotion(from.get(), to.get())) break;
+      reach = j;
+    }
+    kept.push_back(waypoints[static_cast<std::size_t>(reach)]);
+    i = reach;
+  }
+  // Two corners joined by one segment become one corner where the validator accepts it: the
+  // segment's two ends are replaced by the point nearest to both neighbouring lines (where they
+  // would meet), else by the segment's midpoint (cutting both corners). A short segment between
+  // two corners caps both blends at a share of it; one corner gets the longer blend of the two.
+  auto valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    space.view(from.get()) = a;
+    space.view(to.get()) = b;
+    return si.checkMotion(from.get(), to.get());
+  };
+  for (bool merged = true; merged && kept.size() > 3;) {
+    merged = false;
+    for (std::size_t k = 1; k + 2 < kept.size(); ++k) {
+      const Eigen::VectorXd &p0 = kept[k - 1], &a = kept[k], &b = kept[k + 1], &p3 = kept[k + 2];
+      std::vector<Eigen::VectorXd> candidates;
+      // Lines a + t u (u along p0 → a) and b + r v (v along b → p3): the mid point of their
+      // common perpendicular, when it lies ahead of a and behind b.
+      const Eigen::VectorXd u = (a - p0).normalized(), v = (p3 - b).normalized(), w = a - b;
+      const double uv = u.dot(v), den = 1.0 - uv * uv;
+      if (den > 1e-6) {
+        const double t = (uv * v.dot(w) - u.dot(w)) / den, r = (v.dot(w) - uv * u.dot(w)) / den;
+        if (t > 0.0 && r < 0.0) candidates.push_back(0.5 * ((a + t * u) + (b + r * v)));
+      }
+      candidates.push_back(0.5 * (a + b));
+      for (const Eigen::VectorXd& m : candidates) {
+        if (valid(p0, m) && valid(m, p3)) {
+          kept[k] = m;
+          kept.erase(kept.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+          merged = true;
+          break;
+        }
+      }
+    }
+  }
+  // A short first or last segment (a set-down after the transfer) caps the blend at its corner
+  // by its length: the corner slides back along the longer segment before it (and the first
+  // corner forward along the one after it), halfway or a quarter of the way, where the
+  // lengthened end segment is accepted (the shortened one is part of an accepted one).
+  const std::size_t n = kept.size();
+  for (const bool last : {false, true}) {
+    if (n < 3) break;
+    const std::size_t end = last ? n - 1 : 0, corner = last ? n - 2 : 1, far = last ? n - 3 : 2;
+    if ((kept[end] - kept[corner]).norm() >= (kept[far] - kept[corner]).norm()) continue;
+    for (const double lambda : {0.5, 0.25}) {
+      const Eigen::VectorXd m = kept[corner] + lambda * (kept[far] - kept[corner]);
+      if (valid(kept[end], m)) {
+        kept[corner] = m;
+        break;
+      }
+    }
+  }
+  const int removed = K - static_cast<int>(kept.size());
+  waypoints = std::move(kept);
+  return removed;
+}
+
 std::vector<char> restAtPlannerCorners(const PathModificationResult& result) {
   std::vector<char> stops(result.waypoints.size(), result.fallback ? 1 : 0);
   for (const PathRepair& repair : result.repairs) {

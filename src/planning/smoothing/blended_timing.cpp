@@ -79,26 +79,32 @@ tr::RobotTrajectories blendedTiming(const scene::Scene& scene, const std::vector
   limits.grid_intervals = grid_intervals;
   if (acceleration_share) *acceleration_share = 1.0;
   if (max_duration < std::numeric_limits<double>::infinity()) {
-    for (const double share : kSmoothAccelerationShares) {
+    for (const SmoothTiming& family : kSmoothTimings) {
       tr::TimeOptimalRequest smooth = limits;
-      smooth.max_acceleration = share * limits.max_acceleration;
+      smooth.max_acceleration = family.acceleration_share * limits.max_acceleration;
       smooth.path_jerk_share = kSmoothPathJerkShare;
+      smooth.min_filter_time = family.min_filter_time;
       // Stage 1 alone and the filter's width bound the duration from below (jerk limiting and
-      // its caps only add): a share that cannot fit is not built.
-      const double filter =
-          (smooth.max_acceleration.array() / ((1.0 - kSmoothPathJerkShare) * smooth.max_jerk.array())).maxCoeff();
+      // its caps only add): a member that cannot fit is not built.
+      const double filter = std::max(
+          smooth.min_filter_time,
+          (smooth.max_acceleration.array() / ((1.0 - kSmoothPathJerkShare) * smooth.max_jerk.array())).maxCoeff());
       if (tr::timeOptimalPhaseProfile(path, smooth).duration + filter > max_duration) continue;
-      smooth.give_up_beyond = max_duration;  // a round already longer ends that share's rounds
+      smooth.give_up_beyond = max_duration;  // a round already longer ends that member's rounds
       tr::TimeOptimalResult timed = tr::timeOptimalTrajectory(path, smooth);
       if (timed.gave_up || timed.duration > max_duration) continue;
-      tr::RobotTrajectories robots = splitByRobot(scene, timed.trajectory);
+      // The rest of the budget slows the whole motion down uniformly: velocity / k,
+      // acceleration / k², jerk / k³, squared jerk / k⁵ (the same path, so certification
+      // sees the same geometry).
+      const double k = max_duration / timed.duration;
+      tr::RobotTrajectories robots = splitByRobot(scene, k > 1.0 ? timed.trajectory.timeScaled(k) : timed.trajectory);
       // A robot whose own path reverses passes zero velocity; at a low acceleration it stays
-      // below the stop speed for ≥ 10 ms (the transmitter on san_diego seed 2 at 0.35: 67 ms),
+      // below the stop speed for >= 10 ms (the transmitter on san_diego seed 2 at 0.35: 67 ms),
       // a stop the time-optimal timing does not make. Only the corners left unblended may stop.
       int stops = 0;
       for (const auto& r : robots) stops += countInteriorStops(r);
       if (stops > static_cast<int>(path.breakPoints().size()) * scene.robotCount()) continue;
-      if (acceleration_share) *acceleration_share = share;
+      if (acceleration_share) *acceleration_share = family.acceleration_share;
       return robots;
     }
   }

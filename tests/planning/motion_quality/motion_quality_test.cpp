@@ -407,8 +407,40 @@ TEST(MotionQuality, SmoothTimingNoLongerThanRestingAtCorners) {
   }
 }
 
-// blendedTiming's makespan budget: within a budget the smoothest timing of the family that fits
-// (no longer, smoother); below the time-optimal duration the time-optimal timing itself.
+// The targets on crossing, acute and obtuse (seed 3): path modification's squared jerk
+// is at most 3x time adjustment's on the same problem (before the shortcut waypoints, the
+// longer blends and the wider filter: 20-39x), it flows, holds the jerk limit and the tilt
+// tolerance at 1 ms, is certified and clean at 1 ms, and is no longer than resting at the
+// planner's corners (crossing: the 22.8 s).
+TEST(MotionQuality, SmoothPathModificationWithinThreeTimesTimeAdjustmentsSquaredJerk) {
+  for (const char* problem : {"crossing", "acute", "obtuse"}) {
+    SCOPED_TRACE(problem);
+    mp::PlanOptions options;
+    options.strategy = mp::Strategy::PathModification;
+    options.seed = 3;
+    options.time_limit_s = 10.0;
+    const mp::PlanResult smooth = mp::planPathModification(sandPool(), sandPool().problem(problem), options);
+    mp::PathModificationOptions pm = mp::pathModificationOptions(options);
+    pm.blend_tolerance = 0.0;
+    const mp::PlanResult rest = mp::planPathModification(sandPool(), sandPool().problem(problem), options, pm);
+    mp::PlanOptions ta = options;
+    ta.strategy = mp::Strategy::TimeAdjustment;
+    ta.seed = 1;
+    const mp::PlanResult adjusted = mp::plan(sandPool(), sandPool().problem(problem), ta);
+    expectClean(sandPool(), smooth);
+    ASSERT_TRUE(smooth.solved() && rest.solved() && adjusted.solved());
+    EXPECT_NE(smooth.report.method.find("waypoints shortcut away"), std::string::npos) << smooth.report.method;
+    EXPECT_LE(squaredJerk(smooth.trajectories), 3.0 * squaredJerk(adjusted.trajectories));
+    EXPECT_LE(smooth.report.makespan_s, rest.report.makespan_s);
+    if (std::string(problem) == "crossing") EXPECT_LE(smooth.report.makespan_s, 22.8);
+    for (const auto& t : smooth.trajectories) EXPECT_EQ(mp::countInteriorStops(t), 0);
+    EXPECT_LE(sampledJerkRatio(sandPool(), smooth.trajectories), 1.0 + 1e-3);
+    EXPECT_LE(sampledWorstTilt(sandPool(), smooth.trajectories), 2.0);
+  }
+}
+
+// blendedTiming's makespan budget: within a budget the smoothest timing of the family that fits,
+// slowed down to fill it (smoother); below the time-optimal duration the time-optimal timing itself.
 TEST(MotionQuality, BlendedTimingKeepsToItsBudget) {
   const ms::Scene& scene = sandPool();
   const ms::Problem& p = scene.problem("crossing");
@@ -421,8 +453,8 @@ TEST(MotionQuality, BlendedTimingKeepsToItsBudget) {
   const double t_opt = optimal[0].endTime();
   const auto within = mp::blendedTiming(scene, waypoints, 0.05, scale, 400, {}, 1.3 * t_opt, &share);
   EXPECT_LT(share, 1.0);
-  EXPECT_LE(within[0].endTime(), 1.3 * t_opt);
-  EXPECT_GT(within[0].endTime(), t_opt);
+  EXPECT_NEAR(within[0].endTime(), 1.3 * t_opt, 1e-9 * t_opt);  // it fills the budget
+  EXPECT_NEAR(within[1].endTime(), 1.3 * t_opt, 1e-9 * t_opt);
   EXPECT_LT(squaredJerk(within), squaredJerk(optimal));
   const auto tight = mp::blendedTiming(scene, waypoints, 0.05, scale, 400, {}, 0.9 * t_opt, &share);
   EXPECT_EQ(share, 1.0);

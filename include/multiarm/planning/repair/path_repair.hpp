@@ -55,6 +55,9 @@ struct PathModificationOptions {
   /// smoothest of blendedTiming()'s family within that makespan (far less jerk for a longer
   /// motion); false: time-optimal at the (scaled) limits.
   bool smooth_timing = true;
+  /// planPathModification: before blending, drop the waypoints a certified straight segment
+  /// can skip (shortcutWaypoints()), so that the blends are longer and fewer.
+  bool shortcut_waypoints = true;
   /// planPathModification: conflict windows and detours are planned keeping the robots this much
   /// further apart than the safety distance [m] (not for obstacles), so that the result has
   /// clearance to spare for smoothing and certification steps longer than a hair's breadth.
@@ -95,6 +98,21 @@ struct PathModificationResult {
 /// applies it to modifyPath()'s waypoints before timing them (modifyPath itself keeps the
 /// original samples outside its repairs).
 int flowThroughRests(const ompl::base::SpaceInformation& si, std::vector<Eigen::VectorXd>& waypoints);
+
+/// Fewer, longer segments for corner blending, each accepted by the motion validator of @p si
+/// (every segment of the result is certified as the original ones were; the robots'
+/// coordination changes only where the validator accepts it). Three deterministic passes:
+/// 1. from each kept waypoint, the next one kept is the farthest later waypoint one straight
+///    segment reaches (the search ends at the first rejected segment);
+/// 2. two corners joined by one segment become one corner (at the point nearest to both
+///    neighbouring lines, else at the segment's midpoint), repeated while any merge is accepted;
+/// 3. a first or last segment shorter than its neighbour is lengthened: its corner slides half
+///    (else a quarter) of the way along that neighbour.
+/// First and last waypoints stay. A blend's half-length ℓ is capped by its segments (see
+/// BlendedPath) and its squared jerk grows like ℓ⁻³: on the sand pool's crossing, acute and
+/// obtuse (seeds 1-3) the 17-20 waypoints of a repaired path become 4-6. Returns the number of
+/// waypoints removed.
+int shortcutWaypoints(const ompl::base::SpaceInformation& si, std::vector<Eigen::VectorXd>& waypoints);
 
 /// Rest flags for smoothing @p result's waypoints (CompositeSmoothingRequest::stops): 1 at the
 /// planner's corners — every waypoint of a repair (entry, detour vertices, exit), or every

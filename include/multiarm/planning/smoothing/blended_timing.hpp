@@ -69,24 +69,38 @@ inline constexpr double kBlendLimitInset = 1e-4;
 void insetFromLimits(std::vector<Eigen::VectorXd>& waypoints, const Eigen::VectorXd& lower,
                      const Eigen::VectorXd& upper);
 
-/// The fractions of the acceleration limits the smooth timings of blendedTiming() plan with,
-/// smoothest first. Each gives 0.8 of the jerk limit to the path's own q''' ṡ³ (slower through
-/// tight blends) and the rest to the jerk filter; the velocity and jerk limits stay. On the sand
-/// pool's crossing, acute and obtuse (seed 3) the time-optimal timing spends most of its squared
-/// jerk in the blends (15.4 of 20.9 on crossing): the blends of a repaired path are short (half
-/// its segments, 0.05–0.4) and turn by up to 80°, and their jerk grows with ṡ⁵ / ℓ³.
-inline constexpr double kSmoothAccelerationShares[] = {0.25, 0.35, 0.5, 0.7};
+/// One member of the smooth timings of blendedTiming(): time-optimal under this fraction of the
+/// acceleration limits, with a jerk filter at least this wide. Each gives 0.8 of the jerk limit
+/// to the path's own q''' ṡ³ (slower through tight blends) and the rest to the jerk filter; the
+/// velocity and jerk limits stay.
+struct SmoothTiming {
+  double acceleration_share;
+  double min_filter_time;  ///< [s]
+};
+/// Smoothest first. The time-optimal timing of a blended path keeps switching between braking
+/// and accelerating (at every blend whose q'' ṡ² caps its speed), and each switch costs about
+/// 4 a² / T_f of squared jerk: hence a lower acceleration share and a wider filter T_f. On the
+/// sand pool's crossing, acute and obtuse (seeds 1-3, shortcut waypoints) {0.3, 1.5 s} fits the
+/// budget of planPathModification() every time; with the default filter (0.31 s at 0.25) the
+/// squared jerk was up to 2.9x higher in the same time.
+inline constexpr SmoothTiming kSmoothTimings[] = {{0.3, 1.5}, {0.4, 1.5}, {0.5, 1.0}, {0.7, 0.5}};
 inline constexpr double kSmoothPathJerkShare = 0.8;
+/// planPathModification()'s budget for the smooth timing: this many times the makespan of
+/// resting at every corner of the (shortcut) path it blends. The smooth timing fills it (see
+/// blendedTiming()); 1.1 buys 1.1^5 = 1.6x less squared jerk than the rest-at-corners time itself.
+inline constexpr double kSmoothTimingAllowance = 1.1;
 
 /// Timing of the composite path through @p waypoints with blend scales @p scale
 /// (BlendedPathRequest::blend_scale) under the scene's limits (velocity, acceleration and
 /// Robot::jerk) times @p scaling, split per robot; interior waypoints inset from the position
 /// limits (insetFromLimits). With an infinite @p max_duration the time-optimal, jerk-limited
-/// timing; else the first of kSmoothAccelerationShares whose timing is no longer than
-/// @p max_duration (a share whose stage-1 duration plus filter already exceeds it is skipped
-/// unbuilt) and has no more interior stops (countInteriorStops) than the path has unblended
-/// corners times robots, and the time-optimal one when none is. @p acceleration_share (if given) receives
-/// the share used (1: time-optimal). @throws multiarm::Error as BlendedPath and timeOptimalTrajectory().
+/// timing; else the first of kSmoothTimings whose timing is no longer than @p max_duration (a
+/// member whose stage-1 duration plus filter already exceeds it is skipped unbuilt), slowed
+/// down uniformly to last exactly @p max_duration (the rest of the budget buys smoothness:
+/// squared jerk / k⁵), and with no more interior stops (countInteriorStops) than the path has
+/// unblended corners times robots; the time-optimal one when none is. @p acceleration_share
+/// (if given) receives the share used (1: time-optimal). @throws multiarm::Error as BlendedPath and
+/// timeOptimalTrajectory().
 trajectory::RobotTrajectories blendedTiming(const scene::Scene& scene, const std::vector<Eigen::VectorXd>& waypoints,
                                             double tolerance, const Eigen::VectorXd& scale, int grid_intervals = 400,
                                             const LimitScaling& scaling = {},
