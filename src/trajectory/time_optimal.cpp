@@ -15,7 +15,8 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTinyTangent = 1e-12;  // |q'_j| below this: the joint does not move with s
 constexpr double kMinSegment = 1e-3;    // rest instants closer than this are merged [s]
-// Output knots are at least this far apart [s] (rest instants excepted): a quintic Hermite piece
+// Output knots are at least this far apart by default [s] (TimeOptimalRequest::knot_spacing; rest
+// instants excepted): a quintic Hermite piece
 // across several of the filtered motion's cubic pieces strays from the path by ~1e-5 (2e-5 at
 // 0.2 s, 1.2e-6 at 1 ms, on the sand pool's crossing), inside the 1e-4 that interior waypoints keep
 // from the joint limits, with 174 pieces instead of 787: the limit checks, the certification and
@@ -62,6 +63,10 @@ Limits validate(const BlendedPath& path, const TimeOptimalRequest& r) {
   if (!(r.min_filter_time >= 0.0 && std::isfinite(r.min_filter_time))) {
     throw Error("time-optimal profile: min_filter_time = " + formatValue(r.min_filter_time) +
                 ": must be finite and >= 0");
+  }
+  if (!(r.knot_spacing >= kKnotSpacing && std::isfinite(r.knot_spacing))) {
+    throw Error("time-optimal profile: knot_spacing = " + formatValue(r.knot_spacing) +
+                ": must be finite and >= " + formatValue(kKnotSpacing));
   }
   if (!(r.give_up_beyond > 0.0)) {
     throw Error("time-optimal profile: give_up_beyond = " + formatValue(r.give_up_beyond) + ": must be > 0");
@@ -223,8 +228,8 @@ PhaseProfile topp(const GridData& g, const Limits& L, const std::vector<double>&
 /// moving average of width T (piecewise cubic, C2).
 class FilteredMotion {
  public:
-  FilteredMotion(const PhaseProfile& P, const std::vector<char>& is_break, double T, double length)
-      : T_(T), length_(length) {
+  FilteredMotion(const PhaseProfile& P, const std::vector<char>& is_break, double T, double length, double knot_spacing)
+      : T_(T), length_(length), spacing_(knot_spacing) {
     double t = 0.0, S = 0.0;
     for (size_t i = 0; i + 1 < P.s.size(); ++i) {
       if (is_break[i]) {          // rest T at the break point, so the average rests there too
@@ -263,12 +268,13 @@ class FilteredMotion {
     // Within T + kKnotSpacing of a rest (the start, the goal, a break point) s is within ~1e-2 of
     // where it rests, and a Hermite piece spanning several cubic pieces could step back past it
     // (the transmitter's z, resting on its end stop at the start, went 8e-8 below it): dense there.
+    const double spacing = spacing_;
     const double dense = T_ + kKnotSpacing;
     for (size_t m = 1; m < must.size(); ++m) {
       for (; next != k.end() && *next < must[m]; ++next) {
         const double gap = *next - merged.back(), near = std::min(*next - must[m - 1], must[m] - *next);
         if (near < dense ? gap >= kMinSegment && must[m] - *next >= kMinSegment
-                         : gap >= kKnotSpacing && must[m] - *next >= kKnotSpacing)
+                         : gap >= spacing && must[m] - *next >= spacing)
           merged.push_back(*next);
       }
       merged.push_back(must[m]);
@@ -305,7 +311,7 @@ class FilteredMotion {
 
   std::vector<Piece> pieces_;
   std::vector<double> rests_;
-  double T_, length_, raw_end_ = 0.0, S_end_ = 0.0;
+  double T_, length_, spacing_, raw_end_ = 0.0, S_end_ = 0.0;
 };
 
 /// q(s(t)) as piecewise quintics on the filtered motion's knots.
@@ -408,7 +414,7 @@ TimeOptimalResult timeOptimalTrajectory(const BlendedPath& path, const TimeOptim
   };
   std::optional<Candidate> best;
   for (int iterations = 1;; ++iterations) {
-    const FilteredMotion motion(P, g.is_break, T, path.length());
+    const FilteredMotion motion(P, g.is_break, T, path.length(), request.knot_spacing);
     JointTrajectory traj = jointTrajectory(path, motion, request.start_time, knots);
     if (traj.duration() > request.give_up_beyond) {
       if (best && best->factor * best->trajectory.duration() <= request.give_up_beyond) break;

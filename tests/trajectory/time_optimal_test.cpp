@@ -369,3 +369,50 @@ TEST(TimeOptimal, GivesUpBeyondTheDurationTheCallerCanUse) {
   r.give_up_beyond = NAN;
   EXPECT_THROW(tr::timeOptimalTrajectory(path, r), multiarm::Error);
 }
+
+// Wider output pieces (the smooth timings' 0.5 s): every limit still holds at 1 ms, fewer pieces,
+// and the pieces stay inside the tolerance tube around the polyline (each is a quintic through
+// q(s(t)) and its first two derivatives at its ends only, and could stray). Below the default
+// spacing, or not finite: an error naming the field.
+TEST(TimeOptimal, WiderKnotSpacingHoldsTheLimitsWithFewerPieces) {
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> lim(0.3, 2.0);
+  for (int trial = 0; trial < 12; ++trial) {
+    const int dof = 1 + trial % 6, K = 2 + trial % 5;
+    const Eigen::MatrixXd w = randomWaypoints(rng, dof, K);
+    Eigen::VectorXd v(dof), a(dof);
+    for (int j = 0; j < dof; ++j) v[j] = lim(rng), a[j] = lim(rng);
+    const double tol = 0.05;
+    const tr::BlendedPath path = makePath(w, tol);
+    tr::TimeOptimalRequest r = limits(v, a);
+    r.path_jerk_share = 0.8;
+    r.min_filter_time = 1.5;
+    const tr::TimeOptimalResult fine = tr::timeOptimalTrajectory(path, r);
+    r.knot_spacing = 0.5;
+    const tr::TimeOptimalResult wide = tr::timeOptimalTrajectory(path, r);
+    const DenseCheck c = denseCheck(wide.trajectory, v, a, Eigen::VectorXd(a / 0.25), w);
+    EXPECT_LE(c.rv, 1 + 1e-9) << trial;
+    EXPECT_LE(c.ra, 1 + 1e-9) << trial;
+    EXPECT_LE(c.rj, 1 + 1e-9) << trial;
+    EXPECT_LE(c.tube, tol + 1e-6) << trial;
+    EXPECT_LE(wide.trajectory.segmentCount(), fine.trajectory.segmentCount()) << trial;
+    if (fine.trajectory.duration() > 5.0) {
+      EXPECT_LT(wide.trajectory.segmentCount(), fine.trajectory.segmentCount());
+    }
+    const tr::JointState end = wide.trajectory.evaluate(wide.trajectory.endTime());
+    EXPECT_LT((end.positions - w.col(K - 1)).norm(), 1e-12);
+  }
+  Eigen::MatrixXd w(2, 3);
+  w << 0, 1, 1, 0, 0, 1;
+  const tr::BlendedPath path = makePath(w, 0.05);
+  tr::TimeOptimalRequest r = limits(Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(0.5, 0.5));
+  for (const double bad : {0.05, static_cast<double>(NAN), static_cast<double>(INFINITY)}) {
+    r.knot_spacing = bad;
+    try {
+      tr::timeOptimalTrajectory(path, r);
+      ADD_FAILURE() << bad;
+    } catch (const multiarm::Error& e) {
+      EXPECT_NE(std::string(e.what()).find("knot_spacing"), std::string::npos) << e.what();
+    }
+  }
+}

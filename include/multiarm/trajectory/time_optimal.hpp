@@ -63,6 +63,11 @@ struct TimeOptimalRequest {
   /// uniform slow-down) is longer, and no earlier round's fits, the rounds stop — later ones only
   /// slow stage 1 down — and the result has gave_up set. Infinite: never.
   double give_up_beyond = std::numeric_limits<double>::infinity();
+  /// Least time between the output's knots away from the rests [s], >= 0.1 (the default): each
+  /// piece is a quintic Hermite through q(s(t)) and its first two derivatives at its ends, so
+  /// wider pieces stray further from the path between them (~1e-5 at 0.1 s on the sand pool's
+  /// crossing) but make every later check of the trajectory cheaper (fewer pieces).
+  double knot_spacing = 0.1;
   double start_time = 0.0;  ///< time of the first point [s]
 };
 

@@ -280,30 +280,43 @@ int shortcutWaypoints(const ob::SpaceInformation& si, std::vector<Eigen::VectorX
   ob::ScopedState<> from(si.getStateSpace()), to(si.getStateSpace());
   const CompositeSpace& space = compositeSpace(si);
   std::vector<Eigen::VectorXd> kept{waypoints.front()};
+  auto valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    space.view(from.get()) = a;
+    space.view(to.get()) = b;
+    return si.checkMotion(from.get(), to.get());
+  };
+  const auto at = [&](int k) -> const Eigen::VectorXd& { return waypoints[static_cast<std::size_t>(k)]; };
   int i = 0;
   while (i + 1 < K) {
-    // Reach as far along the path from waypoint i as one certified straight segment does; the
-    // first rejected segment ends the search (each try is longer than the last, so this costs
-    // one failed check per kept waypoint instead of a quadratic search).
-    space.view(from.get()) = waypoints[static_cast<std::size_t>(i)];
-    int reach = i + 1;
-    for (int j = i + 2; j < K; ++j) {
-      space.view(to.get()) = waypoints[static_cast<std::size_t>(j)];
-      if (!si.checkMotion(from.get(), to.get())) break;
+    // Reach as far along the path from waypoint i as one certified straight segment does: the
+    // reach doubles while its segment is accepted (the last waypoint is tried once the doubling
+    // passes it), then a bisection between the last accepted and the first rejected one. A
+    // certified check costs about its length, so this costs a few path lengths, where trying
+    // every later waypoint in turn cost one per waypoint kept (head_on seed 1: 14 M instructions).
+    int reach = i + 1, rejected = K;
+    for (int step = 2; reach + 1 < K; step *= 2) {
+      const int j = std::min(i + step, K - 1);
+      if (!valid(at(i), at(j))) {
+        rejected = j;
+        break;
+      }
       reach = j;
     }
-    kept.push_back(waypoints[static_cast<std::size_t>(reach)]);
+    while (rejected - reach > 1) {
+      const int mid = (reach + rejected) / 2;
+      if (valid(at(i), at(mid))) {
+        reach = mid;
+      } else {
+        rejected = mid;
+      }
+    }
+    kept.push_back(at(reach));
     i = reach;
   }
   // Two corners joined by one segment become one corner where the validator accepts it: the
   // segment's two ends are replaced by the point nearest to both neighbouring lines (where they
   // would meet), else by the segment's midpoint (cutting both corners). A short segment between
   // two corners caps both blends at a share of it; one corner gets the longer blend of the two.
-  auto valid = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-    space.view(from.get()) = a;
-    space.view(to.get()) = b;
-    return si.checkMotion(from.get(), to.get());
-  };
   for (bool merged = true; merged && kept.size() > 3;) {
     merged = false;
     for (std::size_t k = 1; k + 2 < kept.size(); ++k) {

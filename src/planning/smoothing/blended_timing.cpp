@@ -66,6 +66,59 @@ tr::BlendedPath compositePath(const scene::Scene& scene, const std::vector<Eigen
   return tr::BlendedPath(path_request);
 }
 
+/// Joint speed below which a smooth timing is screened for stops [unit/s]: ten times the stop speed.
+constexpr double kScreenSpeed = 10.0 * kStopSpeed;
+
+/// A screen for interior stops that costs a few evaluations per piece instead of
+/// countInteriorStops()' 1 ms samples (half of blendedTiming's cost before): true when every
+/// robot provably keeps a share of the path's speed and moves at each output knot between its
+/// first and last. Robot r's joint velocities are q'_r(s) ṡ, and on every piece of a BlendedPath
+/// q'_r runs along a straight segment of tangent space (constant on a line, u₁ + h(λ)(u₂ − u₁) on
+/// a blend), so |q'_r|∞ ≥ (distance of that segment from 0) / √dof: a robot that never waits or
+/// reverses on the path between its first and last motion (the cases that stopped before: on
+/// san_diego the transmitter waited at a waypoint and, seed 1, reversed) keeps a floor > 0.
+/// Its speed at the knots (every ≥ 0.5 s away from the ends) must clear kScreenSpeed between its
+/// first and last motion. False sends the candidate to countInteriorStops().
+bool keepsMoving(const scene::Scene& scene, const tr::BlendedPath& path, const tr::RobotTrajectories& robots) {
+  const std::vector<double>& b = path.pieceBoundaries();
+  std::vector<Eigen::VectorXd> tangent;
+  tangent.reserve(b.size());
+  for (double s : b) tangent.push_back(path.evaluate(s).dq);
+  constexpr double kTiny = 1e-12;
+  for (const auto& robot : scene.robots()) {
+    const int o = robot.offset, n = robot.dof();
+    // Per piece: |q'_r| at both ends and its least value along the piece.
+    std::vector<double> at_start, at_end, least;
+    for (std::size_t i = 0; i + 1 < b.size(); ++i) {
+      const Eigen::VectorXd a = tangent[i].segment(o, n), d = tangent[i + 1].segment(o, n) - a;
+      const double lambda = d.squaredNorm() > 0.0 ? std::clamp(-a.dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+      at_start.push_back(a.norm());
+      at_end.push_back((a + d).norm());
+      least.push_back((a + lambda * d).norm());
+    }
+    // Before its first moving piece and after its last the robot has not started or is done;
+    // it may start at the first one's start and end at the last one's end. Anywhere else a
+    // zero tangent is a wait or a reversal.
+    std::size_t first = 0, last = least.size();
+    while (first < last && std::max(at_start[first], at_end[first]) <= kTiny) ++first;
+    while (last > first && std::max(at_start[last - 1], at_end[last - 1]) <= kTiny) --last;
+    for (std::size_t i = first; i < last; ++i) {
+      const bool starts = i == first && at_start[i] <= kTiny, ends = i + 1 == last && at_end[i] <= kTiny;
+      if (least[i] <= kTiny && !starts && !ends) return false;
+    }
+    const tr::JointTrajectory& t = robots[static_cast<std::size_t>(&robot - scene.robots().data())];
+    const std::vector<double>& knots = t.knots();
+    std::vector<double> speed(knots.size());
+    for (std::size_t k = 0; k < knots.size(); ++k) speed[k] = t.evaluate(knots[k]).velocities.cwiseAbs().maxCoeff();
+    std::size_t moving = 0, stopped = knots.size();
+    while (moving < knots.size() && speed[moving] < kScreenSpeed) ++moving;
+    while (stopped > moving && speed[stopped - 1] < kScreenSpeed) --stopped;
+    for (std::size_t k = moving; k < stopped; ++k)
+      if (speed[k] < kScreenSpeed) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 tr::RobotTrajectories blendedTiming(const scene::Scene& scene, const std::vector<Eigen::VectorXd>& waypoints,
@@ -84,6 +137,8 @@ tr::RobotTrajectories blendedTiming(const scene::Scene& scene, const std::vector
       smooth.max_acceleration = family.acceleration_share * limits.max_acceleration;
       smooth.path_jerk_share = kSmoothPathJerkShare;
       smooth.min_filter_time = family.min_filter_time;
+      smooth.knot_spacing = kSmoothKnotSpacing;
+      smooth.grid_intervals = std::min(grid_intervals, kSmoothGridIntervals);
       // Stage 1 alone and the filter's width bound the duration from below (jerk limiting and
       // its caps only add): a member that cannot fit is not built.
       const double filter = std::max(
@@ -101,9 +156,11 @@ tr::RobotTrajectories blendedTiming(const scene::Scene& scene, const std::vector
       // A robot whose own path reverses passes zero velocity; at a low acceleration it stays
       // below the stop speed for >= 10 ms (the transmitter on san_diego seed 2 at 0.35: 67 ms),
       // a stop the time-optimal timing does not make. Only the corners left unblended may stop.
-      int stops = 0;
-      for (const auto& r : robots) stops += countInteriorStops(r);
-      if (stops > static_cast<int>(path.breakPoints().size()) * scene.robotCount()) continue;
+      if (!path.breakPoints().empty() || !keepsMoving(scene, path, robots)) {
+        int stops = 0;
+        for (const auto& r : robots) stops += countInteriorStops(r);
+        if (stops > static_cast<int>(path.breakPoints().size()) * scene.robotCount()) continue;
+      }
       if (acceleration_share) *acceleration_share = family.acceleration_share;
       return robots;
     }

@@ -432,7 +432,9 @@ TEST(MotionQuality, SmoothPathModificationWithinThreeTimesTimeAdjustmentsSquared
     EXPECT_NE(smooth.report.method.find("waypoints shortcut away"), std::string::npos) << smooth.report.method;
     EXPECT_LE(squaredJerk(smooth.trajectories), 3.0 * squaredJerk(adjusted.trajectories));
     EXPECT_LE(smooth.report.makespan_s, rest.report.makespan_s);
-    if (std::string(problem) == "crossing") EXPECT_LE(smooth.report.makespan_s, 22.8);
+    if (std::string(problem) == "crossing") {
+      EXPECT_LE(smooth.report.makespan_s, 22.8);
+    }
     for (const auto& t : smooth.trajectories) EXPECT_EQ(mp::countInteriorStops(t), 0);
     EXPECT_LE(sampledJerkRatio(sandPool(), smooth.trajectories), 1.0 + 1e-3);
     EXPECT_LE(sampledWorstTilt(sandPool(), smooth.trajectories), 2.0);

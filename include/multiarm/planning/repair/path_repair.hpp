@@ -50,10 +50,11 @@ struct PathModificationOptions {
   double blend_tolerance = kDefaultBlendTolerance;
   /// planPathModification: fractions of the joint limits the blended timing uses.
   LimitScaling scaling;
-  /// planPathModification: time the blended path smoothly rather than time-optimally, no longer
-  /// than resting at the planner's corners would take (the timing before blending): the
-  /// smoothest of blendedTiming()'s family within that makespan (far less jerk for a longer
-  /// motion); false: time-optimal at the (scaled) limits.
+  /// planPathModification: time the blended path smoothly rather than time-optimally, within
+  /// kSmoothTimingAllowance (1.1) times the makespan of resting at every corner of the path it
+  /// blends (the timing before blending): the first of blendedTiming()'s family that fits,
+  /// slowed down to fill that makespan (far less jerk for a longer motion); false: time-optimal
+  /// at the (scaled) limits.
   bool smooth_timing = true;
   /// planPathModification: before blending, drop the waypoints a certified straight segment
   /// can skip (shortcutWaypoints()), so that the blends are longer and fewer.

@@ -79,22 +79,31 @@ struct SmoothTiming {
 };
 /// Smoothest first. The time-optimal timing of a blended path keeps switching between braking
 /// and accelerating (at every blend whose q'' ṡ² caps its speed), and each switch costs about
-/// 4 a² / T_f of squared jerk: hence a lower acceleration share and a wider filter T_f. On the
-/// sand pool's crossing, acute and obtuse (seeds 1-3, shortcut waypoints) {0.3, 1.5 s} fits the
-/// budget of planPathModification() every time; with the default filter (0.31 s at 0.25) the
-/// squared jerk was up to 2.9x higher in the same time.
-inline constexpr SmoothTiming kSmoothTimings[] = {{0.3, 1.5}, {0.4, 1.5}, {0.5, 1.0}, {0.7, 0.5}};
+/// 4 a² / T_f of squared jerk: hence a lower acceleration share and a wider filter T_f than the
+/// time-optimal timing's. On the sand pool's five problems (seeds 1-3, shortcut waypoints) the
+/// first member fits planPathModification()'s budget every time; {0.3, 1.5 s} before it did not
+/// on head_on and san_diego seed 1 (built in vain) and was smoother only on some plans.
+inline constexpr SmoothTiming kSmoothTimings[] = {{0.4, 1.5}, {0.5, 1.0}, {0.7, 0.5}};
 inline constexpr double kSmoothPathJerkShare = 0.8;
 /// planPathModification()'s budget for the smooth timing: this many times the makespan of
 /// resting at every corner of the (shortcut) path it blends. The smooth timing fills it (see
 /// blendedTiming()); 1.1 buys 1.1^5 = 1.6x less squared jerk than the rest-at-corners time itself.
 inline constexpr double kSmoothTimingAllowance = 1.1;
+/// TimeOptimalRequest::knot_spacing of the smooth timings [s] (before their uniform slow-down),
+/// and their TOPP-RA grid (at most; grid_intervals otherwise). A smooth timing's wide filter
+/// averages ṡ over 1-1.5 s, so neither a 0.5 s piece nor a grid half as fine changes it much
+/// (squared jerk on the 15 sand-pool plans within 0.3x either way), and each halves the work of
+/// the timing's checks, its certification and the report's figures: with both, planning costs
+/// 1.24-1.47x resting at the corners instead of 1.5-1.7x (callgrind, docs/planning.md).
+inline constexpr double kSmoothKnotSpacing = 0.5;
+inline constexpr int kSmoothGridIntervals = 200;
 
 /// Timing of the composite path through @p waypoints with blend scales @p scale
 /// (BlendedPathRequest::blend_scale) under the scene's limits (velocity, acceleration and
 /// Robot::jerk) times @p scaling, split per robot; interior waypoints inset from the position
 /// limits (insetFromLimits). With an infinite @p max_duration the time-optimal, jerk-limited
-/// timing; else the first of kSmoothTimings whose timing is no longer than @p max_duration (a
+/// timing; else the first of kSmoothTimings (knots kSmoothKnotSpacing apart, a grid of at most
+/// kSmoothGridIntervals) whose timing is no longer than @p max_duration (a
 /// member whose stage-1 duration plus filter already exceeds it is skipped unbuilt), slowed
 /// down uniformly to last exactly @p max_duration (the rest of the budget buys smoothness:
 /// squared jerk / k⁵), and with no more interior stops (countInteriorStops) than the path has
