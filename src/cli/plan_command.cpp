@@ -290,9 +290,9 @@ Run addPlanCommand(CLI::App& app) {
                   "rad, composite space] and timed (--path-timing); 0: rest at every corner")
       ->capture_default_str();
   cmd->add_option("--path-timing", a->path_timing,
-                  "path modification: timing of the blended path: smooth (the smoothest of a family of timings at "
-                  "0.25-0.7 of the acceleration limits that is no longer than resting at the corners) or "
-                  "time-optimal (the fastest jerk-limited one)")
+                  "path modification: timing of the blended path: smooth (a timing at 0.4-0.7 of the "
+                  "acceleration limits, slowed to take 1.1x resting at the corners) or time-optimal (the fastest "
+                  "jerk-limited one)")
       ->capture_default_str();
   cmd->add_option("--velocity-scaling", a->scaling.velocity,
                   "path modification: fraction of the velocity limits its timing uses, in (0, 1]")
