@@ -175,6 +175,9 @@ void printSummary(const planning::types::PlanResult& result, std::ostream& out) 
   }
   out << "  planning time:  " << fixed(r.planning_time_s * 1e3, 2) << " ms, " << r.collision_checks
       << " collision checks\n";
+  if (result.distance_series.timed_out) {
+    out << "  distance series: not recorded (the time limit was reached; the plan is kept)\n";
+  }
   const planning::types::PlanStatistics& st = r.statistics;
   out << "  built:          " << st.fixed_path_builds << " fixed-path build(s), " << st.collision_models_built
       << " collision model(s), " << st.time_adjustment_runs << " time-adjustment run(s)\n";

@@ -150,6 +150,8 @@ nlohmann::json planToJson(const planning::types::PlanResult& result, const scene
   if (result.trajectories.empty() || scene.robotCount() < 2) return j;
 
   const planning::types::DistanceSeries& series = result.distance_series;
+  // Asked for but cut at the call's deadline: say so, or it would read as "not asked for".
+  if (series.timed_out) j["report"]["min_distance_series_timed_out"] = true;
   if (series.empty()) return j;
   nlohmann::json ds = nlohmann::json::array(), pairs = nlohmann::json::array();
   for (double d : series.distance_m) ds.push_back(finiteOrNull(d));

@@ -90,16 +90,26 @@ BlendedPath::BlendedPath(const BlendedPathRequest& r) {
     if (theta >= kCollinearAngle && theta < kReversalAngle && r.tolerance > 0.0)
       wish[static_cast<size_t>(i)] = r.tolerance / (kMidDeviation * std::sin(theta));
   }
-  // The part of segment i (between corners i and i+1) corner i may use: all of it when both wishes
-  // fit, else shared in proportion to them, so the two blends never overlap. The first and last
-  // segments have one blend only, which may take the whole segment: a repaired path's short
-  // final set-down after a long transfer is where the blend length matters most (its jerk grows
-  // like ℓ⁻³). The shares come from the unscaled wishes, so shrinking one blend never grows another.
+  // A corner can never use more than either of its segments: cap its wish there first (an almost
+  // straight corner wishes for a huge blend, an infinite one at a huge tolerance).
+  std::vector<double> capped(wish);
+  for (int i = 1; i + 1 < P; ++i) {
+    capped[static_cast<size_t>(i)] =
+        std::min({wish[static_cast<size_t>(i)], seg_len[static_cast<size_t>(i - 1)], seg_len[static_cast<size_t>(i)]});
+  }
+  // The part of segment i (between corners i and i+1) corner i may use: all of it when both capped
+  // wishes fit; else each gets at least half, and what one leaves the other may take (max-min fair),
+  // so the two blends never overlap and a sharp corner keeps min(wish, L/2) beside a gentle one
+  // (its jerk grows like ℓ⁻³; a share in proportion to the wishes gave it almost nothing). The first
+  // and last segments have one blend only, which may take the whole segment: a repaired path's
+  // short final set-down after a long transfer. The shares come from the unscaled wishes, so
+  // shrinking one blend never grows another.
   auto share = [&](int i, int corner) {
-    const double a = wish[static_cast<size_t>(i)], b = wish[static_cast<size_t>(i + 1)];
+    const double a = capped[static_cast<size_t>(i)], b = capped[static_cast<size_t>(i + 1)];
     const double L = seg_len[static_cast<size_t>(i)];
     if (a + b <= L) return L;
-    return L * wish[static_cast<size_t>(corner)] / (a + b);
+    const double other = corner == i ? b : a;
+    return std::max(0.5 * L, L - other);
   };
   for (int i = 1; i + 1 < P; ++i) {
     const double theta = ang[static_cast<size_t>(i)];

@@ -118,6 +118,13 @@ TEST(PlanJson, WithTheSceneItCarriesLimitsSafetyDistanceAndTheDistanceSeries) {
   }
   // Without a recorded series the JSON has none: io only writes what planning measured.
   EXPECT_FALSE(multiarm::io::planToJson(r, scene, 0.5)["report"].contains("min_distance_series"));
+  EXPECT_FALSE(multiarm::io::planToJson(r, scene, 0.5)["report"].contains("min_distance_series_timed_out"));
+  // Asked for, but cut at the deadline: the JSON says so.
+  r.distance_series.timed_out = true;
+  const auto cut = multiarm::io::planToJson(r, scene, 0.5)["report"];
+  EXPECT_FALSE(cut.contains("min_distance_series"));
+  EXPECT_TRUE(cut.value("min_distance_series_timed_out", false));
+  r.distance_series.timed_out = false;
   multiarm::collision::CollisionWorld recorder(scene);
   r.distance_series = multiarm::planning::certification::distanceSeries(recorder, r, 0.5);
   const auto j = multiarm::io::planToJson(r, scene, 0.5);

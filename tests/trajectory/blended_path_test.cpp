@@ -102,13 +102,14 @@ TEST(BlendedPath, ShrinkingOneBlendScalesOnlyThatCorner) {
 // A segment is shared by its two corners in proportion to their wishes (tolerance / ((3/16)
 // sin θ)) only when both do not fit; the first and last segments belong to one corner, whose
 // blend may take all of it (a short set-down after a long transfer); blends never overlap.
-TEST(BlendedPath, SegmentsAreSharedInProportionAndEndSegmentsWhole) {
+TEST(BlendedPath, SegmentsAreSharedFairlyAndEndSegmentsWhole) {
   Eigen::MatrixXd w(2, 4);
   w << 0, 4, 4, 4.2, 0, 0, 3, 3.2;  // 90° then 45°, with a short last segment (0.283)
   const tr::BlendedPath path = makePath(w, 0.5);
-  const double wish1 = 0.5 / (3.0 / 16.0), wish2 = 0.5 / (3.0 / 16.0 * std::sin(M_PI / 4));
-  EXPECT_NEAR(path.blendHalfLength(1), 3.0 * wish1 / (wish1 + wish2), 1e-12);  // segment 1 (3) is shared
-  EXPECT_NEAR(path.blendHalfLength(2), std::sqrt(0.08), 1e-12);                // the whole last segment
+  const double wish1 = 0.5 / (3.0 / 16.0);
+  // Corner 2 can use no more than its last segment, so corner 1 gets its whole wish of segment 1 (3).
+  EXPECT_NEAR(path.blendHalfLength(1), wish1, 1e-12);
+  EXPECT_NEAR(path.blendHalfLength(2), std::sqrt(0.08), 1e-12);  // the whole last segment
   // The last blend reaches the goal, which the path still ends at exactly.
   EXPECT_NEAR(path.waypointS(2) + path.blendHalfLength(2), path.length(), 1e-12);
   EXPECT_EQ(path.evaluate(path.length()).q, Eigen::VectorXd(w.col(3)));
@@ -122,6 +123,22 @@ TEST(BlendedPath, SegmentsAreSharedInProportionAndEndSegmentsWhole) {
     }
     EXPECT_EQ(p.evaluate(0.0).q, Eigen::VectorXd(r.col(0)));
     EXPECT_EQ(p.evaluate(p.length()).q, Eigen::VectorXd(r.col(r.cols() - 1)));
+  }
+}
+
+TEST(BlendedPath, ASharpCornerKeepsHalfItsSegmentBesideAnAlmostStraightOne) {
+  // 90° at (1, 0), then 0.01 rad at (1, 1): the gentle corner wishes for a blend 100× the segment.
+  Eigen::MatrixXd w(2, 4);
+  w << 0, 1, 1, 1 + std::sin(0.01), 0, 0, 1, 1 + std::cos(0.01);
+  const tr::BlendedPath path = makePath(w, 0.1);
+  EXPECT_NEAR(path.blendHalfLength(1), 0.5, 1e-12);  // min(its wish 0.53, half the shared segment)
+  EXPECT_NEAR(path.blendHalfLength(2), 0.5, 1e-12);  // what the sharp corner leaves of it
+  // A huge tolerance: every wish is infinite, every share stays finite and the path whole.
+  const tr::BlendedPath huge = makePath(w, 1e308);
+  EXPECT_NEAR(huge.blendHalfLength(1), 0.5, 1e-12);
+  for (int i = 0; i <= 200; ++i) {
+    const tr::PathPoint p = huge.evaluate(huge.length() * i / 200);
+    EXPECT_TRUE(p.q.allFinite() && p.dq.allFinite() && p.ddq.allFinite()) << i;
   }
 }
 

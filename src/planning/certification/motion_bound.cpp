@@ -223,8 +223,8 @@ double robotMotionBoundForDelta(const scene::Robot& robot, const Ref<const Vecto
 }
 
 MotionBoundResult motionBound(const scene::Scene& scene, const Ref<const VectorXd>& qa, const Ref<const VectorXd>& qb) {
-  checkCompositeSize(scene, qa.size(), "motionBound");
-  checkCompositeSize(scene, qb.size(), "motionBound");
+  checkCompositeSize(scene, qa.size(), "motionBound (the segment's start qa)");
+  checkCompositeSize(scene, qb.size(), "motionBound (the segment's end qb)");
   const VectorXd delta = qb - qa;
   return assemble(scene, delta.cwiseAbs(), qa.cwiseAbs().cwiseMax(qb.cwiseAbs()), &delta);
 }

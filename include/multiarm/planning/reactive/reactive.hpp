@@ -76,7 +76,7 @@ struct ReactiveResult {
   certification::CertificationResult certification;  ///< the shared certification of those trajectories
   /// Intervals [start, end] during which robot 2 was deviating (moving away) [s].
   std::vector<std::pair<double, double>> deviations;
-  double min_distance_m = 0.0;      ///< smallest robot–robot distance measured at the control steps [m]
+  double min_distance_m = 0.0;      ///< smallest distance of the reacting robot's pairs at the control steps [m]
   double trigger_distance_m = 0.0;  ///< the trigger distance used [m]
   long distance_queries = 0;        ///< CollisionWorld::distance calls of the simulation
 };

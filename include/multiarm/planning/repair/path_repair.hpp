@@ -52,7 +52,7 @@ struct PathModificationOptions {
   types::LimitScaling scaling;
   /// planPathModification: time the blended path smoothly rather than time-optimally, within
   /// kSmoothTimingAllowance (1.1) times the makespan of resting at every corner of the path it
-  /// blends (the timing before blending): the first of blendedTiming()'s family that fits,
+  /// blends (the shortcut path, each corner a stop): the first of blendedTiming()'s family that fits,
   /// slowed down to fill that makespan (far less jerk for a longer motion); false: time-optimal
   /// at the (scaled) limits.
   bool smooth_timing = true;
@@ -103,8 +103,8 @@ int flowThroughRests(const ::ompl::base::SpaceInformation& si, std::vector<Eigen
 /// Fewer, longer segments for corner blending, each accepted by the motion validator of @p si
 /// (every segment of the result is certified as the original ones were; the robots'
 /// coordination changes only where the validator accepts it). Three deterministic passes:
-/// 1. from each kept waypoint, the next one kept is the farthest later waypoint one straight
-///    segment reaches (the search ends at the first rejected segment);
+/// 1. from each kept waypoint, the next one kept is a far later waypoint one straight segment
+///    reaches (found by doubling then bisection: reachable, not necessarily the farthest);
 /// 2. two corners joined by one segment become one corner (at the point nearest to both
 ///    neighbouring lines, else at the segment's midpoint), repeated while any merge is accepted;
 /// 3. a first or last segment shorter than its neighbour is lengthened: its corner slides half
