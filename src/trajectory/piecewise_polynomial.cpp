@@ -420,31 +420,43 @@ std::vector<double> sampleTimes(const std::vector<double>& knots, double dt) {
     throw Error("sample times: dt must be positive and finite, got " + formatValue(dt));
   if (knots.empty()) return {};
   const double t0 = knots.front(), t1 = knots.back();
-  std::vector<double> grid;
-  const double n = std::floor((t1 - t0) / dt);
-  grid.reserve(static_cast<size_t>(n) + 1);
-  for (long k = 0; k <= static_cast<long>(n); ++k) grid.push_back(t0 + static_cast<double>(k) * dt);
-  // Both sequences are ascending: merged in linear time (sorting them together dominated the
-  // report's interior-stop count of a long motion sampled every millisecond).
-  std::vector<double> times(grid.size() + knots.size());
-  if (std::is_sorted(knots.begin(), knots.end())) {
-    std::merge(grid.begin(), grid.end(), knots.begin(), knots.end(), times.begin());
-  } else {
-    std::copy(knots.begin(), knots.end(), std::copy(grid.begin(), grid.end(), times.begin()));
-    std::sort(times.begin(), times.end());
-  }
+  const long n = static_cast<long>(std::floor((t1 - t0) / dt));
+  const auto gridTime = [&](long k) { return t0 + static_cast<double>(k) * dt; };
   std::vector<double> merged;
-  merged.reserve(times.size());
+  merged.reserve(static_cast<size_t>(n) + 1 + knots.size());
   const double tol = 1e-9 * dt;
-  for (double t : times) {
-    if (t > t1) continue;
+  auto add = [&](double t) {
+    if (t > t1) return;
     if (!merged.empty() && t - merged.back() <= tol) {
       // Prefer the exact knot value over a k·dt value that is a rounding away from it.
       if (std::binary_search(knots.begin(), knots.end(), t)) merged.back() = t;
-      continue;
+      return;
     }
     merged.push_back(t);
+  };
+  if (std::is_sorted(knots.begin(), knots.end())) {
+    // Both sequences are ascending: merged in one pass straight into the result, in std::merge's
+    // order (a grid time before an equal knot). Sorting them together dominated the report's
+    // interior-stop count of a long motion sampled every millisecond, and the two intermediate
+    // copies (grid, then merged grid and knots) still took most of it on a 2,000 s motion: its
+    // 2 million samples were written three times, each a fresh allocation.
+    long g = 0;
+    std::size_t k = 0;
+    while (g <= n || k < knots.size()) {
+      if (k == knots.size() || (g <= n && !(knots[k] < gridTime(g)))) {
+        add(gridTime(g++));
+      } else {
+        add(knots[k++]);
+      }
+    }
+    return merged;
   }
+  std::vector<double> times;
+  times.reserve(static_cast<size_t>(n) + 1 + knots.size());
+  for (long g = 0; g <= n; ++g) times.push_back(gridTime(g));
+  times.insert(times.end(), knots.begin(), knots.end());
+  std::sort(times.begin(), times.end());
+  for (double t : times) add(t);
   return merged;
 }
 

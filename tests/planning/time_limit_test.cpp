@@ -95,23 +95,33 @@ INSTANTIATE_TEST_SUITE_P(Strategies, TimeLimit,
                            return name;
                          });
 
+// The sand pool at a hundredth of its velocity limits and a ten-thousandth of its acceleration
+// limits: a plan of about 2,000 s, whose samples (1 ms stop counts, distance series) and pieces
+// cost seconds where the sand pool's cost milliseconds.
+const ms::Scene& slowPool() {
+  static const ms::Scene scene = [] {
+    std::string yaml = multiarm::test::readFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
+    const std::string limits = "acceleration_limits: [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]";
+    for (auto at = yaml.find(limits); at != std::string::npos; at = yaml.find(limits, at)) {
+      const std::string slow = "acceleration_limits: [5e-5, 5e-5, 5e-5, 2e-4, 2e-4, 2e-4]\n" +
+                               std::string(yaml.begin() + static_cast<long>(yaml.rfind('\n', at)) + 1,
+                                           yaml.begin() + static_cast<long>(at)) +
+                               "velocity_limits: [0.005, 0.005, 0.005, 0.02, 0.02, 0.02]";
+      yaml.replace(at, limits.size(), slow);
+      at += slow.size();
+    }
+    return ms::Scene::fromString(yaml, "slow_pool.yaml", multiarm::test::sourcePath("environments"));
+  }();
+  return scene;
+}
+
 // The report's distance series costs one query per sample: a plan of 2,250 s (the sand pool at a
 // hundredth of its speed limits) sampled every millisecond is 2.25 million queries, seconds of
 // work after a plan that took a tenth of a second. It stops at the call's deadline (left empty,
 // timed_out); the certified plan is kept. The loose property: plan() returns within
 // 2 × time_limit + 1 s. With time to spare the series is complete.
 TEST(Deadline, TheReportOfALongPlanStopsAtTheDeadline) {
-  std::string yaml = multiarm::test::readFile(multiarm::test::sourcePath("environments/sand_pool.yaml"));
-  const std::string limits = "acceleration_limits: [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]";
-  for (auto at = yaml.find(limits); at != std::string::npos; at = yaml.find(limits, at)) {
-    const std::string slow =
-        "acceleration_limits: [5e-5, 5e-5, 5e-5, 2e-4, 2e-4, 2e-4]\n" +
-        std::string(yaml.begin() + static_cast<long>(yaml.rfind('\n', at)) + 1, yaml.begin() + static_cast<long>(at)) +
-        "velocity_limits: [0.005, 0.005, 0.005, 0.02, 0.02, 0.02]";
-    yaml.replace(at, limits.size(), slow);
-    at += slow.size();
-  }
-  const ms::Scene scene = ms::Scene::fromString(yaml, "slow_pool.yaml", multiarm::test::sourcePath("environments"));
+  const ms::Scene& scene = slowPool();
   mp::types::PlanOptions options;
   options.strategy = mp::types::Strategy::TimeAdjustment;
   options.time_limit_s = 0.3;
@@ -141,6 +151,34 @@ TEST(Deadline, TheReportOfALongPlanStopsAtTheDeadline) {
   ASSERT_FALSE(full.distance_series.empty());
   EXPECT_EQ(full.distance_series.t.back(), full.report.makespan_s);
   EXPECT_EQ(full.distance_series.t.size(), mp::types::planSampleTimes(full, 1.0).size());
+}
+
+// Path modification on the slow pool: blending, the smooth timings' stop counts (2 million samples
+// a robot) and certification each cost about the motion's 2,000 s; before they asked the deadline
+// a plan with a 0.5 s limit returned after 3-4 s, most of it blending a path found in 0.1 s.
+// The loose property: plan() returns within 2 × time_limit + 1 s, solved and certified or
+// failed naming the time limit.
+TEST(Deadline, PathModificationOfALongMotionStopsAtTheDeadline) {
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
+  const ms::Scene& scene = slowPool();
+  for (const double limit : {0.05, 0.5}) {
+    mp::types::PlanOptions options;
+    options.strategy = mp::types::Strategy::PathModification;
+    options.time_limit_s = limit;
+    const auto start = std::chrono::steady_clock::now();
+    const mp::types::PlanResult r = mp::plan(scene, "crossing", options);
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    SCOPED_TRACE("--time-limit " + std::to_string(limit) + ": " + mp::types::toString(r.status) + " " + r.reason);
+    EXPECT_LT(elapsed, 2.0 * limit + 1.0 + (kAllowedOverrun_s - 0.5));
+    if (r.solved()) {
+      EXPECT_GT(r.report.makespan_s, 2000.0);
+      EXPECT_TRUE(r.report.certified);
+    } else {
+      EXPECT_EQ(r.status, mp::types::PlanStatus::Failed);
+      EXPECT_TRUE(r.trajectories.empty());
+      EXPECT_NE(r.reason.find("time limit of"), std::string::npos);
+    }
+  }
 }
 
 TEST(Deadline, NeverUnlessSetAndClampedWhenHuge) {

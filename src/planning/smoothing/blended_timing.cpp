@@ -123,8 +123,8 @@ bool keepsMoving(const scene::Scene& scene, const tr::BlendedPath& path, const t
 
 tr::RobotTrajectories blendedTiming(const scene::Scene& scene, const std::vector<Eigen::VectorXd>& waypoints,
                                     double tolerance, const Eigen::VectorXd& scale, int grid_intervals,
-                                    const types::LimitScaling& scaling, double max_duration,
-                                    double* acceleration_share) {
+                                    const types::LimitScaling& scaling, double max_duration, double* acceleration_share,
+                                    const types::Deadline& deadline) {
   const tr::BlendedPath path = compositePath(scene, waypoints, tolerance, scale);
   tr::TimeOptimalRequest limits;
   limits.max_velocity = scaling.velocity * scene.compositeVelocity();
@@ -134,6 +134,7 @@ tr::RobotTrajectories blendedTiming(const scene::Scene& scene, const std::vector
   if (acceleration_share) *acceleration_share = 1.0;
   if (max_duration < std::numeric_limits<double>::infinity()) {
     for (const SmoothTiming& family : kSmoothTimings) {
+      if (deadline.passed()) return {};
       tr::TimeOptimalRequest smooth = limits;
       smooth.max_acceleration = family.acceleration_share * limits.max_acceleration;
       smooth.path_jerk_share = kSmoothPathJerkShare;
@@ -159,13 +160,17 @@ tr::RobotTrajectories blendedTiming(const scene::Scene& scene, const std::vector
       // a stop the time-optimal timing does not make. Only the corners left unblended may stop.
       if (!path.breakPoints().empty() || !keepsMoving(scene, path, robots)) {
         int stops = 0;
-        for (const auto& r : robots) stops += types::countInteriorStops(r);
+        for (const auto& r : robots) {
+          if (deadline.passed()) return {};
+          stops += types::countInteriorStops(r);
+        }
         if (stops > static_cast<int>(path.breakPoints().size()) * scene.robotCount()) continue;
       }
       if (acceleration_share) *acceleration_share = family.acceleration_share;
       return robots;
     }
   }
+  if (deadline.passed()) return {};
   return splitByRobot(scene, tr::timeOptimalTrajectory(path, limits).trajectory);
 }
 
@@ -186,15 +191,27 @@ BlendedTimingResult blendAndCertify(const scene::Scene& scene, const BlendedTimi
     if (!request.stops.empty() && request.stops[static_cast<size_t>(k)]) out.blend_scale[k] = 0.0;
   }
   (void)compositePath(scene, request.waypoints, request.tolerance, out.blend_scale);  // bad input throws here
+  // Each round's timing and certification cost about the motion's duration (samples, pieces):
+  // on a long motion a round begun past the deadline would overrun it by seconds.
+  const std::string timing_phase = "the blended path's timing";
   while (true) {
+    if (request.deadline.passed()) {
+      out.robots.clear();
+      out.reason = types::timeLimitReason(request.deadline, timing_phase);
+      return out;
+    }
     try {
       out.robots = blendedTiming(scene, request.waypoints, request.tolerance, out.blend_scale, request.grid_intervals,
-                                 request.scaling, request.max_duration, &out.acceleration_share);
+                                 request.scaling, request.max_duration, &out.acceleration_share, request.deadline);
     } catch (const Error& e) {
       // The timing cannot be built on this path (e.g. the phase plane closes at an interior
       // point): not a bad input of the plan — the caller falls back to resting at the corners.
       out.robots.clear();
       out.reason = std::string("timing: ") + e.what();
+      return out;
+    }
+    if (out.robots.empty()) {  // the deadline passed while timing
+      out.reason = types::timeLimitReason(request.deadline, timing_phase);
       return out;
     }
     out.verdict = certify(out.robots);

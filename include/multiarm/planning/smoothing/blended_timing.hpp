@@ -36,8 +36,8 @@ struct BlendedTimingRequest {
   std::vector<char> stops;
   int grid_intervals = 400;     ///< TOPP-RA grid (TimeOptimalRequest::grid_intervals)
   types::LimitScaling scaling;  ///< fractions of the velocity, acceleration and jerk limits the timing uses
-  /// After it has passed (or the call was cancelled) no further shrink is tried (the last result
-  /// is returned).
+  /// After it has passed (or the call was cancelled) no further timing or shrink is tried: the
+  /// result is not ok and its reason names the time limit (timeLimitReason).
   types::Deadline deadline;
   /// Longest duration the timing may take [s]. Infinite (default): the time-optimal timing at
   /// the (scaled) limits. Finite: the smoothest timing of blendedTiming()'s family that is no
@@ -108,13 +108,16 @@ inline constexpr int kSmoothGridIntervals = 200;
 /// down uniformly to last exactly @p max_duration (the rest of the budget buys smoothness:
 /// squared jerk / k⁵), and with no more interior stops (countInteriorStops) than the path has
 /// unblended corners times robots; the time-optimal one when none is. @p acceleration_share
-/// (if given) receives the share used (1: time-optimal). @throws multiarm::Error as BlendedPath and
-/// timeOptimalTrajectory().
+/// (if given) receives the share used (1: time-optimal). Empty when @p deadline has passed before
+/// a timing was chosen: it is asked before each member, before each robot's stop count (on a
+/// motion of 2,000 s each count samples 2 million instants, most of blending's time on the sand
+/// pool at a hundredth of its speed limits) and before the time-optimal timing.
+/// @throws multiarm::Error as BlendedPath and timeOptimalTrajectory().
 trajectory::RobotTrajectories blendedTiming(const scene::Scene& scene, const std::vector<Eigen::VectorXd>& waypoints,
                                             double tolerance, const Eigen::VectorXd& scale, int grid_intervals = 400,
                                             const types::LimitScaling& scaling = {},
                                             double max_duration = std::numeric_limits<double>::infinity(),
-                                            double* acceleration_share = nullptr);
+                                            double* acceleration_share = nullptr, const types::Deadline& deadline = {});
 
 /// Blends, times, certifies and shrinks (see the file comment).
 /// @throws multiarm::Error on fewer than two waypoints, a waypoint of the wrong size, all
