@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "multiarm/collision/collision_world.hpp"
@@ -380,6 +381,38 @@ TEST(MotionQuality, FailingBlendShrinks) {
       mp::smoothing::blendAndCertify(
           scene, request, [](const std::vector<mt::JointTrajectory>&) { return mp::smoothing::SmoothingVerdict{}; }),
       multiarm::Error);
+}
+
+// Past the deadline no timing is built (on a 2,000 s motion each costs seconds of stop counts):
+// blendedTiming returns none, and blendAndCertify ends before its first round, not ok, naming the
+// time limit, without asking the certifier.
+TEST(MotionQuality, APassedDeadlineStopsTheBlendedTiming) {
+  const ms::Scene& scene = sandPool();
+  const ms::Problem& p = scene.problem("crossing");
+  std::vector<Eigen::VectorXd> waypoints{p.start, 0.5 * (p.start + p.goal), p.goal};
+  waypoints[1][0] += 0.3;
+  const mp::types::Deadline passed = mp::types::Deadline::after(0.0);
+  const Eigen::VectorXd full = Eigen::VectorXd::Ones(3);
+  EXPECT_EQ(mp::smoothing::blendedTiming(scene, waypoints, 0.05, full).size(), 2u);
+  for (const double max_duration : {1e3, std::numeric_limits<double>::infinity()}) {
+    EXPECT_TRUE(
+        mp::smoothing::blendedTiming(scene, waypoints, 0.05, full, 400, {}, max_duration, nullptr, passed).empty());
+  }
+  mp::smoothing::BlendedTimingRequest request;
+  request.waypoints = waypoints;
+  request.deadline = passed;
+  int calls = 0;
+  const mp::smoothing::BlendedTimingResult r =
+      mp::smoothing::blendAndCertify(scene, request, [&](const std::vector<mt::JointTrajectory>&) {
+        ++calls;
+        mp::smoothing::SmoothingVerdict v;
+        v.ok = true;
+        return v;
+      });
+  EXPECT_FALSE(r.ok);
+  EXPECT_TRUE(r.robots.empty());
+  EXPECT_EQ(calls, 0);
+  EXPECT_NE(r.reason.find("time limit of 0 s reached during the blended path's timing"), std::string::npos) << r.reason;
 }
 
 namespace {
