@@ -31,9 +31,10 @@ namespace ms = multiarm::scene;
 namespace {
 
 #if defined(__SANITIZE_ADDRESS__)
-// Everything runs several times slower under ASan (the sanitizer suite): the property keeps its
-// shape with a wider overrun.
-constexpr double kAllowedOverrun_s = 2.0;
+// Everything runs 5-20x slower under ASan (the sanitizer suite), more on a shared machine: the
+// property keeps its shape with a wider overrun (2 s was exceeded once: time adjustment, 2.55 s
+// at --time-limit 0.1, the sanitizer suite run at nice 10 beside two builds).
+constexpr double kAllowedOverrun_s = 4.0;
 #else
 constexpr double kAllowedOverrun_s = 0.5;
 #endif
