@@ -23,3 +23,4 @@ multiarm_add_test(lift_off_profiles_test SOURCES fixed_paths/lift_off_profiles_t
 multiarm_add_test(tip_path_plan_test SOURCES fixed_paths/tip_path_plan_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(gantry_row_test SOURCES gantry_row_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(threads_test SOURCES threads_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(interior_stops_test SOURCES types/interior_stops_test.cpp DEPENDS multiarm_planning)

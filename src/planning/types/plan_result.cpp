@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <limits>
 
 #include "multiarm/core/error.hpp"
 #include "multiarm/kinematics/forward_kinematics.hpp"
@@ -67,14 +69,105 @@ Eigen::VectorXd PlanResult::positionsAt(double t) const {
   return q;
 }
 
+namespace {
+
+/// Largest velocity degree the interval bounds handle; a higher one is evaluated per sample.
+constexpr int kMaxBoundDegree = 15;
+
+/// What one joint's velocity does on a run of samples, decided from bounds on the polynomial.
+enum class RunSpeed { AllMoving, AllStill, Unknown };
+
+/// Bounds the velocity v(x) = Σ i c_i x^(i-1) on [x0, x1] through its Bernstein coefficients
+/// (the polynomial lies within their hull). The decision keeps a margin of 1e-9 of the
+/// coefficients' magnitude over the run (and at least 1e-9) — many orders above the round-off of these bounds and of
+/// the Horner value at a sample — so a decided run gives every one of its samples the flag the per-sample Horner test
+/// gives.
+RunSpeed classifyRun(const Eigen::VectorXd& c, double x0, double x1) {
+  const int n = static_cast<int>(c.size()) - 2;  // velocity degree
+  if (n < 0 || n > kMaxBoundDegree) return RunSpeed::Unknown;
+  double a[kMaxBoundDegree + 1];
+  // Round-off scale: Σ |a_m| X^m over the run bounds that of Horner at any of its samples.
+  const double reach = std::max(std::abs(x0), std::abs(x1));
+  double magnitude = 1.0, power = 1.0;
+  for (int m = 0; m <= n; ++m) {
+    a[m] = static_cast<double>(m + 1) * c[m + 1];
+    magnitude += std::abs(a[m]) * power;
+    power *= reach;
+  }
+  // Taylor coefficients at x0 (repeated synthetic division), then scaled to u in [0, 1].
+  for (int i = 0; i <= n; ++i) {
+    for (int k = n - 1; k >= i; --k) a[k] += x0 * a[k + 1];
+  }
+  const double w = x1 - x0;
+  double scale = 1.0;
+  for (int m = 0; m <= n; ++m) {
+    a[m] *= scale;
+    scale *= w;
+  }
+  // Bernstein coefficients b_k = Σ_{m<=k} C(k,m)/C(n,m) a_m.
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (int k = 0; k <= n; ++k) {
+    double b = 0.0, ckm = 1.0, cnm = 1.0;  // C(k,m), C(n,m)
+    for (int m = 0; m <= k; ++m) {
+      b += ckm / cnm * a[m];
+      ckm = ckm * static_cast<double>(k - m) / static_cast<double>(m + 1);
+      cnm = cnm * static_cast<double>(n - m) / static_cast<double>(m + 1);
+    }
+    lo = std::min(lo, b);
+    hi = std::max(hi, b);
+  }
+  const double margin = 1e-9 * magnitude;
+  if (lo >= kStopSpeed + margin || hi <= -(kStopSpeed + margin)) return RunSpeed::AllMoving;
+  if (lo > -(kStopSpeed - margin) && hi < kStopSpeed - margin) return RunSpeed::AllStill;
+  return RunSpeed::Unknown;
+}
+
+/// Sets moving[k] for samples [k0, k1) of one segment (coefficients c, start knot t0) exactly as
+/// the per-sample Horner test would: runs the bounds decide are filled or skipped, the others are
+/// halved down to a few samples, which are evaluated.
+void markMoving(const Eigen::VectorXd& c, double t0, const std::vector<double>& times, std::size_t k0, std::size_t k1,
+                std::vector<char>& moving) {
+  constexpr std::size_t kDirectRun = 12;
+  if (k1 - k0 > kDirectRun) {
+    switch (classifyRun(c, times[k0] - t0, times[k1 - 1] - t0)) {
+      case RunSpeed::AllMoving:
+        std::fill(moving.begin() + static_cast<std::ptrdiff_t>(k0), moving.begin() + static_cast<std::ptrdiff_t>(k1),
+                  char{1});
+        return;
+      case RunSpeed::AllStill:
+        return;
+      case RunSpeed::Unknown: {
+        const std::size_t mid = k0 + (k1 - k0) / 2;
+        markMoving(c, t0, times, k0, mid, moving);
+        markMoving(c, t0, times, mid, k1, moving);
+        return;
+      }
+    }
+  }
+  const Eigen::Index d = c.size() - 1;
+  for (std::size_t k = k0; k < k1; ++k) {
+    if (moving[k]) continue;
+    const double x = times[k] - t0;
+    // The same Horner recurrence as PiecewisePolynomial::evaluate (the same bits), without the
+    // position's and acceleration's terms.
+    double pos = c[d], vel = 0.0;
+    for (Eigen::Index i = d - 1; i >= 0; --i) {
+      vel = vel * x + pos;
+      pos = pos * x + c[i];
+    }
+    moving[k] = std::abs(vel) >= kStopSpeed;
+  }
+}
+
+}  // namespace
+
 int countInteriorStops(const trajectory::JointTrajectory& trajectory) {
   const std::vector<double> times = trajectory::sampleTimes(trajectory.knots(), kStopSampleStep);
   std::vector<char> moving(times.size(), 0);
   // The samples are sorted: each joint walks its segments, skips the constant ones (velocity 0
-  // exactly) and elsewhere uses the same Horner recurrence as PiecewisePolynomial::evaluate (the
-  // same bits) without the position's and acceleration's terms or a search per sample — this
-  // count ran a 30 s plan's 30 000 samples through a binary search per joint, the largest part
-  // of time adjustment's plan() on the sand pool's crossing.
+  // exactly) and decides the rest run by run (markMoving): a 30 s plan has 30 000 samples per
+  // joint, and evaluating each was the largest part of time adjustment's plan() on the sand
+  // pool's crossing.
   for (int j = 0; j < trajectory.dof(); ++j) {
     const trajectory::PiecewisePolynomial& p = trajectory.joint(j);
     const std::vector<double>& knots = p.knots();
@@ -85,22 +178,15 @@ int countInteriorStops(const trajectory::JointTrajectory& trajectory) {
     for (int s = 0; s <= last && k < times.size(); ++s) {
       // This segment's samples: up to its end knot (the end knot itself only in the last one).
       const double end = knots[static_cast<std::size_t>(s) + 1];
-      std::size_t stop = k;
-      while (stop < times.size() && (times[stop] < end || (s == last && times[stop] == end))) ++stop;
+      const auto from = times.begin() + static_cast<std::ptrdiff_t>(k);
+      const std::size_t stop = static_cast<std::size_t>(
+          (s == last ? std::upper_bound(from, times.end(), end) : std::lower_bound(from, times.end(), end)) -
+          times.begin());
       const Eigen::VectorXd& c = p.coefficients(s);
       const Eigen::Index d = c.size() - 1;
       // A constant segment (a wait, a joint that does not move) has velocity 0 exactly.
-      if (d >= 1 && !c.tail(d).isZero(0.0)) {
-        for (; k < stop; ++k) {
-          if (moving[k]) continue;
-          const double x = times[k] - knots[static_cast<std::size_t>(s)];
-          double pos = c[d], vel = 0.0;
-          for (Eigen::Index i = d - 1; i >= 0; --i) {
-            vel = vel * x + pos;
-            pos = pos * x + c[i];
-          }
-          moving[k] = std::abs(vel) >= kStopSpeed;
-        }
+      if (d >= 1 && !c.tail(d).isZero(0.0) && stop > k) {
+        markMoving(c, knots[static_cast<std::size_t>(s)], times, k, stop, moving);
       }
       k = stop;
     }
