@@ -420,31 +420,38 @@ std::vector<double> sampleTimes(const std::vector<double>& knots, double dt) {
     throw Error("sample times: dt must be positive and finite, got " + formatValue(dt));
   if (knots.empty()) return {};
   const double t0 = knots.front(), t1 = knots.back();
-  std::vector<double> grid;
   const double n = std::floor((t1 - t0) / dt);
-  grid.reserve(static_cast<size_t>(n) + 1);
-  for (long k = 0; k <= static_cast<long>(n); ++k) grid.push_back(t0 + static_cast<double>(k) * dt);
-  // Both sequences are ascending: merged in linear time (sorting them together dominated the
-  // report's interior-stop count of a long motion sampled every millisecond).
-  std::vector<double> times(grid.size() + knots.size());
-  if (std::is_sorted(knots.begin(), knots.end())) {
-    std::merge(grid.begin(), grid.end(), knots.begin(), knots.end(), times.begin());
-  } else {
-    std::copy(knots.begin(), knots.end(), std::copy(grid.begin(), grid.end(), times.begin()));
-    std::sort(times.begin(), times.end());
-  }
-  std::vector<double> merged;
-  merged.reserve(times.size());
+  const long steps = static_cast<long>(n);
   const double tol = 1e-9 * dt;
-  for (double t : times) {
-    if (t > t1) continue;
+  std::vector<double> merged;
+  merged.reserve(static_cast<size_t>(n) + 1 + knots.size());
+  // Knots out of order (no polynomial has them) are merged as sorted; the grid still runs from
+  // the first given to the last given.
+  std::vector<double> sorted_copy;
+  if (!std::is_sorted(knots.begin(), knots.end())) {
+    sorted_copy = knots;
+    std::sort(sorted_copy.begin(), sorted_copy.end());
+  }
+  const std::vector<double>& ks = sorted_copy.empty() ? knots : sorted_copy;
+  // Every dt from t0 and every knot, ascending; a time within tol of the one before is dropped,
+  // and an exact knot value replaces a k·dt value that is a rounding away from it.
+  auto add = [&](double t, bool knot) {
+    if (t > t1) return;
     if (!merged.empty() && t - merged.back() <= tol) {
-      // Prefer the exact knot value over a k·dt value that is a rounding away from it.
-      if (std::binary_search(knots.begin(), knots.end(), t)) merged.back() = t;
-      continue;
+      if (knot || std::binary_search(ks.begin(), ks.end(), t)) merged.back() = t;
+      return;
     }
     merged.push_back(t);
+  };
+  // Both sequences ascending: merged in one pass as the grid is generated (on a tie the grid
+  // value first), without building either (a 30 s motion has 30 000 samples at 1 ms).
+  size_t i = 0;
+  for (long k = 0; k <= steps; ++k) {
+    const double g = t0 + static_cast<double>(k) * dt;
+    for (; i < ks.size() && ks[i] < g; ++i) add(ks[i], true);
+    add(g, false);
   }
+  for (; i < ks.size(); ++i) add(ks[i], true);
   return merged;
 }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -205,6 +206,58 @@ TEST(SampleTimes, EveryDtPlusEveryKnot) {
   EXPECT_EQ(t.size(), 14u + 2u);  // 0, 0.1..1.3 and the knots 0.25, 1.33 (0 and 1.0 coincide)
   EXPECT_THROW(tr::sampleTimes(knots, 0.0), multiarm::Error);
   EXPECT_THROW(tr::sampleTimes(knots, -1.0), multiarm::Error);
+}
+
+// sampleTimes merges the grid and the knots in one pass: the same times, to the bit, as sorting
+// their union and dropping each time within 1e-9 dt of the one kept before it (a knot value
+// replacing a grid value a rounding away from it), also with knots on, next to and between grid
+// points, knots that nearly coincide, and knots out of order.
+TEST(SampleTimes, OnePassMergeIsTheSortedUnion) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 400; ++trial) {
+    const double dt = trial % 3 == 0 ? 1e-3 : 0.01 + 0.2 * unit(rng);
+    const double t0 = -1.0 + 2.0 * unit(rng);
+    std::vector<double> knots{t0};
+    const int count = 1 + static_cast<int>(rng() % 8);
+    for (int k = 0; k < count; ++k) {
+      const double step = dt * (0.1 + 20.0 * unit(rng));
+      switch (rng() % 4) {
+        case 0:  // on a grid point
+          knots.push_back(t0 + std::round((knots.back() + step - t0) / dt) * dt);
+          break;
+        case 1:  // a rounding away from a grid point
+          knots.push_back(t0 + std::round((knots.back() + step - t0) / dt) * dt + dt * 1e-12);
+          break;
+        case 2:  // next to the knot before
+          knots.push_back(knots.back() + dt * 1e-10);
+          break;
+        default:
+          knots.push_back(knots.back() + step);
+      }
+    }
+    if (trial % 10 == 0) std::shuffle(knots.begin() + 1, knots.end() - 1, rng);
+    std::vector<double> all;
+    const double last = knots.back();
+    const long steps = static_cast<long>(std::floor((last - t0) / dt));
+    for (long k = 0; k <= steps; ++k) all.push_back(t0 + static_cast<double>(k) * dt);
+    all.insert(all.end(), knots.begin(), knots.end());
+    std::sort(all.begin(), all.end());
+    std::vector<double> sorted_knots = knots;
+    std::sort(sorted_knots.begin(), sorted_knots.end());
+    std::vector<double> expected;
+    for (double t : all) {
+      if (t > last) continue;
+      if (!expected.empty() && t - expected.back() <= 1e-9 * dt) {
+        if (std::binary_search(sorted_knots.begin(), sorted_knots.end(), t)) expected.back() = t;
+        continue;
+      }
+      expected.push_back(t);
+    }
+    const std::vector<double> got = tr::sampleTimes(knots, dt);
+    ASSERT_EQ(got.size(), expected.size()) << "trial " << trial;
+    for (size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i], expected[i]) << "trial " << trial << " sample " << i;
+  }
 }
 
 TEST(JointTrajectory, SharedKnotsAndVectorEvaluation) {
