@@ -248,13 +248,15 @@ void fillTrajectoryMetrics(const scene::Scene& scene, const trajectory::RobotTra
     report.interior_stops[r] = countInteriorStops(tr);
     // Path lengths: joint-space polyline and tip polyline at the sample times (and knots).
     const std::vector<double> times = trajectory::sampleTimes(tr.knots(), dt);
-    kinematics::ForwardKinematicsResult fk = kinematics::makeForwardKinematicsResult(robot.chain);
+    // The tip from the joint frames alone (forwardKinematics' tip, to the bit, without its link
+    // poses).
+    std::vector<Eigen::Isometry3d> frames(static_cast<std::size_t>(robot.chain.dof()), Eigen::Isometry3d::Identity());
     Eigen::VectorXd q(robot.dof()), q_prev(robot.dof());
     Eigen::Vector3d tip_prev = Eigen::Vector3d::Zero();
     for (std::size_t k = 0; k < times.size(); ++k) {
       for (int j = 0; j < robot.dof(); ++j) q[j] = tr.joint(j).position(times[k]);
-      kinematics::forwardKinematics(robot.chain, q, fk);
-      const Eigen::Vector3d tip = robot.base * fk.tip_pose.translation();
+      kinematics::forwardKinematicsJointFrames(robot.chain, q, frames);
+      const Eigen::Vector3d tip = robot.base * kinematics::tipPoseFromJointFrames(robot.chain, frames).translation();
       if (k > 0) {
         report.joint_path_length[r] += (q - q_prev).norm();
         report.tip_path_length_m[r] += (tip - tip_prev).norm();
