@@ -420,43 +420,39 @@ std::vector<double> sampleTimes(const std::vector<double>& knots, double dt) {
     throw Error("sample times: dt must be positive and finite, got " + formatValue(dt));
   if (knots.empty()) return {};
   const double t0 = knots.front(), t1 = knots.back();
-  const long n = static_cast<long>(std::floor((t1 - t0) / dt));
-  const auto gridTime = [&](long k) { return t0 + static_cast<double>(k) * dt; };
+  const double n = std::floor((t1 - t0) / dt);
+  const long steps = static_cast<long>(n);
+  const double tol = 1e-9 * dt;
   std::vector<double> merged;
   merged.reserve(static_cast<size_t>(n) + 1 + knots.size());
-  const double tol = 1e-9 * dt;
-  auto add = [&](double t) {
+  // Knots out of order (no polynomial has them) are merged as sorted; the grid still runs from
+  // the first given to the last given.
+  std::vector<double> sorted_copy;
+  if (!std::is_sorted(knots.begin(), knots.end())) {
+    sorted_copy = knots;
+    std::sort(sorted_copy.begin(), sorted_copy.end());
+  }
+  const std::vector<double>& ks = sorted_copy.empty() ? knots : sorted_copy;
+  // Every dt from t0 and every knot, ascending; a time within tol of the one before is dropped,
+  // and an exact knot value replaces a k·dt value that is a rounding away from it.
+  auto add = [&](double t, bool knot) {
     if (t > t1) return;
     if (!merged.empty() && t - merged.back() <= tol) {
-      // Prefer the exact knot value over a k·dt value that is a rounding away from it.
-      if (std::binary_search(knots.begin(), knots.end(), t)) merged.back() = t;
+      if (knot || std::binary_search(ks.begin(), ks.end(), t)) merged.back() = t;
       return;
     }
     merged.push_back(t);
   };
-  if (std::is_sorted(knots.begin(), knots.end())) {
-    // Both sequences are ascending: merged in one pass straight into the result, in std::merge's
-    // order (a grid time before an equal knot). Sorting them together dominated the report's
-    // interior-stop count of a long motion sampled every millisecond, and the two intermediate
-    // copies (grid, then merged grid and knots) still took most of it on a 2,000 s motion: its
-    // 2 million samples were written three times, each a fresh allocation.
-    long g = 0;
-    std::size_t k = 0;
-    while (g <= n || k < knots.size()) {
-      if (k == knots.size() || (g <= n && !(knots[k] < gridTime(g)))) {
-        add(gridTime(g++));
-      } else {
-        add(knots[k++]);
-      }
-    }
-    return merged;
+  // Both sequences ascending: merged in one pass as the grid is generated (on a tie the grid
+  // value first), without building either (a 30 s motion has 30 000 samples at 1 ms; sorting
+  // them together, then copying, dominated the stop count of a 2,000 s motion).
+  size_t i = 0;
+  for (long k = 0; k <= steps; ++k) {
+    const double g = t0 + static_cast<double>(k) * dt;
+    for (; i < ks.size() && ks[i] < g; ++i) add(ks[i], true);
+    add(g, false);
   }
-  std::vector<double> times;
-  times.reserve(static_cast<size_t>(n) + 1 + knots.size());
-  for (long g = 0; g <= n; ++g) times.push_back(gridTime(g));
-  times.insert(times.end(), knots.begin(), knots.end());
-  std::sort(times.begin(), times.end());
-  for (double t : times) add(t);
+  for (; i < ks.size(); ++i) add(ks[i], true);
   return merged;
 }
 
