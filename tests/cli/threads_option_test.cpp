@@ -19,8 +19,10 @@ using multiarm::test::sourcePath;
 
 TEST(ThreadsOption, PlanWritesTheSameTrajectoryForOneAndTwoThreads) {
   const std::string scene = sourcePath("environments/gantry_row_4.yaml");
-  const auto one = runCli("plan " + scene + " --threads 1 --out -");
-  const auto two = runCli("plan " + scene + " --threads 2 --out -");
+  // A limit far above what the plan takes (the sanitizer build on a loaded machine ran out of the
+  // default 5 s): the property is the thread count's, not the speed's.
+  const auto one = runCli("plan " + scene + " --threads 1 --time-limit 300 --out -");
+  const auto two = runCli("plan " + scene + " --threads 2 --time-limit 300 --out -");
   ASSERT_EQ(one.exit_code, 0) << one.err;
   ASSERT_EQ(two.exit_code, 0) << two.err;
   const auto a = nlohmann::json::parse(one.out), b = nlohmann::json::parse(two.out);
