@@ -17,7 +17,10 @@ namespace {
 
 /// A one-joint arm: `beam` drawn only, `slide` drawn and collidable, `plain` neither.
 std::string writeArm() {
-  const std::string path = ::testing::TempDir() + "/visual_arm.urdf";
+  // One file per test case: ctest runs the cases side by side, and a case reading the file while
+  // another rewrote it saw it empty ("the URDF file is empty").
+  const std::string path =
+      ::testing::TempDir() + "/visual_arm_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".urdf";
   std::ofstream out(path);
   out << R"(<robot name="v"><link name="base"/>
 <joint name="j" type="prismatic"><parent link="base"/><child link="slide"/><axis xyz="1 0 0"/>
