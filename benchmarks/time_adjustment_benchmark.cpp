@@ -2,12 +2,16 @@
 // schedule, smoothing, certification; each phase's mean wall time as a counter, `collision_map_us`
 // the map alone), and the baseline it replaces: a brute-force 100 × 100 grid of robot–robot
 // distance queries over the same (s1, s2) square, through CollisionWorld::distance (the world's
-// own exact box routines since they replaced FCL's GJK; the same world the map queries). Also the
+// own exact box routines since they replaced FCL's GJK; the same world the map queries), and the
+// issue's anchor, the same grid written by hand with plain FCL (BM_BruteForceGrid100Fcl: FCL
+// objects posed by forwardKinematics, fcl::distance on every robot-robot pair whose AABBs come
+// nearer than the safety distance; the blocked-cell counts of the two grids must agree). Also the
 // portal cell's `transfer`, where the loader's fixed path is a single-arm OMPL detour around
 // the press (fixed_paths.hpp) before the coordination.
 //
 //   ./build/time_adjustment_benchmark --benchmark_min_time=2
 #include <benchmark/benchmark.h>
+#include <fcl/narrowphase/distance.h>
 
 #include <ompl/util/Console.h>
 
@@ -15,6 +19,7 @@
 #include <map>
 #include <string>
 
+#include "fcl_scene.hpp"
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/planning/fixed_paths/fixed_paths.hpp"
 #include "multiarm/planning/repair/conflict_window.hpp"
@@ -117,12 +122,16 @@ struct Fixture {
     nominal = mp::time_adjustment::timeAdjust(scene, scene.problem("crossing"), o).nominal;
     q = Eigen::VectorXd::Zero(scene.totalDof());
   }
-  double clearance(double s1, double s2, double needed) {
+  /// q at path parameters (s1, s2) of the two nominal trajectories.
+  void setCell(double s1, double s2) {
     for (int r = 0; r < 2; ++r) {
       const double t = (r == 0 ? s1 : s2) * nominal[r].endTime();
       for (int j = 0; j < scene.robots()[r].dof(); ++j)
         q[scene.robots()[r].offset + j] = nominal[r].joint(j).position(t);
     }
+  }
+  double clearance(double s1, double s2, double needed) {
+    setCell(s1, s2);
     multiarm::collision::DistanceRequest req;
     req.self = false;
     req.obstacles = false;
@@ -144,6 +153,45 @@ void BM_BruteForceGrid100(benchmark::State& state) {
   state.counters["blocked_cells"] = static_cast<double>(blocked);
 }
 
+// The same grid as a user of plain FCL writes it: each cell posed through FclScene, then the
+// robot-robot pairs (AABB gap at most the safety distance) through fcl::distance until one is
+// nearer than the safety distance.
+void BM_BruteForceGrid100Fcl(benchmark::State& state) {
+  Fixture f;
+  multiarm::benchmarks::FclScene fcl_scene(f.scene);
+  std::vector<std::pair<int, int>> pairs;
+  for (int i = 0; i < fcl_scene.size(); ++i)
+    for (int j = i + 1; j < fcl_scene.size(); ++j)
+      if (fcl_scene.checked(i, j, true)) pairs.emplace_back(i, j);
+  const double safety = f.scene.safetyDistance();
+  long blocked = 0;
+  for (auto _ : state) {
+    blocked = 0;
+    for (int j = 0; j < 100; ++j) {
+      for (int i = 0; i < 100; ++i) {
+        f.setCell((i + 0.5) / 100, (j + 0.5) / 100);
+        fcl_scene.pose(f.q);
+        bool near = false;
+        for (const auto& [a, b] : pairs) {
+          const fcl::CollisionObjectd* oa = fcl_scene.object(a);
+          const fcl::CollisionObjectd* ob = fcl_scene.object(b);
+          if (oa->getAABB().distance(ob->getAABB()) > safety) continue;  // farther than the safety distance
+          fcl::DistanceRequestd request;
+          fcl::DistanceResultd result;
+          if (fcl::distance(oa, ob, request, result) <= safety) {
+            near = true;
+            break;
+          }
+        }
+        blocked += near;
+      }
+    }
+    benchmark::DoNotOptimize(blocked);
+  }
+  state.counters["queries"] = 10000;
+  state.counters["blocked_cells"] = static_cast<double>(blocked);
+}
+
 }  // namespace
 
 BENCHMARK(BM_TimeAdjustment_Crossing)->Unit(benchmark::kMillisecond);
@@ -152,6 +200,7 @@ BENCHMARK(BM_TimeAdjustment_Crossing_Delay)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TimeAdjustment_Crossing_DelayUnrefined)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TimeAdjustment_Crossing_SpaceTime)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BruteForceGrid100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BruteForceGrid100Fcl)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TimeAdjustment_PortalCell)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FixedPaths_PortalCell)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FixedPaths_Crossing)->Unit(benchmark::kMillisecond);
