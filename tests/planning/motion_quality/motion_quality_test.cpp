@@ -179,7 +179,9 @@ problems:
     const mp::types::PlanResult result =
         mp::path_modification::planPathModification(scene, scene.problem("wrist_turn"), options);
     expectClean(scene, result);
-    if (result.solved()) EXPECT_LE(sampledWorstTilt(scene, result.trajectories), 2.0);
+    if (result.solved()) {
+      EXPECT_LE(sampledWorstTilt(scene, result.trajectories), 2.0);
+    }
   }
 }
 
