@@ -215,7 +215,7 @@ types::PlanResult planPathModification(fixed_paths::PlanContext& context, const 
   if (pm.blend_tolerance > 0.0) {
     smoothing::BlendedTimingRequest blend;
     blend.waypoints = modified.waypoints;
-    const int shortcut = pm.shortcut_waypoints ? repair::shortcutWaypoints(*si, blend.waypoints) : 0;
+    const int shortcut = pm.shortcut_waypoints ? repair::shortcutWaypoints(*si, blend.waypoints, deadline) : 0;
     blend.tolerance = pm.blend_tolerance;
     blend.scaling = pm.scaling;
     blend.deadline = deadline;

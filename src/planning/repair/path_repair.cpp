@@ -274,9 +274,10 @@ int flowThroughRests(const ob::SpaceInformation& si, std::vector<Eigen::VectorXd
   return changed;
 }
 
-int shortcutWaypoints(const ob::SpaceInformation& si, std::vector<Eigen::VectorXd>& waypoints) {
+int shortcutWaypoints(const ob::SpaceInformation& si, std::vector<Eigen::VectorXd>& waypoints,
+                      const types::Deadline& deadline) {
   const int K = static_cast<int>(waypoints.size());
-  if (K < 3) return 0;
+  if (K < 3 || deadline.passed()) return 0;
   ob::ScopedState<> from(si.getStateSpace()), to(si.getStateSpace());
   const ompl::CompositeSpace& space = ompl::compositeSpace(si);
   std::vector<Eigen::VectorXd> kept{waypoints.front()};
@@ -288,6 +289,11 @@ int shortcutWaypoints(const ob::SpaceInformation& si, std::vector<Eigen::VectorX
   const auto at = [&](int k) -> const Eigen::VectorXd& { return waypoints[static_cast<std::size_t>(k)]; };
   int i = 0;
   while (i + 1 < K) {
+    if (deadline.passed()) {
+      // Out of time: the rest of the path as it was (its segments were accepted already).
+      kept.insert(kept.end(), waypoints.begin() + i + 1, waypoints.end());
+      break;
+    }
     // Reach as far along the path from waypoint i as one certified straight segment does: the
     // reach doubles while its segment is accepted (the last waypoint is tried once the doubling
     // passes it), then a bisection between the last accepted and the first rejected one. A
@@ -317,7 +323,7 @@ int shortcutWaypoints(const ob::SpaceInformation& si, std::vector<Eigen::VectorX
   // segment's two ends are replaced by the point nearest to both neighbouring lines (where they
   // would meet), else by the segment's midpoint (cutting both corners). A short segment between
   // two corners caps both blends at a share of it; one corner gets the longer blend of the two.
-  for (bool merged = true; merged && kept.size() > 3;) {
+  for (bool merged = true; merged && kept.size() > 3 && !deadline.passed();) {
     merged = false;
     for (std::size_t k = 1; k + 2 < kept.size(); ++k) {
       const Eigen::VectorXd &p0 = kept[k - 1], &a = kept[k], &b = kept[k + 1], &p3 = kept[k + 2];
@@ -347,7 +353,7 @@ int shortcutWaypoints(const ob::SpaceInformation& si, std::vector<Eigen::VectorX
   // lengthened end segment is accepted (the shortened one is part of an accepted one).
   const std::size_t n = kept.size();
   for (const bool last : {false, true}) {
-    if (n < 3) break;
+    if (n < 3 || deadline.passed()) break;
     const std::size_t end = last ? n - 1 : 0, corner = last ? n - 2 : 1, far = last ? n - 3 : 2;
     if ((kept[end] - kept[corner]).norm() >= (kept[far] - kept[corner]).norm()) continue;
     for (const double lambda : {0.5, 0.25}) {

@@ -112,3 +112,20 @@ TEST(ShortcutWaypoints, FreeZigZagBecomesOneSegmentABlockedOneKeepsACorner) {
   mp::repair::shortcutWaypoints(*si, repaired);
   EXPECT_GE(repaired.size(), 3u);
 }
+
+// A passed deadline leaves the path as it is (the same zig-zag loses its four corners without).
+TEST(ShortcutWaypoints, APassedDeadlineLeavesThePathAsItIs) {
+  const ms::Scene& scene = sandPool();
+  const auto si = mp::ompl::makeSpaceInformation(scene);
+  const Eigen::VectorXd q0 = scene.problem("crossing").start;
+  std::vector<Eigen::VectorXd> zigzag(6, q0);
+  for (int k = 1; k < 6; ++k) {
+    zigzag[static_cast<std::size_t>(k)][1] += 0.05 * (k % 2);
+    zigzag[static_cast<std::size_t>(k)][0] += 0.05 * k;
+  }
+  std::vector<Eigen::VectorXd> w = zigzag;
+  EXPECT_EQ(mp::repair::shortcutWaypoints(*si, w, mp::types::Deadline::after(0.0)), 0);
+  EXPECT_EQ(w, zigzag);
+  EXPECT_EQ(mp::repair::shortcutWaypoints(*si, w, mp::types::Deadline::after(3600.0)), 4);
+  EXPECT_EQ(w.size(), 2u);
+}

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "multiarm/planning/repair/conflict_window.hpp"
+#include "multiarm/planning/types/deadline.hpp"
 #include "multiarm/planning/types/plan_options.hpp"
 
 namespace multiarm::scene {
@@ -112,8 +113,11 @@ int flowThroughRests(const ::ompl::base::SpaceInformation& si, std::vector<Eigen
 /// First and last waypoints stay. A blend's half-length ℓ is capped by its segments (see
 /// BlendedPath) and its squared jerk grows like ℓ⁻³: on the sand pool's crossing, acute and
 /// obtuse (seeds 1-3) the 17-20 waypoints of a repaired path become 4-6. Returns the number of
-/// waypoints removed.
-int shortcutWaypoints(const ::ompl::base::SpaceInformation& si, std::vector<Eigen::VectorXd>& waypoints);
+/// waypoints removed. Once @p deadline passes, the passes stop where they are (the path keeps
+/// the waypoints not yet shortcut, every segment still an accepted one); a passed deadline
+/// leaves the path as it is.
+int shortcutWaypoints(const ::ompl::base::SpaceInformation& si, std::vector<Eigen::VectorXd>& waypoints,
+                      const types::Deadline& deadline = {});
 
 /// Rest flags for smoothing @p result's waypoints (CompositeSmoothingRequest::stops): 1 at the
 /// planner's corners — every waypoint of a repair (entry, detour vertices, exit), or every
