@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "multiarm/core/error.hpp"
 #include "multiarm/planning/certification/motion_bound.hpp"
@@ -87,6 +89,139 @@ class Stepper {
   Kind robot_, self_, obstacle_;
 };
 
+/// Middle-first check with per-part coverage. The three distance kinds split into parts with
+/// a bound of their own: robot–robot per pair of robots, self and obstacle per robot (a robot's
+/// part moves only with that robot). Every part keeps its own queue of intervals not yet
+/// certified and asks CollisionWorld::distance only for its own pairs (kind flag and robot
+/// mask) with its own cap, so a part that moves little (a Cartesian arm's self distances, a
+/// robot far from the obstacles or standing still) is certified by one or two queries while
+/// the others go on. Sound per part: a part's distance at every point of an interval it
+/// certified stays at or above its limit, and the segment is free when every part has
+/// covered [0, 1]. The parts take turns (one query each per round) so that whichever part
+/// blocks the segment is found after few queries of the others.
+class Coverage {
+ public:
+  Coverage(collision::CollisionWorld& world, const Eigen::Ref<const Eigen::VectorXd>& qa,
+           const Eigen::Ref<const Eigen::VectorXd>& qb, const SegmentCertificationRequest& request,
+           SegmentCertificationResult& result)
+      : world_(world), request_(request), result_(result) {
+    const scene::Scene& scene = world.scene();
+    const double safety = request.safety_distance.value_or(scene.safetyDistance());
+    const MotionBoundResult bound = motionBound(scene, qa, qb);
+    qa_ = qa;
+    delta_ = qb - qa;
+    q_.resize(qa.size());
+    const int n = scene.robotCount();
+    for (int a = 0; a < n; ++a) {
+      for (int b = a + 1; b < n; ++b) {
+        parts_.push_back({Part::RobotRobot, bit(a) | bit(b), safety + 2.0 * request.padding,
+                          bound.robot_pair_relative[static_cast<std::size_t>(a * n + b)]});
+      }
+    }
+    for (int r = 0; r < n; ++r) {
+      parts_.push_back({Part::Obstacle, bit(r), request.padding, bound.robot[static_cast<std::size_t>(r)]});
+      parts_.push_back({Part::Self, bit(r), 2.0 * request.padding, bound.self[static_cast<std::size_t>(r)]});
+    }
+    for (Part& p : parts_) p.open.emplace_back(0.0, 1.0);
+  }
+
+  /// The screen before any distance query: a validity check of the segment's end (~0.5 µs
+  /// against ~1.2 µs for a full distance query). A planner extending towards a random state
+  /// asks for many segments whose end is invalid; those are rejected here. Every rejection is
+  /// a real violation: contact, or robots closer than the scene's safety distance where the
+  /// request keeps at least that distance (its limits are at or above the check's).
+  /// Returns true (the result set to Blocked at s = 1) when the end is invalid.
+  bool endBlocked(const Eigen::Ref<const Eigen::VectorXd>& qb) {
+    const double scene_safety = world_.scene().safetyDistance();
+    collision::CollisionRequest request;
+    request.enforce_safety_distance = request_.safety_distance.value_or(scene_safety) >= scene_safety;
+    if (world_.collide(qb, request).valid()) return false;
+    result_.status = SegmentStatus::Blocked;
+    result_.blocked_at = 1.0;
+    result_.last_free = 0.0;
+    return true;
+  }
+
+  /// Covers the segment part by part, middle first, into the result.
+  void run() {
+    for (bool any = true; any;) {
+      any = false;
+      for (Part& p : parts_) {
+        if (p.open.empty()) continue;
+        any = true;
+        const auto [lo, hi] = p.open.front();
+        p.open.pop_front();
+        const double mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+        const double rho = probe(p, mid, half);
+        if (rho < 0.0) {
+          result_.status = rho == -2.0 ? SegmentStatus::Unresolved : SegmentStatus::Blocked;
+          result_.blocked_at = mid;
+          result_.last_free = 0.0;
+          return;
+        }
+        if (rho >= half) continue;
+        p.open.emplace_back(lo, mid - rho);
+        p.open.emplace_back(mid + rho, hi);
+      }
+    }
+  }
+
+ private:
+  struct Part {
+    enum Kind { RobotRobot, Obstacle, Self } kind;
+    std::uint64_t robots;  ///< the robot mask of its queries
+    double limit;          ///< m_c [m]
+    double bound;          ///< its distance's change bound over the whole segment [m per unit s]
+    std::deque<std::pair<double, double>> open{};  ///< intervals still to certify, middle first
+  };
+
+  static std::uint64_t bit(int r) { return std::uint64_t{1} << r; }
+
+  /// The part's distance at s; returns its certified radius around s (>= need covers the
+  /// interval), -1 when blocked, -2 when the query budget is spent.
+  double probe(const Part& p, double s, double need) {
+    if (result_.distance_queries >= request_.max_distance_queries) return -2.0;
+    if (s != posed_s_) {
+      q_ = qa_ + s * delta_;
+      posed_s_ = s;
+    }
+    collision::DistanceRequest dr;
+    dr.robot_robot = p.kind == Part::RobotRobot;
+    dr.obstacles = p.kind == Part::Obstacle;
+    dr.self = p.kind == Part::Self;
+    dr.robots = p.robots;
+    // At or above the cap the distance certifies `need`: the world may stop early.
+    dr.cap = p.limit + std::max(p.bound * need, request_.min_margin);
+    const collision::DistanceResult d = world_.distance(q_, dr);
+    ++result_.distance_queries;
+    double distance = 0.0;
+    switch (p.kind) {
+      case Part::RobotRobot:
+        distance = d.robot_robot.distance;
+        result_.min_robot_distance = std::min(result_.min_robot_distance, distance);
+        break;
+      case Part::Obstacle:
+        distance = d.obstacle.distance;
+        result_.min_obstacle_distance = std::min(result_.min_obstacle_distance, distance);
+        break;
+      case Part::Self:
+        distance = d.self.distance;
+        result_.min_self_distance = std::min(result_.min_self_distance, distance);
+        break;
+    }
+    const double margin = distance - p.limit;
+    if (!(margin >= request_.min_margin)) return -1.0;  // also catches NaN
+    return p.bound > 0.0 ? margin / p.bound : kInf;
+  }
+
+  collision::CollisionWorld& world_;
+  const SegmentCertificationRequest& request_;
+  SegmentCertificationResult& result_;
+  Eigen::VectorXd qa_, delta_, q_;
+  double posed_s_ = -1.0;
+  std::vector<Part> parts_;
+};
+
 }  // namespace
 
 void checkRequest(const SegmentCertificationRequest& r) {
@@ -109,7 +244,6 @@ SegmentCertificationResult certifySegment(collision::CollisionWorld& world, cons
                                           const SegmentCertificationRequest& request) {
   checkRequest(request);
   SegmentCertificationResult result;
-  Stepper stepper(world, qa, qb, request, result);
 
   auto stop = [&](double rho, double s, double last_free) {
     result.status = rho == -2.0 ? SegmentStatus::Unresolved : SegmentStatus::Blocked;
@@ -119,6 +253,7 @@ SegmentCertificationResult certifySegment(collision::CollisionWorld& world, cons
   };
 
   if (request.from_start) {
+    Stepper stepper(world, qa, qb, request, result);
     double s = 0.0, last = 0.0;
     for (;;) {
       const double rho = stepper.probe(s, 1.0 - s);
@@ -130,18 +265,9 @@ SegmentCertificationResult certifySegment(collision::CollisionWorld& world, cons
     return result;
   }
 
-  // Middle first: each probe certifies [m - ρ, m + ρ]; the uncovered rest is queued.
-  std::deque<std::pair<double, double>> open{{0.0, 1.0}};
-  while (!open.empty()) {
-    const auto [lo, hi] = open.front();
-    open.pop_front();
-    const double mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
-    const double rho = stepper.probe(mid, half);
-    if (rho < 0.0) return stop(rho, mid, 0.0);
-    if (rho >= half) continue;
-    open.emplace_back(lo, mid - rho);
-    open.emplace_back(mid + rho, hi);
-  }
+  Coverage coverage(world, qa, qb, request, result);
+  if (coverage.endBlocked(qb)) return result;
+  coverage.run();
   return result;
 }
 

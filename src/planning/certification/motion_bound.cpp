@@ -126,6 +126,7 @@ MotionBoundResult assemble(const scene::Scene& scene, const VectorXd& abs_delta,
   const int n = scene.robotCount();
   out.robot.resize(static_cast<std::size_t>(n));
   out.self.resize(static_cast<std::size_t>(n));
+  out.robot_pair_relative.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0.0);
   std::vector<LinkMotion> motions;  // all robots' links, robot by robot
   std::vector<std::size_t> first(static_cast<std::size_t>(n) + 1, 0);
   for (int r = 0; r < n; ++r) {
@@ -161,6 +162,8 @@ MotionBoundResult assemble(const scene::Scene& scene, const VectorXd& abs_delta,
     for (int b = a + 1; b < n; ++b) {
       const double sum = out.robot[static_cast<std::size_t>(a)] + out.robot[static_cast<std::size_t>(b)];
       out.robot_robot = std::max(out.robot_robot, sum);
+      const std::size_t ab = static_cast<std::size_t>(a * n + b), ba = static_cast<std::size_t>(b * n + a);
+      out.robot_pair_relative[ab] = out.robot_pair_relative[ba] = sum;
       if (delta == nullptr) continue;
       // Two points of different robots close in by at most the difference of their
       // translations plus both rests.
@@ -171,6 +174,7 @@ MotionBoundResult assemble(const scene::Scene& scene, const VectorXd& abs_delta,
                           (motions[i].translation - motions[k].translation).norm() + motions[i].rest + motions[k].rest);
         }
       }
+      out.robot_pair_relative[ab] = out.robot_pair_relative[ba] = std::min(pair, sum);
       out.robot_robot_relative = std::max(out.robot_robot_relative, std::min(pair, sum));
     }
   }

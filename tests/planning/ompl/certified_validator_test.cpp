@@ -5,9 +5,12 @@
 
 #include <ompl/base/ScopedState.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "multiarm/collision/collision_world.hpp"
@@ -53,6 +56,13 @@ class SegmentSource {
     }
   }
   std::size_t nearCount() const { return near_.size(); }
+
+  /// A near state, perturbed: often one where the robots collide or come close.
+  Eigen::VectorXd near(std::mt19937& rng) const {
+    Eigen::VectorXd q = near_[rng() % near_.size()];
+    for (Eigen::Index i = 0; i < q.size(); ++i) q[i] += uniform(rng, -0.05, 0.05);
+    return q.cwiseMax(scene_.compositeLower()).cwiseMin(scene_.compositeUpper());
+  }
 
   /// A state, then a segment from it whose largest point motion is about `reach` metres.
   std::pair<Eigen::VectorXd, Eigen::VectorXd> segment(std::mt19937& rng, double reach) const {
@@ -128,6 +138,114 @@ TEST(CertifiedSegment, NeverCallsACollidingSegmentFreeWithThreeArms) {
   EXPECT_GT(neverCallsACollidingSegmentFree(scene, 300, 77), 30);
 }
 
+/// The least margin d_c - m_c over the three distance kinds at q, with a request's limits.
+double leastMargin(collision::CollisionWorld& world, const Eigen::VectorXd& q,
+                   const certification::SegmentCertificationRequest& r) {
+  const collision::DistanceResult d = world.distance(q);
+  const double safety = r.safety_distance.value_or(world.scene().safetyDistance());
+  return std::min({d.robot_robot.distance - safety - 2.0 * r.padding, d.self.distance - 2.0 * r.padding,
+                   d.obstacle.distance - r.padding});
+}
+
+/// Every segment certified free keeps every limit at dense samples (no point of any link moves
+/// more than kBruteForceStep between two), and every blocked one has a real violation (margin
+/// below min_margin) at blocked_at. The segments start near the problems' collisions; some
+/// hold one robot still (its parts are then certified by one query each while the others go
+/// on); the requests vary the limits (padding, a larger safety distance). Returns the number
+/// of segments certified free whose dense margin came within 5 mm of a limit.
+int certifiesOnlyWhatIsFree(const scene::Scene& scene, int count, unsigned seed) {
+  collision::CollisionWorld world(scene);
+  const SegmentSource source(world);
+  std::mt19937 rng(seed);
+  certification::SegmentCertificationRequest padded, wide;
+  padded.padding = 0.01;
+  wide.safety_distance = scene.safetyDistance() + 0.1;
+  const certification::SegmentCertificationRequest requests[] = {{}, padded, wide};
+  int free = 0, blocked = 0, close = 0, blocked_inside = 0;
+  for (int k = 0; k < count; ++k) {
+    const auto& request = requests[k % 3];
+    Eigen::VectorXd qa, qb;
+    do {  // both ends within the limits (but every fifth): what is blocked is blocked between them
+      std::tie(qa, qb) = source.segment(rng, uniform(rng, 0.01, 0.3));
+      if (rng() % 4 != 0) {
+        // Through a state that breaks a limit, growing both ways until both ends keep them.
+        Eigen::VectorXd qc = source.near(rng);
+        while (leastMargin(world, qc, request) >= 0.0) qc = source.near(rng);
+        // Off the middle, so that covering the rest matters.
+        const Eigen::VectorXd dir = qb - qa;
+        const double f = uniform(rng, 0.05, 1.0);
+        double t = 0.5;
+        do {
+          qa = qc - t * dir;
+          qb = qc + f * t * dir;
+          t *= 1.5;
+        } while (t < 8.0 &&
+                 std::min(leastMargin(world, qa, request), leastMargin(world, qb, request)) < request.min_margin);
+      } else if (const int still = static_cast<int>(rng() % (scene.robotCount() + 1)) - 1; still >= 0) {
+        const scene::Robot& robot = scene.robots()[static_cast<std::size_t>(still)];
+        qb.segment(robot.offset, robot.dof()) = qa.segment(robot.offset, robot.dof());
+      }
+    } while (k % 5 != 4 && (leastMargin(world, qa, request) < request.min_margin ||
+                            leastMargin(world, qb, request) < request.min_margin));
+    const certification::SegmentCertificationResult c = certification::certifySegment(world, qa, qb, request);
+    if (c.free()) {
+      ++free;
+      const certification::MotionBoundResult b = certification::motionBound(scene, qa, qb);
+      const double m = std::max({b.robot_robot, b.obstacle, b.self_max});
+      const int n = std::max(1, static_cast<int>(std::ceil(m / kBruteForceStep)));
+      double least = std::numeric_limits<double>::infinity();
+      for (int i = 0; i <= n; ++i) {
+        least = std::min(least, leastMargin(world, qa + (static_cast<double>(i) / n) * (qb - qa), request));
+      }
+      EXPECT_GE(least, -1e-9) << "segment " << k << " certified free but a limit is broken by " << -least << " m";
+      close += least < 0.005;
+    } else {
+      ++blocked;
+      EXPECT_GE(c.blocked_at, 0.0);
+      EXPECT_LE(c.blocked_at, 1.0);
+      blocked_inside += c.blocked_at < 1.0;
+      EXPECT_LT(leastMargin(world, qa + c.blocked_at * (qb - qa), request), request.min_margin + 1e-9)
+          << "segment " << k << " blocked at s = " << c.blocked_at << " without a violation there";
+    }
+  }
+  // Not vacuous: both outcomes, blocks between the ends (not only by the check of the end).
+  EXPECT_GT(free, count / 2);
+  EXPECT_GT(blocked, count / 10);
+  EXPECT_GT(blocked_inside, count / 20);
+  EXPECT_LT(blocked_inside, blocked);
+  return close;
+}
+
+TEST(CertifiedSegment, CertifiesOnlyWhatIsFreeDenselyChecked) {
+  EXPECT_GT(certifiesOnlyWhatIsFree(sandPool(), 600, 99), 10);
+}
+
+TEST(CertifiedSegment, CertifiesOnlyWhatIsFreeDenselyCheckedWithThreeArms) {
+  const scene::Scene scene = scene::Scene::fromFile(test::sourcePath("environments/three_gantries.yaml"));
+  EXPECT_GT(certifiesOnlyWhatIsFree(scene, 240, 5), 5);
+}
+
+TEST(CertifiedSegment, SameInputsSameAnswer) {
+  collision::CollisionWorld world(sandPool()), other(sandPool());
+  const SegmentSource source(world);
+  std::mt19937 rng(7);
+  for (int k = 0; k < 100; ++k) {
+    const auto [qa, qb] = source.segment(rng, uniform(rng, 0.005, 0.2));
+    const certification::SegmentCertificationResult a = certification::certifySegment(world, qa, qb);
+    world.distance(randomWithin(sandPool(), rng));  // a different last pose must not matter
+    const certification::SegmentCertificationResult b = certification::certifySegment(world, qa, qb);
+    const certification::SegmentCertificationResult c = certification::certifySegment(other, qa, qb);
+    for (const auto* r : {&b, &c}) {
+      EXPECT_EQ(a.status, r->status);
+      EXPECT_EQ(a.distance_queries, r->distance_queries);
+      EXPECT_EQ(a.blocked_at, r->blocked_at);
+      EXPECT_EQ(a.min_robot_distance, r->min_robot_distance);
+      EXPECT_EQ(a.min_self_distance, r->min_self_distance);
+      EXPECT_EQ(a.min_obstacle_distance, r->min_obstacle_distance);
+    }
+  }
+}
+
 TEST(CertifiedSegment, AcceptsClearlyFreeSegmentsWithFewQueries) {
   const scene::Scene& scene = sandPool();
   collision::CollisionWorld world(scene);
@@ -145,10 +263,11 @@ TEST(CertifiedSegment, AcceptsClearlyFreeSegmentsWithFewQueries) {
   r = certification::certifySegment(world, qa, qb, forward);
   EXPECT_TRUE(r.free());
   EXPECT_EQ(r.last_free, 1.0);
-  // A segment of zero length is one query.
+  // A segment of zero length is one query per part: the robot pair, each robot's obstacle and
+  // self distances.
   r = certification::certifySegment(world, qa, qa);
   EXPECT_TRUE(r.free());
-  EXPECT_EQ(r.distance_queries, 1);
+  EXPECT_EQ(r.distance_queries, 5);
 }
 
 TEST(CertifiedSegment, StopsAtTheFirstBlockedPointFromTheStart) {

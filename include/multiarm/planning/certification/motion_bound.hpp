@@ -45,6 +45,10 @@ struct MotionBoundResult {
   /// robotRobotMotionBound()) [m]: at most robot_robot, far less where the robots translate
   /// alike. From motionBoundForDelta(), which knows no directions, equal to robot_robot.
   double robot_robot_relative = 0.0;
+  /// Per pair of robots: entry a · robotCount + b (a != b, symmetric; 0 on the diagonal) is
+  /// that pair's share of robot_robot_relative (min of the relative bound and the sum
+  /// robot[a] + robot[b]) [m]: the bound of the distance between links of robots a and b alone.
+  std::vector<double> robot_pair_relative;
   /// Largest change of any robot–obstacle distance: max of robot[] [m].
   double obstacle = 0.0;
   /// Largest change of any same-robot link distance: max of self[] [m].
