@@ -135,6 +135,7 @@ class Coverage {
     const double scene_safety = world_.scene().safetyDistance();
     collision::CollisionRequest request;
     request.enforce_safety_distance = request_.safety_distance.value_or(scene_safety) >= scene_safety;
+    ++result_.validity_checks;
     if (world_.collide(qb, request).valid()) return false;
     result_.status = SegmentStatus::Blocked;
     result_.blocked_at = 1.0;
@@ -142,7 +143,7 @@ class Coverage {
     return true;
   }
 
-  /// Covers the segment part by part, middle first, into the result.
+  /// Covers the segment part by part into the result.
   void run() {
     for (bool any = true; any;) {
       any = false;
@@ -151,19 +152,38 @@ class Coverage {
         any = true;
         const auto [lo, hi] = p.open.front();
         p.open.pop_front();
-        const double mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
-        const double rho = probe(p, mid, half);
+        const double s = sharedPoint(lo, hi);
+        const double need = std::max(s - lo, hi - s);
+        const double rho = probe(p, s, need);
         if (rho < 0.0) {
           result_.status = rho == -2.0 ? SegmentStatus::Unresolved : SegmentStatus::Blocked;
-          result_.blocked_at = mid;
+          result_.blocked_at = s;
           result_.last_free = 0.0;
           return;
         }
-        if (rho >= half) continue;
-        p.open.emplace_back(lo, mid - rho);
-        p.open.emplace_back(mid + rho, hi);
+        if (s - rho > lo) p.open.emplace_back(lo, s - rho);
+        if (s + rho < hi) p.open.emplace_back(s + rho, hi);
       }
     }
+  }
+
+  /// The probe point of the interval [lo, hi]: the dyadic fraction k / 2^j of least j in its
+  /// middle half (the midpoint when that half is below 2^-53 wide). The parts' intervals
+  /// differ, but while they are wider than the parts' radii their middle halves share such a
+  /// point, so several parts query the same configuration one after another and the world
+  /// poses the robots there once (posing is about a third of a query's cost). 0.5 first.
+  static double sharedPoint(double lo, double hi) {
+    constexpr double kScale = 9007199254740992.0;  // 2^53: the fractions k / 2^j, j <= 53, as integers
+    const std::uint64_t a = static_cast<std::uint64_t>(std::ceil((lo + 0.25 * (hi - lo)) * kScale));
+    const std::uint64_t b = static_cast<std::uint64_t>(std::floor((hi - 0.25 * (hi - lo)) * kScale));
+    if (a >= b) return 0.5 * (lo + hi);
+    // The first bit where a and b differ is 0 in a and 1 in b: every number of [a, b] has
+    // their common bits above it, and the fewest bits below it has a itself when they are
+    // all 0 there, else b cut below it.
+    const int top = 63 - __builtin_clzll(a ^ b);
+    const std::uint64_t below = (std::uint64_t{1} << top) - 1;
+    const std::uint64_t k = (a & ((below << 1) | 1)) == 0 ? a : b & ~below;
+    return static_cast<double>(k) / kScale;
   }
 
  private:
@@ -172,7 +192,7 @@ class Coverage {
     std::uint64_t robots;  ///< the robot mask of its queries
     double limit;          ///< m_c [m]
     double bound;          ///< its distance's change bound over the whole segment [m per unit s]
-    std::deque<std::pair<double, double>> open{};  ///< intervals still to certify, middle first
+    std::deque<std::pair<double, double>> open{};  ///< intervals still to certify, widest first
   };
 
   static std::uint64_t bit(int r) { return std::uint64_t{1} << r; }

@@ -39,13 +39,50 @@ struct LinkBoundParts {
   int lead_joints = 0;  ///< how many leading joints (0..lead_joints-1) move the link
 };
 
+/// Lever arms of one collision link about the joint whose child frame carries it (its own
+/// joint): the largest distance of its points from that joint's origin and from its axis. A
+/// revolute joint moves a point at exactly |q̇| times its distance from the axis, and the
+/// distance from the origin starts the chain of triangle inequalities of the joints above.
+/// Boxes by their corners (both distances are convex, so their largest over a box is at a
+/// corner), other shapes by their centre plus their bounding radius. At most the
+/// |dof_offset| + linkOriginRadius() of the plain bound; for an antenna under a spherical
+/// wrist's yaw joint the axis lever is less than half of it.
+struct LinkLevers {
+  double origin = 0.0;
+  double axis = 0.0;
+};
+
+LinkLevers linkLevers(const scene::Robot& robot, int link, const kinematics::ChainLink& cl) noexcept {
+  const Eigen::Vector3d u = robot.chain.dofJoints()[static_cast<std::size_t>(cl.dof)].local_axis.normalized();
+  LinkLevers out;
+  auto add = [&](const Eigen::Vector3d& p, double grow) {
+    out.origin = std::max(out.origin, p.norm() + grow);
+    out.axis = std::max(out.axis, (p - p.dot(u) * u).norm() + grow);
+  };
+  for (const scene::CollisionShape& s : robot.links[static_cast<std::size_t>(link)].shapes) {
+    const Eigen::Isometry3d t = cl.dof_offset * s.origin;
+    if (s.shape.kind == scene::ShapeKind::Box) {
+      const Eigen::Vector3d h = 0.5 * s.shape.size;
+      for (int c = 0; c < 8; ++c) {
+        add(t * Eigen::Vector3d(c & 1 ? h.x() : -h.x(), c & 2 ? h.y() : -h.y(), c & 4 ? h.z() : -h.z()), 0.0);
+      }
+    } else {
+      add(t.translation(), s.shape.boundingRadius());
+    }
+  }
+  return out;
+}
+
 /// Displacement bound of the points of one collision link: Σ_{i <= dof(L)} |Δq_i| c_i(L), with
 /// c_i = 1 for a prismatic joint and the lever arm bound for a revolute one (see the header),
 /// the leading orthogonal prismatic joints counted together. When `revolute_only_to` >= 0,
 /// joints i <= revolute_only_to count only if revolute (the prismatic ones move both links of
-/// a same-robot pair alike) — used for self pairs.
+/// a same-robot pair alike) — used for self pairs. `tight`: the link's lever arms from
+/// linkLevers() (the straight-segment bounds of motionBound()); otherwise the plain
+/// |dof_offset| + linkOriginRadius() for every revolute joint.
 LinkBoundParts linkBoundParts(const scene::Robot& robot, int link, const Ref<const VectorXd>& abs_delta,
-                              const Ref<const VectorXd>& extent, int revolute_only_to = -1) noexcept {
+                              const Ref<const VectorXd>& extent, int revolute_only_to = -1,
+                              bool tight = false) noexcept {
   LinkBoundParts out;
   const kinematics::Chain& chain = robot.chain;
   const kinematics::ChainLink& cl =
@@ -56,6 +93,12 @@ LinkBoundParts linkBoundParts(const scene::Robot& robot, int link, const Ref<con
   out.lead_joints = std::min(lead, cl.dof + 1);
   // Walk from the link's own joint up to the root, growing the lever arm as we go.
   double lever = cl.dof_offset.translation().norm() + linkOriginRadius(robot, link);
+  double own_axis = lever;  // the lever of the link's own joint, if revolute
+  if (tight) {
+    const LinkLevers l = linkLevers(robot, link, cl);
+    lever = l.origin;
+    own_axis = l.axis;
+  }
   for (int i = cl.dof; i >= 0; --i) {
     const kinematics::DofJoint& j = joints[static_cast<std::size_t>(i)];
     if (j.prismatic) {
@@ -68,7 +111,7 @@ LinkBoundParts linkBoundParts(const scene::Robot& robot, int link, const Ref<con
       }
       lever += extent[i];  // joint i's own travel separates joint i-1's axis from the link
     } else {
-      out.rest += abs_delta[i] * lever;
+      out.rest += abs_delta[i] * (i == cl.dof ? own_axis : lever);
     }
     lever += j.parent_offset.translation().norm();
   }
@@ -76,8 +119,8 @@ LinkBoundParts linkBoundParts(const scene::Robot& robot, int link, const Ref<con
 }
 
 double linkBound(const scene::Robot& robot, int link, const Ref<const VectorXd>& abs_delta,
-                 const Ref<const VectorXd>& extent, int revolute_only_to = -1) noexcept {
-  const LinkBoundParts p = linkBoundParts(robot, link, abs_delta, extent, revolute_only_to);
+                 const Ref<const VectorXd>& extent, int revolute_only_to = -1, bool tight = false) noexcept {
+  const LinkBoundParts p = linkBoundParts(robot, link, abs_delta, extent, revolute_only_to, tight);
   return p.rest + std::sqrt(p.lead_squared);
 }
 
@@ -91,7 +134,7 @@ void checkRobotSize(const scene::Robot& robot, Eigen::Index size, const char* wh
 VectorXd limitExtent(const scene::Robot& robot) { return robot.lower.cwiseAbs().cwiseMax(robot.upper.cwiseAbs()); }
 
 double selfBound(const scene::Scene& scene, int r, const Ref<const VectorXd>& abs_delta,
-                 const Ref<const VectorXd>& extent) {
+                 const Ref<const VectorXd>& extent, bool tight = false) {
   const scene::Robot& robot = scene.robots()[static_cast<std::size_t>(r)];
   const int n = static_cast<int>(robot.links.size());
   double best = 0.0;
@@ -104,8 +147,8 @@ double selfBound(const scene::Scene& scene, int r, const Ref<const VectorXd>& ab
           robot.chain.links()[static_cast<std::size_t>(robot.links[static_cast<std::size_t>(b)].chain_link)].dof;
       // Joints above both links: prismatic ones translate both alike and do not count.
       const int common = std::min(da, db);
-      best = std::max(best,
-                      linkBound(robot, a, abs_delta, extent, common) + linkBound(robot, b, abs_delta, extent, common));
+      best = std::max(best, linkBound(robot, a, abs_delta, extent, common, tight) +
+                                linkBound(robot, b, abs_delta, extent, common, tight));
     }
   }
   return best;
@@ -119,9 +162,9 @@ struct LinkMotion {
 };
 
 /// All bounds; @p delta (signed q_b - q_a) when the segment's directions are known, else null
-/// (robot_robot_relative is then robot_robot).
+/// (robot_robot_relative is then robot_robot). @p tight: see linkBoundParts().
 MotionBoundResult assemble(const scene::Scene& scene, const VectorXd& abs_delta, const VectorXd& extent,
-                           const VectorXd* delta) {
+                           const VectorXd* delta, bool tight) {
   MotionBoundResult out;
   const int n = scene.robotCount();
   out.robot.resize(static_cast<std::size_t>(n));
@@ -140,7 +183,7 @@ MotionBoundResult assemble(const scene::Scene& scene, const VectorXd& abs_delta,
                                       : Eigen::Matrix3d(robot.base.linear() * joints.front().parent_offset.linear());
     double& bound = out.robot[static_cast<std::size_t>(r)];
     for (int l = 0; l < static_cast<int>(robot.links.size()); ++l) {
-      const LinkBoundParts p = linkBoundParts(robot, l, d, e);
+      const LinkBoundParts p = linkBoundParts(robot, l, d, e, -1, tight);
       bound = std::max(bound, p.rest + std::sqrt(p.lead_squared));
       if (delta == nullptr) continue;
       LinkMotion m;
@@ -154,7 +197,7 @@ MotionBoundResult assemble(const scene::Scene& scene, const VectorXd& abs_delta,
       motions.push_back(m);
     }
     first[static_cast<std::size_t>(r) + 1] = motions.size();
-    out.self[static_cast<std::size_t>(r)] = selfBound(scene, r, d, e);
+    out.self[static_cast<std::size_t>(r)] = selfBound(scene, r, d, e, tight);
     out.obstacle = std::max(out.obstacle, bound);
     out.self_max = std::max(out.self_max, out.self[static_cast<std::size_t>(r)]);
   }
@@ -230,7 +273,7 @@ MotionBoundResult motionBound(const scene::Scene& scene, const Ref<const VectorX
   checkCompositeSize(scene, qa.size(), "motionBound (the segment's start qa)");
   checkCompositeSize(scene, qb.size(), "motionBound (the segment's end qb)");
   const VectorXd delta = qb - qa;
-  return assemble(scene, delta.cwiseAbs(), qa.cwiseAbs().cwiseMax(qb.cwiseAbs()), &delta);
+  return assemble(scene, delta.cwiseAbs(), qa.cwiseAbs().cwiseMax(qb.cwiseAbs()), &delta, true);
 }
 
 double robotRobotMotionBound(const scene::Scene& scene, const Ref<const VectorXd>& qa, const Ref<const VectorXd>& qb) {
@@ -243,7 +286,7 @@ MotionBoundResult motionBoundForDelta(const scene::Scene& scene, const Ref<const
   checkCompositeSize(scene, abs_delta.size(), "motionBoundForDelta");
   VectorXd extent(scene.totalDof());
   for (const scene::Robot& robot : scene.robots()) extent.segment(robot.offset, robot.dof()) = limitExtent(robot);
-  return assemble(scene, abs_delta.cwiseAbs(), extent, nullptr);
+  return assemble(scene, abs_delta.cwiseAbs(), extent, nullptr, false);
 }
 
 }  // namespace multiarm::planning::certification

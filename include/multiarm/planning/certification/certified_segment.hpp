@@ -34,9 +34,10 @@ struct SegmentCertificationRequest {
   double min_margin = 1e-5;
   /// Distance queries after which the check gives up, reporting Unresolved (treat as blocked).
   int max_distance_queries = 100000;
-  /// false: cover the segment middle-first (bisection order, fewest queries, finds blocking
-  /// samples early). true: step from qa towards qb, so `last_free` is the furthest point
-  /// reached from qa (what OMPL's checkMotion with lastValid needs).
+  /// false: check qb's validity, then cover the segment middle-first, each part of the
+  /// distances on its own (see certifySegment(); fewest queries, finds blocking samples early).
+  /// true: step from qa towards qb with all distances at once, so `last_free` is the furthest
+  /// point reached from qa (what OMPL's checkMotion with lastValid needs).
   bool from_start = false;
 };
 
@@ -52,7 +53,10 @@ const char* toString(SegmentStatus status);
 /// Result of certifySegment().
 struct SegmentCertificationResult {
   SegmentStatus status = SegmentStatus::Free;
-  int distance_queries = 0;  ///< CollisionWorld::distance calls made
+  /// CollisionWorld::distance calls made. Middle-first, each asks for one part's pairs only
+  /// (one robot pair, or one robot's obstacle or self pairs; see certifySegment()).
+  int distance_queries = 0;
+  int validity_checks = 0;  ///< CollisionWorld::collide calls made (middle-first: the end's check)
   /// from_start: the last sample s in [0, 1] with a margin >= min_margin before the check stopped
   /// (1 when Free; [0, last_free] is proven free up to that sample). Middle-first: 1 when Free, 0 otherwise.
   double last_free = 1.0;
@@ -71,6 +75,17 @@ void checkRequest(const SegmentCertificationRequest& request);
 
 /// Certifies the straight segment q(s) = qa + s (qb - qa), s ∈ [0, 1] (composite vectors of
 /// world.scene()). Its samples are not otherwise required to be within the joint limits.
+///
+/// Middle-first (the default), the distances split into parts, each with its own bound from
+/// motionBound(): every pair of robots (robot_pair_relative), and per robot its obstacle
+/// distance (robot[r]) and its self distance (self[r]). Each part covers [0, 1] with its own
+/// certified intervals, asking the world only for its pairs (kind flags and robot mask) with
+/// its own cap; the parts take turns, query by query. A part that moves little (the self
+/// distances of a Cartesian arm, a robot standing still) is done after one or two queries
+/// while the others go on. Before any distance, a validity check of qb (CollisionWorld::collide,
+/// contact and, where the request's safety distance is at least the scene's, the safety
+/// distance) rejects a segment ending in a violation at once (blocked_at = 1). A Blocked
+/// answer is always a real violation of a limit (or a margin below min_margin) at blocked_at.
 /// @throws multiarm::Error on a wrong vector size or a bad request (see checkRequest).
 SegmentCertificationResult certifySegment(collision::CollisionWorld& world, const Eigen::Ref<const Eigen::VectorXd>& qa,
                                           const Eigen::Ref<const Eigen::VectorXd>& qb,

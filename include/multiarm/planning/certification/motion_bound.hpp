@@ -86,7 +86,11 @@ double robotMotionBound(const scene::Robot& robot, const Eigen::Ref<const Eigen:
 double robotMotionBoundForDelta(const scene::Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& abs_delta);
 
 /// All bounds of the straight composite segment from @p qa to @p qb (Scene::totalDof() entries).
-/// @throws multiarm::Error on a wrong size.
+/// Tighter than the per-delta functions: a revolute joint moves the link it carries directly
+/// by |Δq| times the link's largest distance from the joint's axis (0.21 m instead of 0.55 m
+/// for a gantry's antenna under its wrist's yaw joint), and the lever arms of the joints above
+/// start from the link's largest distance from that joint's origin (boxes by their corners)
+/// instead of |dof_offset| + linkOriginRadius(). @throws multiarm::Error on a wrong size.
 MotionBoundResult motionBound(const scene::Scene& scene, const Eigen::Ref<const Eigen::VectorXd>& qa,
                               const Eigen::Ref<const Eigen::VectorXd>& qb);
 
