@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "multiarm/collision/collision_world.hpp"
@@ -167,6 +168,60 @@ TEST(MotionBound, WristLeverArmCoversTheAntenna) {
   EXPECT_GE(robotMotionBoundForDelta(tx, (qb - qa).cwiseAbs()), bound - 1e-15);
   EXPECT_THROW(robotMotionBound(tx, qa, Eigen::VectorXd::Zero(5)), Error);
   EXPECT_THROW(motionBound(scene, qa, qb), Error);  // robot vectors where composite ones are needed
+}
+
+TEST(MotionBound, SegmentBoundUsesTheDistanceFromTheOwnJointsAxis) {
+  const scene::Scene& scene = sandPool();
+  collision::CollisionWorld world(scene);
+  Eigen::VectorXd qa = scene.problem("crossing").start, qb = qa;
+  qb[5] += 0.5;  // transmitter wrist yaw: turns the wrist box and the antenna about the vertical
+  const MotionBoundResult b = motionBound(scene, qa, qb);
+  // The antenna's corners are sqrt(0.15² + 0.15²) = 0.212 m from the yaw axis (0.497 m from
+  // the wrist centre, which the plain bound's 0.275 + 0.275 m lever exceeds): an arc of
+  // 0.5 × 0.212 m, a bound that tight and far below the plain one.
+  EXPECT_NEAR(b.robot[0], 0.5 * std::sqrt(0.15 * 0.15 + 0.15 * 0.15), 1e-9);
+  EXPECT_LT(b.robot[0], 0.5 * robotMotionBound(scene.robots()[0], qa.head(6), qb.head(6)));
+  // Still a bound: no corner moves further at any point of the segment.
+  world.setConfiguration(qa);
+  const auto start = corners(world, 0);
+  double furthest = 0.0;
+  for (int i = 1; i <= 50; ++i) {
+    world.setConfiguration(qa + (i / 50.0) * (qb - qa));
+    const auto now = corners(world, 0);
+    for (std::size_t c = 0; c < now.size(); ++c) {
+      furthest = std::max(furthest, (now[c] - start[c]).norm() / (i / 50.0));
+    }
+  }
+  EXPECT_LE(furthest, b.robot[0] + 1e-12);
+  EXPECT_GT(furthest, 0.9 * b.robot[0]);  // the chord of the far corners: the bound is tight
+  // The robot pair's share is the relative bound of the one pair.
+  ASSERT_EQ(b.robot_pair_relative.size(), 4u);
+  EXPECT_EQ(b.robot_pair_relative[1], b.robot_robot_relative);
+  EXPECT_EQ(b.robot_pair_relative[2], b.robot_robot_relative);
+  EXPECT_EQ(b.robot_pair_relative[0], 0.0);
+}
+
+TEST(MotionBound, RobotPairSharesOfThreeArms) {
+  const scene::Scene scene = scene::Scene::fromFile(test::sourcePath("environments/three_gantries.yaml"));
+  std::mt19937 rng(3);
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::VectorXd qa = randomWithin(scene, rng), qb = qa + 0.1 * (randomWithin(scene, rng) - qa);
+    const MotionBoundResult b = motionBound(scene, qa, qb);
+    double largest = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        const double pair = b.robot_pair_relative[static_cast<std::size_t>(i * 3 + j)];
+        EXPECT_EQ(pair, b.robot_pair_relative[static_cast<std::size_t>(j * 3 + i)]);
+        if (i == j) {
+          EXPECT_EQ(pair, 0.0);
+          continue;
+        }
+        EXPECT_LE(pair, b.robot[static_cast<std::size_t>(i)] + b.robot[static_cast<std::size_t>(j)] + 1e-15);
+        largest = std::max(largest, pair);
+      }
+    }
+    EXPECT_EQ(largest, b.robot_robot_relative);
+  }
 }
 
 TEST(MotionBound, SelfBoundIgnoresSharedPrismaticJoints) {

@@ -89,7 +89,8 @@ class SegmentSource {
 /// First invalid brute-force sample parameter, -1 if none: samples so dense that no point of
 /// any link moves more than kBruteForceStep between two of them.
 double bruteForce(collision::CollisionWorld& world, const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) {
-  const certification::MotionBoundResult b = certification::motionBound(world.scene(), qa, qb);
+  // The plain bound (not the segment's tighter one under test) sets the sample spacing.
+  const certification::MotionBoundResult b = certification::motionBoundForDelta(world.scene(), qb - qa);
   const double m = std::max({b.robot_robot, b.obstacle, b.self_max});
   const int n = std::max(1, static_cast<int>(std::ceil(m / kBruteForceStep)));
   for (int k = 0; k <= n; ++k) {
@@ -166,8 +167,9 @@ int certifiesOnlyWhatIsFree(const scene::Scene& scene, int count, unsigned seed)
     const auto& request = requests[k % 3];
     Eigen::VectorXd qa, qb;
     do {  // both ends within the limits (but every fifth): what is blocked is blocked between them
-      std::tie(qa, qb) = source.segment(rng, uniform(rng, 0.01, 0.3));
-      if (rng() % 4 != 0) {
+      const bool raw = k % 5 == 4;  // short, its ends as they come: grazing contacts
+      std::tie(qa, qb) = source.segment(rng, raw ? uniform(rng, 0.005, 0.04) : uniform(rng, 0.01, 0.3));
+      if (!raw && rng() % 4 != 0) {
         // Through a state that breaks a limit, growing both ways until both ends keep them.
         Eigen::VectorXd qc = source.near(rng);
         while (leastMargin(world, qc, request) >= 0.0) qc = source.near(rng);
@@ -190,7 +192,8 @@ int certifiesOnlyWhatIsFree(const scene::Scene& scene, int count, unsigned seed)
     const certification::SegmentCertificationResult c = certification::certifySegment(world, qa, qb, request);
     if (c.free()) {
       ++free;
-      const certification::MotionBoundResult b = certification::motionBound(scene, qa, qb);
+      // The plain bound (not the segment's tighter one under test) sets the sample spacing.
+      const certification::MotionBoundResult b = certification::motionBoundForDelta(scene, qb - qa);
       const double m = std::max({b.robot_robot, b.obstacle, b.self_max});
       const int n = std::max(1, static_cast<int>(std::ceil(m / kBruteForceStep)));
       double least = std::numeric_limits<double>::infinity();
@@ -211,7 +214,7 @@ int certifiesOnlyWhatIsFree(const scene::Scene& scene, int count, unsigned seed)
   // Not vacuous: both outcomes, blocks between the ends (not only by the check of the end).
   EXPECT_GT(free, count / 2);
   EXPECT_GT(blocked, count / 10);
-  EXPECT_GT(blocked_inside, count / 20);
+  EXPECT_GT(blocked_inside, count / 40);
   EXPECT_LT(blocked_inside, blocked);
   return close;
 }
@@ -223,6 +226,48 @@ TEST(CertifiedSegment, CertifiesOnlyWhatIsFreeDenselyChecked) {
 TEST(CertifiedSegment, CertifiesOnlyWhatIsFreeDenselyCheckedWithThreeArms) {
   const scene::Scene scene = scene::Scene::fromFile(test::sourcePath("environments/three_gantries.yaml"));
   EXPECT_GT(certifiesOnlyWhatIsFree(scene, 240, 5), 5);
+}
+
+/// A violation only `depth` deep is still never certified: for segments near the problems'
+/// collisions, the least distance of each kind over dense samples sets the padding at which
+/// the deepest of them breaks its limit by `depth` (1e-5 to 2e-3 m), where a coverage that
+/// stretched a certified interval beyond its radius, or skipped one, would call it free.
+/// Returns the number of segments so checked.
+int shallowViolationsAreCaught(const scene::Scene& scene, int count, unsigned seed) {
+  collision::CollisionWorld world(scene);
+  const SegmentSource source(world);
+  std::mt19937 rng(seed);
+  int checked = 0;
+  for (int k = 0; k < count; ++k) {
+    const auto [qa, qb] = source.segment(rng, uniform(rng, 0.01, 0.2));
+    const certification::MotionBoundResult b = certification::motionBoundForDelta(scene, qb - qa);
+    const int n = std::max(1, static_cast<int>(std::ceil(std::max({b.robot_robot, b.obstacle, b.self_max}) / 1e-4)));
+    double robot = std::numeric_limits<double>::infinity(), self = robot, obstacle = robot;
+    for (int i = 0; i <= n; ++i) {
+      const collision::DistanceResult d = world.distance(qa + (static_cast<double>(i) / n) * (qb - qa));
+      robot = std::min(robot, d.robot_robot.distance);
+      self = std::min(self, d.self.distance);
+      obstacle = std::min(obstacle, d.obstacle.distance);
+    }
+    // Margins at padding p: robot - safety - 2p, self - 2p, obstacle - p; the least is -depth at
+    // the least p solving one of them.
+    const double depth = std::exp(uniform(rng, std::log(1e-5), std::log(2e-3)));
+    const double padding =
+        std::min({(robot - scene.safetyDistance() + depth) / 2.0, (self + depth) / 2.0, obstacle + depth});
+    if (!(padding >= 0.0) || padding > 0.5) continue;  // too deep already, or nothing near
+    certification::SegmentCertificationRequest request;
+    request.padding = padding;
+    ++checked;
+    EXPECT_FALSE(certification::certifySegment(world, qa, qb, request).free())
+        << "segment " << k << ": a violation " << depth << " m deep at padding " << padding << " m certified free";
+  }
+  return checked;
+}
+
+TEST(CertifiedSegment, ShallowViolationsAreNeverCertified) {
+  EXPECT_GT(shallowViolationsAreCaught(sandPool(), 300, 11), 150);
+  const scene::Scene three = scene::Scene::fromFile(test::sourcePath("environments/three_gantries.yaml"));
+  EXPECT_GT(shallowViolationsAreCaught(three, 100, 12), 30);
 }
 
 TEST(CertifiedSegment, SameInputsSameAnswer) {
