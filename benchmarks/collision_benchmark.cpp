@@ -437,6 +437,58 @@ void BM_CertifiedSegmentByOutcome(benchmark::State& state) {
 }
 BENCHMARK(BM_CertifiedSegmentByOutcome)->Unit(benchmark::kMicrosecond);
 
+/// Segments of a row of gantries over one bed (environments/gantry_row_N.yaml), both ends
+/// valid (random states there mostly overlap a neighbour): the certificate has a part per
+/// robot pair (28 with 8 gantries, most of them far apart) and per robot.
+void certifiedSegmentInScene(benchmark::State& state, const scene::Scene& scene) {
+  auto si = planning::ompl::makeSpaceInformation(scene);
+  auto mv = std::dynamic_pointer_cast<planning::ompl::CertifiedMotionValidator>(si->getMotionValidator());
+  const auto& space = planning::ompl::compositeSpace(*si);
+  const Eigen::VectorXd lo = scene.compositeLower(), hi = scene.compositeUpper();
+  std::mt19937 rng(kSeed + 2);
+  auto uniform = [&] {
+    Eigen::VectorXd q(lo.size());
+    for (Eigen::Index i = 0; i < q.size(); ++i) q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+    return q;
+  };
+  Segments s{si, {}, {}};
+  const double range = 0.2 * si->getMaximumExtent();
+  ::ompl::base::ScopedState<> a(si), b(si);
+  for (int k = 0; k < 100000 && static_cast<int>(s.from.size()) < kSegments; ++k) {
+    const Eigen::VectorXd qa = uniform();
+    space.fromVector(qa, a.get());
+    if (!si->isValid(a.get())) continue;
+    for (int tries = 0; tries < 20; ++tries) {
+      Eigen::VectorXd d = uniform() - qa;
+      if (d.norm() > range) d *= range / d.norm();
+      space.fromVector(qa + d, b.get());
+      if (!si->isValid(b.get())) continue;
+      s.from.push_back(a);
+      s.to.push_back(b);
+      break;
+    }
+  }
+  mv->resetDistanceQueries();
+  runSegments(state, s);
+  state.counters["segments"] = static_cast<double>(s.from.size());
+  state.counters["distance_queries_per_segment"] =
+      static_cast<double>(mv->distanceQueries()) / static_cast<double>(state.iterations());
+}
+
+void BM_CertifiedSegmentGantryRow4(benchmark::State& state) {
+  static const scene::Scene s =
+      scene::Scene::fromFile(std::string(MULTIARM_SOURCE_DIR) + "/environments/gantry_row_4.yaml");
+  certifiedSegmentInScene(state, s);
+}
+BENCHMARK(BM_CertifiedSegmentGantryRow4)->Unit(benchmark::kMicrosecond);
+
+void BM_CertifiedSegmentGantryRow8(benchmark::State& state) {
+  static const scene::Scene s =
+      scene::Scene::fromFile(std::string(MULTIARM_SOURCE_DIR) + "/environments/gantry_row_8.yaml");
+  certifiedSegmentInScene(state, s);
+}
+BENCHMARK(BM_CertifiedSegmentGantryRow8)->Unit(benchmark::kMicrosecond);
+
 void BM_DiscreteSegment1Percent(benchmark::State& state) {
   planning::ompl::SpaceInformationOptions o;
   o.motion_validation = planning::ompl::MotionValidation::Discrete;

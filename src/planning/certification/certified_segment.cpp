@@ -106,41 +106,56 @@ class Coverage {
            SegmentCertificationResult& result)
       : world_(world), request_(request), result_(result) {
     const scene::Scene& scene = world.scene();
-    const double safety = request.safety_distance.value_or(scene.safetyDistance());
-    const MotionBoundResult bound = motionBound(scene, qa, qb);
+    // Wrong sizes: motionBound's one error naming both, before qb - qa reads them.
+    if (qa.size() != scene.totalDof() || qb.size() != scene.totalDof()) motionBound(scene, qa, qb);
     qa_ = qa;
     delta_ = qb - qa;
     q_.resize(qa.size());
+  }
+
+  /// The parts and their bounds (after the screen: a screened segment needs none).
+  void makeParts() {
+    const scene::Scene& scene = world_.scene();
+    const double safety = request_.safety_distance.value_or(scene.safetyDistance());
+    const MotionBoundResult bound = motionBound(scene, qa_, qa_ + delta_);
     const int n = scene.robotCount();
+    const double padding = request_.padding;
     for (int a = 0; a < n; ++a) {
       for (int b = a + 1; b < n; ++b) {
-        parts_.push_back({Part::RobotRobot, bit(a) | bit(b), safety + 2.0 * request.padding,
+        parts_.push_back({Part::RobotRobot, bit(a) | bit(b), safety + 2.0 * padding,
                           bound.robot_pair_relative[static_cast<std::size_t>(a * n + b)]});
       }
     }
     for (int r = 0; r < n; ++r) {
-      parts_.push_back({Part::Obstacle, bit(r), request.padding, bound.robot[static_cast<std::size_t>(r)]});
-      parts_.push_back({Part::Self, bit(r), 2.0 * request.padding, bound.self[static_cast<std::size_t>(r)]});
+      parts_.push_back({Part::Obstacle, bit(r), padding, bound.robot[static_cast<std::size_t>(r)]});
+      parts_.push_back({Part::Self, bit(r), 2.0 * padding, bound.self[static_cast<std::size_t>(r)]});
     }
     for (Part& p : parts_) p.open.emplace_back(0.0, 1.0);
   }
 
-  /// The screen before any distance query: a validity check of the segment's end (~0.5 µs
-  /// against ~1.2 µs for a full distance query). A planner extending towards a random state
-  /// asks for many segments whose end is invalid; those are rejected here. Every rejection is
-  /// a real violation: contact, or robots closer than the scene's safety distance where the
-  /// request keeps at least that distance (its limits are at or above the check's).
-  /// Returns true (the result set to Blocked at s = 1) when the end is invalid.
-  bool endBlocked(const Eigen::Ref<const Eigen::VectorXd>& qb) {
+  /// The screen before any distance query or bound: validity checks (~0.5 µs each against
+  /// ~1.2 µs for a full distance query) of the segment's end, then of its middle. A planner
+  /// extending towards a random state asks for many segments whose end is invalid, and a
+  /// segment across a neighbour's place is often blocked in its middle; those are rejected
+  /// here, before the parts (one per robot pair: 28 with 8 robots) take their turns. Every
+  /// rejection is a real violation: contact, or robots closer than the scene's safety
+  /// distance where the request keeps at least that distance (its limits are at or above the
+  /// check's). Returns true (the result set to Blocked at that point) when one is invalid.
+  bool screenBlocked() {
     const double scene_safety = world_.scene().safetyDistance();
     collision::CollisionRequest request;
     request.enforce_safety_distance = request_.safety_distance.value_or(scene_safety) >= scene_safety;
-    ++result_.validity_checks;
-    if (world_.collide(qb, request).valid()) return false;
-    result_.status = SegmentStatus::Blocked;
-    result_.blocked_at = 1.0;
-    result_.last_free = 0.0;
-    return true;
+    for (const double s : {1.0, 0.5}) {
+      q_ = qa_ + s * delta_;
+      posed_s_ = s;
+      ++result_.validity_checks;
+      if (world_.collide(q_, request).valid()) continue;
+      result_.status = SegmentStatus::Blocked;
+      result_.blocked_at = s;
+      result_.last_free = 0.0;
+      return true;
+    }
+    return false;
   }
 
   /// Covers the segment part by part into the result.
@@ -286,7 +301,8 @@ SegmentCertificationResult certifySegment(collision::CollisionWorld& world, cons
   }
 
   Coverage coverage(world, qa, qb, request, result);
-  if (coverage.endBlocked(qb)) return result;
+  if (coverage.screenBlocked()) return result;
+  coverage.makeParts();
   coverage.run();
   return result;
 }

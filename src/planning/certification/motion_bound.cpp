@@ -77,12 +77,12 @@ LinkLevers linkLevers(const scene::Robot& robot, int link, const kinematics::Cha
 /// c_i = 1 for a prismatic joint and the lever arm bound for a revolute one (see the header),
 /// the leading orthogonal prismatic joints counted together. When `revolute_only_to` >= 0,
 /// joints i <= revolute_only_to count only if revolute (the prismatic ones move both links of
-/// a same-robot pair alike) — used for self pairs. `tight`: the link's lever arms from
-/// linkLevers() (the straight-segment bounds of motionBound()); otherwise the plain
-/// |dof_offset| + linkOriginRadius() for every revolute joint.
+/// a same-robot pair alike) — used for self pairs. @p levers (the robot's, by link; the
+/// straight-segment bounds of motionBound()): the link's lever arms from linkLevers();
+/// null: the plain |dof_offset| + linkOriginRadius() for every revolute joint.
 LinkBoundParts linkBoundParts(const scene::Robot& robot, int link, const Ref<const VectorXd>& abs_delta,
                               const Ref<const VectorXd>& extent, int revolute_only_to = -1,
-                              bool tight = false) noexcept {
+                              const LinkLevers* levers = nullptr) noexcept {
   LinkBoundParts out;
   const kinematics::Chain& chain = robot.chain;
   const kinematics::ChainLink& cl =
@@ -94,10 +94,9 @@ LinkBoundParts linkBoundParts(const scene::Robot& robot, int link, const Ref<con
   // Walk from the link's own joint up to the root, growing the lever arm as we go.
   double lever = cl.dof_offset.translation().norm() + linkOriginRadius(robot, link);
   double own_axis = lever;  // the lever of the link's own joint, if revolute
-  if (tight) {
-    const LinkLevers l = linkLevers(robot, link, cl);
-    lever = l.origin;
-    own_axis = l.axis;
+  if (levers != nullptr) {
+    lever = levers[link].origin;
+    own_axis = levers[link].axis;
   }
   for (int i = cl.dof; i >= 0; --i) {
     const kinematics::DofJoint& j = joints[static_cast<std::size_t>(i)];
@@ -119,8 +118,9 @@ LinkBoundParts linkBoundParts(const scene::Robot& robot, int link, const Ref<con
 }
 
 double linkBound(const scene::Robot& robot, int link, const Ref<const VectorXd>& abs_delta,
-                 const Ref<const VectorXd>& extent, int revolute_only_to = -1, bool tight = false) noexcept {
-  const LinkBoundParts p = linkBoundParts(robot, link, abs_delta, extent, revolute_only_to, tight);
+                 const Ref<const VectorXd>& extent, int revolute_only_to = -1,
+                 const LinkLevers* levers = nullptr) noexcept {
+  const LinkBoundParts p = linkBoundParts(robot, link, abs_delta, extent, revolute_only_to, levers);
   return p.rest + std::sqrt(p.lead_squared);
 }
 
@@ -134,7 +134,7 @@ void checkRobotSize(const scene::Robot& robot, Eigen::Index size, const char* wh
 VectorXd limitExtent(const scene::Robot& robot) { return robot.lower.cwiseAbs().cwiseMax(robot.upper.cwiseAbs()); }
 
 double selfBound(const scene::Scene& scene, int r, const Ref<const VectorXd>& abs_delta,
-                 const Ref<const VectorXd>& extent, bool tight = false) {
+                 const Ref<const VectorXd>& extent, const LinkLevers* levers = nullptr) {
   const scene::Robot& robot = scene.robots()[static_cast<std::size_t>(r)];
   const int n = static_cast<int>(robot.links.size());
   double best = 0.0;
@@ -147,8 +147,8 @@ double selfBound(const scene::Scene& scene, int r, const Ref<const VectorXd>& ab
           robot.chain.links()[static_cast<std::size_t>(robot.links[static_cast<std::size_t>(b)].chain_link)].dof;
       // Joints above both links: prismatic ones translate both alike and do not count.
       const int common = std::min(da, db);
-      best = std::max(best, linkBound(robot, a, abs_delta, extent, common, tight) +
-                                linkBound(robot, b, abs_delta, extent, common, tight));
+      best = std::max(best, linkBound(robot, a, abs_delta, extent, common, levers) +
+                                linkBound(robot, b, abs_delta, extent, common, levers));
     }
   }
   return best;
@@ -162,7 +162,8 @@ struct LinkMotion {
 };
 
 /// All bounds; @p delta (signed q_b - q_a) when the segment's directions are known, else null
-/// (robot_robot_relative is then robot_robot). @p tight: see linkBoundParts().
+/// (robot_robot_relative is then robot_robot). @p tight: the links' lever arms from
+/// linkLevers() (see linkBoundParts()).
 MotionBoundResult assemble(const scene::Scene& scene, const VectorXd& abs_delta, const VectorXd& extent,
                            const VectorXd* delta, bool tight) {
   MotionBoundResult out;
@@ -171,7 +172,13 @@ MotionBoundResult assemble(const scene::Scene& scene, const VectorXd& abs_delta,
   out.self.resize(static_cast<std::size_t>(n));
   out.robot_pair_relative.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0.0);
   std::vector<LinkMotion> motions;  // all robots' links, robot by robot
+  std::vector<LinkLevers> levers;   // one robot's, by link (tight)
   std::vector<std::size_t> first(static_cast<std::size_t>(n) + 1, 0);
+  if (delta != nullptr) {
+    std::size_t links = 0;
+    for (const scene::Robot& robot : scene.robots()) links += robot.links.size();
+    motions.reserve(links);
+  }
   for (int r = 0; r < n; ++r) {
     const scene::Robot& robot = scene.robots()[static_cast<std::size_t>(r)];
     const auto d = abs_delta.segment(robot.offset, robot.dof());
@@ -181,9 +188,19 @@ MotionBoundResult assemble(const scene::Scene& scene, const VectorXd& abs_delta,
     const Eigen::Matrix3d frame = joints.empty()
                                       ? Eigen::Matrix3d(robot.base.linear())
                                       : Eigen::Matrix3d(robot.base.linear() * joints.front().parent_offset.linear());
+    if (tight) {
+      // Only links with a revolute joint at or above them use lever arms.
+      levers.assign(robot.links.size(), LinkLevers{});
+      for (std::size_t l = 0; l < robot.links.size(); ++l) {
+        const kinematics::ChainLink& cl = robot.chain.links()[static_cast<std::size_t>(robot.links[l].chain_link)];
+        bool revolute = false;
+        for (int i = 0; i <= cl.dof; ++i) revolute = revolute || !joints[static_cast<std::size_t>(i)].prismatic;
+        if (revolute) levers[l] = linkLevers(robot, static_cast<int>(l), cl);
+      }
+    }
     double& bound = out.robot[static_cast<std::size_t>(r)];
     for (int l = 0; l < static_cast<int>(robot.links.size()); ++l) {
-      const LinkBoundParts p = linkBoundParts(robot, l, d, e, -1, tight);
+      const LinkBoundParts p = linkBoundParts(robot, l, d, e, -1, tight ? levers.data() : nullptr);
       bound = std::max(bound, p.rest + std::sqrt(p.lead_squared));
       if (delta == nullptr) continue;
       LinkMotion m;
@@ -197,7 +214,7 @@ MotionBoundResult assemble(const scene::Scene& scene, const VectorXd& abs_delta,
       motions.push_back(m);
     }
     first[static_cast<std::size_t>(r) + 1] = motions.size();
-    out.self[static_cast<std::size_t>(r)] = selfBound(scene, r, d, e, tight);
+    out.self[static_cast<std::size_t>(r)] = selfBound(scene, r, d, e, tight ? levers.data() : nullptr);
     out.obstacle = std::max(out.obstacle, bound);
     out.self_max = std::max(out.self_max, out.self[static_cast<std::size_t>(r)]);
   }
