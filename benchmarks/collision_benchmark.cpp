@@ -408,6 +408,10 @@ void BM_CertifiedSegment(benchmark::State& state) {
   auto si = planning::ompl::makeSpaceInformation(sandPool());
   auto mv = std::dynamic_pointer_cast<planning::ompl::CertifiedMotionValidator>(si->getMotionValidator());
   const Segments s = makeSegments(si);
+  // Untimed: how many of the segments are accepted (one pass; compare it between versions).
+  double accepted = 0;
+  for (std::size_t k = 0; k < s.from.size(); ++k) accepted += si->checkMotion(s.from[k].get(), s.to[k].get());
+  state.counters["accepted_segments"] = accepted;
   mv->resetDistanceQueries();
   runSegments(state, s);
   state.counters["distance_queries_per_segment"] =
