@@ -207,7 +207,7 @@ class Coverage {
     std::uint64_t robots;  ///< the robot mask of its queries
     double limit;          ///< m_c [m]
     double bound;          ///< its distance's change bound over the whole segment [m per unit s]
-    std::deque<std::pair<double, double>> open{};  ///< intervals still to certify, widest first
+    std::deque<std::pair<double, double>> open{};  ///< intervals still to certify, in bisection order
   };
 
   static std::uint64_t bit(int r) { return std::uint64_t{1} << r; }
