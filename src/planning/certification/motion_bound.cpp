@@ -73,6 +73,17 @@ LinkLevers linkLevers(const scene::Robot& robot, int link, const kinematics::Cha
   return out;
 }
 
+/// True when revolute joint i and revolute joint i - 1 share their origin (joint i's offset
+/// does not translate) and turn about orthogonal axes: joint i's axis in joint i - 1's child
+/// frame stays orthogonal to joint i - 1's axis whatever joint i - 1's angle.
+bool orthogonalPair(const std::vector<kinematics::DofJoint>& joints, int i) noexcept {
+  const kinematics::DofJoint& a = joints[static_cast<std::size_t>(i) - 1];
+  const kinematics::DofJoint& b = joints[static_cast<std::size_t>(i)];
+  if (a.prismatic || b.prismatic || b.parent_offset.translation().norm() != 0.0) return false;
+  return std::abs((b.parent_offset.linear() * b.local_axis).dot(a.local_axis)) <
+         1e-12 * b.local_axis.norm() * a.local_axis.norm();
+}
+
 /// Displacement bound of the points of one collision link: Σ_{i <= dof(L)} |Δq_i| c_i(L), with
 /// c_i = 1 for a prismatic joint and the lever arm bound for a revolute one (see the header),
 /// the leading orthogonal prismatic joints counted together. When `revolute_only_to` >= 0,
@@ -109,6 +120,13 @@ LinkBoundParts linkBoundParts(const scene::Robot& robot, int link, const Ref<con
         }
       }
       lever += extent[i];  // joint i's own travel separates joint i-1's axis from the link
+    } else if (levers != nullptr && i < cl.dof && i > 0 && orthogonalPair(joints, i)) {
+      // Joints i - 1 and i turn about orthogonal axes through one point (a wrist's roll and
+      // pitch): their angular velocities are orthogonal, of length (Δ_{i-1}² + Δ_i²)^½ together.
+      out.rest += std::hypot(abs_delta[i - 1], abs_delta[i]) * lever;
+      --i;
+      lever += joints[static_cast<std::size_t>(i)].parent_offset.translation().norm();  // joint i's is 0
+      continue;
     } else {
       out.rest += abs_delta[i] * (i == cl.dof ? own_axis : lever);
     }

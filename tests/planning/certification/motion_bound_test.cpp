@@ -201,6 +201,26 @@ TEST(MotionBound, SegmentBoundUsesTheDistanceFromTheOwnJointsAxis) {
   EXPECT_EQ(b.robot_pair_relative[0], 0.0);
 }
 
+TEST(MotionBound, SegmentBoundTakesOrthogonalWristAxesTogether) {
+  const scene::Scene& scene = sandPool();
+  collision::CollisionWorld world(scene);
+  Eigen::VectorXd qa = scene.problem("crossing").start, qb = qa;
+  qb[3] += 0.3;  // transmitter wrist roll and pitch: orthogonal axes through the wrist centre
+  qb[4] += 0.3;
+  const MotionBoundResult b = motionBound(scene, qa, qb);
+  // Angular speed (0.3² + 0.3²)^½ rad per segment (not 0.6) times the antenna's far corners'
+  // 0.497 m from the wrist centre.
+  const double corner = std::sqrt(0.15 * 0.15 + 0.15 * 0.15 + 0.45 * 0.45);
+  EXPECT_NEAR(b.robot[0], std::hypot(0.3, 0.3) * corner, 1e-9);
+  world.setConfiguration(qa);
+  const auto start = corners(world, 0);
+  for (int i = 1; i <= 50; ++i) {
+    world.setConfiguration(qa + (i / 50.0) * (qb - qa));
+    const auto now = corners(world, 0);
+    for (std::size_t c = 0; c < now.size(); ++c) EXPECT_LE((now[c] - start[c]).norm(), b.robot[0] * (i / 50.0) + 1e-12);
+  }
+}
+
 TEST(MotionBound, RobotPairSharesOfThreeArms) {
   const scene::Scene scene = scene::Scene::fromFile(test::sourcePath("environments/three_gantries.yaml"));
   std::mt19937 rng(3);

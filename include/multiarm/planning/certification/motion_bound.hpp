@@ -90,7 +90,9 @@ double robotMotionBoundForDelta(const scene::Robot& robot, const Eigen::Ref<cons
 /// by |Δq| times the link's largest distance from the joint's axis (0.21 m instead of 0.55 m
 /// for a gantry's antenna under its wrist's yaw joint), and the lever arms of the joints above
 /// start from the link's largest distance from that joint's origin (boxes by their corners)
-/// instead of |dof_offset| + linkOriginRadius(). @throws multiarm::Error on a wrong size.
+/// instead of |dof_offset| + linkOriginRadius(); two revolute joints turning about orthogonal
+/// axes through one point (a wrist's roll and pitch) count as (Δ_a² + Δ_b²)^½ instead of
+/// |Δ_a| + |Δ_b|. @throws multiarm::Error on a wrong size.
 MotionBoundResult motionBound(const scene::Scene& scene, const Eigen::Ref<const Eigen::VectorXd>& qa,
                               const Eigen::Ref<const Eigen::VectorXd>& qb);
 
