@@ -394,6 +394,30 @@ TEST(CertifiedSegment, PaddingAndSafetyDistanceTightenTheCheck) {
   EXPECT_FALSE(certification::certifySegment(world, sd, sd, r).free());
 }
 
+TEST(CertifiedSegment, ASmallerSafetyDistanceThanTheScenesIsNotScreenedOut) {
+  const scene::Scene& scene = sandPool();
+  collision::CollisionWorld world(scene);
+  // The transmitter's lifted antenna and the receiver's mast guide corner to corner 0.07 m
+  // apart (see CatchesWhatTheDiscreteValidatorMisses): within the scene's 0.1 m.
+  Eigen::VectorXd q = scene.problem("head_on").start;
+  const double c = 0.07 / std::sqrt(2.0);
+  q.segment(0, 3) << 6.5, 2.5, 0.04;
+  q.segment(6, 3) << 2.5 - (0.35 + c), 2.5 - (0.3 + c), 0.0;
+  ASSERT_NEAR(world.distance(q).robot_robot.distance, 0.07, 1e-6);
+  Eigen::VectorXd qb = q;
+  qb[1] += 0.2;  // from 0.2 m further along y
+  EXPECT_FALSE(certification::certifySegment(world, qb, q).free());
+  certification::SegmentCertificationRequest r;
+  r.safety_distance = 0.05;  // the end's validity check must not use the scene's 0.1 m
+  const certification::SegmentCertificationResult free = certification::certifySegment(world, qb, q, r);
+  EXPECT_TRUE(free.free()) << toString(free.status) << " at s = " << free.blocked_at;
+  EXPECT_EQ(free.validity_checks, 2);
+  r.safety_distance = 0.08;
+  const certification::SegmentCertificationResult blocked = certification::certifySegment(world, qb, q, r);
+  EXPECT_FALSE(blocked.free());
+  EXPECT_LT(world.distance(qb + blocked.blocked_at * (q - qb)).robot_robot.distance, 0.08 + r.min_margin);
+}
+
 TEST(CertifiedMotionValidator, OmplInterfaceAndLastValid) {
   const scene::Scene& scene = sandPool();
   auto si = makeSpaceInformation(scene);
