@@ -39,13 +39,61 @@ struct LinkBoundParts {
   int lead_joints = 0;  ///< how many leading joints (0..lead_joints-1) move the link
 };
 
+/// Lever arms of one collision link about the joint whose child frame carries it (its own
+/// joint): the largest distance of its points from that joint's origin and from its axis. A
+/// revolute joint moves a point at exactly |q̇| times its distance from the axis, and the
+/// distance from the origin starts the chain of triangle inequalities of the joints above.
+/// Boxes by their corners (both distances are convex, so their largest over a box is at a
+/// corner), other shapes by their centre plus their bounding radius. At most the
+/// |dof_offset| + linkOriginRadius() of the plain bound; for an antenna under a spherical
+/// wrist's yaw joint the axis lever is less than half of it.
+struct LinkLevers {
+  double origin = 0.0;
+  double axis = 0.0;
+};
+
+LinkLevers linkLevers(const scene::Robot& robot, int link, const kinematics::ChainLink& cl) noexcept {
+  const Eigen::Vector3d u = robot.chain.dofJoints()[static_cast<std::size_t>(cl.dof)].local_axis.normalized();
+  LinkLevers out;
+  auto add = [&](const Eigen::Vector3d& p, double grow) {
+    out.origin = std::max(out.origin, p.norm() + grow);
+    out.axis = std::max(out.axis, (p - p.dot(u) * u).norm() + grow);
+  };
+  for (const scene::CollisionShape& s : robot.links[static_cast<std::size_t>(link)].shapes) {
+    const Eigen::Isometry3d t = cl.dof_offset * s.origin;
+    if (s.shape.kind == scene::ShapeKind::Box) {
+      const Eigen::Vector3d h = 0.5 * s.shape.size;
+      for (int c = 0; c < 8; ++c) {
+        add(t * Eigen::Vector3d(c & 1 ? h.x() : -h.x(), c & 2 ? h.y() : -h.y(), c & 4 ? h.z() : -h.z()), 0.0);
+      }
+    } else {
+      add(t.translation(), s.shape.boundingRadius());
+    }
+  }
+  return out;
+}
+
+/// True when revolute joint i and revolute joint i - 1 share their origin (joint i's offset
+/// does not translate) and turn about orthogonal axes: joint i's axis in joint i - 1's child
+/// frame stays orthogonal to joint i - 1's axis whatever joint i - 1's angle.
+bool orthogonalPair(const std::vector<kinematics::DofJoint>& joints, int i) noexcept {
+  const kinematics::DofJoint& a = joints[static_cast<std::size_t>(i) - 1];
+  const kinematics::DofJoint& b = joints[static_cast<std::size_t>(i)];
+  if (a.prismatic || b.prismatic || b.parent_offset.translation().norm() != 0.0) return false;
+  return std::abs((b.parent_offset.linear() * b.local_axis).dot(a.local_axis)) <
+         1e-12 * b.local_axis.norm() * a.local_axis.norm();
+}
+
 /// Displacement bound of the points of one collision link: Σ_{i <= dof(L)} |Δq_i| c_i(L), with
 /// c_i = 1 for a prismatic joint and the lever arm bound for a revolute one (see the header),
 /// the leading orthogonal prismatic joints counted together. When `revolute_only_to` >= 0,
 /// joints i <= revolute_only_to count only if revolute (the prismatic ones move both links of
-/// a same-robot pair alike) — used for self pairs.
+/// a same-robot pair alike) — used for self pairs. @p levers (the robot's, by link; the
+/// straight-segment bounds of motionBound()): the link's lever arms from linkLevers();
+/// null: the plain |dof_offset| + linkOriginRadius() for every revolute joint.
 LinkBoundParts linkBoundParts(const scene::Robot& robot, int link, const Ref<const VectorXd>& abs_delta,
-                              const Ref<const VectorXd>& extent, int revolute_only_to = -1) noexcept {
+                              const Ref<const VectorXd>& extent, int revolute_only_to = -1,
+                              const LinkLevers* levers = nullptr) noexcept {
   LinkBoundParts out;
   const kinematics::Chain& chain = robot.chain;
   const kinematics::ChainLink& cl =
@@ -56,6 +104,11 @@ LinkBoundParts linkBoundParts(const scene::Robot& robot, int link, const Ref<con
   out.lead_joints = std::min(lead, cl.dof + 1);
   // Walk from the link's own joint up to the root, growing the lever arm as we go.
   double lever = cl.dof_offset.translation().norm() + linkOriginRadius(robot, link);
+  double own_axis = lever;  // the lever of the link's own joint, if revolute
+  if (levers != nullptr) {
+    lever = levers[link].origin;
+    own_axis = levers[link].axis;
+  }
   for (int i = cl.dof; i >= 0; --i) {
     const kinematics::DofJoint& j = joints[static_cast<std::size_t>(i)];
     if (j.prismatic) {
@@ -67,8 +120,15 @@ LinkBoundParts linkBoundParts(const scene::Robot& robot, int link, const Ref<con
         }
       }
       lever += extent[i];  // joint i's own travel separates joint i-1's axis from the link
+    } else if (levers != nullptr && i < cl.dof && i > 0 && orthogonalPair(joints, i)) {
+      // Joints i - 1 and i turn about orthogonal axes through one point (a wrist's roll and
+      // pitch): their angular velocities are orthogonal, of length (Δ_{i-1}² + Δ_i²)^½ together.
+      out.rest += std::hypot(abs_delta[i - 1], abs_delta[i]) * lever;
+      --i;
+      lever += joints[static_cast<std::size_t>(i)].parent_offset.translation().norm();  // joint i's is 0
+      continue;
     } else {
-      out.rest += abs_delta[i] * lever;
+      out.rest += abs_delta[i] * (i == cl.dof ? own_axis : lever);
     }
     lever += j.parent_offset.translation().norm();
   }
@@ -76,8 +136,9 @@ LinkBoundParts linkBoundParts(const scene::Robot& robot, int link, const Ref<con
 }
 
 double linkBound(const scene::Robot& robot, int link, const Ref<const VectorXd>& abs_delta,
-                 const Ref<const VectorXd>& extent, int revolute_only_to = -1) noexcept {
-  const LinkBoundParts p = linkBoundParts(robot, link, abs_delta, extent, revolute_only_to);
+                 const Ref<const VectorXd>& extent, int revolute_only_to = -1,
+                 const LinkLevers* levers = nullptr) noexcept {
+  const LinkBoundParts p = linkBoundParts(robot, link, abs_delta, extent, revolute_only_to, levers);
   return p.rest + std::sqrt(p.lead_squared);
 }
 
@@ -91,7 +152,7 @@ void checkRobotSize(const scene::Robot& robot, Eigen::Index size, const char* wh
 VectorXd limitExtent(const scene::Robot& robot) { return robot.lower.cwiseAbs().cwiseMax(robot.upper.cwiseAbs()); }
 
 double selfBound(const scene::Scene& scene, int r, const Ref<const VectorXd>& abs_delta,
-                 const Ref<const VectorXd>& extent) {
+                 const Ref<const VectorXd>& extent, const LinkLevers* levers = nullptr) {
   const scene::Robot& robot = scene.robots()[static_cast<std::size_t>(r)];
   const int n = static_cast<int>(robot.links.size());
   double best = 0.0;
@@ -104,8 +165,8 @@ double selfBound(const scene::Scene& scene, int r, const Ref<const VectorXd>& ab
           robot.chain.links()[static_cast<std::size_t>(robot.links[static_cast<std::size_t>(b)].chain_link)].dof;
       // Joints above both links: prismatic ones translate both alike and do not count.
       const int common = std::min(da, db);
-      best = std::max(best,
-                      linkBound(robot, a, abs_delta, extent, common) + linkBound(robot, b, abs_delta, extent, common));
+      best = std::max(best, linkBound(robot, a, abs_delta, extent, common, levers) +
+                                linkBound(robot, b, abs_delta, extent, common, levers));
     }
   }
   return best;
@@ -119,15 +180,23 @@ struct LinkMotion {
 };
 
 /// All bounds; @p delta (signed q_b - q_a) when the segment's directions are known, else null
-/// (robot_robot_relative is then robot_robot).
+/// (robot_robot_relative is then robot_robot). @p tight: the links' lever arms from
+/// linkLevers() (see linkBoundParts()).
 MotionBoundResult assemble(const scene::Scene& scene, const VectorXd& abs_delta, const VectorXd& extent,
-                           const VectorXd* delta) {
+                           const VectorXd* delta, bool tight) {
   MotionBoundResult out;
   const int n = scene.robotCount();
   out.robot.resize(static_cast<std::size_t>(n));
   out.self.resize(static_cast<std::size_t>(n));
+  out.robot_pair_relative.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0.0);
   std::vector<LinkMotion> motions;  // all robots' links, robot by robot
+  std::vector<LinkLevers> levers;   // one robot's, by link (tight)
   std::vector<std::size_t> first(static_cast<std::size_t>(n) + 1, 0);
+  if (delta != nullptr) {
+    std::size_t links = 0;
+    for (const scene::Robot& robot : scene.robots()) links += robot.links.size();
+    motions.reserve(links);
+  }
   for (int r = 0; r < n; ++r) {
     const scene::Robot& robot = scene.robots()[static_cast<std::size_t>(r)];
     const auto d = abs_delta.segment(robot.offset, robot.dof());
@@ -137,9 +206,19 @@ MotionBoundResult assemble(const scene::Scene& scene, const VectorXd& abs_delta,
     const Eigen::Matrix3d frame = joints.empty()
                                       ? Eigen::Matrix3d(robot.base.linear())
                                       : Eigen::Matrix3d(robot.base.linear() * joints.front().parent_offset.linear());
+    if (tight) {
+      // Only links with a revolute joint at or above them use lever arms.
+      levers.assign(robot.links.size(), LinkLevers{});
+      for (std::size_t l = 0; l < robot.links.size(); ++l) {
+        const kinematics::ChainLink& cl = robot.chain.links()[static_cast<std::size_t>(robot.links[l].chain_link)];
+        bool revolute = false;
+        for (int i = 0; i <= cl.dof; ++i) revolute = revolute || !joints[static_cast<std::size_t>(i)].prismatic;
+        if (revolute) levers[l] = linkLevers(robot, static_cast<int>(l), cl);
+      }
+    }
     double& bound = out.robot[static_cast<std::size_t>(r)];
     for (int l = 0; l < static_cast<int>(robot.links.size()); ++l) {
-      const LinkBoundParts p = linkBoundParts(robot, l, d, e);
+      const LinkBoundParts p = linkBoundParts(robot, l, d, e, -1, tight ? levers.data() : nullptr);
       bound = std::max(bound, p.rest + std::sqrt(p.lead_squared));
       if (delta == nullptr) continue;
       LinkMotion m;
@@ -153,7 +232,7 @@ MotionBoundResult assemble(const scene::Scene& scene, const VectorXd& abs_delta,
       motions.push_back(m);
     }
     first[static_cast<std::size_t>(r) + 1] = motions.size();
-    out.self[static_cast<std::size_t>(r)] = selfBound(scene, r, d, e);
+    out.self[static_cast<std::size_t>(r)] = selfBound(scene, r, d, e, tight ? levers.data() : nullptr);
     out.obstacle = std::max(out.obstacle, bound);
     out.self_max = std::max(out.self_max, out.self[static_cast<std::size_t>(r)]);
   }
@@ -161,6 +240,8 @@ MotionBoundResult assemble(const scene::Scene& scene, const VectorXd& abs_delta,
     for (int b = a + 1; b < n; ++b) {
       const double sum = out.robot[static_cast<std::size_t>(a)] + out.robot[static_cast<std::size_t>(b)];
       out.robot_robot = std::max(out.robot_robot, sum);
+      const std::size_t ab = static_cast<std::size_t>(a * n + b), ba = static_cast<std::size_t>(b * n + a);
+      out.robot_pair_relative[ab] = out.robot_pair_relative[ba] = sum;
       if (delta == nullptr) continue;
       // Two points of different robots close in by at most the difference of their
       // translations plus both rests.
@@ -171,6 +252,7 @@ MotionBoundResult assemble(const scene::Scene& scene, const VectorXd& abs_delta,
                           (motions[i].translation - motions[k].translation).norm() + motions[i].rest + motions[k].rest);
         }
       }
+      out.robot_pair_relative[ab] = out.robot_pair_relative[ba] = std::min(pair, sum);
       out.robot_robot_relative = std::max(out.robot_robot_relative, std::min(pair, sum));
     }
   }
@@ -226,7 +308,7 @@ MotionBoundResult motionBound(const scene::Scene& scene, const Ref<const VectorX
   checkCompositeSize(scene, qa.size(), "motionBound (the segment's start qa)");
   checkCompositeSize(scene, qb.size(), "motionBound (the segment's end qb)");
   const VectorXd delta = qb - qa;
-  return assemble(scene, delta.cwiseAbs(), qa.cwiseAbs().cwiseMax(qb.cwiseAbs()), &delta);
+  return assemble(scene, delta.cwiseAbs(), qa.cwiseAbs().cwiseMax(qb.cwiseAbs()), &delta, true);
 }
 
 double robotRobotMotionBound(const scene::Scene& scene, const Ref<const VectorXd>& qa, const Ref<const VectorXd>& qb) {
@@ -239,7 +321,7 @@ MotionBoundResult motionBoundForDelta(const scene::Scene& scene, const Ref<const
   checkCompositeSize(scene, abs_delta.size(), "motionBoundForDelta");
   VectorXd extent(scene.totalDof());
   for (const scene::Robot& robot : scene.robots()) extent.segment(robot.offset, robot.dof()) = limitExtent(robot);
-  return assemble(scene, abs_delta.cwiseAbs(), extent, nullptr);
+  return assemble(scene, abs_delta.cwiseAbs(), extent, nullptr, false);
 }
 
 }  // namespace multiarm::planning::certification

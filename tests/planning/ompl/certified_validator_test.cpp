@@ -5,9 +5,12 @@
 
 #include <ompl/base/ScopedState.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "multiarm/collision/collision_world.hpp"
@@ -54,6 +57,13 @@ class SegmentSource {
   }
   std::size_t nearCount() const { return near_.size(); }
 
+  /// A near state, perturbed: often one where the robots collide or come close.
+  Eigen::VectorXd near(std::mt19937& rng) const {
+    Eigen::VectorXd q = near_[rng() % near_.size()];
+    for (Eigen::Index i = 0; i < q.size(); ++i) q[i] += uniform(rng, -0.05, 0.05);
+    return q.cwiseMax(scene_.compositeLower()).cwiseMin(scene_.compositeUpper());
+  }
+
   /// A state, then a segment from it whose largest point motion is about `reach` metres.
   std::pair<Eigen::VectorXd, Eigen::VectorXd> segment(std::mt19937& rng, double reach) const {
     Eigen::VectorXd qa;
@@ -79,7 +89,8 @@ class SegmentSource {
 /// First invalid brute-force sample parameter, -1 if none: samples so dense that no point of
 /// any link moves more than kBruteForceStep between two of them.
 double bruteForce(collision::CollisionWorld& world, const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) {
-  const certification::MotionBoundResult b = certification::motionBound(world.scene(), qa, qb);
+  // The plain bound (not the segment's tighter one under test) sets the sample spacing.
+  const certification::MotionBoundResult b = certification::motionBoundForDelta(world.scene(), qb - qa);
   const double m = std::max({b.robot_robot, b.obstacle, b.self_max});
   const int n = std::max(1, static_cast<int>(std::ceil(m / kBruteForceStep)));
   for (int k = 0; k <= n; ++k) {
@@ -128,6 +139,158 @@ TEST(CertifiedSegment, NeverCallsACollidingSegmentFreeWithThreeArms) {
   EXPECT_GT(neverCallsACollidingSegmentFree(scene, 300, 77), 30);
 }
 
+/// The least margin d_c - m_c over the three distance kinds at q, with a request's limits.
+double leastMargin(collision::CollisionWorld& world, const Eigen::VectorXd& q,
+                   const certification::SegmentCertificationRequest& r) {
+  const collision::DistanceResult d = world.distance(q);
+  const double safety = r.safety_distance.value_or(world.scene().safetyDistance());
+  return std::min({d.robot_robot.distance - safety - 2.0 * r.padding, d.self.distance - 2.0 * r.padding,
+                   d.obstacle.distance - r.padding});
+}
+
+/// Every segment certified free keeps every limit at dense samples (no point of any link moves
+/// more than kBruteForceStep between two), and every blocked one has a real violation (margin
+/// below min_margin) at blocked_at. The segments start near the problems' collisions; some
+/// hold one robot still (its parts are then certified by one query each while the others go
+/// on); the requests vary the limits (padding, a larger safety distance). Returns the number
+/// of segments certified free whose dense margin came within 5 mm of a limit.
+int certifiesOnlyWhatIsFree(const scene::Scene& scene, int count, unsigned seed) {
+  collision::CollisionWorld world(scene);
+  const SegmentSource source(world);
+  std::mt19937 rng(seed);
+  certification::SegmentCertificationRequest padded, wide;
+  padded.padding = 0.01;
+  wide.safety_distance = scene.safetyDistance() + 0.1;
+  const certification::SegmentCertificationRequest requests[] = {{}, padded, wide};
+  int free = 0, blocked = 0, close = 0, blocked_inside = 0;
+  for (int k = 0; k < count; ++k) {
+    const auto& request = requests[k % 3];
+    Eigen::VectorXd qa, qb;
+    do {  // both ends within the limits (but every fifth): what is blocked is blocked between them
+      const bool raw = k % 5 == 4;  // short, its ends as they come: grazing contacts
+      std::tie(qa, qb) = source.segment(rng, raw ? uniform(rng, 0.005, 0.04) : uniform(rng, 0.01, 0.3));
+      if (!raw && rng() % 4 != 0) {
+        // Through a state that breaks a limit, growing both ways until both ends keep them.
+        Eigen::VectorXd qc = source.near(rng);
+        while (leastMargin(world, qc, request) >= 0.0) qc = source.near(rng);
+        // Off the middle, so that covering the rest matters.
+        const Eigen::VectorXd dir = qb - qa;
+        const double f = uniform(rng, 0.05, 1.0);
+        double t = 0.5;
+        do {
+          qa = qc - t * dir;
+          qb = qc + f * t * dir;
+          t *= 1.5;
+        } while (t < 8.0 &&
+                 std::min(leastMargin(world, qa, request), leastMargin(world, qb, request)) < request.min_margin);
+      } else if (const int still = static_cast<int>(rng() % (scene.robotCount() + 1)) - 1; still >= 0) {
+        const scene::Robot& robot = scene.robots()[static_cast<std::size_t>(still)];
+        qb.segment(robot.offset, robot.dof()) = qa.segment(robot.offset, robot.dof());
+      }
+    } while (k % 5 != 4 && (leastMargin(world, qa, request) < request.min_margin ||
+                            leastMargin(world, qb, request) < request.min_margin));
+    const certification::SegmentCertificationResult c = certification::certifySegment(world, qa, qb, request);
+    if (c.free()) {
+      ++free;
+      // The plain bound (not the segment's tighter one under test) sets the sample spacing.
+      const certification::MotionBoundResult b = certification::motionBoundForDelta(scene, qb - qa);
+      const double m = std::max({b.robot_robot, b.obstacle, b.self_max});
+      const int n = std::max(1, static_cast<int>(std::ceil(m / kBruteForceStep)));
+      double least = std::numeric_limits<double>::infinity();
+      for (int i = 0; i <= n; ++i) {
+        least = std::min(least, leastMargin(world, qa + (static_cast<double>(i) / n) * (qb - qa), request));
+      }
+      EXPECT_GE(least, -1e-9) << "segment " << k << " certified free but a limit is broken by " << -least << " m";
+      close += least < 0.005;
+    } else {
+      ++blocked;
+      EXPECT_GE(c.blocked_at, 0.0);
+      EXPECT_LE(c.blocked_at, 1.0);
+      blocked_inside += c.blocked_at < 1.0;
+      EXPECT_LT(leastMargin(world, qa + c.blocked_at * (qb - qa), request), request.min_margin + 1e-9)
+          << "segment " << k << " blocked at s = " << c.blocked_at << " without a violation there";
+    }
+  }
+  // Not vacuous: both outcomes, blocks between the ends (not only by the check of the end).
+  EXPECT_GT(free, count / 2);
+  EXPECT_GT(blocked, count / 10);
+  EXPECT_GT(blocked_inside, count / 40);
+  EXPECT_LT(blocked_inside, blocked);
+  return close;
+}
+
+TEST(CertifiedSegment, CertifiesOnlyWhatIsFreeDenselyChecked) {
+  EXPECT_GT(certifiesOnlyWhatIsFree(sandPool(), 600, 99), 10);
+}
+
+TEST(CertifiedSegment, CertifiesOnlyWhatIsFreeDenselyCheckedWithThreeArms) {
+  const scene::Scene scene = scene::Scene::fromFile(test::sourcePath("environments/three_gantries.yaml"));
+  EXPECT_GT(certifiesOnlyWhatIsFree(scene, 240, 5), 5);
+}
+
+/// A violation only `depth` deep is still never certified: for segments near the problems'
+/// collisions, the least distance of each kind over dense samples sets the padding at which
+/// the deepest of them breaks its limit by `depth` (1e-5 to 2e-3 m), where a coverage that
+/// stretched a certified interval beyond its radius, or skipped one, would call it free.
+/// Returns the number of segments so checked.
+int shallowViolationsAreCaught(const scene::Scene& scene, int count, unsigned seed) {
+  collision::CollisionWorld world(scene);
+  const SegmentSource source(world);
+  std::mt19937 rng(seed);
+  int checked = 0;
+  for (int k = 0; k < count; ++k) {
+    const auto [qa, qb] = source.segment(rng, uniform(rng, 0.01, 0.2));
+    const certification::MotionBoundResult b = certification::motionBoundForDelta(scene, qb - qa);
+    const int n = std::max(1, static_cast<int>(std::ceil(std::max({b.robot_robot, b.obstacle, b.self_max}) / 1e-4)));
+    double robot = std::numeric_limits<double>::infinity(), self = robot, obstacle = robot;
+    for (int i = 0; i <= n; ++i) {
+      const collision::DistanceResult d = world.distance(qa + (static_cast<double>(i) / n) * (qb - qa));
+      robot = std::min(robot, d.robot_robot.distance);
+      self = std::min(self, d.self.distance);
+      obstacle = std::min(obstacle, d.obstacle.distance);
+    }
+    // Margins at padding p: robot - safety - 2p, self - 2p, obstacle - p; the least is -depth at
+    // the least p solving one of them.
+    const double depth = std::exp(uniform(rng, std::log(1e-5), std::log(2e-3)));
+    const double padding =
+        std::min({(robot - scene.safetyDistance() + depth) / 2.0, (self + depth) / 2.0, obstacle + depth});
+    if (!(padding >= 0.0) || padding > 0.5) continue;  // too deep already, or nothing near
+    certification::SegmentCertificationRequest request;
+    request.padding = padding;
+    ++checked;
+    EXPECT_FALSE(certification::certifySegment(world, qa, qb, request).free())
+        << "segment " << k << ": a violation " << depth << " m deep at padding " << padding << " m certified free";
+  }
+  return checked;
+}
+
+TEST(CertifiedSegment, ShallowViolationsAreNeverCertified) {
+  EXPECT_GT(shallowViolationsAreCaught(sandPool(), 300, 11), 150);
+  const scene::Scene three = scene::Scene::fromFile(test::sourcePath("environments/three_gantries.yaml"));
+  EXPECT_GT(shallowViolationsAreCaught(three, 100, 12), 30);
+}
+
+TEST(CertifiedSegment, SameInputsSameAnswer) {
+  collision::CollisionWorld world(sandPool()), other(sandPool());
+  const SegmentSource source(world);
+  std::mt19937 rng(7);
+  for (int k = 0; k < 100; ++k) {
+    const auto [qa, qb] = source.segment(rng, uniform(rng, 0.005, 0.2));
+    const certification::SegmentCertificationResult a = certification::certifySegment(world, qa, qb);
+    world.distance(randomWithin(sandPool(), rng));  // a different last pose must not matter
+    const certification::SegmentCertificationResult b = certification::certifySegment(world, qa, qb);
+    const certification::SegmentCertificationResult c = certification::certifySegment(other, qa, qb);
+    for (const auto* r : {&b, &c}) {
+      EXPECT_EQ(a.status, r->status);
+      EXPECT_EQ(a.distance_queries, r->distance_queries);
+      EXPECT_EQ(a.blocked_at, r->blocked_at);
+      EXPECT_EQ(a.min_robot_distance, r->min_robot_distance);
+      EXPECT_EQ(a.min_self_distance, r->min_self_distance);
+      EXPECT_EQ(a.min_obstacle_distance, r->min_obstacle_distance);
+    }
+  }
+}
+
 TEST(CertifiedSegment, AcceptsClearlyFreeSegmentsWithFewQueries) {
   const scene::Scene& scene = sandPool();
   collision::CollisionWorld world(scene);
@@ -145,10 +308,11 @@ TEST(CertifiedSegment, AcceptsClearlyFreeSegmentsWithFewQueries) {
   r = certification::certifySegment(world, qa, qb, forward);
   EXPECT_TRUE(r.free());
   EXPECT_EQ(r.last_free, 1.0);
-  // A segment of zero length is one query.
+  // A segment of zero length is one query per part: the robot pair, each robot's obstacle and
+  // self distances.
   r = certification::certifySegment(world, qa, qa);
   EXPECT_TRUE(r.free());
-  EXPECT_EQ(r.distance_queries, 1);
+  EXPECT_EQ(r.distance_queries, 5);
 }
 
 TEST(CertifiedSegment, StopsAtTheFirstBlockedPointFromTheStart) {
@@ -228,6 +392,30 @@ TEST(CertifiedSegment, PaddingAndSafetyDistanceTightenTheCheck) {
   EXPECT_TRUE(certification::certifySegment(world, sd, sd, r).free());
   r.safety_distance = 0.6;
   EXPECT_FALSE(certification::certifySegment(world, sd, sd, r).free());
+}
+
+TEST(CertifiedSegment, ASmallerSafetyDistanceThanTheScenesIsNotScreenedOut) {
+  const scene::Scene& scene = sandPool();
+  collision::CollisionWorld world(scene);
+  // The transmitter's lifted antenna and the receiver's mast guide corner to corner 0.07 m
+  // apart (see CatchesWhatTheDiscreteValidatorMisses): within the scene's 0.1 m.
+  Eigen::VectorXd q = scene.problem("head_on").start;
+  const double c = 0.07 / std::sqrt(2.0);
+  q.segment(0, 3) << 6.5, 2.5, 0.04;
+  q.segment(6, 3) << 2.5 - (0.35 + c), 2.5 - (0.3 + c), 0.0;
+  ASSERT_NEAR(world.distance(q).robot_robot.distance, 0.07, 1e-6);
+  Eigen::VectorXd qb = q;
+  qb[1] += 0.2;  // from 0.2 m further along y
+  EXPECT_FALSE(certification::certifySegment(world, qb, q).free());
+  certification::SegmentCertificationRequest r;
+  r.safety_distance = 0.05;  // the end's validity check must not use the scene's 0.1 m
+  const certification::SegmentCertificationResult free = certification::certifySegment(world, qb, q, r);
+  EXPECT_TRUE(free.free()) << toString(free.status) << " at s = " << free.blocked_at;
+  EXPECT_EQ(free.validity_checks, 2);
+  r.safety_distance = 0.08;
+  const certification::SegmentCertificationResult blocked = certification::certifySegment(world, qb, q, r);
+  EXPECT_FALSE(blocked.free());
+  EXPECT_LT(world.distance(qb + blocked.blocked_at * (q - qb)).robot_robot.distance, 0.08 + r.min_margin);
 }
 
 TEST(CertifiedMotionValidator, OmplInterfaceAndLastValid) {

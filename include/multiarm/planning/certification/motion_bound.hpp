@@ -45,6 +45,10 @@ struct MotionBoundResult {
   /// robotRobotMotionBound()) [m]: at most robot_robot, far less where the robots translate
   /// alike. From motionBoundForDelta(), which knows no directions, equal to robot_robot.
   double robot_robot_relative = 0.0;
+  /// Per pair of robots: entry a · robotCount + b (a != b, symmetric; 0 on the diagonal) is
+  /// that pair's share of robot_robot_relative (min of the relative bound and the sum
+  /// robot[a] + robot[b]) [m]: the bound of the distance between links of robots a and b alone.
+  std::vector<double> robot_pair_relative;
   /// Largest change of any robot–obstacle distance: max of robot[] [m].
   double obstacle = 0.0;
   /// Largest change of any same-robot link distance: max of self[] [m].
@@ -82,7 +86,13 @@ double robotMotionBound(const scene::Robot& robot, const Eigen::Ref<const Eigen:
 double robotMotionBoundForDelta(const scene::Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& abs_delta);
 
 /// All bounds of the straight composite segment from @p qa to @p qb (Scene::totalDof() entries).
-/// @throws multiarm::Error on a wrong size.
+/// Tighter than the per-delta functions: a revolute joint moves the link it carries directly
+/// by |Δq| times the link's largest distance from the joint's axis (0.21 m instead of 0.55 m
+/// for a gantry's antenna under its wrist's yaw joint), and the lever arms of the joints above
+/// start from the link's largest distance from that joint's origin (boxes by their corners)
+/// instead of |dof_offset| + linkOriginRadius(); two revolute joints turning about orthogonal
+/// axes through one point (a wrist's roll and pitch) count as (Δ_a² + Δ_b²)^½ instead of
+/// |Δ_a| + |Δ_b|. @throws multiarm::Error on a wrong size.
 MotionBoundResult motionBound(const scene::Scene& scene, const Eigen::Ref<const Eigen::VectorXd>& qa,
                               const Eigen::Ref<const Eigen::VectorXd>& qb);
 
