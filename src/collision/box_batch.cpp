@@ -119,7 +119,8 @@ inline void separatingAxes(const Box& a, const Box& b, M decided, V threshold, M
 /// The lanes of one chunk of a row: broad-phase bound, and what kind of pair each lane is.
 struct Chunk {
   M valid, aligned_pair, box_pair, other_pair;
-  V broad, centre_distance;
+  V broad;  // a lower bound on the pair's distance: spheres and AABBs (exact for two aligned boxes)
+  V upper;  // an upper bound on it: the centres' distance (a shape contains its centre), or broad
 };
 
 inline Chunk chunk(const BodyColumns& b, const RowSet& set, const Row& row, int first, double fixed_box,
@@ -134,18 +135,20 @@ inline Chunk chunk(const BodyColumns& b, const RowSet& set, const Row& row, int 
   const V dx = hn::Sub(hn::LoadU(d, b.cx.data() + k), hn::Set(d, b.cx[f]));
   const V dy = hn::Sub(hn::LoadU(d, b.cy.data() + k), hn::Set(d, b.cy[f]));
   const V dz = hn::Sub(hn::LoadU(d, b.cz.data() + k), hn::Set(d, b.cz[f]));
-  out.centre_distance = hn::Sqrt(hn::MulAdd(dx, dx, hn::MulAdd(dy, dy, hn::Mul(dz, dz))));
-  const V sphere = hn::Sub(out.centre_distance, hn::Add(hn::LoadU(d, b.radius.data() + k), hn::Set(d, b.radius[f])));
   const V gx = hn::Max(zero, hn::Sub(hn::Abs(dx), hn::Add(hn::LoadU(d, b.ax.data() + k), hn::Set(d, b.ax[f]))));
   const V gy = hn::Max(zero, hn::Sub(hn::Abs(dy), hn::Add(hn::LoadU(d, b.ay.data() + k), hn::Set(d, b.ay[f]))));
   const V gz = hn::Max(zero, hn::Sub(hn::Abs(dz), hn::Add(hn::LoadU(d, b.az.data() + k), hn::Set(d, b.az[f]))));
-  out.broad = hn::Max(sphere, hn::Sqrt(hn::MulAdd(gx, gx, hn::MulAdd(gy, gy, hn::Mul(gz, gz)))));
+  const V centre = hn::Sqrt(hn::MulAdd(dx, dx, hn::MulAdd(dy, dy, hn::Mul(dz, dz))));
+  const V gap = hn::Sqrt(hn::MulAdd(gx, gx, hn::MulAdd(gy, gy, hn::Mul(gz, gz))));
+  const V sphere = hn::Sub(centre, hn::Add(hn::LoadU(d, b.radius.data() + k), hn::Set(d, b.radius[f])));
+  out.broad = hn::Max(sphere, gap);
   const M box = hn::Gt(hn::LoadU(d, b.box.data() + k), half);
   const M aligned = hn::Gt(hn::LoadU(d, b.aligned.data() + k), half);
   const M none = hn::Lt(zero, zero);
   out.aligned_pair = fixed_aligned > 0.5 ? hn::And(out.valid, aligned) : none;
   out.box_pair = fixed_box > 0.5 ? hn::AndNot(out.aligned_pair, hn::And(out.valid, box)) : none;
   out.other_pair = hn::AndNot(hn::Or(out.aligned_pair, out.box_pair), out.valid);
+  out.upper = hn::IfThenElse(out.aligned_pair, out.broad, centre);
   return out;
 }
 
@@ -238,31 +241,47 @@ void CandidateRowsImpl(const BodyColumns& b, const RowSet& set, const int* activ
   const int lanes = static_cast<int>(hn::Lanes(d));
   const V vcap = hn::Set(d, cap);
   const V inf = hn::Set(d, std::numeric_limits<double>::infinity());
-  V upper = inf;                 // least distance some pair so far is known not to exceed (in every lane)
-  V floor = inf;                 // lane-wise least bound at or above the cap
-  auto floor_id = hn::Zero(di);  // and its pair
-  std::size_t count = 0;
+  const V half = hn::Set(d, 0.5);
+  // Pass 1: every lane's sphere/AABB bound (into out.value) and the upper bound over all rows
+  // (lane-wise, reduced once), so that pass 2 computes face axes only below the final upper.
+  V upper_lanes = inf;  // per lane: least distance some pair is known not to exceed
   for (int a = 0; a < n; ++a) {
     const Row& row = set.rows[active[a]];
     const double fixed_box = b.box[row.fixed], fixed_aligned = b.aligned[row.fixed];
     for (int first = 0; first < row.count; first += lanes) {
-      const int k = row.start + first;
       const Chunk c = chunk(b, set, row, first, fixed_box, fixed_aligned);
       // A shape contains its centre; two aligned boxes are exactly as far apart as their AABBs.
-      upper = hn::MinOfLanes(
-          d, hn::Min(upper, hn::IfThenElse(c.valid, hn::IfThenElse(c.aligned_pair, c.broad, c.centre_distance), inf)));
-      const V vbelow = hn::Min(upper, vcap);
-      V bound = hn::IfThenElse(c.valid, c.broad, inf);
-      if (fixed_box > 0.5) {  // box pairs that may matter: the face axes' gap
-        const M sat = hn::And(hn::Lt(bound, vbelow), c.box_pair);
-        if (!hn::AllFalse(d, sat)) {
+      upper_lanes = hn::Min(upper_lanes, hn::IfThenElse(c.valid, c.upper, inf));
+      hn::StoreU(hn::IfThenElse(c.valid, c.broad, inf), d, out.value.data() + row.lanes + first);
+    }
+  }
+  const V upper = hn::MinOfLanes(d, upper_lanes);
+  const V vbelow = hn::Min(upper, vcap);
+  // Pass 2: box pairs (not two aligned boxes) below min(upper, cap) get their face axes' gap;
+  // then the candidates and the floor.
+  V floor = inf;                 // lane-wise least bound at or above the cap
+  auto floor_id = hn::Zero(di);  // and its pair
+  // Lane numbers once: Highway's Iota builds its vector through memory (a store-forwarding
+  // stall when made per chunk).
+  const auto lane_index = hn::Iota(di, 0);
+  std::size_t count = 0;
+  for (int a = 0; a < n; ++a) {
+    const Row& row = set.rows[active[a]];
+    const bool fixed_box = b.box[row.fixed] > 0.5, fixed_aligned = b.aligned[row.fixed] > 0.5;
+    for (int first = 0; first < row.count; first += lanes) {
+      const int k = row.start + first;
+      V bound = hn::LoadU(d, out.value.data() + row.lanes + first);
+      if (fixed_box) {
+        M box_pair = hn::And(hn::Lt(bound, vbelow), hn::Gt(hn::LoadU(d, b.box.data() + k), half));
+        if (fixed_aligned) box_pair = hn::AndNot(hn::Gt(hn::LoadU(d, b.aligned.data() + k), half), box_pair);
+        if (!hn::AllFalse(d, box_pair)) {
           M touch;
           V gap;
-          separatingAxes(broadcast(b, row.fixed), load(b, k), sat, vbelow, touch, gap, /*edges=*/false);
-          bound = hn::IfThenElse(sat, hn::Max(bound, gap), bound);
+          separatingAxes(broadcast(b, row.fixed), load(b, k), box_pair, vbelow, touch, gap, /*edges=*/false);
+          bound = hn::IfThenElse(box_pair, hn::Max(bound, gap), bound);
         }
       }
-      const auto ids = hn::Iota(di, static_cast<std::int64_t>(a) * kLaneIdStride + first);
+      const auto ids = hn::Add(lane_index, hn::Set(di, static_cast<std::int64_t>(a) * kLaneIdStride + first));
       const M within = hn::Le(bound, upper);
       const M candidate = hn::And(within, hn::Lt(bound, vcap));
       const M capped = hn::AndNot(candidate, within);

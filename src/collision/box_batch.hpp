@@ -96,11 +96,12 @@ int scanRows(const BodyColumns& bodies, const RowSet& set, const int* active, in
              LaneResults& out) noexcept;
 
 /// Distance pass over the rows active[0..n): the pairs that may be the minimum, for branch and
-/// bound. Per lane a lower bound on the pair's distance from its bounding spheres and AABBs
-/// (exact for two aligned boxes) and, row by row, an upper bound on the minimum (`upper`: the
-/// least over the pairs so far of the distance of their centres — each shape contains its centre
-/// — or of two aligned boxes' exact distance). Box pairs (not two aligned boxes) whose bound is
-/// below min(upper, cap) get max(bound, their gap on the six face axes). Stored: the pairs with
+/// bound. A first pass gives each lane a lower bound on the pair's distance from its bounding
+/// spheres and AABBs (exact for two aligned boxes; kept in out.value) and an upper bound on the
+/// minimum over all the rows (`upper`: the least over the pairs of the distance of their
+/// centres — each shape contains its centre — or of two aligned boxes' exact distance). In a
+/// second pass, box pairs (not two aligned boxes) whose bound is below min(upper, cap) get
+/// max(bound, their gap on the six face axes): with the final upper bound, fewer pairs need them. Stored: the pairs with
 /// bound <= upper and < cap as candidates (bound and id, in row order), the least bound >= cap
 /// (<= upper) as the floor, the final upper bound. A pair left out has a bound above a distance
 /// some candidate or the floor's pair does not exceed, so it cannot be the minimum.

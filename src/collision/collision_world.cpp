@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "multiarm/core/error.hpp"
+#include "multiarm/kinematics/sin_cos.hpp"
 #include "world_workspace.hpp"
 
 namespace multiarm::collision {
@@ -70,6 +71,12 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const CollisionModel> model) : mo
     c.cy[k] = b.rest_pose.translation().y();
     c.cz[k] = b.rest_pose.translation().z();
   }
+  w.repose.assign(robots.size(), 0);
+  // Padded to whole vectors of the widest SIMD target (sinCos then has no tail to copy).
+  const auto total_dof = (static_cast<std::size_t>(model_->scene().totalDof()) + 7) / 8 * 8;
+  w.angles.assign(total_dof, 1.0);
+  w.sin_q.assign(total_dof, 0.0);
+  w.cos_q.assign(total_dof, 1.0);
   w.robot_min.assign(robots.size(), Eigen::Vector3d::Zero());
   w.robot_max.assign(robots.size(), Eigen::Vector3d::Zero());
   w.reserve(m);
@@ -118,7 +125,12 @@ void CollisionWorld::pose(const Eigen::Ref<const Eigen::VectorXd>& q, std::uint6
   double* const cx = col.cx.data();
   double* const cy = col.cy.data();
   double* const cz = col.cz.data();
-  for (int r = 0; r < static_cast<int>(robots.size()); ++r) {
+  // Which robots to pose, and the angles of their joints about a coordinate axis (one sinCos
+  // call for all wrists; the other entries get 1, a value sinCos takes its fast path for).
+  const int robot_count = static_cast<int>(robots.size());
+  bool any = false;
+  for (int r = 0; r < robot_count; ++r) {
+    w.repose[r] = 0;
     if (!inMask(mask, r)) continue;  // not posed: its joint values may be anything
     const scene::Robot& robot = robots[r];
     const auto qr = q.segment(robot.offset, robot.dof());
@@ -131,7 +143,22 @@ void CollisionWorld::pose(const Eigen::Ref<const Eigen::VectorXd>& q, std::uint6
     }
     last = qr;
     w.has_posed_q[r] = 1;
-    kinematics::forwardKinematicsJointFrames(robot.chain, qr, w.joint_frames[r]);
+    w.repose[r] = 1;
+    any = true;
+    const auto& dofs = robot.chain.dofJoints();
+    for (int i = 0; i < robot.dof(); ++i) {
+      const kinematics::DofJoint& d = dofs[static_cast<std::size_t>(i)];
+      w.angles[robot.offset + i] = !d.prismatic && d.axis_index >= 0 ? d.axis_sign * qr[i] : 1.0;
+    }
+  }
+  if (!any) return;
+  kinematics::sinCos(w.angles.data(), static_cast<int>(w.angles.size()), w.sin_q.data(), w.cos_q.data());
+  for (int r = 0; r < robot_count; ++r) {
+    if (!w.repose[r]) continue;
+    const scene::Robot& robot = robots[r];
+    const auto qr = q.segment(robot.offset, robot.dof());
+    kinematics::forwardKinematicsJointFrames(robot.chain, qr, w.sin_q.data() + robot.offset,
+                                             w.cos_q.data() + robot.offset, w.joint_frames[r]);
     const detail::RobotPosing& rp = m.posing[r];
     int frame_dof = -1;  // the joint frame in the world last computed (shapes on one joint share it)
     Eigen::Matrix3d fr = Eigen::Matrix3d::Identity();

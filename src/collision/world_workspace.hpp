@@ -22,6 +22,8 @@ struct CollisionWorld::Workspace {
   std::vector<std::vector<Eigen::Isometry3d>> joint_frames;
   std::vector<Eigen::VectorXd> posed_q;
   std::vector<char> has_posed_q;                           // posed_q holds the robot's last posing
+  std::vector<char> repose;                                // pose(): the robots it poses anew
+  std::vector<double> angles, sin_q, cos_q;                // pose(): per composite joint (wrist angles)
   std::vector<std::vector<Eigen::Isometry3d>> link_world;  // [robot][link], filled by linkPose
   std::vector<Eigen::Isometry3d> tip_world;                // per robot, filled by tipPose
   std::vector<Eigen::Isometry3d> pose;                     // per body, world

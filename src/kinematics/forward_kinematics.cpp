@@ -5,6 +5,7 @@
 #include <string>
 
 #include "multiarm/core/error.hpp"
+#include "multiarm/kinematics/sin_cos.hpp"
 #include "multiarm/kinematics/spatial.hpp"
 
 namespace multiarm::kinematics {
@@ -32,36 +33,77 @@ ForwardKinematicsResult makeForwardKinematicsResult(const Chain& chain) {
   return r;
 }
 
-void forwardKinematicsJointFrames(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q,
-                                  std::vector<Eigen::Isometry3d>& dof_frames) noexcept {
+namespace {
+
+/// The joint-frame recursion; sinCosOf(i, s, c) gives the sine and cosine of axis_sign * q[i]
+/// for a joint about a coordinate axis.
+template <typename SinCosOf>
+void jointFrames(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q,
+                 std::vector<Eigen::Isometry3d>& dof_frames, SinCosOf&& sinCosOf) noexcept {
   assert(q.size() == chain.dof());
   assert(static_cast<int>(dof_frames.size()) == chain.dof());
   const auto& dofs = chain.dofJoints();
   const int n = chain.dof();
   Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
   Eigen::Vector3d pos = Eigen::Vector3d::Zero();
+  // Until the first rotation (a gantry's prismatic prefix) rot is I: offsets and axes add as
+  // they are, without the products by I (which differ from them only in the sign of zeros).
+  bool identity = true;
   for (int i = 0; i < n; ++i) {
     const DofJoint& d = dofs[i];
     // frame_i = frame_{i-1} * parent_offset * motion(q_i)
-    pos.noalias() += rot * d.parent_offset.translation();
-    if (d.offset_rotates) rot = (rot * d.parent_offset.linear()).eval();
+    if (identity) {
+      pos += d.parent_offset.translation();
+      if (d.offset_rotates) {
+        rot = d.parent_offset.linear();
+        identity = false;
+      }
+    } else {
+      pos.noalias() += rot * d.parent_offset.translation();
+      if (d.offset_rotates) rot = (rot * d.parent_offset.linear()).eval();
+    }
     if (d.prismatic) {
-      pos.noalias() += rot * (d.local_axis * q[i]);
+      if (identity) {
+        pos += d.local_axis * q[i];
+      } else {
+        pos.noalias() += rot * (d.local_axis * q[i]);
+      }
     } else if (d.axis_index >= 0) {
       // Rodrigues about a coordinate axis: only the other two columns mix.
-      const double angle = d.axis_sign * q[i];
-      const double s = std::sin(angle), c = std::cos(angle);
+      double s, c;
+      sinCosOf(i, s, c);
       const int a = (d.axis_index + 1) % 3, b = (d.axis_index + 2) % 3;
       const Eigen::Vector3d ca = rot.col(a), cb = rot.col(b);
       rot.col(a) = c * ca + s * cb;
       rot.col(b) = c * cb - s * ca;
+      identity = false;
     } else {
       rot = (rot * rodrigues(d.local_axis, q[i])).eval();
+      identity = false;
     }
     Eigen::Isometry3d& f = dof_frames[i];
     f.linear() = rot;
     f.translation() = pos;
   }
+}
+
+}  // namespace
+
+void forwardKinematicsJointFrames(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                  std::vector<Eigen::Isometry3d>& dof_frames) noexcept {
+  const auto& dofs = chain.dofJoints();
+  jointFrames(chain, q, dof_frames, [&](int i, double& s, double& c) {
+    const double angle = dofs[i].axis_sign * q[i];
+    sinCos(&angle, 1, &s, &c);
+  });
+}
+
+void forwardKinematicsJointFrames(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q, const double* sin_q,
+                                  const double* cos_q, std::vector<Eigen::Isometry3d>& dof_frames) noexcept {
+  jointFrames(chain, q, dof_frames, [&](int i, double& s, double& c) {
+    s = sin_q[i];
+    c = cos_q[i];
+  });
 }
 
 Eigen::Isometry3d linkPoseFromJointFrames(const Chain& chain, const std::vector<Eigen::Isometry3d>& dof_frames,

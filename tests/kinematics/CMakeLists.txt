@@ -5,6 +5,7 @@ multiarm_add_test(kinematics_tests
     jacobian_test.cpp
     inverse_kinematics_test.cpp
     soa_operators_test.cpp
+    sin_cos_test.cpp
     kinematics_command_test.cpp
   DEPENDS multiarm_kinematics nlohmann_json::nlohmann_json)
 

@@ -35,6 +35,13 @@ void forwardKinematics(const Chain& chain, const Eigen::Ref<const Eigen::VectorX
 void forwardKinematicsJointFrames(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q,
                                   std::vector<Eigen::Isometry3d>& dof_frames) noexcept;
 
+/// The same with the sines and cosines of the joints about a coordinate axis computed by the
+/// caller (collision posing: every robot's wrist in one kinematics::sinCos call): sin_q[i] and
+/// cos_q[i] are sinCos of axis_sign * q[i] for such a joint i (dof() entries; the others are
+/// not read). Gives the frames of the overload above bit for bit.
+void forwardKinematicsJointFrames(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q, const double* sin_q,
+                                  const double* cos_q, std::vector<Eigen::Isometry3d>& dof_frames) noexcept;
+
 /// Pose of Chain::links()[link] from the joint frames of forwardKinematicsJointFrames (what
 /// forwardKinematics stores as link_poses[link]). link must be in range (debug-checked).
 Eigen::Isometry3d linkPoseFromJointFrames(const Chain& chain, const std::vector<Eigen::Isometry3d>& dof_frames,
