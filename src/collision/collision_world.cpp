@@ -161,52 +161,74 @@ void CollisionWorld::pose(const Eigen::Ref<const Eigen::VectorXd>& q, std::uint6
                                              w.cos_q.data() + robot.offset, w.joint_frames[r]);
     const detail::RobotPosing& rp = m.posing[r];
     int frame_dof = -1;  // the joint frame in the world last computed (shapes on one joint share it)
-    Eigen::Matrix3d fr = Eigen::Matrix3d::Identity();
-    Eigen::Vector3d ft = Eigen::Vector3d::Zero();
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf), hi = Eigen::Vector3d::Constant(-kInf);  // robot AABB
+    // Plain arrays (column-major 3x3) rather than Eigen temporaries: Eigen's paired loads of a
+    // matrix it has just stored in other pairs stalled store forwarding here.
+    double fr[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, ft[3] = {0, 0, 0};
+    const double* br = rp.base_r.data();
+    double lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};  // robot AABB
     for (int k = rp.first_body; k < rp.first_body + rp.body_count; ++k) {
       const Body& b = m.bodies[k];
       Eigen::Isometry3d& out = w.pose[k];
       if (b.attach_dof >= 0) {
         const Eigen::Isometry3d& f = w.joint_frames[r][b.attach_dof];
-        Eigen::Vector3d t;
+        const double* fl = f.linear().data();  // an Isometry3d's 4x4 storage: columns of 4
+        const double* fp = f.translation().data();
+        double t[3];
         if (b.fixed_rotation) {
           // Below the prismatic prefix only: a pure translation of the rest pose.
-          t.noalias() = rp.base_r * f.translation();
-          t += b.fixed_offset;
+          for (int i = 0; i < 3; ++i) t[i] = br[i] * fp[0] + br[3 + i] * fp[1] + br[6 + i] * fp[2] + b.fixed_offset[i];
         } else {
           if (frame_dof != b.attach_dof) {
-            fr.noalias() = rp.base_r * f.linear();
-            ft.noalias() = rp.base_r * f.translation();
-            ft += rp.base_t;
+            for (int j = 0; j < 3; ++j) {
+              for (int i = 0; i < 3; ++i) {
+                fr[3 * j + i] = br[i] * fl[4 * j] + br[3 + i] * fl[4 * j + 1] + br[6 + i] * fl[4 * j + 2];
+              }
+            }
+            for (int i = 0; i < 3; ++i) {
+              ft[i] = br[i] * fp[0] + br[3 + i] * fp[1] + br[6 + i] * fp[2] + rp.base_t[i];
+            }
             frame_dof = b.attach_dof;
           }
-          Eigen::Matrix3d rot;
+          double rot[9];
           if (b.attach_rotates) {
-            rot.noalias() = fr * b.attach_r;
+            const double* ar = b.attach_r.data();
+            for (int j = 0; j < 3; ++j) {
+              for (int i = 0; i < 3; ++i) {
+                rot[3 * j + i] = fr[i] * ar[3 * j] + fr[3 + i] * ar[3 * j + 1] + fr[6 + i] * ar[3 * j + 2];
+              }
+            }
           } else {
-            rot = fr;
+            for (int e = 0; e < 9; ++e) rot[e] = fr[e];
           }
-          t = ft;
-          t.noalias() += fr * b.attach_t;
-          out.linear() = rot;
-          const Eigen::Vector3d ah = rot.cwiseAbs() * b.half;
-          w.aabb_half[k] = ah;
-          for (int e = 0; e < 9; ++e) col.r[e][k] = rot(e / 3, e % 3);
-          col.ax[k] = ah.x();
-          col.ay[k] = ah.y();
-          col.az[k] = ah.z();
+          const double* at = b.attach_t.data();
+          const double* h = b.half.data();
+          double* ah = w.aabb_half[k].data();
+          for (int i = 0; i < 3; ++i) {
+            t[i] = ft[i] + (fr[i] * at[0] + fr[3 + i] * at[1] + fr[6 + i] * at[2]);
+            ah[i] = std::abs(rot[i]) * h[0] + std::abs(rot[3 + i]) * h[1] + std::abs(rot[6 + i]) * h[2];
+            for (int j = 0; j < 3; ++j) {
+              out.linear()(i, j) = rot[3 * j + i];
+              col.r[3 * i + j][k] = rot[3 * j + i];
+            }
+          }
+          col.ax[k] = ah[0];
+          col.ay[k] = ah[1];
+          col.az[k] = ah[2];
         }
-        out.translation() = t;
-        cx[k] = t.x();
-        cy[k] = t.y();
-        cz[k] = t.z();
+        for (int i = 0; i < 3; ++i) out.translation()[i] = t[i];
+        cx[k] = t[0];
+        cy[k] = t[1];
+        cz[k] = t[2];
       }
-      lo = lo.cwiseMin(out.translation() - w.aabb_half[k]);
-      hi = hi.cwiseMax(out.translation() + w.aabb_half[k]);
+      const double* c = out.translation().data();
+      const double* ah = w.aabb_half[k].data();
+      for (int i = 0; i < 3; ++i) {
+        lo[i] = std::min(lo[i], c[i] - ah[i]);
+        hi[i] = std::max(hi[i], c[i] + ah[i]);
+      }
     }
-    w.robot_min[r] = lo;
-    w.robot_max[r] = hi;
+    w.robot_min[r] = Eigen::Vector3d(lo[0], lo[1], lo[2]);
+    w.robot_max[r] = Eigen::Vector3d(hi[0], hi[1], hi[2]);
   }
 }
 
