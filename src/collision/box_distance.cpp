@@ -146,11 +146,14 @@ double boxDistance(const BoxRef& a, const BoxRef& b, Eigen::Vector3d& pa, Eigen:
   }
 
   // Upper bound: the nearest vertex of either box to the other box (exact point-box distances).
+  // A vertex is its box's centre plus or minus each half axis: the half axes in the other box's
+  // frame once, then sums (no matrix product per vertex), and each vertex's distance in the
+  // frame of the box it is measured against.
   double best2 = std::numeric_limits<double>::infinity();
-  Eigen::Vector3d xa = Eigen::Vector3d::Zero(), xb = Eigen::Vector3d::Zero();  // nearest points, a's frame
-  const Eigen::Matrix3d RB = R * B.asDiagonal();                               // b's half axes in a's frame
+  Eigen::Vector3d xa = Eigen::Vector3d::Zero(), xb = Eigen::Vector3d::Zero();              // nearest points, a's frame
+  const Eigen::Vector3d b0 = R.col(0) * B[0], b1 = R.col(1) * B[1], b2 = R.col(2) * B[2];  // in a's frame
   for (int s = 0; s < 8; ++s) {
-    const Eigen::Vector3d v = t + RB * corner(s, Eigen::Vector3d::Ones());
+    const Eigen::Vector3d v = t + ((s & 1) ? b0 : -b0) + ((s & 2) ? b1 : -b1) + ((s & 4) ? b2 : -b2);
     const Eigen::Vector3d x = clampToBox(v, A);
     const double d2 = (v - x).squaredNorm();
     if (d2 < best2) {
@@ -159,16 +162,23 @@ double boxDistance(const BoxRef& a, const BoxRef& b, Eigen::Vector3d& pa, Eigen:
       xb = v;
     }
   }
+  const Eigen::Vector3d a0 = R.row(0).transpose() * A[0], a1 = R.row(1).transpose() * A[1],
+                        a2 = R.row(2).transpose() * A[2];  // a's half axes in b's frame
+  int best_a = -1;                                         // a's vertex nearest to b, if one is
+  Eigen::Vector3d best_y = Eigen::Vector3d::Zero();        // and b's point nearest to it, b's frame
   for (int s = 0; s < 8; ++s) {
-    const Eigen::Vector3d u = corner(s, A);
-    const Eigen::Vector3d y = clampToBox(R.transpose() * u - tb, B);  // nearest point of b, b's frame
-    const Eigen::Vector3d yb = t + R * y;
-    const double d2 = (u - yb).squaredNorm();
+    const Eigen::Vector3d u = ((s & 1) ? a0 : -a0) + ((s & 2) ? a1 : -a1) + ((s & 4) ? a2 : -a2) - tb;
+    const Eigen::Vector3d y = clampToBox(u, B);  // nearest point of b, b's frame
+    const double d2 = (u - y).squaredNorm();
     if (d2 < best2) {
       best2 = d2;
-      xa = u;
-      xb = yb;
+      best_a = s;
+      best_y = y;
     }
+  }
+  if (best_a >= 0) {
+    xa = corner(best_a, A);
+    xb = t + R * best_y;
   }
   double best = std::sqrt(best2);
   auto finish = [&](double d) {
