@@ -72,11 +72,17 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const CollisionModel> model) : mo
     c.cz[k] = b.rest_pose.translation().z();
   }
   w.repose.assign(robots.size(), 0);
-  // Padded to whole vectors of the widest SIMD target (sinCos then has no tail to copy).
-  const auto total_dof = (static_cast<std::size_t>(model_->scene().totalDof()) + 7) / 8 * 8;
-  w.angles.assign(total_dof, 1.0);
-  w.sin_q.assign(total_dof, 0.0);
-  w.cos_q.assign(total_dof, 1.0);
+  // The joints about a coordinate axis (sinCos's angles), padded to whole vectors of the widest
+  // SIMD target (sinCos then has no tail to copy).
+  std::size_t axis_joints = 0;
+  for (const auto& robot : robots) {
+    for (const auto& d : robot.chain.dofJoints()) axis_joints += !d.prismatic && d.axis_index >= 0 ? 1 : 0;
+  }
+  axis_joints = (axis_joints + 7) / 8 * 8;
+  w.angles.assign(axis_joints, 1.0);
+  w.sin_q.assign(axis_joints, 0.0);
+  w.cos_q.assign(axis_joints, 1.0);
+  w.angle_first.assign(robots.size(), 0);
   w.robot_min.assign(robots.size(), Eigen::Vector3d::Zero());
   w.robot_max.assign(robots.size(), Eigen::Vector3d::Zero());
   w.reserve(m);
@@ -125,10 +131,11 @@ void CollisionWorld::pose(const Eigen::Ref<const Eigen::VectorXd>& q, std::uint6
   double* const cx = col.cx.data();
   double* const cy = col.cy.data();
   double* const cz = col.cz.data();
-  // Which robots to pose, and the angles of their joints about a coordinate axis (one sinCos
-  // call for all wrists; the other entries get 1, a value sinCos takes its fast path for).
+  // Which robots to pose, and the angles of their joints about a coordinate axis, one after
+  // the other (one sinCos call for all wrists).
   const int robot_count = static_cast<int>(robots.size());
   bool any = false;
+  int angle_count = 0;
   for (int r = 0; r < robot_count; ++r) {
     w.repose[r] = 0;
     if (!inMask(mask, r)) continue;  // not posed: its joint values may be anything
@@ -145,20 +152,23 @@ void CollisionWorld::pose(const Eigen::Ref<const Eigen::VectorXd>& q, std::uint6
     w.has_posed_q[r] = 1;
     w.repose[r] = 1;
     any = true;
+    w.angle_first[r] = angle_count;
     const auto& dofs = robot.chain.dofJoints();
     for (int i = 0; i < robot.dof(); ++i) {
       const kinematics::DofJoint& d = dofs[static_cast<std::size_t>(i)];
-      w.angles[robot.offset + i] = !d.prismatic && d.axis_index >= 0 ? d.axis_sign * qr[i] : 1.0;
+      if (!d.prismatic && d.axis_index >= 0) w.angles[angle_count++] = d.axis_sign * qr[i];
     }
   }
   if (!any) return;
-  kinematics::sinCos(w.angles.data(), static_cast<int>(w.angles.size()), w.sin_q.data(), w.cos_q.data());
+  // Whole vectors: the entries past angle_count are earlier angles or the initial 1.
+  kinematics::sinCos(w.angles.data(), std::min((angle_count + 7) / 8 * 8, static_cast<int>(w.angles.size())),
+                     w.sin_q.data(), w.cos_q.data());
   for (int r = 0; r < robot_count; ++r) {
     if (!w.repose[r]) continue;
     const scene::Robot& robot = robots[r];
     const auto qr = q.segment(robot.offset, robot.dof());
-    kinematics::forwardKinematicsJointFrames(robot.chain, qr, w.sin_q.data() + robot.offset,
-                                             w.cos_q.data() + robot.offset, w.joint_frames[r]);
+    kinematics::forwardKinematicsJointFrames(robot.chain, qr, w.sin_q.data() + w.angle_first[r],
+                                             w.cos_q.data() + w.angle_first[r], w.joint_frames[r]);
     const detail::RobotPosing& rp = m.posing[r];
     int frame_dof = -1;  // the joint frame in the world last computed (shapes on one joint share it)
     // Plain arrays (column-major 3x3) rather than Eigen temporaries: Eigen's paired loads of a

@@ -23,7 +23,8 @@ struct CollisionWorld::Workspace {
   std::vector<Eigen::VectorXd> posed_q;
   std::vector<char> has_posed_q;                           // posed_q holds the robot's last posing
   std::vector<char> repose;                                // pose(): the robots it poses anew
-  std::vector<double> angles, sin_q, cos_q;                // pose(): per composite joint (wrist angles)
+  std::vector<double> angles, sin_q, cos_q;                // pose(): the joints about a coordinate axis
+  std::vector<int> angle_first;                            // pose(): each robot's first entry in them
   std::vector<std::vector<Eigen::Isometry3d>> link_world;  // [robot][link], filled by linkPose
   std::vector<Eigen::Isometry3d> tip_world;                // per robot, filled by tipPose
   std::vector<Eigen::Isometry3d> pose;                     // per body, world

@@ -100,9 +100,11 @@ void forwardKinematicsJointFrames(const Chain& chain, const Eigen::Ref<const Eig
 
 void forwardKinematicsJointFrames(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q, const double* sin_q,
                                   const double* cos_q, std::vector<Eigen::Isometry3d>& dof_frames) noexcept {
-  jointFrames(chain, q, dof_frames, [&](int i, double& s, double& c) {
-    s = sin_q[i];
-    c = cos_q[i];
+  int next = 0;  // the joints about a coordinate axis come in q order
+  jointFrames(chain, q, dof_frames, [&](int, double& s, double& c) {
+    s = sin_q[next];
+    c = cos_q[next];
+    ++next;
   });
 }
 

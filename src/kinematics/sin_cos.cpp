@@ -69,15 +69,26 @@ inline void sinCosVector(V x, V& s, V& c) {
   const auto cos_sign = hn::ShiftLeft<62>(hn::And(hn::Add(q, one_u), two_u));
   s = hn::BitCast(d, hn::Xor(hn::BitCast(du, hn::IfThenElse(swap, cr, sr)), sin_sign));
   c = hn::BitCast(d, hn::Xor(hn::BitCast(du, hn::IfThenElse(swap, sr, cr)), cos_sign));
+  s = hn::IfThenElse(hn::Eq(x, hn::Zero(d)), x, s);  // ±0 itself (the polynomial's sum gives +0 for -0)
 }
 
-void SinCosImpl(const double* x, int n, double* s, double* c) {
+/// Lanes sinCosVector does not serve: large or not finite.
+inline bool anyOutside(V x) {
+  const D d;
+  return !hn::AllTrue(d, hn::Lt(hn::Abs(x), hn::Set(d, kFastLimit)));
+}
+
+/// Returns true when some angle needs libm (sinCos's second pass).
+bool SinCosImpl(const double* x, int n, double* s, double* c) {
   const D d;
   const int lanes = static_cast<int>(hn::Lanes(d));
+  bool outside = false;
   int k = 0;
   for (; k + lanes <= n; k += lanes) {
     V vs, vc;
-    sinCosVector(hn::LoadU(d, x + k), vs, vc);
+    const V vx = hn::LoadU(d, x + k);
+    outside = outside || anyOutside(vx);
+    sinCosVector(vx, vs, vc);
     hn::StoreU(vs, d, s + k);
     hn::StoreU(vc, d, c + k);
   }
@@ -85,7 +96,9 @@ void SinCosImpl(const double* x, int n, double* s, double* c) {
     alignas(64) double xb[kMaxLanes] = {}, sb[kMaxLanes], cb[kMaxLanes];
     for (int i = k; i < n; ++i) xb[i - k] = x[i];
     V vs, vc;
-    sinCosVector(hn::Load(d, xb), vs, vc);
+    const V vx = hn::Load(d, xb);
+    outside = outside || anyOutside(vx);
+    sinCosVector(vx, vs, vc);
     hn::Store(vs, d, sb);
     hn::Store(vc, d, cb);
     for (int i = k; i < n; ++i) {
@@ -93,6 +106,7 @@ void SinCosImpl(const double* x, int n, double* s, double* c) {
       c[i] = cb[i - k];
     }
   }
+  return outside;
 }
 
 }  // namespace HWY_NAMESPACE
@@ -105,10 +119,9 @@ namespace multiarm::kinematics {
 HWY_EXPORT(SinCosImpl);
 
 void sinCos(const double* x, int n, double* s, double* c) noexcept {
-  HWY_DYNAMIC_DISPATCH(SinCosImpl)(x, n, s, c);
+  if (!HWY_DYNAMIC_DISPATCH(SinCosImpl)(x, n, s, c)) return;
   for (int k = 0; k < n; ++k) {
-    // Large or not finite: libm (rare); ±0: itself (the polynomial's sum gives +0 for -0).
-    if (!(std::abs(x[k]) < sincos_detail::kFastLimit) || x[k] == 0.0) {
+    if (!(std::abs(x[k]) < sincos_detail::kFastLimit)) {  // large or not finite: libm (rare)
       s[k] = std::sin(x[k]);
       c[k] = std::cos(x[k]);
     }

@@ -36,9 +36,9 @@ void forwardKinematicsJointFrames(const Chain& chain, const Eigen::Ref<const Eig
                                   std::vector<Eigen::Isometry3d>& dof_frames) noexcept;
 
 /// The same with the sines and cosines of the joints about a coordinate axis computed by the
-/// caller (collision posing: every robot's wrist in one kinematics::sinCos call): sin_q[i] and
-/// cos_q[i] are sinCos of axis_sign * q[i] for such a joint i (dof() entries; the others are
-/// not read). Gives the frames of the overload above bit for bit.
+/// caller (collision posing: every robot's wrist in one kinematics::sinCos call): sin_q[j] and
+/// cos_q[j] are sinCos of axis_sign * q[i] for the j-th such joint i, in q order (one entry per
+/// such joint). Gives the frames of the overload above bit for bit.
 void forwardKinematicsJointFrames(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q, const double* sin_q,
                                   const double* cos_q, std::vector<Eigen::Isometry3d>& dof_frames) noexcept;
 
