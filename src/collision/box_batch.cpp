@@ -310,6 +310,38 @@ void CandidateRowsImpl(const BodyColumns& b, const RowSet& set, const int* activ
   }
 }
 
+int NearestVertexImpl(const double* c, const double* e0, const double* e1, const double* e2, const double* h,
+                      double& d2) {
+  const D d;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  // Vertex s's sign of each half axis (bit k of s).
+  alignas(64) static constexpr double kSign[3][8] = {
+      {-1, 1, -1, 1, -1, 1, -1, 1}, {-1, -1, 1, 1, -1, -1, 1, 1}, {-1, -1, -1, -1, 1, 1, 1, 1}};
+  int best = 0;
+  double best2 = std::numeric_limits<double>::infinity();
+  for (int first = 0; first < 8; first += lanes) {
+    const V s0 = hn::Load(d, kSign[0] + first), s1 = hn::Load(d, kSign[1] + first), s2 = hn::Load(d, kSign[2] + first);
+    V sum = hn::Zero(d);
+    for (int k = 0; k < 3; ++k) {
+      // c + s0 e0 + s1 e1 + s2 e2, left to right (the products are exact).
+      const V v =
+          hn::Add(hn::Add(hn::Add(hn::Set(d, c[k]), hn::Mul(s0, hn::Set(d, e0[k]))), hn::Mul(s1, hn::Set(d, e1[k]))),
+                  hn::Mul(s2, hn::Set(d, e2[k])));
+      const V hk = hn::Set(d, h[k]);
+      const V g = hn::Sub(v, hn::Min(hn::Max(v, hn::Neg(hk)), hk));
+      sum = hn::Add(sum, hn::Mul(g, g));
+    }
+    const V least = hn::MinOfLanes(d, sum);
+    const double m = hn::GetLane(least);
+    if (m < best2) {  // the first lane attaining it
+      best2 = m;
+      best = first + static_cast<int>(hn::FindFirstTrue(d, hn::Eq(sum, least)));
+    }
+  }
+  d2 = best2;
+  return best;
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace multiarm::collision::detail
 HWY_AFTER_NAMESPACE();
@@ -319,6 +351,7 @@ namespace multiarm::collision::detail {
 
 HWY_EXPORT(ScanRowsImpl);
 HWY_EXPORT(CandidateRowsImpl);
+HWY_EXPORT(NearestVertexImpl);
 
 void LaneResults::resize(std::size_t lanes) {
   value.resize(lanes);
@@ -340,6 +373,11 @@ int scanRows(const BodyColumns& bodies, const RowSet& set, const int* active, in
 void candidateRows(const BodyColumns& bodies, const RowSet& set, const int* active, int n, double cap,
                    LaneResults& out) noexcept {
   HWY_DYNAMIC_DISPATCH(CandidateRowsImpl)(bodies, set, active, n, cap, out);
+}
+
+int nearestVertex(const double* c, const double* e0, const double* e1, const double* e2, const double* h,
+                  double& d2) noexcept {
+  return HWY_DYNAMIC_DISPATCH(NearestVertexImpl)(c, e0, e1, e2, h, d2);
 }
 
 }  // namespace multiarm::collision::detail

@@ -101,8 +101,8 @@ int scanRows(const BodyColumns& bodies, const RowSet& set, const int* active, in
 /// minimum over all the rows (`upper`: the least over the pairs of the distance of their
 /// centres — each shape contains its centre — or of two aligned boxes' exact distance). In a
 /// second pass, box pairs (not two aligned boxes) whose bound is below min(upper, cap) get
-/// max(bound, their gap on the six face axes): with the final upper bound, fewer pairs need them. Stored: the pairs with
-/// bound <= upper and < cap as candidates (bound and id, in row order), the least bound >= cap
+/// max(bound, their gap on the six face axes): with the final upper bound, fewer pairs need them. Stored: the pairs
+/// with bound <= upper and < cap as candidates (bound and id, in row order), the least bound >= cap
 /// (<= upper) as the floor, the final upper bound. A pair left out has a bound above a distance
 /// some candidate or the floor's pair does not exceed, so it cannot be the minimum.
 /// The nine edge axes are left out: on the sand pool the distance query was slower with them
@@ -110,5 +110,13 @@ int scanRows(const BodyColumns& bodies, const RowSet& set, const int* active, in
 /// less than the extra axes.
 void candidateRows(const BodyColumns& bodies, const RowSet& set, const int* active, int n, double cap,
                    LaneResults& out) noexcept;
+
+/// The vertex of a box nearest to the axis-aligned box [-h, h] (the exact box distance's
+/// vertex-box upper bound, all eight vertices in one pass): the vertices are c ± e0 ± e1 ± e2
+/// (vertex s takes +e_k where bit k of s is set, -e_k else). Returns the first nearest vertex
+/// and its squared distance in d2. Plain adds and multiplies (no fused multiply-add), so every
+/// instruction set gives the same bits.
+int nearestVertex(const double* c, const double* e0, const double* e1, const double* e2, const double* h,
+                  double& d2) noexcept;
 
 }  // namespace multiarm::collision::detail

@@ -1,5 +1,7 @@
 #include "box_distance.hpp"
 
+#include "box_batch.hpp"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -149,36 +151,25 @@ double boxDistance(const BoxRef& a, const BoxRef& b, Eigen::Vector3d& pa, Eigen:
   // A vertex is its box's centre plus or minus each half axis: the half axes in the other box's
   // frame once, then sums (no matrix product per vertex), and each vertex's distance in the
   // frame of the box it is measured against.
-  double best2 = std::numeric_limits<double>::infinity();
-  Eigen::Vector3d xa = Eigen::Vector3d::Zero(), xb = Eigen::Vector3d::Zero();              // nearest points, a's frame
+  Eigen::Vector3d xa, xb;                                                                  // nearest points, a's frame
   const Eigen::Vector3d b0 = R.col(0) * B[0], b1 = R.col(1) * B[1], b2 = R.col(2) * B[2];  // in a's frame
-  for (int s = 0; s < 8; ++s) {
-    const Eigen::Vector3d v = t + ((s & 1) ? b0 : -b0) + ((s & 2) ? b1 : -b1) + ((s & 4) ? b2 : -b2);
-    const Eigen::Vector3d x = clampToBox(v, A);
-    const double d2 = (v - x).squaredNorm();
-    if (d2 < best2) {
-      best2 = d2;
-      xa = x;
-      xb = v;
-    }
-  }
   const Eigen::Vector3d a0 = R.row(0).transpose() * A[0], a1 = R.row(1).transpose() * A[1],
                         a2 = R.row(2).transpose() * A[2];  // a's half axes in b's frame
-  int best_a = -1;                                         // a's vertex nearest to b, if one is
-  Eigen::Vector3d best_y = Eigen::Vector3d::Zero();        // and b's point nearest to it, b's frame
-  for (int s = 0; s < 8; ++s) {
-    const Eigen::Vector3d u = ((s & 1) ? a0 : -a0) + ((s & 2) ? a1 : -a1) + ((s & 4) ? a2 : -a2) - tb;
-    const Eigen::Vector3d y = clampToBox(u, B);  // nearest point of b, b's frame
-    const double d2 = (u - y).squaredNorm();
-    if (d2 < best2) {
-      best2 = d2;
-      best_a = s;
-      best_y = y;
-    }
-  }
-  if (best_a >= 0) {
-    xa = corner(best_a, A);
-    xb = t + R * best_y;
+  const Eigen::Vector3d minus_tb = -tb;                    // a's centre in b's frame
+  double best2, da;
+  const int nb = nearestVertex(t.data(), b0.data(), b1.data(), b2.data(), A.data(), best2);
+  const int na = nearestVertex(minus_tb.data(), a0.data(), a1.data(), a2.data(), B.data(), da);
+  auto vertex = [](int s, const Eigen::Vector3d& c, const Eigen::Vector3d& e0, const Eigen::Vector3d& e1,
+                   const Eigen::Vector3d& e2) {
+    return Eigen::Vector3d(c + ((s & 1) ? e0 : -e0) + ((s & 2) ? e1 : -e1) + ((s & 4) ? e2 : -e2));
+  };
+  if (da < best2) {  // a's vertex na, and b's point nearest to it
+    best2 = da;
+    xa = corner(na, A);
+    xb = t + R * clampToBox(vertex(na, minus_tb, a0, a1, a2), B);
+  } else {  // b's vertex nb, and a's point nearest to it
+    xb = vertex(nb, t, b0, b1, b2);
+    xa = clampToBox(xb, A);
   }
   double best = std::sqrt(best2);
   auto finish = [&](double d) {
