@@ -32,6 +32,7 @@ multiarm_add_module(planning
     time_adjustment/collision_map.cpp
     time_adjustment/schedule.cpp
     time_adjustment/time_adjustment.cpp
+    time_adjustment/coordination_pass.cpp
     time_adjustment/adjustability.cpp
     path_modification/path_modification.cpp
     reactive/reactive.cpp

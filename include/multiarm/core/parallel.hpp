@@ -4,9 +4,9 @@
 /// (the calling thread is worker 0), each task once. Results are made independent of the thread
 /// count by the callers: a task writes only its own slot (indexed by the task, never by the
 /// worker) and uses the worker index only to pick a per-thread resource (a CollisionWorld copy,
-/// which must not be queried from two threads at once). Threads are started per call; the
-/// loops it runs (collision-map subtrees, certification groups, benchmark runs) take
-/// milliseconds or more, far above the ~20 µs a thread costs.
+/// which must not be queried from two threads at once). The helper threads are kept parked
+/// between calls (a process-wide pool that grows when calls nest or run at once), so a call
+/// costs a wake-up (a few µs), not a thread start (20-60 µs): a plan makes many short loops.
 
 #include <functional>
 

@@ -79,31 +79,38 @@ struct Builder {
   double h;  // finest cell width
   std::vector<MapCell> leaves;
   long evaluations = 0;
+  long work = 0;
   bool timed_out = false;
   // Evaluations keyed by the point on the half-cell lattice; value and the `needed` it was
   // asked with (a value >= needed is only a lower bound, see ClearanceFunction).
   struct Cached {
     double value, needed;
+    long work;  // of the evaluation (CollisionMapRequest::work)
   };
   std::unordered_map<std::uint64_t, Cached> cache;
   const ClearanceFunction* clearance_ = nullptr;  // the evaluating worker's function
+  int worker = 0;                                 // its index
 
   double eval(int x2, int y2, double needed) {
     const std::uint64_t key = (static_cast<std::uint64_t>(x2) << 32) | static_cast<std::uint32_t>(y2);
     auto it = cache.find(key);
     if (it != cache.end() && (it->second.value < it->second.needed || needed <= it->second.needed))
       return it->second.value;
+    const long before = request.work ? request.work(worker) : 0;
     const double v = (*clearance_)(0.5 * h * x2, 0.5 * h * y2, needed);
+    const long cost = request.work ? request.work(worker) - before : 1;
     ++evaluations;
-    cache[key] = {v, needed};
+    work += cost;
+    cache[key] = {v, needed, cost};
     return v;
   }
 
-  void visit(int i, int j, int size, int depth) {
+  // Settles the cell: pushes it as a leaf (true) or leaves it to be split (false).
+  bool settle(int i, int j, int size, int depth) {
     if (timed_out || request.deadline.passed()) {
       timed_out = true;
       leaves.push_back({i, j, size, false});  // unevaluated: obstacle
-      return;
+      return true;
     }
     if (depth >= request.min_depth) {
       const double a1 = i * h, b1 = (i + size) * h, a2 = j * h, b2 = (j + size) * h;
@@ -114,11 +121,11 @@ struct Builder {
       const double cl = eval(2 * i + size, 2 * j + size, needed);
       if (cl > r) {
         leaves.push_back({i, j, size, true});
-        return;
+        return true;
       }
       if (depth >= request.max_depth) {
         leaves.push_back({i, j, size, false});
-        return;
+        return true;
       }
       if (depth >= request.interior_depth && cl <= 0.0) {
         const double tiny = 1e-12;
@@ -127,10 +134,15 @@ struct Builder {
                             eval(2 * (i + size), 2 * (j + size), tiny) <= 0.0;
         if (inside) {
           leaves.push_back({i, j, size, false});
-          return;
+          return true;
         }
       }
     }
+    return false;
+  }
+
+  void visit(int i, int j, int size, int depth) {
+    if (settle(i, j, size, depth)) return;
     quadrants(i, j, size, [&](int qi, int qj, int qsize) { visit(qi, qj, qsize, depth + 1); });
   }
 };
@@ -175,27 +187,115 @@ CollisionMap CollisionMap::compute(const ClearanceFactory& make, const Displacem
     quadrants(i, j, size, [&](int qi, int qj, int qsize) { collect(qi, qj, qsize, depth + 1); });
   };
   collect(0, 0, map.n_, 0);
-  const int workers = std::min<int>(request.threads, static_cast<int>(roots.size()));
+  const int workers = std::min<int>(request.threads, 1 << (2 * request.max_depth));
   std::vector<ClearanceFunction> functions;
   for (int w = 0; w < workers; ++w) {
     functions.push_back(make(w));
     if (!functions.back()) throw Error("CollisionMap::compute: clearance factory returned an empty function");
   }
-  std::vector<Builder> builders;
-  builders.reserve(roots.size());
+  // Each subtree at split depth is one "group" with its own evaluation cache: its evaluations are
+  // the points it queries. One thread visits each group recursively. More threads need more,
+  // smaller tasks than 16 groups (the obstacle boundary, where the work is, crosses a few of
+  // them): the cells down to the task depth are settled level by level, each cell with a cache
+  // holding its ancestors' evaluations, and the cells left at the task depth are visited
+  // recursively, one task each. The leaves and the evaluation count are the same: whether a cell
+  // is a leaf depends only on values, not on the cache (a value obtained with a larger `needed`
+  // settles a query for a smaller one the same way), a point is evaluated once per group (a
+  // centre is queried before any corner at the same point, only by its descendants, and always
+  // with a larger `needed`; corners all with the same), so the count is the number of distinct
+  // points a group queries, counted here as the union of its tasks' keys; the points two tasks
+  // of a group share are corners, evaluated with the same `needed`, so they get the same value
+  // either way.
+  const int task_depth = workers == 1 ? split : std::min(request.max_depth, split + 2);
+  struct Node {
+    int i, j, size, depth, group;
+    int first_child = -1;  // index of its first of four children when it was split above the task depth
+    std::vector<std::pair<std::uint64_t, Builder::Cached>> inherited;  // its ancestors' evaluations
+    std::vector<MapCell> leaves;                                       // settled: its leaves
+    std::vector<std::pair<std::uint64_t, long>> keys;                  // the points it queried, their work
+    long evaluations = 0, work = 0;
+    bool timed_out = false;
+  };
+  std::vector<Node> nodes;
+  nodes.reserve(roots.size());
   for (std::size_t k = 0; k < roots.size(); ++k)
-    builders.push_back(Builder{functions[0], bound1, bound2, request, map.n_, 1.0 / map.n_, {}, 0, false, {}});
-  parallelFor(static_cast<int>(roots.size()), workers, [&](int k, int worker) {
-    Builder& b = builders[static_cast<std::size_t>(k)];
+    nodes.push_back(
+        Node{roots[k].i, roots[k].j, roots[k].size, split, static_cast<int>(k), -1, {}, {}, {}, 0, 0, false});
+  auto runNode = [&](Node& node, int worker, bool recurse) {
+    Builder b{functions[0], bound1, bound2, request, map.n_, 1.0 / map.n_, {}, 0, 0, false, {}};
     b.clearance_ = &functions[static_cast<std::size_t>(worker)];
-    b.cache.reserve(1024);
-    b.visit(roots[static_cast<std::size_t>(k)].i, roots[static_cast<std::size_t>(k)].j,
-            roots[static_cast<std::size_t>(k)].size, split);
-  });
-  for (Builder& b : builders) {
-    map.leaves_.insert(map.leaves_.end(), b.leaves.begin(), b.leaves.end());
-    map.evaluations_ += b.evaluations;
-    map.timed_out_ = map.timed_out_ || b.timed_out;
+    b.worker = worker;
+    b.cache.reserve(recurse && task_depth == split ? 1024 : 64);
+    for (const auto& [key, value] : node.inherited) b.cache.emplace(key, value);
+    bool settled = true;
+    if (recurse) {
+      b.visit(node.i, node.j, node.size, node.depth);
+    } else {
+      settled = b.settle(node.i, node.j, node.size, node.depth);
+    }
+    node.leaves = std::move(b.leaves);
+    node.timed_out = b.timed_out;
+    node.evaluations = b.evaluations;
+    node.work = b.work;
+    if (task_depth != split) {
+      node.keys.reserve(b.cache.size());
+      for (const auto& [key, value] : b.cache) node.keys.emplace_back(key, value.work);
+    }
+    if (!settled) {
+      // Children inherit every evaluation so far (the node's own and its ancestors').
+      node.inherited.clear();
+      for (const auto& entry : b.cache) node.inherited.push_back(entry);
+    }
+    return settled;
+  };
+  std::size_t level_begin = 0;
+  for (int depth = split; depth < task_depth; ++depth) {
+    const std::size_t level_end = nodes.size();
+    std::vector<char> settled(level_end - level_begin, 1);
+    parallelFor(static_cast<int>(level_end - level_begin), workers, [&](int k, int worker) {
+      settled[static_cast<std::size_t>(k)] = runNode(nodes[level_begin + static_cast<std::size_t>(k)], worker, false);
+    });
+    for (std::size_t k = level_begin; k < level_end; ++k) {
+      if (settled[k - level_begin]) continue;
+      nodes[k].first_child = static_cast<int>(nodes.size());
+      const Node parent = nodes[k];  // copied: the pushes below may move nodes
+      quadrants(parent.i, parent.j, parent.size, [&](int qi, int qj, int qsize) {
+        nodes.push_back(Node{qi, qj, qsize, depth + 1, parent.group, -1, parent.inherited, {}, {}, 0, 0, false});
+      });
+      nodes[k].inherited.clear();
+    }
+    level_begin = level_end;
+  }
+  parallelFor(static_cast<int>(nodes.size() - level_begin), workers,
+              [&](int k, int worker) { runNode(nodes[level_begin + static_cast<std::size_t>(k)], worker, true); });
+  // Leaves in the order of one recursive visit from the root.
+  std::function<void(const Node&)> gather = [&](const Node& node) {
+    if (node.first_child < 0) {
+      map.leaves_.insert(map.leaves_.end(), node.leaves.begin(), node.leaves.end());
+      return;
+    }
+    for (int c = 0; c < 4; ++c) gather(nodes[static_cast<std::size_t>(node.first_child + c)]);
+  };
+  std::vector<std::vector<std::pair<std::uint64_t, long>>> group_keys(roots.size());
+  for (const Node& node : nodes) {
+    auto& keys = group_keys[static_cast<std::size_t>(node.group)];
+    if (task_depth != split) keys.insert(keys.end(), node.keys.begin(), node.keys.end());
+    map.timed_out_ = map.timed_out_ || node.timed_out;
+  }
+  for (std::size_t g = 0; g < roots.size(); ++g) {
+    gather(nodes[g]);
+    auto& keys = group_keys[g];
+    if (task_depth == split) {
+      map.evaluations_ += nodes[g].evaluations;  // one visit per group: its own count
+      map.work_ += nodes[g].work;
+      continue;
+    }
+    // A point's work is the same in every task that evaluated it (the same value, see above).
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
+               keys.end());
+    map.evaluations_ += static_cast<long>(keys.size());
+    for (const auto& [key, work] : keys) map.work_ += work;
   }
   map.blocked_.assign(static_cast<std::size_t>(map.n_) * map.n_, 0);
   for (const MapCell& c : map.leaves_) {

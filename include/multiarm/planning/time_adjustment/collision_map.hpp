@@ -78,6 +78,11 @@ struct CollisionMapRequest {
   /// min(kMapSplitDepth, min_depth), each built with its own evaluation cache, so the leaves and
   /// the evaluation count are the same for any thread count.
   int threads = 1;
+  /// Optional: the work counter of worker w's clearance function (e.g. its distance queries so
+  /// far). Read around each evaluation, it gives CollisionMap::work(): the work of the
+  /// evaluations of one sequential build, the same for any thread count (a parallel build
+  /// evaluates a few points twice, see compute). Empty: each evaluation counts 1.
+  std::function<long(int worker)> work;
 };
 
 /// Depth at which the quadtree is cut into independent subtrees (16 at depth 2).
@@ -123,8 +128,10 @@ class CollisionMap {
   bool empty() const { return obstacle_cells_ == 0; }
   /// Obstacle area as a fraction of the map (finest cells blocked / n²).
   double obstacleFraction() const { return static_cast<double>(obstacle_cells_) / (static_cast<double>(n_) * n_); }
-  /// Clearance evaluations made while building.
+  /// Clearance evaluations made while building (by one sequential build: the same for any thread count).
   long evaluations() const { return evaluations_; }
+  /// The work of those evaluations by CollisionMapRequest::work (evaluations() without it).
+  long work() const { return work_; }
   /// The request's deadline passed while building: unevaluated cells were kept as obstacle, so
   /// a missing schedule on this map proves nothing.
   bool timed_out() const { return timed_out_; }
@@ -136,6 +143,7 @@ class CollisionMap {
   std::vector<std::uint8_t> blocked_;
   long obstacle_cells_ = 0;
   long evaluations_ = 0;
+  long work_ = 0;
   bool timed_out_ = false;
 };
 
