@@ -89,6 +89,9 @@ void rows(benchmark::internal::Benchmark* b) {
     for (int n : {2, 3, 4, 6, 8, 10}) b->Args({n, threads});
   b->ArgNames({"gantries", "threads"});
   b->Unit(benchmark::kMillisecond);
+  // Wall time decides and is reported: the CPU column is the calling thread's alone, which
+  // leaves out the helpers' work on more than one thread.
+  b->UseRealTime();
 }
 
 }  // namespace

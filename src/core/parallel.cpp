@@ -35,14 +35,18 @@ class HelperPool {
     return pool;
   }
 
-  // Runs @p job, then @p finished, on an idle (or new) helper thread; returns at once.
-  void run(std::function<void()> job, std::function<void()> finished) {
+  // Runs @p job on an idle (or new) helper thread and returns at once; false (job not run) when
+  // none is idle and kMaxHelpers run already (helpers starved on a loaded machine pile up
+  // otherwise). A loop's caller does every task no helper took, so it need not have any.
+  bool run(std::function<void()> job) {
     Helper* h = nullptr;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (!idle_.empty()) {
         h = idle_.back();
         idle_.pop_back();
+      } else if (helpers_.size() >= kMaxHelpers) {
+        return false;
       } else {
         helpers_.push_back(std::make_unique<Helper>());
         h = helpers_.back().get();
@@ -52,9 +56,9 @@ class HelperPool {
     {
       std::lock_guard<std::mutex> lock(h->mutex);
       h->job = std::move(job);
-      h->finished = std::move(finished);
     }
     h->wake.notify_one();
+    return true;
   }
 
   ~HelperPool() {
@@ -74,36 +78,30 @@ class HelperPool {
   }
 
  private:
+  static constexpr std::size_t kMaxHelpers = 64;
   struct Helper {
     std::mutex mutex;
     std::condition_variable wake;
-    std::function<void()> job, finished;
+    std::function<void()> job;
     bool stop = false;
     std::thread thread;
   };
 
   void loop(Helper& h) {
     for (;;) {
-      std::function<void()> job, finished;
+      std::function<void()> job;
       {
         std::unique_lock<std::mutex> lock(h.mutex);
         h.wake.wait(lock, [&] { return h.stop || static_cast<bool>(h.job); });
         if (h.stop && !h.job) return;
         job = std::move(h.job);
-        finished = std::move(h.finished);
         h.job = nullptr;
-        h.finished = nullptr;
       }
       job();
       job = nullptr;
-      {
-        // Idle again after the job (a nested loop inside it must not pick this helper) but before
-        // it reports completion: the loop that handed it over may start its next loop at once
-        // and should find this helper free.
-        std::lock_guard<std::mutex> lock(mutex_);
-        idle_.push_back(&h);
-      }
-      finished();
+      // Idle again only after the job: a loop nested inside it must not pick this helper.
+      std::lock_guard<std::mutex> lock(mutex_);
+      idle_.push_back(&h);
     }
   }
 
@@ -112,43 +110,55 @@ class HelperPool {
   std::vector<Helper*> idle_;
 };
 
+// What the threads of one parallelFor share. Held by the helpers too: a helper that wakes after
+// every task has been taken (the caller does them all when the helpers are slow to start, e.g. on
+// a loaded machine) still reads `next`, after parallelFor has returned.
+struct Loop {
+  explicit Loop(int n, const std::function<void(int, int)>& f)
+      : count(n), task(&f), errors(static_cast<std::size_t>(n)) {}
+  const int count;
+  const std::function<void(int, int)>* task;  // only called for a task taken, so never after the return
+  std::atomic<int> next{0};
+  std::atomic<int> done{0};
+  std::atomic<bool> failed{false};
+  std::vector<std::exception_ptr> errors;
+  std::mutex mutex;
+  std::condition_variable finished;
+
+  void run(int worker) {
+    for (int i = next.fetch_add(1); i < count; i = next.fetch_add(1)) {
+      // After a failure the tasks not yet started are skipped: the call fails anyway.
+      if (!failed.load()) {
+        try {
+          (*task)(i, worker);
+        } catch (...) {
+          errors[static_cast<std::size_t>(i)] = std::current_exception();
+          failed.store(true);
+        }
+      }
+      if (done.fetch_add(1) + 1 == count) {
+        std::lock_guard<std::mutex> lock(mutex);
+        finished.notify_all();
+      }
+    }
+  }
+};
+
 }  // namespace
 
 void parallelFor(int count, int threads, const std::function<void(int index, int worker)>& task) {
   if (count <= 0) return;
   const int workers = std::clamp(threads, 1, count);
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(count));
-  std::atomic<int> next{0};
-  std::atomic<bool> failed{false};
-  auto run = [&](int worker) {
-    for (int i = next.fetch_add(1); i < count; i = next.fetch_add(1)) {
-      // After a failure the tasks not yet started are skipped: the call fails anyway.
-      if (failed.load()) continue;
-      try {
-        task(i, worker);
-      } catch (...) {
-        errors[static_cast<std::size_t>(i)] = std::current_exception();
-        failed.store(true);
-      }
-    }
-  };
-  if (workers == 1) {
-    run(0);
-  } else {
-    std::mutex done_mutex;
-    std::condition_variable done;
-    int running = workers - 1;
-    for (int w = 1; w < workers; ++w)
-      HelperPool::instance().run([&run, w] { run(w); },
-                                 [&] {
-                                   std::lock_guard<std::mutex> lock(done_mutex);
-                                   if (--running == 0) done.notify_one();
-                                 });
-    run(0);
-    std::unique_lock<std::mutex> lock(done_mutex);
-    done.wait(lock, [&] { return running == 0; });
+  const auto loop = std::make_shared<Loop>(count, task);
+  // The caller waits for the tasks, not for the helpers: one that never got a task is not waited for.
+  for (int w = 1; w < workers; ++w)
+    if (!HelperPool::instance().run([loop, w] { loop->run(w); })) break;
+  loop->run(0);
+  {
+    std::unique_lock<std::mutex> lock(loop->mutex);
+    loop->finished.wait(lock, [&] { return loop->done.load() == count; });
   }
-  for (const std::exception_ptr& e : errors)
+  for (const std::exception_ptr& e : loop->errors)
     if (e) std::rethrow_exception(e);
 }
 

@@ -196,13 +196,6 @@ Pass runOrder(const scene::Scene& scene, const PassResources& resources, const s
     // ---- schedules
     const bool want_delay = ta.schedule != types::ScheduleMethod::SpaceTime;
     const bool want_st = ta.schedule != types::ScheduleMethod::MinimumDelay;
-    if (want_delay) {
-      step.delay = minimumDelaySchedule(*step.map, step.axis1, step.axis2);
-      if (ta.delay_refinement_steps > 0)
-        step.delay = refineDelay(step.delay, step.axis1, step.axis2, step.map->resolution(), clearance, b1, b2,
-                                 ta.delay_refinement_steps, kRefineCells);
-      pass.refine_queries += takeQueries();
-    }
     // Smoothing window: long enough to stop from the nominal speed at the acceleration limit.
     SpaceTimeRequest sreq;
     double window = 0.0;
@@ -221,8 +214,20 @@ Pass runOrder(const scene::Scene& scene, const PassResources& resources, const s
         sreq.margin_cells = std::clamp(static_cast<int>(std::ceil(2.0 * stop / h)), 1, 64);
       }
       window = sreq.margin_cells * h;
-      step.space_time = spaceTimeSchedule(*step.map, step.axis1, step.axis2, sreq);
     }
+    // The two searches are independent: with two threads the space-time search runs beside the
+    // delay's refinement (which queries worker 0's world; the search queries none).
+    const int searches = want_delay && want_st && resources.worlds.size() > 1 ? 2 : 1;
+    parallelFor(2, searches, [&](int k, int) {
+      if (k == 0 && want_delay) {
+        step.delay = minimumDelaySchedule(*step.map, step.axis1, step.axis2);
+        if (ta.delay_refinement_steps > 0)
+          step.delay = refineDelay(step.delay, step.axis1, step.axis2, step.map->resolution(), clearance, b1, b2,
+                                   ta.delay_refinement_steps, kRefineCells);
+      }
+      if (k == 1 && want_st) step.space_time = spaceTimeSchedule(*step.map, step.axis1, step.axis2, sreq);
+    });
+    if (want_delay) pass.refine_queries += takeQueries();
     clock.lap(report, "schedule");
     if (timedOut("the schedules of " + scene.robots()[robot].name)) return pass;
 

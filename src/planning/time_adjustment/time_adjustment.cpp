@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 #include "multiarm/collision/collision_world.hpp"
@@ -62,6 +63,42 @@ std::vector<std::vector<int>> ordersToTry(const scene::Scene& scene, const types
   return orders;
 }
 
+// The passes of @p orders side by side when there are several worlds: one pass per thread, on that
+// thread's world (its maps then on one thread; a pass's result does not depend on the threads its
+// maps are built on, and passes share nothing but read-only inputs). Each runs on its own clock;
+// their phase times, scaled to the wall time the loop took, go to @p report. With one world, one
+// after the other on @p clock. A pass whose turn comes after the deadline is not run (ran[k] 0).
+std::vector<Pass> runOrders(const scene::Scene& scene, const PassResources& resources,
+                            const std::vector<std::vector<int>>& orders, const tr::RobotTrajectories& nominal,
+                            const std::vector<DisplacementBound>& bounds, const types::PlanOptions& options,
+                            const types::Deadline& deadline, types::PhaseClock& clock, types::PlanReport& report,
+                            std::vector<char>& ran) {
+  const std::size_t count = orders.size();
+  std::vector<Pass> passes(count);
+  ran.assign(count, 0);
+  if (resources.worlds.size() <= 1 || count <= 1) {
+    for (std::size_t k = 0; k < count; ++k) {
+      if (deadline.passed()) break;
+      passes[k] = runOrder(scene, resources, orders[k], nominal, bounds, options, deadline, clock, report);
+      ran[k] = 1;
+    }
+    return passes;
+  }
+  std::vector<types::PlanReport> parts(count);
+  parallelFor(static_cast<int>(count), static_cast<int>(resources.worlds.size()), [&](int k, int worker) {
+    if (deadline.passed()) return;
+    PassResources own{{resources.worlds[static_cast<std::size_t>(worker)]}, resources.interacts};
+    types::PhaseClock pass_clock;
+    const std::size_t i = static_cast<std::size_t>(k);
+    passes[i] = runOrder(scene, own, orders[i], nominal, bounds, options, deadline, pass_clock, parts[i]);
+    ran[i] = 1;
+  });
+  std::vector<types::PhaseTime> phases;
+  for (const types::PlanReport& part : parts) types::addPhases(part.phases, phases);
+  clock.lapShared(report, phases);
+  return passes;
+}
+
 // Leaders first, for more robots than every order is tried for: for each pair that can interact,
 // its map on the nominal paths (minimum delay at the map's resolution) says which of the two must
 // wait for the other; the order is a topological order of "waits for" (the lowest index first
@@ -78,18 +115,25 @@ std::vector<int> leadersFirst(const scene::Scene& scene, const PassResources& re
   quick.time_adjustment.delay_refinement_steps = 0;
   std::vector<std::vector<int>> after(n);  // after[a]: robots that must come after a
   std::vector<int> before(n, 0);           // robots that must come first
+  std::vector<std::vector<int>> pairs;
   for (int a = 0; a < n; ++a)
-    for (int b = a + 1; b < n; ++b) {
-      if (!resources.mayInteract(a, b) || deadline.passed()) continue;
-      const Pass pair = runOrder(scene, resources, {a, b}, nominal, bounds, quick, deadline, clock, report);
-      queries += pair.queries;
-      if (pair.steps.empty() || !pair.steps.front().delay.found) continue;
-      const int delayed = pair.steps.front().delay.delayed_axis;  // 0: a waits, 1: b waits
-      if (delayed < 0 || !(pair.steps.front().delay.delay_s > 0.0)) continue;
-      const int first = delayed == 0 ? b : a, second = delayed == 0 ? a : b;
-      after[first].push_back(second);
-      ++before[second];
-    }
+    for (int b = a + 1; b < n; ++b)
+      if (resources.mayInteract(a, b)) pairs.push_back({a, b});
+  std::vector<char> ran;
+  const std::vector<Pass> maps =
+      runOrders(scene, resources, pairs, nominal, bounds, quick, deadline, clock, report, ran);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (!ran[k]) continue;
+    const int a = pairs[k][0], b = pairs[k][1];
+    const Pass& pair = maps[k];
+    queries += pair.queries;
+    if (pair.steps.empty() || !pair.steps.front().delay.found) continue;
+    const int delayed = pair.steps.front().delay.delayed_axis;  // 0: a waits, 1: b waits
+    if (delayed < 0 || !(pair.steps.front().delay.delay_s > 0.0)) continue;
+    const int first = delayed == 0 ? b : a, second = delayed == 0 ? a : b;
+    after[first].push_back(second);
+    ++before[second];
+  }
   std::vector<int> order;
   std::vector<bool> placed(n, false);
   while (static_cast<int>(order.size()) < n) {
@@ -204,9 +248,23 @@ TimeAdjustmentResult timeAdjust(fixed_paths::PlanContext& context) {
     orders.erase(std::remove(orders.begin(), orders.end(), leaders), orders.end());
     orders.insert(orders.begin(), std::move(leaders));
   }
-  for (const std::vector<int>& order : orders) {
+  // Every order is tried (up to kAllOrdersUpTo robots): with several threads their passes run side
+  // by side first, then are certified in order as below. Beyond, the first order that certifies
+  // wins, so one pass at a time (its maps on every thread).
+  std::vector<Pass> passes;
+  std::vector<char> ran;
+  if (!first_wins && threads > 1 && orders.size() > 1)
+    passes = runOrders(scene, resources, orders, out.nominal, bounds, options, deadline, clock, plan.report, ran);
+  // The metrics of a candidate that would become the plan are computed beside its certification
+  // (kept if it certifies): the same call either way.
+  std::optional<types::PlanReport> best_metrics;
+  const auto metricsStep = [](double makespan) { return std::max(1e-3, makespan / 400.0); };
+  for (std::size_t k = 0; k < orders.size(); ++k) {
+    const std::vector<int>& order = orders[k];
     if (stopped || stopNow() || (first_wins && any)) break;
-    Pass pass = runOrder(scene, resources, order, out.nominal, bounds, options, deadline, clock, plan.report);
+    Pass pass = k < ran.size() && ran[k]
+                    ? std::move(passes[k])
+                    : runOrder(scene, resources, order, out.nominal, bounds, options, deadline, clock, plan.report);
     stats.addQueries("collision_map", pass.queries);
     stats.addQueries("delay_refinement", pass.refine_queries);
     if (pass.outcome == types::Outcome::GaveUp) {
@@ -226,8 +284,14 @@ TimeAdjustmentResult timeAdjust(fixed_paths::PlanContext& context) {
     for (Candidate& c : pass.finals) {
       if (stopNow()) break;
       certification::CertificationResult cert;
+      std::optional<types::PlanReport> metrics;
       if (options.certification.enabled) {
-        cert = certification::certifyTrajectories(world, c.trajs, certification);
+        const bool side = threads > 1 && (!any || c.makespan < best.makespan);
+        if (side) metrics.emplace();
+        parallelFor(2, side ? 2 : 1, [&](int task, int) {
+          if (task == 0) cert = certification::certifyTrajectories(world, c.trajs, certification);
+          if (task == 1 && side) types::fillTrajectoryMetrics(scene, c.trajs, *metrics, metricsStep(c.makespan));
+        });
         stats.addQueries("certification", cert.distance_queries);
       } else {
         cert.certified = true;
@@ -250,6 +314,7 @@ TimeAdjustmentResult timeAdjust(fixed_paths::PlanContext& context) {
       if (!any || c.makespan < best.makespan) {
         any = true;
         best = c;
+        best_metrics = std::move(metrics);
         plan.report.min_clearance_m = cert.min_clearance_m;
         plan.report.certified = options.certification.enabled;
         out.steps = pass.steps;
@@ -267,7 +332,11 @@ TimeAdjustmentResult timeAdjust(fixed_paths::PlanContext& context) {
     std::string method;
     for (const CoordinationStep& s : out.steps) method += (method.empty() ? "" : "+") + s.chosen.method;
     plan.report.method = (method.empty() ? "nominal" : method) + path_note;
-    types::fillTrajectoryMetrics(scene, plan.trajectories, plan.report, std::max(1e-3, best.makespan / 400.0));
+    if (best_metrics) {
+      types::copyTrajectoryMetrics(*best_metrics, plan.report);
+    } else {
+      types::fillTrajectoryMetrics(scene, plan.trajectories, plan.report, metricsStep(best.makespan));
+    }
     for (const tr::JointTrajectory& t : plan.trajectories) plan.report.start_delays_s.push_back(firstMotionTime(t));
   } else {
     const bool proved = failure == types::Outcome::Impossible;

@@ -272,6 +272,30 @@ void fillTrajectoryMetrics(const scene::Scene& scene, const trajectory::RobotTra
   }
 }
 
+void copyTrajectoryMetrics(const PlanReport& from, PlanReport& to) {
+  to.makespan_s = from.makespan_s;
+  to.joint_path_length = from.joint_path_length;
+  to.tip_path_length_m = from.tip_path_length_m;
+  to.peak_velocity_fraction = from.peak_velocity_fraction;
+  to.peak_acceleration_fraction = from.peak_acceleration_fraction;
+  to.integrated_squared_jerk = from.integrated_squared_jerk;
+  to.peak_jerk_fraction = from.peak_jerk_fraction;
+  to.interior_stops = from.interior_stops;
+  to.worst_tilt_deg = from.worst_tilt_deg;
+  to.worst_yaw_deg = from.worst_yaw_deg;
+}
+
+void addPhases(const std::vector<PhaseTime>& add, std::vector<PhaseTime>& into) {
+  for (const PhaseTime& a : add) {
+    auto it = std::find_if(into.begin(), into.end(), [&](const PhaseTime& p) { return p.phase == a.phase; });
+    if (it == into.end()) {
+      into.push_back(a);
+    } else {
+      it->seconds += a.seconds;
+    }
+  }
+}
+
 std::vector<double> planSampleTimes(const PlanResult& result, double dt) {
   if (!(dt > 0.0) || !std::isfinite(dt)) throw Error("dt: must be positive and finite, got " + formatValue(dt));
   std::vector<double> times;
@@ -299,6 +323,18 @@ long PlanStatistics::totalQueries() const {
   long n = 0;
   for (const PhaseQueries& p : distance_queries) n += p.queries;
   return n;
+}
+
+void PhaseClock::lapShared(PlanReport& report, const std::vector<PhaseTime>& parts) {
+  const auto now = Clock::now();
+  const double s = std::chrono::duration<double>(now - last_).count();
+  last_ = now;
+  double total = 0.0;
+  for (const PhaseTime& p : parts) total += p.seconds;
+  if (!(total > 0.0)) return;
+  std::vector<PhaseTime> scaled = parts;
+  for (PhaseTime& p : scaled) p.seconds *= s / total;
+  addPhases(scaled, report.phases);
 }
 
 void PhaseClock::lap(PlanReport& report, const std::string& phase) {

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <string>
+#include <vector>
 
 #include "multiarm/planning/types/plan_result.hpp"
 
@@ -17,6 +18,9 @@ class PhaseClock {
 
   /// Adds the time since the previous lap (or the start) to @p phase of @p report [s].
   void lap(PlanReport& report, const std::string& phase);
+  /// Splits the time since the previous lap among the phases of @p parts in their proportions
+  /// (work done side by side on other clocks, e.g. passes on several threads) [s].
+  void lapShared(PlanReport& report, const std::vector<PhaseTime>& parts);
   /// Restarts the lap (the time since the last lap is not counted to any phase).
   void skip() { last_ = Clock::now(); }
   /// Time since the clock was made [s].

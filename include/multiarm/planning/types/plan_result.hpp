@@ -145,5 +145,10 @@ std::vector<double> planSampleTimes(const PlanResult& result, double dt);
 /// @throws multiarm::Error when the count or a dof does not match the scene.
 void fillTrajectoryMetrics(const scene::Scene& scene, const trajectory::RobotTrajectories& trajectories,
                            PlanReport& report, double dt = 1e-3);
+/// Copies the figures fillTrajectoryMetrics fills from @p from to @p to (a report filled on
+/// another thread, beside other work).
+void copyTrajectoryMetrics(const PlanReport& from, PlanReport& to);
+/// Adds the phase times of @p add to @p into, phase by phase (a new phase at the end).
+void addPhases(const std::vector<PhaseTime>& add, std::vector<PhaseTime>& into);
 
 }  // namespace multiarm::planning::types
