@@ -36,7 +36,7 @@ class HelperPool {
   }
 
   // Runs @p job on an idle (or new) helper thread and returns at once; false (job not run) when
-  // none is idle and kMaxHelpers run already (helpers starved on a loaded machine pile up
+  // none is idle and maxHelpers() run already (helpers starved on a loaded machine pile up
   // otherwise). A loop's caller does every task no helper took, so it need not have any.
   bool run(std::function<void()> job) {
     Helper* h = nullptr;
@@ -45,7 +45,7 @@ class HelperPool {
       if (!idle_.empty()) {
         h = idle_.back();
         idle_.pop_back();
-      } else if (helpers_.size() >= kMaxHelpers) {
+      } else if (helpers_.size() >= maxHelpers()) {
         return false;
       } else {
         helpers_.push_back(std::make_unique<Helper>());
@@ -78,7 +78,12 @@ class HelperPool {
   }
 
  private:
-  static constexpr std::size_t kMaxHelpers = 64;
+  // Enough for a loop nested in another on every core; a loop on a loaded machine whose helpers
+  // have not woken up yet from the previous loop does its tasks itself rather than start more.
+  static std::size_t maxHelpers() {
+    static const std::size_t most = std::max<std::size_t>(8, 2 * std::thread::hardware_concurrency());
+    return most;
+  }
   struct Helper {
     std::mutex mutex;
     std::condition_variable wake;

@@ -456,4 +456,38 @@ std::vector<double> sampleTimes(const std::vector<double>& knots, double dt) {
   return merged;
 }
 
+double PiecewisePolynomial::position(double t, int& segment) const {
+  const int last = segmentCount() - 1;
+  int s = 0;
+  double x = 0.0;
+  if (t < knots_.front()) {
+    s = 0;
+  } else if (t >= knots_.back()) {
+    s = last;
+    x = segmentDuration(s);
+  } else {
+    // The segment segmentIndex(t) finds: knots_[s] <= t < knots_[s + 1], the last one from its start on.
+    s = std::clamp(segment, 0, last);
+    auto holds = [&](int k) {
+      return (k == 0 || knots_[static_cast<size_t>(k)] <= t) && (k == last || t < knots_[static_cast<size_t>(k) + 1]);
+    };
+    if (!holds(s)) {
+      if (s < last && holds(s + 1)) {
+        ++s;
+      } else if (s > 0 && holds(s - 1)) {
+        --s;
+      } else {
+        s = segmentIndex(t);
+      }
+    }
+    x = t - knots_[static_cast<size_t>(s)];
+  }
+  segment = s;
+  // derivative(t, 0)'s Horner, term for term.
+  const Eigen::VectorXd& c = coefficients_[static_cast<size_t>(s)];
+  double v = 0.0;
+  for (Eigen::Index k = c.size() - 1; k >= 0; --k) v = v * x + 1.0 * c[k];
+  return v;
+}
+
 }  // namespace multiarm::trajectory

@@ -16,6 +16,7 @@
 #include "multiarm/core/parallel.hpp"
 #include "multiarm/planning/plan.hpp"
 #include "multiarm/planning/time_adjustment/collision_map.hpp"
+#include "multiarm/planning/time_adjustment/time_adjustment.hpp"
 #include "multiarm/scene/scene.hpp"
 #include "support/test_support.hpp"
 
@@ -49,7 +50,7 @@ void expectIdentical(const types::PlanResult& a, const types::PlanResult& b) {
   }
 }
 
-TEST(Threads, PlansWithOneAndTwoThreadsAreIdentical) {
+TEST(Threads, PlansWithOneTwoAndThreeThreadsAreIdentical) {
   struct Case {
     const char* scene;
     const char* problem;
@@ -66,10 +67,86 @@ TEST(Threads, PlansWithOneAndTwoThreadsAreIdentical) {
     options.time_limit_s = 120.0;  // a property, not a timing: no deadline may cut either run short
     options.threads = 1;
     const types::PlanResult one = plan(s, c.problem, options);
-    options.threads = 2;
-    const types::PlanResult two = plan(s, c.problem, options);
     EXPECT_TRUE(one.solved()) << one.reason;
-    expectIdentical(one, two);
+    for (int threads : {2, 3}) {
+      options.threads = threads;
+      const types::PlanResult more = plan(s, c.problem, options);
+      expectIdentical(one, more);
+    }
+  }
+}
+
+// Every phase of time adjustment gives the same output for 1, 2 and 3 threads: the order, each
+// step's map (leaves, evaluations), both schedules (polylines, bit for bit), the queries per phase
+// and the report's metrics (computed beside the certification on more than one thread).
+TEST(Threads, EveryPhaseOfTimeAdjustmentIsTheSameForAnyThreadCount) {
+  struct Case {
+    const char* scene;
+    const char* problem;
+  };
+  for (const Case& c : {Case{"sand_pool.yaml", "crossing"}, Case{"thesis_robots.yaml", "crossing"},
+                        Case{"three_gantries.yaml", "three_way"}, Case{"gantry_row_4.yaml", "shift_east"},
+                        Case{"gantry_row_8.yaml", "shift_east"}}) {
+    SCOPED_TRACE(std::string(c.scene) + " " + c.problem);
+    const scene::Scene s = load(c.scene);
+    types::PlanOptions options;
+    options.time_limit_s = 120.0;  // no deadline may cut a run short
+    options.threads = 1;
+    const time_adjustment::TimeAdjustmentResult one = time_adjustment::timeAdjust(s, s.problem(c.problem), options);
+    ASSERT_TRUE(one.plan.solved()) << one.plan.reason;
+    ASSERT_FALSE(one.steps.empty());
+    for (int threads : {2, 3}) {
+      SCOPED_TRACE(std::to_string(threads) + " threads");
+      options.threads = threads;
+      const time_adjustment::TimeAdjustmentResult more = time_adjustment::timeAdjust(s, s.problem(c.problem), options);
+      expectIdentical(one.plan, more.plan);
+      EXPECT_EQ(one.order, more.order);
+      EXPECT_EQ(one.time_scale, more.time_scale);
+      ASSERT_EQ(one.steps.size(), more.steps.size());
+      for (std::size_t k = 0; k < one.steps.size(); ++k) {
+        const time_adjustment::CoordinationStep& a = one.steps[k];
+        const time_adjustment::CoordinationStep& b = more.steps[k];
+        EXPECT_EQ(a.robot, b.robot);
+        EXPECT_EQ(a.fixed, b.fixed);
+        ASSERT_EQ(a.map.has_value(), b.map.has_value());
+        if (a.map) {
+          EXPECT_EQ(a.map->evaluations(), b.map->evaluations());
+          ASSERT_EQ(a.map->leaves().size(), b.map->leaves().size());
+          for (std::size_t l = 0; l < a.map->leaves().size(); ++l) {
+            EXPECT_EQ(a.map->leaves()[l].i, b.map->leaves()[l].i);
+            EXPECT_EQ(a.map->leaves()[l].j, b.map->leaves()[l].j);
+            EXPECT_EQ(a.map->leaves()[l].size, b.map->leaves()[l].size);
+            EXPECT_EQ(a.map->leaves()[l].free, b.map->leaves()[l].free);
+          }
+        }
+        for (const auto& [x, y] : {std::pair{&a.delay, &b.delay}, std::pair{&a.space_time, &b.space_time},
+                                   std::pair{&a.chosen, &b.chosen}}) {
+          EXPECT_EQ(x->found, y->found);
+          EXPECT_EQ(x->method, y->method);
+          EXPECT_EQ(x->reason, y->reason);
+          EXPECT_EQ(x->makespan_s, y->makespan_s);
+          EXPECT_EQ(x->t, y->t);
+          EXPECT_EQ(x->tau1, y->tau1);
+          EXPECT_EQ(x->tau2, y->tau2);
+        }
+      }
+      const types::PlanReport& ra = one.plan.report;
+      const types::PlanReport& rb = more.plan.report;
+      EXPECT_EQ(ra.joint_path_length, rb.joint_path_length);
+      EXPECT_EQ(ra.tip_path_length_m, rb.tip_path_length_m);
+      EXPECT_EQ(ra.interior_stops, rb.interior_stops);
+      EXPECT_EQ(ra.worst_tilt_deg, rb.worst_tilt_deg);
+      EXPECT_EQ(ra.worst_yaw_deg, rb.worst_yaw_deg);
+      EXPECT_EQ(ra.peak_jerk_fraction, rb.peak_jerk_fraction);
+      EXPECT_EQ(ra.start_delays_s, rb.start_delays_s);
+      const auto& qa = one.plan.report.statistics.distance_queries;
+      const auto& qb = more.plan.report.statistics.distance_queries;
+      ASSERT_EQ(qa.size(), qb.size());
+      for (std::size_t q = 0; q < qa.size(); ++q) {
+        EXPECT_EQ(qa[q].phase, qb[q].phase);
+        EXPECT_EQ(qa[q].queries, qb[q].queries);
+      }
+    }
   }
 }
 
@@ -108,36 +185,54 @@ TEST(Threads, PlansMadeAtOnceAreThePlansMadeOneAtATime) {
   }
 }
 
+// Several threads build the map from 256 smaller tasks than the 16 groups of one thread (each
+// task seeded with its ancestors' evaluations): the leaves, the evaluation count and the work of
+// the distinct evaluations (here 1 + the squared distance's first decimal, varying per point) are
+// those of one thread, at several depths and with the interior test on and off.
 TEST(Threads, CollisionMapIsTheSameForAnyWorkerCount) {
   const scene::Scene s = load("sand_pool.yaml");
   const scene::Problem& p = s.problem("crossing");
-  auto build = [&](int threads) {
+  auto build = [&](int threads, int max_depth, int interior_depth) {
     std::vector<std::unique_ptr<collision::CollisionWorld>> worlds;
+    std::vector<long> work(static_cast<std::size_t>(threads), 0);
     for (int w = 0; w < threads; ++w) worlds.push_back(std::make_unique<collision::CollisionWorld>(s));
     time_adjustment::ClearanceFactory make = [&](int worker) -> time_adjustment::ClearanceFunction {
       collision::CollisionWorld* world = worlds[static_cast<std::size_t>(worker)].get();
-      return [&, world](double s1, double s2, double) {
+      long* counter = &work[static_cast<std::size_t>(worker)];
+      return [&, world, counter](double s1, double s2, double) {
         Eigen::VectorXd q = p.start;
         q.segment(0, 6) = p.start.segment(0, 6) + s1 * (p.goal.segment(0, 6) - p.start.segment(0, 6));
         q.segment(6, 6) = p.start.segment(6, 6) + s2 * (p.goal.segment(6, 6) - p.start.segment(6, 6));
-        return world->distance(q).robot_robot.distance - s.safetyDistance();
+        const double d = world->distance(q).robot_robot.distance;
+        *counter += 1 + static_cast<long>(std::fmod(d * d * 10.0, 10.0));
+        return d - s.safetyDistance();
       };
     };
     time_adjustment::CollisionMapRequest request;
-    request.max_depth = 6;
+    request.max_depth = max_depth;
+    request.interior_depth = interior_depth;
     request.threads = threads;
+    request.work = [&](int worker) { return work[static_cast<std::size_t>(worker)]; };
     return time_adjustment::CollisionMap::compute(make, time_adjustment::DisplacementBound::linear(6.0),
                                                   time_adjustment::DisplacementBound::linear(6.0), request);
   };
-  const time_adjustment::CollisionMap one = build(1), three = build(3);
-  EXPECT_FALSE(one.empty());
-  EXPECT_EQ(one.evaluations(), three.evaluations());
-  ASSERT_EQ(one.leaves().size(), three.leaves().size());
-  for (std::size_t k = 0; k < one.leaves().size(); ++k) {
-    EXPECT_EQ(one.leaves()[k].i, three.leaves()[k].i);
-    EXPECT_EQ(one.leaves()[k].j, three.leaves()[k].j);
-    EXPECT_EQ(one.leaves()[k].size, three.leaves()[k].size);
-    EXPECT_EQ(one.leaves()[k].free, three.leaves()[k].free);
+  for (const auto& [depth, interior] : {std::pair{6, 4}, std::pair{7, 3}, std::pair{5, 6}, std::pair{3, 2}}) {
+    SCOPED_TRACE("max_depth " + std::to_string(depth) + " interior_depth " + std::to_string(interior));
+    const time_adjustment::CollisionMap one = build(1, depth, interior);
+    EXPECT_FALSE(one.empty());
+    EXPECT_GT(one.work(), one.evaluations());
+    for (int threads : {2, 3}) {
+      const time_adjustment::CollisionMap more = build(threads, depth, interior);
+      EXPECT_EQ(one.evaluations(), more.evaluations());
+      EXPECT_EQ(one.work(), more.work());
+      ASSERT_EQ(one.leaves().size(), more.leaves().size());
+      for (std::size_t k = 0; k < one.leaves().size(); ++k) {
+        EXPECT_EQ(one.leaves()[k].i, more.leaves()[k].i);
+        EXPECT_EQ(one.leaves()[k].j, more.leaves()[k].j);
+        EXPECT_EQ(one.leaves()[k].size, more.leaves()[k].size);
+        EXPECT_EQ(one.leaves()[k].free, more.leaves()[k].free);
+      }
+    }
   }
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "multiarm/core/error.hpp"
@@ -355,4 +356,48 @@ TEST(PiecewisePolynomial, PointerHelpersMatchTheVectorHelpers) {
       }
     }
   }
+}
+
+// position(t, segment) is position(t) to the bit whatever the hint: times in order (the hint
+// moves forward), at random (it jumps), on the knots, before the start and after the end.
+TEST(PiecewisePolynomial, HintedPositionIsThePositionForAnyHint) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> coef(-3.0, 3.0), gap(0.01, 2.0);
+  long checked = 0, moved = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int segments = 1 + trial % 9;
+    std::vector<double> knots{coef(rng)};
+    std::vector<Eigen::VectorXd> coefficients;
+    for (int s = 0; s < segments; ++s) {
+      knots.push_back(knots.back() + gap(rng));
+      Eigen::VectorXd c(1 + (s + trial) % 6);
+      for (Eigen::Index k = 0; k < c.size(); ++k) c[k] = coef(rng);
+      coefficients.push_back(c);
+    }
+    const tr::PiecewisePolynomial p(knots, coefficients);
+    std::vector<double> times = knots;
+    std::uniform_real_distribution<double> when(p.startTime() - 0.5, p.endTime() + 0.5);
+    for (int k = 0; k < 60; ++k) times.push_back(when(rng));
+    times.push_back(std::nextafter(p.endTime(), -1e300));
+    times.push_back(std::nextafter(p.startTime(), 1e300));
+    std::vector<double> sorted = times;
+    std::sort(sorted.begin(), sorted.end());
+    for (const std::vector<double>* order : {&times, &sorted}) {
+      int hint = trial % 3 == 0 ? -5 : trial % 3 == 1 ? 1000 : 0;  // hints out of range are allowed too
+      for (double t : *order) {
+        const int before = hint;
+        const double v = p.position(t, hint), w = p.position(t);
+        ASSERT_EQ(std::memcmp(&v, &w, sizeof v), 0) << "t " << t << " trial " << trial;
+        ASSERT_GE(hint, 0);
+        ASSERT_LT(hint, p.segmentCount());
+        if (t >= p.startTime() && t < p.endTime()) {
+          ASSERT_EQ(hint, p.segmentIndex(t));
+        }
+        moved += hint != before;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 20000);
+  EXPECT_GT(moved, 2000);  // the hint was wrong often: the fallbacks were exercised
 }

@@ -50,7 +50,11 @@ class PiecewisePolynomial {
 
   /// The `order`-th time derivative at t (0 position, 1 velocity, 2 acceleration, 3 jerk...).
   double derivative(double t, int order) const;
-  double position(double t) const { return derivative(t, 0); }      ///< h(t)
+  double position(double t) const { return derivative(t, 0); }  ///< h(t)
+  /// h(t), the same value as position(t), starting the segment search at @p segment (a hint,
+  /// any value) and leaving there the segment used: a caller whose times move little between
+  /// calls (a map's neighbouring cells, samples in order) skips the binary search.
+  double position(double t, int& segment) const;
   double velocity(double t) const { return derivative(t, 1); }      ///< dh/dτ
   double acceleration(double t) const { return derivative(t, 2); }  ///< d²h/dτ²
   double jerk(double t) const { return derivative(t, 3); }          ///< d³h/dτ³

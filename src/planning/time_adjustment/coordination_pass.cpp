@@ -68,10 +68,11 @@ DisplacementBound groupBound(const scene::Scene& scene, const std::vector<int>& 
     const tr::JointTrajectory& traj = trajs[r];
     const Eigen::VectorXd pad = traj.peakAccelerations() * dt * dt;
     Eigen::VectorXd prev(robot.dof()), cur(robot.dof());
-    for (int j = 0; j < robot.dof(); ++j) prev[j] = traj.joint(j).position(0.0);
+    std::vector<int> hint(static_cast<std::size_t>(robot.dof()), 0);  // samples in order: the segment moves forward
+    for (int j = 0; j < robot.dof(); ++j) prev[j] = traj.joint(j).position(0.0, hint[static_cast<std::size_t>(j)]);
     double acc = 0.0;
     for (int k = 1; k <= kBoundSamples; ++k) {
-      for (int j = 0; j < robot.dof(); ++j) cur[j] = traj.joint(j).position(k * dt);
+      for (int j = 0; j < robot.dof(); ++j) cur[j] = traj.joint(j).position(k * dt, hint[static_cast<std::size_t>(j)]);
       acc += certification::robotMotionBoundForDelta(robot, (cur - prev).cwiseAbs() + pad);
       A[k] += acc;
       prev = cur;
@@ -147,13 +148,18 @@ Pass runOrder(const scene::Scene& scene, const PassResources& resources, const s
     auto clearanceFor = [&](int worker) -> ClearanceFunction {
       collision::CollisionWorld* world = resources.worlds[static_cast<std::size_t>(worker)];
       long* queries = &worker_queries[static_cast<std::size_t>(worker)];
-      return [&, world, queries, q = Eigen::VectorXd(q_base)](double s1, double s2, double needed) mutable {
+      // Each joint's last segment is the hint for the next query: neighbouring cells, mostly.
+      return [&, world, queries, q = Eigen::VectorXd(q_base),
+              hint = std::vector<int>(static_cast<std::size_t>(q_base.size()), 0)](double s1, double s2,
+                                                                                   double needed) mutable {
         for (int g : partners) {
           const scene::Robot& rb = scene.robots()[g];
-          for (int j = 0; j < rb.dof(); ++j) q[rb.offset + j] = current[g].joint(j).position(s1 * T1);
+          for (int j = 0; j < rb.dof(); ++j)
+            q[rb.offset + j] = current[g].joint(j).position(s1 * T1, hint[static_cast<std::size_t>(rb.offset + j)]);
         }
         const scene::Robot& rr = scene.robots()[robot];
-        for (int j = 0; j < rr.dof(); ++j) q[rr.offset + j] = nominal[robot].joint(j).position(s2 * T2);
+        for (int j = 0; j < rr.dof(); ++j)
+          q[rr.offset + j] = nominal[robot].joint(j).position(s2 * T2, hint[static_cast<std::size_t>(rr.offset + j)]);
         // The map is exactly "robot against each partner": one query per pair (robot masks), so
         // neither the fixed robots' clearance to each other (proved in earlier steps) nor robots
         // not yet scheduled (their own maps cover them) constrain it.

@@ -261,23 +261,37 @@ Schedule spaceTimeSchedule(const CollisionMap& map, const AxisTiming& axis1, con
   std::vector<std::uint8_t> move(cost.size(),
                                  0);  // 1 diagonal, 2 from left (axis 2 waits), 3 from below (axis 1 waits)
   cost[nidx(0, 0)] = 0.0;
+  // The loop below runs on every node (some 25 000 on the crossing): the steps' durations and a
+  // copy of the grid with a blocked border are made once, so it tests no bounds. Same arithmetic.
+  std::vector<double> d1s(static_cast<std::size_t>(N1) + 1, 0.0), d2s(static_cast<std::size_t>(N2) + 1, 0.0);
+  for (int i = 1; i <= N1; ++i) d1s[static_cast<std::size_t>(i)] = tau1(i) - tau1(i - 1);
+  for (int j = 1; j <= N2; ++j) d2s[static_cast<std::size_t>(j)] = tau2(j) - tau2(j - 1);
+  const std::size_t FW = static_cast<std::size_t>(N1) + 2;  // free[(j + 1) * FW + i + 1]: cellFree(i, j)
+  std::vector<std::uint8_t> free_cells(FW * (static_cast<std::size_t>(N2) + 2), 0);
+  for (int j = 0; j < N2; ++j)
+    for (int i = 0; i < N1; ++i) free_cells[(static_cast<std::size_t>(j) + 1) * FW + i + 1] = !blocked[idx(i, j)];
   for (int j = 0; j <= N2; ++j) {
+    // Rows j - 1 and j of the padded grid, so that row_below[i] is cellFree(i - 1, j - 1).
+    const std::uint8_t* row_below = &free_cells[static_cast<std::size_t>(j) * FW];
+    const std::uint8_t* row_here = &free_cells[(static_cast<std::size_t>(j) + 1) * FW];
+    const double d2 = d2s[static_cast<std::size_t>(j)];
     for (int i = 0; i <= N1; ++i) {
       if (i == 0 && j == 0) continue;
       double best = kInf;
       std::uint8_t how = 0;
-      if (i > 0 && j > 0 && cellFree(i - 1, j - 1)) {
-        const double d1 = tau1(i) - tau1(i - 1), d2 = tau2(j) - tau2(j - 1);
+      const double d1 = d1s[static_cast<std::size_t>(i)];
+      const bool free_diag = row_below[i] != 0;  // cellFree(i - 1, j - 1)
+      if (i > 0 && j > 0 && free_diag) {
         const bool ok = (axis1.adjustable || d2 <= d1 + 1e-12) && (axis2.adjustable || d1 <= d2 + 1e-12);
         const double c = cost[nidx(i - 1, j - 1)] + std::max(d1, d2);
         if (ok && c < best) best = c, how = 1;
       }
-      if (i > 0 && (axis2.adjustable || j == N2) && (cellFree(i - 1, j) || cellFree(i - 1, j - 1))) {
-        const double c = cost[nidx(i - 1, j)] + (tau1(i) - tau1(i - 1));
+      if (i > 0 && (axis2.adjustable || j == N2) && (row_here[i] != 0 || free_diag)) {
+        const double c = cost[nidx(i - 1, j)] + d1;
         if (c < best - 1e-12) best = c, how = 2;
       }
-      if (j > 0 && (axis1.adjustable || i == N1) && (cellFree(i, j - 1) || cellFree(i - 1, j - 1))) {
-        const double c = cost[nidx(i, j - 1)] + (tau2(j) - tau2(j - 1));
+      if (j > 0 && (axis1.adjustable || i == N1) && (row_below[i + 1] != 0 || free_diag)) {
+        const double c = cost[nidx(i, j - 1)] + d2;
         if (c < best - 1e-12) best = c, how = 3;
       }
       cost[nidx(i, j)] = best;
