@@ -5,11 +5,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <sstream>
 
 #include "multiarm/collision/collision_world.hpp"
 #include "multiarm/core/error.hpp"
+#include "multiarm/core/parallel.hpp"
 #include "multiarm/planning/certification/certification.hpp"
 #include "multiarm/planning/fixed_paths/profiled_paths.hpp"
 #include "multiarm/planning/ompl/planner_factory.hpp"
@@ -108,6 +112,7 @@ FixedPathsRequest fixedPathsRequest(const types::PlanOptions& options, int robot
   r.planner = options.planner;
   r.seed = options.seed;
   r.certification = options.certification;
+  r.certification.threads = resolveThreads(options.threads);  // the robots' paths side by side
   r.detour_time_limit_s = kDetourBudgetShare * options.time_limit_s / std::max(1, robot_count);
   return r;
 }
@@ -188,23 +193,54 @@ FixedPathsResult fixedPaths(collision::CollisionWorld& world, const scene::Probl
     out.reason = broken;
     return out;
   }
+  // Each robot's profiled path and its check against the static scene, independent of the other
+  // robots': made side by side on certification.threads threads (world copies), then taken in
+  // robot order below as one after the other would be (an error is raised at its robot's turn).
+  struct Profiled {
+    std::optional<FixedPath> path;
+    certification::CertificationResult check;
+    std::exception_ptr error;
+  };
+  auto profile = [&](collision::CollisionWorld& w, int r, Profiled& p) {
+    try {
+      std::string fallback;
+      FixedPath path(scene.robots()[static_cast<std::size_t>(r)].name,
+                     profiledTrajectory(scene, problem, r, request.profile, &fallback));
+      path.kind = fallback.empty() ? FixedPathKind::Profiled : FixedPathKind::RestAtKnots;
+      path.fallback_reason = std::move(fallback);
+      if (problem.arms[static_cast<std::size_t>(r)].tip_path.has_value()) path.kind = FixedPathKind::TipPath;
+      // The robot alone with the obstacles (the other robots are the coordination's business),
+      // in the plan's world: the others are outside the certification's robot mask.
+      if (request.certification.enabled)
+        p.check = certification::certifyRobotTrajectory(w, r, path.trajectory, certification);
+      p.path.emplace(std::move(path));
+    } catch (...) {
+      p.error = std::current_exception();
+    }
+  };
+  std::vector<Profiled> profiles(static_cast<std::size_t>(scene.robotCount()));
+  const int workers = std::clamp(certification.threads, 1, std::max(1, scene.robotCount()));
+  if (workers > 1) {
+    std::vector<std::unique_ptr<collision::CollisionWorld>> copies;
+    for (int w = 1; w < workers; ++w) copies.push_back(std::make_unique<collision::CollisionWorld>(world));
+    parallelFor(scene.robotCount(), workers, [&](int r, int worker) {
+      if (request.deadline.passed()) return;  // left to its turn below, which gives up
+      profile(worker == 0 ? world : *copies[static_cast<std::size_t>(worker - 1)], r,
+              profiles[static_cast<std::size_t>(r)]);
+    });
+  }
   for (int r = 0; r < scene.robotCount(); ++r) {
     if (request.deadline.passed()) return timedOut(scene.robots()[static_cast<std::size_t>(r)].name);
-    std::string fallback;
-    FixedPath path(scene.robots()[static_cast<std::size_t>(r)].name,
-                   profiledTrajectory(scene, problem, r, request.profile, &fallback));
-    path.kind = fallback.empty() ? FixedPathKind::Profiled : FixedPathKind::RestAtKnots;
-    path.fallback_reason = std::move(fallback);
+    Profiled& made = profiles[static_cast<std::size_t>(r)];
+    if (!made.path && !made.error) profile(world, r, made);
+    if (made.error) std::rethrow_exception(made.error);
+    FixedPath path = std::move(*made.path);
     const bool tip_path = problem.arms[static_cast<std::size_t>(r)].tip_path.has_value();
-    if (tip_path) path.kind = FixedPathKind::TipPath;
     if (!request.certification.enabled) {
       out.paths.push_back(std::move(path));
       continue;
     }
-    // The robot alone with the obstacles (the other robots are the coordination's business),
-    // in the plan's world: the others are outside the certification's robot mask.
-    const certification::CertificationResult profiled =
-        certification::certifyRobotTrajectory(world, r, path.trajectory, certification);
+    const certification::CertificationResult& profiled = made.check;
     out.distance_queries += profiled.distance_queries;
     if (profiled.timed_out) return timedOut(path.robot);
     if (profiled.collision_free) {

@@ -251,10 +251,9 @@ CollisionMap CollisionMap::compute(const ClearanceFactory& make, const Displacem
   std::size_t level_begin = 0;
   for (int depth = split; depth < task_depth; ++depth) {
     const std::size_t level_end = nodes.size();
+    // A few dozen evaluations: on this thread (a loop's join costs more on a loaded machine).
     std::vector<char> settled(level_end - level_begin, 1);
-    parallelFor(static_cast<int>(level_end - level_begin), workers, [&](int k, int worker) {
-      settled[static_cast<std::size_t>(k)] = runNode(nodes[level_begin + static_cast<std::size_t>(k)], worker, false);
-    });
+    for (std::size_t k = level_begin; k < level_end; ++k) settled[k - level_begin] = runNode(nodes[k], 0, false);
     for (std::size_t k = level_begin; k < level_end; ++k) {
       if (settled[k - level_begin]) continue;
       nodes[k].first_child = static_cast<int>(nodes.size());
