@@ -24,3 +24,4 @@ multiarm_add_test(tip_path_plan_test SOURCES fixed_paths/tip_path_plan_test.cpp 
 multiarm_add_test(gantry_row_test SOURCES gantry_row_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(threads_test SOURCES threads_test.cpp DEPENDS multiarm_planning)
 multiarm_add_test(interior_stops_test SOURCES types/interior_stops_test.cpp DEPENDS multiarm_planning)
+multiarm_add_test(tool_orientation_reuse_test SOURCES types/tool_orientation_reuse_test.cpp DEPENDS multiarm_planning)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <vector>
 
 #include "multiarm/core/error.hpp"
 #include "multiarm/kinematics/forward_kinematics.hpp"
@@ -117,11 +119,32 @@ ToolOrientationCheck checkToolOrientation(const scene::Scene& scene, const traje
       if (!robot.chain.dofJoints()[static_cast<std::size_t>(j)].prismatic) omega += peak[j];
     }
     const bool constrained = std::isfinite(robot.tool_tilt_tolerance) || std::isfinite(robot.tool_yaw_tolerance);
-    trajectory::JointState state;
+    // The tool's rotation is a function of the revolute joints alone (a prismatic joint's frame
+    // only adds a translation), bit for bit: while they hold the same values (a wrist at rest,
+    // e.g. all along the sand pool's plans) the orientation of the sample before is reused.
+    std::vector<int> revolute;
+    for (int j = 0; j < robot.dof(); ++j)
+      if (!robot.chain.dofJoints()[static_cast<std::size_t>(j)].prismatic) revolute.push_back(j);
+    Eigen::VectorXd q(robot.dof()), q_before(robot.dof());
+    bool have_before = false;
+    ToolOrientation o;
     const double t_end = std::max(end, traj.endTime());
     for (double t = traj.startTime();;) {
-      traj.evaluate(t, state);
-      const ToolOrientation o = toolOrientation(robot, state.positions, fk);
+      // The values JointTrajectory::evaluate gives (the same call per joint).
+      double v_unused = 0.0, a_unused = 0.0;
+      bool same = have_before;
+      for (int j : revolute) {
+        traj.joint(j).evaluate(t, q[j], v_unused, a_unused);
+        same = same && std::memcmp(&q[j], &q_before[j], sizeof(double)) == 0;
+      }
+      if (!same) {
+        for (int j = 0; j < robot.dof(); ++j)
+          if (robot.chain.dofJoints()[static_cast<std::size_t>(j)].prismatic)
+            traj.joint(j).evaluate(t, q[j], v_unused, a_unused);
+        o = toolOrientation(robot, q, fk);
+        q_before = q;
+        have_before = true;
+      }
       const double yaw = std::abs(headingChange(start_heading, o.heading));
       if (o.tilt > stats.worst_tilt) stats.worst_tilt = o.tilt, stats.worst_tilt_time = t;
       if (yaw > stats.worst_yaw) stats.worst_yaw = yaw, stats.worst_yaw_time = t;
