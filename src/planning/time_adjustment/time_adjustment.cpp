@@ -1,5 +1,7 @@
 #include "multiarm/planning/time_adjustment/time_adjustment.hpp"
 
+#include "coordination_pass.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -7,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 #include "multiarm/collision/collision_world.hpp"
@@ -28,49 +31,7 @@ namespace tr = multiarm::trajectory;
 
 namespace {
 
-constexpr int kBoundSamples = 256;  // samples of a displacement bound along a path
-constexpr int kRefineCells = 8;
-constexpr int kAllOrdersUpTo = 4;  // default priority: every order up to this many robots     // delay refinement
-                                   // searches this many map cells below the map's delay
-
-// A(s), s = t / T: displacement bound of the robots in @p group following @p trajs over [0, T].
-// Between samples δ apart a joint moves at most |Δq| + â δ² (â its peak acceleration).
-DisplacementBound groupBound(const scene::Scene& scene, const std::vector<int>& group,
-                             const tr::RobotTrajectories& trajs, double T) {
-  std::vector<double> A(kBoundSamples + 1, 0.0);
-  const double dt = T / kBoundSamples;
-  for (int r : group) {
-    const scene::Robot& robot = scene.robots()[r];
-    const tr::JointTrajectory& traj = trajs[r];
-    const Eigen::VectorXd pad = traj.peakAccelerations() * dt * dt;
-    Eigen::VectorXd prev(robot.dof()), cur(robot.dof());
-    for (int j = 0; j < robot.dof(); ++j) prev[j] = traj.joint(j).position(0.0);
-    double acc = 0.0;
-    for (int k = 1; k <= kBoundSamples; ++k) {
-      for (int j = 0; j < robot.dof(); ++j) cur[j] = traj.joint(j).position(k * dt);
-      acc += certification::robotMotionBoundForDelta(robot, (cur - prev).cwiseAbs() + pad);
-      A[k] += acc;
-      prev = cur;
-    }
-  }
-  return DisplacementBound::fromSamples(std::move(A));
-}
-
-double endTime(const std::vector<int>& group, const tr::RobotTrajectories& trajs) {
-  double T = 0.0;
-  for (int r : group) T = std::max(T, trajs[r].endTime());
-  return T;
-}
-
-// The trajectory of a robot whose nominal trajectory runs on the timing polyline (t, tau).
-tr::JointTrajectory retimed(const tr::JointTrajectory& nominal, const std::vector<double>& t,
-                            const std::vector<double>& tau, double window) {
-  const tr::PiecewisePolynomial timing = smoothTiming(t, tau, window);
-  std::vector<tr::PiecewisePolynomial> joints;
-  joints.reserve(nominal.dof());
-  for (int j = 0; j < nominal.dof(); ++j) joints.push_back(composeTiming(nominal.joint(j), timing));
-  return tr::JointTrajectory(std::move(joints));
-}
+constexpr int kAllOrdersUpTo = 4;  // default priority: every order up to this many robots
 
 // First time any joint leaves its start value [s].
 double firstMotionTime(const tr::JointTrajectory& traj) {
@@ -80,242 +41,6 @@ double firstMotionTime(const tr::JointTrajectory& traj) {
       if (c.size() > 1 && c.tail(c.size() - 1).cwiseAbs().maxCoeff() > 1e-12) return traj.joint(j).segmentStart(s);
     }
   return traj.endTime();
-}
-
-struct Candidate {
-  Schedule schedule;
-  tr::RobotTrajectories trajs;  // all robots, scene order
-  double makespan = 0.0;
-  double scale = 1.0;
-};
-
-tr::TimeScalingRequest limitsOf(const scene::Robot& robot) {
-  tr::TimeScalingRequest req;
-  req.max_velocity = robot.velocity;
-  req.max_acceleration = robot.acceleration;
-  return req;
-}
-
-// Uniform slow-down of the scheduled robots when the retiming broke an acceleration limit.
-void scaleToLimits(const scene::Scene& scene, const std::vector<int>& scheduled, Candidate& c) {
-  double k = 1.0;
-  for (int r : scheduled) k = std::max(k, tr::requiredUniformFactor(c.trajs[r], limitsOf(scene.robots()[r])));
-  if (k > 1.0 + 1e-12) {
-    k *= 1.0 + 1e-9;  // land strictly inside the limits
-    for (int r : scheduled) c.trajs[r] = c.trajs[r].timeScaled(k);
-    c.scale = k;
-  }
-  c.makespan = endTime(scheduled, c.trajs);
-}
-
-std::string robotList(const scene::Scene& scene, const std::vector<int>& robots) {
-  std::string s;
-  for (int r : robots) s += (s.empty() ? "" : ", ") + scene.robots()[r].name;
-  return s;
-}
-
-// One full prioritized pass with a given order. Returns the candidates of the last step
-// sorted by makespan (the earlier steps keep their shortest candidate), or a reason.
-struct Pass {
-  // Done: finals holds the candidates. Impossible: a step's map admits no schedule for this order
-  // (reason). GaveUp: the deadline passed, the pass proves nothing (reason says where).
-  types::Outcome outcome = types::Outcome::Impossible;
-  std::string reason;
-  std::vector<CoordinationStep> steps;
-  std::vector<Candidate> finals;  // candidates for the whole set, best first
-  long queries = 0;               // collision maps
-  long refine_queries = 0;        // delay refinement
-};
-
-// What a pass shares: the workers' collision worlds (worker 0 is the plan's own) and which robot
-// pairs can interact at all (swept_bounds.hpp); `interacts` empty: every pair may.
-struct PassResources {
-  std::vector<collision::CollisionWorld*> worlds;
-  std::vector<std::vector<bool>> interacts;
-  bool mayInteract(int a, int b) const { return interacts.empty() || interacts[a][b]; }
-};
-
-Pass runOrder(const scene::Scene& scene, const PassResources& resources, const std::vector<int>& order,
-              const tr::RobotTrajectories& nominal, const std::vector<DisplacementBound>& nominal_bounds,
-              const types::PlanOptions& options, const types::Deadline& deadline, types::PhaseClock& clock,
-              types::PlanReport& report) {
-  Pass pass;
-  // Each phase of a step starts only within the time limit.
-  auto timedOut = [&](const std::string& phase) {
-    if (!deadline.passed()) return false;
-    pass.outcome = types::Outcome::GaveUp;
-    pass.reason = types::timeLimitReason(deadline, phase);
-    return true;
-  };
-  const types::TimeAdjustmentOptions& ta = options.time_adjustment;
-  const int n = scene.robotCount();
-  Eigen::VectorXd q_base = Eigen::VectorXd::Zero(scene.totalDof());
-  for (int r = 0; r < n; ++r)
-    q_base.segment(scene.robots()[r].offset, scene.robots()[r].dof()) = nominal[r].evaluate(0.0).positions;
-
-  tr::RobotTrajectories current = nominal;
-  std::vector<int> scheduled{order[0]};
-  for (std::size_t k = 1; k < order.size(); ++k) {
-    const int robot = order[k];
-    const bool pair = k == 1;
-    CoordinationStep step;
-    step.robot = robot;
-    step.fixed = scheduled;
-
-    // ---- pruning: only the scheduled robots whose swept volumes come near this robot's can
-    // meet it, whatever the timings; with none there is nothing to coordinate (no map).
-    std::vector<int> partners;
-    for (int g : scheduled)
-      if (resources.mayInteract(g, robot)) partners.push_back(g);
-    std::vector<int> now_scheduled = scheduled;
-    now_scheduled.push_back(robot);
-    if (partners.empty()) {
-      step.chosen.found = true;
-      step.chosen.method = "free";
-      step.chosen.reason = "no scheduled robot's swept volume comes within the safety distance";
-      pass.steps.push_back(std::move(step));
-      scheduled = now_scheduled;
-      if (k + 1 == order.size()) {
-        Candidate c;
-        c.trajs = current;
-        c.makespan = endTime(now_scheduled, c.trajs);
-        pass.finals.push_back(std::move(c));
-      }
-      continue;
-    }
-    step.fixed = partners;
-    const double T1 = endTime(partners, current), T2 = nominal[robot].endTime();
-    step.axis1 = {T1, pair};
-    step.axis2 = {T2, true};
-
-    // ---- collision map: the partners along their (fixed or nominal) timing vs the robot's path
-    const DisplacementBound b1 = pair ? nominal_bounds[order[0]] : groupBound(scene, partners, current, T1);
-    const DisplacementBound& b2 = nominal_bounds[robot];
-    const double safety = scene.safetyDistance();
-    std::vector<long> worker_queries(resources.worlds.size(), 0);
-    auto clearanceFor = [&](int worker) -> ClearanceFunction {
-      collision::CollisionWorld* world = resources.worlds[static_cast<std::size_t>(worker)];
-      long* queries = &worker_queries[static_cast<std::size_t>(worker)];
-      return [&, world, queries, q = Eigen::VectorXd(q_base)](double s1, double s2, double needed) mutable {
-        for (int g : partners) {
-          const scene::Robot& rb = scene.robots()[g];
-          for (int j = 0; j < rb.dof(); ++j) q[rb.offset + j] = current[g].joint(j).position(s1 * T1);
-        }
-        const scene::Robot& rr = scene.robots()[robot];
-        for (int j = 0; j < rr.dof(); ++j) q[rr.offset + j] = nominal[robot].joint(j).position(s2 * T2);
-        // The map is exactly "robot against each partner": one query per pair (robot masks), so
-        // neither the fixed robots' clearance to each other (proved in earlier steps) nor robots
-        // not yet scheduled (their own maps cover them) constrain it.
-        collision::DistanceRequest req;
-        req.self = false;
-        req.obstacles = false;
-        req.cap = safety + std::max(needed, 0.0);
-        double d = std::numeric_limits<double>::infinity();
-        for (int g : partners) {
-          req.robots = (std::uint64_t{1} << robot) | (std::uint64_t{1} << g);
-          ++*queries;
-          d = std::min(d, world->distance(q, req).robot_robot.distance);
-          if (d - safety <= 0.0) break;
-        }
-        return d - safety;
-      };
-    };
-    auto takeQueries = [&]() {
-      long sum = 0;
-      for (long& n : worker_queries) sum += n, n = 0;
-      return sum;
-    };
-    CollisionMapRequest mreq;
-    mreq.max_depth = ta.map_depth;
-    mreq.deadline = deadline;
-    mreq.threads = static_cast<int>(resources.worlds.size());
-    if (timedOut("the collision map of " + scene.robots()[robot].name)) return pass;
-    step.map.emplace(CollisionMap::compute(clearanceFor, b1, b2, mreq));
-    pass.queries += takeQueries();
-    clock.lap(report, "collision_map");
-    if (step.map->timed_out()) {
-      timedOut("the collision map of " + scene.robots()[robot].name);
-      return pass;
-    }
-    const ClearanceFunction clearance = clearanceFor(0);  // the sequential steps' evaluations
-
-    // ---- schedules
-    const bool want_delay = ta.schedule != types::ScheduleMethod::SpaceTime;
-    const bool want_st = ta.schedule != types::ScheduleMethod::MinimumDelay;
-    if (want_delay) {
-      step.delay = minimumDelaySchedule(*step.map, step.axis1, step.axis2);
-      if (ta.delay_refinement_steps > 0)
-        step.delay = refineDelay(step.delay, step.axis1, step.axis2, step.map->resolution(), clearance, b1, b2,
-                                 ta.delay_refinement_steps, kRefineCells);
-      pass.refine_queries += takeQueries();
-    }
-    // Smoothing window: long enough to stop from the nominal speed at the acceleration limit.
-    SpaceTimeRequest sreq;
-    double window = 0.0;
-    if (want_st) {
-      const double h = std::min(T1, T2) / step.map->resolution();
-      if (ta.smoothing_cells > 0) {
-        sreq.margin_cells = ta.smoothing_cells;
-      } else {
-        double stop = 0.0;
-        std::vector<int> movers{robot};
-        if (pair) movers.push_back(order[0]);
-        for (int r : movers) {
-          const Eigen::VectorXd pv = nominal[r].peakVelocities();
-          for (int j = 0; j < pv.size(); ++j) stop = std::max(stop, pv[j] / scene.robots()[r].acceleration[j]);
-        }
-        sreq.margin_cells = std::clamp(static_cast<int>(std::ceil(2.0 * stop / h)), 1, 64);
-      }
-      window = sreq.margin_cells * h;
-      step.space_time = spaceTimeSchedule(*step.map, step.axis1, step.axis2, sreq);
-    }
-    clock.lap(report, "schedule");
-    if (timedOut("the schedules of " + scene.robots()[robot].name)) return pass;
-
-    // ---- candidates: retime, smooth, scale
-    std::vector<Candidate> cands;
-    for (const Schedule* s : {&step.delay, &step.space_time}) {
-      if (!s->found) continue;
-      // Smoothing and scaling only lengthen a schedule: skip one that cannot beat a candidate.
-      if (!cands.empty() && s->makespan_s >= cands.front().makespan) continue;
-      Candidate c;
-      c.schedule = *s;
-      c.trajs = current;
-      const double w = s == &step.space_time ? window : 0.0;
-      c.trajs[robot] = retimed(nominal[robot], s->t, s->tau2, w);
-      if (pair) c.trajs[order[0]] = retimed(nominal[order[0]], s->t, s->tau1, w);
-      scaleToLimits(scene, now_scheduled, c);
-      cands.push_back(std::move(c));
-    }
-    clock.lap(report, "smoothing");
-    if (timedOut("the smoothing of " + scene.robots()[robot].name + "'s schedule")) return pass;
-    if (cands.empty()) {
-      pass.reason = step.delay.found || !want_delay ? step.space_time.reason : step.delay.reason;
-      if (pass.reason.empty()) pass.reason = step.delay.reason;
-      pass.reason = "no schedule of " + scene.robots()[robot].name + " against " + robotList(scene, scheduled) + ": " +
-                    pass.reason;
-      pass.steps.push_back(std::move(step));
-      return pass;
-    }
-    std::stable_sort(cands.begin(), cands.end(),
-                     [](const Candidate& a, const Candidate& b) { return a.makespan < b.makespan; });
-    step.chosen = cands.front().schedule;
-    pass.steps.push_back(std::move(step));
-    scheduled = now_scheduled;
-    if (k + 1 == order.size()) {
-      pass.finals = std::move(cands);
-    } else {
-      current = cands.front().trajs;
-    }
-  }
-  if (order.size() == 1) {
-    Candidate c;
-    c.trajs = nominal;
-    c.makespan = nominal[order[0]].endTime();
-    pass.finals.push_back(std::move(c));
-  }
-  pass.outcome = types::Outcome::Done;
-  return pass;
 }
 
 std::vector<std::vector<int>> ordersToTry(const scene::Scene& scene, const types::PlanOptions& options) {
@@ -338,6 +63,42 @@ std::vector<std::vector<int>> ordersToTry(const scene::Scene& scene, const types
   return orders;
 }
 
+// The passes of @p orders side by side when there are several worlds: one pass per thread, on that
+// thread's world (its maps then on one thread; a pass's result does not depend on the threads its
+// maps are built on, and passes share nothing but read-only inputs). Each runs on its own clock;
+// their phase times, scaled to the wall time the loop took, go to @p report. With one world, one
+// after the other on @p clock. A pass whose turn comes after the deadline is not run (ran[k] 0).
+std::vector<Pass> runOrders(const scene::Scene& scene, const PassResources& resources,
+                            const std::vector<std::vector<int>>& orders, const tr::RobotTrajectories& nominal,
+                            const std::vector<DisplacementBound>& bounds, const types::PlanOptions& options,
+                            const types::Deadline& deadline, types::PhaseClock& clock, types::PlanReport& report,
+                            std::vector<char>& ran) {
+  const std::size_t count = orders.size();
+  std::vector<Pass> passes(count);
+  ran.assign(count, 0);
+  if (resources.worlds.size() <= 1 || count <= 1) {
+    for (std::size_t k = 0; k < count; ++k) {
+      if (deadline.passed()) break;
+      passes[k] = runOrder(scene, resources, orders[k], nominal, bounds, options, deadline, clock, report);
+      ran[k] = 1;
+    }
+    return passes;
+  }
+  std::vector<types::PlanReport> parts(count);
+  parallelFor(static_cast<int>(count), static_cast<int>(resources.worlds.size()), [&](int k, int worker) {
+    if (deadline.passed()) return;
+    PassResources own{{resources.worlds[static_cast<std::size_t>(worker)]}, resources.interacts};
+    types::PhaseClock pass_clock;
+    const std::size_t i = static_cast<std::size_t>(k);
+    passes[i] = runOrder(scene, own, orders[i], nominal, bounds, options, deadline, pass_clock, parts[i]);
+    ran[i] = 1;
+  });
+  std::vector<types::PhaseTime> phases;
+  for (const types::PlanReport& part : parts) types::addPhases(part.phases, phases);
+  clock.lapShared(report, phases);
+  return passes;
+}
+
 // Leaders first, for more robots than every order is tried for: for each pair that can interact,
 // its map on the nominal paths (minimum delay at the map's resolution) says which of the two must
 // wait for the other; the order is a topological order of "waits for" (the lowest index first
@@ -354,18 +115,25 @@ std::vector<int> leadersFirst(const scene::Scene& scene, const PassResources& re
   quick.time_adjustment.delay_refinement_steps = 0;
   std::vector<std::vector<int>> after(n);  // after[a]: robots that must come after a
   std::vector<int> before(n, 0);           // robots that must come first
+  std::vector<std::vector<int>> pairs;
   for (int a = 0; a < n; ++a)
-    for (int b = a + 1; b < n; ++b) {
-      if (!resources.mayInteract(a, b) || deadline.passed()) continue;
-      const Pass pair = runOrder(scene, resources, {a, b}, nominal, bounds, quick, deadline, clock, report);
-      queries += pair.queries;
-      if (pair.steps.empty() || !pair.steps.front().delay.found) continue;
-      const int delayed = pair.steps.front().delay.delayed_axis;  // 0: a waits, 1: b waits
-      if (delayed < 0 || !(pair.steps.front().delay.delay_s > 0.0)) continue;
-      const int first = delayed == 0 ? b : a, second = delayed == 0 ? a : b;
-      after[first].push_back(second);
-      ++before[second];
-    }
+    for (int b = a + 1; b < n; ++b)
+      if (resources.mayInteract(a, b)) pairs.push_back({a, b});
+  std::vector<char> ran;
+  const std::vector<Pass> maps =
+      runOrders(scene, resources, pairs, nominal, bounds, quick, deadline, clock, report, ran);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (!ran[k]) continue;
+    const int a = pairs[k][0], b = pairs[k][1];
+    const Pass& pair = maps[k];
+    queries += pair.queries;
+    if (pair.steps.empty() || !pair.steps.front().delay.found) continue;
+    const int delayed = pair.steps.front().delay.delayed_axis;  // 0: a waits, 1: b waits
+    if (delayed < 0 || !(pair.steps.front().delay.delay_s > 0.0)) continue;
+    const int first = delayed == 0 ? b : a, second = delayed == 0 ? a : b;
+    after[first].push_back(second);
+    ++before[second];
+  }
   std::vector<int> order;
   std::vector<bool> placed(n, false);
   while (static_cast<int>(order.size()) < n) {
@@ -480,9 +248,23 @@ TimeAdjustmentResult timeAdjust(fixed_paths::PlanContext& context) {
     orders.erase(std::remove(orders.begin(), orders.end(), leaders), orders.end());
     orders.insert(orders.begin(), std::move(leaders));
   }
-  for (const std::vector<int>& order : orders) {
+  // Every order is tried (up to kAllOrdersUpTo robots): with several threads their passes run side
+  // by side first, then are certified in order as below. Beyond, the first order that certifies
+  // wins, so one pass at a time (its maps on every thread).
+  std::vector<Pass> passes;
+  std::vector<char> ran;
+  if (!first_wins && threads > 1 && orders.size() > 1)
+    passes = runOrders(scene, resources, orders, out.nominal, bounds, options, deadline, clock, plan.report, ran);
+  // The metrics of a candidate that would become the plan are computed beside its certification
+  // (kept if it certifies): the same call either way.
+  std::optional<types::PlanReport> best_metrics;
+  const auto metricsStep = [](double makespan) { return std::max(1e-3, makespan / 400.0); };
+  for (std::size_t k = 0; k < orders.size(); ++k) {
+    const std::vector<int>& order = orders[k];
     if (stopped || stopNow() || (first_wins && any)) break;
-    Pass pass = runOrder(scene, resources, order, out.nominal, bounds, options, deadline, clock, plan.report);
+    Pass pass = k < ran.size() && ran[k]
+                    ? std::move(passes[k])
+                    : runOrder(scene, resources, order, out.nominal, bounds, options, deadline, clock, plan.report);
     stats.addQueries("collision_map", pass.queries);
     stats.addQueries("delay_refinement", pass.refine_queries);
     if (pass.outcome == types::Outcome::GaveUp) {
@@ -502,8 +284,14 @@ TimeAdjustmentResult timeAdjust(fixed_paths::PlanContext& context) {
     for (Candidate& c : pass.finals) {
       if (stopNow()) break;
       certification::CertificationResult cert;
+      std::optional<types::PlanReport> metrics;
       if (options.certification.enabled) {
-        cert = certification::certifyTrajectories(world, c.trajs, certification);
+        const bool side = threads > 1 && (!any || c.makespan < best.makespan);
+        if (side) metrics.emplace();
+        parallelFor(2, side ? 2 : 1, [&](int task, int) {
+          if (task == 0) cert = certification::certifyTrajectories(world, c.trajs, certification);
+          if (task == 1 && side) types::fillTrajectoryMetrics(scene, c.trajs, *metrics, metricsStep(c.makespan));
+        });
         stats.addQueries("certification", cert.distance_queries);
       } else {
         cert.certified = true;
@@ -526,6 +314,7 @@ TimeAdjustmentResult timeAdjust(fixed_paths::PlanContext& context) {
       if (!any || c.makespan < best.makespan) {
         any = true;
         best = c;
+        best_metrics = std::move(metrics);
         plan.report.min_clearance_m = cert.min_clearance_m;
         plan.report.certified = options.certification.enabled;
         out.steps = pass.steps;
@@ -543,7 +332,11 @@ TimeAdjustmentResult timeAdjust(fixed_paths::PlanContext& context) {
     std::string method;
     for (const CoordinationStep& s : out.steps) method += (method.empty() ? "" : "+") + s.chosen.method;
     plan.report.method = (method.empty() ? "nominal" : method) + path_note;
-    types::fillTrajectoryMetrics(scene, plan.trajectories, plan.report, std::max(1e-3, best.makespan / 400.0));
+    if (best_metrics) {
+      types::copyTrajectoryMetrics(*best_metrics, plan.report);
+    } else {
+      types::fillTrajectoryMetrics(scene, plan.trajectories, plan.report, metricsStep(best.makespan));
+    }
     for (const tr::JointTrajectory& t : plan.trajectories) plan.report.start_delays_s.push_back(firstMotionTime(t));
   } else {
     const bool proved = failure == types::Outcome::Impossible;
