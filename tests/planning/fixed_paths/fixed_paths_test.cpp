@@ -111,12 +111,16 @@ TEST(FixedPaths, OneRobotInThePlanWorldCertifiesAsInItsOwnWorld) {
       EXPECT_EQ(a.time_steps, b.time_steps);
       EXPECT_DOUBLE_EQ(a.min_clearance_m, b.min_clearance_m);
       EXPECT_EQ(std::isnan(a.first_violation_time_s), std::isnan(b.first_violation_time_s));
-      if (!b.collision_free) EXPECT_DOUBLE_EQ(a.first_violation_time_s, b.first_violation_time_s);
+      if (!b.collision_free) {
+        EXPECT_DOUBLE_EQ(a.first_violation_time_s, b.first_violation_time_s);
+      }
       EXPECT_EQ(a.violation, b.violation);
       hit = hit || !b.collision_free;
     }
     // The premise of the portal cell: its loader hits the press (a failing verdict is compared too).
-    if (name == "transfer") EXPECT_TRUE(hit);
+    if (name == "transfer") {
+      EXPECT_TRUE(hit);
+    }
   }
   mc::CollisionWorld world(portalCell());
   EXPECT_THROW(mp::certification::certifyRobotTrajectory(
