@@ -7,6 +7,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -48,9 +49,15 @@ class HelperPool {
       } else if (helpers_.size() >= maxHelpers()) {
         return false;
       } else {
-        helpers_.push_back(std::make_unique<Helper>());
-        h = helpers_.back().get();
-        h->thread = std::thread([this, h] { loop(*h); });
+        auto helper = std::make_unique<Helper>();
+        h = helper.get();
+        // A thread that cannot start leaves no helper behind: the caller does the tasks itself.
+        try {
+          h->thread = std::thread([this, h] { loop(*h); });
+        } catch (const std::system_error&) {
+          return false;
+        }
+        helpers_.push_back(std::move(helper));
       }
     }
     {
@@ -125,20 +132,24 @@ struct Loop {
   const std::function<void(int, int)>* task;  // only called for a task taken, so never after the return
   std::atomic<int> next{0};
   std::atomic<int> done{0};
-  std::atomic<bool> failed{false};
+  // The lowest task that failed (count: none). Only tasks above it are skipped, so the error
+  // rethrown — the lowest failing task's — is the same for any thread count and timing.
+  std::atomic<int> first_failed{count};
   std::vector<std::exception_ptr> errors;
   std::mutex mutex;
   std::condition_variable finished;
 
   void run(int worker) {
     for (int i = next.fetch_add(1); i < count; i = next.fetch_add(1)) {
-      // After a failure the tasks not yet started are skipped: the call fails anyway.
-      if (!failed.load()) {
+      // After a failure the tasks above it not yet started are skipped: the call fails anyway.
+      if (i < first_failed.load()) {
         try {
           (*task)(i, worker);
         } catch (...) {
           errors[static_cast<std::size_t>(i)] = std::current_exception();
-          failed.store(true);
+          int seen = first_failed.load();
+          while (i < seen && !first_failed.compare_exchange_weak(seen, i)) {
+          }
         }
       }
       if (done.fetch_add(1) + 1 == count) {

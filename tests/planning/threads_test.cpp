@@ -246,13 +246,19 @@ TEST(Threads, ParallelForRunsEachTaskOnceAndRethrowsTheFirstFailure) {
     });
     for (const auto& h : hits) EXPECT_EQ(h.load(), 1);
   }
-  try {
-    parallelFor(10, 1, [](int i, int) {
-      if (i >= 3) throw Error("task " + std::to_string(i));
-    });
-    ADD_FAILURE() << "no exception";
-  } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "task 3");
+  // The lowest failing task's error, for any thread count and timing (tasks above a failure
+  // may be skipped, tasks below it never are).
+  for (int threads : {1, 2, 7}) {
+    for (int round = 0; round < 50; ++round) {
+      try {
+        parallelFor(40, threads, [](int i, int) {
+          if (i >= 3) throw Error("task " + std::to_string(i));
+        });
+        ADD_FAILURE() << "no exception";
+      } catch (const Error& e) {
+        EXPECT_STREQ(e.what(), "task 3") << threads << " threads";
+      }
+    }
   }
   EXPECT_EQ(resolveThreads(3), 3);
   EXPECT_GE(resolveThreads(0), 1);

@@ -76,7 +76,11 @@ class Stepper {
     for (const auto& [kind, distance] : kinds) {
       const double margin = distance - kind->limit;
       if (!(margin >= request_.min_margin)) return -1.0;  // also catches NaN
-      if (kind->bound > 0.0) rho = std::min(rho, margin / kind->bound);
+      if (kind->bound != 0.0) {
+        const double r = margin / kind->bound;
+        if (!(r >= 0.0)) return -1.0;  // a NaN bound bounds nothing
+        rho = std::min(rho, r);
+      }
     }
     return rho;
   }
@@ -246,7 +250,8 @@ class Coverage {
     }
     const double margin = distance - p.limit;
     if (!(margin >= request_.min_margin)) return -1.0;  // also catches NaN
-    return p.bound > 0.0 ? margin / p.bound : kInf;
+    const double rho = p.bound == 0.0 ? kInf : margin / p.bound;
+    return rho >= 0.0 ? rho : -1.0;  // a NaN bound bounds nothing
   }
 
   collision::CollisionWorld& world_;
@@ -278,6 +283,16 @@ SegmentCertificationResult certifySegment(collision::CollisionWorld& world, cons
                                           const Eigen::Ref<const Eigen::VectorXd>& qb,
                                           const SegmentCertificationRequest& request) {
   checkRequest(request);
+  // A NaN or infinite joint value has no pose: the world would drop its pairs, not block them.
+  for (const auto& [q, name] :
+       {std::pair<const Eigen::Ref<const Eigen::VectorXd>*, const char*>{&qa, "start qa"}, {&qb, "end qb"}}) {
+    for (Eigen::Index i = 0; i < q->size(); ++i) {
+      if (!std::isfinite((*q)[i])) {
+        throw Error(std::string("certifySegment: the segment's ") + name + " has a non-finite joint value at index " +
+                    std::to_string(i) + " (" + formatValue((*q)[i]) + ")");
+      }
+    }
+  }
   SegmentCertificationResult result;
 
   auto stop = [&](double rho, double s, double last_free) {

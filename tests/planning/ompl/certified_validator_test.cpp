@@ -367,6 +367,26 @@ TEST(CertifiedSegment, RejectsBadRequests) {
       EXPECT_NE(what.find(std::to_string(a.size() == 12 ? b.size() : a.size())), std::string::npos) << what;
     }
   }
+  // A NaN or infinite joint value at either end (the world would pose no shape there): an
+  // error naming the end and the index, in both modes, never "free".
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    for (const bool from_start : {false, true}) {
+      for (const bool at_end : {false, true}) {
+        Eigen::VectorXd a = q, b = q;
+        (at_end ? b : a)[7] = bad;
+        certification::SegmentCertificationRequest fs;
+        fs.from_start = from_start;
+        try {
+          const auto res = certification::certifySegment(world, a, b, fs);
+          ADD_FAILURE() << "non-finite end accepted, status " << certification::toString(res.status);
+        } catch (const Error& e) {
+          const std::string what = e.what();
+          EXPECT_NE(what.find(at_end ? "end qb" : "start qa"), std::string::npos) << what;
+          EXPECT_NE(what.find("index 7"), std::string::npos) << what;
+        }
+      }
+    }
+  }
   // A query budget too small to cover a long segment: unresolved, never free.
   r = {};
   r.max_distance_queries = 2;

@@ -28,6 +28,7 @@ struct CertificationSettings {
   /// not certified (CertificationResult::timed_out). Default: never.
   Deadline deadline;
   /// Threads checking robot groups in parallel (certification.hpp); the verdict does not depend on it.
+  /// A planning call sets it from PlanOptions::threads (certificationFor(), fixedPathsRequest()).
   int threads = 1;
   /// Robots certified, bit r = robot r of the scene (as CollisionRequest::robots). A robot outside
   /// the mask is not posed and its trajectory is not read (any placeholder will do): one robot
