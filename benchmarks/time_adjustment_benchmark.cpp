@@ -194,7 +194,8 @@ void BM_BruteForceGrid100Fcl(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_TimeAdjustment_Crossing)->Unit(benchmark::kMillisecond);
+// Every core: wall time (the CPU column would count the calling thread only).
+BENCHMARK(BM_TimeAdjustment_Crossing)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_TimeAdjustment_Crossing_OneThread)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TimeAdjustment_Crossing_Delay)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TimeAdjustment_Crossing_DelayUnrefined)->Unit(benchmark::kMillisecond);
