@@ -43,8 +43,8 @@ TEST(HttpServer, MalformedTargetsAreAnsweredNotFatal) {
 }
 
 TEST(HttpServer, OnlyLoopbackHostHeadersAreServed) {
-  for (const std::string& host : {"evil.example:8000", "127.0.0.1:8001", "127.0.0.1", "localhost", "", "0.0.0.0:8000",
-                                  "localhost.evil.example:8000"}) {
+  for (const std::string host : {"evil.example:8000", "127.0.0.1:8001", "127.0.0.1", "localhost", "", "0.0.0.0:8000",
+                                 "localhost.evil.example:8000"}) {
     const std::string request = "GET / HTTP/1.1\r\n" + (host.empty() ? "" : "Host: " + host + "\r\n") + "\r\n";
     EXPECT_EQ(status(httpResponse(request, kFiles, 8000)), 421) << host;
   }

@@ -44,7 +44,7 @@ class OutputFiles : public ::testing::Test {
 
 TEST_F(OutputFiles, AnOutputThatIsAnInputIsRefused) {
   const std::string before = multiarm::test::readFile(scene());
-  for (const std::string& opt : {"--out", "--csv"}) {
+  for (const std::string opt : {"--out", "--csv"}) {
     const auto r = runCli("plan " + scene() + " " + opt + " " + scene());
     EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
     EXPECT_NE(r.err.find("is an input"), std::string::npos) << r.err;
