@@ -270,6 +270,48 @@ TEST(CertifiedSegment, ShallowViolationsAreNeverCertified) {
   EXPECT_GT(shallowViolationsAreCaught(three, 100, 12), 30);
 }
 
+// Where the bound is exact the certified radius has no slack to hide an error in: the
+// transmitter's antenna lowered straight at the sand (z only, wrist still) closes its obstacle
+// distance at exactly the bound's rate. The segment drops it from 0.32 m to 0.02 m against a
+// padding of 0.05 m: blocked only past s = 0.9 (no contact: the validity screen passes it). The
+// first probe, at s = 0.5 with a margin of 0.12 m, certifies [0.1, 0.9] exactly; a radius 1.5x
+// too large would cover the whole segment and call it free.
+TEST(CertifiedSegment, AnExactBoundLeavesNoSlack) {
+  collision::CollisionWorld world(sandPool());
+  Eigen::VectorXd q = sandPool().problem("crossing").start;
+  q[0] = 4.0;  // the transmitter over the middle of the pool, far from the walls
+  q[1] = 2.5;
+  q.segment(3, 3).setZero();
+  collision::DistanceRequest to_sand;
+  to_sand.robot_robot = false;
+  to_sand.self = false;
+  to_sand.robots = 0b01;
+  auto sandDistance = [&](double z) {
+    Eigen::VectorXd x = q;
+    x[2] = z;
+    return world.distance(x, to_sand).obstacle.distance;
+  };
+  // The antenna's face over the sand's: the distance falls by exactly what z (pointing down) grows.
+  const double d0 = sandDistance(0.0);
+  ASSERT_NEAR(sandDistance(0.1), d0 - 0.1, 1e-12);
+  ASSERT_GT(d0, 0.5);
+  const double za = d0 - 0.32, zb = za + 0.30;  // 0.32 m above the sand, then 0.02 m
+  ASSERT_NEAR(sandDistance(za), 0.32, 1e-12);
+  ASSERT_NEAR(sandDistance(zb), 0.02, 1e-12);
+  Eigen::VectorXd qa = q, qb = q;
+  qa[2] = za;
+  qb[2] = zb;
+  certification::SegmentCertificationRequest request;
+  request.padding = 0.05;
+  ASSERT_NEAR(certification::motionBound(sandPool(), qa, qb).robot[0], 0.30, 1e-12);
+  const auto blocked = certification::certifySegment(world, qa, qb, request);
+  EXPECT_EQ(blocked.status, certification::SegmentStatus::Blocked);
+  EXPECT_GT(blocked.blocked_at, 0.9);
+  // Its first 0.85 alone (0.065 m left) is free: nothing else of the rig is near.
+  const Eigen::VectorXd qc = qa + 0.85 * (qb - qa);
+  EXPECT_TRUE(certification::certifySegment(world, qa, qc, request).free());
+}
+
 TEST(CertifiedSegment, SameInputsSameAnswer) {
   collision::CollisionWorld world(sandPool()), other(sandPool());
   const SegmentSource source(world);
