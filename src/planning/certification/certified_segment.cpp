@@ -29,6 +29,23 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+/// The certified radius around a probe whose distance is @p distance, for a limit m_c and a
+/// change bound M_c [m per unit s]: (distance - m_c) / M_c (+inf when M_c = 0), or -1 (blocked)
+/// when the margin is below @p min_margin, NaN included, or the bound is NaN.
+double certifiedRadius(double distance, double limit, double bound, double min_margin) {
+  const double margin = distance - limit;
+  if (!(margin >= min_margin)) return -1.0;
+  const double rho = bound == 0.0 ? kInf : margin / bound;
+  return rho >= 0.0 ? rho : -1.0;
+}
+
+/// Ends the check at s: Blocked (rho == -1) or Unresolved (rho == -2, the query budget spent).
+void stopAt(SegmentCertificationResult& result, double rho, double s, double last_free) {
+  result.status = rho == -2.0 ? SegmentStatus::Unresolved : SegmentStatus::Blocked;
+  result.blocked_at = s;
+  result.last_free = last_free;
+}
+
 /// One kind of distance: its limit m_c and its change bound M_c over the whole segment.
 struct Kind {
   double limit = 0.0;  ///< m_c [m]
@@ -74,13 +91,9 @@ class Stepper {
     const std::pair<const Kind*, double> kinds[] = {
         {&robot_, d.robot_robot.distance}, {&self_, d.self.distance}, {&obstacle_, d.obstacle.distance}};
     for (const auto& [kind, distance] : kinds) {
-      const double margin = distance - kind->limit;
-      if (!(margin >= request_.min_margin)) return -1.0;  // also catches NaN
-      if (kind->bound != 0.0) {
-        const double r = margin / kind->bound;
-        if (!(r >= 0.0)) return -1.0;  // a NaN bound bounds nothing
-        rho = std::min(rho, r);
-      }
+      const double r = certifiedRadius(distance, kind->limit, kind->bound, request_.min_margin);
+      if (r < 0.0) return -1.0;
+      rho = std::min(rho, r);
     }
     return rho;
   }
@@ -154,9 +167,7 @@ class Coverage {
       posed_s_ = s;
       ++result_.validity_checks;
       if (world_.collide(q_, request).valid()) continue;
-      result_.status = SegmentStatus::Blocked;
-      result_.blocked_at = s;
-      result_.last_free = 0.0;
+      stopAt(result_, -1.0, s, 0.0);
       return true;
     }
     return false;
@@ -175,9 +186,7 @@ class Coverage {
         const double need = std::max(s - lo, hi - s);
         const double rho = probe(p, s, need);
         if (rho < 0.0) {
-          result_.status = rho == -2.0 ? SegmentStatus::Unresolved : SegmentStatus::Blocked;
-          result_.blocked_at = s;
-          result_.last_free = 0.0;
+          stopAt(result_, rho, s, 0.0);
           return;
         }
         if (s - rho > lo) p.open.emplace_back(lo, s - rho);
@@ -248,10 +257,7 @@ class Coverage {
         result_.min_self_distance = std::min(result_.min_self_distance, distance);
         break;
     }
-    const double margin = distance - p.limit;
-    if (!(margin >= request_.min_margin)) return -1.0;  // also catches NaN
-    const double rho = p.bound == 0.0 ? kInf : margin / p.bound;
-    return rho >= 0.0 ? rho : -1.0;  // a NaN bound bounds nothing
+    return certifiedRadius(distance, p.limit, p.bound, request_.min_margin);
   }
 
   collision::CollisionWorld& world_;
@@ -284,30 +290,27 @@ SegmentCertificationResult certifySegment(collision::CollisionWorld& world, cons
                                           const SegmentCertificationRequest& request) {
   checkRequest(request);
   // A NaN or infinite joint value has no pose: the world would drop its pairs, not block them.
-  for (const auto& [q, name] :
-       {std::pair<const Eigen::Ref<const Eigen::VectorXd>*, const char*>{&qa, "start qa"}, {&qb, "end qb"}}) {
-    for (Eigen::Index i = 0; i < q->size(); ++i) {
-      if (!std::isfinite((*q)[i])) {
+  const auto checkFinite = [](const Eigen::Ref<const Eigen::VectorXd>& q, const char* name) {
+    for (Eigen::Index i = 0; i < q.size(); ++i) {
+      if (!std::isfinite(q[i])) {
         throw Error(std::string("certifySegment: the segment's ") + name + " has a non-finite joint value at index " +
-                    std::to_string(i) + " (" + formatValue((*q)[i]) + ")");
+                    std::to_string(i) + " (" + formatValue(q[i]) + ")");
       }
     }
-  }
-  SegmentCertificationResult result;
-
-  auto stop = [&](double rho, double s, double last_free) {
-    result.status = rho == -2.0 ? SegmentStatus::Unresolved : SegmentStatus::Blocked;
-    result.blocked_at = s;
-    result.last_free = last_free;
-    return result;
   };
+  checkFinite(qa, "start qa");
+  checkFinite(qb, "end qb");
+  SegmentCertificationResult result;
 
   if (request.from_start) {
     Stepper stepper(world, qa, qb, request, result);
     double s = 0.0, last = 0.0;
     for (;;) {
       const double rho = stepper.probe(s, 1.0 - s);
-      if (rho < 0.0) return stop(rho, s, last);
+      if (rho < 0.0) {
+        stopAt(result, rho, s, last);
+        return result;
+      }
       if (rho >= 1.0 - s) break;
       last = s;
       s += rho;

@@ -103,12 +103,9 @@ LinkBoundParts linkBoundParts(const scene::Robot& robot, int link, const Ref<con
   const int lead = leadingOrthogonalPrismatic(chain);
   out.lead_joints = std::min(lead, cl.dof + 1);
   // Walk from the link's own joint up to the root, growing the lever arm as we go.
-  double lever = cl.dof_offset.translation().norm() + linkOriginRadius(robot, link);
-  double own_axis = lever;  // the lever of the link's own joint, if revolute
-  if (levers != nullptr) {
-    lever = levers[link].origin;
-    own_axis = levers[link].axis;
-  }
+  double lever =
+      levers != nullptr ? levers[link].origin : cl.dof_offset.translation().norm() + linkOriginRadius(robot, link);
+  const double own_axis = levers != nullptr ? levers[link].axis : lever;  // the link's own joint's, if revolute
   for (int i = cl.dof; i >= 0; --i) {
     const kinematics::DofJoint& j = joints[static_cast<std::size_t>(i)];
     if (j.prismatic) {
@@ -180,10 +177,11 @@ struct LinkMotion {
 };
 
 /// All bounds; @p delta (signed q_b - q_a) when the segment's directions are known, else null
-/// (robot_robot_relative is then robot_robot). @p tight: the links' lever arms from
-/// linkLevers() (see linkBoundParts()).
+/// (robot_robot_relative is then robot_robot). A straight segment (@p delta known) also gets the
+/// links' lever arms from linkLevers() (see linkBoundParts()).
 MotionBoundResult assemble(const scene::Scene& scene, const VectorXd& abs_delta, const VectorXd& extent,
-                           const VectorXd* delta, bool tight) {
+                           const VectorXd* delta) {
+  const bool tight = delta != nullptr;
   MotionBoundResult out;
   const int n = scene.robotCount();
   out.robot.resize(static_cast<std::size_t>(n));
@@ -308,7 +306,7 @@ MotionBoundResult motionBound(const scene::Scene& scene, const Ref<const VectorX
   checkCompositeSize(scene, qa.size(), "motionBound (the segment's start qa)");
   checkCompositeSize(scene, qb.size(), "motionBound (the segment's end qb)");
   const VectorXd delta = qb - qa;
-  return assemble(scene, delta.cwiseAbs(), qa.cwiseAbs().cwiseMax(qb.cwiseAbs()), &delta, true);
+  return assemble(scene, delta.cwiseAbs(), qa.cwiseAbs().cwiseMax(qb.cwiseAbs()), &delta);
 }
 
 double robotRobotMotionBound(const scene::Scene& scene, const Ref<const VectorXd>& qa, const Ref<const VectorXd>& qb) {
@@ -321,7 +319,7 @@ MotionBoundResult motionBoundForDelta(const scene::Scene& scene, const Ref<const
   checkCompositeSize(scene, abs_delta.size(), "motionBoundForDelta");
   VectorXd extent(scene.totalDof());
   for (const scene::Robot& robot : scene.robots()) extent.segment(robot.offset, robot.dof()) = limitExtent(robot);
-  return assemble(scene, abs_delta.cwiseAbs(), extent, nullptr, false);
+  return assemble(scene, abs_delta.cwiseAbs(), extent, nullptr);
 }
 
 }  // namespace multiarm::planning::certification
