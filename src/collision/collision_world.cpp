@@ -76,7 +76,7 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const CollisionModel> model) : mo
   // SIMD target (sinCos then has no tail to copy).
   std::size_t axis_joints = 0;
   for (const auto& robot : robots) {
-    for (const auto& d : robot.chain.dofJoints()) axis_joints += !d.prismatic && d.axis_index >= 0 ? 1 : 0;
+    for (const auto& d : robot.chain.dofJoints()) axis_joints += d.turnsAboutCoordinateAxis() ? 1 : 0;
   }
   axis_joints = (axis_joints + 7) / 8 * 8;
   w.angles.assign(axis_joints, 1.0);
@@ -156,7 +156,7 @@ void CollisionWorld::pose(const Eigen::Ref<const Eigen::VectorXd>& q, std::uint6
     const auto& dofs = robot.chain.dofJoints();
     for (int i = 0; i < robot.dof(); ++i) {
       const kinematics::DofJoint& d = dofs[static_cast<std::size_t>(i)];
-      if (!d.prismatic && d.axis_index >= 0) w.angles[angle_count++] = d.axis_sign * qr[i];
+      if (d.turnsAboutCoordinateAxis()) w.angles[angle_count++] = d.axis_sign * qr[i];
     }
   }
   if (!any) return;

@@ -68,7 +68,7 @@ void jointFrames(const Chain& chain, const Eigen::Ref<const Eigen::VectorXd>& q,
       } else {
         pos.noalias() += rot * (d.local_axis * q[i]);
       }
-    } else if (d.axis_index >= 0) {
+    } else if (d.turnsAboutCoordinateAxis()) {
       // Rodrigues about a coordinate axis: only the other two columns mix.
       double s, c;
       sinCosOf(i, s, c);

@@ -43,6 +43,9 @@ struct DofJoint {
   int axis_index = -1;
   double axis_sign = 1.0;
   bool offset_rotates = true;
+  /// A revolute joint about a coordinate axis: its motion is a sine and cosine of
+  /// axis_sign * q (the angles forwardKinematicsJointFrames' sin_q / cos_q hold, in q order).
+  bool turnsAboutCoordinateAxis() const noexcept { return !prismatic && axis_index >= 0; }
 };
 
 /// A URDF link on the chain, posed rigidly by the nearest body at or above it.
